@@ -1,0 +1,55 @@
+"""Shared test setup: the checkout on sys.path, FreeCAD located, markers.
+
+- ``tests/unit``: core only, no FreeCAD.
+- ``tests/occ``: against FreeCAD's Part in this process (``FreeCAD`` imported here, before ``Part``).
+- ``tests/gui``: the real FreeCAD GUI under Xvfb, driven through :mod:`cagd_wb.gui.launch`.
+A test that needs FreeCAD fails (it is not skipped) when FreeCAD is missing, unless
+``CAGD_ALLOW_NO_FREECAD=1`` says that this run is meant to go without it.
+"""
+import os
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+
+from cagd_wb.occ import freecad as _fc  # noqa: E402
+
+try:
+    from hypothesis import HealthCheck, settings
+    settings.register_profile("ci", max_examples=60, deadline=None,
+                              suppress_health_check=[HealthCheck.too_slow])
+    settings.load_profile("ci")
+except ImportError:  # hypothesis is installed by `make test`; without it the property tests fail to import
+    pass
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "freecad: needs FreeCAD's Part (OCC) in this process")
+    config.addinivalue_line("markers", "gui: runs the real FreeCAD GUI under Xvfb")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        path = str(item.fspath)
+        if os.sep + "occ" + os.sep in path:
+            item.add_marker(pytest.mark.freecad)
+        if os.sep + "gui" + os.sep in path:
+            item.add_marker(pytest.mark.gui)
+
+
+def pytest_ignore_collect(collection_path, config):
+    """Without FreeCAD (only when explicitly allowed), do not even import the FreeCAD test modules."""
+    if os.environ.get("CAGD_ALLOW_NO_FREECAD") == "1" and not _fc.available():
+        parts = str(collection_path).split(os.sep)
+        return "occ" in parts or "gui" in parts
+    return None
+
+
+if _fc.lib_folder():
+    try:
+        _fc.import_freecad()
+    except ImportError:
+        pass
