@@ -1,0 +1,38 @@
+# CAGD Workbench. The README's two commands: `make demo` and `make test`.
+PY ?= /usr/bin/python3
+DEMO_OUT ?= demo
+
+.PHONY: setup demo test test-core test-freecad1 verify bench install uninstall
+
+setup:
+	bash .ci/install-deps
+
+demo: setup
+	$(PY) -m cagd_wb demo --out $(DEMO_OUT)
+
+test: setup
+	$(PY) -m pytest tests
+	$(MAKE) test-freecad1
+
+# The unit, OCC and GUI suites on this machine's FreeCAD only.
+test-core: setup
+	$(PY) -m pytest tests
+
+# The unit and OCC suites again on FreeCAD 1.0 (Debian 13 root, built once and cached).
+test-freecad1:
+	bash tests/freecad1/run.sh
+
+verify: setup
+	$(PY) -m cagd_wb verify
+
+bench: setup
+	$(PY) -m cagd_wb bench --json docs/benchmarks.json --md docs/benchmarks.md
+
+# Link this checkout into FreeCAD's user Mod folder (FreeCAD itself says where that is).
+install:
+	@mod="$$($(PY) -c 'from cagd_wb.occ.freecad import import_freecad; FreeCAD, _ = import_freecad(); print(FreeCAD.getUserAppDataDir())')Mod"; \
+	mkdir -p "$$mod"; ln -sfn "$(CURDIR)" "$$mod/CAGD"; echo "linked $$mod/CAGD -> $(CURDIR)"
+
+uninstall:
+	@mod="$$($(PY) -c 'from cagd_wb.occ.freecad import import_freecad; FreeCAD, _ = import_freecad(); print(FreeCAD.getUserAppDataDir())')Mod"; \
+	rm -f "$$mod/CAGD" && echo "removed $$mod/CAGD"
