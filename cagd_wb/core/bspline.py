@@ -1,0 +1,580 @@
+"""B-spline curves and surfaces, polynomial and rational (seed ch. 6, §15.6).
+
+A B-spline of degree p with control points ``P_0..P_n`` has a full knot vector ``t_0..t_(n+p+1)``
+(clamped, unclamped, or periodic) and the domain ``[t_p, t_(n+1)]``. Control point ``P_i`` is the
+polar value (blossom) ``f(t_(i+1), ..., t_(i+p))`` of every segment it influences (§6.1, §6.11).
+Evaluation uses the Cox-de Boor recurrence, vectorized over parameter arrays; rational B-splines work in
+homogeneous coordinates ``(w P, w)``. Objects are immutable values.
+"""
+import numpy as np
+
+from cagd_wb.core.bezier import BezierCurve, check_domain, validate_points, validate_weights
+from cagd_wb.core.rational import curve_derivatives, surface_derivatives
+from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError
+
+
+# --- knot vectors ---------------------------------------------------------------------------------
+def validate_knots(knots, degree, count, what="knot vector"):
+    """Check a full knot vector for ``count`` control points of ``degree``; names the first fault."""
+    if int(degree) != degree or degree < 1:
+        raise DegreeError(f"degree must be an integer >= 1, got {degree}")
+    k = np.asarray(knots, dtype=float)
+    if k.ndim != 1:
+        raise KnotVectorError(f"{what} must be one-dimensional, got shape {k.shape}")
+    if count < degree + 1:
+        raise GeometryError(f"degree {degree} needs at least {degree + 1} control points, got {count}")
+    if k.size != count + degree + 1:
+        raise KnotVectorError(f"{what} has {k.size} knots; {count} control points of degree {degree} "
+                              f"need {count + degree + 1}")
+    if not np.all(np.isfinite(k)):
+        raise KnotVectorError(f"{what}: knot {int(np.argwhere(~np.isfinite(k))[0][0])} is not finite")
+    dec = np.flatnonzero(np.diff(k) < 0)
+    if dec.size:
+        raise KnotVectorError(f"{what} decreases at index {int(dec[0]) + 1}")
+    if k[degree] >= k[count]:
+        raise KnotVectorError(f"{what} has an empty domain [t_{degree}, t_{count}]")
+    # A knot of multiplicity > p+1 inside would break the curve into unrelated pieces.
+    vals, mult = np.unique(k, return_counts=True)
+    if np.any(mult > degree + 1):
+        bad = vals[np.argmax(mult > degree + 1)]
+        raise KnotVectorError(f"knot {bad:g} has multiplicity {mult.max()} > degree + 1 = {degree + 1}")
+    return k
+
+
+def clamped_knots(degree, count, interior=None, domain=(0.0, 1.0)):
+    """Clamped knot vector (Bézier end conditions, §6.6) with uniform or given interior knots."""
+    a, b = domain
+    if interior is None:
+        interior = np.linspace(a, b, count - degree + 1)[1:-1]
+    return np.concatenate([np.full(degree + 1, a), np.asarray(interior, float), np.full(degree + 1, b)])
+
+
+def find_span(knots, degree, u):
+    """Index ``i`` with ``t_i <= u < t_(i+1)`` in ``[p, n]`` (the last span includes the domain's end)."""
+    knots = np.asarray(knots)
+    n = knots.size - degree - 2
+    span = np.searchsorted(knots, u, side="right") - 1
+    return np.clip(span, degree, n)
+
+
+def basis_funs(knots, degree, span, u):
+    """Nonzero basis functions ``N_(span-p..span),p(u)``, shape ``(len(u), p+1)`` (Cox-de Boor, §6.14.3)."""
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    span = np.atleast_1d(span)
+    m = u.size
+    n = np.zeros((m, degree + 1))
+    n[:, 0] = 1.0
+    left = np.empty((m, degree + 1))
+    right = np.empty((m, degree + 1))
+    for j in range(1, degree + 1):
+        left[:, j] = u - knots[span + 1 - j]
+        right[:, j] = knots[span + j] - u
+        saved = np.zeros(m)
+        for r in range(j):
+            denom = right[:, r + 1] + left[:, j - r]
+            temp = np.divide(n[:, r], denom, out=np.zeros(m), where=denom != 0)
+            n[:, r] = saved + right[:, r + 1] * temp
+            saved = left[:, j - r] * temp
+        n[:, j] = saved
+    return n
+
+
+def ders_basis_funs(knots, degree, span, u, k):
+    """Basis functions and their derivatives up to order k: shape ``(k+1, len(u), p+1)``.
+
+    The derivative of a B-spline basis function is a difference of lower-degree ones (§6.10).
+    """
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    span = np.atleast_1d(span)
+    m, p = u.size, degree
+    ndu = np.zeros((p + 1, p + 1, m))
+    ndu[0, 0] = 1.0
+    left = np.empty((p + 1, m))
+    right = np.empty((p + 1, m))
+    for j in range(1, p + 1):
+        left[j] = u - knots[span + 1 - j]
+        right[j] = knots[span + j] - u
+        saved = np.zeros(m)
+        for r in range(j):
+            ndu[j, r] = right[r + 1] + left[j - r]
+            temp = np.divide(ndu[r, j - 1], ndu[j, r], out=np.zeros(m), where=ndu[j, r] != 0)
+            ndu[r, j] = saved + right[r + 1] * temp
+            saved = left[j - r] * temp
+        ndu[j, j] = saved
+    ders = np.zeros((k + 1, m, p + 1))
+    for j in range(p + 1):
+        ders[0, :, j] = ndu[j, p]
+    for r in range(p + 1):
+        s1, s2 = 0, 1
+        a = np.zeros((2, p + 1, m))
+        a[0, 0] = 1.0
+        for kk in range(1, min(k, p) + 1):
+            d = np.zeros(m)
+            rk, pk = r - kk, p - kk
+            if r >= kk:
+                a[s2, 0] = np.divide(a[s1, 0], ndu[pk + 1, rk], out=np.zeros(m), where=ndu[pk + 1, rk] != 0)
+                d = a[s2, 0] * ndu[rk, pk]
+            j1 = 1 if rk >= -1 else -rk
+            j2 = kk - 1 if r - 1 <= pk else p - r
+            for j in range(j1, j2 + 1):
+                den = ndu[pk + 1, rk + j]
+                a[s2, j] = np.divide(a[s1, j] - a[s1, j - 1], den, out=np.zeros(m), where=den != 0)
+                d += a[s2, j] * ndu[rk + j, pk]
+            if r <= pk:
+                a[s2, kk] = np.divide(-a[s1, kk - 1], ndu[pk + 1, r], out=np.zeros(m), where=ndu[pk + 1, r] != 0)
+                d += a[s2, kk] * ndu[r, pk]
+            ders[kk, :, r] = d
+            s1, s2 = s2, s1
+    fac = float(p)
+    for kk in range(1, k + 1):
+        ders[kk] *= fac
+        fac *= p - kk
+    return ders
+
+
+def basis_matrix(knots, degree, count, u, k=0):
+    """Dense matrix of the k-th derivatives of all ``count`` basis functions at ``u``: ``(len(u), count)``."""
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    span = find_span(knots, degree, u)
+    vals = ders_basis_funs(knots, degree, span, u, k)[k] if k else basis_funs(knots, degree, span, u)
+    out = np.zeros((u.size, count))
+    cols = span[:, None] - degree + np.arange(degree + 1)[None, :]
+    np.put_along_axis(out, cols, vals, axis=1)
+    return out
+
+
+def knot_intervals(knots):
+    """Knot-interval form (§6.13): the differences ``d_i = t_(i+1) - t_i``."""
+    return np.diff(np.asarray(knots, dtype=float))
+
+
+def knots_from_intervals(intervals, start=0.0):
+    """The knot vector whose knot intervals are ``intervals`` (§6.13), starting at ``start``."""
+    return start + np.concatenate([[0.0], np.cumsum(intervals)])
+
+
+def _insert_homogeneous(knots, degree, ctrl, u, r):
+    """Boehm knot insertion (§6.7) of ``u`` r times into homogeneous control points ``ctrl`` (any trailing shape)."""
+    k = np.asarray(knots, dtype=float)
+    p = degree
+    for _ in range(r):
+        s = int(np.sum(k == u))
+        if s >= p + 1:
+            raise KnotVectorError(f"knot {u:g} already has multiplicity {s}; at most {p} inside the domain")
+        i = int(np.searchsorted(k, u, side="right") - 1)
+        # New points Q_j = (1-a_j) P_(j-1) + a_j P_j, a_j = (u - t_j)/(t_(j+p) - t_j), j = i-p+1..i-s;
+        # P_0..P_(i-p) and P_(i-s)..P_n are kept.
+        j = np.arange(i - p + 1, i - s + 1)
+        alpha = (u - k[j]) / (k[j + p] - k[j])
+        alpha = alpha.reshape((-1,) + (1,) * (ctrl.ndim - 1))
+        new = (1 - alpha) * ctrl[j - 1] + alpha * ctrl[j]
+        ctrl = np.concatenate([ctrl[: i - p + 1], new, ctrl[i - s:]], axis=0)
+        k = np.insert(k, i + 1, u)
+    return k, ctrl
+
+
+def _blossom_segment(knots, degree, ctrl, span, args):
+    """Blossom (§6.11) of the polynomial segment on ``[t_span, t_(span+1)]`` at the p arguments ``args``.
+
+    The de Boor recursion with a different argument on each level: level r uses ``args[r-1]``.
+    """
+    p = degree
+    d = ctrl[span - p: span + 1].astype(float).copy()
+    for r in range(1, p + 1):
+        u = args[r - 1]
+        for j in range(p, r - 1, -1):
+            i = span - p + j
+            den = knots[i + p - r + 1] - knots[i]
+            a = 0.0 if den == 0 else (u - knots[i]) / den
+            d[j] = (1 - a) * d[j - 1] + a * d[j]
+    return d[p]
+
+
+class BSplineCurve:
+    """A B-spline curve (ch. 6) of degree p, any dimension, optionally rational.
+
+    ``periodic=True`` marks a closed curve stored unclamped with its first p control points repeated at
+    the end (so evaluation is the ordinary one); :meth:`periodic_from` builds one from distinct points.
+    """
+
+    def __init__(self, degree, knots, points, weights=None, periodic=False):
+        p = validate_points(points, min_rows=2)
+        self._degree = int(degree)
+        self._knots = validate_knots(knots, degree, p.shape[0])
+        self._points = p
+        self._weights = None if weights is None else validate_weights(weights, p.shape[0])
+        self._periodic = bool(periodic)
+        if self._periodic:
+            d = self._degree
+            if not np.allclose(p[:d], p[-d:], rtol=0, atol=1e-12 * max(1.0, np.abs(p).max())):
+                raise GeometryError("a periodic B-spline stores its first p control points again at the end")
+        for a in (self._knots, self._points) + (() if self._weights is None else (self._weights,)):
+            a.flags.writeable = False
+
+    # --- values --------------------------------------------------------------------------------
+    degree = property(lambda self: self._degree)
+    knots = property(lambda self: self._knots)
+    points = property(lambda self: self._points)
+    weights = property(lambda self: self._weights, doc="The weights, or ``None`` when polynomial.")
+    periodic = property(lambda self: self._periodic)
+    is_rational = property(lambda self: self._weights is not None)
+    dim = property(lambda self: self._points.shape[1])
+
+    @property
+    def domain(self):
+        return float(self._knots[self._degree]), float(self._knots[self._points.shape[0]])
+
+    def homogeneous(self):
+        w = np.ones(self._points.shape[0]) if self._weights is None else self._weights
+        return np.hstack([self._points * w[:, None], w[:, None]])
+
+    def _from_h(self, degree, knots, h, periodic=False):
+        if self._weights is None:
+            return BSplineCurve(degree, knots, h[:, :-1], None, periodic)
+        return BSplineCurve(degree, knots, h[:, :-1] / h[:, -1:], h[:, -1], periodic)
+
+    @classmethod
+    def periodic_from(cls, degree, points, weights=None, knots=None):
+        """A closed periodic B-spline through the cyclic control polygon ``points`` (§6.5).
+
+        ``knots`` are the ``len(points)+1`` knots of one period (uniform when omitted).
+        """
+        p = validate_points(points, min_rows=degree + 1)
+        m = p.shape[0]
+        period = np.arange(m + 1, dtype=float) / m if knots is None else np.asarray(knots, dtype=float)
+        if period.size != m + 1:
+            raise KnotVectorError(f"a periodic B-spline with {m} points needs {m + 1} knots per period")
+        length = period[-1] - period[0]
+        full = np.concatenate([period[0] - length + period[m - degree:m] - period[0],
+                               period, period[-1] + period[1:degree + 1] - period[0]])
+        pts = np.vstack([p, p[:degree]])
+        w = None if weights is None else np.concatenate([weights, np.asarray(weights)[:degree]])
+        return cls(degree, full, pts, w, periodic=True)
+
+    # --- evaluation ----------------------------------------------------------------------------
+    def _params(self, t):
+        a, b = self.domain
+        return check_domain(t, a, b)
+
+    def evaluate(self, t):
+        """Points at ``t`` (Cox-de Boor basis times control points): ``(len(t), dim)`` or ``(dim,)``."""
+        return self._eval_ders(t, 0)[0]
+
+    def derivatives(self, t, k=1):
+        """``[C, C', ..., C^(k)]`` at ``t``: shape ``(k+1, len(t), dim)``."""
+        return self._eval_ders(np.atleast_1d(t), k)
+
+    def _eval_ders(self, t, k):
+        scalar = np.ndim(t) == 0
+        u = np.atleast_1d(self._params(t))
+        span = find_span(self._knots, self._degree, u)
+        if k == 0:
+            nb = basis_funs(self._knots, self._degree, span, u)[None]
+        else:
+            nb = ders_basis_funs(self._knots, self._degree, span, u, k)
+        idx = span[:, None] - self._degree + np.arange(self._degree + 1)[None, :]
+        ctrl = self._points if self._weights is None else self.homogeneous()
+        out = np.einsum("kmj,mjd->kmd", nb, ctrl[idx])
+        if self._weights is not None:
+            out = curve_derivatives(out)
+        return out[:, 0] if scalar else out
+
+    def derivative(self, t, k=1):
+        """The k-th derivative at ``t`` (for rational curves by the quotient rule)."""
+        d = self._eval_ders(t, k)
+        return d[k]
+
+    def curvature(self, t):
+        """Curvature (signed for planar curves), as for Bézier curves (§2.9.3)."""
+        from cagd_wb.core.bezier import curvature_from_derivatives
+        d = self.derivatives(t, 2)
+        k = curvature_from_derivatives(d[1], d[2])
+        return k[0] if np.ndim(t) == 0 else k
+
+    def curvature_comb(self, teeth=50, length=1.0, t=None):
+        """Curvature-comb samples (§2.11): ``(base_points, tips, curvature)``."""
+        from cagd_wb.core.bezier import comb_from_derivatives
+        a, b = self.domain
+        t = np.linspace(a, b, teeth) if t is None else np.asarray(t, dtype=float)
+        d = self.derivatives(t, 2)
+        return comb_from_derivatives(d[0], d[1], d[2], length)
+
+    def blossom(self, args, span=None):
+        """Polar value ``f(args)`` (§6.1, §6.11) of the segment on span ``span`` (the first span by default)."""
+        args = list(np.asarray(args, dtype=float))
+        if len(args) != self._degree:
+            raise DegreeError(f"the blossom of degree {self._degree} takes {self._degree} arguments")
+        span = self._degree if span is None else int(span)
+        ctrl = self._points if self._weights is None else self.homogeneous()
+        v = _blossom_segment(self._knots, self._degree, ctrl, span, args)
+        return v if self._weights is None else v[:-1] / v[-1]
+
+    # --- knot operations -----------------------------------------------------------------------
+    def insert_knot(self, u, r=1):
+        """Insert knot ``u`` r times (Boehm, §6.7): the same curve, r more control points."""
+        a, b = self.domain
+        u = float(check_domain(u, a, b, "knot"))
+        k, h = _insert_homogeneous(self._knots, self._degree, self.homogeneous(), u, r)
+        return self._from_h(self._degree, k, h)
+
+    def refine(self, new_knots):
+        """Knot refinement (§6.7): insert every knot of ``new_knots`` (a sorted list, repeats allowed)."""
+        k, h = self._knots, self.homogeneous()
+        for u in np.sort(np.asarray(new_knots, dtype=float)):
+            check_domain(u, *self.domain, what="knot")
+            k, h = _insert_homogeneous(k, self._degree, h, float(u), 1)
+        return self._from_h(self._degree, k, h)
+
+    def to_bezier(self):
+        """Bézier extraction (§6.3): one :class:`BezierCurve` per nonempty knot span, on its own interval."""
+        p = self._degree
+        k, h = self._knots, self.homogeneous()
+        a, b = self.domain
+        for u in np.unique(k[(k > a) & (k < b)]):
+            s = int(np.sum(k == u))
+            if s < p:
+                k, h = _insert_homogeneous(k, p, h, float(u), p - s)
+        # Clamp the ends too (unclamped and periodic curves): insert a and b up to multiplicity p.
+        for u in (a, b):
+            s = int(np.sum(k == u))
+            if s < p:
+                k, h = _insert_homogeneous(k, p, h, float(u), p - s)
+        pieces = []
+        breaks = np.unique(k[(k >= a) & (k <= b)])
+        for lo, hi in zip(breaks[:-1], breaks[1:]):
+            # With every knot of multiplicity p, the span's p+1 control points are its Bézier points.
+            span = int(np.searchsorted(k, lo, side="right") - 1)
+            seg = h[span - p: span + 1]
+            pieces.append(BezierCurve.from_homogeneous(seg, (float(lo), float(hi)), self.is_rational))
+        return pieces
+
+    def elevate(self, r=1):
+        """Degree elevation by r (§6.13.5) through blossoms: every distinct knot gains multiplicity r.
+
+        The elevated blossom is the average of the original blossom over the ways of dropping r of its
+        p+r arguments; applied once per degree step.
+        """
+        curve = self
+        for _ in range(r):
+            curve = curve._elevate_once()
+        return curve
+
+    def _elevate_once(self):
+        p, k = self._degree, self._knots
+        vals, mult = np.unique(k, return_counts=True)
+        nk = np.repeat(vals, mult + 1)
+        count = nk.size - (p + 1) - 1
+        h = self.homogeneous()
+        a, b = self.domain
+        out = np.empty((count, h.shape[1]))
+        for j in range(count):
+            args = nk[j + 1: j + p + 2]
+            # A span inside the support of the new basis function, mapped to the old knot vector.
+            lo = min(max(args[0], a), b)
+            hi = max(min(args[-1], b), a)
+            mid = 0.5 * (lo + hi)
+            span = int(find_span(k, p, mid))
+            acc = np.zeros(h.shape[1])
+            for i in range(p + 1):
+                acc += _blossom_segment(k, p, h, span, np.delete(args, i))
+            out[j] = acc / (p + 1)
+        return self._from_h(p + 1, nk, out)
+
+    def hodograph(self):
+        """The derivative of a polynomial B-spline (§6.10): degree p-1, points p(P_(i+1)-P_i)/(t_(i+p+1)-t_(i+1))."""
+        if self._weights is not None:
+            raise GeometryError("the hodograph of a rational B-spline is not a B-spline of degree p-1")
+        p, k = self._degree, self._knots
+        if p < 2:
+            raise DegreeError("the hodograph of a degree-1 B-spline is piecewise constant (degree 0)")
+        den = k[p + 1: k.size - 1] - k[1: k.size - p - 1]
+        diff = np.diff(self._points, axis=0)
+        q = np.where(den[:, None] > 0, p * diff / np.where(den[:, None] > 0, den[:, None], 1.0), 0.0)
+        return BSplineCurve(p - 1, k[1:-1], q)
+
+    def knot_intervals(self):
+        """Knot intervals ``d_i = t_(i+1) - t_i`` (§6.13)."""
+        return knot_intervals(self._knots)
+
+    @classmethod
+    def from_knot_intervals(cls, degree, intervals, points, weights=None, start=0.0):
+        """A B-spline given in knot-interval form (§6.13)."""
+        return cls(degree, knots_from_intervals(intervals, start), points, weights)
+
+    @classmethod
+    def from_bezier(cls, curve):
+        """A Bézier curve as a clamped B-spline on the same interval."""
+        a, b = curve.interval
+        k = np.concatenate([np.full(curve.degree + 1, a), np.full(curve.degree + 1, b)])
+        return cls(curve.degree, k, curve.points, curve.weights)
+
+    def transform(self, matrix, offset=None):
+        a = np.asarray(matrix, dtype=float)
+        b = np.zeros(a.shape[0]) if offset is None else np.asarray(offset, dtype=float)
+        return BSplineCurve(self._degree, self._knots, self._points @ a.T + b, self._weights, self._periodic)
+
+
+class BSplineSurface:
+    """A tensor-product B-spline surface (§15.6), optionally rational; points ``(nu, nv, dim)``."""
+
+    def __init__(self, degree_u, degree_v, knots_u, knots_v, points, weights=None,
+                 periodic_u=False, periodic_v=False):
+        p = np.asarray(points, dtype=float)
+        if p.ndim != 3 or min(p.shape) < 1:
+            raise GeometryError(f"surface control points must have shape (nu, nv, dim), got {p.shape}")
+        if not np.all(np.isfinite(p)):
+            i, j = np.argwhere(~np.isfinite(p).all(axis=2))[0]
+            raise GeometryError(f"control point ({i}, {j}) is not finite")
+        self._pu, self._pv = int(degree_u), int(degree_v)
+        self._ku = validate_knots(knots_u, degree_u, p.shape[0], "u knot vector")
+        self._kv = validate_knots(knots_v, degree_v, p.shape[1], "v knot vector")
+        self._points = p
+        if weights is None:
+            self._weights = None
+        else:
+            w = np.asarray(weights, dtype=float)
+            if w.shape != p.shape[:2]:
+                raise GeometryError(f"weights must have shape {p.shape[:2]}, got {w.shape}")
+            if not np.all(np.isfinite(w)) or np.any(w <= 0):
+                i, j = np.argwhere(~(np.isfinite(w) & (w > 0)))[0]
+                raise GeometryError(f"weight ({i}, {j}) is {w[i, j]:g}; weights must be finite and > 0")
+            self._weights = w
+        self._periodic = (bool(periodic_u), bool(periodic_v))
+        for a in (self._ku, self._kv, self._points) + (() if self._weights is None else (self._weights,)):
+            a.flags.writeable = False
+
+    degree_u = property(lambda self: self._pu)
+    degree_v = property(lambda self: self._pv)
+    knots_u = property(lambda self: self._ku)
+    knots_v = property(lambda self: self._kv)
+    points = property(lambda self: self._points)
+    weights = property(lambda self: self._weights)
+    is_rational = property(lambda self: self._weights is not None)
+    periodic_u = property(lambda self: self._periodic[0])
+    periodic_v = property(lambda self: self._periodic[1])
+    dim = property(lambda self: self._points.shape[2])
+
+    @property
+    def domain(self):
+        nu, nv = self._points.shape[:2]
+        return ((float(self._ku[self._pu]), float(self._ku[nu])), (float(self._kv[self._pv]), float(self._kv[nv])))
+
+    def homogeneous(self):
+        w = np.ones(self._points.shape[:2]) if self._weights is None else self._weights
+        return np.concatenate([self._points * w[..., None], w[..., None]], axis=2)
+
+    def _ctrl(self):
+        return self._points if self._weights is None else self.homogeneous()
+
+    def _uv(self, u, v):
+        (a, b), (c, d) = self.domain
+        u = np.atleast_1d(check_domain(u, a, b, "u"))
+        v = np.atleast_1d(check_domain(v, c, d, "v"))
+        if u.shape != v.shape:
+            raise GeometryError(f"u and v must have equal lengths, got {u.shape} and {v.shape}")
+        return u.ravel(), v.ravel()
+
+    def evaluate(self, u, v, chunk=65536):
+        """Points at the parameter pairs ``(u[i], v[i])``: shape ``(N, dim)`` (or ``(dim,)`` for scalars)."""
+        scalar = np.ndim(u) == 0 and np.ndim(v) == 0
+        u, v = self._uv(u, v)
+        ctrl = self._ctrl()
+        out = np.empty((u.size, ctrl.shape[2]))
+        for s in range(0, u.size, chunk):
+            uu, vv = u[s:s + chunk], v[s:s + chunk]
+            su = find_span(self._ku, self._pu, uu)
+            sv = find_span(self._kv, self._pv, vv)
+            nu = basis_funs(self._ku, self._pu, su, uu)
+            nv = basis_funs(self._kv, self._pv, sv, vv)
+            iu = su[:, None] - self._pu + np.arange(self._pu + 1)
+            iv = sv[:, None] - self._pv + np.arange(self._pv + 1)
+            # Sum over the (p+1)(q+1) local control points, one row per point.
+            acc = np.zeros((uu.size, ctrl.shape[2]))
+            for a in range(self._pu + 1):
+                row = np.einsum("mj,mjd->md", nv, ctrl[iu[:, a][:, None], iv])
+                acc += nu[:, a:a + 1] * row
+            out[s:s + chunk] = acc
+        if self._weights is not None:
+            out = out[:, :-1] / out[:, -1:]
+        return out[0] if scalar else out
+
+    def evaluate_grid(self, u, v):
+        """Points on the grid ``u x v``: shape ``(len(u), len(v), dim)``, by two basis-matrix products."""
+        (a, b), (c, d) = self.domain
+        u = np.atleast_1d(check_domain(u, a, b, "u"))
+        v = np.atleast_1d(check_domain(v, c, d, "v"))
+        bu = basis_matrix(self._ku, self._pu, self._points.shape[0], u)
+        bv = basis_matrix(self._kv, self._pv, self._points.shape[1], v)
+        ctrl = self._ctrl()
+        tmp = np.tensordot(bu, ctrl, axes=(1, 0))          # (Nu, nv, dim)
+        out = np.einsum("vj,ujd->uvd", bv, tmp)
+        if self._weights is not None:
+            out = out[..., :-1] / out[..., -1:]
+        return out
+
+    def derivatives(self, u, v, order=1):
+        """Partial derivatives ``D[k, l] = d^(k+l) S / du^k dv^l`` for ``k + l <= order``.
+
+        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero.
+        """
+        u, v = self._uv(u, v)
+        su = find_span(self._ku, self._pu, u)
+        sv = find_span(self._kv, self._pv, v)
+        du = ders_basis_funs(self._ku, self._pu, su, u, order)
+        dv = ders_basis_funs(self._kv, self._pv, sv, v, order)
+        iu = su[:, None] - self._pu + np.arange(self._pu + 1)
+        iv = sv[:, None] - self._pv + np.arange(self._pv + 1)
+        local = self._ctrl()[iu[:, :, None], iv[:, None, :]]        # (N, p+1, q+1, dim)
+        out = np.zeros((order + 1, order + 1, u.size, local.shape[3]))
+        for k in range(order + 1):
+            for l in range(order + 1 - k):
+                out[k, l] = np.einsum("ma,mb,mabd->md", du[k], dv[l], local)
+        if self._weights is not None:
+            out = surface_derivatives(out)
+        return out
+
+    def normal(self, u, v):
+        """Unit normals ``S_u x S_v / |S_u x S_v|`` (§15.3), 3-D surfaces."""
+        d = self.derivatives(u, v, 1)
+        n = np.cross(d[1, 0], d[0, 1])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    def insert_knot_u(self, u, r=1):
+        """Insert a u knot r times (Boehm on every column)."""
+        u = float(check_domain(u, *self.domain[0], "u knot"))
+        k, h = _insert_homogeneous(self._ku, self._pu, self.homogeneous(), u, r)
+        return self._from_h(k, self._kv, h)
+
+    def insert_knot_v(self, v, r=1):
+        """Insert a v knot r times (Boehm on every row)."""
+        v = float(check_domain(v, *self.domain[1], "v knot"))
+        k, h = _insert_homogeneous(self._kv, self._pv, np.swapaxes(self.homogeneous(), 0, 1), v, r)
+        return self._from_h(self._ku, k, np.swapaxes(h, 0, 1))
+
+    def _from_h(self, ku, kv, h):
+        if self._weights is None:
+            return BSplineSurface(self._pu, self._pv, ku, kv, h[..., :-1])
+        return BSplineSurface(self._pu, self._pv, ku, kv, h[..., :-1] / h[..., -1:], h[..., -1])
+
+    def to_bezier(self):
+        """Bézier extraction: ``[((u0, u1), (v0, v1), homogeneous points (p+1, q+1, dim+1))]`` per nonempty patch."""
+        surf = self
+        (a, b), (c, d) = self.domain
+        for kn, p, ins, lo, hi in ((self._ku, self._pu, "insert_knot_u", a, b),
+                                   (self._kv, self._pv, "insert_knot_v", c, d)):
+            for x in np.unique(kn[(kn >= lo) & (kn <= hi)]):
+                cur = surf._ku if ins == "insert_knot_u" else surf._kv
+                s = int(np.sum(cur == x))
+                if s < p:
+                    surf = getattr(surf, ins)(float(x), p - s)
+        h = surf.homogeneous()
+        patches = []
+        bu = np.unique(surf._ku[(surf._ku >= a) & (surf._ku <= b)])
+        bv = np.unique(surf._kv[(surf._kv >= c) & (surf._kv <= d)])
+        for u0, u1 in zip(bu[:-1], bu[1:]):
+            iu = int(np.searchsorted(surf._ku, u0, side="right") - 1)
+            for v0, v1 in zip(bv[:-1], bv[1:]):
+                iv = int(np.searchsorted(surf._kv, v0, side="right") - 1)
+                patches.append(((float(u0), float(u1)), (float(v0), float(v1)),
+                                h[iu - self._pu: iu + 1, iv - self._pv: iv + 1].copy()))
+        return patches
