@@ -1,0 +1,1086 @@
+"""Offset curves of planar curves (seed ch. 8): exact offsets, cusps, certified approximation, trimming.
+
+``OffsetCurve(base, distance)`` is the exact offset (8.2)
+
+    O(t) = P(t) + d (y'(t), -x'(t)) / sqrt(x'(t)^2 + y'(t)^2)
+
+of a planar polynomial or rational Bézier curve or B-spline curve ``P``. A positive distance lies on the
+right of the direction of travel, the seed's sign and OCC's ``Part.OffsetCurve(curve, d, Vector(0, 0, 1))``.
+Curves in 3-D are accepted when they lie in a plane ``z = const`` (the result keeps that z).
+
+With the signed curvature ``kappa = (x'y'' - y'x'') / |P'|^3`` (positive turning left) the Frenet formulas
+give ``O' = P' (1 + d kappa)``: the offset runs parallel to the base where ``1 + d kappa > 0`` and backwards
+between two cusps, where the radius of curvature on the offset side is smaller than ``|d|`` (§8, fig. 8.2).
+
+- :meth:`OffsetCurve.cusps` solves ``1 + d kappa = 0``. That equation holds a square root; squared it is the
+  Bernstein polynomial ``f = d^2 K^2 - (D.D)^3`` (degree 6n-6 for a polynomial piece of degree n, with
+  ``D = P'`` and ``K = x'y'' - y'x''``; degree 12n-6 for a rational piece with ``D = H'w - Hw'`` and
+  ``K = w^3 det(H, H', H'')``), whose roots with ``d K < 0`` are the cusps. The roots come from the
+  Bernstein root finder (ch. 9) and are polished by Newton's method on ``f`` (simple roots: the other factor
+  ``d K + |D|^3`` is ``2 d K != 0`` there).
+- :meth:`OffsetCurve.approximate` fits a B-spline of any degree >= 2 by least squares with knots equidistributed
+  by ``|O^(p+1)|^(1/(p+1))``, broken at cusps (C0, the cusp point exact) and with span boundaries at
+  inflections and at the base's knots, and proves its distance from the exact offset with interval
+  arithmetic (ch. 12) with outward rounding: for every parameter box ``[t]`` with centre m,
+  ``E([t]) ⊂ E(m) + (O'([t]) - A'([t])) ([t] - m)`` (the mean value form), where ``O'`` is enclosed from
+  interval Bernstein bounds of ``P'`` and ``P''`` (ch. 12, (12.69)) and the boxes are bisected until
+  the bound is certified. The bound returned is a proven upper bound of ``max_t |A(t) - O(t)|`` for
+  the exact mathematical curves (the B-spline with its stored floating-point poles).
+- :meth:`OffsetCurve.trimmed` removes local loops (between cusps) and global self-intersections: the
+  approximant is split at its self-intersections and a piece is kept when its points lie at distance
+  ``|d|`` (not closer) from the base curve.
+
+Wires with corners are offset by :func:`offset_wire` with arc, miter or extension joins.
+"""
+import math
+
+import numpy as np
+
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
+from cagd_wb.errors import CertificationError, GeometryError, ToleranceError
+
+EPS = np.finfo(float).eps
+
+
+# --- root finding -----------------------------------------------------------------------------------
+def _roots01(coeffs):
+    """Real roots in [0, 1] of a scalar Bernstein polynomial by the Bernstein root finder (ch. 9, §9.2)."""
+    c = np.asarray(coeffs, dtype=float)
+    if c.size == 0 or np.abs(c).max() == 0.0:
+        return np.array([])
+    from cagd_wb.core.roots import bernstein_roots
+    return np.asarray(bernstein_roots(c, (0.0, 1.0)), dtype=float).ravel()
+
+
+def _elev_to(c, n):
+    c = np.asarray(c, dtype=float)
+    m = c.shape[0] - 1
+    return c if m == n else bn.elevate(c, n - m)
+
+
+def _sub(a, b):
+    n = max(a.shape[0], b.shape[0]) - 1
+    return _elev_to(a, n) - _elev_to(b, n)
+
+
+def _add(a, b):
+    n = max(a.shape[0], b.shape[0]) - 1
+    return _elev_to(a, n) + _elev_to(b, n)
+
+
+mul = bn.multiply
+
+
+# --- the base curve ---------------------------------------------------------------------------------
+def _planar(base):
+    """``(2-D copy of base, z)``: z is None for a 2-D base; a 3-D base must lie in a plane z = const."""
+    if isinstance(base, OffsetCurve):
+        raise GeometryError("an OffsetCurve is not a Bézier or B-spline base curve; offset its base instead")
+    if not isinstance(base, (BezierCurve, BSplineCurve)):
+        raise GeometryError(f"an offset needs a BezierCurve or BSplineCurve base, got {type(base).__name__}")
+    pts = base.points
+    if pts.shape[1] == 2:
+        return base, None
+    if pts.shape[1] != 3:
+        raise GeometryError(f"offsets are planar: the base curve has dimension {pts.shape[1]}, not 2 or 3")
+    z = pts[:, 2]
+    scale = max(1.0, np.abs(pts).max())
+    if np.abs(z - z[0]).max() > 1e-12 * scale:
+        i = int(np.argmax(np.abs(z - z[0])))
+        raise GeometryError(f"the base curve is not planar in z = const: control point {i} has z = {z[i]:.17g} "
+                            f"but control point 0 has z = {z[0]:.17g}")
+    if isinstance(base, BezierCurve):
+        return BezierCurve(pts[:, :2], base.weights, base.interval), float(z[0])
+    return BSplineCurve(base.degree, base.knots, pts[:, :2], base.weights), float(z[0])
+
+
+def _domain(curve):
+    return curve.interval if isinstance(curve, BezierCurve) else curve.domain
+
+
+def _bezier_pieces(curve):
+    return [curve] if isinstance(curve, BezierCurve) else curve.to_bezier()
+
+
+class _Piece:
+    """One Bézier piece of the base on ``[a, b]`` and its Bernstein polynomials in the local parameter u.
+
+    ``D`` (2 rows of coefficients) is the hodograph, or its numerator ``H'w - Hw'`` for a rational piece,
+    ``C`` the numerator of ``x'y'' - y'x''`` (``det(H, H', H'')`` when rational) and ``K`` is ``C`` (``C w^3``),
+    so that the signed curvature is ``K / |D|^3`` exactly.
+    """
+
+    def __init__(self, bez):
+        self.bez = bez
+        self.a, self.b = bez.interval
+        self.rational = bez.is_rational
+        h = bez.homogeneous()
+        self.h = h
+        n = bez.degree
+        if not self.rational:
+            p = bez.points
+            d1 = bn.hodograph(p)
+            d2 = bn.hodograph(p, 2) if n >= 2 else np.zeros((1, 2))
+            self.D = [d1[:, 0], d1[:, 1]]
+            self.C = _sub(mul(d1[:, 0], d2[:, 1]), mul(d1[:, 1], d2[:, 0]))
+            self.K = self.C
+        else:
+            hx, hy, w = h[:, 0], h[:, 1], h[:, 2]
+            h1 = bn.hodograph(h)
+            h2 = bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3))
+            self.D = [_sub(mul(h1[:, 0], w), mul(hx, h1[:, 2])), _sub(mul(h1[:, 1], w), mul(hy, h1[:, 2]))]
+            m = lambda a, b, c: mul(mul(a, b), c)  # noqa: E731
+            self.C = _add(_sub(_add(m(hx, h1[:, 1], h2[:, 2]), m(hy, h1[:, 2], h2[:, 0])),
+                               _add(m(hx, h1[:, 2], h2[:, 1]), m(hy, h1[:, 0], h2[:, 2]))),
+                          _sub(m(w, h1[:, 0], h2[:, 1]), m(w, h1[:, 1], h2[:, 0])))
+            self.K = mul(self.C, mul(mul(w, w), w))
+        self.S2 = _add(mul(self.D[0], self.D[0]), mul(self.D[1], self.D[1]))
+
+    def to_global(self, u):
+        return self.a + (self.b - self.a) * np.asarray(u, dtype=float)
+
+    def cusp_polynomial(self, d):
+        """``d^2 K^2 - (D.D)^3`` in Bernstein form (see the module docstring)."""
+        return _sub(d * d * mul(self.K, self.K), mul(mul(self.S2, self.S2), self.S2))
+
+
+def _check_hodograph(piece):
+    """Raise when the hodograph vanishes in the piece (common root of both coordinates of D)."""
+    dx, dy = piece.D
+    scale = max(np.abs(dx).max(), np.abs(dy).max())
+    where = f"on [{piece.a:g}, {piece.b:g}]"
+    if scale == 0.0:
+        raise GeometryError(f"the hodograph is identically zero {where}: the base curve is a point")
+    for first, second in ((dx, dy), (dy, dx)):
+        if np.abs(first).max() <= 1e-14 * scale:
+            continue
+        for r in _roots01(first):
+            if abs(bn.de_casteljau(second, r)) <= 1e-9 * scale:
+                raise GeometryError(f"the hodograph has zero length at t = {piece.to_global(r):.12g}: the offset "
+                                    f"normal is undefined there; split the base curve at that parameter")
+        break
+
+
+# --- vectorized interval arithmetic with outward rounding (ch. 12, (12.3)) --------------------------
+def _down(x):
+    return np.nextafter(x, -np.inf)
+
+
+def _up(x):
+    return np.nextafter(x, np.inf)
+
+
+class _I:
+    """Intervals ``[lo, hi]`` over arrays; every operation rounds outward by one ulp (rigorous enclosure)."""
+    __slots__ = ("lo", "hi")
+
+    def __init__(self, lo, hi=None):
+        self.lo = np.asarray(lo, dtype=float)
+        self.hi = self.lo if hi is None else np.asarray(hi, dtype=float)
+
+    def __add__(self, o):
+        o = o if isinstance(o, _I) else _I(o)
+        return _I(_down(self.lo + o.lo), _up(self.hi + o.hi))
+
+    __radd__ = __add__
+
+    def __sub__(self, o):
+        o = o if isinstance(o, _I) else _I(o)
+        return _I(_down(self.lo - o.hi), _up(self.hi - o.lo))
+
+    def __rsub__(self, o):
+        return _I(o) - self
+
+    def __neg__(self):
+        return _I(-self.hi, -self.lo)
+
+    def __mul__(self, o):
+        o = o if isinstance(o, _I) else _I(o)
+        p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
+        return _I(_down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
+                  _up(np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))))
+
+    __rmul__ = __mul__
+
+    def sqr(self):
+        a, b = self.lo * self.lo, self.hi * self.hi
+        lo = np.where((self.lo <= 0) & (self.hi >= 0), 0.0, _down(np.minimum(a, b)))
+        return _I(lo, _up(np.maximum(a, b)))
+
+    def recip_pos(self):
+        """``1 / [lo, hi]`` for a positive interval (raises when it contains zero)."""
+        if np.any(self.lo <= 0):
+            raise CertificationError("an interval denominator contains zero (the hodograph may vanish)")
+        return _I(_down(1.0 / self.hi), _up(1.0 / self.lo))
+
+    def sqrt(self):
+        return _I(_down(np.sqrt(np.maximum(self.lo, 0.0))), _up(np.sqrt(self.hi)))
+
+    def mag(self):
+        return np.maximum(np.abs(self.lo), np.abs(self.hi))
+
+
+def _enclose_bernstein(coeffs, u0, u1):
+    """Enclosures of a polynomial (Bernstein coefficients, any trailing shape) over every ``[u0_k, u1_k]``.
+
+    The Bernstein coefficients of each segment (blossoms ``f(u0^(n-i), u1^i)``, §6.1) bound the polynomial
+    (convex hull, (12.69)); they are widened by an a-priori bound of their rounding error: each blossom level
+    is a convex combination, so ``n`` levels err by at most ``(2n + 2) eps max|c|`` (generously rounded up).
+    """
+    c = np.asarray(coeffs, dtype=float)
+    n = c.shape[0] - 1
+    u0 = np.asarray(u0, dtype=float)
+    u1 = np.asarray(u1, dtype=float)
+    tail = c.shape[1:]
+    lo = np.full((u0.size,) + tail, np.inf)
+    hi = np.full((u0.size,) + tail, -np.inf)
+    shape = (-1,) + (1,) * (len(tail) + 1)
+    for i in range(n + 1):
+        pts = np.broadcast_to(c, (u0.size,) + c.shape).copy()
+        args = [u0] * (n - i) + [u1] * i
+        for u in args:
+            uu = u.reshape(shape)
+            pts = (1.0 - uu) * pts[:, :-1] + uu * pts[:, 1:]
+        v = pts[:, 0]
+        lo = np.minimum(lo, v)
+        hi = np.maximum(hi, v)
+    slack = (4 * n + 8) * EPS * np.abs(c).max(axis=0) + 1e-300
+    return _I(_down(lo - slack), _up(hi + slack))
+
+
+def _coef_slack(c, order):
+    """Rounding error of hodograph coefficients ``n(n-1).. Delta^k`` computed in floating point."""
+    n = c.shape[0] - 1
+    return (2 ** order) * math.perm(n, order) * (order + 1) * 2 * EPS * np.abs(c).max(axis=0)
+
+
+def _widen(iv, slack):
+    return _I(_down(iv.lo - slack), _up(iv.hi + slack))
+
+
+def _piece_derivative_enclosures(piece, u0, u1):
+    """Interval enclosures of ``P``, ``P'``, ``P''`` (derivatives in the local parameter) over the u-boxes."""
+    n = piece.bez.degree
+    h = piece.h
+    hs = [h, bn.hodograph(h), bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3))]
+    enc = []
+    for k, c in enumerate(hs):
+        iv = _enclose_bernstein(c, u0, u1)
+        enc.append(_widen(iv, _coef_slack(h, k)) if k else iv)
+    comps = [[_I(e.lo[:, j], e.hi[:, j]) for j in range(3)] for e in enc]
+    (x, y, w), (x1, y1, w1), (x2, y2, w2) = comps
+    if not piece.rational:
+        return (x, y), (x1, y1), (x2, y2)
+    # Quotient rule: P = H/w, P' = (H' - w' P)/w, P'' = (H'' - 2 w' P' - w'' P)/w (the rule of rational.py).
+    rw = w.recip_pos()
+    px, py = x * rw, y * rw
+    p1x, p1y = (x1 - w1 * px) * rw, (y1 - w1 * py) * rw
+    p2x = (x2 - 2.0 * (w1 * p1x) - w2 * px) * rw
+    p2y = (y2 - 2.0 * (w1 * p1y) - w2 * py) * rw
+    return (px, py), (p1x, p1y), (p2x, p2y)
+
+
+def _offset_enclosures(piece, d, u0, u1, want_value=True):
+    """Enclosures of O and dO/du over u-boxes: ``O = P + d J(P')/|P'|``, ``O' = P' (1 + d (P' x P'')/|P'|^3)``."""
+    (px, py), (p1x, p1y), (p2x, p2y) = _piece_derivative_enclosures(piece, u0, u1)
+    s2 = p1x.sqr() + p1y.sqr()
+    rs = s2.sqrt().recip_pos()
+    out = []
+    if want_value:
+        out.append((px + d * (p1y * rs), py - d * (p1x * rs)))
+    cross = p1x * p2y - p1y * p2x
+    fac = 1.0 + d * (cross * (rs * rs.sqr()))
+    out.append((p1x * fac, p1y * fac))
+    return out
+
+
+def _spline_enclosures(span_bez, t0, t1, k):
+    """Enclosures of the approximant's k-th derivative (k = 0, 1) over t-boxes inside one Bézier span."""
+    a, b = span_bez.interval
+    h = b - a
+    u0 = _down((t0 - a) / h)
+    u1 = _up((t1 - a) / h)
+    u0 = np.clip(_down(u0), 0.0, 1.0)
+    u1 = np.clip(_up(u1), 0.0, 1.0)
+    c = span_bez.points
+    if k == 0:
+        iv = _enclose_bernstein(c, u0, u1)
+        return [_I(iv.lo[:, j], iv.hi[:, j]) for j in range(c.shape[1])]
+    c1 = bn.hodograph(c)
+    iv = _widen(_enclose_bernstein(c1, u0, u1), _coef_slack(c, 1))
+    hi_h, lo_h = _up(h), _down(h)
+    inv = _I(_down(1.0 / hi_h), _up(1.0 / lo_h))
+    return [_I(iv.lo[:, j], iv.hi[:, j]) * inv for j in range(c.shape[1])]
+
+
+# --- the offset curve ----------------------------------------------------------------------------
+class OffsetCurve:
+    """The exact offset (8.2) of a planar Bézier, rational Bézier or B-spline curve at signed distance d.
+
+    ``distance > 0`` is on the right of the direction of travel (seed, OCC with direction +Z). The base must
+    be tangent-continuous with a nowhere-vanishing hodograph (the normal of (8.2) must exist); a corner raises
+    :class:`GeometryError` naming the parameter (offset such profiles with :func:`offset_wire`).
+    """
+
+    def __init__(self, base, distance):
+        base2, z = _planar(base)
+        d = float(distance)
+        if not math.isfinite(d):
+            raise GeometryError(f"offset distance must be finite, got {distance}")
+        self._base, self._base2, self._z, self._d = base, base2, z, d
+        self._pieces = [_Piece(b) for b in _bezier_pieces(base2)]
+        for p in self._pieces:
+            _check_hodograph(p)
+        self._check_corners()
+        self._cusps = None
+
+    def _check_corners(self):
+        for left, right in zip(self._pieces[:-1], self._pieces[1:]):
+            t = right.a
+            t1 = left.bez.derivative(left.b)
+            t2 = right.bez.derivative(right.a)
+            n1, n2 = np.linalg.norm(t1), np.linalg.norm(t2)
+            if np.dot(t1, t2) <= 0 or abs(t1[0] * t2[1] - t1[1] * t2[0]) > 1e-9 * n1 * n2:
+                raise GeometryError(f"the base curve has a corner at t = {t:.12g} (tangent not continuous); "
+                                    "offset it as a wire with joins (offset_wire)")
+
+    # --- values --------------------------------------------------------------------------------
+    base = property(lambda self: self._base)
+    distance = property(lambda self: self._d)
+    domain = property(lambda self: _domain(self._base2))
+    pieces = property(lambda self: [p.bez for p in self._pieces])
+
+    def _lift(self, xy):
+        if self._z is None:
+            return xy
+        return np.concatenate([xy, np.full(xy.shape[:-1] + (1,), self._z)], axis=-1)
+
+    def _base_ders(self, t, k):
+        return self._base2.derivatives(np.atleast_1d(np.asarray(t, dtype=float)), k)
+
+    def derivatives(self, t, k=1):
+        """``[O, O', ..., O^(k)]`` at t for k <= 2, shape ``(k+1, len(t), dim)``.
+
+        ``O' = P' (1 + d kappa)`` and ``O'' = P'' (1 + d kappa) + d kappa' P'`` with
+        ``kappa = c/s^3``, ``c = x'y'' - y'x''``, ``kappa' = (c' s^2 - 3 c (P'.P''))/s^5``, ``c' = x'y''' - y'x'''``.
+        """
+        if k > 2:
+            raise GeometryError(f"offset derivatives are implemented up to order 2, got k = {k}")
+        dd = self._base_ders(t, max(k, 1) + (1 if k >= 1 else 0))
+        p, p1 = dd[0], dd[1]
+        s2 = np.sum(p1 * p1, axis=1)
+        s = np.sqrt(s2)
+        d = self._d
+        normal = np.stack([p1[:, 1], -p1[:, 0]], axis=1) / s[:, None]
+        out = [p + d * normal]
+        if k >= 1:
+            p2 = dd[2]
+            c = p1[:, 0] * p2[:, 1] - p1[:, 1] * p2[:, 0]
+            kappa = c / (s2 * s)
+            fac = 1.0 + d * kappa
+            out.append(p1 * fac[:, None])
+            if k >= 2:
+                p3 = dd[3]
+                c1 = p1[:, 0] * p3[:, 1] - p1[:, 1] * p3[:, 0]
+                kp = (c1 * s2 - 3.0 * c * np.sum(p1 * p2, axis=1)) / (s2 * s2 * s)
+                out.append(p2 * fac[:, None] + d * kp[:, None] * p1)
+        res = np.array([self._lift(o) for o in out])
+        return res
+
+    def evaluate(self, t):
+        """Points of the exact offset (8.2), shape ``(len(t), dim)`` or ``(dim,)`` for a scalar t."""
+        if self._d == 0.0:
+            return self._base.evaluate(t)
+        v = self.derivatives(t, 0)[0]
+        return v[0] if np.ndim(t) == 0 else v
+
+    def derivative(self, t, k=1):
+        v = self.derivatives(t, k)[k]
+        return v[0] if np.ndim(t) == 0 else v
+
+    def curvature(self, t):
+        """Signed curvature of the offset, ``kappa / (1 + d kappa)`` (infinite at a cusp)."""
+        kb = self._base2.curvature(np.atleast_1d(t))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = kb / (1.0 + self._d * kb)
+        return k[0] if np.ndim(t) == 0 else k
+
+    def speed_factor(self, t):
+        """``1 + d kappa(t)``: positive where the offset runs along the base, negative between cusps."""
+        kb = self._base2.curvature(np.atleast_1d(t))
+        v = 1.0 + self._d * kb
+        return v[0] if np.ndim(t) == 0 else v
+
+    # --- cusps, inflections, gouging --------------------------------------------------------------
+    def cusps(self):
+        """Sorted parameters where the offset's speed vanishes: ``1 + d kappa = 0`` (radius of curvature = |d|).
+
+        Roots of the squared Bernstein polynomial ``d^2 K^2 - |D|^6`` with the sign condition ``d K < 0``.
+        """
+        if self._cusps is not None:
+            return self._cusps.copy()
+        d = self._d
+        found = []
+        if d != 0.0:
+            for p in self._pieces:
+                if p.bez.degree < 2 and not p.rational:
+                    continue
+                f = p.cusp_polynomial(d)
+                for r in _roots01(f):
+                    kval = bn.de_casteljau(p.K, r)
+                    if d * kval < 0:
+                        found.append(p.to_global(r))
+        self._cusps = _dedupe(found, self.domain)
+        return self._cusps.copy()
+
+    def inflections(self):
+        """Sorted parameters where the base's curvature changes sign (roots of ``x'y'' - y'x''``)."""
+        found = []
+        for p in self._pieces:
+            if np.abs(p.C).max() <= 1e-14 * max(1.0, np.abs(p.S2).max()):
+                continue  # a straight piece
+            for r in _roots01(p.C):
+                found.append(p.to_global(r))
+        a, b = self.domain
+        found = [t for t in _dedupe(found, self.domain) if a < t < b]
+        return np.array(found)
+
+    def gouging(self):
+        """Parameter intervals where a cutter of radius |d| on the offset side gouges (``1 + d kappa < 0``).
+
+        Returns ``[(t0, t1, min_radius)]``: between consecutive cusps (or the domain ends) where the base's
+        radius of curvature on the offset side is below |d|, with the smallest radius of curvature there.
+        """
+        a, b = self.domain
+        breaks = np.concatenate([[a], self.cusps(), [b]])
+        out = []
+        for lo, hi in zip(breaks[:-1], breaks[1:]):
+            if hi <= lo:
+                continue
+            mid = 0.5 * (lo + hi)
+            if self.speed_factor(mid) < 0:
+                t = np.linspace(lo, hi, 201)
+                kb = np.abs(self._base2.curvature(t))
+                out.append((float(lo), float(hi), float(1.0 / kb.max())))
+        return out
+
+    # --- certified approximation -----------------------------------------------------------------
+    def approximate(self, tol, degree=3):
+        """A B-spline within ``tol`` of the exact offset: ``(BSplineCurve, error_bound)``.
+
+        ``error_bound`` is proven with interval arithmetic (see the module docstring): it bounds
+        ``max_t |A(t) - O(t)|`` over the whole domain, and is at most ``tol``. The B-spline has the base's
+        parameter domain; it is C0 at cusps (whose points it interpolates) and smooth elsewhere.
+        """
+        tol = _check_tol(tol)
+        degree = int(degree)
+        if degree < 2:
+            raise GeometryError(f"the approximation degree must be >= 2, got {degree}")
+        if self._d == 0.0:
+            return _as_bspline(self._base), 0.0
+        return _approximate(self, tol, degree)
+
+    def certify(self, spline, tol=None, max_boxes=400000):
+        """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain)."""
+        return _certify(self, _as_2d(spline), tol, max_boxes)
+
+    def trimmed(self, tol):
+        """The offset with local loops and global self-intersections removed: a list of BSplineCurve.
+
+        Each piece is within ``tol`` of the exact offset; closed base curves give closed results where the
+        pieces meet across the seam.
+        """
+        tol = _check_tol(tol)
+        if self._d == 0.0:
+            return [_as_bspline(self._base)]
+        spline, _ = self.approximate(0.5 * tol)
+        return _trim_chain([_as_2d(spline)], [self._base2], abs(self._d), tol, self._z,
+                           closed=_is_closed(spline))
+
+
+def _check_tol(tol):
+    try:
+        t = float(tol)
+    except (TypeError, ValueError):
+        raise ToleranceError(f"tolerance must be a positive number, got {tol!r}") from None
+    if not math.isfinite(t) or t <= 0:
+        raise ToleranceError(f"tolerance must be a finite number > 0, got {tol}")
+    return t
+
+
+def _dedupe(ts, domain):
+    a, b = domain
+    out = []
+    for t in sorted(float(x) for x in ts):
+        if out and abs(t - out[-1]) <= 1e-11 * max(1.0, b - a):
+            continue
+        out.append(t)
+    return np.array(out)
+
+
+def _as_bspline(curve):
+    if isinstance(curve, BSplineCurve):
+        return curve
+    return BSplineCurve.from_bezier(curve)
+
+
+def _as_2d(curve):
+    if curve.points.shape[1] == 2:
+        return curve
+    return BSplineCurve(curve.degree, curve.knots, curve.points[:, :2], curve.weights)
+
+
+def _lift_bspline(curve, z):
+    if z is None:
+        return curve
+    pts = np.hstack([curve.points, np.full((curve.points.shape[0], 1), z)])
+    return BSplineCurve(curve.degree, curve.knots, pts, curve.weights)
+
+
+def _is_closed(curve):
+    a, b = curve.domain
+    pa, pb = curve.evaluate(a), curve.evaluate(b)
+    return bool(np.linalg.norm(pa - pb) <= 1e-9 * max(1.0, np.abs(curve.points).max()))
+
+
+# --- fitting ---------------------------------------------------------------------------------------
+def _base_breaks(oc, degree):
+    """Base knots inside the domain with the multiplicity the approximant needs there.
+
+    At a knot where the base is C^k the offset is C^(k-1); the approximant gets multiplicity
+    ``degree - (k-1)`` (at least 1, the span boundary).
+    """
+    base = oc._base2
+    a, b = oc.domain
+    out = []
+    if isinstance(base, BSplineCurve):
+        vals, mult = np.unique(base.knots, return_counts=True)
+        for v, m in zip(vals, mult):
+            if a < v < b:
+                cont = base.degree - m - 1
+                out.append((float(v), int(min(degree, max(1, degree - cont)))))
+    return out
+
+
+def _density(oc, lo, hi, degree, samples=400):
+    """Knot density ``|O^(p+1)|^(1/(p+1))`` on [lo, hi] from finite differences of the exact offset."""
+    t = np.linspace(lo, hi, samples + 1)
+    v = oc.derivatives(t, 0)[0][:, :2]
+    dv = v
+    for _ in range(degree + 1):
+        dv = np.diff(dv, axis=0)
+    h = (hi - lo) / samples
+    mag = np.linalg.norm(dv, axis=1) / h ** (degree + 1)
+    mag = np.convolve(mag, np.ones(5) / 5, mode="same")
+    tm = 0.5 * (t[: mag.size] + t[-mag.size:])
+    rho = (mag + 1e-6 * (mag.max() + 1e-300)) ** (1.0 / (degree + 1))
+    return tm, rho
+
+
+def _equidistribute(tm, rho, lo, hi, count):
+    """``count - 1`` interior knots in (lo, hi) with equal integrals of the density between them."""
+    if count <= 1:
+        return np.array([])
+    grid = np.concatenate([[lo], tm, [hi]])
+    vals = np.concatenate([[rho[0]], rho, [rho[-1]]])
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (vals[1:] + vals[:-1]) * np.diff(grid))])
+    targets = np.linspace(0.0, cum[-1], count + 1)[1:-1]
+    return np.interp(targets, cum, grid)
+
+
+class _Run:
+    """A stretch of the domain between cusps, with forced span boundaries inside."""
+
+    def __init__(self, oc, lo, hi, forced, degree):
+        self.oc, self.lo, self.hi, self.degree = oc, lo, hi, degree
+        self.forced = [(t, m) for t, m in forced if lo < t < hi]
+        self.cuts = [lo] + [t for t, _ in self.forced] + [hi]
+        self.tm, self.rho = _density(oc, lo, hi, degree)
+        self.weights = []
+        for a, b in zip(self.cuts[:-1], self.cuts[1:]):
+            sel = (self.tm >= a) & (self.tm <= b)
+            self.weights.append(max(np.trapz(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else 0.0, 1e-300))
+
+    def knots(self, n):
+        """Interior knots (with multiplicity) for about n spans."""
+        total = sum(self.weights)
+        counts = [max(1, int(round(n * w / total))) for w in self.weights]
+        interior = []
+        for i, (a, b) in enumerate(zip(self.cuts[:-1], self.cuts[1:])):
+            sel = (self.tm >= a) & (self.tm <= b)
+            tm, rho = (self.tm[sel], self.rho[sel]) if sel.sum() > 1 else (np.array([a, b]), np.ones(2))
+            interior.extend(_equidistribute(tm, rho, a, b, counts[i]))
+            if i < len(self.forced):
+                interior.extend([self.forced[i][0]] * self.forced[i][1])
+        return np.sort(np.array(interior)), sum(counts)
+
+    def fit(self, n):
+        """Least-squares B-spline of ~n spans; ends interpolate the exact offset. Returns (spline, sampled error)."""
+        p = self.degree
+        interior, spans = self.knots(n)
+        knots = np.concatenate([[self.lo] * (p + 1), interior, [self.hi] * (p + 1)])
+        count = knots.size - p - 1
+        breaks = np.unique(knots)
+        # Samples: Gauss-Legendre-like interior points in every span, plus the ends.
+        g = np.linspace(0, 1, 2 * p + 4)[1:-1]
+        ts = (breaks[:-1, None] + np.diff(breaks)[:, None] * g[None, :]).ravel()
+        target = self.oc.derivatives(ts, 0)[0][:, :2]
+        ends = self.oc.derivatives(np.array([self.lo, self.hi]), 0)[0][:, :2]
+        bm = basis_matrix(knots, p, count, ts)
+        rhs = target - bm[:, :1] * ends[0] - bm[:, -1:] * ends[1]
+        inner = bm[:, 1:-1]
+        if inner.shape[1]:
+            sol, *_ = np.linalg.lstsq(inner, rhs, rcond=None)
+            poles = np.vstack([ends[0], sol, ends[1]])
+        else:
+            poles = ends
+        spline = BSplineCurve(p, knots, poles)
+        check = (breaks[:-1, None] + np.diff(breaks)[:, None] * np.linspace(0, 1, 4 * p + 6)[None, 1:]).ravel()
+        err = np.linalg.norm(spline.evaluate(check) - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
+        return spline, float(err), spans
+
+
+def _fit_run(run, tol, target=0.6):
+    """The fewest spans whose sampled error is below ``target * tol`` and whose certified bound is <= tol."""
+    p = run.degree
+    n = max(1, len(run.cuts) - 1)
+    cache = {}
+
+    def attempt(k):
+        if k not in cache:
+            cache[k] = run.fit(k)
+        return cache[k]
+
+    # Grow geometrically by the error model err ~ n^-(p+1).
+    for _ in range(60):
+        spline, err, spans = attempt(n)
+        if err <= target * tol:
+            break
+        grow = (err / (0.5 * tol)) ** (1.0 / (p + 1))
+        n = max(n + 1, int(math.ceil(n * min(grow, 4.0))))
+        if n > 20000:
+            raise CertificationError(f"the offset could not be approximated within {tol:g} with 20000 spans")
+    # Shrink while the sampled error stays below tol.
+    while n > 1:
+        s2, e2, _ = attempt(n - 1)
+        if e2 <= target * tol:
+            n -= 1
+        else:
+            break
+    # Certify; add spans until the proven bound is within tol.
+    for _ in range(40):
+        spline, err, spans = attempt(n)
+        bound = _certify(run.oc, spline, tol)
+        if bound <= tol:
+            return spline, bound, err
+        n = n + max(1, n // 8)
+    raise CertificationError(f"could not certify an approximation within {tol:g}")
+
+
+def _approximate(oc, tol, degree):
+    a, b = oc.domain
+    cusps = [t for t in oc.cusps() if a < t < b]
+    forced = sorted(_base_breaks(oc, degree) + [(float(t), 1) for t in oc.inflections()])
+    # An inflection at a base knot: keep the knot's multiplicity.
+    merged = []
+    for t, m in forced:
+        if merged and abs(t - merged[-1][0]) <= 1e-12 * max(1.0, b - a):
+            merged[-1] = (merged[-1][0], max(m, merged[-1][1]))
+        else:
+            merged.append((t, m))
+    bounds = [a] + cusps + [b]
+    parts, total_bound = [], 0.0
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        if hi - lo <= 1e-14 * max(1.0, b - a):
+            continue
+        run = _Run(oc, lo, hi, merged, degree)
+        spline, bound, _ = _fit_run(run, tol)
+        parts.append(spline)
+        total_bound = max(total_bound, bound)
+    spline = _join(parts)
+    return _lift_bspline(spline, oc._z), float(total_bound)
+
+
+def _join(parts):
+    """Join clamped B-splines end to start: C0, knot multiplicity p at the joints (the cusps)."""
+    spline = parts[0]
+    p = spline.degree
+    for s in parts[1:]:
+        knots = np.concatenate([spline.knots[:-1], s.knots[p + 1:]])
+        spline = BSplineCurve(p, knots, np.vstack([spline.points, s.points[1:]]))
+    return spline
+
+
+# --- certification ---------------------------------------------------------------------------------
+def _certify(oc, spline, tol=None, max_boxes=400000):
+    """Proven upper bound of ``max |spline(t) - O(t)|`` by the interval mean value form on t-boxes.
+
+    Boxes start as four per span of the spline; every box lies in one span and one base piece. A box
+    whose bound exceeds the target (``min(tol, 1.1 x the largest sampled error)``) is bisected until none
+    does or the box budget is spent; the result is the largest bound of the final boxes (infinite when
+    a box cannot be bounded, e.g. where the hodograph vanishes).
+    """
+    d = oc._d
+    spans = spline.to_bezier()
+    base_pieces = oc._pieces
+    starts = np.array([p.a for p in base_pieces])
+    edges = [np.linspace(*sb.interval, 5) for sb in spans]
+    t0 = np.concatenate([e[:-1] for e in edges])
+    t1 = np.concatenate([e[1:] for e in edges])
+    si = np.repeat(np.arange(len(spans)), 4)
+    sample = np.concatenate([np.linspace(*sb.interval, 33) for sb in spans])
+    measured = float(_point_errors(oc, spline, sample).max())
+    target = 1.1 * measured + 1e-300
+    if tol is not None:
+        target = min(target, tol)
+    final = []
+    total = 0
+    while t0.size:
+        total += t0.size
+        bnd = _bounds(oc, spans, base_pieces, starts, d, t0, t1, si)
+        over = bnd > target
+        final.append(bnd[~over])
+        if not over.any():
+            break
+        if total > max_boxes or np.any((t1 - t0)[over] <= 1e-15 * np.maximum(1.0, np.abs(t0[over]))):
+            final.append(bnd[over])
+            break
+        t0, t1, si = t0[over], t1[over], si[over]
+        m = 0.5 * (t0 + t1)
+        t0, t1, si = np.concatenate([t0, m]), np.concatenate([m, t1]), np.concatenate([si, si])
+    vals = [f.max() for f in final if f.size]
+    return float(_up(max(vals))) if vals else 0.0
+
+
+def _bounds(oc, spans, base_pieces, starts, d, t0, t1, si):
+    mid = 0.5 * (t0 + t1)
+    pidx = np.clip(np.searchsorted(starts, mid, side="right") - 1, 0, len(base_pieces) - 1)
+    bnd = np.empty(t0.size)
+    key = si * len(base_pieces) + pidx
+    for k in np.unique(key):
+        sel = key == k
+        j, pi = divmod(int(k), len(base_pieces))
+        with np.errstate(all="ignore"):
+            try:
+                bnd[sel] = _box_bounds(base_pieces[pi], d, spans[j], t0[sel], t1[sel], mid[sel])
+            except CertificationError:
+                bnd[sel] = np.inf
+    return np.where(np.isnan(bnd), np.inf, bnd)
+
+
+def _point_errors(oc, spline, t):
+    return np.linalg.norm(spline.evaluate(t)[:, :2] - oc.derivatives(t, 0)[0][:, :2], axis=1)
+
+
+def _box_bounds(piece, d, span_bez, t0, t1, m):
+    """Upper bounds of ``|A(t) - O(t)|`` on each box ``[t0, t1]`` (mean value form, outward rounded)."""
+    a, b = piece.a, piece.b
+    hb = b - a
+    inv_h = _I(_down(hb), _up(hb)).recip_pos()
+
+    def to_u(t, down):
+        # u = (t - a)/(b - a) with the rounding of both operations pushed outward.
+        v = (t - a) / hb
+        v = _down(_down(_down(v))) if down else _up(_up(_up(v)))
+        return np.clip(v, 0.0, 1.0)
+
+    u0, u1 = to_u(t0, True), to_u(t1, False)
+    (ox, oy), = _offset_enclosures(piece, d, to_u(m, True), to_u(m, False), want_value=True)[:1]
+    (dox, doy), = _offset_enclosures(piece, d, u0, u1, want_value=False)
+    ax, ay = _spline_enclosures(span_bez, m, m, 0)[:2]
+    dax, day = _spline_enclosures(span_bez, t0, t1, 1)[:2]
+    r = np.maximum(_up(m - t0), _up(t1 - m))
+    rad = _I(-r, r)
+    ex = (ax - ox) + (dax - dox * inv_h) * rad
+    ey = (ay - oy) + (day - doy * inv_h) * rad
+    mag2 = ex.sqr() + ey.sqr()
+    return _up(np.sqrt(mag2.hi))
+
+
+# --- trimming --------------------------------------------------------------------------------------
+def _hull_box(h):
+    pts = h[:, :-1] / h[:, -1:]
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def _bez_point_ders(h, u):
+    """Point and derivative of a (homogeneous) Bézier on [0, 1] at scalar u."""
+    v = bn.de_casteljau(h, u)
+    d = bn.de_casteljau(bn.hodograph(h), u)
+    p = v[:-1] / v[-1]
+    return p, (d[:-1] - d[-1] * p) / v[-1]
+
+
+def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), out=None):
+    """Intersections of two Bézier spans (homogeneous control points on [0, 1]) by subdivision (§7.5).
+
+    Boxes that still overlap when small (or nearly flat) are handed to Newton's method on
+    ``c1(s) - c2(t) = 0``; results are local parameters ``(s, t)``.
+    """
+    out = [] if out is None else out
+    lo1, hi1 = _hull_box(h1)
+    lo2, hi2 = _hull_box(h2)
+    slack = 1e-12 * scale
+    if np.any(lo1 > hi2 + slack) or np.any(lo2 > hi1 + slack):
+        return out
+    size1, size2 = np.max(hi1 - lo1), np.max(hi2 - lo2)
+    if max(size1, size2) < 1e-4 * scale or depth > 40:
+        out.append((0.5 * sum(box1), 0.5 * sum(box2), box1, box2))
+        return out
+    if size1 >= size2:
+        l, r = bn.subdivide(h1, 0.5)
+        m = 0.5 * sum(box1)
+        _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out)
+        _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out)
+    else:
+        l, r = bn.subdivide(h2, 0.5)
+        m = 0.5 * sum(box2)
+        _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out)
+        _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out)
+    return out
+
+
+def _newton_pair(h1, h2, s, t, scale):
+    for _ in range(30):
+        p1, d1 = _bez_point_ders(h1, s)
+        p2, d2 = _bez_point_ders(h2, t)
+        f = p1 - p2
+        jac = np.array([[d1[0], -d2[0]], [d1[1], -d2[1]]])
+        if abs(np.linalg.det(jac)) < 1e-300:
+            break
+        ds, dt = np.linalg.solve(jac, -f)
+        s, t = s + ds, t + dt
+        if not (-0.05 <= s <= 1.05 and -0.05 <= t <= 1.05):
+            return None
+        if abs(ds) + abs(dt) < 1e-15:
+            break
+    s, t = min(max(s, 0.0), 1.0), min(max(t, 0.0), 1.0)
+    p1, _ = _bez_point_ders(h1, s)
+    p2, _ = _bez_point_ders(h2, t)
+    return (s, t) if np.linalg.norm(p1 - p2) <= 1e-9 * scale else None
+
+
+def _span_list(elements):
+    spans = []
+    for e, el in enumerate(elements):
+        for bez in el.to_bezier():
+            spans.append((e, bez.interval[0], bez.interval[1], bez.homogeneous()))
+    return spans
+
+
+def self_intersections(elements, closed=False):
+    """Crossings of a chain of planar B-splines (with each other and themselves, between spans).
+
+    Returns ``[(e1, t1, e2, t2)]``: element index and global parameter of both branches. Points that are
+    only the shared end of consecutive spans (or of the last and first span of a closed chain) are not
+    crossings.
+    """
+    spans = _span_list(elements)
+    scale = max(1.0, max(np.abs(el.points).max() for el in elements))
+    boxes = np.array([np.concatenate(_hull_box(s[3])) for s in spans])
+    slack = 1e-12 * scale
+    ov = ((boxes[:, None, 0] <= boxes[None, :, 2] + slack) & (boxes[None, :, 0] <= boxes[:, None, 2] + slack) &
+          (boxes[:, None, 1] <= boxes[None, :, 3] + slack) & (boxes[None, :, 1] <= boxes[:, None, 3] + slack))
+    n = len(spans)
+    found = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            if not ov[i, j]:
+                continue
+            e1, a1, b1, h1 = spans[i]
+            e2, a2, b2, h2 = spans[j]
+            adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
+            cands = _intersect_spans(h1, h2, scale)
+            for s, t, _, _ in cands:
+                res = _newton_pair(h1, h2, s, t, scale)
+                if res is None:
+                    continue
+                s, t = res
+                if adjacent:
+                    p_shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
+                    if p_shared:
+                        continue
+                t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
+                if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
+                       for x in found):
+                    continue
+                found.append((e1, t1g, e2, t2g))
+    return found
+
+
+def distance_to_curve(curve, point):
+    """Smallest distance from ``point`` to a planar Bézier or B-spline curve (exact foot points).
+
+    Foot points solve ``(P(u) - Q) . P'(u) = 0``; for a rational piece the numerator
+    ``(H - Q w) . (H'w - Hw')`` (degree 3n-1) is used. Roots come from the Bernstein root finder.
+    """
+    q = np.asarray(point, dtype=float)[:2]
+    best = np.inf
+    for bez in _bezier_pieces(curve):
+        piece = _Piece(bez) if not isinstance(bez, _Piece) else bez
+        h = piece.h
+        rel = [h[:, 0] - q[0] * h[:, 2], h[:, 1] - q[1] * h[:, 2]]
+        if piece.rational:
+            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
+        else:
+            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
+        us = np.concatenate([[0.0, 1.0], _roots01(f) if np.abs(f).max() > 0 else []])
+        pts = bn.project(bn.evaluate(h, us))
+        best = min(best, float(np.linalg.norm(pts - q, axis=1).min()))
+    return best
+
+
+def subcurve(curve, s, e):
+    """The part of a B-spline between parameters s < e, as a clamped B-spline on [s, e] (knot insertion)."""
+    p = curve.degree
+    a, b = curve.domain
+    c = curve
+    for u in (s, e):
+        if a < u < b:
+            m = int(np.sum(c.knots == u))
+            if m < p:
+                c = c.insert_knot(u, p - m)
+    k = c.knots
+    # Pole j is the blossom at k[j+1..j+p]; the one at (s, ..., s) starts the piece.
+    first = int(np.searchsorted(k, s, side="right")) - 1 - p
+    inner = k[(k > s) & (k < e)]
+    knots = np.concatenate([[s] * (p + 1), inner, [e] * (p + 1)])
+    count = knots.size - p - 1
+    pts = c.points[first:first + count]
+    w = None if c.weights is None else c.weights[first:first + count]
+    return BSplineCurve(p, knots, pts, w)
+
+
+def _trim_chain(elements, bases, radius, tol, z, closed=False):
+    """Split the chain at its crossings and keep the pieces at distance ``radius`` from the bases."""
+    cross = self_intersections(elements, closed)
+    breaks = [set() for _ in elements]
+    for e1, t1, e2, t2 in cross:
+        breaks[e1].add(t1)
+        breaks[e2].add(t2)
+    pieces = []  # (element, lo, hi, keep)
+    for e, el in enumerate(elements):
+        a, b = el.domain
+        ts = [a] + sorted(t for t in breaks[e] if a < t < b) + [b]
+        for lo, hi in zip(ts[:-1], ts[1:]):
+            if hi - lo <= 1e-12 * max(1.0, b - a):
+                continue
+            probe = el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))
+            dist = [min(distance_to_curve(bc, pt) for bc in bases) for pt in probe]
+            keep = sum(dd >= radius - tol for dd in dist) >= 2
+            pieces.append([e, lo, hi, keep])
+    # Merge neighbouring kept pieces of one element.
+    merged = []
+    for pc in pieces:
+        if merged and merged[-1][0] == pc[0] and merged[-1][3] and pc[3] and merged[-1][2] == pc[1]:
+            merged[-1][2] = pc[2]
+        else:
+            merged.append(list(pc))
+    kept = [pc for pc in merged if pc[3]]
+    out = [subcurve(elements[e], lo, hi) for e, lo, hi, _ in kept]
+    # A closed single-element chain kept across its seam: join the last piece and the first.
+    if closed and len(elements) == 1 and len(kept) >= 2:
+        a, b = elements[0].domain
+        if kept[0][1] == a and kept[-1][2] == b:
+            first, last = out[0], out[-1]
+            shift = b - a
+            moved = BSplineCurve(first.degree, first.knots + shift, first.points, first.weights)
+            out = [_join_rational(last, moved)] + out[1:-1]
+    return [_lift_bspline(c, z) for c in out]
+
+
+def _join_rational(c1, c2):
+    p = c1.degree
+    knots = np.concatenate([c1.knots[:-1], c2.knots[p + 1:]])
+    pts = np.vstack([c1.points, c2.points[1:]])
+    w = None
+    if c1.weights is not None or c2.weights is not None:
+        w1 = np.ones(c1.points.shape[0]) if c1.weights is None else c1.weights
+        w2 = np.ones(c2.points.shape[0]) if c2.weights is None else c2.weights
+        w = np.concatenate([w1, w2[1:] * (w1[-1] / w2[0])])
+    return BSplineCurve(p, knots, pts, w)
+
+
+# --- wires with joins ------------------------------------------------------------------------------
+JOINS = ("arc", "miter", "extension")
+
+
+def _line(p, q, degree=1):
+    return BSplineCurve(1, [0.0, 0.0, 1.0, 1.0], np.array([p, q], dtype=float))
+
+
+def offset_wire(curves, distance, tol, join="arc", closed=None):
+    """Offset a chain of planar curves (end of each = start of the next) with joins at its corners.
+
+    Each curve is offset by :meth:`OffsetCurve.approximate`; where consecutive offsets leave a gap (the
+    corner turns away from the offset side) the gap is closed by ``join``: ``"arc"`` a circular arc of
+    radius |d| about the corner (rational quadratic, §2.12), ``"miter"`` the two end tangents extended
+    until they meet (a sharp corner; ``"extension"`` when they are nearly parallel), ``"extension"`` the end
+    tangents extended by |d| and joined by a straight segment (a clipped miter). Overlaps at the other
+    corners, local loops and global self-intersections are then trimmed as in :meth:`OffsetCurve.trimmed`.
+    Returns the list of trimmed B-spline pieces (offset pieces and joins) in chain order.
+    """
+    tol = _check_tol(tol)
+    if join not in JOINS:
+        raise GeometryError(f"unknown join {join!r}; use one of {', '.join(JOINS)}")
+    if not curves:
+        raise GeometryError("offset_wire needs at least one curve")
+    flat = [_planar(c) for c in curves]
+    z = flat[0][1]
+    bases = [f[0] for f in flat]
+    d = float(distance)
+    scale = max(1.0, max(np.abs(b.points).max() for b in bases))
+    ends = [(b.evaluate(_domain(b)[0]), b.evaluate(_domain(b)[1])) for b in bases]
+    for i in range(len(bases) - 1):
+        if np.linalg.norm(ends[i][1] - ends[i + 1][0]) > 1e-7 * scale:
+            raise GeometryError(f"curve {i + 1} does not start where curve {i} ends (gap "
+                                f"{np.linalg.norm(ends[i][1] - ends[i + 1][0]):.3g}); orient the wire's curves in order")
+    if closed is None:
+        closed = bool(np.linalg.norm(ends[-1][1] - ends[0][0]) <= 1e-7 * scale)
+    if d == 0.0:
+        return [_lift_bspline(_as_bspline(b), z) for b in bases]
+    offs = [_as_2d(OffsetCurve(b, d).approximate(0.5 * tol)[0]) for b in bases]
+    elements = []
+    count = len(bases)
+    for i in range(count):
+        elements.append(offs[i])
+        if i == count - 1 and not closed:
+            break
+        j = (i + 1) % count
+        b1, b2 = bases[i], bases[j]
+        corner = b1.evaluate(_domain(b1)[1])
+        t1 = b1.derivative(_domain(b1)[1])
+        t2 = b2.derivative(_domain(b2)[0])
+        t1, t2 = t1 / np.linalg.norm(t1), t2 / np.linalg.norm(t2)
+        e1 = offs[i].evaluate(offs[i].domain[1])
+        s2 = offs[j].evaluate(offs[j].domain[0])
+        if np.linalg.norm(e1 - s2) <= 1e-9 * scale:
+            continue
+        turn = t1[0] * t2[1] - t1[1] * t2[0]
+        if d * turn <= 0 and np.dot(t1, t2) > -0.999999:
+            continue  # the offsets overlap at this corner: trimming cuts them at their crossing
+        elements.extend(_join_elements(join, corner, e1, s2, t1, t2, abs(d)))
+    return _trim_chain(elements, bases, abs(d), tol, z, closed=closed)
+
+
+def _join_elements(join, corner, e1, s2, t1, t2, r):
+    from cagd_wb.core.bezier import circle_arcs
+    if join == "arc":
+        a0 = math.atan2(*(e1 - corner)[::-1])
+        a1 = math.atan2(*(s2 - corner)[::-1])
+        sweep = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
+        if abs(sweep) >= math.pi - 1e-12:
+            sweep = math.copysign(math.pi, -(t1[0] * t2[1] - t1[1] * t2[0]) or 1.0)
+        arcs = circle_arcs(corner, r, a0, a0 + sweep)
+        return [BSplineCurve.from_bezier(a) for a in arcs]
+    if join == "miter":
+        mat = np.array([t1, -t2]).T
+        if abs(np.linalg.det(mat)) > 1e-3:
+            s, _ = np.linalg.solve(mat, s2 - e1)
+            if s > 0:
+                m = e1 + s * t1
+                return [_line(e1, m), _line(m, s2)]
+    x1, x2 = e1 + r * t1, s2 - r * t2
+    return [_line(e1, x1), _line(x1, x2), _line(x2, s2)]
