@@ -1,0 +1,648 @@
+"""Birational quadrilateral maps (seed ch. 21).
+
+A planar quad ``Q00, Q10, Q01, Q11`` defines the bilinear map (21.1), generally 2:1 with an inverse that
+needs a square root. Giving the corners weights that satisfy (21.6),
+
+    w00 w11 / (w01 w10) = rho = |Q01 Q00 Q10| |Q10 Q11 Q01| / (|Q11 Q01 Q00| |Q00 Q10 Q11|),
+
+makes the rational bilinear map (21.2) birational: the s-isoparameter lines form a pencil through the axis
+point ``A_s`` and the t-isoparameter lines a pencil through ``A_t`` (21.3), and the inverse is rational
+linear, (21.8)-(21.11).
+
+Notation used throughout: ``|ABC|`` is the triple product of homogeneous points ``(x, y, 1)``, i.e. twice the
+signed area of triangle ABC. The *turn* at a corner is the triple product of the corner with its two
+neighbours along the boundary ``Q00 -> Q10 -> Q11 -> Q01``:
+
+    T00 = |Q01 Q00 Q10|,  T10 = |Q00 Q10 Q11|,  T11 = |Q10 Q11 Q01|,  T01 = |Q11 Q01 Q00|,
+
+so (21.6) reads ``w00 w11 T01 T10 = w01 w10 T00 T11`` and the affine weights (21.13) are
+``w00 : w10 : w01 : w11 = T11 : T01 : T10 : T00``. All four turns share a sign for a convex quad; one
+differs at the concave corner of a non-convex quad (rho < 0, a negative weight, Fig. 21.4.a); two differ for
+a twisted (self-intersecting) quad (Fig. 21.4.b); a zero turn means three collinear corners (Fig. 21.3), whose
+middle corner gets weight 0.
+
+Expanding ``A_s`` and ``A_t`` with ``(A x B) x (C x D) = (A.(B x D)) C - (A.(B x C)) D`` turns the inversion
+equations into two edge-line functions each:
+
+    (21.8)  s = a L0 / (a L0 - b L1),  a = -w01 T11, b = -w11 T01
+    (21.9)  s = a L0 / (a L0 - b L1),  a = -w00 T10, b = -w10 T00
+    (21.10) t = a M0 / (a M0 - b M1),  a =  w10 T11, b =  w11 T10
+    (21.11) t = a M0 / (a M0 - b M1),  a =  w00 T01, b =  w01 T00
+
+with ``L0 = |Q00 Q01 P|`` (edge s = 0), ``L1 = |Q10 Q11 P|`` (edge s = 1), ``M0 = |Q00 Q10 P|`` (edge t = 0),
+``M1 = |Q01 Q11 P|`` (edge t = 1). Nothing here passes through the axis points, which go to infinity as the
+quad approaches a parallelogram: the inverse stays as well conditioned as the edge distances are.
+"""
+import math
+
+import numpy as np
+
+from cagd_wb.errors import DomainError, GeometryError, TopologyError
+
+#: Corner names in the order of the public arrays.
+CORNERS = ("00", "10", "01", "11")
+#: Relative tolerance for (21.6) when all four weights are given.
+WEIGHT_RTOL = 1e-12
+#: Relative size under which two corners count as coincident, or four corners as collinear.
+DEGENERATE_RTOL = 1e-12
+#: Points closer to the singular line than this many rounding units (of the line's terms) are flagged.
+SINGULAR_ULPS = 16.0
+
+_EPS = np.finfo(float).eps
+
+
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+def _pow2_scale(x):
+    """The power of two nearest above ``x`` (scaling by it is exact)."""
+    return 2.0 ** math.ceil(math.log2(x)) if x > 0 else 1.0
+
+
+def _corner_index(k):
+    if isinstance(k, str):
+        if k not in CORNERS:
+            raise GeometryError(f"corner {k!r} is not one of {', '.join(CORNERS)}")
+        return CORNERS.index(k)
+    k = int(k)
+    if not 0 <= k < 4:
+        raise GeometryError(f"corner index {k} is outside 0..3 (order Q00, Q10, Q01, Q11)")
+    return k
+
+
+def validate_corners(corners):
+    """Corners as a ``(4, 2)`` float array; raise :class:`GeometryError` on NaN, coincident or collinear corners."""
+    q = np.asarray(corners, dtype=float)
+    if q.shape != (4, 2):
+        raise GeometryError(f"corners must have shape (4, 2) in the order Q00, Q10, Q01, Q11, got {q.shape}")
+    bad = ~np.isfinite(q)
+    if bad.any():
+        i = int(np.argwhere(bad)[0][0])
+        raise GeometryError(f"corner Q{CORNERS[i]} has a non-finite coordinate: {q[i].tolist()}")
+    size = float(np.max(np.ptp(q, axis=0)))
+    for i in range(4):
+        for j in range(i + 1, 4):
+            if np.max(np.abs(q[i] - q[j])) <= DEGENERATE_RTOL * max(size, np.max(np.abs(q))):
+                raise GeometryError(f"corners Q{CORNERS[i]} and Q{CORNERS[j]} coincide at {q[i].tolist()}")
+    return q
+
+
+def turns(corners):
+    """The four turns ``(T00, T10, T01, T11)`` of the module docstring, each from differences of corners."""
+    q = np.asarray(corners, dtype=float)
+    q00, q10, q01, q11 = q
+
+    def tri(a, b, c):  # |ABC| = (B - A) x (C - A)
+        return _cross(b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1])
+    return np.array([tri(q01, q00, q10), tri(q00, q10, q11), tri(q11, q01, q00), tri(q10, q11, q01)])
+
+
+def rho(corners):
+    """The constant of (21.6); ``inf`` or ``0`` when three corners are collinear."""
+    t00, t10, t01, t11 = turns(corners)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float((t00 * t11) / (t01 * t10))
+
+
+def _degenerate(tr, scale2):
+    """Which turns are zero up to rounding (three corners collinear)."""
+    return np.abs(tr) <= 64 * _EPS * scale2
+
+
+def classify(corners):
+    """``'convex'``, ``'concave'``, ``'twisted'`` or ``'collinear3'`` (three corners on a line, Fig. 21.3)."""
+    q = validate_corners(corners)
+    tr = turns(q)
+    scale2 = float(np.max(np.ptp(q, axis=0))) ** 2
+    zero = _degenerate(tr, scale2)
+    if zero.sum() >= 2:
+        raise GeometryError("all four corners are collinear; the quad has no area")
+    if zero.any():
+        return "collinear3"
+    neg = int((tr < 0).sum())
+    return {0: "convex", 4: "convex", 1: "concave", 3: "concave", 2: "twisted"}[neg]
+
+
+def default_free_corner(corners):
+    """The corner whose weight (21.6) solves by default: a collinear middle corner (weight 0, Fig. 21.3),
+    else the concave corner (negative weight, Fig. 21.4.a), else Q01 as in the seed's example."""
+    q = validate_corners(corners)
+    tr = turns(q)
+    kind = classify(q)
+    if kind == "collinear3":
+        scale2 = float(np.max(np.ptp(q, axis=0))) ** 2
+        return int(np.argmax(_degenerate(tr, scale2)))
+    if kind == "concave":
+        neg = tr < 0
+        return int(np.argmax(neg if neg.sum() == 1 else ~neg))
+    return 2
+
+
+def solve_weight(corners, weights, free):
+    """Solve (21.6) ``w00 w11 T01 T10 = w01 w10 T00 T11`` for the weight at corner ``free``."""
+    k = _corner_index(free)
+    w = np.array(weights, dtype=float)
+    t00, t10, t01, t11 = turns(corners)
+    # lhs = w00 w11 T01 T10, rhs = w01 w10 T00 T11; the free weight appears on one side, linearly
+    if k in (0, 3):
+        other = w[3 - k]
+        coef, rhs = other * t01 * t10, w[1] * w[2] * t00 * t11
+    else:
+        other = w[3 - k]  # 10 <-> 01
+        coef, rhs = other * t00 * t11, w[0] * w[3] * t01 * t10
+    scale = max(abs(coef), abs(rhs), np.finfo(float).tiny)
+    if abs(coef) <= 64 * _EPS * scale:
+        raise GeometryError(f"(21.6) cannot be solved for w{CORNERS[k]}: its coefficient vanishes "
+                            f"(a collinear corner or a zero weight); solve another corner's weight")
+    w[k] = rhs / coef
+    return w
+
+
+class BirationalQuad:
+    """The rational bilinear map (21.2) of a planar quad with weights satisfying (21.6).
+
+    ``corners`` is ``(4, 2)`` in the order Q00, Q10, Q01, Q11. ``weights`` may be ``None`` (three weights 1,
+    the fourth solved by (21.6); which one: ``solve``, else :func:`default_free_corner`), a ``(4,)`` array with
+    one NaN (that one is solved), a ``(4,)`` array with ``solve=k`` (entry ``k`` is replaced by the solution),
+    or four weights that satisfy (21.6) to ``WEIGHT_RTOL``. Weights may be negative (non-convex quads) and one
+    may be zero (three collinear corners); the map is then still birational but the square's image is not the
+    quad (see the seed, §21.2).
+    """
+
+    __slots__ = ("_q", "_w", "_c", "_scale", "_tr", "_kind", "_inv", "_sing", "_pairs")
+
+    def __init__(self, corners, weights=None, solve=None):
+        q = validate_corners(corners)
+        kind = classify(q)
+        if weights is None:
+            w = np.ones(4)
+            free = default_free_corner(q) if solve is None else _corner_index(solve)
+        else:
+            w = np.array(weights, dtype=float)
+            if w.shape != (4,):
+                raise GeometryError(f"weights must have shape (4,) in the order w00, w10, w01, w11, got {w.shape}")
+            nan = np.isnan(w)
+            if solve is not None:
+                free = _corner_index(solve)
+                nan[free] = False
+            elif nan.sum() == 1:
+                free = int(np.argmax(nan))
+                nan[free] = False
+            else:
+                free = None
+            if nan.any() or not np.all(np.isfinite(np.where(np.arange(4) == free, 0.0, w))):
+                raise GeometryError("weights must be finite (one NaN marks the weight to solve by (21.6))")
+        if free is not None:
+            w = solve_weight(q, w, free)
+        if (w == 0).sum() > 1:
+            raise GeometryError(f"weights {w.tolist()}: more than one is zero, the map collapses an edge")
+        t = turns(q)
+        lhs, rhs = w[0] * w[3] * t[2] * t[1], w[2] * w[1] * t[0] * t[3]
+        if abs(lhs - rhs) > WEIGHT_RTOL * max(abs(lhs), abs(rhs)) or (lhs == 0 and rhs == 0 and kind != "collinear3"):
+            raise GeometryError(f"weights {w.tolist()} violate (21.6): w00 w11 T01 T10 = {lhs:.17g} but "
+                                f"w01 w10 T00 T11 = {rhs:.17g}; pass solve=<corner> to solve one of them")
+        self._q = q
+        self._w = w
+        self._kind = kind
+        self._q.setflags(write=False)
+        self._w.setflags(write=False)
+        # centre and exact power-of-two scale: every product below is of O(1) numbers
+        self._c = 0.5 * (q.min(axis=0) + q.max(axis=0))
+        self._scale = _pow2_scale(float(np.max(np.ptp(q, axis=0))))
+        self._build()
+
+    # ------------------------------------------------------------------ construction helpers
+    def _build(self):
+        ql = (self._q - self._c) / self._scale  # exact up to the centring subtraction
+        self._tr = turns(ql)
+        t00, t10, t01, t11 = self._tr
+        w00, w10, w01, w11 = self._w / np.max(np.abs(self._w))
+        s_pairs = [(-w01 * t11, -w11 * t01), (-w00 * t10, -w10 * t00)]      # (21.8), (21.9)
+        t_pairs = [(w10 * t11, w11 * t10), (w00 * t01, w01 * t00)]          # (21.10), (21.11)
+        # valid pair: the one whose smaller coefficient is larger (Fig. 21.3: one pair is 0/0)
+        ks = int(np.argmax([min(abs(a), abs(b)) for a, b in s_pairs]))
+        kt = int(np.argmax([min(abs(a), abs(b)) for a, b in t_pairs]))
+        self._pairs = (ks, kt)
+        (sa, sb), (ta, tb) = s_pairs[ks], t_pairs[kt]
+        q00, q10, q01, q11 = ql
+
+        def line(a, b):  # |A B P| as affine coefficients (cx, cy, c1) in local coordinates
+            ex, ey = b[0] - a[0], b[1] - a[1]
+            return np.array([-ey, ex, _cross(ex, ey, -a[0], -a[1])])
+        l0, l1 = line(q00, q01), line(q10, q11)
+        m0, m1 = line(q00, q10), line(q01, q11)
+        ns, ds = sa * l0, sa * l0 - sb * l1
+        nt, dt = ta * m0, ta * m0 - tb * m1
+        # singular line (§21.3): through A_s and A_t
+        a_s, a_t = self._axis_local()
+        sing = np.cross(a_s, a_t)
+        # columns: [N_s, N_t, D_s, D_t, singular]; rows: x, y (1/scale folded in), constant
+        m = np.stack([ns, nt, ds, dt, sing], axis=1)
+        m[:2] /= self._scale
+        self._inv = m
+        self._sing = sing
+
+    def _axis_local(self):
+        """``A_s``, ``A_t`` (21.3) in local homogeneous coordinates, expanded so that no cross product of
+        nearly parallel lines is formed."""
+        ql = np.hstack([(self._q - self._c) / self._scale, np.ones((4, 1))])
+        q00, q10, q01, q11 = ql
+        t00, t10, t01, t11 = self._tr
+        # A_s = (Q00 x Q01) x (Q10 x Q11) = |Q00 Q01 Q11| Q10 - |Q00 Q01 Q10| Q11 = -T01 Q10 + T00 Q11
+        # A_t = (Q00 x Q10) x (Q01 x Q11) = |Q00 Q10 Q11| Q01 - |Q00 Q10 Q01| Q11 = T10 Q01 - T00 Q11
+        a_s = -t01 * q10 + t00 * q11
+        a_t = t10 * q01 - t00 * q11
+        return a_s, a_t
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def corners(self):
+        return self._q
+
+    @property
+    def weights(self):
+        """Weights ``(w00, w10, w01, w11)``."""
+        return self._w
+
+    @property
+    def kind(self):
+        """``'convex'``, ``'concave'``, ``'twisted'`` or ``'collinear3'``."""
+        return self._kind
+
+    @property
+    def rho(self):
+        """The constant of (21.6)."""
+        return rho(self._q)
+
+    @property
+    def inversion_equations(self):
+        """Which equations invert s and t: e.g. ``('21.9', '21.10')``."""
+        return (("21.8", "21.9")[self._pairs[0]], ("21.10", "21.11")[self._pairs[1]])
+
+    @staticmethod
+    def affine_weights(corners):
+        """The weights (21.13) that make the map (21.2) projective (no ``st`` term, (21.12)), scaled to
+        max |w| = 1 with w00 > 0: ``w00 : w10 : w01 : w11 = |Q10 Q01 Q11| : |Q00 Q01 Q11| : |Q00 Q11 Q10| :
+        |Q00 Q01 Q10| = T11 : T01 : T10 : T00``."""
+        q = validate_corners(corners)
+        classify(q)
+        t00, t10, t01, t11 = turns(q)
+        w = np.array([t11, t01, t10, t00])
+        w = w / w[np.argmax(np.abs(w))]
+        if w[0] < 0:
+            w = -w
+        return w
+
+    @classmethod
+    def affine(cls, corners):
+        """The quad with the affine weights (21.13)."""
+        return cls(corners, cls.affine_weights(corners))
+
+    def __repr__(self):
+        return f"BirationalQuad(corners={self._q.tolist()}, weights={self._w.tolist()})"
+
+    def __eq__(self, other):
+        return (isinstance(other, BirationalQuad) and np.array_equal(self._q, other._q)
+                and np.array_equal(self._w, other._w))
+
+    def __hash__(self):
+        return hash((self._q.tobytes(), self._w.tobytes()))
+
+    # ------------------------------------------------------------------ forward map
+    def forward_homogeneous(self, s, t):
+        """Homogeneous ``(w x, w y, w)`` of (21.2), shape ``(N, 3)``, in local coordinates of the quad's
+        centre (add ``w * centre`` for world coordinates; :meth:`forward` does)."""
+        s, t = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(t, dtype=float))
+        s, t = s.ravel(), t.ravel()
+        su, tu = 1.0 - s, 1.0 - t
+        b = np.stack([su * tu, s * tu, su * t, s * t], axis=1) * self._w
+        ql = self._q - self._c
+        return np.hstack([b @ ql, b.sum(axis=1, keepdims=True)])
+
+    def forward(self, s, t):
+        """``Point(Q(s, t))`` of (21.2), shape ``(N, 2)``. NaN at the blow-up point, inf on ``W = 0``."""
+        h = self.forward_homogeneous(s, t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return h[:, :2] / h[:, 2:] + self._c
+
+    # ------------------------------------------------------------------ inverse map
+    def _points(self, points):
+        p = np.asarray(points, dtype=float)
+        if p.ndim == 1:
+            p = p[None, :]
+        if p.ndim != 2 or p.shape[1] not in (2, 3):
+            raise GeometryError(f"points must have shape (N, 2) (or (N, 3) with z ignored), got {p.shape}")
+        if p.shape[1] == 3:
+            p = p[:, :2]
+        return p
+
+    def inverse(self, points, return_singular=False):
+        """``(s, t)`` of each point, shape ``(N, 2)``, by the rational linear inversion equations (21.8)-(21.11)
+        (the valid pair chosen as in Fig. 21.3). Points on the singular line (§21.3) have no unique pre-image:
+        they get NaN and, with ``return_singular=True``, a True flag in the returned mask ``(st, mask)``.
+        A NaN point gives NaN (and is flagged). Points mapped to a parameter at infinity give ``±inf``."""
+        p = self._points(points)
+        m, (cx, cy) = self._inv, self._c
+        # column views and scalar coefficients: numpy broadcasting over a length-2 last axis is several times
+        # slower than these whole-column operations
+        dx, dy = p[:, 0] - cx, p[:, 1] - cy  # exact (Sterbenz) for points near the quad
+
+        def affine(j):
+            r = dx * m[0, j]
+            r += dy * m[1, j]
+            r += m[2, j]
+            return r
+        st = np.empty((p.shape[0], 2))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            np.divide(affine(0), affine(2), out=st[:, 0])
+            np.divide(affine(1), affine(3), out=st[:, 1])
+        g = np.abs(affine(4))
+        lx, ly, lc = abs(m[0, 4]), abs(m[1, 4]), abs(m[2, 4])
+        # coarse test with the largest |d| (a few reductions), refined only on the few candidates
+        r = max(dx.max(), -dx.min(), dy.max(), -dy.min()) if p.shape[0] else 0.0
+        cand = ~(g > SINGULAR_ULPS * _EPS * (lc + (lx + ly) * r))  # NaN points are candidates too
+        mask = np.zeros(p.shape[0], dtype=bool)
+        if cand.any():
+            idx = np.flatnonzero(cand)
+            fine = SINGULAR_ULPS * _EPS * (lc + lx * np.abs(dx[idx]) + ly * np.abs(dy[idx]))
+            hit = ~(g[idx] > fine)
+            mask[idx[hit]] = True
+            st[idx[hit]] = np.nan
+        if return_singular:
+            return st, mask
+        return st
+
+    def is_singular(self, points):
+        """True for points on the singular line ``Line(A_s x A_t)`` (§21.3), to rounding."""
+        return self.inverse(points, return_singular=True)[1]
+
+    # ------------------------------------------------------------------ §21.1, §21.3
+    def axis_points(self):
+        """``(A_s, A_t)`` of (21.3) as homogeneous triples in world coordinates (``c = 0``: at infinity).
+
+        ``A_s`` is where the edge lines s = 0 (Q00 Q01) and s = 1 (Q10 Q11) meet, the axis of the
+        s-isoparameter pencil; ``A_t`` that of the t-pencil. They equal the seed's
+        ``(Q~00 x Q~01) x (Q~10 x Q~11)`` up to the factor ``w00 w10 w01 w11`` (which is 0 with a zero weight)
+        and are normalised to unit length.
+        """
+        out = []
+        for a in self._axis_local():
+            h = np.array([a[0] * self._scale + self._c[0] * a[2], a[1] * self._scale + self._c[1] * a[2], a[2]])
+            out.append(h / np.linalg.norm(h))
+        return tuple(out)
+
+    def singular_line(self):
+        """The line ``Line(A_s x A_t)`` (§21.3) as world coefficients ``(a, b, c)`` of ``a x + b y + c = 0``."""
+        lx, ly, lc = self._inv[:, 4]
+        h = np.array([lx, ly, lc - lx * self._c[0] - ly * self._c[1]])
+        return h / np.linalg.norm(h)
+
+    def blowup_point(self):
+        """``(s_hat, t_hat)``: the parameter that blows up to the singular line (§21.3). Evaluated as the
+        s-equation at ``A_t`` and the t-equation at ``A_s``; may be infinite."""
+        a_s, a_t = self._axis_local()
+        m = self._inv.copy()
+        m[:2] *= self._scale
+        hs, ht = a_t @ m, a_s @ m
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(hs[0] / hs[2]), float(ht[1] / ht[3])
+
+    # ------------------------------------------------------------------ drawing helpers
+    def s_isoline(self, s, n=2):
+        """Points of the s-isoparameter line at ``s`` for ``t`` in [0, 1] (a straight segment through A_s)."""
+        t = np.linspace(0.0, 1.0, n)
+        return self.forward(np.full_like(t, s), t)
+
+    def t_isoline(self, t, n=2):
+        """Points of the t-isoparameter line at ``t`` for ``s`` in [0, 1] (a straight segment through A_t)."""
+        s = np.linspace(0.0, 1.0, n)
+        return self.forward(s, np.full_like(s, t))
+
+    def homogeneous_poles(self):
+        """``(2, 2, 3)`` poles ``(x, y, 0)`` indexed ``[i, j]`` for Q_ij and ``(2, 2)`` weights: the 1x1 rational
+        Bézier patch of (21.2) with u = s, v = t."""
+        poles = np.zeros((2, 2, 3))
+        wts = np.zeros((2, 2))
+        for k, (i, j) in enumerate([(0, 0), (1, 0), (0, 1), (1, 1)]):
+            poles[i, j, :2] = self._q[k]
+            wts[i, j] = self._w[k]
+        return poles, wts
+
+
+# ====================================================================== inverse bilinear (comparison peers)
+def bilinear_forward(corners, s, t):
+    """The plain bilinear map (21.1), shape ``(N, 2)``."""
+    q = np.asarray(corners, dtype=float)
+    s, t = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(t, dtype=float))
+    s, t = s.ravel()[:, None], t.ravel()[:, None]
+    return q[0] * ((1 - s) * (1 - t)) + q[1] * (s * (1 - t)) + q[2] * ((1 - s) * t) + q[3] * (s * t)
+
+
+def bilinear_inverse_roots(corners, points):
+    """Both pre-images of each point under the plain bilinear map (21.1), closed form (the square root of
+    [Wol90]): returns ``(N, 2, 2)`` with ``[:, k] = (s, t)`` of root ``k`` (NaN where there is none; the
+    linear case of a trapezoid gives one root twice). This is the comparison peer of the bench."""
+    q = np.asarray(corners, dtype=float)
+    p = np.asarray(points, dtype=float)
+    e = q[1] - q[0]
+    f = q[2] - q[0]
+    g = q[0] - q[1] - q[2] + q[3]
+    hx, hy = p[:, 0] - q[0, 0], p[:, 1] - q[0, 1]
+    # P - Q00 = e s + f t + g s t; eliminate s: k2 t^2 + k1 t + k0 = 0
+    k2 = _cross(g[0], g[1], f[0], f[1])
+    k1 = _cross(e[0], e[1], f[0], f[1]) + (hx * g[1] - hy * g[0])
+    k0 = hx * e[1] - hy * e[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if abs(k2) <= 1e-14 * (abs(k1).max() if np.size(k1) else 1.0):
+            t1 = -k0 / k1
+            t2 = t1
+        else:
+            disc = np.sqrt(k1 * k1 - 4.0 * k0 * k2)
+            # the stable pair of quadratic roots (no cancellation between -k1 and the root)
+            qq = -0.5 * (k1 + np.copysign(disc, k1))
+            t1 = qq / k2
+            t2 = k0 / qq
+        out = np.empty((p.shape[0], 2, 2))
+        for k, tk in enumerate((t1, t2)):
+            dx, dy = e[0] + g[0] * tk, e[1] + g[1] * tk
+            use_x = np.abs(dx) >= np.abs(dy)
+            sk = np.where(use_x, (hx - f[0] * tk) / dx, (hy - f[1] * tk) / dy)
+            out[:, k, 0] = sk
+            out[:, k, 1] = tk
+    return out
+
+
+def bilinear_inverse_newton(corners, points, iterations=8):
+    """Newton's method on (21.1) from the centre of the square, a fixed number of vectorised steps;
+    the second comparison peer."""
+    q = np.asarray(corners, dtype=float)
+    p = np.asarray(points, dtype=float)
+    e = q[1] - q[0]
+    f = q[2] - q[0]
+    g = q[0] - q[1] - q[2] + q[3]
+    hx, hy = p[:, 0] - q[0, 0], p[:, 1] - q[0, 1]
+    s = np.full(p.shape[0], 0.5)
+    t = np.full(p.shape[0], 0.5)
+    for _ in range(iterations):
+        rx = e[0] * s + f[0] * t + g[0] * s * t - hx
+        ry = e[1] * s + f[1] * t + g[1] * s * t - hy
+        ja, jb = e[0] + g[0] * t, f[0] + g[0] * s
+        jc, jd = e[1] + g[1] * t, f[1] + g[1] * s
+        det = ja * jd - jb * jc
+        s = s - (jd * rx - jb * ry) / det
+        t = t - (ja * ry - jc * rx) / det
+    return np.stack([s, t], axis=1)
+
+
+# ====================================================================== quad meshes (§21.5)
+class QuadMesh:
+    """A planar quad mesh with one weight per vertex chosen so that every quad satisfies (21.6) and the
+    piecewise map is C⁰ (shared vertices share weights, so shared edges have one rational parametrisation).
+
+    ``vertices`` ``(V, 2)``; ``quads`` ``(F, 4)`` vertex indices in the order Q00, Q10, Q01, Q11 of each quad;
+    ``weights`` ``(V,)`` or ``None`` for :func:`mesh_weights`.
+    """
+
+    def __init__(self, vertices, quads, weights=None):
+        v, f = _validate_mesh(vertices, quads)
+        w = mesh_weights(v, f) if weights is None else np.array(weights, dtype=float)
+        if w.shape != (v.shape[0],):
+            raise GeometryError(f"mesh weights must have shape ({v.shape[0]},), got {w.shape}")
+        self._v, self._f, self._w = v, f, w
+        for a in (v, f, w):
+            a.setflags(write=False)
+        self._maps = tuple(BirationalQuad(v[quad], w[quad]) for quad in f)
+        self._lo = np.array([v[quad].min(axis=0) for quad in f])
+        self._hi = np.array([v[quad].max(axis=0) for quad in f])
+
+    @property
+    def vertices(self):
+        return self._v
+
+    @property
+    def quads(self):
+        return self._f
+
+    @property
+    def weights(self):
+        return self._w
+
+    @property
+    def maps(self):
+        """One :class:`BirationalQuad` per quad."""
+        return self._maps
+
+    def forward(self, quad, s, t):
+        """Points of quad(s) ``quad`` (scalar or ``(N,)``) at ``(s, t)``, shape ``(N, 2)``."""
+        s, t, quad = np.broadcast_arrays(np.asarray(s, float), np.asarray(t, float), np.asarray(quad))
+        s, t, quad = s.ravel(), t.ravel(), quad.ravel().astype(int)
+        if np.any((quad < 0) | (quad >= len(self._maps))):
+            raise DomainError(f"quad index outside 0..{len(self._maps) - 1}")
+        out = np.full((s.shape[0], 2), np.nan)
+        for k in np.unique(quad):
+            sel = quad == k
+            out[sel] = self._maps[k].forward(s[sel], t[sel])
+        return out
+
+    def inverse(self, points, tol=1e-12):
+        """Point location plus the rational inverse: ``(quad, st)`` with ``quad`` ``(N,)`` (-1 outside the
+        mesh) and ``st`` ``(N, 2)`` (NaN outside). A point on a shared edge goes to the lowest quad index."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        quad = np.full(p.shape[0], -1)
+        st = np.full((p.shape[0], 2), np.nan)
+        size = float(np.max(np.ptp(self._v, axis=0)))
+        pad = tol * size
+        for k, m in enumerate(self._maps):
+            todo = np.flatnonzero((quad < 0) & np.all(p >= self._lo[k] - pad, axis=1)
+                                  & np.all(p <= self._hi[k] + pad, axis=1))
+            if todo.size == 0:
+                continue
+            r = m.inverse(p[todo])
+            inside = np.all((r >= -tol) & (r <= 1 + tol), axis=1)
+            quad[todo[inside]] = k
+            st[todo[inside]] = np.clip(r[inside], 0.0, 1.0)
+        return quad, st
+
+
+def _validate_mesh(vertices, quads):
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2:
+        raise GeometryError(f"mesh vertices must have shape (V, 2), got {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise GeometryError(f"mesh vertex {int(np.argwhere(~np.isfinite(v))[0][0])} is not finite")
+    f = np.asarray(quads)
+    if f.ndim != 2 or f.shape[1] != 4 or f.shape[0] == 0:
+        raise TopologyError(f"quads must have shape (F, 4) with F >= 1, got {f.shape}")
+    if not np.issubdtype(f.dtype, np.integer):
+        if not np.all(f == np.round(f)):
+            raise TopologyError("quad vertex indices must be integers")
+    f = f.astype(np.int64)
+    if f.min() < 0 or f.max() >= v.shape[0]:
+        raise TopologyError(f"a quad refers to a vertex outside 0..{v.shape[0] - 1}")
+    for k, quad in enumerate(f):
+        if len(set(quad.tolist())) != 4:
+            raise TopologyError(f"quad {k} repeats a vertex: {quad.tolist()}")
+        try:
+            validate_corners(v[quad])
+            if classify(v[quad]) == "collinear3":
+                raise GeometryError("three of its corners are collinear")
+        except GeometryError as exc:
+            raise GeometryError(f"quad {k}: {exc}") from None
+    return v, f
+
+
+def mesh_weights(vertices, quads):
+    """Vertex weights for a C⁰ birational quad mesh, grown one quad at a time (§21.5).
+
+    The first quad gets weights 1 at three corners and (21.6) for the fourth; every further quad (taken in
+    breadth-first order over shared edges, preferring quads with the most known vertices) keeps its known
+    weights, sets all but one unknown to 1 and solves the last by (21.6). A quad whose four weights are all
+    known already must satisfy (21.6); otherwise :class:`TopologyError` names it. Returns ``(V,)``.
+    """
+    v, f = _validate_mesh(vertices, quads)
+    nv, nf = v.shape[0], f.shape[0]
+    w = np.full(nv, np.nan)
+    done = np.zeros(nf, dtype=bool)
+    edge_quads = {}
+    for k, quad in enumerate(f):
+        a, b, c, d = quad.tolist()
+        for e in ((a, b), (b, d), (d, c), (c, a)):
+            edge_quads.setdefault(frozenset(e), []).append(k)
+    neighbours = [set() for _ in range(nf)]
+    for ks in edge_quads.values():
+        for k in ks:
+            neighbours[k].update(x for x in ks if x != k)
+    while not done.all():
+        frontier = [k for k in range(nf) if not done[k] and any(done[n] for n in neighbours[k])]
+        if not frontier:  # a new component
+            frontier = [int(np.argmin(done))]
+        known = [int(np.isfinite(w[f[k]]).sum()) for k in frontier]
+        # the most known vertices, but fewer than four if any such quad exists
+        order = sorted(range(len(frontier)), key=lambda i: (known[i] == 4, -known[i], frontier[i]))
+        k = frontier[order[0]]
+        quad = f[k]
+        wq = w[quad]
+        unknown = np.flatnonzero(np.isnan(wq))
+        if unknown.size:
+            corners = v[quad]
+            free = default_free_corner(corners)
+            if free not in unknown:
+                free = int(unknown[-1])
+            for i in unknown:
+                if i != free:
+                    wq[i] = 1.0
+            try:
+                wq = solve_weight(corners, wq, free)
+            except GeometryError as exc:
+                raise TopologyError(f"quad {k}: {exc}") from None
+            w[quad] = wq
+        else:
+            tr = turns(v[quad])
+            lhs, rhs = wq[0] * wq[3] * tr[2] * tr[1], wq[2] * wq[1] * tr[0] * tr[3]
+            if abs(lhs - rhs) > 1e3 * _EPS * max(abs(lhs), abs(rhs)):
+                raise TopologyError(f"quad {k} closes a cycle: its four vertex weights are fixed by its "
+                                    f"neighbours and violate (21.6) ({lhs:.6g} vs {rhs:.6g}); no C0 vertex "
+                                    f"weights exist for this growth order")
+        done[k] = True
+    return w
