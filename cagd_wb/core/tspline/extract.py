@@ -1,0 +1,167 @@
+"""Bézier extraction of a T-spline and its vectorized evaluation (seed (15.7)-(15.9), §15.8).
+
+The domain is cut by every distinct knot value of ``knots_s`` and ``knots_t`` into elements on which
+each blending function is one polynomial. For element e and each blending function i supported on it,
+the extraction stores the 1-D Bernstein coefficients of ``N[s_i]`` on the element's s-interval and of
+``N[t_i]`` on its t-interval (their outer product is the row of the extraction operator). The
+operator depends on the topology only; the element's homogeneous Bézier net
+``sum_i (outer product) (w_i P_i, w_i)`` is a multiplication, redone when control points move.
+"""
+import numpy as np
+
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.rational import surface_derivatives
+from cagd_wb.core.tspline.blend import bezier_coefficients
+from cagd_wb.errors import GeometryError
+
+
+class Extraction:
+    """Extraction operators of a T-spline topology: per element, functions and 1-D coefficients."""
+
+    def __init__(self, degree, knots_s, knots_t, sv, tv, domain):
+        p, q = degree
+        (s0, s1), (t0, t1) = domain
+        su = np.unique(knots_s)
+        tu = np.unique(knots_t)
+        self.su = su[(su >= s0) & (su <= s1)]
+        self.tu = tu[(tu >= t0) & (tu <= t1)]
+        self.degree = (p, q)
+        na, nb = self.su.size - 1, self.tu.size - 1
+        self.shape = (na, nb)
+        ks = np.asarray(knots_s)[sv]  # (n, p+2) knot values
+        kt = np.asarray(knots_t)[tv]
+        ia, ca = self._pieces(ks, self.su)
+        ib, cb = self._pieces(kt, self.tu)
+        # pair every s-piece of function f with every t-piece of f
+        fs, fa, cs = ia[0], ia[1], ca
+        ft, fb, ct = ib[0], ib[1], cb
+        order_t = np.argsort(ft, kind="stable")
+        ft, fb, ct = ft[order_t], fb[order_t], ct[order_t]
+        n = sv.shape[0]
+        start_t = np.searchsorted(ft, np.arange(n + 1))
+        cnt = start_t[fs + 1] - start_t[fs]
+        rep_s = np.repeat(np.arange(fs.size), cnt)
+        offs = np.arange(rep_s.size) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        idx_t = start_t[fs[rep_s]] + offs
+        func = fs[rep_s]
+        cell = fa[rep_s] * nb + fb[idx_t]
+        order = np.argsort(cell, kind="stable")
+        self.func = func[order]
+        self.cell = cell[order]
+        self.cs = cs[rep_s][order]
+        self.ct = ct[idx_t][order]
+        self.ptr = np.searchsorted(self.cell, np.arange(na * nb + 1))
+        if np.any(np.diff(self.ptr) == 0):
+            e = int(np.argwhere(np.diff(self.ptr) == 0)[0][0])
+            a, b = divmod(e, nb)
+            raise GeometryError(f"no blending function is supported on the element [{self.su[a]:g}, "
+                                f"{self.su[a + 1]:g}] x [{self.tu[b]:g}, {self.tu[b + 1]:g}]: the denominator "
+                                f"of (15.7) vanishes there")
+
+    @staticmethod
+    def _pieces(kv, br):
+        """All (function, interval) pairs with the function supported on the interval, and coefficients."""
+        lo = np.searchsorted(br, kv[:, 0], side="left")
+        hi = np.searchsorted(br, kv[:, -1], side="left")  # intervals lo .. hi-1 lie in the support
+        lo = np.clip(lo - 1, 0, None)  # support may start before the domain
+        hi = np.clip(hi + 1, None, br.size - 1)
+        cnt = np.clip(hi - lo, 0, None)
+        f = np.repeat(np.arange(kv.shape[0]), cnt)
+        a = np.repeat(lo, cnt) + (np.arange(f.size) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+        c = bezier_coefficients(kv[f], br[a], br[a + 1])
+        keep = np.any(c != 0, axis=1)
+        return (f[keep], a[keep]), c[keep]
+
+    def nets(self, hpoints):
+        """Homogeneous Bézier nets ``(na*nb, p+1, q+1, 4)`` from homogeneous control points ``(n, 4)``."""
+        p, q = self.degree
+        out = np.zeros((self.ptr.size - 1, p + 1, q + 1, hpoints.shape[1]))
+        chunk = 200000
+        for c0 in range(0, self.func.size, chunk):
+            sl = slice(c0, c0 + chunk)
+            contrib = np.einsum("mi,mj,md->mijd", self.cs[sl], self.ct[sl], hpoints[self.func[sl]])
+            cells = self.cell[sl]  # sorted, so each cell is one contiguous run
+            starts = np.r_[0, np.nonzero(np.diff(cells))[0] + 1]
+            out[cells[starts]] += np.add.reduceat(contrib, starts, axis=0)
+        return out
+
+    def update_nets(self, nets, k, delta):
+        """Add the change ``delta`` (4,) of homogeneous control point ``k`` to the nets (in place)."""
+        m = np.nonzero(self.func == k)[0]
+        np.add.at(nets, self.cell[m], np.einsum("mi,mj,d->mijd", self.cs[m], self.ct[m], delta))
+
+    def locate(self, s, t):
+        a = np.clip(np.searchsorted(self.su, s, side="right") - 1, 0, self.shape[0] - 1)
+        b = np.clip(np.searchsorted(self.tu, t, side="right") - 1, 0, self.shape[1] - 1)
+        ds = self.su[a + 1] - self.su[a]
+        dt = self.tu[b + 1] - self.tu[b]
+        return a, b, (s - self.su[a]) / ds, (t - self.tu[b]) / dt, ds, dt
+
+
+def _bases(deg, u, order, scale):
+    out = [bn.basis(deg, u)]
+    for k in range(1, order + 1):
+        out.append(bn.basis_derivatives(deg, u, k) / scale[:, None] ** k if k <= deg else np.zeros((u.size, deg + 1)))
+    return out
+
+
+def evaluate_scattered(ext, nets, s, t, order=0, chunk=65536):
+    """Homogeneous partial derivatives ``H_(k,l)`` ``(order+1, order+1, N, 4)`` at scattered points."""
+    p, q = ext.degree
+    n = s.size
+    d = nets.shape[-1]
+    out = np.zeros((order + 1, order + 1, n, d))
+    for c0 in range(0, n, chunk):
+        sl = slice(c0, c0 + chunk)
+        a, b, u, v, ds, dt = ext.locate(s[sl], t[sl])
+        bu = _bases(p, u, order, ds)
+        bv = _bases(q, v, order, dt)
+        net = nets[a * ext.shape[1] + b]  # (m, p+1, q+1, d)
+        for k in range(order + 1):
+            x = np.einsum("mi,mijd->mjd", bu[k], net)
+            for l in range(order + 1 - k):
+                out[k, l, sl] = np.einsum("mj,mjd->md", bv[l], x)
+    return out
+
+
+def evaluate_grid(ext, nets, s, t, order=0):
+    """Homogeneous ``H_(k,l)`` on the grid ``s x t`` (both sorted or not): ``(order+1, order+1, ns, nt, 4)``.
+
+    Uses the tensor structure: for each element column the s-contraction is done once per s value,
+    then one matrix product per element row handles all t values in it.
+    """
+    p, q = ext.degree
+    d = nets.shape[-1]
+    na, nb = ext.shape
+    a, _, u, _, ds, _ = ext.locate(s, np.full(s.shape, ext.tu[0]))
+    _, b, _, v, _, dt = ext.locate(np.full(t.shape, ext.su[0]), t)
+    bu = _bases(p, u, order, ds)
+    bv = _bases(q, v, order, dt)
+    net = nets.reshape(na, nb, p + 1, q + 1, d)
+    out = np.empty((order + 1, order + 1, s.size, t.size, d))
+    tord = np.argsort(b, kind="stable")
+    bsorted = b[tord]
+    starts = np.searchsorted(bsorted, np.arange(nb + 1))
+    for k in range(order + 1):
+        # x[s, e_b, j, d] = sum_i bu[k][s, i] net[a(s), e_b, i, j, d]
+        x = np.einsum("mi,mbijd->mbjd", bu[k], net[a])
+        for e in range(nb):
+            cols = tord[starts[e]:starts[e + 1]]
+            if cols.size == 0:
+                continue
+            xe = x[:, e]  # (ns, q+1, d)
+            for l in range(order + 1 - k):
+                out[k, l][:, cols] = np.einsum("mjd,cj->mcd", xe, bv[l][cols])
+    return out
+
+
+def cartesian(h, order):
+    """Cartesian derivatives from homogeneous ones (quotient rule of :mod:`cagd_wb.core.rational`)."""
+    w = h[0, 0, ..., -1]
+    if np.any(w <= 0):
+        raise GeometryError("the denominator of (15.7) is not positive at some evaluated point")
+    if order == 0:
+        return h[0, 0, ..., :-1] / w[..., None]
+    shape = h.shape
+    flat = h.reshape(shape[0], shape[1], -1, shape[-1])
+    return surface_derivatives(flat).reshape(shape[:-1] + (shape[-1] - 1,))

@@ -1,0 +1,225 @@
+"""The rational T-spline surface (seed §15.7.1, (15.7)-(15.9)).
+
+``P(s, t) = sum_i w_i P_i B_i(s, t) / sum_i w_i B_i(s, t)`` with ``B_i`` the product of the univariate
+basis functions over the local knot vectors that Rule 1 infers from the T-mesh (:mod:`.tmesh`).
+Evaluation goes through Bézier extraction (:mod:`.extract`): the extraction operators depend on the
+topology only and are shared by every T-spline derived from this one by moving control points.
+"""
+import numpy as np
+
+from cagd_wb.core.bezier import check_domain
+from cagd_wb.core.tspline import extract as ex
+from cagd_wb.core.tspline.blend import basis_function
+from cagd_wb.core.tspline.tmesh import TMesh, check_points
+from cagd_wb.errors import GeometryError
+
+
+class TSpline:
+    """A T-spline of odd degree ``(p, q)`` over a T-mesh in index space.
+
+    ``TSpline(degree, knots_s, knots_t, anchors, points, weights=None, edges=())``: ``anchors`` ``(n, 2)``
+    integer index coordinates, ``points`` ``(n, 3)`` Cartesian control points, ``weights`` ``(n,)``
+    positive, ``edges`` pairs of vertex numbers. See ``docs/formats.md`` for the index-space conventions.
+    """
+
+    def __init__(self, degree, knots_s, knots_t, anchors, points, weights=None, edges=(), _mesh=None,
+                 _vectors=None):
+        mesh = _mesh if _mesh is not None else TMesh(degree, knots_s, knots_t, anchors, edges)
+        self._mesh = mesh
+        self._points, self._weights = check_points(points, weights, mesh.ij.shape[0])
+        self._points.flags.writeable = False
+        self._weights.flags.writeable = False
+        self._sv, self._tv = _vectors if _vectors is not None else mesh.index_vectors()
+        self._cache = {}  # depends on the control points (Bézier nets)
+        self._topo = {}  # depends on the topology only (extraction, refinement matrices): shared
+
+    @classmethod
+    def _make(cls, mesh, points, weights, vectors=None, topo=None):
+        ts = cls(None, None, None, None, points, weights, _mesh=mesh, _vectors=vectors)
+        if topo is not None:
+            ts._topo = topo
+        return ts
+
+    # --- data --------------------------------------------------------------------------------
+    mesh = property(lambda self: self._mesh)
+    degree = property(lambda self: self._mesh.degree)
+    knots_s = property(lambda self: self._mesh.knots_s)
+    knots_t = property(lambda self: self._mesh.knots_t)
+    anchors = property(lambda self: self._mesh.ij)
+    control_points = property(lambda self: self._points)
+    weights = property(lambda self: self._weights)
+    count = property(lambda self: self._points.shape[0])
+
+    @property
+    def edges(self):
+        return self._mesh.edges()
+
+    @property
+    def index_vectors(self):
+        """Rule-1 local knot vectors as index lines: ``(n, p+2)``, ``(n, q+2)``."""
+        return self._sv, self._tv
+
+    def local_knots(self, k):
+        """Knot vectors ``(s_k, t_k)`` (15.10), (15.11) of the blending function of vertex k."""
+        return self.knots_s[self._sv[k]], self.knots_t[self._tv[k]]
+
+    def anchor_values(self):
+        """Knot coordinates ``(n, 2)`` of the control points (their pre-images, §15.7.1)."""
+        return np.stack([self.knots_s[self.anchors[:, 0]], self.knots_t[self.anchors[:, 1]]], axis=1)
+
+    def domain(self):
+        p, q = self.degree
+        ks, kt = self.knots_s, self.knots_t
+        return (float(ks[p]), float(ks[ks.size - 1 - p])), (float(kt[q]), float(kt[kt.size - 1 - q]))
+
+    def homogeneous(self):
+        return np.concatenate([self._points * self._weights[:, None], self._weights[:, None]], axis=1)
+
+    # --- evaluation --------------------------------------------------------------------------
+    @property
+    def extraction(self):
+        if "ext" not in self._topo:
+            self._topo["ext"] = ex.Extraction(self.degree, self.knots_s, self.knots_t, self._sv, self._tv,
+                                              self.domain())
+        return self._topo["ext"]
+
+    @property
+    def nets(self):
+        """Homogeneous Bézier nets of the elements ``(elements, p+1, q+1, 4)``."""
+        if "nets" not in self._cache:
+            self._cache["nets"] = self.extraction.nets(self.homogeneous())
+        return self._cache["nets"]
+
+    def _st(self, s, t):
+        (s0, s1), (t0, t1) = self.domain()
+        s = np.atleast_1d(np.asarray(s, dtype=float)).ravel()
+        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        if s.shape != t.shape:
+            raise GeometryError(f"s and t must have the same length, got {s.size} and {t.size}")
+        return check_domain(s, s0, s1, "s"), check_domain(t, t0, t1, "t")
+
+    def _hders(self, s, t, order):
+        s, t = self._st(s, t)
+        return ex.evaluate_scattered(self.extraction, self.nets, s, t, order)
+
+    def evaluate(self, s, t):
+        """Points ``(N, 3)`` of (15.7) at equal-length arrays ``s``, ``t``."""
+        return ex.cartesian(self._hders(s, t, 0), 0)
+
+    def derivatives(self, s, t, order=1):
+        """``(S, S_s, S_t)`` for ``order=1``; ``order=2`` adds ``(S_ss, S_st, S_tt)``."""
+        d = ex.cartesian(self._hders(s, t, order), order)
+        out = (d[0, 0], d[1, 0], d[0, 1])
+        if order >= 2:
+            out += (d[2, 0], d[1, 1], d[0, 2])
+        return out
+
+    def normal(self, s, t):
+        """Unit normals ``S_s x S_t / |S_s x S_t|`` (§15.3)."""
+        _, ds, dt = self.derivatives(s, t)
+        n = np.cross(ds, dt)
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    def evaluate_grid(self, s, t, order=0):
+        """On the grid ``s x t``: points ``(len(s), len(t), 3)``; with ``order=1`` also S_s and S_t."""
+        (s0, s1), (t0, t1) = self.domain()
+        s = check_domain(np.atleast_1d(np.asarray(s, dtype=float)), s0, s1, "s")
+        t = check_domain(np.atleast_1d(np.asarray(t, dtype=float)), t0, t1, "t")
+        h = ex.evaluate_grid(self.extraction, self.nets, s, t, order)
+        d = ex.cartesian(h, order)
+        return d[0, 0] if order == 0 else (d[0, 0], d[1, 0], d[0, 1])
+
+    def blending(self, k, s, t):
+        """``B_k(s, t)`` (15.9) evaluated directly from its local knot vectors (no extraction)."""
+        ks, kt = self.local_knots(k)
+        return basis_function(ks, s) * basis_function(kt, t)
+
+    def evaluate_direct(self, s, t):
+        """(15.7) summed over every blending function, without extraction: slow, for checks."""
+        s, t = self._st(s, t)
+        num = np.zeros((s.size, 4))
+        hp = self.homogeneous()
+        for k in range(self.count):
+            b = self.blending(k, s, t)
+            if np.any(b):
+                num += b[:, None] * hp[k]
+        return num[:, :3] / num[:, 3:]
+
+    # --- editing -----------------------------------------------------------------------------
+    def with_point(self, k, point=None, weight=None):
+        """A new T-spline with control point k moved (and/or reweighted): shares the extraction and
+        updates only the Bézier nets of the elements in B_k's support."""
+        k = int(k)
+        if not 0 <= k < self.count:
+            raise GeometryError(f"vertex {k} does not exist (0..{self.count - 1})")
+        pts = self._points.copy()
+        w = self._weights.copy()
+        if point is not None:
+            pts[k] = np.asarray(point, dtype=float)
+        if weight is not None:
+            w[k] = float(weight)
+        new = TSpline._make(self._mesh, pts, w, (self._sv, self._tv), self._topo)
+        if "nets" in self._cache:
+            nets = self._cache["nets"].copy()
+            delta = new.homogeneous()[k] - self.homogeneous()[k]
+            self._topo["ext"].update_nets(nets, k, delta)
+            new._cache["nets"] = nets
+        return new
+
+    def with_points(self, points, weights=None):
+        """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
+        return TSpline._make(self._mesh, points, self._weights if weights is None else weights,
+                             (self._sv, self._tv), self._topo)
+
+    # --- conversions and i/o (implemented in sibling modules) --------------------------------
+    def to_dict(self):
+        from cagd_wb.core.tspline import io
+        return io.to_dict(self)
+
+    @classmethod
+    def from_dict(cls, d):
+        from cagd_wb.core.tspline import io
+        return io.from_dict(d)
+
+    def save(self, path):
+        from cagd_wb.core.tspline import io
+        io.save(self, path)
+
+    @classmethod
+    def load(cls, path):
+        from cagd_wb.core.tspline import io
+        return io.load(path)
+
+    def to_bspline(self):
+        from cagd_wb.core.tspline import convert
+        return convert.to_bspline(self)
+
+    @classmethod
+    def from_bspline(cls, surface):
+        from cagd_wb.core.tspline import convert
+        return convert.from_bspline(surface)
+
+    def to_bezier_patches(self):
+        from cagd_wb.core.tspline import convert
+        return convert.to_bezier_patches(self)
+
+    def classify(self):
+        from cagd_wb.core.tspline import convert
+        return convert.classify(self)
+
+    def is_analysis_suitable(self):
+        from cagd_wb.core.tspline import convert
+        return convert.is_analysis_suitable(self)
+
+    def is_linearly_independent(self):
+        from cagd_wb.core.tspline import convert
+        return convert.is_linearly_independent(self)
+
+    def insert(self, points):
+        """A refined T-spline with the same surface holding control points at the given knot coordinates
+        ``[(s, t), ...]`` (each on an existing edge), by the local refinement of §15.7.5."""
+        from cagd_wb.core.tspline import refine
+        return refine.insert(self, points)
+
+    def __repr__(self):
+        return f"TSpline(degree={self.degree}, control points={self.count}, domain={self.domain()})"

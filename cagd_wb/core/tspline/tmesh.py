@@ -1,0 +1,332 @@
+"""T-mesh topology in index space, its validation and Rule 1 (seed §15.7.1, knot intervals §6.13).
+
+The mesh lives in *index space*: ``knots_s[i]`` is the knot value of index column ``i`` and
+``knots_t[j]`` that of index row ``j`` (non-decreasing; equal neighbours are zero knot intervals, §6.13).
+A vertex is the anchor ``(i, j)`` of one control point. Edges join consecutive vertices of one index row
+(s-direction, "t-edges" of constant t) or one index column ("s-edges" of constant s). For odd degree
+``p = 2h - 1`` the first and last ``h`` index lines in each direction are full mesh lines that carry no
+control points, so the anchors fill the rectangle ``[h, ns-1-h] x [h, nt-1-h]`` and a clamped B-spline
+with n x m control points is the full grid of anchors at columns ``h .. n+h-1``.
+
+Knot-interval sums on opposite sides of a face are equal (the seed's first requirement) exactly when
+every face is a rectangle in index space, so validation checks that no vertex inside the mesh is a
+dangling end or an L-corner, that the outer boundary is closed, and that connectable T-junctions are
+connected (the second requirement). Rule 1: from an anchor cast rays along its row and column; the
+first ``h`` perpendicular edges met on each side (an edge counts when the ray meets any point of it,
+its ends included; a vertex counts as a zero-length perpendicular edge) give the local knot vector.
+"""
+import bisect
+
+import numpy as np
+
+from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError, TopologyError
+
+LEFT, RIGHT, DOWN, UP = 1, 2, 4, 8
+
+
+def _knots(k, degree, what):
+    a = np.asarray(k, dtype=float)
+    if a.ndim != 1:
+        raise KnotVectorError(f"{what} must be a flat list of knot values, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise KnotVectorError(f"{what} has a non-finite value at index {int(np.argwhere(~np.isfinite(a))[0][0])}")
+    d = np.diff(a)
+    if np.any(d < 0):
+        raise KnotVectorError(f"{what} decreases at index {int(np.argwhere(d < 0)[0][0]) + 1}")
+    if a.size < 2 * degree + 2:
+        raise KnotVectorError(f"{what} needs at least {2 * degree + 2} knots for degree {degree}, got {a.size}")
+    if not a[a.size - 1 - degree] > a[degree]:
+        raise KnotVectorError(f"{what} gives an empty domain [{a[degree]:g}, {a[a.size - 1 - degree]:g}]")
+    a = a.copy()
+    a.flags.writeable = False
+    return a
+
+
+class TMesh:
+    """Immutable T-mesh topology: degrees, index knots, anchors ``ij`` ``(n, 2)`` and edges.
+
+    Internal per-line structures (all keyed by index line):
+
+    - ``rows[j]`` sorted columns of the vertices on row j, ``row_ids[j]`` their vertex numbers,
+      ``hlink[j][k]`` whether vertices k and k+1 of row j are joined by an edge; ``cols``, ``col_ids``,
+      ``vlink`` the same for columns;
+    - ``row_cross[j]`` sorted columns where row j meets an s-edge or a vertex, ``col_cross[i]`` sorted
+      rows where column i meets a t-edge or a vertex: the crossings Rule 1 counts.
+    """
+
+    def __init__(self, degree, knots_s, knots_t, ij, edges, validate=True):
+        p, q = (int(degree[0]), int(degree[1]))
+        for d, name in ((p, "s"), (q, "t")):
+            if d < 1 or d % 2 == 0:
+                raise DegreeError(f"degree in {name} is {d}; T-splines here need an odd degree >= 1")
+        self.degree = (p, q)
+        self.h = ((p + 1) // 2, (q + 1) // 2)
+        self.knots_s = _knots(knots_s, p, "knots_s")
+        self.knots_t = _knots(knots_t, q, "knots_t")
+        ij = np.asarray(ij)
+        if ij.ndim != 2 or ij.shape[1] != 2 or ij.shape[0] < 4:
+            raise TopologyError(f"vertices must be a list of at least 4 (i, j) anchors, got shape {ij.shape}")
+        if not np.all(ij == np.round(ij)):
+            raise TopologyError(f"vertex {int(np.argwhere(ij != np.round(ij))[0][0])} has a non-integer index")
+        ij = ij.astype(np.int64)
+        self.ij = ij
+        self.ij.flags.writeable = False
+        self._build(edges, validate)
+
+    # --- construction ----------------------------------------------------------------------
+    @property
+    def ns(self):
+        return self.knots_s.size
+
+    @property
+    def nt(self):
+        return self.knots_t.size
+
+    @property
+    def bounds(self):
+        """Index rectangle of the anchors: ``(i0, i1, j0, j1)``."""
+        hs, ht = self.h
+        return hs, self.ns - 1 - hs, ht, self.nt - 1 - ht
+
+    def _build(self, edges, validate):
+        ij = self.ij
+        n = ij.shape[0]
+        i0, i1, j0, j1 = self.bounds
+        bad = (ij[:, 0] < i0) | (ij[:, 0] > i1) | (ij[:, 1] < j0) | (ij[:, 1] > j1)
+        if bad.any():
+            k = int(np.argwhere(bad)[0][0])
+            raise TopologyError(f"vertex {k} at index ({ij[k, 0]}, {ij[k, 1]}) lies outside the anchor region "
+                                f"columns {i0}..{i1}, rows {j0}..{j1} (the first and last (p+1)/2 index lines "
+                                f"carry no control points)")
+        key = ij[:, 0] * (self.nt + 1) + ij[:, 1]
+        uniq, first, counts = np.unique(key, return_index=True, return_counts=True)
+        if np.any(counts > 1):
+            dup = uniq[counts > 1][0]
+            ks = np.argwhere(key == dup).ravel()
+            raise TopologyError(f"vertices {ks[0]} and {ks[1]} share the anchor ({ij[ks[0], 0]}, {ij[ks[0], 1]})")
+        self.vid = {(int(a), int(b)): k for k, (a, b) in enumerate(ij.tolist())}
+        rows, row_ids, cols, col_ids = {}, {}, {}, {}
+        order = np.lexsort((ij[:, 0], ij[:, 1]))
+        for k in order.tolist():
+            a, b = int(ij[k, 0]), int(ij[k, 1])
+            rows.setdefault(b, []).append(a)
+            row_ids.setdefault(b, []).append(k)
+        order = np.lexsort((ij[:, 1], ij[:, 0]))
+        for k in order.tolist():
+            a, b = int(ij[k, 0]), int(ij[k, 1])
+            cols.setdefault(a, []).append(b)
+            col_ids.setdefault(a, []).append(k)
+        hlink = {j: [False] * (len(v) - 1) for j, v in rows.items()}
+        vlink = {i: [False] * (len(v) - 1) for i, v in cols.items()}
+        e = np.asarray(edges if len(edges) else np.zeros((0, 2)))
+        if e.ndim != 2 or e.shape[1] != 2:
+            raise TopologyError(f"edges must be a list of [a, b] vertex pairs, got shape {e.shape}")
+        for m, (a, b) in enumerate(e.astype(np.int64).tolist()):
+            if not (0 <= a < n and 0 <= b < n) or a == b:
+                raise TopologyError(f"edge {m} [{a}, {b}] does not join two different vertices 0..{n - 1}")
+            (ia, ja), (ib, jb) = ij[a].tolist(), ij[b].tolist()
+            if ja == jb:
+                line, lo, hi, link = rows[ja], min(ia, ib), max(ia, ib), hlink[ja]
+            elif ia == ib:
+                line, lo, hi, link = cols[ia], min(ja, jb), max(ja, jb), vlink[ia]
+            else:
+                raise TopologyError(f"edge {m} joins vertices {a} ({ia}, {ja}) and {b} ({ib}, {jb}), which are "
+                                    f"on neither the same index row nor the same index column")
+            ka, kb = bisect.bisect_left(line, lo), bisect.bisect_left(line, hi)
+            for k in range(ka, kb):  # an edge passing over vertices is split at them
+                link[k] = True
+        self.rows, self.row_ids, self.cols, self.col_ids = rows, row_ids, cols, col_ids
+        self.hlink, self.vlink = hlink, vlink
+        self._crossings()
+        if validate:
+            self.validate()
+
+    def _crossings(self):
+        row_cross = {}
+        for i, line in self.cols.items():
+            link = self.vlink[i]
+            for k, r in enumerate(line):
+                row_cross.setdefault(r, []).append(i)
+                if k < len(link) and link[k]:
+                    for rr in range(r + 1, line[k + 1]):
+                        row_cross.setdefault(rr, []).append(i)
+        col_cross = {}
+        for j, line in self.rows.items():
+            link = self.hlink[j]
+            for k, c in enumerate(line):
+                col_cross.setdefault(c, []).append(j)
+                if k < len(link) and link[k]:
+                    for cc in range(c + 1, line[k + 1]):
+                        col_cross.setdefault(cc, []).append(j)
+        self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
+        self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
+
+    # --- per-vertex edge flags ---------------------------------------------------------------
+    def flags(self, k):
+        """Edge directions at vertex k as a bit set of LEFT, RIGHT, DOWN, UP."""
+        a, b = (int(x) for x in self.ij[k])
+        f = 0
+        line, link = self.rows[b], self.hlink[b]
+        m = bisect.bisect_left(line, a)
+        if m > 0 and link[m - 1]:
+            f |= LEFT
+        if m < len(link) and link[m]:
+            f |= RIGHT
+        line, link = self.cols[a], self.vlink[a]
+        m = bisect.bisect_left(line, b)
+        if m > 0 and link[m - 1]:
+            f |= DOWN
+        if m < len(link) and link[m]:
+            f |= UP
+        return f
+
+    def all_flags(self):
+        f = np.zeros(self.ij.shape[0], dtype=np.int64)
+        for j, ids in self.row_ids.items():
+            link = self.hlink[j]
+            for m, k in enumerate(ids):
+                if m > 0 and link[m - 1]:
+                    f[k] |= LEFT
+                if m < len(link) and link[m]:
+                    f[k] |= RIGHT
+        for i, ids in self.col_ids.items():
+            link = self.vlink[i]
+            for m, k in enumerate(ids):
+                if m > 0 and link[m - 1]:
+                    f[k] |= DOWN
+                if m < len(link) and link[m]:
+                    f[k] |= UP
+        return f
+
+    def validate(self):
+        """Raise :class:`TopologyError` naming the vertex or face that breaks a rule of §15.7.1."""
+        i0, i1, j0, j1 = self.bounds
+        for c in ((i0, j0), (i1, j0), (i0, j1), (i1, j1)):
+            if c not in self.vid:
+                raise TopologyError(f"the mesh corner at index {c} has no vertex; the anchors must fill the "
+                                    f"rectangle columns {i0}..{i1}, rows {j0}..{j1}")
+        flags = self.all_flags()
+        for k, f in enumerate(flags.tolist()):
+            a, b = (int(x) for x in self.ij[k])
+            where = f"vertex {k} at index ({a}, {b})"
+            if f == 0:
+                raise TopologyError(f"{where} is isolated (no edge)")
+            need = 0
+            if a in (i0, i1):
+                need |= (UP if b < j1 else 0) | (DOWN if b > j0 else 0)
+            if b in (j0, j1):
+                need |= (RIGHT if a < i1 else 0) | (LEFT if a > i0 else 0)
+            if need:
+                if f & need != need:
+                    raise TopologyError(f"{where} lies on the mesh boundary but the boundary edge next to it is "
+                                        f"missing; the boundary must be a closed rectangle")
+                continue
+            horiz, vert = f & (LEFT | RIGHT), f & (UP | DOWN)
+            if f in (LEFT, RIGHT, UP, DOWN):
+                raise TopologyError(f"{where} ends an edge inside a face (dangling edge): the face around it is "
+                                    f"not a rectangle, so its opposite knot-interval sums differ")
+            if horiz in (LEFT, RIGHT) and vert in (UP, DOWN):
+                raise TopologyError(f"{where} is an L-corner inside the mesh: a face there is not a rectangle, "
+                                    f"so its opposite knot-interval sums differ")
+        for k, f in enumerate(flags.tolist()):
+            pair = self.connectable(k, f)
+            if pair is not None:
+                a, b = pair
+                raise TopologyError(f"T-junctions {a} at {tuple(self.ij[a].tolist())} and {b} at "
+                                    f"{tuple(self.ij[b].tolist())} face each other across one face and must be "
+                                    f"joined by an edge (the second rule of §15.7.1)")
+
+    def connectable(self, k, f=None):
+        """``(k, m)`` when vertex k and vertex m face each other across one face without an edge, else None."""
+        f = self.flags(k) if f is None else f
+        a, b = (int(x) for x in self.ij[k])
+        if not f & UP:
+            cr = self.col_cross.get(a, [])
+            m = bisect.bisect_right(cr, b)
+            if m < len(cr):
+                other = self.vid.get((a, cr[m]))
+                if other is not None and not self.flags(other) & DOWN:
+                    return k, other
+        if not f & RIGHT:
+            cr = self.row_cross.get(b, [])
+            m = bisect.bisect_right(cr, a)
+            if m < len(cr):
+                other = self.vid.get((cr[m], b))
+                if other is not None and not self.flags(other) & LEFT:
+                    return k, other
+        return None
+
+    # --- Rule 1 ------------------------------------------------------------------------------
+    @staticmethod
+    def _ray(cr, a, h, n):
+        """Rule 1 along one line: the ``h`` crossings before and after ``a`` (implicit end lines added)."""
+        m = bisect.bisect_left(cr, a)
+        r0 = m + 1 if m < len(cr) and cr[m] == a else m
+        right = (cr[r0:r0 + h] + list(range(n - h, n)))[:h]
+        left = (list(range(h)) + cr[max(0, m - h):m])[-h:]
+        return tuple(left) + (a,) + tuple(right)
+
+    def s_vector(self, a, b):
+        """Index knot vector in s (length p+2) of an anchor at ``(a, b)`` by Rule 1."""
+        return self._ray(self.row_cross.get(b, []), a, self.h[0], self.ns)
+
+    def t_vector(self, a, b):
+        """Index knot vector in t (length q+2) of an anchor at ``(a, b)`` by Rule 1."""
+        return self._ray(self.col_cross.get(a, []), b, self.h[1], self.nt)
+
+    def index_vectors(self):
+        """Rule 1 for every anchor: integer arrays ``(n, p+2)`` and ``(n, q+2)`` of index lines."""
+        n = self.ij.shape[0]
+        hs, ht = self.h
+        sv = np.empty((n, 2 * hs + 1), dtype=np.int64)
+        tv = np.empty((n, 2 * ht + 1), dtype=np.int64)
+        off = np.arange(-hs, hs + 1)
+        for j, line in self.rows.items():
+            ext = np.concatenate([np.arange(hs), np.asarray(self.row_cross[j]), np.arange(self.ns - hs, self.ns)])
+            pos = np.searchsorted(ext, np.asarray(line))
+            sv[np.asarray(self.row_ids[j])] = ext[pos[:, None] + off]
+        off = np.arange(-ht, ht + 1)
+        for i, line in self.cols.items():
+            ext = np.concatenate([np.arange(ht), np.asarray(self.col_cross[i]), np.arange(self.nt - ht, self.nt)])
+            pos = np.searchsorted(ext, np.asarray(line))
+            tv[np.asarray(self.col_ids[i])] = ext[pos[:, None] + off]
+        return sv, tv
+
+    def edges(self):
+        """Edges as ``(E, 2)`` vertex pairs (rows first, then columns)."""
+        out = []
+        for j, ids in self.row_ids.items():
+            out.extend((ids[m], ids[m + 1]) for m, on in enumerate(self.hlink[j]) if on)
+        for i, ids in self.col_ids.items():
+            out.extend((ids[m], ids[m + 1]) for m, on in enumerate(self.vlink[i]) if on)
+        return np.asarray(out, dtype=np.int64).reshape(-1, 2)
+
+    def t_junctions(self):
+        """Vertex numbers of the T-junctions (valence 3, or valence 2 on a straight line inside the mesh)."""
+        flags = self.all_flags()
+        i0, i1, j0, j1 = self.bounds
+        out = []
+        for k, f in enumerate(flags.tolist()):
+            a, b = (int(x) for x in self.ij[k])
+            if a in (i0, i1) or b in (j0, j1):
+                continue
+            if f != (LEFT | RIGHT | UP | DOWN):
+                out.append(k)
+        return np.asarray(out, dtype=np.int64)
+
+
+def check_points(points, weights, n):
+    p = np.asarray(points, dtype=float)
+    if p.shape != (n, 3):
+        raise GeometryError(f"control points must have shape ({n}, 3), got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise GeometryError(f"control point {int(np.argwhere(~np.isfinite(p).all(axis=1))[0][0])} is not finite")
+    w = np.ones(n) if weights is None else np.asarray(weights, dtype=float)
+    if w.shape != (n,):
+        raise GeometryError(f"weights must have shape ({n},), got {w.shape}")
+    bad = ~(np.isfinite(w) & (w > 0))
+    if bad.any():
+        k = int(np.argwhere(bad)[0][0])
+        raise GeometryError(f"weight of vertex {k} is {w[k]:g}; weights must be finite and > 0 (a zero or "
+                            f"negative weight can make the denominator of (15.7) vanish)")
+    return p, w
