@@ -1,0 +1,206 @@
+"""Curve features: a Bézier curve and a B-spline curve from control points, and a curvature comb on an edge.
+
+- ``CAGD::BezierCurve`` (seed ch. 2): control points either follow linked vertices (``Vertices``, in order)
+  or are stored (``Points``); optional ``Weights`` make it rational (§2.9).
+- ``CAGD::BSplineCurve`` (ch. 6): the same control points, a ``Degree`` and a full knot vector
+  ``Knots`` (empty: clamped uniform, §6.6).
+- ``CAGD::CurvatureComb`` (§2.11): teeth ``-Scale * kappa N`` at ``Density`` parameters along any edge
+  (Part, Sketcher, ours) and the envelope through their tips; it recomputes when the edge changes.
+
+Geometry comes from :mod:`cagd_wb.core` and reaches Part through :mod:`cagd_wb.occ` only. Use the ``make_*``
+functions (they are what the GUI commands echo, so they replay as macros).
+"""
+import numpy as np
+
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve, clamped_knots
+from cagd_wb.errors import CagdError, DegreeError, GeometryError
+from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.occ import shapes
+
+VP_MODULE = "cagd_wb.gui.viewproviders"
+
+
+def _vectors(points):
+    import FreeCAD
+    return [FreeCAD.Vector(*map(float, p)) for p in np.asarray(points, dtype=float).reshape(-1, 3)]
+
+
+def _as_links(vertices):
+    """``[(obj, "Vertex1"), ...]`` from a list of ``(obj, sub)`` pairs or objects."""
+    out = []
+    for item in vertices or []:
+        if isinstance(item, (tuple, list)):
+            obj, sub = item[0], item[1] if len(item) > 1 else ""
+            if isinstance(sub, (tuple, list)):
+                sub = sub[0] if sub else ""
+        else:
+            obj, sub = item, ""
+        if not sub:
+            sub = "Vertex1"
+        out.append((obj, sub))
+    return out
+
+
+class ControlPointCurve(ProxyBase):
+    """Shared part of the two control-point curves: where the control points come from."""
+
+    VIEW_PROVIDER = VP_MODULE + ":ViewProviderControlPolygon"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSubListGlobal", "Vertices", "Control points",
+             "vertices whose positions are the control points, in order; empty: the stored Points are used"),
+        Prop("App::PropertyVectorList", "Points", "Control points",
+             "control points (follow Vertices when vertices are linked)"),
+        Prop("App::PropertyFloatList", "Weights", "Control points",
+             "one weight > 0 per control point for a rational curve; empty: polynomial"),
+    ]
+
+    def control_points(self, obj):
+        """``(n, 3)`` control points; linked vertices win (and are copied into ``Points`` for display)."""
+        if obj.Vertices:
+            pts = shapes.linked_points(obj.Vertices)
+            stored = shapes.points_of_vectors(obj.Points)
+            if stored.shape != pts.shape or not np.array_equal(stored, pts):
+                obj.Points = _vectors(pts)
+            return self.check_points(obj, pts)
+        pts = shapes.points_of_vectors(obj.Points)
+        return self.check_points(obj, pts)
+
+    @staticmethod
+    def check_points(obj, pts):
+        if pts.shape[0] < 2:
+            raise GeometryError(f"a curve needs at least 2 control points, {obj.Label} has {pts.shape[0]}")
+        size = max(1.0, float(np.abs(pts).max()))
+        if np.all(np.linalg.norm(pts - pts[0], axis=1) <= 1e-12 * size):
+            raise GeometryError(f"all {pts.shape[0]} control points coincide: the curve would be a single point")
+        return pts
+
+    def weights(self, obj, count):
+        if not obj.Weights:
+            return None
+        if len(obj.Weights) != count:
+            raise GeometryError(f"{len(obj.Weights)} weights for {count} control points; give one weight a "
+                                "point or none")
+        return np.array(obj.Weights, dtype=float)
+
+    def core_curve(self, obj):
+        raise NotImplementedError
+
+    def build(self, obj):
+        return shapes.curve_shape(self.core_curve(obj))
+
+
+class BezierCurveProxy(ControlPointCurve):
+    TYPE = "CAGD::BezierCurve"
+    ICON = "CAGD_BezierCurve"
+
+    def core_curve(self, obj):
+        """The kernel's ``BezierCurve`` (2.3) of this object."""
+        pts = self.control_points(obj)
+        return BezierCurve(pts, self.weights(obj, len(pts)))
+
+
+class BSplineCurveProxy(ControlPointCurve):
+    TYPE = "CAGD::BSplineCurve"
+    ICON = "CAGD_BSplineCurve"
+    PROPERTIES = ControlPointCurve.PROPERTIES + [
+        Prop("App::PropertyInteger", "Degree", "B-spline", "polynomial degree p >= 1 (needs p+1 control points)", 3),
+        Prop("App::PropertyFloatList", "Knots", "B-spline",
+             "full knot vector (n+p+2 values, non-decreasing); empty: clamped uniform on [0, 1]"),
+    ]
+
+    def core_curve(self, obj):
+        """The kernel's ``BSplineCurve`` (ch. 6) of this object."""
+        pts = self.control_points(obj)
+        degree = int(obj.Degree)
+        if degree < 1:
+            raise DegreeError(f"degree must be an integer >= 1, got {degree}")
+        if len(pts) < degree + 1:
+            raise GeometryError(f"degree {degree} needs at least {degree + 1} control points, got {len(pts)}")
+        knots = np.array(obj.Knots, dtype=float) if obj.Knots else clamped_knots(degree, len(pts))
+        return BSplineCurve(degree, knots, pts, self.weights(obj, len(pts)))
+
+
+class CurvatureCombProxy(ProxyBase):
+    TYPE = "CAGD::CurvatureComb"
+    ICON = "CAGD_CurvatureComb"
+    VIEW_PROVIDER = VP_MODULE + ":ViewProviderComb"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSubGlobal", "Edge", "Comb", "the edge whose curvature is drawn"),
+        Prop("App::PropertyFloat", "Scale", "Comb",
+             "tooth length per unit curvature (mm per 1/mm): tooth = Scale * curvature; 0: chosen at the next "
+             "recompute so that the longest tooth is a quarter of the edge's length", 0.0),
+        Prop("App::PropertyInteger", "Density", "Comb", "number of teeth, evenly spaced in the edge's parameter",
+             64),
+        Prop("App::PropertyFloat", "MaxCurvature", "Result", "largest curvature among the teeth (1/mm)", 0.0, 1),
+    ]
+
+    def comb(self, obj):
+        """``(base, tips, curvature)`` of the linked edge."""
+        if int(obj.Density) < 2:
+            raise CagdError(f"Density must be at least 2 teeth, got {obj.Density}")
+        if not np.isfinite(obj.Scale):
+            raise CagdError(f"Scale must be finite, got {obj.Scale}")
+        edge = shapes.linked_edge(obj.Edge)
+        if obj.Scale == 0:
+            obj.Scale = shapes.auto_comb_scale(edge)
+        return shapes.comb(edge, int(obj.Density), float(obj.Scale))
+
+    def build(self, obj):
+        base, tips, kappa = self.comb(obj)
+        kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
+        if abs(obj.MaxCurvature - kmax) > 0:
+            obj.MaxCurvature = kmax
+        return shapes.comb_shape(base, tips)
+
+
+# --- construction (what the commands echo) ---------------------------------------------------------
+def make_bezier(doc, vertices=None, points=None, weights=None, name="BezierCurve"):
+    """A Bézier curve in ``doc`` from linked ``vertices`` (``[(obj, "Vertex1"), ...]``) or stored ``points``."""
+    obj = BezierCurveProxy.create(doc, name, label="Bézier curve")
+    _set_control_points(obj, vertices, points, weights)
+    return obj
+
+
+def make_bspline(doc, vertices=None, points=None, degree=None, knots=None, weights=None, name="BSplineCurve"):
+    """A B-spline curve; ``degree`` defaults to ``min(3, n-1)``, ``knots`` to clamped uniform."""
+    obj = BSplineCurveProxy.create(doc, name, label="B-spline curve")
+    count = _set_control_points(obj, vertices, points, weights)
+    obj.Degree = int(degree) if degree is not None else max(1, min(3, count - 1))
+    if knots is not None:
+        obj.Knots = [float(k) for k in knots]
+    return obj
+
+
+def make_comb(doc, edge, scale=None, density=64, name="CurvatureComb"):
+    """A curvature comb on ``edge = (obj, "Edge1")``; ``scale=None`` makes the longest tooth a quarter of the
+    edge's length (chosen at the first recompute)."""
+    obj = CurvatureCombProxy.create(doc, name, label="Curvature comb")
+    src, sub = edge if isinstance(edge, (tuple, list)) else (edge, "")
+    sub = sub[0] if isinstance(sub, (tuple, list)) else sub
+    obj.Edge = (src, [sub] if sub else [])
+    obj.Density = int(density)
+    obj.Scale = float(scale) if scale is not None else 0.0
+    return obj
+
+
+def _set_control_points(obj, vertices, points, weights):
+    if vertices:
+        links = _as_links(vertices)
+        obj.Vertices = links
+        obj.Points = _vectors(shapes.linked_points(links))
+        count = len(links)
+    else:
+        pts = np.asarray(points if points is not None else [], dtype=float)
+        if pts.ndim == 2 and pts.shape[1] == 2:
+            pts = np.hstack([pts, np.zeros((len(pts), 1))])
+        obj.Points = _vectors(pts)
+        count = len(pts) if pts.ndim == 2 else 0
+    if weights is not None:
+        obj.Weights = [float(w) for w in weights]
+    return count
+
+
+def find(doc, proxy_type):
+    """The objects of ``doc`` whose proxy has ``TYPE == proxy_type``."""
+    return [o for o in doc.Objects if getattr(getattr(o, "Proxy", None), "TYPE", None) == proxy_type]

@@ -1,0 +1,188 @@
+"""Curve commands: Bézier and B-spline curves from selected vertices, a curvature comb on a selected edge.
+
+Each command echoes a ``cagd_wb.features.curves.make_*`` call (so it replays as a macro) inside a
+transaction, recomputes, and opens the object's task panel: OK commits the one transaction, Cancel aborts it
+and the document is as it was. With the wrong selection it says what to select and changes nothing.
+"""
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr, echo
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD curves")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Curves")]
+ORDER = 10
+
+
+def _single_vertex(obj):
+    shape = getattr(obj, "Shape", None)
+    return shape is not None and not shape.isNull() and len(shape.Vertexes) == 1 and not shape.Edges
+
+
+def selected_vertices(minimum):
+    """``[(obj, "VertexN"), ...]`` in pick order; raises SelectionError saying what to select."""
+    links = []
+    for obj, sub in complete_selection():
+        if sub.startswith("Vertex"):
+            links.append((obj, sub))
+        elif not sub and _single_vertex(obj):
+            links.append((obj, "Vertex1"))
+        else:
+            what = sub or obj.Label
+            raise SelectionError(f"{what} is not a vertex; select only vertices (or point objects), in the order "
+                                 "of the control points")
+    if len(links) < minimum:
+        raise SelectionError(f"select at least {minimum} vertices (Ctrl+click, in the order of the control "
+                             f"points); {len(links)} selected")
+    return links
+
+
+def selected_edge():
+    """``(obj, "EdgeN")`` of the one selected edge (or of an object that has a single edge)."""
+    picked = complete_selection()
+    if len(picked) != 1:
+        raise SelectionError(f"select one edge (of a Part object, a sketch or a CAGD curve); {len(picked)} "
+                             "items selected")
+    obj, sub = picked[0]
+    if sub.startswith("Edge"):
+        return obj, sub
+    shape = getattr(obj, "Shape", None)
+    if not sub and shape is not None and not shape.isNull() and len(shape.Edges) == 1:
+        return obj, "Edge1"
+    raise SelectionError(f"{sub or obj.Label} is not an edge; select one edge (of a Part object, a sketch or a "
+                         "CAGD curve)")
+
+
+def _links_expr(doc, links):
+    items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {s!r})" for o, s in links)
+    return f"[{items}]"
+
+
+def create_and_edit(doc, title, code):
+    """Run ``code`` (a make_* call) in a new transaction, recompute, and open the new object's task panel.
+
+    A failed recompute aborts the transaction and raises CagdError with the object's message.
+    """
+    before = {o.Name for o in doc.Objects}
+    doc.openTransaction(title)
+    try:
+        echo("import cagd_wb.features.curves")
+        echo(code)
+        echo(f"{doc_expr(doc)}.recompute()")
+        created = commands.new_objects(doc, before)
+        if not created:
+            raise CagdError(f"{title}: nothing was created")
+        failed = commands.failed_objects(created)
+        if failed:
+            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+    except Exception:
+        doc.abortTransaction()
+        raise
+    obj = created[0]
+    obj.ViewObject.Proxy.edit_new(obj.ViewObject)
+    return obj
+
+
+def _prepare_points(doc, coords, prefix):
+    """Point objects at ``coords``, selected in order (test set-up)."""
+    import FreeCAD
+    import FreeCADGui as Gui
+    made = []
+    for i, (x, y, z) in enumerate(coords):
+        p = doc.addObject("Part::Vertex", f"{prefix}{i}")
+        p.X, p.Y, p.Z = x, y, z
+        made.append(p)
+    doc.recompute()
+    Gui.Selection.clearSelection()
+    for p in made:
+        Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
+    FreeCAD.Console.PrintLog(f"prepared {len(made)} points\n")
+    return made
+
+
+class BezierCurveCommand(BaseCommand):
+    NAME = "CAGD_BezierCurve"
+    ICON = "CAGD_BezierCurve"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Bézier curve")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BezierCurve",
+                                "Bézier curve whose control points are the selected vertices, in pick order.\n"
+                                "The control polygon is drawn; the points stay linked to the vertices.")
+
+    def run(self, doc):
+        links = selected_vertices(2)
+        code = f"cagd_wb.features.curves.make_bezier({doc_expr(doc)}, vertices={_links_expr(doc, links)})"
+        create_and_edit(doc, "Bézier curve", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        _prepare_points(doc, [(0, 0, 0), (10, 25, 0), (35, 25, 0), (45, 0, 0)], "BezierPoint")
+
+
+class BSplineCurveCommand(BaseCommand):
+    NAME = "CAGD_BSplineCurve"
+    ICON = "CAGD_BSplineCurve"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BSplineCurve", "B-spline curve")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BSplineCurve",
+                                "Clamped cubic B-spline (lower degree for fewer points) whose control points are\n"
+                                "the selected vertices, in pick order. Degree and knots are properties.")
+
+    def run(self, doc):
+        links = selected_vertices(2)
+        code = f"cagd_wb.features.curves.make_bspline({doc_expr(doc)}, vertices={_links_expr(doc, links)})"
+        create_and_edit(doc, "B-spline curve", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """Vertices of a sketch (a Sketcher polyline), selected in order."""
+        import FreeCAD
+        import FreeCADGui as Gui
+        import Part
+        sketch = doc.addObject("Sketcher::SketchObject", "BSplineSketch")
+        pts = [FreeCAD.Vector(x, y, 0) for x, y in [(0, 0), (10, 20), (25, -5), (40, 20), (50, 0)]]
+        for a, b in zip(pts[:-1], pts[1:]):
+            sketch.addGeometry(Part.LineSegment(a, b), False)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        order = []
+        for p in pts:  # the sketch's vertex numbering is topological: find each point's vertex
+            for i, v in enumerate(sketch.Shape.Vertexes):
+                if (v.Point - p).Length < 1e-9:
+                    order.append(f"Vertex{i + 1}")
+                    break
+        for sub in order:
+            Gui.Selection.addSelection(doc.Name, sketch.Name, sub)
+
+
+class CurvatureCombCommand(BaseCommand):
+    NAME = "CAGD_CurvatureComb"
+    ICON = "CAGD_CurvatureComb"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_CurvatureComb", "Curvature comb")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_CurvatureComb",
+                                "Curvature comb of the selected edge (any Part or Sketcher edge, or a CAGD curve):\n"
+                                "teeth proportional to the curvature, redrawn when the edge changes.")
+
+    def run(self, doc):
+        obj, sub = selected_edge()
+        code = (f"cagd_wb.features.curves.make_comb({doc_expr(doc)}, "
+                f"({doc_expr(doc)}.getObject({obj.Name!r}), {sub!r}))")
+        create_and_edit(doc, "Curvature comb", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """An arc and a Bézier edge in a sketch; the Bézier edge is selected."""
+        import FreeCAD
+        import FreeCADGui as Gui
+        import Part
+        sketch = doc.addObject("Sketcher::SketchObject", "CombSketch")
+        arc = Part.ArcOfCircle(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 20), 0.0, 2.0)
+        sketch.addGeometry(arc, False)
+        spline = Part.BSplineCurve()
+        spline.buildFromPoles([FreeCAD.Vector(30, 0, 0), FreeCAD.Vector(40, 30, 0), FreeCAD.Vector(60, -20, 0),
+                               FreeCAD.Vector(70, 10, 0)])
+        sketch.addGeometry(spline, False)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge2")
+
+
+COMMANDS = [BezierCurveCommand, BSplineCurveCommand, CurvatureCombCommand]

@@ -1,0 +1,212 @@
+"""Command discovery and the shared command base. There is no central list of commands.
+
+Every module ``cagd_wb/gui/cmd_<name>.py`` declares its own commands::
+
+    from cagd_wb.compat import QT_TRANSLATE_NOOP
+    from cagd_wb.gui.commands import BaseCommand
+
+    TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD curves")        # toolbar the commands go in
+    MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"),               # menu path (a list for a submenu)
+            QT_TRANSLATE_NOOP("Workbench", "Curves")]
+    ORDER = 10                                                      # modules are laid out by ORDER, then name
+
+    class BezierCurveCommand(BaseCommand):
+        NAME = "CAGD_BezierCurve"
+        ICON = "CAGD_BezierCurve"                                  # resources/icons/<ICON>.svg
+        MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Bézier curve")
+        TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Select vertices in order: ...")
+
+        def run(self, doc):                # the work; raise SelectionError("select ...") when input is missing
+            ...
+
+        @classmethod
+        def prepare_test(cls, doc):        # for tests/gui: build inputs in doc and select them
+            ...
+
+    COMMANDS = [BezierCurveCommand]                                 # the module's commands, in toolbar order
+
+``InitGui.py`` calls :func:`register_all`, then :func:`toolbars` and :func:`menus`. The GUI test runs every
+command of every discovered module after its ``prepare_test``; a command that opens a task panel registers it
+with :func:`show_panel`, so the test (and any script) can reach it through :func:`active_panel`.
+
+Commands hold no state. Document changes go through :func:`echo` (``Gui.doCommand``: they show in the Python
+console and replay as macros) inside a transaction (:func:`transaction`), so one undo removes them.
+"""
+import contextlib
+import importlib
+import pkgutil
+
+from cagd_wb.compat import QT_TRANSLATE_NOOP
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.features.base import message_of, report
+
+_registered = set()
+_active_panel = [None]
+
+
+def modules():
+    """Every ``cagd_wb.gui.cmd_*`` module, imported, ordered by ``ORDER`` then name."""
+    import cagd_wb.gui as pkg
+    found = []
+    for info in pkgutil.iter_modules(pkg.__path__):
+        if info.name.startswith("cmd_"):
+            found.append(importlib.import_module(f"{pkg.__name__}.{info.name}"))
+    return sorted(found, key=lambda m: (getattr(m, "ORDER", 100), m.__name__))
+
+
+def command_classes():
+    """``[(module, command_class)]`` over every discovered module."""
+    return [(m, c) for m in modules() for c in getattr(m, "COMMANDS", [])]
+
+
+def register_all():
+    """``Gui.addCommand`` every discovered command (once); returns the names."""
+    import FreeCADGui as Gui
+    names = []
+    for _, cls in command_classes():
+        if cls.NAME not in _registered:
+            Gui.addCommand(cls.NAME, cls())
+            _registered.add(cls.NAME)
+        names.append(cls.NAME)
+    return names
+
+
+def _grouped(attr, default):
+    groups = {}
+    order = []
+    for m in modules():
+        key = getattr(m, attr, default)
+        key = tuple(key) if isinstance(key, (list, tuple)) else (key,)
+        if key not in groups:
+            groups[key] = []
+            order.append(key)
+        groups[key].extend(c.NAME for c in getattr(m, "COMMANDS", []))
+    return [(k, groups[k]) for k in order if groups[k]]
+
+
+def toolbars():
+    """``[(toolbar_name, [command names])]``; modules naming the same toolbar share it."""
+    return [(k[0], names) for k, names in _grouped("TOOLBAR", QT_TRANSLATE_NOOP("Workbench", "CAGD"))]
+
+
+def menus():
+    """``[(menu path list, [command names])]`` for ``Workbench.appendMenu``."""
+    return [(list(k), names) for k, names in _grouped("MENU", QT_TRANSLATE_NOOP("Workbench", "&CAGD"))]
+
+
+# --- running commands ----------------------------------------------------------------------------
+def echo(code):
+    """Run ``code`` through ``Gui.doCommand``: shown in the Python console, recorded in macros."""
+    import FreeCADGui as Gui
+    Gui.doCommand(code)
+
+
+def doc_expr(doc):
+    """The Python expression that names ``doc`` in echoed code."""
+    return f"App.getDocument({doc.Name!r})"
+
+
+def obj_expr(obj):
+    return f"{doc_expr(obj.Document)}.getObject({obj.Name!r})"
+
+
+@contextlib.contextmanager
+def transaction(doc, title):
+    """``doc.openTransaction(title)``; commit on success, abort (leaving ``doc`` as it was) on any exception."""
+    doc.openTransaction(title)
+    try:
+        yield
+    except BaseException:
+        doc.abortTransaction()
+        raise
+    doc.commitTransaction()
+
+
+def new_objects(doc, before):
+    """Objects of ``doc`` whose names are not in the set ``before``, in document order."""
+    return [o for o in doc.Objects if o.Name not in before]
+
+
+def failed_objects(objs):
+    """The objects (of ``objs``) that recompute marked as failed."""
+    return [o for o in objs if "Invalid" in o.State or "Error" in o.State]
+
+
+def show_panel(panel):
+    """Open ``panel`` in the task view and remember it for :func:`active_panel`."""
+    import FreeCADGui as Gui
+    Gui.Control.showDialog(panel)
+    _active_panel[0] = panel
+    return panel
+
+
+def panel_closed(panel):
+    """Called by a panel when it closes."""
+    if _active_panel[0] is panel:
+        _active_panel[0] = None
+
+
+def active_panel():
+    """The workbench's task panel that is open now, or ``None``."""
+    import FreeCADGui as Gui
+    if _active_panel[0] is not None and not Gui.Control.activeDialog():
+        _active_panel[0] = None
+    return _active_panel[0]
+
+
+def tell_user(text, kind="warning"):
+    """A message in the Report view and the status bar (a modal box would block scripts and tests)."""
+    report(kind, text)
+    try:
+        import FreeCADGui as Gui
+        Gui.getMainWindow().statusBar().showMessage(text, 10000)
+    except Exception:  # no main window (console mode): the Report line is enough
+        pass
+
+
+class BaseCommand:
+    """A FreeCAD command; subclasses set ``NAME``, ``ICON``, ``MENU_TEXT``, ``TOOLTIP`` and implement ``run``."""
+
+    NAME = None
+    ICON = None
+    MENU_TEXT = ""
+    TOOLTIP = ""
+    ACCEL = None
+    NEEDS_DOCUMENT = True
+
+    def GetResources(self):
+        import cagd_wb
+        res = {"MenuText": self.MENU_TEXT, "ToolTip": self.TOOLTIP, "Pixmap": cagd_wb.icon(self.ICON or self.NAME)}
+        if self.ACCEL:
+            res["Accel"] = self.ACCEL
+        return res
+
+    def IsActive(self):
+        if not self.NEEDS_DOCUMENT:
+            return True
+        import FreeCAD
+        return FreeCAD.ActiveDocument is not None
+
+    def Activated(self):
+        import FreeCAD
+        import FreeCADGui as Gui
+        doc = FreeCAD.ActiveDocument
+        if self.NEEDS_DOCUMENT and doc is None:
+            tell_user(f"{self.NAME}: open or create a document first")
+            return
+        if Gui.Control.activeDialog():
+            tell_user(f"{self.NAME}: close the open task panel first (OK or Cancel)")
+            return
+        try:
+            self.run(doc)
+        except SelectionError as exc:
+            tell_user(f"{self.NAME}: {exc}")
+        except CagdError as exc:
+            tell_user(f"{self.NAME}: {message_of(exc)}", "error")
+
+    def run(self, doc):
+        raise NotImplementedError
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """Build in ``doc`` what the command needs and select it (GUI tests call this before the command)."""

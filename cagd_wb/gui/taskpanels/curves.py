@@ -1,0 +1,183 @@
+"""Task panels of the curve features: control points in a table (Bézier, B-spline), comb scale and density."""
+from cagd_wb import compat
+from cagd_wb.gui.taskpanels import TransactionPanel
+
+COLUMNS = ("X", "Y", "Z", "Weight")
+
+
+def _tr(text):
+    return compat.translate("CAGD", text)
+
+
+class ControlPointsPanel(TransactionPanel):
+    """Control points editable in a table, live preview; a B-spline also gets its degree."""
+
+    TITLE = "Control points"
+
+    def build_form(self):
+        QtCore, _, QtWidgets = compat.qt()
+        self.ICON = getattr(self.obj.Proxy, "ICON", self.ICON)
+        self.links = list(self.obj.Vertices)
+        form = QtWidgets.QWidget()
+        layout = QtWidgets.QVBoxLayout(form)
+        layout.addWidget(QtWidgets.QLabel(_tr("Control points of") + f" <b>{self.obj.Label}</b>"))
+        self.follow = QtWidgets.QCheckBox(_tr("Follow the linked vertices"))
+        self.follow.setToolTip(_tr("While checked, the control points are the positions of the selected "
+                                   "vertices; editing a point in the table unlinks them."))
+        self.follow.setChecked(bool(self.links))
+        self.follow.setEnabled(bool(self.links))
+        self.follow.toggled.connect(self.on_follow)
+        layout.addWidget(self.follow)
+        self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
+        self.table.setHorizontalHeaderLabels([_tr(c) for c in COLUMNS])
+        self.table.setMinimumHeight(180)
+        layout.addWidget(self.table)
+        buttons = QtWidgets.QHBoxLayout()
+        self.add_button = QtWidgets.QPushButton(_tr("Add point"))
+        self.remove_button = QtWidgets.QPushButton(_tr("Remove point"))
+        self.add_button.clicked.connect(self.on_add)
+        self.remove_button.clicked.connect(self.on_remove)
+        buttons.addWidget(self.add_button)
+        buttons.addWidget(self.remove_button)
+        layout.addLayout(buttons)
+        self.degree = None
+        if "Degree" in self.obj.PropertiesList:
+            row = QtWidgets.QHBoxLayout()
+            row.addWidget(QtWidgets.QLabel(_tr("Degree")))
+            self.degree = QtWidgets.QSpinBox()
+            self.degree.setRange(1, 25)
+            self.degree.setValue(int(self.obj.Degree))
+            self.degree.valueChanged.connect(self.on_degree)
+            row.addWidget(self.degree)
+            layout.addLayout(row)
+        self.status = QtWidgets.QLabel("")
+        self.status.setStyleSheet("color: #c00000")
+        self.status.setWordWrap(True)
+        self.status.setVisible(False)
+        layout.addWidget(self.status)
+        self.fill_table()
+        self.table.cellChanged.connect(self.on_cell)
+        return form
+
+    # --- table <-> object ------------------------------------------------------------------------
+    def fill_table(self):
+        QtCore, _, QtWidgets = compat.qt()
+        pts = list(self.obj.Points)
+        weights = list(self.obj.Weights) if len(self.obj.Weights) == len(pts) else [1.0] * len(pts)
+        blocked = self.table.blockSignals(True)
+        self.table.setRowCount(len(pts))
+        linked = self.follow.isChecked()
+        for i, (p, w) in enumerate(zip(pts, weights)):
+            for j, value in enumerate((p.x, p.y, p.z, w)):
+                item = QtWidgets.QTableWidgetItem(f"{value:.6g}")
+                if linked and j < 3:
+                    item.setFlags(item.flags() & ~QtCore.Qt.ItemIsEditable)
+                self.table.setItem(i, j, item)
+        self.table.blockSignals(blocked)
+        self.remove_button.setEnabled(not linked and len(pts) > 2)
+        self.add_button.setEnabled(not linked)
+
+    def table_values(self):
+        """``(points, weights)`` read from the table; raises ValueError naming a cell that is not a number."""
+        import FreeCAD
+        pts, weights = [], []
+        for i in range(self.table.rowCount()):
+            row = []
+            for j in range(len(COLUMNS)):
+                item = self.table.item(i, j)
+                text = item.text() if item is not None else "1" if j == 3 else "0"
+                try:
+                    row.append(float(text))
+                except ValueError:
+                    raise ValueError(f"row {i + 1}, {COLUMNS[j]}: {text!r} is not a number") from None
+            pts.append(FreeCAD.Vector(*row[:3]))
+            weights.append(row[3])
+        return pts, weights
+
+    def apply_table(self):
+        try:
+            pts, weights = self.table_values()
+        except ValueError as exc:
+            self.show_status(str(exc))
+            return
+        if self.obj.Vertices:
+            self.set_property("Vertices", [], preview=False)
+        self.set_property("Points", pts, preview=False)
+        rational = any(w != 1.0 for w in weights)
+        if rational or len(self.obj.Weights):
+            self.set_property("Weights", weights if rational else [], preview=False)
+        self.preview()
+
+    def on_cell(self, row, column):
+        self.apply_table()
+
+    def on_follow(self, checked):
+        if checked:
+            self.set_property("Vertices", self.links)
+        else:
+            self.set_property("Vertices", [])
+        self.fill_table()
+
+    def on_add(self):
+        import FreeCAD
+        pts = list(self.obj.Points)
+        row = self.table.currentRow()
+        i = row if 0 <= row < len(pts) - 1 else len(pts) - 2
+        new = (pts[i] + pts[i + 1]) * 0.5
+        pts.insert(i + 1, FreeCAD.Vector(new))
+        weights = list(self.obj.Weights)
+        if len(weights) == len(pts) - 1:
+            weights.insert(i + 1, 1.0)
+            self.set_property("Weights", weights, preview=False)
+        self.set_property("Points", pts)
+        self.fill_table()
+
+    def on_remove(self):
+        pts = list(self.obj.Points)
+        row = self.table.currentRow()
+        if len(pts) <= 2:
+            return
+        i = row if 0 <= row < len(pts) else len(pts) - 1
+        del pts[i]
+        weights = list(self.obj.Weights)
+        if len(weights) == len(pts) + 1:
+            del weights[i]
+            self.set_property("Weights", weights, preview=False)
+        self.set_property("Points", pts)
+        self.fill_table()
+
+    def on_degree(self, value):
+        self.set_property("Degree", int(value))
+
+
+class CombPanel(TransactionPanel):
+    """Scale and density of a curvature comb, live preview."""
+
+    TITLE = "Curvature comb"
+    ICON = "CAGD_CurvatureComb"
+
+    def build_form(self):
+        _, _, QtWidgets = compat.qt()
+        form = QtWidgets.QWidget()
+        layout = QtWidgets.QFormLayout(form)
+        src, subs = self.obj.Edge if self.obj.Edge else (None, [])
+        where = f"{src.Label} {', '.join(subs)}" if src is not None else _tr("(no edge)")
+        layout.addRow(_tr("Edge"), QtWidgets.QLabel(where))
+        self.scale = QtWidgets.QDoubleSpinBox()
+        self.scale.setDecimals(4)
+        self.scale.setRange(-1e9, 1e9)
+        self.scale.setValue(float(self.obj.Scale))
+        self.scale.setToolTip(_tr("tooth length per unit curvature; negative flips the teeth"))
+        self.scale.valueChanged.connect(lambda v: self.set_property("Scale", float(v)))
+        layout.addRow(_tr("Scale"), self.scale)
+        self.density = QtWidgets.QSpinBox()
+        self.density.setRange(2, 5000)
+        self.density.setValue(int(self.obj.Density))
+        self.density.setToolTip(_tr("number of teeth"))
+        self.density.valueChanged.connect(lambda v: self.set_property("Density", int(v)))
+        layout.addRow(_tr("Density"), self.density)
+        self.status = QtWidgets.QLabel("")
+        self.status.setStyleSheet("color: #c00000")
+        self.status.setVisible(False)
+        layout.addRow(self.status)
+        return form

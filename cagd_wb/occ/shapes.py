@@ -1,0 +1,157 @@
+"""Shapes and samples for features: the Part side of what document objects need.
+
+Features call these instead of touching Part themselves: positions of linked vertices, derivatives along
+any edge (through the kernel when the edge is a Bézier/B-spline, else OCC's own), and the compound of a
+curvature comb. Everything returns numpy arrays or Part shapes in global coordinates.
+"""
+import numpy as np
+
+from cagd_wb.core.bezier import comb_from_derivatives
+from cagd_wb.errors import GeometryError, SelectionError
+from cagd_wb.occ import from_part, to_edge
+from cagd_wb.occ.freecad import import_freecad
+
+
+def _vector(p):
+    FreeCAD, _ = import_freecad()
+    return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
+
+
+def sub_shape(obj, sub):
+    """The sub-shape ``sub`` ("Edge2", "Vertex1", or "" for the whole shape) of ``obj``, placed globally."""
+    if obj is None:
+        raise SelectionError("a linked object is missing (was it deleted?)")
+    shape = obj.getSubObject(sub) if sub else getattr(obj, "Shape", None)
+    if shape is None or (hasattr(shape, "isNull") and shape.isNull()):
+        raise SelectionError(f"{obj.Label} has no sub-element {sub!r}")
+    return shape
+
+
+def vertex_point(obj, sub=""):
+    """``(3,)`` position of the vertex ``sub`` of ``obj``; with ``sub=""`` the object must be a single point."""
+    shape = sub_shape(obj, sub)
+    if not sub:
+        vertexes = shape.Vertexes
+        if len(vertexes) != 1:
+            raise SelectionError(f"{obj.Label} has {len(vertexes)} vertices; select one vertex of it")
+        shape = vertexes[0]
+    if shape.ShapeType != "Vertex":
+        raise SelectionError(f"{obj.Label}.{sub} is a {shape.ShapeType.lower()}, not a vertex")
+    p = shape.Point
+    return np.array([p.x, p.y, p.z], dtype=float)
+
+
+def linked_points(links):
+    """``(n, 3)`` positions of ``[(obj, sub), ...]`` links (a PropertyLinkSubList's value)."""
+    pts = []
+    for obj, subs in links:
+        for sub in (subs if isinstance(subs, (list, tuple)) else [subs]) or [""]:
+            pts.append(vertex_point(obj, sub))
+    return np.array(pts, dtype=float).reshape(-1, 3)
+
+
+def linked_edge(link):
+    """The edge of a PropertyLinkSub value ``(obj, ["Edge3"])`` (or ``(obj, [])`` for a one-edge object)."""
+    if not link:
+        raise SelectionError("no edge is linked; set the Edge property to an edge of an object")
+    obj, subs = link
+    subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
+    if subs:
+        shape = sub_shape(obj, subs[0])
+    else:
+        shape = sub_shape(obj, "")
+        if len(shape.Edges) != 1:
+            raise SelectionError(f"{obj.Label} has {len(shape.Edges)} edges; link one of them")
+        shape = shape.Edges[0]
+    if shape.ShapeType != "Edge":
+        raise SelectionError(f"{obj.Label}.{subs[0] if subs else ''} is a {shape.ShapeType.lower()}, not an edge")
+    return shape
+
+
+def points_of_vectors(vectors):
+    return np.array([[v.x, v.y, v.z] for v in vectors], dtype=float).reshape(-1, 3)
+
+
+def edge_derivatives(edge, params):
+    """``(P, P', P'')`` at ``params`` of ``edge``, each ``(len(params), 3)``, in global coordinates.
+
+    Bézier and B-spline edges are evaluated by the kernel (their geometry through :func:`from_part`, checked
+    against the placed edge at one parameter); other curves (lines, circles, ...) by OCC's own derivatives.
+    """
+    params = np.asarray(params, dtype=float)
+    _, Part = import_freecad()
+    curve = edge.Curve
+    if isinstance(curve, (Part.BezierCurve, Part.BSplineCurve)):
+        core = from_part(curve)
+        if isinstance(curve, Part.BezierCurve):
+            lo, hi = curve.FirstParameter, curve.LastParameter
+            core = core.reparametrize(lo, hi) if (lo, hi) != (0.0, 1.0) else core
+        mid = float(params[len(params) // 2])
+        placed = edge.valueAt(mid)
+        here = core.evaluate(mid)
+        if np.linalg.norm(here - [placed.x, placed.y, placed.z]) <= 1e-9 * max(1.0, np.abs(here).max()):
+            d = core.derivatives(params, 2)
+            return d[0], d[1], d[2]
+    # Any other curve, or a curve whose location is not carried by its geometry: OCC's derivatives.
+    p = points_of_vectors([edge.valueAt(u) for u in params])
+    d1 = points_of_vectors([edge.derivative1At(u) for u in params])
+    d2 = points_of_vectors([edge.derivative2At(u) for u in params])
+    return p, d1, d2
+
+
+def comb(edge, teeth, scale):
+    """Curvature comb of ``edge`` (§2.11): ``(base, tips, curvature)`` with tooth ``i`` = ``-scale * kappa_i N_i``.
+
+    ``teeth`` samples evenly spaced in the edge's parameter; ``scale`` in mm per (1/mm) of curvature.
+    """
+    lo, hi = edge.ParameterRange
+    u = np.linspace(lo, hi, int(teeth))
+    p, d1, d2 = edge_derivatives(edge, u)
+    if np.any(np.linalg.norm(d1, axis=1) == 0):
+        raise GeometryError("the edge has a zero tangent at a comb sample; curvature is undefined there")
+    base, tips, kappa = comb_from_derivatives(p, d1, d2, 1.0)
+    kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
+    if kmax > 0:
+        # comb_from_derivatives scales the longest tooth to the given length: scale it to scale * kmax.
+        tips = base + (tips - base) * (scale * kmax)
+    return base, tips, kappa
+
+
+def auto_comb_scale(edge, fraction=0.25, samples=64):
+    """A ``scale`` making the longest tooth ``fraction`` of the edge's length (1.0 for a straight edge)."""
+    _, _, kappa = comb(edge, samples, 1.0)
+    kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
+    if not np.isfinite(kmax) or kmax <= 1e-12:
+        return 1.0
+    return fraction * edge.Length / kmax
+
+
+def comb_shape(base, tips):
+    """A compound of the teeth (segments base->tip) and the envelope (polyline through the tips)."""
+    _, Part = import_freecad()
+    edges = []
+    size = max(1.0, float(np.abs(base).max()) if base.size else 1.0)
+    for b, t in zip(base, tips):
+        if np.linalg.norm(t - b) > 1e-9 * size:
+            edges.append(Part.LineSegment(_vector(b), _vector(t)).toShape())
+    teeth = Part.makeCompound(edges)
+    envelope = polyline(tips)
+    return Part.makeCompound([teeth] + ([envelope] if envelope is not None else []))
+
+
+def polyline(points):
+    """A wire through ``points`` (consecutive duplicates dropped), or ``None`` with fewer than 2 points."""
+    _, Part = import_freecad()
+    pts = [np.asarray(p, dtype=float) for p in points]
+    keep = [pts[0]] if pts else []
+    for p in pts[1:]:
+        if np.linalg.norm(p - keep[-1]) > 1e-12 * max(1.0, float(np.abs(p).max())):
+            keep.append(p)
+    if len(keep) < 2:
+        return None
+    return Part.makePolygon([_vector(p) for p in keep])
+
+
+def curve_shape(curve):
+    """The ``Part.Edge`` of a core curve (through the bridge)."""
+    return to_edge(curve)
