@@ -1,0 +1,822 @@
+"""Certified interval splines around curves (seed §12.4, with ch. 13's rounding): :func:`approximate`.
+
+``approximate(curve, tol)`` returns an :class:`IntervalSpline`: pieces ``(t0, t1, ib)`` where ``ib`` is an
+:class:`~cagd_wb.core.interval.IntervalBezier` of degree N (4 by default) on [0, 1] whose box
+``[P](u)`` contains the curve point ``P(t0 + u (t1 - t0))`` for every u in [0, 1], in floating point,
+and whose box diagonal is at most ``tol`` everywhere.
+
+Method
+------
+Each piece is the symmetric Hermite interval polynomial (12.49)-(12.52), for N = 4 exactly the seed's
+(12.77): the Hermite interpolant of degree N-1 to the values and the first m = N/2 - 1 derivatives at
+both ends, degree-elevated once, plus the remainder ``[P^(N)] h^N (-1)^(m+1) / (C(N, m+1) N!)`` on the
+middle box only (12.64). Neighbouring pieces share their end data, so their center curves join C^m
+(C¹ for N = 4) except where the curve itself is less smooth.
+
+All data are enclosures computed in outward-rounded interval arithmetic:
+
+- values and derivatives at the nodes: interval evaluation of the (interval) hodographs;
+- ``[P^(N)]`` over a piece: the hull of enclosures over cells. For polynomial pieces the cell enclosure is
+  the convex hull of the N-th forward differences of the cell's control points (12.69), the cell cut
+  by interval de Casteljau; for rational pieces the quotient rule ``P^(k) = (A^(k) - sum C(k,j) w^(j)
+  P^(k-j)) / w`` is evaluated on the hulls of the homogeneous hodographs of the cell; for arcs the
+  interval cosine and sine. Never by sampling.
+- Bézier pieces of B-splines come from blossoms (§6.1) evaluated in interval arithmetic.
+
+The Hermite remainder needs P in C^(N-1) with a bounded N-th derivative (the divided-difference form of
+the error holds for piecewise smooth P^(N)); pieces therefore never cross knots where a B-spline is less
+than C^(N-1), and cross all others.
+
+Fewest pieces: the parameter range is cut into cells with certified ``[P^(N)]``; the greedy pass takes
+from each node the longest run of cells that meets tol (optimal for a monotone test on that grid), and
+cells are refined wherever a piece spans fewer than 8 of them, so the grid costs little.
+
+Every box is also widened by ``2^-42`` times the piece's coordinate size (about 1000 ulps) so that a
+caller who computes the local parameter ``(t - t0)/(t1 - t0)`` in floating point, or evaluates the curve
+with another floating-point evaluator (OpenCASCADE), still finds the point inside; tolerances below
+``2^-36`` times the curve's size are refused.
+
+Curve protocol (duck-typed; offset curves and any other curve)
+--------------------------------------------------------------
+An object with
+
+- ``domain``: ``(t0, t1)``;
+- ``derivative_bounds(a, b, k) -> (lo, hi)``, arrays of shape ``(dim,)``: a rigorous enclosure of the k-th
+  derivative ``P^(k)(t)`` for all t in [a, b] (k = 0 is the point; ``a == b`` asks for a point
+  enclosure). Raise :class:`~cagd_wb.errors.CertificationError` or return non-finite bounds where no
+  bound exists (a cusp of an offset): the band refuses, or with ``allow_gaps=True`` reports the range;
+- optionally ``dim``, ``breakpoints`` (parameters where P is less smooth than C^(N-1)),
+  ``evaluate(t)`` (nominal points, for display), and ``derivative_bounds_many(a, b, k)`` taking arrays
+  ``(M,)`` and returning ``(M, dim)`` bounds (faster).
+
+:class:`CallableCurve` adapts a plain function and a derivative-bound function to this protocol.
+"""
+import math
+
+import numpy as np
+
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
+                                   _iv_evaluate, _iv_hodograph, _max_basis, _up, interval_basis,
+                                   interval_const, stack)
+from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
+
+#: Relative widening of every box (see the module docstring).
+PAD = 2.0 ** -42
+#: Smallest tol accepted, relative to the curve's coordinate size.
+MIN_REL_TOL = 2.0 ** -36
+_MIN_CELLS = 8
+
+
+# --- providers: rigorous derivative enclosures ---------------------------------------------------------
+def _quotient(hd):
+    """Interval quotient rule: from homogeneous [H^(j)] (list of Interval (M, d+1)) to [P^(j)] (M, d)."""
+    a = [h[:, :-1] for h in hd]
+    w = [h[:, -1:] for h in hd]
+    if np.any(w[0].lo <= 0):
+        raise CertificationError("the weight enclosure reaches 0; the rational curve cannot be bounded here")
+    out = []
+    for k in range(len(hd)):
+        v = a[k]
+        for j in range(1, k + 1):
+            v = v - (w[j] * out[k - j]) * float(math.comb(k, j))
+        out.append(v / w[0])
+    return out
+
+
+class _Spans:
+    """Bézier spans ``(T0, T1, H)`` with interval homogeneous control points H (n+1, d+1)."""
+
+    def __init__(self, spans, rational, breaks):
+        self.spans = spans
+        self.rational = rational
+        self.dim = spans[0][2].shape[1] - 1
+        self.domain = (spans[0][0], spans[-1][1])
+        self.breaks = np.asarray(breaks, dtype=float)
+        self.starts = np.array([s[0] for s in spans])
+        self._hod = []
+        for _, _, h in spans:
+            hs = [h]
+            for _ in range(h.shape[0] - 1):
+                hs.append(_iv_hodograph(hs[-1]))
+            self._hod.append(hs)
+        mags = [np.abs(np.concatenate([h.lo, h.hi])) for _, _, h in spans]
+        w = [m[:, -1:] for m in mags]
+        self.size = max(float((m[:, :-1] / np.maximum(wi, 1e-300)).max()) for m, wi in zip(mags, w))
+
+    def _span_of(self, t, side):
+        if side == "left":
+            i = np.searchsorted(self.starts, t, side="left") - 1
+        else:
+            i = np.searchsorted(self.starts, t, side="right") - 1
+        return np.clip(i, 0, len(self.spans) - 1)
+
+    def _finish(self, hd):
+        if self.rational:
+            return _quotient(hd)
+        return [h[:, :-1] for h in hd]
+
+    def cell_bounds(self, ta, tb, k):
+        """Enclosure of P^(k) over each cell [ta_i, tb_i] (cells inside one span): Interval (M, dim)."""
+        ta, tb = np.asarray(ta, float), np.asarray(tb, float)
+        out_lo = np.empty((ta.size, self.dim))
+        out_hi = np.empty((ta.size, self.dim))
+        idx = self._span_of(0.5 * ta + 0.5 * tb, "right")
+        for s in np.unique(idx):
+            sel = np.flatnonzero(idx == s)
+            T0, T1, H = self.spans[s]
+            L = _iv(T1) - T0
+            ua = ((_iv(ta[sel]) - T0) / L).lo
+            ub = ((_iv(tb[sel]) - T0) / L).hi
+            ctrl = Interval._raw(np.broadcast_to(H.lo, (sel.size,) + H.shape).copy(),
+                                 np.broadcast_to(H.hi, (sel.size,) + H.shape).copy())
+            left, _ = _iv_de_casteljau_split(ctrl, ub)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
+            _, seg = _iv_de_casteljau_split(left, s_par)        # covers u in [s ub, ub] which holds [ua, ub]
+            dtdv = (_iv(ub) * (1.0 - _iv(s_par))) * L            # dt/dv of the cell's local parameter v
+            hd = []
+            cur = seg
+            for j in range(k + 1):
+                hull = Interval._raw(cur.lo.min(axis=1), cur.hi.max(axis=1))
+                hd.append(hull / (dtdv.reshape(-1, 1) ** j) if j else hull)
+                if j < k:
+                    n = cur.shape[1] - 1
+                    if n == 0:
+                        z = np.zeros((cur.shape[0], 1, cur.shape[2]))
+                        cur = Interval._raw(z, z.copy())
+                    else:
+                        cur = (cur[:, 1:] - cur[:, :-1]) * float(n)
+            if not self.rational:
+                res = hd[k][:, :-1]
+            else:
+                res = _quotient(hd)[k]
+            out_lo[sel], out_hi[sel] = res.lo, res.hi
+        return Interval._raw(out_lo, out_hi)
+
+    def point_ders(self, t, K, side):
+        """Enclosures of P^(j)(t), j = 0..K, at the nodes t: list of Interval (M, dim)."""
+        t = np.asarray(t, float)
+        out = [[np.empty((t.size, self.dim)), np.empty((t.size, self.dim))] for _ in range(K + 1)]
+        idx = self._span_of(t, side)
+        for s in np.unique(idx):
+            sel = np.flatnonzero(idx == s)
+            T0, T1, H = self.spans[s]
+            L = _iv(T1) - T0
+            u = (_iv(t[sel]) - T0) / L
+            hd = []
+            for j in range(K + 1):
+                hj = self._hod[s][j] if j < len(self._hod[s]) else None
+                if hj is None:
+                    z = np.zeros((sel.size, self.dim + 1))
+                    hd.append(Interval._raw(z, z.copy()))
+                    continue
+                v = _iv_evaluate(hj, u)
+                hd.append(v / (L ** j) if j else v)
+            res = self._finish(hd)
+            for j in range(K + 1):
+                out[j][0][sel], out[j][1][sel] = res[j].lo, res[j].hi
+        return [Interval._raw(lo, hi) for lo, hi in out]
+
+
+def _bezier_provider(curve, N):
+    h = curve.homogeneous()
+    H = Interval._raw(h.copy(), h.copy())
+    T0, T1 = curve.interval
+    return _Spans([(T0, T1, H)], curve.is_rational, [T0, T1])
+
+
+def _bspline_spans(curve):
+    """Interval Bézier extraction of a B-spline: control point i of span j is the blossom
+    ``P(k_j^(p-i), k_(j+1)^i)`` (§6.1), by de Boor's recursion in interval arithmetic."""
+    p = curve.degree
+    k = np.asarray(curve.knots, dtype=float)
+    h = curve.homogeneous()
+    count = h.shape[0]
+    spans = []
+    for j in range(p, count):
+        a, b = k[j], k[j + 1]
+        if not b > a:
+            continue
+        rows = []
+        for i in range(p + 1):
+            args = [a] * (p - i) + [b] * i
+            d = [Interval._raw(h[j - p + r].copy(), h[j - p + r].copy()) for r in range(p + 1)]
+            for lev in range(1, p + 1):
+                u = args[lev - 1]
+                for r in range(p, lev - 1, -1):
+                    ii = j - p + r
+                    alpha = (_iv(u) - k[ii]) / (_iv(k[ii + p + 1 - lev]) - k[ii])
+                    d[r] = (1.0 - alpha) * d[r - 1] + alpha * d[r]
+            rows.append(d[p])
+        spans.append((float(a), float(b), stack(rows)))
+    return spans
+
+
+def _bspline_provider(curve, N):
+    spans = _bspline_spans(curve)
+    p = curve.degree
+    k = np.asarray(curve.knots, dtype=float)
+    a, b = curve.domain
+    breaks = [a, b]
+    for u in np.unique(k[(k > a) & (k < b)]):
+        mult = int(np.sum(k == u))
+        if p - mult < N - 1:
+            breaks.append(float(u))
+    return _Spans(spans, curve.is_rational, np.unique(breaks))
+
+
+class Arc:
+    """A circular or elliptic arc ``C + a cos(theta) X + b sin(theta) Y`` for theta in [start, end].
+
+    ``center`` (dim 2 or 3), ``radius`` (a; ``minor_radius`` b defaults to a), ``xaxis``/``yaxis``
+    (default the coordinate axes). Parametrized by the angle, like OpenCASCADE's Geom_Circle/Geom_Ellipse.
+    """
+
+    def __init__(self, center, radius, start, end, xaxis=None, yaxis=None, minor_radius=None):
+        c = np.asarray(center, dtype=float)
+        if c.ndim != 1 or c.size not in (2, 3) or not np.all(np.isfinite(c)):
+            raise GeometryError(f"arc center must be a finite 2-D or 3-D point, got {center!r}")
+        r = float(radius)
+        rb = r if minor_radius is None else float(minor_radius)
+        if not (np.isfinite(r) and r > 0 and np.isfinite(rb) and rb > 0):
+            raise GeometryError(f"arc radii must be finite and > 0, got {radius}, {minor_radius}")
+        s, e = float(start), float(end)
+        if not (np.isfinite(s) and np.isfinite(e) and e > s):
+            raise DomainError(f"arc angles must satisfy start < end, got [{start}, {end}]")
+        eye = np.eye(c.size)
+        x = eye[0] if xaxis is None else np.asarray(xaxis, dtype=float)
+        y = eye[1] if yaxis is None else np.asarray(yaxis, dtype=float)
+        if x.shape != c.shape or y.shape != c.shape or not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+            raise GeometryError("arc axes must be finite vectors of the center's dimension")
+        self.center, self.radius, self.minor_radius = c, r, rb
+        self.xaxis, self.yaxis = x, y
+        self.domain = (s, e)
+        self.dim = c.size
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        tt = np.atleast_1d(t)[:, None]
+        p = self.center + self.radius * np.cos(tt) * self.xaxis + self.minor_radius * np.sin(tt) * self.yaxis
+        return p[0] if t.ndim == 0 else p
+
+    def derivative(self, t, k=1):
+        t = np.asarray(t, dtype=float)
+        tt = np.atleast_1d(t)[:, None] + k * np.pi / 2
+        p = self.radius * np.cos(tt) * self.xaxis + self.minor_radius * np.sin(tt) * self.yaxis
+        return p[0] if t.ndim == 0 else p
+
+
+class _ArcProvider:
+    def __init__(self, arc):
+        self.arc = arc
+        self.dim = arc.dim
+        self.domain = arc.domain
+        self.breaks = np.array(arc.domain)
+        self.size = float(np.abs(arc.center).max() + max(arc.radius, arc.minor_radius)
+                          * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max()))
+
+    def _bounds(self, th, k):
+        c, s = th.cos(), th.sin()
+        # d^k/dt^k (cos, sin) cycles through (cos, sin), (-sin, cos), (-cos, -sin), (sin, -cos).
+        cx, sy = [(c, s), (-s, c), (-c, -s), (s, -c)][k % 4]
+        a = self.arc
+        v = (cx.reshape(-1, 1) * a.radius) * a.xaxis[None, :] + (sy.reshape(-1, 1) * a.minor_radius) * a.yaxis[None, :]
+        return v + a.center[None, :] if k == 0 else v
+
+    def cell_bounds(self, ta, tb, k):
+        return self._bounds(Interval._raw(np.asarray(ta, float), np.asarray(tb, float)), k)
+
+    def point_ders(self, t, K, side):
+        t = np.asarray(t, float)
+        th = Interval._raw(t, t.copy())
+        return [self._bounds(th, j) for j in range(K + 1)]
+
+
+class _LineProvider:
+    """``P(t) = origin + t direction`` (OpenCASCADE's Geom_Line parametrization)."""
+
+    def __init__(self, origin, direction, domain):
+        self.o = np.asarray(origin, float)
+        self.d = np.asarray(direction, float)
+        self.dim = self.o.size
+        self.domain = (float(domain[0]), float(domain[1]))
+        self.breaks = np.array(self.domain)
+        self.size = float(np.abs(self.o).max() + np.abs(self.d).max() * max(abs(self.domain[0]), abs(self.domain[1])))
+
+    def _b(self, t, k):
+        m = t.shape[0]
+        if k == 0:
+            return t.reshape(-1, 1) * self.d[None, :] + self.o[None, :]
+        if k == 1:
+            return _iv(np.broadcast_to(self.d, (m, self.dim)).copy())
+        return _iv(np.zeros((m, self.dim)))
+
+    def cell_bounds(self, ta, tb, k):
+        return self._b(Interval._raw(np.asarray(ta, float), np.asarray(tb, float)), k)
+
+    def point_ders(self, t, K, side):
+        t = np.asarray(t, float)
+        return [self._b(Interval._raw(t, t.copy()), j) for j in range(K + 1)]
+
+
+class CallableCurve:
+    """Adapter to the curve protocol from plain functions.
+
+    ``evaluate(t)`` gives nominal points (N, dim); ``derivative_bounds(a, b, k) -> (lo, hi)`` must be a
+    rigorous enclosure of P^(k) on [a, b] (see the module docstring); ``breakpoints`` optional.
+    """
+
+    def __init__(self, evaluate, derivative_bounds, domain, dim=None, breakpoints=()):
+        self._evaluate = evaluate
+        self._bounds = derivative_bounds
+        self.domain = (float(domain[0]), float(domain[1]))
+        if not self.domain[1] > self.domain[0]:
+            raise DomainError(f"domain must satisfy t0 < t1, got {domain}")
+        self.dim = int(dim) if dim is not None else int(np.atleast_2d(evaluate(np.array([self.domain[0]]))).shape[1])
+        self.breakpoints = tuple(breakpoints)
+
+    def evaluate(self, t):
+        return self._evaluate(t)
+
+    def derivative_bounds(self, a, b, k):
+        return self._bounds(a, b, k)
+
+
+class _DuckProvider:
+    def __init__(self, obj):
+        self.obj = obj
+        self.domain = (float(obj.domain[0]), float(obj.domain[1]))
+        dim = getattr(obj, "dim", None)
+        if dim is None:
+            lo, _ = obj.derivative_bounds(self.domain[0], self.domain[0], 0)
+            dim = np.asarray(lo).size
+        self.dim = int(dim)
+        br = [self.domain[0], self.domain[1]] + [float(x) for x in getattr(obj, "breakpoints", ()) or ()]
+        self.breaks = np.unique(np.clip(br, *self.domain))
+        lo, hi = obj.derivative_bounds(self.domain[0], self.domain[1], 0)
+        with np.errstate(invalid="ignore"):
+            mag = np.nanmax(np.abs(np.concatenate([np.atleast_1d(lo), np.atleast_1d(hi)])))
+        self.size = float(mag) if np.isfinite(mag) else 1.0
+
+    def _many(self, a, b, k):
+        many = getattr(self.obj, "derivative_bounds_many", None)
+        if many is not None:
+            try:
+                lo, hi = many(a, b, k)
+            except CertificationError:
+                lo = hi = None
+            if lo is not None:
+                return np.asarray(lo, float).reshape(a.size, self.dim), np.asarray(hi, float).reshape(a.size, self.dim)
+        lo = np.empty((a.size, self.dim))
+        hi = np.empty((a.size, self.dim))
+        for i in range(a.size):
+            try:
+                l, h = self.obj.derivative_bounds(float(a[i]), float(b[i]), k)
+                lo[i], hi[i] = np.asarray(l, float).ravel(), np.asarray(h, float).ravel()
+            except CertificationError:
+                lo[i], hi[i] = -np.inf, np.inf
+        return lo, hi
+
+    def cell_bounds(self, ta, tb, k):
+        lo, hi = self._many(np.asarray(ta, float), np.asarray(tb, float), k)
+        return Interval._raw(np.where(np.isnan(lo), -np.inf, lo), np.where(np.isnan(hi), np.inf, hi))
+
+    def point_ders(self, t, K, side):
+        t = np.asarray(t, float)
+        return [self.cell_bounds(t, t, j) for j in range(K + 1)]
+
+
+def provider_for(curve, N=4):
+    """The rigorous-enclosure provider for a supported curve (see :func:`approximate`)."""
+    from cagd_wb.core.bspline import BSplineCurve
+    if isinstance(curve, BezierCurve):
+        return _bezier_provider(curve, N)
+    if isinstance(curve, BSplineCurve):
+        return _bspline_provider(curve, N)
+    if isinstance(curve, Arc):
+        return _ArcProvider(curve)
+    if isinstance(curve, (_Spans, _ArcProvider, _LineProvider, _DuckProvider)):
+        return curve
+    if hasattr(curve, "derivative_bounds") and hasattr(curve, "domain"):
+        return _DuckProvider(curve)
+    if hasattr(curve, "ParameterRange") or type(curve).__module__.startswith("Part"):
+        # A FreeCAD edge or Part curve: converted by the OCC bridge (imported only here, lazily).
+        from cagd_wb.occ.interval_edges import edge_provider
+        return edge_provider(curve, N)
+    raise GeometryError(f"approximate() does not know {type(curve).__name__}: give a BezierCurve, BSplineCurve, "
+                        "Arc, a FreeCAD edge, or an object with domain and derivative_bounds(a, b, k)")
+
+
+# --- the band ------------------------------------------------------------------------------------------
+class IntervalSpline:
+    """A certified tolerance band: interval Bézier pieces over consecutive parameter ranges (§12.4).
+
+    ``pieces``: list of ``(t0, t1, ib)``; ``ib`` on [0, 1] covers the curve's parameters t0..t1.
+    ``gaps``: parameter ranges that could not be certified (only with ``allow_gaps=True``).
+    """
+
+    def __init__(self, nodes_list, lo, hi, tol, diag, gaps=(), dim=None):
+        self._t0 = np.asarray([a for a, _ in nodes_list], dtype=float)
+        self._t1 = np.asarray([b for _, b in nodes_list], dtype=float)
+        self._lo = np.asarray(lo, dtype=float)     # (P, N+1, dim)
+        self._hi = np.asarray(hi, dtype=float)
+        self._diag = np.asarray(diag, dtype=float)
+        self.tol = float(tol)
+        self.gaps = list(gaps)
+        self._pieces = [(float(a), float(b), IntervalBezier.from_interval(Interval._raw(l, h)))
+                        for a, b, l, h in zip(self._t0, self._t1, self._lo, self._hi)]
+
+    @property
+    def pieces(self):
+        return list(self._pieces)
+
+    @property
+    def degree(self):
+        return self._lo.shape[1] - 1
+
+    @property
+    def dim(self):
+        return self._lo.shape[2]
+
+    @property
+    def domain(self):
+        return float(self._t0[0]), float(self._t1[-1])
+
+    @property
+    def nodes(self):
+        return np.concatenate([self._t0, self._t1[-1:]])
+
+    def __len__(self):
+        return len(self._pieces)
+
+    def __repr__(self):
+        return f"IntervalSpline({len(self)} pieces, degree {self.degree}, tol {self.tol:g})"
+
+    def max_width(self):
+        """Rigorous upper bound of the largest box diagonal over the whole band (<= tol)."""
+        return float(self._diag.max())
+
+    def piece_widths(self):
+        """Rigorous upper bound of the largest box diagonal of each piece."""
+        return self._diag.copy()
+
+    def _locate(self, t):
+        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        a, b = self.domain
+        slack = 1e-12 * max(1.0, abs(a), abs(b))
+        if not np.all(np.isfinite(t)):
+            raise DomainError("parameter is not finite")
+        if np.any(t < a - slack) or np.any(t > b + slack):
+            bad = t[(t < a - slack) | (t > b + slack)][0]
+            raise DomainError(f"parameter {bad:.17g} is outside the band's domain [{a:g}, {b:g}]")
+        idx = np.clip(np.searchsorted(self._t0, t, side="right") - 1, 0, len(self._pieces) - 1)
+        # Gaps: a parameter in a gap has no piece.
+        inside = (t >= self._t0[idx] - slack) & (t <= self._t1[idx] + slack)
+        return t, idx, inside
+
+    def evaluate_interval(self, t, chunk=100000):
+        """Boxes at parameters t as an Interval (N, dim); infinite boxes where t falls in a gap."""
+        t, idx, inside = self._locate(t)
+        lo = np.empty((t.size, self.dim))
+        hi = np.empty((t.size, self.dim))
+        n = self.degree
+        for s in range(0, t.size, chunk):
+            tt, ii = t[s:s + chunk], idx[s:s + chunk]
+            t0, t1 = self._t0[ii], self._t1[ii]
+            u = (_iv(tt) - t0) / (_iv(t1) - t0)       # the exact local parameter, enclosed
+            b = interval_basis(n, u)                  # (M, n+1)
+            acc = None
+            for k in range(n + 1):
+                term = b[:, k:k + 1] * Interval._raw(self._lo[ii, k], self._hi[ii, k])
+                acc = term if acc is None else acc + term
+            lo[s:s + chunk], hi[s:s + chunk] = acc.lo, acc.hi
+        lo[~inside], hi[~inside] = -np.inf, np.inf
+        return Interval._raw(lo, hi)
+
+    def evaluate(self, t):
+        """``(lo, hi)``, each (N, dim): the box holding the curve point at each parameter t."""
+        v = self.evaluate_interval(t)
+        return v.lo, v.hi
+
+    def encloses(self, points, t):
+        """For each (point, parameter) pair: is the point in the band's box at that parameter? (N,) bools."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        lo, hi = self.evaluate(t)
+        if p.shape != lo.shape:
+            raise GeometryError(f"points must have shape {lo.shape}, got {p.shape}")
+        return np.all((lo <= p) & (p <= hi), axis=1)
+
+    def excess(self, points, t):
+        """How far each point lies outside its box (0 inside): the distance to the box."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        lo, hi = self.evaluate(t)
+        d = np.maximum(np.maximum(lo - p, p - hi), 0.0)
+        return np.linalg.norm(d, axis=1)
+
+    def center_curves(self):
+        """The center curves (12.23) of the pieces as core BezierCurves on their parameter ranges."""
+        return [BezierCurve(0.5 * l + 0.5 * h, interval=(a, b))
+                for a, b, l, h in zip(self._t0, self._t1, self._lo, self._hi)]
+
+    def center_bspline(self):
+        """The center curve as one B-spline of degree N (every node of multiplicity N: exact, C⁰ form)."""
+        from cagd_wb.core.bspline import BSplineCurve
+        n = self.degree
+        pts = [0.5 * self._lo[0, 0] + 0.5 * self._hi[0, 0]]
+        for l, h in zip(self._lo, self._hi):
+            pts.extend(list(0.5 * l[1:] + 0.5 * h[1:]))
+        nodes = self.nodes
+        knots = np.concatenate([[nodes[0]] * (n + 1)] + [[x] * n for x in nodes[1:-1]] + [[nodes[-1]] * (n + 1)])
+        return BSplineCurve(n, knots, np.array(pts))
+
+    def envelope_sides(self):
+        """Planar bands: ``(left, right)`` lists of BezierCurves along the whole band (§12.2.4)."""
+        left, right = [], []
+        for _, _, ib in self._pieces:
+            l, r, _ = ib.envelope_sides()
+            left += l
+            right += r
+        return left, right
+
+    def envelope(self):
+        """Planar bands: the boundary as a closed loop of core BezierCurves (§12.2.4)."""
+        from cagd_wb.core.interval import close_envelope
+        left, right = self.envelope_sides()
+        c0 = self._pieces[0][2].center()
+        c1 = self._pieces[-1][2].center()
+        return close_envelope(left, right, c0[1] - c0[0], c1[-1] - c1[-2])
+
+    def corner_curves(self):
+        """All 2^dim corner curves of every piece (for drawing 3-D bands): list of lists of BezierCurves."""
+        import itertools
+        out = []
+        for _, _, ib in self._pieces:
+            out.append([ib.corner_curve(c) for c in itertools.product((0, 1), repeat=self.dim)])
+        return out
+
+    def classify_points(self, points, samples=64, depth=12):
+        """Parameter-free test: does each point lie in the region the band covers (the union of its boxes)?
+
+        Returns ``(status, distance)``: status 1 certainly inside (in some box ``[P](t)`` at a sampled t),
+        -1 certainly outside (outside a rigorous hull of every piece's boxes, refined by subdivision),
+        0 undecided at this resolution; distance is an upper bound of the distance to the region (0 inside).
+        """
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        status = np.zeros(len(p), dtype=int)
+        dist = np.full(len(p), np.inf)
+        for a, b, ib in self._pieces:
+            u = np.linspace(0.0, 1.0, samples + 1)
+            lo, hi = ib.evaluate(u)
+            gap = np.maximum(np.maximum(lo[None] - p[:, None], p[:, None] - hi[None]), 0.0)
+            d = np.linalg.norm(gap, axis=2).min(axis=1)
+            dist = np.minimum(dist, d)
+        status[dist == 0] = 1
+        todo = np.flatnonzero(status == 0)
+        if todo.size:
+            maybe = np.zeros(todo.size, dtype=bool)
+            for a, b, ib in self._pieces:
+                stackp = [(ib, 0)]
+                while stackp:
+                    cur, lev = stackp.pop()
+                    hlo, hhi = cur.lo.min(axis=0), cur.hi.max(axis=0)
+                    hit = np.all((p[todo] >= hlo) & (p[todo] <= hhi), axis=1) & ~maybe
+                    if not hit.any():
+                        continue
+                    if lev >= depth:
+                        maybe |= hit
+                        continue
+                    l, r = cur.subdivide(0.5)
+                    stackp += [(l, lev + 1), (r, lev + 1)]
+            status[todo[~maybe]] = -1
+        return status, dist
+
+
+# --- approximate ---------------------------------------------------------------------------------------
+def _hermite_pieces(Ld, Rd, bound, hh, N):
+    """Vectorized (12.51)+(12.52): interval control boxes (N+1, P, dim) of every piece."""
+    m = N // 2 - 1
+    n = 2 * m + 1
+    Lu = [Ld[j] * (hh ** j) for j in range(m + 1)]
+    Ru = [Rd[j] * (hh ** j) for j in range(m + 1)]
+    b = [None] * (n + 1)
+    for k in range(m + 1):
+        accl = accr = None
+        for j in range(k + 1):
+            cst = interval_const(math.comb(k, j) * math.factorial(n - j), math.factorial(n))
+            tl = cst * Lu[j]
+            tr = cst * Ru[j] * float((-1) ** j)
+            accl = tl if accl is None else accl + tl
+            accr = tr if accr is None else accr + tr
+        b[k], b[n - k] = accl, accr
+    coef = _iv_elevate(stack(b))
+    kappa = interval_const((-1) ** (m + 1), math.comb(N, m + 1) * math.factorial(N))
+    rem = bound * (hh ** N) * kappa
+    mid = coef[m + 1] + rem
+    lo, hi = coef.lo.copy(), coef.hi.copy()
+    lo[m + 1], hi[m + 1] = mid.lo, mid.hi
+    return lo, hi
+
+
+def _greedy(t, rlo, rhi, target, N):
+    """Longest feasible runs of cells from the left: node indices into t."""
+    kappa = 1.0 / (math.comb(N, N // 2) * math.factorial(N)) * _max_basis(N)[N // 2]
+    M = len(t) - 1
+    idx = [0]
+    i = 0
+    bad = []
+    while i < M:
+        window = min(M - i, 256)
+        while True:
+            hi_acc = np.maximum.accumulate(rhi[i:i + window], axis=0)
+            lo_acc = np.minimum.accumulate(rlo[i:i + window], axis=0)
+            h = t[i + 1:i + window + 1] - t[i]
+            with np.errstate(invalid="ignore", over="ignore"):
+                w = (hi_acc - lo_acc) * (h[:, None] ** N) * kappa
+                diag = np.sqrt(np.sum(w * w, axis=1))
+            ok = np.isfinite(diag) & (diag <= target)
+            first_bad = np.argmin(ok) if not ok.all() else window
+            if first_bad < window or i + window >= M:
+                break
+            window = min(M - i, window * 4)
+        j = i + max(int(first_bad), 1)
+        if first_bad == 0:
+            bad.append(i)
+        idx.append(j)
+        i = j
+    return np.array(idx), bad
+
+
+def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=200000):
+    """Certified interval spline (§12.4) around ``curve``, every box diagonal <= ``tol``.
+
+    ``curve``: a core :class:`~cagd_wb.core.bezier.BezierCurve` (polynomial or rational),
+    :class:`~cagd_wb.core.bspline.BSplineCurve`, :class:`Arc`, a FreeCAD edge or Part curve (through
+    :mod:`cagd_wb.occ.interval_edges`), or any object following the curve protocol (module docstring),
+    e.g. an offset curve. ``degree``: N, even >= 2 (Hermite order N/2 - 1; 4 is the seed's (12.77)).
+    ``domain``: a sub-range of the curve's parameters. ``allow_gaps``: instead of raising
+    :class:`~cagd_wb.errors.CertificationError` where the derivative bound cannot be certified, leave those
+    ranges out and list them in ``band.gaps``.
+    """
+    try:
+        tol = float(tol)
+    except (TypeError, ValueError):
+        raise ToleranceError(f"tol must be a finite positive number, got {tol!r}") from None
+    if not (np.isfinite(tol) and tol > 0):
+        raise ToleranceError(f"tol must be a finite positive number, got {tol!r}")
+    N = int(degree)
+    if N < 2 or N % 2:
+        raise GeometryError(f"the interval degree must be even and >= 2 (Hermite order N/2 - 1), got {degree}")
+    prov = provider_for(curve, N)
+    a, b = prov.domain
+    if domain is not None:
+        da, db = float(domain[0]), float(domain[1])
+        if not (a <= da < db <= b):
+            raise DomainError(f"domain [{da}, {db}] is not inside the curve's [{a}, {b}]")
+        a, b = da, db
+    size = max(float(getattr(prov, "size", 1.0)), 1e-300)
+    if tol < MIN_REL_TOL * size:
+        raise ToleranceError(f"tol {tol:g} is below what double precision can certify for a curve of size "
+                             f"{size:g}: use tol >= {MIN_REL_TOL * size:.3g}")
+    breaks = np.asarray(prov.breaks, dtype=float)
+    breaks = np.unique(np.concatenate([[a, b], breaks[(breaks > a) & (breaks < b)]]))
+    target = 0.95 * tol
+    node_runs = []    # (t array of nodes) per certified run
+    gaps = []
+    for ra, rb in zip(breaks[:-1], breaks[1:]):
+        t = np.linspace(ra, rb, 17)
+        t[-1] = rb
+        R = prov.cell_bounds(t[:-1], t[1:], N)
+        rlo, rhi = R.lo.copy(), R.hi.copy()
+        min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
+        for _ in range(40):
+            idx, bad = _greedy(t, rlo, rhi, target, N)
+            counts = np.diff(idx)
+            refine = np.zeros(len(t) - 1, dtype=bool)
+            for p_i, c in enumerate(counts):
+                if c < _MIN_CELLS:
+                    refine[idx[p_i]:idx[p_i + 1]] = True
+            refine &= np.diff(t) > min_cell
+            if not refine.any():
+                break
+            if len(t) > 4 * max_pieces * _MIN_CELLS:
+                raise CertificationError(f"more than {max_pieces} pieces would be needed for tol {tol:g}")
+            new_t = [t[:1]]
+            sub_a, sub_b = [], []
+            for c in range(len(t) - 1):
+                if refine[c]:
+                    pts = np.linspace(t[c], t[c + 1], 5)[1:]
+                    pts[-1] = t[c + 1]
+                    new_t.append(pts)
+                else:
+                    new_t.append(t[c + 1:c + 2])
+            t_new = np.concatenate(new_t)
+            # Recompute enclosures on the new cells only.
+            old_map = {}
+            for c in range(len(t) - 1):
+                if not refine[c]:
+                    old_map[(t[c], t[c + 1])] = (rlo[c], rhi[c])
+            cells = list(zip(t_new[:-1], t_new[1:]))
+            need = [i for i, cl in enumerate(cells) if cl not in old_map]
+            nlo = np.empty((len(cells), prov.dim))
+            nhi = np.empty((len(cells), prov.dim))
+            for i, cl in enumerate(cells):
+                if cl in old_map:
+                    nlo[i], nhi[i] = old_map[cl]
+            if need:
+                Rn = prov.cell_bounds(t_new[:-1][need], t_new[1:][need], N)
+                nlo[need], nhi[need] = Rn.lo, Rn.hi
+            t, rlo, rhi = t_new, nlo, nhi
+        idx, bad = _greedy(t, rlo, rhi, target, N)
+        if bad:
+            # Cells that cannot meet tol at the finest resolution: no certified bound there.
+            bad_ranges = _merge([(t[i], t[i + 1]) for i in bad])
+            if not allow_gaps:
+                r0 = bad_ranges[0]
+                raise CertificationError(f"could not certify a derivative bound on [{r0[0]:.9g}, {r0[1]:.9g}] "
+                                         "(a cusp or singularity?); pass allow_gaps=True to leave it out")
+            gaps += bad_ranges
+            # Split the run around the bad cells.
+            bad_set = set(bad)
+            seg = []
+            for p_i in range(len(idx) - 1):
+                i0, i1 = idx[p_i], idx[p_i + 1]
+                if i0 in bad_set and i1 - i0 == 1:
+                    if len(seg) > 1:
+                        node_runs.append((np.array(seg), t, rlo, rhi))
+                    seg = []
+                    continue
+                if not seg:
+                    seg = [i0]
+                seg.append(i1)
+            if len(seg) > 1:
+                node_runs.append((np.array(seg), t, rlo, rhi))
+        else:
+            node_runs.append((idx, t, rlo, rhi))
+    if not node_runs:
+        raise CertificationError("no part of the curve could be certified")
+    ranges, los, his, diags = [], [], [], []
+    for idx, t, rlo, rhi in node_runs:
+        # Piece bounds: hull of the cells' enclosures.
+        splits = [(idx[i], idx[i + 1]) for i in range(len(idx) - 1)]
+        pieces = [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0)) for i0, i1 in splits]
+        for _ in range(60):
+            lo, hi, diag = _build(prov, pieces, N)
+            over = diag > tol
+            if not over.any():
+                break
+            newp = []
+            for pc, o in zip(pieces, over):
+                if not o:
+                    newp.append(pc)
+                    continue
+                ta, tb = pc[0], pc[1]
+                tm = 0.5 * (ta + tb)
+                if not ta < tm < tb:
+                    raise CertificationError(f"tol {tol:g} cannot be met near t = {ta:.17g} in double precision")
+                for x0, x1 in ((ta, tm), (tm, tb)):
+                    R = prov.cell_bounds(np.array([x0]), np.array([x1]), N)
+                    newp.append((x0, x1, np.maximum(R.lo[0], pc[2]), np.minimum(R.hi[0], pc[3])))
+            pieces = newp
+        else:
+            raise CertificationError(f"tol {tol:g} could not be met after 60 rounds of splitting")
+        ranges += [(pc[0], pc[1]) for pc in pieces]
+        los.append(lo)
+        his.append(hi)
+        diags.append(diag)
+    lo = np.concatenate([np.moveaxis(x, 0, 1) for x in los])
+    hi = np.concatenate([np.moveaxis(x, 0, 1) for x in his])
+    return IntervalSpline(ranges, lo, hi, tol, np.concatenate(diags), gaps)
+
+
+def _merge(ranges):
+    out = []
+    for a, b in sorted(ranges):
+        if out and a <= out[-1][1]:
+            out[-1] = (out[-1][0], max(out[-1][1], b))
+        else:
+            out.append((a, b))
+    return out
+
+
+def _build(prov, pieces, N):
+    """Hermite interval boxes for pieces [(t0, t1, bound_lo, bound_hi)]: (lo, hi) (N+1, P, dim), diag (P,)."""
+    m = N // 2 - 1
+    t0 = np.array([p[0] for p in pieces])
+    t1 = np.array([p[1] for p in pieces])
+    blo = np.array([p[2] for p in pieces])
+    bhi = np.array([p[3] for p in pieces])
+    Ld = prov.point_ders(t0, m, "right")
+    Rd = prov.point_ders(t1, m, "left")
+    hh = (_iv(t1) - t0).reshape(-1, 1)
+    with np.errstate(invalid="ignore", over="ignore"):
+        lo, hi = _hermite_pieces(Ld, Rd, Interval._raw(blo, bhi), hh, N)
+    scale = np.maximum(np.abs(lo), np.abs(hi)).max(axis=(0, 2))          # (P,)
+    pad = _up(PAD * scale)[None, :, None]
+    lo, hi = np.nextafter(lo - pad, -np.inf), np.nextafter(hi + pad, np.inf)
+    w = _up(hi - lo)
+    W = _up((w * _max_basis(N)[:, None, None]).sum(axis=0) * (1 + 2.0 ** -48))
+    with np.errstate(invalid="ignore", over="ignore"):
+        diag = _up(np.sqrt(np.sum(W * W, axis=1)) * (1 + 2.0 ** -48))
+    diag = np.where(np.isfinite(diag), diag, np.inf)
+    return lo, hi, diag
