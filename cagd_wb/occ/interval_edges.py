@@ -1,0 +1,67 @@
+"""FreeCAD edges and Part curves as certified-enclosure providers for :func:`cagd_wb.core.interval.approximate`.
+
+An edge is taken through its OCC geometry (``edge.Curve``, already placed) on ``edge.ParameterRange``, so
+the band's parameter is the edge's own: ``band.encloses(edge.valueAt(t) ..., t)`` holds.
+
+==========================  ==================================================================
+Part geometry               enclosure provider
+==========================  ==================================================================
+BezierCurve, BSplineCurve   core curve via :func:`cagd_wb.occ.from_part` (lossless), interval Bézier spans
+Circle, Ellipse             ``Arc(Center, Radius, ..., XAxis, YAxis)``: interval cos/sin
+Line                        ``Location + t Direction``
+==========================  ==================================================================
+"""
+import copy
+
+import numpy as np
+
+from cagd_wb.errors import GeometryError
+from cagd_wb.occ.freecad import import_freecad
+
+
+def _v(p):
+    return np.array([p.x, p.y, p.z], dtype=float)
+
+
+def edge_curve(obj):
+    """``(core_curve, (t0, t1))`` for a Part.Edge or a Part curve (its full parameter range)."""
+    from cagd_wb.core.interval_approx import Arc
+    from cagd_wb.occ import from_part
+    _, Part = import_freecad()
+    if isinstance(obj, Part.Edge):
+        geom, rng = obj.Curve, tuple(obj.ParameterRange)
+    else:
+        geom, rng = obj, (obj.FirstParameter, obj.LastParameter)
+    if isinstance(geom, (Part.BezierCurve, Part.BSplineCurve, Part.Geom2d.BezierCurve2d, Part.Geom2d.BSplineCurve2d)):
+        return from_part(geom), rng
+    if isinstance(geom, Part.Circle):
+        return Arc(_v(geom.Center), geom.Radius, rng[0], rng[1], _v(geom.XAxis), _v(geom.YAxis)), rng
+    if isinstance(geom, Part.Ellipse):
+        return Arc(_v(geom.Center), geom.MajorRadius, rng[0], rng[1], _v(geom.XAxis), _v(geom.YAxis),
+                   minor_radius=geom.MinorRadius), rng
+    if isinstance(geom, Part.Line):
+        return ("line", _v(geom.Location), _v(geom.Direction)), rng
+    raise GeometryError(f"no certified enclosure for {type(geom).__name__} edges; convert the edge to a "
+                        "B-spline first (the band would then follow the B-spline's parametrization)")
+
+
+def edge_provider(obj, N=4):
+    """The provider for ``approximate`` restricted to the edge's parameter range."""
+    from cagd_wb.core.interval_approx import _LineProvider, provider_for
+    curve, (a, b) = edge_curve(obj)
+    if isinstance(curve, tuple):
+        return _LineProvider(curve[1], curve[2], (a, b))
+    prov = copy.copy(provider_for(curve, N))
+    lo, hi = prov.domain
+    # OCC keeps parameters within a rounding of the curve's domain; clamp those.
+    a, b = max(a, lo) if abs(a - lo) < 1e-12 * max(1.0, abs(lo)) else a, \
+        min(b, hi) if abs(b - hi) < 1e-12 * max(1.0, abs(hi)) else b
+    if hasattr(prov, "arc"):
+        prov.domain = (a, b)
+    else:
+        if not (lo <= a < b <= hi):
+            raise GeometryError(f"edge range [{a}, {b}] lies outside its curve's domain [{lo}, {hi}]")
+        prov.domain = (a, b)
+    br = np.asarray(prov.breaks, dtype=float)
+    prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
+    return prov
