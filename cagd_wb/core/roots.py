@@ -258,8 +258,7 @@ class _Solver:
                     stack.append((part, pa, pb, stall + 1 if pv == v else 0, pv))
             else:
                 multiple += self._by_derivative(c, a, b, piece, brackets)
-        found = multiple + self._refine(c, brackets)
-        return found
+        return sorted(multiple + self._refine(c, brackets))
 
     def _split_point(self, c, piece, a, b):
         """Split near the middle where ``|p|`` is clearly nonzero, so that no root sits on a split."""

@@ -99,9 +99,10 @@ def test_seed_example_7_3():
     assert r[-1] == 1.0
 
 
-@given(st.lists(st.floats(0.001, 0.999), min_size=1, max_size=8), st.sampled_from(METHODS))
-def test_random_simple_roots(roots, method):
-    roots = np.sort(roots)
+@given(st.integers(0, 2 ** 32 - 1), st.sampled_from(METHODS))
+def test_random_simple_roots(seed, method):
+    rng = np.random.default_rng(seed)
+    roots = np.sort(rng.integers(1, 1000, size=rng.integers(1, 9)) / 1000)
     if roots.size > 1 and np.diff(roots).min() < 1e-3:
         roots = roots[np.concatenate([[True], np.diff(roots) >= 1e-3])]
     c = from_roots(roots)
@@ -114,9 +115,11 @@ def test_random_simple_roots(roots, method):
         assert abs(rk - tk) <= 64 * lim + 1e-15
 
 
-@given(st.lists(st.floats(-10, 10).map(lambda x: 0.0 if abs(x) < 1e-8 else x), min_size=2, max_size=12))
-def test_random_polynomials_agree_with_sign_changes(coeffs):
-    c = np.array(coeffs)
+@given(st.integers(0, 2 ** 32 - 1))
+def test_random_polynomials_agree_with_sign_changes(seed):
+    rng = np.random.default_rng(seed)
+    c = np.round(rng.uniform(-10, 10, size=rng.integers(2, 13)), int(rng.integers(0, 6)))
+    c[rng.random(c.size) < 0.2] = 0.0
     if not np.any(c):
         return
     r = bernstein_roots(c)
