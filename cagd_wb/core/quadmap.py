@@ -326,6 +326,20 @@ class BirationalQuad:
         with np.errstate(divide="ignore", invalid="ignore"):
             return h[:, :2] / h[:, 2:] + self._c
 
+    def jacobian(self, s, t):
+        """``dQ/d(s, t)`` of (21.2), shape ``(N, 2, 2)`` with ``[:, :, 0] = dQ/ds``, by the quotient rule."""
+        s, t = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(t, dtype=float))
+        s, t = s.ravel(), t.ravel()
+        h = self.forward_homogeneous(s, t)
+        qh = np.hstack([self._q - self._c, np.ones((4, 1))]) * self._w[:, None]
+        hs = np.outer(1 - t, qh[1] - qh[0]) + np.outer(t, qh[3] - qh[2])
+        ht = np.outer(1 - s, qh[2] - qh[0]) + np.outer(s, qh[3] - qh[1])
+        w = h[:, 2:]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ds = (hs[:, :2] * w - h[:, :2] * hs[:, 2:]) / (w * w)
+            dt = (ht[:, :2] * w - h[:, :2] * ht[:, 2:]) / (w * w)
+        return np.stack([ds, dt], axis=2)
+
     # ------------------------------------------------------------------ inverse map
     def _points(self, points):
         p = np.asarray(points, dtype=float)

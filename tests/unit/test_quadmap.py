@@ -1,0 +1,461 @@
+"""Birational quadrilateral maps (seed ch. 21): the seed's example, (21.6), inversion, singularities, meshes."""
+from fractions import Fraction as Fr
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+from cagd_wb.core import quadmap as qm
+from cagd_wb.core.quadmap import BirationalQuad, QuadMesh, mesh_weights
+from cagd_wb.errors import CagdError, GeometryError, TopologyError
+
+EPS = np.finfo(float).eps
+SEED_QUAD = [(0, 0), (12, 0), (8, 6), (12, 4)]
+E = (8.0, 4.0)
+
+
+# ---------------------------------------------------------------- helpers
+def tri(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def cross_intersection(p1, p2, p3, p4):
+    """Intersection of line p1p2 with line p3p4 by solving the 2x2 system (independent of the module)."""
+    a = np.array([[p2[0] - p1[0], p3[0] - p4[0]], [p2[1] - p1[1], p3[1] - p4[1]]], dtype=float)
+    lam = np.linalg.solve(a, np.array(p3, float) - np.array(p1, float))
+    return np.array(p1, float) + lam[0] * (np.array(p2, float) - np.array(p1, float))
+
+
+def seed_literal_inverse(quad, pts):
+    """(21.8) and (21.10) exactly as printed: axis points by cross products of weighted homogeneous corners."""
+    qt = np.hstack([quad.corners, np.ones((4, 1))]) * quad.weights[:, None]
+    q00, q10, q01, q11 = qt
+    a_s = np.cross(np.cross(q00, q01), np.cross(q10, q11))
+    a_t = np.cross(np.cross(q00, q10), np.cross(q01, q11))
+    p = np.hstack([pts, np.ones((len(pts), 1))])
+    det = lambda a, b: np.cross(a, b) @ p.T  # noqa: E731  |A B P| for every P
+    s = det(a_s, q01) / (det(a_s, q01) - det(a_s, q11))
+    t = det(a_t, q10) / (det(a_t, q10) - det(a_t, q11))
+    return np.stack([s, t], axis=1)
+
+
+@st.composite
+def quads(draw, kinds=("convex",), near_parallelogram=False):
+    """A random quad of the given kinds, well shaped (no slivers) so that round trips are ulp-accurate."""
+    centre = draw(hnp.arrays(np.float64, 2, elements=st.floats(-1000, 1000)))
+    size = draw(st.floats(0.01, 100))
+    ang = draw(st.floats(0, 2 * np.pi))
+    aspect = draw(st.floats(0.3, 3))
+    shear = draw(st.floats(-0.5, 0.5))
+    rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
+    lin = rot @ np.array([[1, shear], [0, aspect]]) * size
+    if near_parallelogram:
+        mag = draw(st.floats(-14, -1))
+        jitter = np.zeros((4, 2))
+        jitter[3] = draw(hnp.arrays(np.float64, 2, elements=st.floats(-1, 1))) * 10.0 ** mag
+    else:
+        jitter = draw(hnp.arrays(np.float64, (4, 2), elements=st.floats(-0.45, 0.45)))
+    unit = np.array([(0, 0), (1, 0), (0, 1), (1, 1)], float) + jitter
+    if "twisted" in kinds and not near_parallelogram and draw(st.booleans()):
+        unit = unit[[0, 1, 3, 2]]  # swap Q01 and Q11: a bow tie
+    if "concave" in kinds and not near_parallelogram and draw(st.booleans()):
+        unit[3] = draw(st.floats(0.15, 0.4)) * np.ones(2) + jitter[3] * 0.2  # pushed inside
+    q = centre + (unit - 0.5) @ lin.T
+    try:
+        kind = qm.classify(q)
+    except GeometryError:
+        assume(False)
+    assume(kind in kinds)
+    t = qm.turns(q)
+    assume(np.min(np.abs(t)) > 0.05 * size * size)  # no near-collinear triples (tested separately)
+    return q
+
+
+# ---------------------------------------------------------------- the seed's example (Done when)
+def test_seed_example_weight_and_preimage():
+    quad = BirationalQuad(SEED_QUAD)
+    assert quad.weights[[0, 1, 3]].tolist() == [1.0, 1.0, 1.0]
+    assert abs(quad.weights[2] - 5 / 3) <= 2 * EPS
+    assert qm.rho(SEED_QUAD) == pytest.approx(0.6, rel=1e-15)
+    st_ = quad.inverse([E])[0]
+    assert np.max(np.abs(st_ - [0.4, 2 / 3])) <= 2 * EPS
+    assert np.max(np.abs(quad.forward(0.4, 2 / 3)[0] - E)) <= 4 * EPS * 12
+
+
+def test_seed_example_bilinear_has_two_preimages():
+    roots = qm.bilinear_inverse_roots(SEED_QUAD, np.array([E]))[0]
+    got = sorted(map(tuple, np.round(roots, 12)))
+    assert got == [(round(1 / 3, 12), 0.75), (2.0, 2.0)]
+    for r in roots:
+        assert np.allclose(qm.bilinear_forward(SEED_QUAD, r[0], r[1])[0], E, atol=1e-12)
+    newton = qm.bilinear_inverse_newton(SEED_QUAD, np.array([E]))[0]
+    assert np.allclose(newton, [1 / 3, 0.75], atol=1e-14)
+
+
+def test_seed_example_inversion_equations_and_axes():
+    """s = (3x - 4y)/(36 - 4y) (the seed prints 26, a typo: E must give 2/5) and t = 2y/(20 - x)."""
+    quad = BirationalQuad(SEED_QUAD)
+    rng = np.random.default_rng(5)
+    p = rng.uniform([0, 0], [12, 6], (200, 2))
+    x, y = p.T
+    want = np.stack([(3 * x - 4 * y) / (36 - 4 * y), 2 * y / (20 - x)], axis=1)
+    assert np.max(np.abs(quad.inverse(p) - want)) <= 8 * EPS
+    a_s, a_t = quad.axis_points()
+    assert np.allclose(a_s[:2] / a_s[2], cross_intersection(*np.array(SEED_QUAD)[[0, 2, 1, 3]]), rtol=1e-14)
+    assert np.allclose(a_s[:2] / a_s[2], [12, 9], rtol=1e-14)
+    assert np.allclose(a_t[:2] / a_t[2], [20, 0], rtol=1e-14, atol=1e-14)
+
+
+def test_literal_seed_formulas_agree_with_ours():
+    quad = BirationalQuad(SEED_QUAD)
+    p = np.random.default_rng(1).uniform([1, 1], [11, 4], (100, 2))
+    assert np.allclose(seed_literal_inverse(quad, p), quad.inverse(p), atol=1e-13)
+
+
+# ---------------------------------------------------------------- (21.6): any three weights, the fourth solved
+@given(quads(kinds=("convex", "twisted", "concave")), st.integers(0, 3),
+       hnp.arrays(np.float64, 4, elements=st.floats(0.2, 5)))
+def test_any_three_weights_fourth_solved(q, k, w):
+    quad = BirationalQuad(q, w, solve=k)
+    keep = [i for i in range(4) if i != k]
+    assert np.array_equal(quad.weights[keep], w[keep])
+    t00, t10, t01, t11 = qm.turns(q)
+    ww = quad.weights
+    assert ww[0] * ww[3] * t01 * t10 == pytest.approx(ww[1] * ww[2] * t00 * t11, rel=1e-13)
+    w2 = w.copy()
+    w2[k] = np.nan
+    assert BirationalQuad(q, w2) == quad
+
+
+def test_exact_weight_makes_both_equation_pairs_agree():
+    """With the (21.6) weight in exact rational arithmetic, (21.8) = (21.9) and (21.10) = (21.11) exactly."""
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = [(Fr(int(a)), Fr(int(b))) for a, b in rng.integers(-20, 20, (4, 2))]
+        qf = np.array(q, dtype=float)
+        try:
+            if qm.classify(qf) != "convex":
+                continue
+        except GeometryError:
+            continue
+        q00, q10, q01, q11 = q
+        t00, t10, t01, t11 = tri(q01, q00, q10), tri(q00, q10, q11), tri(q11, q01, q00), tri(q10, q11, q01)
+        w00, w10, w11 = Fr(1), Fr(rng.integers(1, 5)), Fr(rng.integers(1, 5))
+        w01 = w00 * w11 * t01 * t10 / (w10 * t00 * t11)
+        p = (Fr(int(rng.integers(-20, 20))), Fr(int(rng.integers(-20, 20))))
+        l0, l1, m0, m1 = tri(q00, q01, p), tri(q10, q11, p), tri(q00, q10, p), tri(q01, q11, p)
+        s8 = (-w01 * t11) * l0 / ((-w01 * t11) * l0 - (-w11 * t01) * l1)
+        s9 = (-w00 * t10) * l0 / ((-w00 * t10) * l0 - (-w10 * t00) * l1)
+        t10_ = (w10 * t11) * m0 / ((w10 * t11) * m0 - (w11 * t10) * m1)
+        t11_ = (w00 * t01) * m0 / ((w00 * t01) * m0 - (w01 * t00) * m1)
+        assert s8 == s9 and t10_ == t11_
+        # and the exact inverse is a pre-image: the rational map (21.2) at (s, t) is P
+        bs = [(1 - s8) * (1 - t10_), s8 * (1 - t10_), (1 - s8) * t10_, s8 * t10_]
+        ws = [w00, w10, w01, w11]
+        den = sum(b * w for b, w in zip(bs, ws))
+        if den != 0:
+            assert tuple(sum(b * w * c[i] for b, w, c in zip(bs, ws, q)) / den for i in range(2)) == p
+        # and ours is within a few ulps of it
+        quad = BirationalQuad(qf, [float(w00), float(w10), np.nan, float(w11)])
+        got = quad.inverse([tuple(map(float, p))])[0]
+        if np.all(np.isfinite(got)) and abs(float(s8)) < 10 and abs(float(t10_)) < 10:
+            assert abs(got[0] - float(s8)) <= 8 * EPS * max(1, abs(float(s8)))
+            assert abs(got[1] - float(t10_)) <= 8 * EPS * max(1, abs(float(t10_)))
+
+
+def test_full_weights_must_satisfy_21_6():
+    with pytest.raises(GeometryError, match=r"\(21\.6\)"):
+        BirationalQuad(SEED_QUAD, [1, 1, 1, 1])
+    quad = BirationalQuad(SEED_QUAD, [2, 2, 10 / 3, 2])
+    assert np.allclose(quad.inverse([E]), [[0.4, 2 / 3]], atol=4 * EPS)
+
+
+def test_trapezoid_has_rho_one():
+    q = [(0, 0), (4, 0), (1, 2), (3, 2)]
+    assert qm.rho(q) == pytest.approx(1.0, rel=1e-15)
+    assert np.array_equal(BirationalQuad(q).weights, np.ones(4))
+
+
+# ---------------------------------------------------------------- pencils and round trips
+@given(quads(kinds=("convex", "twisted", "concave")), st.floats(-0.5, 1.5))
+def test_isoparameter_lines_are_pencils(q, u):
+    quad = BirationalQuad(q)
+    a_s, a_t = quad.axis_points()
+    tt = np.linspace(-0.5, 1.5, 7)
+    for pts, axis in ((quad.forward(np.full(7, u), tt), a_s), (quad.forward(tt, np.full(7, u)), a_t)):
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+        assume(len(pts) >= 3)
+        h = np.hstack([pts - quad.corners.mean(axis=0), np.ones((len(pts), 1))])
+        ax = axis.copy()
+        ax[:2] -= ax[2] * quad.corners.mean(axis=0)
+        # the points and the axis point all lie on one line: rank of [points; axis] is 2
+        m = np.vstack([h / np.linalg.norm(h, axis=1, keepdims=True), ax / np.linalg.norm(ax)])
+        sv = np.linalg.svd(m, compute_uv=False)
+        assert sv[2] <= 1e-9 * sv[0]
+
+
+@given(quads(kinds=("convex", "twisted", "concave")))
+def test_round_trip_inverse_forward(q):
+    quad = BirationalQuad(q)
+    rng = np.random.default_rng(0)
+    st_ = rng.uniform(0, 1, (300, 2))
+    p = quad.forward(*st_.T)
+    ok = np.all(np.isfinite(p), axis=1)
+    p, st_ = p[ok], st_[ok]
+    back = quad.forward(*quad.inverse(p).T)
+    size = np.max(np.ptp(q, axis=0))
+    scale = np.max(np.abs(p))
+    # a few ulps of the point plus a few ulps of (s, t) carried by the map's derivative, which grows near
+    # the blow-up point (inside the square for a concave quad); for convex quads this is a few ulps of |P|
+    # forward's rounding bound: sum |B_i w_i| (|Q_i - c| + |P - c|) / |W| (cancellation in H, W near blow-up)
+    c = quad.corners.mean(axis=0)
+    s_, t_ = st_.T
+    b = np.abs(np.stack([(1 - s_) * (1 - t_), s_ * (1 - t_), (1 - s_) * t_, s_ * t_], axis=1) * quad.weights)
+    qc = np.max(np.abs(quad.corners - c), axis=1)
+    fwd = (b @ qc + b.sum(axis=1) * np.max(np.abs(p - c), axis=1)) / np.abs(b @ np.sign(quad.weights))
+    jn = np.max(np.abs(quad.jacobian(*st_.T)), axis=(1, 2))
+    tol = 6 * EPS * (fwd + np.max(np.abs(c)) + jn * (1 + np.max(np.abs(st_), axis=1)))
+    assert np.all(np.max(np.abs(back - p), axis=1) <= tol)
+    if quad.kind == "convex":
+        assert np.max(np.abs(back - p)) <= 6 * EPS * scale
+    # inverse(forward) recovers (s, t) up to the rounding of the point, propagated by the map
+    if quad.kind == "convex":
+        size = np.max(np.ptp(q, axis=0))
+        assert np.max(np.abs(quad.inverse(p) - st_)) <= 200 * EPS * (1 + scale / size)
+
+
+@given(quads(near_parallelogram=True))
+def test_round_trip_near_parallelograms(q):
+    quad = BirationalQuad(q)
+    st_ = np.random.default_rng(1).uniform(0, 1, (300, 2))
+    p = quad.forward(*st_.T)
+    back = quad.forward(*quad.inverse(p).T)
+    assert np.max(np.abs(back - p)) <= 6 * EPS * np.max(np.abs(p))
+    # centred at the origin with unit size, (s, t) itself comes back within a few ulps
+    local = BirationalQuad((q - q.mean(axis=0)) / np.max(np.ptp(q, axis=0)))
+    p = local.forward(*st_.T)
+    assert np.max(np.abs(local.inverse(p) - st_)) <= 16 * EPS
+
+
+@given(quads(kinds=("convex",)))
+def test_convex_image_of_square_is_the_quad(q):
+    """Positive weights on a convex quad: the inverse of interior points lies in the unit square."""
+    quad = BirationalQuad(q)
+    assert np.all(quad.weights > 0)
+    bary = np.random.default_rng(2).dirichlet(np.ones(4), 200)
+    p = bary @ q  # convex combinations of the corners: inside the quad
+    st_ = quad.inverse(p)
+    assert np.all((st_ >= -1e-12) & (st_ <= 1 + 1e-12))
+
+
+@given(quads(kinds=("convex", "twisted", "concave")))
+def test_jacobian_against_differences(q):
+    q = (q - q.mean(axis=0)) / np.max(np.ptp(q, axis=0))  # differences need O(1) coordinates
+    quad = BirationalQuad(q)
+    st_ = np.random.default_rng(3).uniform(0.1, 0.9, (20, 2))
+    h = 1e-6
+    fd_s = (quad.forward(st_[:, 0] + h, st_[:, 1]) - quad.forward(st_[:, 0] - h, st_[:, 1])) / (2 * h)
+    fd_t = (quad.forward(st_[:, 0], st_[:, 1] + h) - quad.forward(st_[:, 0], st_[:, 1] - h)) / (2 * h)
+    jac = quad.jacobian(*st_.T)
+    good = np.abs(quad.forward_homogeneous(*st_.T)[:, 2]) > 0.1 * np.max(np.abs(quad.weights))
+    scale = np.max(np.abs(jac[good])) if good.any() else 1.0
+    assert np.allclose(jac[good, :, 0], fd_s[good], atol=1e-6 * scale)
+    assert np.allclose(jac[good, :, 1], fd_t[good], atol=1e-6 * scale)
+
+
+# ---------------------------------------------------------------- special cases (Fig. 21.3, 21.4)
+def test_concave_corner_gets_negative_weight():
+    q = np.array([(0, 0), (4, 0), (0, 4), (1, 1)], float)
+    quad = BirationalQuad(q)
+    assert quad.kind == "concave" and quad.weights[3] < 0 and np.all(quad.weights[:3] == 1)
+    st_ = np.random.default_rng(3).uniform(0, 1, (100, 2))
+    assert np.allclose(quad.inverse(quad.forward(*st_.T)), st_, atol=1e-14)
+
+
+def test_twisted_quad_positive_weights_and_alternative():
+    q = np.array([(0, 0), (4, 0), (4, 3), (0, 2)], float)  # Q01 and Q11 swapped: edges cross
+    quad = BirationalQuad(q)
+    assert quad.kind == "twisted" and np.all(quad.weights > 0)
+    assert int((qm.turns(q) < 0).sum()) == 2
+    st_ = np.random.default_rng(4).uniform(0, 1, (100, 2))
+    assert np.allclose(quad.inverse(quad.forward(*st_.T)), st_, atol=1e-14)
+    alt = BirationalQuad(q, [1, -2, -2, np.nan])  # the seed's w10 = w01 = -2 alternative
+    assert alt.weights[3] == pytest.approx(4 / quad.weights[2], rel=1e-14)  # w11 = 4 rho, w01 = 1 / rho
+    p = alt.forward(*st_.T)
+    assert np.allclose(alt.forward(*alt.inverse(p).T), p, atol=1e-13)
+
+
+def test_three_collinear_corners_fig_21_3a():
+    q = np.array([(0, 0), (4, 0), (0, 4), (2, 2)], float)  # Q11 on the segment Q10 Q01
+    quad = BirationalQuad(q)
+    assert quad.kind == "collinear3"
+    assert quad.weights[3] == 0 and np.all(quad.weights[:3] == 1)
+    a_s, a_t = quad.axis_points()
+    assert np.allclose(a_s[:2] / a_s[2], q[2]) and np.allclose(a_t[:2] / a_t[2], q[1])
+    assert quad.inversion_equations == ("21.9", "21.11")
+    st_ = np.random.default_rng(5).uniform(0, 1, (100, 2))
+    assert np.allclose(quad.inverse(quad.forward(*st_.T)), st_, atol=1e-14)
+    assert np.all(np.isnan(quad.forward(1.0, 1.0)))  # (1, 1) blows up onto the edge Q10 Q01
+
+
+def test_hanging_vertex_fig_21_3b():
+    q = np.array([(0, 0), (2, 0), (0, 4), (4, 0.0)], float)
+    q[3] = (4, 3)
+    q[1] = (2, 1.5)  # Q10 on the segment Q00 Q11
+    quad = BirationalQuad(q)
+    assert quad.kind == "collinear3" and quad.weights[1] == 0
+    st_ = np.random.default_rng(6).uniform(0.01, 1, (100, 2))
+    p = quad.forward(*st_.T)
+    assert np.allclose(quad.forward(*quad.inverse(p).T), p, atol=1e-13)
+
+
+# ---------------------------------------------------------------- singular line and blow-up point (§21.3)
+def test_points_on_singular_line_are_flagged():
+    quad = BirationalQuad(SEED_QUAD)
+    a_s, a_t = np.array([12.0, 9.0]), np.array([20.0, 0.0])
+    k = np.arange(-16, 25)[:, None] / 8.0
+    on = a_s + k * (a_t - a_s)  # exactly representable points of the line A_s A_t
+    st_, flag = quad.inverse(on, return_singular=True)
+    assert flag.all() and np.isnan(st_).all()
+    assert quad.is_singular(np.vstack([a_s, a_t])).all()
+    off = on + np.array([1e-6, 1e-6])  # (not along y = 9 or x = 20, where s or t is infinite)
+    st_, flag = quad.inverse(off, return_singular=True)
+    assert not flag.any() and np.isfinite(st_).all()
+    assert np.allclose(quad.forward(*st_.T), off, atol=1e-6)
+    line = quad.singular_line()
+    assert np.allclose(np.hstack([on, np.ones((len(on), 1))]) @ line, 0, atol=1e-14)
+
+
+def test_blowup_point_and_axis_preimages():
+    quad = BirationalQuad(SEED_QUAD)
+    s_hat, t_hat = quad.blowup_point()
+    h = quad.forward_homogeneous(s_hat, t_hat)[0]
+    assert np.max(np.abs(h)) <= 1e-13 * 12
+    u = np.linspace(-1, 2, 9)
+    assert np.allclose(quad.forward(u, np.full_like(u, t_hat)), [[12, 9]] * 9, atol=1e-11)  # pre-image of A_s
+    assert np.allclose(quad.forward(np.full_like(u, s_hat), u), [[20, 0]] * 9, atol=1e-11)  # pre-image of A_t
+
+
+@given(quads(kinds=("convex", "twisted", "concave")))
+def test_singular_line_random(q):
+    quad = BirationalQuad(q)
+    line = quad.singular_line()
+    a_s, a_t = quad.axis_points()
+    assert abs(line @ a_s) <= 1e-9 and abs(line @ a_t) <= 1e-9
+    st_ = quad.inverse(quad.forward(*np.random.default_rng(1).uniform(0, 1, (50, 2)).T), return_singular=True)
+    assert not st_[1].any() or quad.kind != "convex"
+
+
+# ---------------------------------------------------------------- affine weights (21.12), (21.13)
+@given(quads(kinds=("convex", "twisted", "concave")))
+def test_affine_weights(q):
+    w = BirationalQuad.affine_weights(q)
+    qh = np.hstack([q, np.ones((4, 1))])
+    twist = w[0] * qh[0] - w[1] * qh[1] - w[2] * qh[2] + w[3] * qh[3]  # (21.12)
+    assert np.max(np.abs(twist)) <= 1e-12 * np.max(np.abs(qh))
+    quad = BirationalQuad.affine(q)  # (21.13) satisfies (21.6): the constructor checks it
+    h = quad.forward_homogeneous([0, 1, 0, 1], [0, 0, 1, 1])
+    assert np.max(np.abs(h[0] - h[1] - h[2] + h[3])) <= 1e-12 * np.max(np.abs(h))
+    st_ = np.random.default_rng(2).uniform(0, 1, (50, 2))
+    p = quad.forward(*st_.T)
+    assert np.allclose(quad.forward(*quad.inverse(p).T), p, atol=1e-12 * np.max(np.abs(p)))
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("corners, match", [
+    ([(0, 0), (0, 0), (0, 1), (1, 1)], "coincide"),
+    ([(0, 0), (1, 1), (2, 2), (3, 3)], "collinear"),
+    ([(0, 0), (1, np.nan), (0, 1), (1, 1)], "non-finite"),
+    ([(0, 0), (1, np.inf), (0, 1), (1, 1)], "non-finite"),
+    ([(0, 0), (1, 0), (0, 1)], "shape"),
+])
+def test_bad_corners(corners, match):
+    with pytest.raises(GeometryError, match=match):
+        BirationalQuad(corners)
+
+
+def test_bad_weights():
+    with pytest.raises(GeometryError, match="shape"):
+        BirationalQuad(SEED_QUAD, [1, 1, 1])
+    with pytest.raises(GeometryError, match="finite"):
+        BirationalQuad(SEED_QUAD, [1, np.nan, np.nan, 1])
+    with pytest.raises(GeometryError, match="corner"):
+        BirationalQuad(SEED_QUAD, solve="22")
+    with pytest.raises(GeometryError, match="cannot be solved"):
+        BirationalQuad([(0, 0), (4, 0), (0, 4), (2, 2)], solve="01")  # collinear Q11: only w11 is solvable
+    with pytest.raises(GeometryError, match="shape"):
+        BirationalQuad(SEED_QUAD).inverse(np.zeros((3, 4)))
+
+
+def test_nan_point_is_nan_and_flagged():
+    st_, flag = BirationalQuad(SEED_QUAD).inverse([(np.nan, 1.0), E], return_singular=True)
+    assert np.isnan(st_[0]).all() and flag.tolist() == [True, False]
+    assert issubclass(GeometryError, CagdError)
+
+
+def test_immutable():
+    quad = BirationalQuad(SEED_QUAD)
+    with pytest.raises(ValueError):
+        quad.weights[0] = 2.0
+    with pytest.raises(AttributeError):
+        quad.extra = 1
+
+
+# ---------------------------------------------------------------- quad meshes (§21.5)
+def grid_mesh(rng, m=3, n=4, jitter=0.25):
+    xs, ys = np.meshgrid(np.arange(m + 1, dtype=float), np.arange(n + 1, dtype=float), indexing="ij")
+    v = np.stack([xs.ravel(), ys.ravel()], axis=1) + rng.uniform(-jitter, jitter, ((m + 1) * (n + 1), 2))
+    idx = lambda i, j: i * (n + 1) + j  # noqa: E731
+    f = [(idx(i, j), idx(i + 1, j), idx(i, j + 1), idx(i + 1, j + 1)) for i in range(m) for j in range(n)]
+    return v, np.array(f)
+
+
+@given(st.integers(0, 2 ** 32 - 1), st.integers(1, 4), st.integers(1, 4))
+def test_mesh_weights_satisfy_21_6_and_are_c0(seed, m, n):
+    v, f = grid_mesh(np.random.default_rng(seed), m, n)
+    w = mesh_weights(v, f)
+    mesh = QuadMesh(v, f, w)  # every quad's constructor checks (21.6)
+    assert np.all(w > 0)
+    # C0: a quad and its right neighbour give the same points along their shared edge
+    u = np.linspace(0, 1, 11)
+    for i in range(m - 1):
+        for j in range(n):
+            a, b = i * n + j, (i + 1) * n + j
+            pa = mesh.forward(a, np.ones_like(u), u)
+            pb = mesh.forward(b, np.zeros_like(u), u)
+            assert np.max(np.abs(pa - pb)) <= 16 * EPS * np.max(np.abs(v))
+
+
+def test_mesh_inverse_point_location():
+    rng = np.random.default_rng(9)
+    v, f = grid_mesh(rng, 3, 3)
+    mesh = QuadMesh(v, f)
+    k = rng.integers(0, len(f), 400)
+    st_ = rng.uniform(0.001, 0.999, (400, 2))
+    p = mesh.forward(k, st_[:, 0], st_[:, 1])
+    quad, back = mesh.inverse(p)
+    assert np.array_equal(quad, k)
+    assert np.max(np.abs(back - st_)) <= 1e-13
+    quad, back = mesh.inverse([(-5.0, -5.0), (100.0, 0.0)])
+    assert quad.tolist() == [-1, -1] and np.isnan(back).all()
+
+
+def test_mesh_grown_one_quad_at_a_time_keeps_free_weights():
+    """Growing: the first quad has three weights 1; each later quad adds at most one non-unit weight."""
+    v, f = grid_mesh(np.random.default_rng(4), 2, 2)
+    w = mesh_weights(v, f)
+    assert (np.abs(w - 1) > 1e-15).sum() <= len(f)
+
+
+def test_mesh_bad_input():
+    v, f = grid_mesh(np.random.default_rng(1), 2, 2)
+    with pytest.raises(TopologyError, match="repeats"):
+        mesh_weights(v, np.array([[0, 1, 1, 4]]))
+    with pytest.raises(TopologyError, match="outside"):
+        mesh_weights(v, np.array([[0, 1, 3, 99]]))
+    with pytest.raises(GeometryError, match="quad 0"):
+        mesh_weights(np.array([(0, 0), (1, 0), (2, 0), (3, 0.0)]), np.array([[0, 1, 2, 3]]))
+    with pytest.raises(TopologyError, match="closes a cycle"):
+        mesh_weights(v, np.vstack([f, [[0, 6, 2, 8]]]))  # the outer quad: all four weights already fixed
