@@ -1,0 +1,362 @@
+"""T-spline local refinement (seed §15.7.2-§15.7.5).
+
+Topology phase: insert the requested control points, then resolve, one by one, the violations of
+§15.7.5 between the (temporarily decoupled) scaled blending functions and the T-mesh:
+
+- Violation 1, a function lacks a knot that Rule 1 dictates: split it by (15.14)-(15.17);
+- Violation 2, a function has a knot Rule 1 does not dictate (or is centred where there is no control
+  point): add the control point that makes Rule 1 see it;
+- Violation 3, a control point without a function, is resolved by the other two.
+
+Geometry phase: every final function is a scaled sum of the old ones (15.21); the new homogeneous control
+points are ``P~_j = sum_i c_i^j P_i`` (15.23), the rows of ``M_(1,2)`` (15.19).
+
+A control point added where no edge passes is joined to the mesh along the ray that needed it (an
+s-edge from the crossing below to the crossing above, or a t-edge between the crossings left and
+right), so that every face stays a rectangle; T-junctions that end up facing each other across a face
+are joined (the second rule of §15.7.1).
+"""
+import bisect
+
+import numpy as np
+
+from cagd_wb.core.tspline.blend import split
+from cagd_wb.core.tspline.tmesh import TMesh
+from cagd_wb.errors import ConvergenceError, DomainError, TopologyError
+
+
+class _Mesh:
+    """A mutable copy of a T-mesh's line structures."""
+
+    def __init__(self, m):
+        self.h = m.h
+        self.ns, self.nt = m.ns, m.nt
+        self.rows = {k: list(v) for k, v in m.rows.items()}
+        self.cols = {k: list(v) for k, v in m.cols.items()}
+        self.hlink = {k: list(v) for k, v in m.hlink.items()}
+        self.vlink = {k: list(v) for k, v in m.vlink.items()}
+        self.row_cross = {k: list(v) for k, v in m.row_cross.items()}
+        self.col_cross = {k: list(v) for k, v in m.col_cross.items()}
+        self.verts = set(m.vid)
+        self.new = []
+
+    s_vector = lambda self, a, b: TMesh._ray(self.row_cross.get(b, []), a, self.h[0], self.ns)  # noqa: E731
+    t_vector = lambda self, a, b: TMesh._ray(self.col_cross.get(a, []), b, self.h[1], self.nt)  # noqa: E731
+
+    @staticmethod
+    def _on(line, link, x):
+        m = bisect.bisect_left(line, x)
+        return 0 < m < len(line) and line[m] != x and link[m - 1]
+
+    def on_hedge(self, a, b):
+        return b in self.rows and self._on(self.rows[b], self.hlink[b], a)
+
+    def on_vedge(self, a, b):
+        return a in self.cols and self._on(self.cols[a], self.vlink[a], b)
+
+    @staticmethod
+    def _insert_line(line, link, x):
+        m = bisect.bisect_left(line, x)
+        line.insert(m, x)
+        if 0 < m < len(line) - 1:
+            link.insert(m, link[m - 1])
+        elif m == 0:
+            link.insert(0, False)
+        else:
+            link.append(False)
+
+    @staticmethod
+    def _add_cross(d, key, x):
+        lst = d.setdefault(key, [])
+        m = bisect.bisect_left(lst, x)
+        if m == len(lst) or lst[m] != x:
+            lst.insert(m, x)
+            return True
+        return False
+
+    def _place(self, a, b, changed):
+        """Put a vertex at (a, b) splitting whatever edges pass there (no new edges)."""
+        self._insert_line(self.rows.setdefault(b, []), self.hlink.setdefault(b, []), a)
+        self._insert_line(self.cols.setdefault(a, []), self.vlink.setdefault(a, []), b)
+        self.verts.add((a, b))
+        self.new.append((a, b))
+        if self._add_cross(self.row_cross, b, a):
+            changed.append(("row", b, a))
+        if self._add_cross(self.col_cross, a, b):
+            changed.append(("col", a, b))
+
+    def _link_v(self, a, r0, r1, changed):
+        line, link = self.cols[a], self.vlink[a]
+        m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
+        for m in range(m0, m1):
+            link[m] = True
+        for r in range(r0 + 1, r1):
+            if self._add_cross(self.row_cross, r, a):
+                changed.append(("row", r, a))
+
+    def _link_h(self, b, c0, c1, changed):
+        line, link = self.rows[b], self.hlink[b]
+        m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
+        for m in range(m0, m1):
+            link[m] = True
+        for c in range(c0 + 1, c1):
+            if self._add_cross(self.col_cross, c, b):
+                changed.append(("col", c, b))
+
+    def add_vertex(self, a, b, along, changed):
+        """Add a control point at (a, b); ``along`` ('s' or 't') is the ray direction that needs it, used
+        when no edge passes there. Appends the changed crossings to ``changed``."""
+        if (a, b) in self.verts:
+            return
+        if self.on_hedge(a, b) or self.on_vedge(a, b):
+            self._place(a, b, changed)
+        elif along == "t":  # join along column a between the crossings below and above
+            cr = self.col_cross.get(a, [])
+            m = bisect.bisect_left(cr, b)
+            if m == 0 or m == len(cr):
+                raise TopologyError(f"cannot join a control point at index ({a}, {b}) to the mesh")
+            lo, hi = cr[m - 1], cr[m]
+            for r in (lo, hi):
+                if (a, r) not in self.verts:
+                    self._place(a, r, changed)
+            self._place(a, b, changed)
+            self._link_v(a, lo, hi, changed)
+        else:
+            cr = self.row_cross.get(b, [])
+            m = bisect.bisect_left(cr, a)
+            if m == 0 or m == len(cr):
+                raise TopologyError(f"cannot join a control point at index ({a}, {b}) to the mesh")
+            lo, hi = cr[m - 1], cr[m]
+            for c in (lo, hi):
+                if (c, b) not in self.verts:
+                    self._place(c, b, changed)
+            self._place(a, b, changed)
+            self._link_h(b, lo, hi, changed)
+
+    def _has(self, line, link, x, side):
+        m = bisect.bisect_left(line, x)
+        if side < 0:
+            return m > 0 and link[m - 1]
+        return m < len(link) and link[m]
+
+    def join_facing(self, a, b, changed):
+        """Join vertex (a, b) to a T-junction facing it across one face (second rule of §15.7.1)."""
+        col, vl = self.cols[a], self.vlink[a]
+        row, hl = self.rows[b], self.hlink[b]
+        for side in (1, -1):
+            if not self._has(col, vl, b, side):
+                cr = self.col_cross.get(a, [])
+                m = bisect.bisect_left(cr, b) + (1 if side > 0 else -1)
+                if 0 <= m < len(cr) and (a, cr[m]) in self.verts and not self._has(col, vl, cr[m], -side):
+                    self._link_v(a, min(b, cr[m]), max(b, cr[m]), changed)
+            if not self._has(row, hl, a, side):
+                cr = self.row_cross.get(b, [])
+                m = bisect.bisect_left(cr, a) + (1 if side > 0 else -1)
+                if 0 <= m < len(cr) and (cr[m], b) in self.verts and not self._has(row, hl, cr[m], -side):
+                    self._link_h(b, min(a, cr[m]), max(a, cr[m]), changed)
+
+    def affected(self, change):
+        """Anchors (vertices) whose Rule-1 vectors may change when a crossing is added."""
+        kind, line, x = change
+        cr = self.row_cross.get(line, []) if kind == "row" else self.col_cross.get(line, [])
+        h = self.h[0] if kind == "row" else self.h[1]
+        m = bisect.bisect_left(cr, x)
+        out = []
+        for y in cr[max(0, m - h):m + h + 1]:
+            v = (y, line) if kind == "row" else (line, y)
+            if v in self.verts:
+                out.append(v)
+        return out
+
+
+def _index_of(values, x, what):
+    """Index lines whose knot equals x (several when knot intervals are zero)."""
+    lo, hi = np.searchsorted(values, x, "left"), np.searchsorted(values, x, "right")
+    return list(range(int(lo), int(hi)))
+
+
+def _with_lines(ts, new_s, new_t):
+    """The same T-spline re-indexed with extra (empty) index lines at the knot values given."""
+    from cagd_wb.core.tspline.surface import TSpline
+    ks, kt = np.array(ts.knots_s), np.array(ts.knots_t)
+    ij = ts.anchors.copy()
+    for x in sorted(set(new_s)):
+        pos = int(np.searchsorted(ks, x, "right"))
+        ks = np.insert(ks, pos, x)
+        ij[:, 0] += (ij[:, 0] >= pos)
+    for x in sorted(set(new_t)):
+        pos = int(np.searchsorted(kt, x, "right"))
+        kt = np.insert(kt, pos, x)
+        ij[:, 1] += (ij[:, 1] >= pos)
+    return TSpline(ts.degree, ks, kt, ij, ts.control_points, ts.weights, ts.edges)
+
+
+def insert(ts, points, max_steps=100000):
+    """Refine ``ts`` so that it holds control points at the knot coordinates ``points`` ``[(s, t), ...]``
+    (each on an existing edge), with the surface unchanged. Returns a new TSpline."""
+    from cagd_wb.core.tspline.surface import TSpline
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    (s0, s1), (t0, t1) = ts.domain()
+    for s, t in pts:
+        if not (s0 <= s <= s1 and t0 <= t <= t1):
+            raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside the domain [{s0:g}, {s1:g}] x [{t0:g}, {t1:g}]")
+    pts = pts.copy()
+    for col, knots in ((0, ts.knots_s), (1, ts.knots_t)):  # snap values within rounding of a knot
+        scale = max(1.0, float(np.abs(knots).max()))
+        for r in range(pts.shape[0]):
+            near = int(np.argmin(np.abs(knots - pts[r, col])))
+            if abs(knots[near] - pts[r, col]) <= 1e-12 * scale:
+                pts[r, col] = knots[near]
+    new_s = [s for s in pts[:, 0] if not np.any(ts.knots_s == s)]
+    new_t = [t for t in pts[:, 1] if not np.any(ts.knots_t == t)]
+    if new_s or new_t:
+        ts = _with_lines(ts, new_s, new_t)
+    mesh = ts.mesh
+    work = _Mesh(mesh)
+    changed = []
+    requested = []
+    for s, t in pts:
+        cand = [(a, b) for a in _index_of(ts.knots_s, s, "s") for b in _index_of(ts.knots_t, t, "t")]
+        hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
+        if not hit:
+            raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
+        a, b = hit[0]
+        requested.append((a, b))
+        if (a, b) not in work.verts:
+            work._place(a, b, changed)
+    for v in list(work.new):
+        work.join_facing(*v, changed)
+    sv, tv = ts.index_vectors
+    pieces = {}
+    materialized = set()
+
+    def materialize(v):
+        k = mesh.vid.get(v)
+        if k is not None and k not in materialized:
+            materialized.add(k)
+            key = (tuple(sv[k].tolist()), tuple(tv[k].tolist()))
+            pieces.setdefault(v, {}).setdefault(key, {})[k] = 1.0
+            queue.add(v)
+
+    queue = set()
+
+    def flush():
+        for v in work.new:
+            work.join_facing(*v, changed)
+        while changed:
+            for v in work.affected(changed.pop()):
+                materialize(v)
+                queue.add(v)
+            for v in work.new:
+                queue.add(v)
+                if not changed:
+                    work.join_facing(*v, changed)
+
+    flush()
+    steps = 0
+    while queue:
+        steps += 1
+        if steps > max_steps:
+            raise ConvergenceError(f"T-spline refinement did not settle after {max_steps} steps")
+        v = queue.pop()
+        group = pieces.get(v)
+        if not group:
+            continue
+        if v not in work.verts:
+            work.add_vertex(v[0], v[1], "s", changed)
+            work.join_facing(v[0], v[1], changed)
+            queue.add(v)
+            flush()
+            continue
+        rs, rt = work.s_vector(*v), work.t_vector(*v)
+        for key in list(group):
+            psv, ptv = key
+            if key == (rs, rt):
+                continue
+            act = _resolve(ts, psv, ptv, rs, rt)
+            if act is None:
+                continue
+            kind, data = act
+            if kind == "split":
+                coef = group.pop(key)
+                for (nsv, ntv), c in data:
+                    if c == 0.0:
+                        continue
+                    if ts.knots_s[nsv[0]] == ts.knots_s[nsv[-1]] or ts.knots_t[ntv[0]] == ts.knots_t[ntv[-1]]:
+                        continue  # empty support: the function is zero
+                    anc = (nsv[len(nsv) // 2], ntv[len(ntv) // 2])
+                    g = pieces.setdefault(anc, {}).setdefault((nsv, ntv), {})
+                    for i, x in coef.items():
+                        g[i] = g.get(i, 0.0) + c * x
+                    queue.add(anc)
+                    materialize(anc) if anc != v else None
+            else:  # Violation 2: add the control point Rule 1 must see
+                a, b, along = data
+                work.add_vertex(a, b, along, changed)
+                work.join_facing(a, b, changed)
+                queue.add(v)
+                flush()
+                break
+        flush()
+    # --- geometry phase: (15.21)-(15.23) --------------------------------------------------------
+    hp = ts.homogeneous()
+    n_old = ts.count
+    old_ij = [tuple(x) for x in ts.anchors.tolist()]
+    new_ij = [v for v in work.new if v not in mesh.vid]
+    all_ij = old_ij + new_ij
+    H = np.empty((len(all_ij), 4))
+    H[:n_old] = hp
+    for k, v in enumerate(all_ij):
+        group = pieces.get(v)
+        if k < n_old and k not in materialized and not group:
+            continue
+        if not group:
+            raise TopologyError(f"refinement left the control point at index {v} without a blending function "
+                                f"(Violation 3)")
+        if len(group) != 1:
+            raise TopologyError(f"refinement left {len(group)} different blending functions at index {v}")
+        coef = next(iter(group.values()))
+        H[k] = sum(c * hp[i] for i, c in coef.items())
+    edges = _edges(work, {v: k for k, v in enumerate(all_ij)})
+    w = H[:, 3]
+    if np.any(w <= 0):
+        k = int(np.argwhere(w <= 0)[0][0])
+        raise TopologyError(f"refinement gave the control point at index {all_ij[k]} weight {w[k]:g}")
+    return TSpline(ts.degree, ts.knots_s, ts.knots_t, np.array(all_ij), H[:, :3] / w[:, None], w, edges)
+
+
+def _edges(work, vid):
+    out = []
+    for j, line in work.rows.items():
+        for m, on in enumerate(work.hlink[j]):
+            if on:
+                out.append((vid[(line[m], j)], vid[(line[m + 1], j)]))
+    for i, line in work.cols.items():
+        for m, on in enumerate(work.vlink[i]):
+            if on:
+                out.append((vid[(i, line[m])], vid[(i, line[m + 1])]))
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
+
+
+def _resolve(ts, psv, ptv, rs, rt):
+    """The first action that brings a function ``(psv, ptv)`` centred at an anchor closer to Rule 1
+    ``(rs, rt)``: ``("split", [((sv, tv), c), ...])`` or ``("vertex", (a, b, along))``."""
+    for vec, rule, values, axis in ((psv, rs, ts.knots_s, 0), (ptv, rt, ts.knots_t, 1)):
+        missing = [x for x in rule if vec[0] < x < vec[-1] and x not in vec]
+        if missing:
+            k = missing[0]
+            pos = max(i for i, x in enumerate(vec) if x < k)
+            c, d = split(values[list(vec)], pos, values[k])
+            v1 = vec[:pos + 1] + (k,) + vec[pos + 1:-1]
+            v2 = vec[1:pos + 1] + (k,) + vec[pos + 1:]
+            if axis == 0:
+                return "split", [((v1, ptv), c), ((v2, ptv), d)]
+            return "split", [((psv, v1), c), ((psv, v2), d)]
+    a, b = psv[len(psv) // 2], ptv[len(ptv) // 2]
+    for x in psv:
+        if x not in rs:
+            return "vertex", (x, b, "s")
+    for x in ptv:
+        if x not in rt:
+            return "vertex", (a, x, "t")
+    return None
