@@ -718,7 +718,7 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     """Proven upper bound of ``max |spline(t) - O(t)|`` by the interval mean value form on t-boxes.
 
     Boxes start as four per span of the spline; every box lies in one span and one base piece. A box
-    whose bound exceeds the target (``min(tol, 1.1 x the largest sampled error)``) is bisected until none
+    whose bound exceeds the target (``1.1 x the largest sampled error``, clamped to ``[tol/20, tol]``) is bisected until none
     does or the box budget is spent; the result is the largest bound of the final boxes (infinite when
     a box cannot be bounded, e.g. where the hodograph vanishes).
     """
@@ -734,7 +734,10 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     measured = float(_point_errors(oc, spline, sample).max())
     target = 1.1 * measured + 1e-300
     if tol is not None:
-        target = min(target, tol)
+        # Refining far below the tolerance buys nothing: 5% of tol is tight enough.
+        target = min(max(target, 0.05 * tol), tol)
+    elif measured < 1e-14 * max(1.0, np.abs(spline.points).max()):
+        target = 1e-13 * max(1.0, np.abs(spline.points).max())
     final = []
     total = 0
     while t0.size:
