@@ -433,6 +433,19 @@ class BirationalQuad:
         s = np.linspace(0.0, 1.0, n)
         return self.forward(s, np.full_like(s, t))
 
+    def to_bezier_surface(self, z=0.0):
+        """The same map as a core rational :class:`~cagd_wb.core.bezier_surface.BezierSurface` of degree
+        (1, 1) in the plane ``z`` (u = s, v = t), for OCC. Its weights must share a sign (a common sign
+        change leaves (21.2) unchanged); a concave quad's negative weight or a zero weight cannot go there."""
+        from cagd_wb.core.bezier_surface import BezierSurface
+        w = self._w if self._w[0] > 0 else -self._w
+        if np.any(w <= 0):
+            raise GeometryError(f"a rational Bézier patch needs weights of one sign; these are {self._w.tolist()} "
+                                f"({self._kind} quad)")
+        poles, _ = self.homogeneous_poles()
+        poles[..., 2] = z
+        return BezierSurface(poles, np.array([[w[0], w[2]], [w[1], w[3]]]))
+
     def homogeneous_poles(self):
         """``(2, 2, 3)`` poles ``(x, y, 0)`` indexed ``[i, j]`` for Q_ij and ``(2, 2)`` weights: the 1x1 rational
         Bézier patch of (21.2) with u = s, v = t."""
