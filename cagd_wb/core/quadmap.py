@@ -673,3 +673,61 @@ def mesh_weights(vertices, quads):
                                     f"weights exist for this growth order")
         done[k] = True
     return w
+
+
+# ====================================================================== image warping (texture mapping)
+def sample_texture(texture, u, v):
+    """Bilinear samples of ``texture`` ``(H, W, C)`` at texture coordinates ``u`` (left to right) and ``v``
+    (bottom to top) in [0, 1]; outside [0, 1] or NaN gives zeros (transparent). Returns ``(N, C)`` floats."""
+    tex = np.asarray(texture, dtype=float)
+    if tex.ndim != 3:
+        raise GeometryError(f"texture must have shape (H, W, C), got {tex.shape}")
+    h, w = tex.shape[:2]
+    u, v = np.asarray(u, dtype=float).ravel(), np.asarray(v, dtype=float).ravel()
+    ok = (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)  # False for NaN
+    x = np.where(ok, u, 0.0) * (w - 1)
+    y = (1.0 - np.where(ok, v, 0.0)) * (h - 1)  # row 0 is the top of the image
+    x0, y0 = np.minimum(np.floor(x).astype(int), w - 2 if w > 1 else 0), \
+        np.minimum(np.floor(y).astype(int), h - 2 if h > 1 else 0)
+    x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
+    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+    out = (tex[y0, x0] * (1 - fx) * (1 - fy) + tex[y0, x1] * fx * (1 - fy)
+           + tex[y1, x0] * (1 - fx) * fy + tex[y1, x1] * fx * fy)
+    out[~ok] = 0.0
+    return out
+
+
+def pixel_centres(bbox, shape):
+    """World coordinates ``(H*W, 2)`` of the pixel centres of a raster ``shape = (H, W)`` covering
+    ``bbox = (xmin, ymin, xmax, ymax)``, row 0 at the top."""
+    (x0, y0, x1, y1), (h, w) = bbox, shape
+    xs = x0 + (np.arange(w) + 0.5) * (x1 - x0) / w
+    ys = y1 - (np.arange(h) + 0.5) * (y1 - y0) / h
+    gx, gy = np.meshgrid(xs, ys)
+    return np.stack([gx.ravel(), gy.ravel()], axis=1)
+
+
+def warp_image(quad, texture, bbox, shape):
+    """Inverse-mapping image warp: every output pixel centre P goes to ``(s, t) = quad.inverse(P)`` by the
+    rational linear inverse (21.8)-(21.11) and samples ``texture`` at ``(u, v) = (s, t)``; pixels outside the
+    square's image (or on the singular line) stay transparent. Returns ``(H, W, C)`` floats."""
+    tex = np.asarray(texture, dtype=float)
+    st = quad.inverse(pixel_centres(bbox, shape))
+    return sample_texture(tex, st[:, 0], st[:, 1]).reshape(shape[0], shape[1], tex.shape[2])
+
+
+def warp_image_mesh(mesh, texture, bbox, shape, quad_uv):
+    """The same warp for a :class:`QuadMesh`: point location plus the rational inverse per pixel; quad ``k``
+    shows the texture rectangle ``quad_uv[k] = ((u0, v0), (u1, v1))``, ``u = u0 + s (u1 - u0)``."""
+    tex = np.asarray(texture, dtype=float)
+    uv = np.asarray(quad_uv, dtype=float)
+    if uv.shape != (len(mesh.maps), 2, 2):
+        raise GeometryError(f"quad_uv must have shape ({len(mesh.maps)}, 2, 2), got {uv.shape}")
+    k, st = mesh.inverse(pixel_centres(bbox, shape))
+    inside = k >= 0
+    u = np.full(k.shape, np.nan)
+    v = np.full(k.shape, np.nan)
+    kk = k[inside]
+    u[inside] = uv[kk, 0, 0] + st[inside, 0] * (uv[kk, 1, 0] - uv[kk, 0, 0])
+    v[inside] = uv[kk, 0, 1] + st[inside, 1] * (uv[kk, 1, 1] - uv[kk, 0, 1])
+    return sample_texture(tex, u, v).reshape(shape[0], shape[1], tex.shape[2])

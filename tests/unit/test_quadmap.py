@@ -459,3 +459,28 @@ def test_mesh_bad_input():
         mesh_weights(np.array([(0, 0), (1, 0), (2, 0), (3, 0.0)]), np.array([[0, 1, 2, 3]]))
     with pytest.raises(TopologyError, match="closes a cycle"):
         mesh_weights(v, np.vstack([f, [[0, 6, 2, 8]]]))  # the outer quad: all four weights already fixed
+
+
+# ---------------------------------------------------------------- image warping
+def test_warp_image_is_inverse_texture_mapping():
+    quad = BirationalQuad(SEED_QUAD)
+    tex = np.zeros((8, 8, 4))
+    tex[..., 0] = np.arange(8)[None, :]  # red = column, so red encodes u
+    tex[..., 3] = 255
+    img = qm.warp_image(quad, tex, (0, 0, 12, 6), (60, 120))
+    centres = qm.pixel_centres((0, 0, 12, 6), (60, 120))
+    st_ = quad.inverse(centres)
+    inside = np.all((st_ >= 0) & (st_ <= 1), axis=1)
+    alpha = img[..., 3].ravel()
+    assert np.allclose(alpha[inside], 255, rtol=0, atol=1e-9) and np.all(alpha[~inside] == 0)
+    assert np.allclose(img[..., 0].ravel()[inside], st_[inside, 0] * 7, atol=1e-9)  # bilinear of a linear ramp
+
+
+def test_warp_mesh_uses_point_location():
+    v, f = grid_mesh(np.random.default_rng(2), 2, 2, jitter=0.1)
+    mesh = QuadMesh(v, f)
+    uv = np.array([[[i / 2, j / 2], [(i + 1) / 2, (j + 1) / 2]] for i in range(2) for j in range(2)])
+    tex = np.ones((4, 4, 4)) * 255
+    img = qm.warp_image_mesh(mesh, tex, (-0.5, -0.5, 2.5, 2.5), (30, 30), uv)
+    k, _ = mesh.inverse(qm.pixel_centres((-0.5, -0.5, 2.5, 2.5), (30, 30)))
+    assert np.array_equal(img[..., 3].ravel() > 0, k >= 0)
