@@ -7,7 +7,7 @@ and the document is as it was. With the wrong selection it says what to select a
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import CagdError, SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr, echo
+from cagd_wb.gui.commands import BaseCommand, doc_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD curves")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Curves")]
@@ -66,9 +66,9 @@ def create_and_edit(doc, title, code):
     before = {o.Name for o in doc.Objects}
     doc.openTransaction(title)
     try:
-        echo("import cagd_wb.features.curves")
-        echo(code)
-        echo(f"{doc_expr(doc)}.recompute()")
+        commands.echo("import cagd_wb.features.curves")
+        commands.echo(code)
+        commands.echo(f"{doc_expr(doc)}.recompute()")
         created = commands.new_objects(doc, before)
         if not created:
             raise CagdError(f"{title}: nothing was created")

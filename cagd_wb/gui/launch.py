@@ -185,6 +185,40 @@ def run_freecad_gui(script, env=None, timeout=300, keep_home=False):
             shutil.rmtree(home, ignore_errors=True)
 
 
+TRACEBACK = "Traceback (most recent call last):"
+
+
+def tracebacks(output):
+    """Every traceback in ``output``: a list of text blocks, each ending with its exception line."""
+    blocks, current = [], None
+    for line in output.splitlines():
+        if line.strip().endswith(TRACEBACK):
+            if current:
+                blocks.append("\n".join(current))
+            current = [line]
+        elif current is not None:
+            current.append(line)
+            if line and not line[0].isspace() and not line.startswith(("During handling", "The above")):
+                blocks.append("\n".join(current))
+                current = None
+    if current:
+        blocks.append("\n".join(current))
+    return blocks
+
+
+def unexpected_tracebacks(output, expected_errors=()):
+    """Tracebacks in ``output`` except those of a ``cagd_wb.errors`` exception whose message is one of
+    ``expected_errors`` (a GUI script lists the errors it provokes on purpose: FreeCAD prints the traceback of
+    every failed recompute, and a bad-input test fails a recompute by design)."""
+    out = []
+    for block in tracebacks(output):
+        last = block.splitlines()[-1]
+        if "cagd_wb.errors." in last and any(msg and msg in last for msg in expected_errors):
+            continue
+        out.append(block)
+    return out
+
+
 def _q(text):
     return "'" + text.replace("'", "'\\''") + "'"
 

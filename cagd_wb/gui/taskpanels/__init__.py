@@ -98,8 +98,9 @@ class TransactionPanel:
     def reject(self):
         if self.closed:
             return True
-        self.close()  # leave edit mode first: the aborted transaction may delete the edited object
+        # Abort before leaving edit mode: FreeCAD commits the open transaction when edit mode ends.
         self.doc.abortTransaction()
+        self.close()
         return True
 
     def close(self):

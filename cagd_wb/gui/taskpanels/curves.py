@@ -31,6 +31,7 @@ class ControlPointsPanel(TransactionPanel):
         self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
         self.table.setHorizontalHeaderLabels([_tr(c) for c in COLUMNS])
         self.table.setMinimumHeight(180)
+        self.table.horizontalHeader().setSectionResizeMode(QtWidgets.QHeaderView.Stretch)
         layout.addWidget(self.table)
         buttons = QtWidgets.QHBoxLayout()
         self.add_button = QtWidgets.QPushButton(_tr("Add point"))
