@@ -1,0 +1,1011 @@
+"""Planar curve intersection (seed ch. 7, §9.5, ch. 17): Bézier clipping and its three rivals.
+
+``intersect(c1, c2, method="clip")`` returns the parameter pairs ``(s, t)`` with ``c1(s) = c2(t)``, sorted by s,
+for polynomial and rational Bézier curves and B-spline curves (through Bézier extraction, §6.3; parameters are
+mapped back to the B-spline's). Methods (the four of §7.4 and Table 7.1):
+
+- ``"clip"``: Bézier clipping with fat lines (§7.7): each curve is clipped to the part whose explicit distance
+  curve (7.10) has its convex hull inside the other curve's fat line (7.6), parallel and perpendicular to its
+  chord (§7.7.4); rational curves are clipped against each bounding line separately (§7.7.6); a clip that
+  removes less than 20 % splits the longer curve (§7.7.5). Vectorized over every live pair of sub-curves,
+  which is also the batch form :func:`intersect_batch`.
+- ``"subdivision"``: Bézier subdivision (§7.5): bounding boxes of control polygons, halving both curves,
+  line segments once flat.
+- ``"interval"``: interval subdivision (§7.6): split at horizontal and vertical tangents, then boxes spanned
+  by the ends of monotone pieces, halved by evaluation only.
+- ``"implicit"``: implicitization in Bézier form (§17.6) of the first curve (degree <= 5, §7.4), the second
+  substituted (§7.3, §17.8) into a degree mn Bernstein polynomial whose roots (ch. 9) are the t values;
+  s comes from the inversion null vector (17.10), (17.12).
+
+Every candidate is polished by Newton's method on the curves themselves. A tangency (the curves' tangents
+parallel at the point, an intersection of multiplicity >= 2, §7.1) is reported once, refined on the system
+``c1(s) = c2(t), c1'(s) x c2'(t) = 0``. Coincident pieces are found first (:func:`overlaps`): two algebraic curves
+that share more than mn points share a component (Bezout, §7.1), so they are reported as parameter ranges and the
+rest of the curves is intersected normally. Curve-line intersection is §9.5 (:func:`intersect_line`),
+self-intersections :func:`self_intersections`. Every loop has a bound on work and raises ConvergenceError.
+"""
+import math
+
+import numpy as np
+
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
+from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
+
+__all__ = ["intersect", "intersections", "overlaps", "bernstein_roots", "intersect_line", "self_intersections",
+           "intersect_batch", "Intersections", "METHODS", "MAX_TASKS"]
+
+METHODS = ("clip", "subdivision", "interval", "implicit")
+#: Work bound: live sub-curve pairs per curve pair before a ConvergenceError (or, in batch, the careful path).
+MAX_TASKS = 4000
+#: Rounds of clipping (or levels of subdivision) before a ConvergenceError.
+MAX_ROUNDS = 400
+#: Parameter width at which clipping hands a box to Newton's method.
+PTOL = 1e-8
+#: Relative angle below which an intersection counts as a tangency.
+TANGENT_TOL = 1e-6
+
+
+# --- curves in, curves out ----------------------------------------------------------------------
+class _Piece:
+    """One Bézier piece of an input curve: normalized homogeneous control points and its parameter map."""
+    __slots__ = ("h", "a", "b", "index")
+
+    def __init__(self, h, a, b, index):
+        self.h, self.a, self.b, self.index = h, a, b, index
+
+
+def _as_curve(c, name):
+    """Bézier pieces ``[(homogeneous points (n+1, 3), t0, t1)]`` of a planar curve, validated."""
+    from cagd_wb.core.bspline import BSplineCurve  # local: bspline imports bezier
+    if isinstance(c, BSplineCurve):
+        pieces = c.to_bezier()
+    elif isinstance(c, BezierCurve):
+        pieces = [c]
+    else:
+        try:
+            arr = np.asarray(c, dtype=float)
+        except (TypeError, ValueError):
+            raise GeometryError(f"{name} must be a BezierCurve, a BSplineCurve or an (n+1, 2) array of control "
+                                f"points, got {type(c).__name__}") from None
+        if arr.ndim != 2 or arr.shape[0] < 2:
+            raise DegreeError(f"{name} needs at least 2 control points (degree >= 1), got shape {arr.shape}")
+        pieces = [BezierCurve(arr)]
+    out = []
+    for p in pieces:
+        pts = p.points
+        if pts.shape[1] == 3:
+            if np.ptp(pts[:, 2]) > 1e-12 * max(1.0, np.abs(pts).max()):
+                raise GeometryError(f"{name} is not planar in z = const; intersection here is planar (ch. 7)")
+            pts = pts[:, :2]
+        elif pts.shape[1] != 2:
+            raise GeometryError(f"{name} must be planar (2D points), got dimension {pts.shape[1]}")
+        w = np.ones(pts.shape[0]) if p.weights is None else p.weights
+        out.append((np.hstack([pts * w[:, None], w[:, None]]), p.interval[0], p.interval[1], p.weights is not None))
+    allpts = np.vstack([h[:, :2] / h[:, 2:] for h, *_ in out])
+    if np.ptp(allpts, axis=0).max() <= 1e-14 * max(1.0, np.abs(allpts).max()):
+        raise GeometryError(f"{name} is degenerate: all control points coincide")
+    return out
+
+
+def _normalizer(*curves):
+    """A similarity ``x -> (x - c) / r`` taking all control points into the unit box (parameters unchanged)."""
+    pts = np.vstack([h[:, :2] / h[:, 2:] for cur in curves for h, *_ in cur])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    r = max(0.5 * float(np.max(hi - lo)), 1e-300)
+    return centre, r
+
+
+def _apply(h, centre, r):
+    out = h.copy()
+    out[:, :2] = (h[:, :2] - centre * h[:, 2:]) / r
+    return out
+
+
+# --- vectorized Bézier tools on stacks (K, n+1, 3) -------------------------------------------------
+def _left(P, u):
+    """Left parts on [0, u] of every curve of the stack (de Casteljau, 2.4)."""
+    n = P.shape[1] - 1
+    out = np.empty_like(P)
+    pts = P
+    out[:, 0] = P[:, 0]
+    uu = u[:, None, None]
+    for j in range(1, n + 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+        out[:, j] = pts[:, 0]
+    return out
+
+
+def _right(P, u):
+    n = P.shape[1] - 1
+    out = np.empty_like(P)
+    pts = P
+    out[:, n] = P[:, n]
+    uu = u[:, None, None]
+    for j in range(1, n + 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+        out[:, n - j] = pts[:, -1]
+    return out
+
+
+def _segment(P, a, b):
+    """The pieces over [a, b] of every curve of the stack, reparametrized to [0, 1]."""
+    Q = _left(P, b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(b > 0, a / b, 0.0)
+    return _right(Q, r)
+
+
+def _halves(P):
+    n = P.shape[1] - 1
+    left = np.empty_like(P)
+    right = np.empty_like(P)
+    pts = P
+    left[:, 0], right[:, n] = P[:, 0], P[:, n]
+    for j in range(1, n + 1):
+        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
+        left[:, j] = pts[:, 0]
+        right[:, n - j] = pts[:, -1]
+    return left, right
+
+
+def _eval_d1(P, u):
+    """Cartesian points and first derivatives of every rational curve of the stack at its own u."""
+    pts = P
+    uu = u[:, None, None]
+    n = P.shape[1] - 1
+    for _ in range(n - 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    h = pts[:, 0] + u[:, None] * (pts[:, 1] - pts[:, 0])
+    dh = n * (pts[:, 1] - pts[:, 0])
+    w = h[:, 2:3]
+    x = h[:, :2] / w
+    dx = (dh[:, :2] - x * dh[:, 2:3]) / w
+    return x, dx
+
+
+def _eval_d2(P, u):
+    """Points, first and second derivatives (for the tangency system)."""
+    n = P.shape[1] - 1
+    uu = u[:, None, None]
+    pts = P
+    for _ in range(max(n - 2, 0)):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    if n == 1:
+        h = pts[:, 0] + u[:, None] * (pts[:, 1] - pts[:, 0])
+        d1 = pts[:, 1] - pts[:, 0]
+        d2 = np.zeros_like(d1)
+    else:
+        a = pts[:, 0] + u[:, None] * (pts[:, 1] - pts[:, 0])
+        b = pts[:, 1] + u[:, None] * (pts[:, 2] - pts[:, 1])
+        h = a + u[:, None] * (b - a)
+        d1 = n * (b - a)
+        d2 = n * (n - 1) * (pts[:, 2] - 2 * pts[:, 1] + pts[:, 0])
+    w, w1, w2 = h[:, 2:3], d1[:, 2:3], d2[:, 2:3]
+    x = h[:, :2] / w
+    x1 = (d1[:, :2] - x * w1) / w
+    x2 = (d2[:, :2] - 2 * x1 * w1 - x * w2) / w
+    return x, x1, x2
+
+
+def _cross(a, b):
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+# --- Bézier clipping (§7.7), vectorized over live pairs --------------------------------------------
+def _clip_range(A, B, delta):
+    """The range of u on each curve of stack A that can meet the fat lines (§7.7.1, §7.7.4) of stack B.
+
+    Distances of A's homogeneous control points to a line are ``w_i (a x_i + b y_i + c)`` (§7.7.6); the part of
+    A outside the band ``dmin <= d <= dmax`` is cut off line by line with :func:`hull_clip`.
+    """
+    K = A.shape[0]
+    bc = B[:, :, :2] / B[:, :, 2:3]
+    b0 = bc[:, 0]
+    d = bc[:, -1] - b0
+    ln = np.hypot(d[:, 0], d[:, 1])
+    ext = np.abs(bc - b0[:, None]).max(axis=(1, 2))
+    weak = ln <= 1e-3 * ext
+    if weak.any():  # closed or nearly closed piece: the chord's direction means little, use the farthest point
+        far = np.argmax(np.sum((bc - b0[:, None]) ** 2, axis=2), axis=1)
+        dd = bc[np.arange(K), far] - b0
+        d = np.where(weak[:, None], dd, d)
+        ln = np.hypot(d[:, 0], d[:, 1])
+    ok = ln > 0
+    d = np.where(ok[:, None], d / np.where(ok, ln, 1.0)[:, None], np.array([1.0, 0.0]))
+    normals = (np.stack([-d[:, 1], d[:, 0]], axis=1), d)
+    rows = []
+    W = A[:, :, 2]
+    for nv in normals:
+        db = np.einsum("kid,kd->ki", bc - b0[:, None], nv)
+        dmin = db.min(axis=1) - delta
+        dmax = db.max(axis=1) + delta
+        e = np.einsum("kid,kd->ki", A[:, :, :2] - b0[:, None] * A[:, :, 2:3], nv)
+        rows.append(e - dmax[:, None] * W)  # <= 0 inside
+        rows.append(dmin[:, None] * W - e)  # <= 0 inside
+    lo, hi = hull_clip(np.concatenate(rows, axis=0))
+    lo = lo.reshape(4, K).max(axis=0)
+    hi = hi.reshape(4, K).min(axis=0)
+    return np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0), lo <= hi
+
+
+def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True):
+    """Bézier clipping of the pairs ``(P[k], Q[k])`` (stacks of normalized homogeneous control points).
+
+    Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
+    of the pairs that exceeded the work bound (only when ``raise_on_work`` is False).
+    """
+    K = P.shape[0]
+    delta = 64 * EPS * max(1.0, float(np.abs(P[:, :, :2] / P[:, :, 2:]).max()),
+                           float(np.abs(Q[:, :, :2] / Q[:, :, 2:]).max()))
+    pid = np.arange(K)
+    cp, cq = P.copy(), Q.copy()
+    s0, s1 = np.zeros(K), np.ones(K)
+    t0, t1 = np.zeros(K), np.ones(K)
+    out_p, out_s, out_t = [], [], []
+    hard = np.zeros(K, dtype=bool)
+    for _ in range(max_rounds):
+        if pid.size == 0:
+            break
+        a, b, ok = _clip_range(cp, cq, delta)
+        if not ok.all():
+            pid, cp, cq, s0, s1, t0, t1, a, b = (x[ok] for x in (pid, cp, cq, s0, s1, t0, t1, a, b))
+        kp = b - a
+        cp = _segment(cp, a, b)
+        s0, s1 = s0 + (s1 - s0) * a, s0 + (s1 - s0) * b
+        c, d, ok = _clip_range(cq, cp, delta)
+        if not ok.all():
+            pid, cp, cq, s0, s1, t0, t1, c, d, kp = (x[ok] for x in (pid, cp, cq, s0, s1, t0, t1, c, d, kp))
+        kq = d - c
+        cq = _segment(cq, c, d)
+        t0, t1 = t0 + (t1 - t0) * c, t0 + (t1 - t0) * d
+        done = (s1 - s0 <= ptol) & (t1 - t0 <= ptol)
+        if done.any():
+            out_p.append(pid[done])
+            out_s.append(0.5 * (s0[done] + s1[done]))
+            out_t.append(0.5 * (t0[done] + t1[done]))
+            keep = ~done
+            pid, cp, cq, s0, s1, t0, t1, kp, kq = (x[keep] for x in (pid, cp, cq, s0, s1, t0, t1, kp, kq))
+        # §7.7.5: a clip that keeps more than 80 % of both curves means several intersections: split.
+        split = (kp > 0.8) & (kq > 0.8)
+        if split.any():
+            sp = split & ((s1 - s0) >= (t1 - t0))
+            sq = split & ~sp
+            parts = [~split]
+            new = []
+            if sp.any():
+                l, r = _halves(cp[sp])
+                m = 0.5 * (s0[sp] + s1[sp])
+                new.append((pid[sp], l, cq[sp], s0[sp], m, t0[sp], t1[sp]))
+                new.append((pid[sp], r, cq[sp], m, s1[sp], t0[sp], t1[sp]))
+            if sq.any():
+                l, r = _halves(cq[sq])
+                m = 0.5 * (t0[sq] + t1[sq])
+                new.append((pid[sq], cp[sq], l, s0[sq], s1[sq], t0[sq], m))
+                new.append((pid[sq], cp[sq], r, s0[sq], s1[sq], m, t1[sq]))
+            keep = parts[0]
+            cols = [(pid[keep], cp[keep], cq[keep], s0[keep], s1[keep], t0[keep], t1[keep])] + new
+            pid, cp, cq, s0, s1, t0, t1 = (np.concatenate([col[i] for col in cols]) for i in range(7))
+            counts = np.bincount(pid, minlength=K)
+            over = counts > max_tasks
+            if over.any():
+                if raise_on_work:
+                    raise ConvergenceError(f"Bézier clipping exceeded its work bound of {max_tasks} live sub-curve "
+                                           "pairs (coincident pieces or a cluster of intersections?)")
+                hard |= over
+                keep = ~over[pid]
+                pid, cp, cq, s0, s1, t0, t1 = (x[keep] for x in (pid, cp, cq, s0, s1, t0, t1))
+    else:
+        if pid.size:
+            if raise_on_work:
+                raise ConvergenceError(f"Bézier clipping did not converge in {max_rounds} rounds")
+            hard[pid] = True
+    cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
+    return cat(out_p, int), cat(out_s), cat(out_t), hard
+
+
+# --- Newton polishing and tangencies ---------------------------------------------------------------
+def _newton(P, Q, s, t, steps=8):
+    """Newton's method on ``P(s) - Q(t) = 0`` for each candidate (stacks aligned with s, t)."""
+    s, t = s.copy(), t.copy()
+    for _ in range(steps):
+        x, dx = _eval_d1(P, s)
+        y, dy = _eval_d1(Q, t)
+        f = x - y
+        det = dx[:, 0] * (-dy[:, 1]) - (-dy[:, 0]) * dx[:, 1]
+        ok = np.abs(det) > 1e-300
+        sd = np.where(ok, det, 1.0)
+        ds = (f[:, 0] * (-dy[:, 1]) - (-dy[:, 0]) * f[:, 1]) / sd
+        dt = (dx[:, 0] * f[:, 1] - f[:, 0] * dx[:, 1]) / sd
+        ns = np.where(ok, s - ds, s)
+        nt = np.where(ok, t - dt, t)
+        # Newton steps that leave the curves (by more than a hair) are refused: the box centre is kept.
+        inside = (ns >= -1e-9) & (ns <= 1 + 1e-9) & (nt >= -1e-9) & (nt <= 1 + 1e-9) & np.isfinite(ns) & np.isfinite(nt)
+        s = np.where(inside, np.clip(ns, 0, 1), s)
+        t = np.where(inside, np.clip(nt, 0, 1), t)
+    x, dx = _eval_d1(P, s)
+    y, dy = _eval_d1(Q, t)
+    res = np.hypot(*(x - y).T)
+    sin = np.abs(_cross(dx, dy)) / np.maximum(np.hypot(*dx.T) * np.hypot(*dy.T), 1e-300)
+    return s, t, res, sin
+
+
+def _tangent_point(P, Q, s, t, steps=30):
+    """Gauss-Newton on ``P(s) - Q(t) = 0, P'(s) x Q'(t) = 0`` (a tangency, §7.3.1), one candidate (1-stacks)."""
+    s, t = np.array([s], float), np.array([t], float)
+    for _ in range(steps):
+        x, x1, x2 = _eval_d2(P, s)
+        y, y1, y2 = _eval_d2(Q, t)
+        f = np.array([x[0, 0] - y[0, 0], x[0, 1] - y[0, 1], _cross(x1, y1)[0]])
+        J = np.array([[x1[0, 0], -y1[0, 0]], [x1[0, 1], -y1[0, 1]],
+                      [_cross(x2, y1)[0], _cross(x1, y2)[0]]])
+        step, *_ = np.linalg.lstsq(J, -f, rcond=None)
+        ns, nt = s + step[0], t + step[1]
+        if not (np.isfinite(ns).all() and np.isfinite(nt).all()):
+            break
+        s, t = np.clip(ns, 0, 1), np.clip(nt, 0, 1)
+        if np.abs(step).max() <= 1e-16:
+            break
+    x, _ = _eval_d1(P, s)
+    y, _ = _eval_d1(Q, t)
+    return float(s[0]), float(t[0]), float(np.hypot(*(x - y)[0]))
+
+
+def _finish(P, Q, s, t, res_tol, merge_tol=1e-9):
+    """Polish candidates of one piece pair, drop the false ones, merge duplicates and tangency clusters.
+
+    Returns ``(s, t, tangent)`` arrays, sorted by s.
+    """
+    if s.size == 0:
+        return np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
+    Pk = np.broadcast_to(P, (s.size,) + P.shape)
+    Qk = np.broadcast_to(Q, (s.size,) + Q.shape)
+    s, t, res, sin = _newton(Pk, Qk, s, t)
+    good = res <= res_tol
+    s, t, sin = s[good], t[good], sin[good]
+    if s.size == 0:
+        return s, t, np.zeros(0, dtype=bool)
+    tan = sin <= TANGENT_TOL
+    order = np.lexsort((t, s))
+    s, t, tan = s[order], t[order], tan[order]
+    out_s, out_t, out_tan = [], [], []
+    i = 0
+    while i < s.size:
+        j = i + 1
+        # Tangent candidates cluster within the width where the curves stay closer than rounding.
+        tol = 1e-5 if tan[i] else merge_tol
+        while j < s.size and abs(s[j] - s[j - 1]) <= tol and abs(t[j] - t[i]) <= max(tol, 1e-5 if tan[j] else 0):
+            j += 1
+        if tan[i:j].any():
+            k = i + int(np.argmin(np.abs(s[i:j] - np.median(s[i:j]))))
+            ss, tt, r = _tangent_point(P[None], Q[None], s[k], t[k])
+            if r <= res_tol:
+                out_s.append(ss), out_t.append(tt), out_tan.append(True)
+            else:
+                out_s.append(s[k]), out_t.append(t[k]), out_tan.append(True)
+        else:
+            out_s.append(s[i]), out_t.append(t[i]), out_tan.append(False)
+        i = j
+    return np.array(out_s), np.array(out_t), np.array(out_tan, dtype=bool)
+
+
+# --- subdivision (§7.5) and interval subdivision (§7.6) ----------------------------------------------
+def _seg_hits(p0, p1, q0, q1):
+    """Intersection parameters of segments p0p1 and q0q1 (stacks); NaN where they do not cross."""
+    d1, d2, r = p1 - p0, q1 - q0, q0 - p0
+    den = _cross(d1, d2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = _cross(r, d2) / den
+        v = _cross(r, d1) / den
+    # Nearly parallel (tangent) flat pieces: take the closest approach of their midpoints.
+    par = np.abs(den) <= 1e-12 * np.hypot(*d1.T) * np.hypot(*d2.T)
+    u = np.where(par, 0.5, u)
+    v = np.where(par, 0.5, v)
+    ok = (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
+    return np.where(ok, np.clip(u, 0, 1), np.nan), np.where(ok, np.clip(v, 0, 1), np.nan)
+
+
+def _subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60):
+    """§7.5: boxes of the control polygons; halve both curves; flat pieces meet as line segments."""
+    cp, cq = P[None].copy(), Q[None].copy()
+    s0, s1 = np.zeros(1), np.ones(1)
+    t0, t1 = np.zeros(1), np.ones(1)
+    out_s, out_t = [], []
+    margin = 64 * EPS
+    for _ in range(max_levels):
+        if s0.size == 0:
+            break
+        xp = cp[:, :, :2] / cp[:, :, 2:]
+        xq = cq[:, :, :2] / cq[:, :, 2:]
+        lo_p, hi_p = xp.min(axis=1), xp.max(axis=1)
+        lo_q, hi_q = xq.min(axis=1), xq.max(axis=1)
+        meet = np.all((lo_p <= hi_q + margin) & (lo_q <= hi_p + margin), axis=1)
+        cp, cq, xp, xq, s0, s1, t0, t1 = (x[meet] for x in (cp, cq, xp, xq, s0, s1, t0, t1))
+        fp = _flatness(xp) <= flat
+        fq = _flatness(xq) <= flat
+        both = fp & fq
+        if both.any():
+            u, v = _seg_hits(xp[both, 0], xp[both, -1], xq[both, 0], xq[both, -1])
+            hit = np.isfinite(u)
+            out_s.append((s0[both] + (s1[both] - s0[both]) * u)[hit])
+            out_t.append((t0[both] + (t1[both] - t0[both]) * v)[hit])
+        rest = ~both
+        cp, cq, s0, s1, t0, t1 = (x[rest] for x in (cp, cq, s0, s1, t0, t1))
+        if s0.size == 0:
+            break
+        if s0.size * 4 > max_tasks:
+            raise ConvergenceError(f"Bézier subdivision exceeded its work bound of {max_tasks} sub-curve pairs")
+        pl, pr = _halves(cp)
+        ql, qr = _halves(cq)
+        sm, tm = 0.5 * (s0 + s1), 0.5 * (t0 + t1)
+        cp = np.concatenate([pl, pl, pr, pr])
+        cq = np.concatenate([ql, qr, ql, qr])
+        s0, s1 = np.concatenate([s0, s0, sm, sm]), np.concatenate([sm, sm, s1, s1])
+        t0, t1 = np.concatenate([t0, tm, t0, tm]), np.concatenate([tm, t1, tm, t1])
+    else:
+        raise ConvergenceError(f"Bézier subdivision did not finish in {max_levels} levels")
+    cat = (lambda xs: np.concatenate(xs) if xs else np.zeros(0))
+    return cat(out_s), cat(out_t)
+
+
+def _flatness(x):
+    """Largest distance of the control points from the chord (the flatness test of §7.5), per curve."""
+    d = x[:, -1] - x[:, 0]
+    ln = np.hypot(d[:, 0], d[:, 1])
+    rel = x - x[:, :1]
+    dist_chord = np.abs(_cross(rel, d[:, None, :])) / np.maximum(ln, 1e-300)[:, None]
+    dist_pt = np.hypot(rel[..., 0], rel[..., 1])
+    return np.where(ln[:, None] > 0, dist_chord, dist_pt).max(axis=1)
+
+
+def _monotone_breaks(h):
+    """Parameters in (0, 1) where x' or y' vanishes (§7.6): roots of ``X'W - XW'`` and ``Y'W - YW'``."""
+    w = h[:, 2]
+    out = []
+    for c in range(2):
+        x = h[:, c]
+        if np.allclose(w, w[0]):
+            num = bn.hodograph(x)
+        else:
+            num = bn.multiply(bn.hodograph(x), w) - bn.multiply(x, bn.hodograph(w))
+        if np.any(np.abs(num) > 1e-14 * max(1.0, np.abs(num).max())) and num.size > 1:
+            r = bernstein_roots(num)
+            out.append(r[(r > 1e-12) & (r < 1 - 1e-12)])
+    return np.unique(np.concatenate(out)) if out else np.zeros(0)
+
+
+def _interval(P, Q, small=1e-7, max_tasks=MAX_TASKS, max_levels=80):
+    """§7.6: monotone pieces; the ends of a monotone piece span its bounding box; halve by evaluation."""
+    def pieces(h):
+        br = np.concatenate([[0.0], _monotone_breaks(h), [1.0]])
+        return br[:-1], br[1:]
+
+    def ev(h, u):
+        return bn.project(bn.horner(h, u))
+
+    a0, a1 = pieces(P)
+    b0, b1 = pieces(Q)
+    s0 = np.repeat(a0, b0.size)
+    s1 = np.repeat(a1, b0.size)
+    t0 = np.tile(b0, a0.size)
+    t1 = np.tile(b1, a0.size)
+    ps0, ps1, qt0, qt1 = ev(P, s0), ev(P, s1), ev(Q, t0), ev(Q, t1)
+    out_s, out_t = [], []
+    margin = 64 * EPS
+    for _ in range(max_levels):
+        if s0.size == 0:
+            break
+        lo_p, hi_p = np.minimum(ps0, ps1), np.maximum(ps0, ps1)
+        lo_q, hi_q = np.minimum(qt0, qt1), np.maximum(qt0, qt1)
+        meet = np.all((lo_p <= hi_q + margin) & (lo_q <= hi_p + margin), axis=1)
+        s0, s1, t0, t1, ps0, ps1, qt0, qt1 = (x[meet] for x in (s0, s1, t0, t1, ps0, ps1, qt0, qt1))
+        sp = np.hypot(*(ps1 - ps0).T) <= small
+        sq = np.hypot(*(qt1 - qt0).T) <= small
+        both = sp & sq
+        if both.any():
+            u, v = _seg_hits(ps0[both], ps1[both], qt0[both], qt1[both])
+            hit = np.isfinite(u)
+            out_s.append((s0[both] + (s1[both] - s0[both]) * u)[hit])
+            out_t.append((t0[both] + (t1[both] - t0[both]) * v)[hit])
+        rest = ~both
+        s0, s1, t0, t1, ps0, ps1, qt0, qt1 = (x[rest] for x in (s0, s1, t0, t1, ps0, ps1, qt0, qt1))
+        if s0.size == 0:
+            break
+        if s0.size * 4 > max_tasks:
+            raise ConvergenceError(f"interval subdivision exceeded its work bound of {max_tasks} box pairs")
+        sm, tm = 0.5 * (s0 + s1), 0.5 * (t0 + t1)
+        pm, qm = ev(P, sm), ev(Q, tm)
+        s0, s1 = np.concatenate([s0, s0, sm, sm]), np.concatenate([sm, sm, s1, s1])
+        t0, t1 = np.concatenate([t0, tm, t0, tm]), np.concatenate([tm, t1, tm, t1])
+        ps0, ps1 = np.concatenate([ps0, ps0, pm, pm]), np.concatenate([pm, pm, ps1, ps1])
+        qt0, qt1 = np.concatenate([qt0, qm, qt0, qm]), np.concatenate([qm, qt1, qm, qt1])
+    else:
+        raise ConvergenceError(f"interval subdivision did not finish in {max_levels} levels")
+    cat = (lambda xs: np.concatenate(xs) if xs else np.zeros(0))
+    return cat(out_s), cat(out_t)
+
+
+# --- implicitization (§17.6) -------------------------------------------------------------------------
+def implicit_matrix_forms(h):
+    """The Bézout matrix of §17.6 as linear forms: array ``(n, n, 3)``; ``M(X, Y, W) = forms @ (X, Y, W)``.
+
+    ``l_km(X) = C(n,k) C(n,m) det[X; P_k; P_m]`` in homogeneous coordinates, ``L_ij = sum_{m <= min(i,j),
+    k+m = i+j+1} l_km``; row r, column c hold ``L_(n-1-r, n-1-c)`` so that ``M (s^(n-1), s^(n-2)(1-s), ...,
+    (1-s)^(n-1)) = 0`` on the curve (17.10), (17.12), and ``det M = 0`` is the implicit equation.
+    """
+    n = h.shape[0] - 1
+    lkm = {}
+    for k in range(n + 1):
+        for m in range(k):
+            lkm[k, m] = math.comb(n, k) * math.comb(n, m) * np.cross(h[k], h[m])
+    forms = np.zeros((n, n, 3))
+    for i in range(n):
+        for j in range(n):
+            acc = np.zeros(3)
+            for m in range(min(i, j) + 1):
+                k = i + j + 1 - m
+                if k <= n and k > m:
+                    acc += lkm[k, m]
+            forms[n - 1 - i, n - 1 - j] = acc
+    return forms
+
+
+def _poly_det(M):
+    """Determinant of a square matrix of Bernstein polynomials (entries ``(deg+1,)``), by Laplace on column sets."""
+    n = len(M)
+    memo = {}
+
+    def minor(row, cols):
+        if row == n:
+            return np.array([1.0])
+        key = (row, cols)
+        if key in memo:
+            return memo[key]
+        acc = None
+        sign = 1.0
+        for idx, c in enumerate(cols):
+            term = bn.multiply(M[row][c], minor(row + 1, cols[:idx] + cols[idx + 1:]))
+            term = term if sign > 0 else -term
+            acc = term if acc is None else acc + term
+            sign = -sign
+        memo[key] = acc
+        return acc
+    return minor(0, tuple(range(n)))
+
+
+def _implicit(P, Q):
+    """§7.4 / §17.8: implicitize P (degree <= 5), substitute Q, roots in t, inversion for s."""
+    n = P.shape[0] - 1
+    if n > 5:
+        raise DegreeError(f"implicitization is reliable only up to degree 5 in double precision (§7.4); "
+                          f"curve 1 has degree {n}; use method='clip'")
+    forms = implicit_matrix_forms(P)
+    M = [[Q @ forms[r, c] for c in range(n)] for r in range(n)]
+    g = _poly_det(M)
+    if not np.any(np.abs(g) > 1e-13 * np.abs(g).max(initial=0.0)) or not np.any(g):
+        return np.zeros(0), np.zeros(0), True  # the second curve lies on the first one's algebraic curve
+    rtol = 1e3 * g.size * EPS
+    ts, mults = bernstein_roots(g, multiplicities=True, rtol=rtol)
+    s_out, t_out = [], []
+    for t in ts:
+        q = bn.de_casteljau(Q, t)
+        A = np.tensordot(forms, q, axes=([2], [0]))
+        if n == 1:
+            cands = [_project_param(P, q[:2] / q[2])]
+        else:
+            _, _, vt = np.linalg.svd(A)
+            v = vt[-1]
+            cands = []
+            for i in range(n - 1):
+                den = v[i] + v[i + 1]
+                if abs(den) > 1e-8 * np.abs(v).max():
+                    cands.append(v[i] / den)
+            if not cands:
+                cands = [_project_param(P, q[:2] / q[2])]
+        for s in cands[:1]:
+            if -1e-7 <= s <= 1 + 1e-7:
+                s_out.append(min(max(s, 0.0), 1.0))
+                t_out.append(t)
+    return np.array(s_out), np.array(t_out), False
+
+
+def _project_param(h, p):
+    """Parameter of the point of the Bézier curve ``h`` (homogeneous) closest to p: roots of (C - p).C' = 0."""
+    x = h[:, :2]
+    w = h[:, 2]
+    # C = X/W, C' = (X'W - XW')/W^2: (X - pW).(X'W - XW') = 0 is polynomial.
+    xw = [bn.multiply(bn.hodograph(x[:, c]), w) - bn.multiply(x[:, c], bn.hodograph(w)) for c in range(2)]
+    f = sum(bn.multiply(x[:, c] - p[c] * w, xw[c]) for c in range(2))
+    cands = [0.0, 1.0]
+    if np.any(f):
+        cands += list(bernstein_roots(f))
+    cands = np.array(cands)
+    pts = bn.project(bn.de_casteljau(h, cands))
+    return float(cands[np.argmin(np.hypot(*(pts - p).T))])
+
+
+# --- overlaps (coincident pieces) --------------------------------------------------------------------
+def _piece_overlaps(P, Q, tol):
+    """Coincident ranges of two Bézier pieces: ends of the shared piece are ends of one of them (§7.1)."""
+    contacts = []
+    for u, h_from, h_to, first in ((0.0, P, Q, True), (1.0, P, Q, True), (0.0, Q, P, False), (1.0, Q, P, False)):
+        pt = bn.project(bn.de_casteljau(h_from, u))
+        v = _project_param(h_to, pt)
+        q = bn.project(bn.de_casteljau(h_to, v))
+        if np.hypot(*(q - pt)) <= tol:
+            contacts.append((u, v) if first else (v, u))
+    uniq = []
+    for c in contacts:
+        if all(abs(c[0] - d[0]) > 1e-9 or abs(c[1] - d[1]) > 1e-9 for d in uniq):
+            uniq.append(c)
+    found = []
+    bez = (P.shape[0] - 1) * (Q.shape[0] - 1)
+    for i in range(len(uniq)):
+        for j in range(i + 1, len(uniq)):
+            (sa, ta), (sb, tb) = sorted([uniq[i], uniq[j]])
+            if sb - sa <= 1e-9 or abs(tb - ta) <= 1e-9:
+                continue
+            # More than mn shared points of two degree m, n curves mean a shared component (Bezout).
+            k = bez + 2
+            ss = sa + (sb - sa) * (np.arange(1, k + 1) / (k + 1))
+            pts = bn.project(bn.de_casteljau(P, ss))
+            okay = True
+            for p, fr in zip(pts, np.arange(1, k + 1) / (k + 1)):
+                v = _project_param_near(Q, p, ta + (tb - ta) * fr, min(ta, tb), max(ta, tb))
+                q = bn.project(bn.de_casteljau(Q, v))
+                if np.hypot(*(q - p)) > tol:
+                    okay = False
+                    break
+            if okay:
+                found.append(((sa, sb), (ta, tb)))
+    return found
+
+
+def _project_param_near(h, p, guess, lo, hi):
+    """Closest point on the sub-range [lo, hi] (global roots, then restricted)."""
+    v = _project_param_range(h, p, lo, hi)
+    return v if v is not None else guess
+
+
+def _project_param_range(h, p, lo, hi):
+    x = h[:, :2]
+    w = h[:, 2]
+    xw = [bn.multiply(bn.hodograph(x[:, c]), w) - bn.multiply(x[:, c], bn.hodograph(w)) for c in range(2)]
+    f = sum(bn.multiply(x[:, c] - p[c] * w, xw[c]) for c in range(2))
+    cands = [lo, hi]
+    if np.any(f):
+        r = bernstein_roots(f)
+        cands += list(r[(r >= lo) & (r <= hi)])
+    cands = np.array(cands)
+    pts = bn.project(bn.de_casteljau(h, cands))
+    return float(cands[np.argmin(np.hypot(*(pts - p).T))])
+
+
+# --- the public functions ---------------------------------------------------------------------------
+class Intersections:
+    """The full answer of :func:`intersections`: ``params (k, 2)``, ``points (k, 2)``, ``tangent (k,)`` and
+    ``overlaps`` (list of ``((s0, s1), (t0, t1))``), parameters in the input curves' own parametrization."""
+
+    def __init__(self, params, points, tangent, overlaps):
+        self.params, self.points, self.tangent, self.overlaps = params, points, tangent, overlaps
+
+    def __len__(self):
+        return self.params.shape[0]
+
+    def __repr__(self):
+        return f"Intersections({len(self)} points, {int(self.tangent.sum())} tangent, {len(self.overlaps)} overlaps)"
+
+
+def _box_meet(h1, h2, margin):
+    x1 = h1[:, :2] / h1[:, 2:]
+    x2 = h2[:, :2] / h2[:, 2:]
+    return bool(np.all((x1.min(0) <= x2.max(0) + margin) & (x2.min(0) <= x1.max(0) + margin)))
+
+
+def _pair_candidates(P, Q, method, max_tasks):
+    if method == "clip":
+        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
+        return s, t
+    if method == "subdivision":
+        return _subdivision(P, Q, max_tasks=max_tasks)
+    if method == "interval":
+        return _interval(P, Q, max_tasks=max_tasks)
+    s, t, on_curve = _implicit(P, Q)
+    if on_curve:  # not caught as an overlap: the same algebraic curve, disjoint pieces; fall back to clipping
+        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
+    return s, t
+
+
+def _sub_ranges(ranges):
+    """The complement in [0, 1] of a union of ranges, as a list of (a, b) with b - a > 0."""
+    pts = sorted((min(r), max(r)) for r in ranges)
+    out, cur = [], 0.0
+    for a, b in pts:
+        if a > cur + 1e-12:
+            out.append((cur, a))
+        cur = max(cur, b)
+    if cur < 1 - 1e-12:
+        out.append((cur, 1.0))
+    return out
+
+
+def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
+    """All intersections of two planar curves, with tangency flags and coincident ranges (see module doc).
+
+    ``tol`` is the distance (relative to the size of the curves) under which points count as common.
+    """
+    if method not in METHODS:
+        raise GeometryError(f"unknown intersection method {method!r}; use one of {', '.join(METHODS)}")
+    A = _as_curve(c1, "curve 1")
+    B = _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A, B)
+    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A]
+    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B]
+    res_tol = max(tol, 1e-12)
+    rows, ovl = [], []
+    for hp, a0, a1 in A:
+        for hq, b0, b1 in B:
+            if not _box_meet(hp, hq, 1e-9):
+                continue
+            pieces_p = [(hp, 0.0, 1.0)]
+            local_ovl = _piece_overlaps(hp, hq, tol)
+            for (sa, sb), (ta, tb) in local_ovl:
+                ovl.append(((a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb), (b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb)))
+                rows.append((sa, ta, a0, a1, b0, b1, False))
+                rows.append((sb, tb, a0, a1, b0, b1, False))
+            if local_ovl:
+                pieces_p = [(bn.segment(hp, u, v), u, v) for u, v in _sub_ranges([o[0] for o in local_ovl])]
+            for hs, u0, u1 in pieces_p:
+                if not _box_meet(hs, hq, 1e-9):
+                    continue
+                s, t = _pair_candidates(hs, hq, method, max_tasks)
+                s, t, tan = _finish(hs, hq, s, t, res_tol)
+                for si, ti, gi in zip(s, t, tan):
+                    rows.append((u0 + (u1 - u0) * si, ti, a0, a1, b0, b1, bool(gi)))
+    if rows:
+        arr = np.array([(a0 + (a1 - a0) * s, b0 + (b1 - b0) * t, g) for s, t, a0, a1, b0, b1, g in rows])
+    else:
+        arr = np.zeros((0, 3))
+    arr = _dedupe(arr, c1, c2, tol * r)
+    params = arr[:, :2]
+    points = _evaluate(c1, params[:, 0]) if len(arr) else np.zeros((0, 2))
+    return Intersections(params, points, arr[:, 2].astype(bool), ovl)
+
+
+def _evaluate(c, s):
+    if isinstance(c, (BezierCurve,)) or hasattr(c, "evaluate"):
+        pts = np.asarray(c.evaluate(s))
+    else:
+        pts = BezierCurve(np.asarray(c, dtype=float)).evaluate(s)
+    return pts[:, :2]
+
+
+def _dedupe(arr, c1, c2, dist_tol):
+    """Merge rows found twice (at shared piece ends, split points), keeping tangency flags; sorted by s."""
+    if arr.shape[0] == 0:
+        return arr
+    arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
+    keep = [0]
+    for i in range(1, arr.shape[0]):
+        j = keep[-1]
+        span1 = _span(c1)
+        span2 = _span(c2)
+        same = abs(arr[i, 0] - arr[j, 0]) <= 1e-9 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-9 * span2
+        if not same and (arr[i, 2] or arr[j, 2]):
+            same = abs(arr[i, 0] - arr[j, 0]) <= 1e-5 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-5 * span2
+        if same:
+            arr[j, 2] = max(arr[j, 2], arr[i, 2])
+        else:
+            keep.append(i)
+    return arr[keep]
+
+
+def _span(c):
+    if hasattr(c, "domain"):
+        a, b = c.domain
+        return b - a
+    if hasattr(c, "interval"):
+        a, b = c.interval
+        return b - a
+    return 1.0
+
+
+def intersect(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
+    """``(k, 2)`` array of ``(s, t)`` with ``c1(s) = c2(t)``, sorted by s (ch. 7).
+
+    ``method`` is ``"clip"`` (§7.7), ``"subdivision"`` (§7.5), ``"interval"`` (§7.6) or ``"implicit"`` (§7.4,
+    curve 1 of degree <= 5). A tangency appears once; for coincident curves the ends of the shared piece appear.
+    More than ``max_tasks`` live sub-problems raise :class:`ConvergenceError`.
+    """
+    return intersections(c1, c2, method, tol, max_tasks).params
+
+
+def overlaps(c1, c2, tol=1e-9):
+    """Parameter ranges ``[((s0, s1), (t0, t1)), ...]`` where the curves coincide (t0 belongs to s0)."""
+    A = _as_curve(c1, "curve 1")
+    B = _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A, B)
+    out = []
+    for hp, a0, a1, _ in A:
+        for hq, b0, b1, _ in B:
+            hp_n, hq_n = _apply(hp, centre, r), _apply(hq, centre, r)
+            if not _box_meet(hp_n, hq_n, 1e-9):
+                continue
+            for (sa, sb), (ta, tb) in _piece_overlaps(hp_n, hq_n, tol):
+                out.append([a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb, b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb])
+    # B-spline pieces: join ranges that continue each other.
+    out.sort()
+    joined = []
+    for o in out:
+        if joined and abs(o[0] - joined[-1][1]) <= 1e-12 * max(1.0, abs(o[0])) and \
+                abs(o[2] - joined[-1][3]) <= 1e-9 * max(1.0, abs(o[2])):
+            joined[-1][1], joined[-1][3] = o[1], o[3]
+        else:
+            joined.append(list(o))
+    return [((a, b), (c, d)) for a, b, c, d in joined]
+
+
+def intersect_line(curve, line, multiplicities=False):
+    """Parameters where a (rational) Bézier or B-spline curve meets the line ``a x + b y + c = 0`` (§9.5).
+
+    ``line`` is ``(a, b, c)`` or two points ``((x0, y0), (x1, y1))``. The roots of ``f_i = w_i (a x_i + b y_i + c)``
+    (ch. 9) are the parameters; a curve lying on the line raises :class:`GeometryError`.
+    """
+    arr = np.asarray(line, dtype=float)
+    if arr.shape == (2, 2):
+        p0, p1 = arr
+        d = p1 - p0
+        if not np.any(d):
+            raise GeometryError("the two points defining the line coincide")
+        abc = np.array([-d[1], d[0], d[1] * p0[0] - d[0] * p0[1]])
+    elif arr.shape == (3,):
+        abc = arr
+        if not np.any(abc[:2]):
+            raise GeometryError("line (a, b, c) needs (a, b) != (0, 0)")
+    else:
+        raise GeometryError(f"a line is (a, b, c) or two points, got shape {arr.shape}")
+    abc = abc / np.hypot(abc[0], abc[1])
+    roots, mults = [], []
+    for h, a0, a1, _ in _as_curve(curve, "curve"):
+        f = h @ abc  # w_i (a x_i + b y_i + c)
+        if np.all(np.abs(f) <= 1e-14 * max(1.0, np.abs(h).max())):
+            raise GeometryError("the curve lies on the line: every parameter is an intersection")
+        r, m = bernstein_roots(f, multiplicities=True)
+        roots += list(a0 + (a1 - a0) * r)
+        mults += list(m)
+    roots, mults = np.array(roots), np.array(mults, dtype=int)
+    if roots.size:
+        order = np.argsort(roots)
+        roots, mults = roots[order], mults[order]
+        keep = np.concatenate([[True], np.diff(roots) > 1e-12 * max(1.0, np.abs(roots).max())])
+        roots, mults = roots[keep], mults[keep]
+    return (roots, mults) if multiplicities else roots
+
+
+def self_intersections(curve, tol=1e-9, max_depth=30):
+    """``(k, 2)`` array of ``(s, t)``, ``s < t``, where a planar curve crosses itself.
+
+    The curve is split until every piece's hodograph lies in an open half-plane (then the piece is monotone in
+    one direction and cannot meet itself); every pair of pieces is intersected by Bézier clipping and the
+    shared ends of neighbouring pieces are dropped.
+    """
+    pieces = _as_curve(curve, "curve")
+    centre, r = _normalizer(pieces)
+    simple = []
+    for h, a0, a1, _ in pieces:
+        stack = [(_apply(h, centre, r), a0, a1, 0)]
+        while stack:
+            hh, u0, u1, depth = stack.pop()
+            if depth >= max_depth or _monotone(hh):
+                simple.append((hh, u0, u1))
+                continue
+            left, right = bn.subdivide(hh, 0.5)
+            m = 0.5 * (u0 + u1)
+            stack += [(right, m, u1, depth + 1), (left, u0, m, depth + 1)]
+    simple.sort(key=lambda p: p[1])
+    rows = []
+    for i in range(len(simple)):
+        for j in range(i + 1, len(simple)):
+            hp, a0, a1 = simple[i]
+            hq, b0, b1 = simple[j]
+            if not _box_meet(hp, hq, 1e-9):
+                continue
+            if _piece_overlaps(hp, hq, tol):
+                raise GeometryError("the curve retraces itself (a piece coincides with another one)")
+            _, s, t, _ = _clip_engine(hp[None], hq[None])
+            s, t, _ = _finish(hp, hq, s, t, max(tol, 1e-12))
+            for si, ti in zip(s, t):
+                gs, gt = a0 + (a1 - a0) * si, b0 + (b1 - b0) * ti
+                if abs(gt - gs) > 1e-7 * max(1.0, abs(a1 - a0)) and not (abs(si - 1) < 1e-9 and abs(ti) < 1e-9):
+                    rows.append((gs, gt))
+    if not rows:
+        return np.zeros((0, 2))
+    arr = np.array(sorted(rows))
+    keep = [0]
+    for k in range(1, len(arr)):
+        if np.abs(arr[k] - arr[keep[-1]]).max() > 1e-8:
+            keep.append(k)
+    return arr[keep]
+
+
+def _monotone(h):
+    """True when the hodograph's control vectors lie in an open half-plane (§2.7): the piece is monotone in
+    some direction and cannot meet itself. Rational: the Bernstein coefficients of ``X'W - XW'``."""
+    w = h[:, 2]
+    if np.allclose(w, w[0]):
+        d = np.diff(h[:, :2] / h[:, 2:], axis=0)
+    else:
+        d = np.stack([bn.multiply(bn.hodograph(h[:, c]), w) - bn.multiply(h[:, c], bn.hodograph(w))
+                      for c in range(2)], axis=1)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > 1e-14 * max(1.0, np.abs(d).max())]
+    if d.shape[0] == 0:
+        return False
+    ang = np.sort(np.mod(np.arctan2(d[:, 1], d[:, 0]), 2 * np.pi))
+    gaps = np.diff(np.concatenate([ang, [ang[0] + 2 * np.pi]]))
+    return bool(gaps.max() > np.pi + 1e-9)
+
+
+# --- batch form ------------------------------------------------------------------------------------
+def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
+    """Intersections of many pairs at once: ``P`` (N, n+1, 2) and ``Q`` (N, m+1, 2) control points.
+
+    Returns ``(pair, params)``: ``pair`` (K,) the index of the pair, ``params`` (K, 2) the ``(s, t)`` values on
+    [0, 1], sorted by pair then s. Bézier clipping runs on all pairs together (one numpy operation serves every
+    live sub-problem); pairs with a tangency, a coincident piece or a work overflow take the careful path of
+    :func:`intersections`.
+    """
+    P = np.asarray(P, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    if P.ndim != 3 or Q.ndim != 3 or P.shape[0] != Q.shape[0] or P.shape[2] != 2 or Q.shape[2] != 2:
+        raise GeometryError(f"intersect_batch takes (N, n+1, 2) and (N, m+1, 2) arrays, got {P.shape}, {Q.shape}")
+    if P.shape[1] < 2 or Q.shape[1] < 2:
+        raise DegreeError("every curve needs degree >= 1")
+    if not (np.all(np.isfinite(P)) and np.all(np.isfinite(Q))):
+        raise GeometryError("control points contain a non-finite value")
+    N = P.shape[0]
+    if N == 0:
+        return np.zeros(0, dtype=int), np.zeros((0, 2))
+    w1 = np.ones(P.shape[:2]) if wP is None else np.asarray(wP, dtype=float)
+    w2 = np.ones(Q.shape[:2]) if wQ is None else np.asarray(wQ, dtype=float)
+    if np.any(w1 <= 0) or np.any(w2 <= 0):
+        raise GeometryError("weights must be > 0")
+    # Per-pair similarity normalization (parameters unchanged).
+    allp = np.concatenate([P, Q], axis=1)
+    lo, hi = allp.min(axis=1), allp.max(axis=1)
+    centre = 0.5 * (lo + hi)
+    rad = np.maximum(0.5 * (hi - lo).max(axis=1), 1e-300)
+    Pn = (P - centre[:, None]) / rad[:, None, None]
+    Qn = (Q - centre[:, None]) / rad[:, None, None]
+    degenerate = (np.ptp(Pn, axis=1).max(axis=1) <= 1e-14) | (np.ptp(Qn, axis=1).max(axis=1) <= 1e-14)
+    if degenerate.any():
+        raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
+    HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
+    HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
+    pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64)
+    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t)
+    good = res <= max(tol, 1e-12)
+    pid, s, t, sin = pid[good], s[good], t[good], sin[good]
+    tang = np.zeros(N, dtype=bool)
+    np.logical_or.at(tang, pid, sin <= TANGENT_TOL)
+    hard |= tang
+    keep = ~hard[pid]
+    pid, s, t = pid[keep], s[keep], t[keep]
+    order = np.lexsort((t, s, pid))
+    pid, s, t = pid[order], s[order], t[order]
+    if pid.size > 1:
+        dup = (pid[1:] == pid[:-1]) & (np.abs(s[1:] - s[:-1]) <= 1e-9) & (np.abs(t[1:] - t[:-1]) <= 1e-9)
+        first = np.concatenate([[True], ~dup])
+        pid, s, t = pid[first], s[first], t[first]
+    out_p, out_prm = [pid], [np.stack([s, t], axis=1)]
+    for k in np.flatnonzero(hard):
+        c1 = BezierCurve(P[k], None if wP is None else w1[k])
+        c2 = BezierCurve(Q[k], None if wQ is None else w2[k])
+        prm = intersect(c1, c2, tol=tol)
+        out_p.append(np.full(prm.shape[0], k, dtype=int))
+        out_prm.append(prm)
+    pid = np.concatenate(out_p)
+    prm = np.concatenate(out_prm)
+    order = np.lexsort((prm[:, 0], pid))
+    return pid[order], prm[order]
