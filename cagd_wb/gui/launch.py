@@ -44,9 +44,10 @@ SCREEN = "1600x1000x24"
 
 class GuiResult:
     """``returncode`` (int; -9 after a timeout), ``output`` (stdout+stderr text), ``results`` (JSON or None),
-    ``seconds`` (wall time of the FreeCAD run), ``timed_out`` (bool)."""
+    ``seconds`` (wall time of the FreeCAD run), ``timed_out`` (bool), ``started`` (``time.time()`` at start)."""
 
-    def __init__(self, returncode, output, results, seconds, timed_out):
+    def __init__(self, returncode, output, results, seconds, timed_out, started=0.0):
+        self.started = started
         self.returncode = returncode
         self.output = output
         self.results = results
@@ -160,6 +161,7 @@ def run_freecad_gui(script, env=None, timeout=300, keep_home=False):
         cmd = [_tool("xvfb-run"), "-a", "-n", str(random.randint(100, 4000)), "-s", f"-screen 0 {SCREEN}",
                "sh", "-c", inner, script]
         start = time.monotonic()
+        started = time.time()
         proc = subprocess.Popen(cmd, env=full_env, cwd=home, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         timed_out = False
@@ -179,7 +181,7 @@ def run_freecad_gui(script, env=None, timeout=300, keep_home=False):
                 except ValueError:
                     results = None
         code = -9 if timed_out else proc.returncode
-        return GuiResult(code, raw.decode("utf-8", errors="replace"), results, seconds, timed_out)
+        return GuiResult(code, raw.decode("utf-8", errors="replace"), results, seconds, timed_out, started)
     finally:
         if not keep_home:
             shutil.rmtree(home, ignore_errors=True)

@@ -25,7 +25,22 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
+
+
+def _screenshot_dir():
+    """$CAGD_SCREENSHOTS, else docs/images of the checkout when writable (a read-only checkout, as in the
+    FreeCAD 1.0 root, gets a temporary folder)."""
+    folder = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
+    try:
+        os.makedirs(folder, exist_ok=True)
+        if os.access(folder, os.W_OK):
+            return folder
+    except OSError:
+        pass
+    return tempfile.mkdtemp(prefix="cagd-screenshots-")
+
+
+OUT = _screenshot_dir()
 
 
 def lengths(doc):
@@ -332,7 +347,7 @@ def check_screenshots(doc):
     from cagd_wb.features import curves
     from cagd_wb.gui import commands
     with checks.step("screenshots"):
-        os.makedirs(OUT, exist_ok=True)
+        checks.extra["screenshots"] = [os.path.join(OUT, n) for n in ("workbench.png", "taskpanel.png")]
         FreeCAD.closeDocument(doc.Name)
         shot = FreeCAD.newDocument("Curves")
         bez = curves.make_bezier(shot, points=[(0, 0, 0), (15, 40, 0), (45, -25, 0), (70, 30, 0), (90, 5, 0)])

@@ -66,6 +66,9 @@ def test_every_declared_command_ran(run):
 
 
 def test_screenshots_written(run):
-    for name in ("workbench.png", "taskpanel.png"):
-        path = os.path.join(launch.ROOT, "docs", "images", name)
+    """workbench.png (the README's picture) and taskpanel.png, written in this run (docs/images when writable)."""
+    paths = (run.results or {}).get("screenshots", [])
+    assert [os.path.basename(p) for p in paths] == ["workbench.png", "taskpanel.png"]
+    for path in paths:
         assert os.path.exists(path) and os.path.getsize(path) > 10000, path
+        assert os.path.getmtime(path) >= run.started - 1, f"{path} was not written by this run"
