@@ -7,9 +7,10 @@ the extraction stores the 1-D Bernstein coefficients of ``N[s_i]`` on the elemen
 operator depends on the topology only; the element's homogeneous Bézier net
 ``sum_i (outer product) (w_i P_i, w_i)`` is a multiplication, redone when control points move.
 """
+import math
+
 import numpy as np
 
-from cagd_wb.core import bernstein as bn
 from cagd_wb.core.rational import surface_derivatives
 from cagd_wb.core.tspline.blend import bezier_coefficients
 from cagd_wb.errors import GeometryError
@@ -98,60 +99,126 @@ class Extraction:
         return a, b, (s - self.su[a]) / ds, (t - self.tu[b]) / dt, ds, dt
 
 
+def bernstein_basis(n, u):
+    """``B_i^n(u)`` ``(len(u), n+1)`` from powers of u and 1-u (for u in [0, 1] every term is a product
+    of numbers in [0, 1] times a binomial: no cancellation, error a few ulps)."""
+    w = 1.0 - u
+    pu, pw = [np.ones_like(u)], [np.ones_like(u)]
+    for _ in range(n):
+        pu.append(pu[-1] * u)
+        pw.append(pw[-1] * w)
+    return np.stack([math.comb(n, i) * pu[i] * pw[n - i] for i in range(n + 1)], axis=1)
+
+
 def _bases(deg, u, order, scale):
-    out = [bn.basis(deg, u)]
+    """Bernstein basis and its derivatives w.r.t. the global parameter (the hodograph rule, §2.7)."""
+    out = [bernstein_basis(deg, u)]
     for k in range(1, order + 1):
-        out.append(bn.basis_derivatives(deg, u, k) / scale[:, None] ** k if k <= deg else np.zeros((u.size, deg + 1)))
+        if k > deg:
+            out.append(np.zeros((u.size, deg + 1)))
+            continue
+        low = bernstein_basis(deg - k, u)
+        # k-th derivative of B_i^n: n!/(n-k)! sum_j (-1)^(k-j) C(k, j) B_(i-j)^(n-k)
+        d = np.zeros((u.size, deg + 1))
+        for j in range(k + 1):
+            c = (-1) ** (k - j) * math.comb(k, j)
+            d[:, j:j + deg - k + 1] += c * low
+        out.append(d * (math.perm(deg, k) / scale[:, None] ** k))
     return out
 
 
-def evaluate_scattered(ext, nets, s, t, order=0, chunk=65536):
-    """Homogeneous partial derivatives ``H_(k,l)`` ``(order+1, order+1, N, 4)`` at scattered points."""
+def evaluate_scattered(ext, nets, s, t, order=0, chunk=262144):
+    """Homogeneous partial derivatives ``H_(k,l)`` ``(order+1, order+1, N, 4)`` at scattered points.
+
+    Points are grouped by element (a counting sort), so that each element's net meets its points in
+    one matrix product ``(tensor basis) @ net``.
+    """
     p, q = ext.degree
     n = s.size
     d = nets.shape[-1]
+    nel = nets.shape[0]
+    flat = nets.reshape(nel, (p + 1) * (q + 1), d)
     out = np.zeros((order + 1, order + 1, n, d))
+    idt = np.int16 if nel < 32000 else np.int64  # small ints sort by radix (linear time)
     for c0 in range(0, n, chunk):
         sl = slice(c0, c0 + chunk)
         a, b, u, v, ds, dt = ext.locate(s[sl], t[sl])
-        bu = _bases(p, u, order, ds)
-        bv = _bases(q, v, order, dt)
-        net = nets[a * ext.shape[1] + b]  # (m, p+1, q+1, d)
+        ids = (a * ext.shape[1] + b).astype(idt)
+        order_ = np.argsort(ids, kind="stable")
+        ids_s = ids[order_]
+        bounds = np.flatnonzero(np.diff(ids_s)) + 1
+        starts = np.r_[0, bounds]
+        ends = np.r_[bounds, ids_s.size]
+        bu = _bases(p, u[order_], order, ds[order_])
+        bv = _bases(q, v[order_], order, dt[order_])
         for k in range(order + 1):
-            x = np.einsum("mi,mijd->mjd", bu[k], net)
             for l in range(order + 1 - k):
-                out[k, l, sl] = np.einsum("mj,mjd->md", bv[l], x)
+                tb = (bu[k][:, :, None] * bv[l][:, None, :]).reshape(-1, (p + 1) * (q + 1))
+                res = np.empty((tb.shape[0], d))
+                for i0, i1 in zip(starts.tolist(), ends.tolist()):
+                    np.matmul(tb[i0:i1], flat[ids_s[i0]], out=res[i0:i1])
+                dst = out[k, l, sl]
+                dst[order_] = res
     return out
 
 
 def evaluate_grid(ext, nets, s, t, order=0):
-    """Homogeneous ``H_(k,l)`` on the grid ``s x t`` (both sorted or not): ``(order+1, order+1, ns, nt, 4)``.
+    """Cartesian points (and for ``order=1`` the first partials) on the grid ``s x t``, channels first:
+    a list of ``(3, ns, nt)`` arrays ``[P]`` or ``[P, P_s, P_t]``.
 
-    Uses the tensor structure: for each element column the s-contraction is done once per s value,
-    then one matrix product per element row handles all t values in it.
+    Uses the tensor structure: the s-contraction is done once per s value and element row, then one
+    matrix product per element row handles all t values in it; the rational quotient ((2.10)'s rule) is
+    applied block by block while the block is in cache.
     """
     p, q = ext.degree
     d = nets.shape[-1]
     na, nb = ext.shape
+    order = min(int(order), 1)
     a, _, u, _, ds, _ = ext.locate(s, np.full(s.shape, ext.tu[0]))
     _, b, _, v, _, dt = ext.locate(np.full(t.shape, ext.su[0]), t)
     bu = _bases(p, u, order, ds)
     bv = _bases(q, v, order, dt)
-    net = nets.reshape(na, nb, p + 1, q + 1, d)
-    out = np.empty((order + 1, order + 1, s.size, t.size, d))
-    tord = np.argsort(b, kind="stable")
-    bsorted = b[tord]
-    starts = np.searchsorted(bsorted, np.arange(nb + 1))
+    xs = []
     for k in range(order + 1):
-        # x[s, e_b, j, d] = sum_i bu[k][s, i] net[a(s), e_b, i, j, d]
-        x = np.einsum("mi,mbijd->mbjd", bu[k], net[a])
-        for e in range(nb):
-            cols = tord[starts[e]:starts[e + 1]]
-            if cols.size == 0:
-                continue
-            xe = x[:, e]  # (ns, q+1, d)
-            for l in range(order + 1 - k):
-                out[k, l][:, cols] = np.einsum("mjd,cj->mcd", xe, bv[l][cols])
+        # x[b, j, d, s] = sum_i bu[k][s, i] net[a(s), b, i, j, d]
+        x = np.empty((nb, q + 1, d, s.size))
+        for e in range(na):
+            rows = np.nonzero(a == e)[0]
+            if rows.size:
+                blk = nets[e * nb:(e + 1) * nb]  # (nb, p+1, q+1, d)
+                x[..., rows] = np.tensordot(blk, bu[k][rows], axes=([1], [1]))
+        xs.append(x)
+    out = [np.empty((d - 1, s.size, t.size)) for _ in range(1 + 2 * order)]
+    tord = np.argsort(b, kind="stable")
+    starts = np.searchsorted(b[tord], np.arange(nb + 1))
+    for e in range(nb):
+        cols = tord[starts[e]:starts[e + 1]]
+        if cols.size == 0:
+            continue
+        if np.all(np.diff(cols) == 1):
+            cols = slice(int(cols[0]), int(cols[-1]) + 1)
+
+        def block(x, basis):
+            xe = x[e].reshape(q + 1, d * s.size)  # (j, d*s)
+            return (basis[cols] @ xe).reshape(-1, d, s.size).transpose(1, 2, 0)  # (d, s, c)
+
+        h = block(xs[0], bv[0])
+        w = h[-1]
+        if np.any(w <= 0):
+            raise GeometryError("the denominator of (15.7) is not positive at some grid point")
+        view = isinstance(cols, slice)  # a slice gives views to write into; an index array gives copies
+        dst = [o[:, :, cols] if view else np.empty((d - 1, s.size, len(cols))) for o in out]
+        pt = dst[0]
+        np.divide(h[:-1], w, out=pt)
+        if order:
+            for m, (xk, basis) in enumerate(((xs[1], bv[0]), (xs[0], bv[1])), start=1):
+                hd = block(xk, basis)
+                tmp = hd[-1] * pt
+                np.subtract(hd[:-1], tmp, out=tmp)
+                np.divide(tmp, w, out=dst[m])
+        if not view:
+            for o, x in zip(out, dst):
+                o[:, :, cols] = x
     return out
 
 

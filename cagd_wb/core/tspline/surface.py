@@ -125,9 +125,8 @@ class TSpline:
         (s0, s1), (t0, t1) = self.domain()
         s = check_domain(np.atleast_1d(np.asarray(s, dtype=float)), s0, s1, "s")
         t = check_domain(np.atleast_1d(np.asarray(t, dtype=float)), t0, t1, "t")
-        h = ex.evaluate_grid(self.extraction, self.nets, s, t, order)
-        d = ex.cartesian(h, order)
-        return d[0, 0] if order == 0 else (d[0, 0], d[1, 0], d[0, 1])
+        out = [np.moveaxis(x, 0, -1) for x in ex.evaluate_grid(self.extraction, self.nets, s, t, order)]
+        return out[0] if order == 0 else tuple(out)
 
     def blending(self, k, s, t):
         """``B_k(s, t)`` (15.9) evaluated directly from its local knot vectors (no extraction)."""

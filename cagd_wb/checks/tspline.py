@@ -1,0 +1,142 @@
+"""T-spline entries: evaluation against the equivalent Part.BSplineSurface, and the speed figures.
+
+- ``verify_tspline``: random refined (rational) T-splines; ``evaluate`` and ``derivatives`` against OCC's
+  ``value``/``getDN`` on ``to_part(ts.to_bspline())`` at random parameters, relative to the surface size.
+- ``bench_tspline``: points + first derivatives on a 1000 x 1000 grid and scattered points vs OCC's
+  per-point loop from Python; one insertion into 10x10, 100x100, 300x300 meshes vs OCC's ``insertUKnot``;
+  rebuilding the FreeCAD shape after moving one control point of a ~1000-point T-spline vs OCC's
+  ``setPole`` + ``toShape`` on the converted B-spline.
+- ``demo_tspline(doc)``: a refined T-spline feature with its net.
+"""
+import time
+
+import numpy as np
+
+from cagd_wb.checks._timing import median_time
+from cagd_wb.occ.freecad import import_freecad
+
+TOL = 1e-12
+
+
+def verify_tspline(rng):
+    from cagd_wb.core.tspline.samples import random_tspline
+    from cagd_wb.occ import to_part
+    worst = {"points": 0.0, "first derivatives": 0.0, "to_bspline vs evaluate": 0.0}
+    cases = 0
+    for k in range(6):
+        ts = random_tspline(rng, int(rng.integers(4, 9)), int(rng.integers(4, 9)), int(rng.integers(1, 8)),
+                            rational=bool(k % 2))
+        bs = ts.to_bspline()
+        geom = to_part(bs)
+        (s0, s1), (t0, t1) = ts.domain()
+        s, t = rng.uniform(s0, s1, 200), rng.uniform(t0, t1, 200)
+        p, ds, dt = ts.derivatives(s, t)
+        size = max(1.0, float(np.abs(p).max()))
+        occ = np.array([[*geom.value(float(a), float(b))] for a, b in zip(s, t)])
+        occ_s = np.array([[*geom.getDN(float(a), float(b), 1, 0)] for a, b in zip(s, t)])
+        occ_t = np.array([[*geom.getDN(float(a), float(b), 0, 1)] for a, b in zip(s, t)])
+        worst["points"] = max(worst["points"], float(np.abs(p - occ).max() / size))
+        dsize = max(size, float(np.abs(occ_s).max()), float(np.abs(occ_t).max()))
+        worst["first derivatives"] = max(worst["first derivatives"],
+                                         float(max(np.abs(ds - occ_s).max(), np.abs(dt - occ_t).max()) / dsize))
+        worst["to_bspline vs evaluate"] = max(worst["to_bspline vs evaluate"],
+                                              float(np.abs(bs.evaluate(s, t) - p).max() / size))
+        cases += 1
+    tol = {"points": TOL, "first derivatives": TOL, "to_bspline vs evaluate": TOL}
+    return [{"capability": f"tspline.{name} vs Part.BSplineSurface" if name != "to_bspline vs evaluate"
+             else "tspline.to_bspline vs evaluate", "cases": cases, "max_dev": dev, "tol": tol[name]}
+            for name, dev in worst.items()]
+
+
+def _grid_tspline(rng, n):
+    """A refined T-spline of about n*n control points (a B-spline plus a few T-junctions)."""
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.core.tspline.samples import edge_point, random_bspline
+    ts = TSpline.from_bspline(random_bspline(rng, n, n, rational=False))
+    for _ in range(3):
+        ts = ts.insert([edge_point(rng, ts)])
+    return ts
+
+
+def bench_tspline(quick):
+    from cagd_wb.core.tspline.samples import edge_point
+    from cagd_wb.occ import to_part
+    rng = np.random.default_rng(7)
+    rows = []
+    ts = _grid_tspline(rng, 32)  # ~1000 control points
+    geom = to_part(ts.to_bspline())
+    m = 300 if quick else 1000
+    g = np.linspace(0, 1, m)
+    ts.evaluate_grid(g[:10], g[:10], 1)  # build the extraction once (cached per topology)
+    t_grid = median_time(lambda: ts.evaluate_grid(g, g, 1), repeats=3, min_time=0.0)
+    k = 2000 if quick else 20000
+    us, vs = rng.uniform(0, 1, k), rng.uniform(0, 1, k)
+
+    def occ_value():
+        for a, b in zip(us.tolist(), vs.tolist()):
+            geom.value(a, b)
+
+    def occ_d1():
+        for a, b in zip(us.tolist(), vs.tolist()):
+            geom.value(a, b)
+            geom.getDN(a, b, 1, 0)
+            geom.getDN(a, b, 0, 1)
+
+    occ_v = k / median_time(occ_value, repeats=3, min_time=0.0)
+    occ_1 = k / median_time(occ_d1, repeats=3, min_time=0.0)
+    rows.append({"benchmark": f"T-spline points + first derivatives, {m}x{m} grid", "ours": m * m / t_grid,
+                 "peer": occ_1, "peer_name": "OCC value+getDN(1,0)+getDN(0,1) per point from Python",
+                 "unit": "points/s", "higher_is_better": True})
+    rows.append({"benchmark": f"T-spline points + first derivatives, {m}x{m} grid (vs value only)",
+                 "ours": m * m / t_grid, "peer": occ_v, "peer_name": "OCC value() per point from Python",
+                 "unit": "points/s", "higher_is_better": True})
+    n = 200000 if quick else 1000000
+    s, t = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
+    t_sc = median_time(lambda: ts.evaluate(s, t), repeats=3, min_time=0.0)
+    rows.append({"benchmark": f"T-spline scattered points ({n})", "ours": n / t_sc, "peer": occ_v,
+                 "peer_name": "OCC value() per point from Python", "unit": "points/s", "higher_is_better": True})
+    for size in ((10, 100) if quick else (10, 100, 300)):
+        big = _grid_tspline(rng, size)
+        pts = [edge_point(rng, big) for _ in range(5)]
+        i = [0]
+
+        def ours():
+            big.insert([pts[i[0] % len(pts)]])
+            i[0] += 1
+
+        t_ins = median_time(ours, repeats=3, min_time=0.0)
+        bg = to_part(big.to_bspline()) if size <= 100 else None
+        if bg is not None:
+            def occ_ins():
+                h = bg.copy()
+                h.insertUKnot(float(rng.uniform(0.01, 0.99)), 1, 1e-9)
+            t_occ = median_time(occ_ins, repeats=3, min_time=0.0)
+            peer, name = t_occ * 1e3, "OCC insertUKnot on the converted B-spline (copy + insert)"
+        else:
+            peer, name = 10.0, "issue target (10 ms)"
+        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh", "ours": t_ins * 1e3,
+                     "peer": peer, "peer_name": name, "unit": "ms", "higher_is_better": False})
+    # shape rebuild after moving one control point
+    _, Part = import_freecad()
+    moved = [ts]
+    pole = ts.count // 2
+    ts.nets  # noqa: B018  (build once)
+
+    def rebuild():
+        moved[0] = moved[0].with_point(pole, moved[0].control_points[pole] + 0.01)
+        Part.Shell([to_part(moved[0].to_bspline()).toShape()])
+
+    t_reb = median_time(rebuild, repeats=3, min_time=0.0)
+    bs = ts.to_bspline()
+    g2 = to_part(bs)
+    FreeCAD, _ = import_freecad()
+
+    def occ_rebuild():
+        g2.setPole(5, 5, FreeCAD.Vector(1, 2, time.perf_counter() % 1))
+        Part.Shell([g2.toShape()])
+
+    t_occ = median_time(occ_rebuild, repeats=3, min_time=0.0)
+    rows.append({"benchmark": f"T-spline shape rebuild after moving one of {ts.count} control points",
+                 "ours": t_reb * 1e3, "peer": t_occ * 1e3, "peer_name": "OCC setPole + toShape + Shell",
+                 "unit": "ms", "higher_is_better": False, "note": "issue target 50 ms"})
+    return rows
