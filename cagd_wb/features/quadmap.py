@@ -1,0 +1,499 @@
+"""Quad-map features (seed ch. 21): a birational quad, points mapped through it, a warped image.
+
+- ``CAGD::BirationalQuad``: four corners (linked vertices in the order Q00, Q10, Q01, Q11, a linked quad face,
+  or stored ``Corners``) in any plane; three weights chosen, the fourth solved by (21.6). The shape is the
+  rational 1x1 ``Part.BezierSurface`` face; the view provider draws the two pencils of isoparameter lines and
+  the axis points (21.3).
+- ``CAGD::QuadMapPoints``: selected vertices or the edges of a sketch mapped into the unit square by the
+  rational linear inverse (21.8)-(21.11), drawn in a square beside the quad, and back (forward (21.2)).
+- ``CAGD::WarpedImage``: a PNG texture warped onto a quad or a small C⁰ quad mesh (§21.5) by inverse mapping
+  each output pixel; the warped PNG is drawn on the quad's bounding rectangle.
+
+Geometry comes from :mod:`cagd_wb.core.quadmap`; the Part surface from :mod:`cagd_wb.occ`. Use the ``make_*``
+functions (what the GUI commands echo).
+"""
+import os
+import struct
+import tempfile
+import zlib
+
+import numpy as np
+
+from cagd_wb.core import quadmap as qm
+from cagd_wb.errors import CagdError, GeometryError
+from cagd_wb.features.base import Prop, ProxyBase, report
+from cagd_wb.occ import shapes
+
+VP_MODULE = "cagd_wb.gui.vp_quadmap"
+CORNER_CHOICES = ["auto", "Q00", "Q10", "Q01", "Q11"]
+
+
+def _vectors(points):
+    import FreeCAD
+    return [FreeCAD.Vector(*map(float, p)) for p in np.asarray(points, dtype=float).reshape(-1, 3)]
+
+
+# --- planes: the quad may lie in any plane ---------------------------------------------------------
+class PlaneFrame:
+    """An orthonormal frame of the plane through ``points`` (3-D): ``to_local`` / ``to_world``."""
+
+    def __init__(self, points, tol=1e-9):
+        p = np.asarray(points, dtype=float)
+        self.origin = p.mean(axis=0)
+        n = np.zeros(3)
+        for a, b in zip(p, np.roll(p, -1, axis=0)):  # Newell's normal of the polygon
+            n += np.cross(a - self.origin, b - self.origin)
+        size = float(np.max(np.ptp(p, axis=0))) or 1.0
+        if np.linalg.norm(n) <= 1e-14 * size * size:
+            n = np.array([0.0, 0.0, 1.0])
+        n /= np.linalg.norm(n)
+        if abs(n[2]) >= 1 - 1e-15:
+            n = np.array([0.0, 0.0, 1.0 if n[2] > 0 else -1.0])
+            e1 = np.array([1.0, 0.0, 0.0])
+        else:
+            e1 = np.cross([0.0, 0.0, 1.0], n)
+            e1 /= np.linalg.norm(e1)
+        self.normal, self.e1, self.e2 = n, e1, np.cross(n, e1)
+        off = np.abs((p - self.origin) @ n)
+        if off.max() > tol * size:
+            raise GeometryError(f"the corners are not in one plane: corner {int(np.argmax(off))} is "
+                                f"{off.max():.3g} mm off it")
+        self.z = 0.0
+
+    def to_local(self, points):
+        d = np.asarray(points, dtype=float).reshape(-1, 3) - self.origin
+        return np.stack([d @ self.e1, d @ self.e2], axis=1)
+
+    def to_world(self, points2):
+        q = np.asarray(points2, dtype=float).reshape(-1, 2)
+        return self.origin + q[:, :1] * self.e1 + q[:, 1:2] * self.e2
+
+
+def face_corners(face):
+    """The four corners of a quad face in the order Q00, Q10, Q01, Q11 (outer wire Q00 -> Q10 -> Q11 -> Q01)."""
+    verts = [v.Point for v in face.OuterWire.OrderedVertexes]
+    if len(verts) != 4:
+        raise GeometryError(f"the face has {len(verts)} vertices; a quad face has 4")
+    p = np.array([[v.x, v.y, v.z] for v in verts])
+    return p[[0, 1, 3, 2]]
+
+
+# --- the birational quad ---------------------------------------------------------------------------
+class BirationalQuadProxy(ProxyBase):
+    TYPE = "CAGD::BirationalQuad"
+    ICON = "CAGD_BirationalQuad"
+    VIEW_PROVIDER = VP_MODULE + ":ViewProviderBirationalQuad"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSubListGlobal", "Source", "Quad",
+             "four vertices in the order Q00, Q10, Q01, Q11, or one quad face; empty: the stored Corners"),
+        Prop("App::PropertyVectorList", "Corners", "Quad", "Q00, Q10, Q01, Q11 (follow Source when linked)"),
+        Prop("App::PropertyEnumeration", "FreeCorner", "Weights",
+             "the corner whose weight (21.6) solves; auto: a collinear middle corner, else the concave one, else Q01"),
+        Prop("App::PropertyFloatList", "ChosenWeights", "Weights",
+             "w00, w10, w01, w11: the three not solved are used as given", [1.0, 1.0, 1.0, 1.0]),
+        Prop("App::PropertyFloatList", "Weights", "Result", "w00, w10, w01, w11 satisfying (21.6)", None, 1),
+        Prop("App::PropertyString", "Kind", "Result", "convex, concave, twisted or collinear3", "", 1),
+        Prop("App::PropertyFloat", "Rho", "Result", "rho of (21.6)", 0.0, 1),
+        Prop("App::PropertyVector", "AxisS", "Result", "axis point A_s of the s-pencil (21.3), if finite", None, 1),
+        Prop("App::PropertyVector", "AxisT", "Result", "axis point A_t of the t-pencil (21.3), if finite", None, 1),
+        Prop("App::PropertyBoolList", "AxisFinite", "Result", "whether A_s and A_t are finite points", None, 1),
+        Prop("App::PropertyInteger", "Isolines", "Display", "isoparameter lines drawn per family", 9),
+        Prop("App::PropertyVectorList", "PencilS", "Display", "segment end points of the s-pencil", None, 2),
+        Prop("App::PropertyVectorList", "PencilT", "Display", "segment end points of the t-pencil", None, 2),
+    ]
+
+    def __init__(self, obj):
+        super().__init__(obj)
+        obj.FreeCorner = CORNER_CHOICES
+        obj.FreeCorner = "auto"
+
+    def corners3(self, obj):
+        """``(4, 3)`` world corners from Source (vertices or a face) or the stored Corners."""
+        if obj.Source:
+            links = [(o, s) for o, subs in obj.Source for s in (subs or [""])]
+            if len(links) == 1 and (links[0][1].startswith("Face") or not links[0][1]):
+                o, s = links[0]
+                face = shapes.sub_shape(o, s) if s else o.Shape.Faces[0]
+                pts = face_corners(face)
+            else:
+                pts = shapes.linked_points(links)
+            stored = shapes.points_of_vectors(obj.Corners)
+            if stored.shape != pts.shape or not np.array_equal(stored, pts):
+                obj.Corners = _vectors(pts)
+        else:
+            pts = shapes.points_of_vectors(obj.Corners)
+        if pts.shape != (4, 3):
+            raise GeometryError(f"a quad needs 4 corners, got {len(pts)}")
+        return pts
+
+    def quad(self, obj):
+        """``(BirationalQuad in local plane coordinates, PlaneFrame)``."""
+        pts = self.corners3(obj)
+        frame = PlaneFrame(pts)
+        chosen = list(obj.ChosenWeights) or [1.0] * 4
+        if len(chosen) != 4:
+            raise GeometryError(f"ChosenWeights needs 4 values (w00, w10, w01, w11), got {len(chosen)}")
+        free = None if obj.FreeCorner == "auto" else obj.FreeCorner[1:]
+        local = frame.to_local(pts)
+        if free is None:
+            free = qm.default_free_corner(local)
+        return qm.BirationalQuad(local, chosen, solve=free), frame
+
+    def build(self, obj):
+        import Part
+        from cagd_wb.occ import to_part
+        quad, frame = self.quad(obj)
+        self._results(obj, quad, frame)
+        pts = self.corners3(obj)
+        if np.all(quad.weights > 0) or np.all(quad.weights < 0):
+            geom = to_part(quad.to_bezier_surface())
+            for k, (i, j) in enumerate([(1, 1), (2, 1), (1, 2), (2, 2)]):  # the plane's own poles
+                import FreeCAD
+                geom.setPole(i, j, FreeCAD.Vector(*map(float, pts[k])))
+            return geom.toShape()
+        report("warning", f"{obj.Label}: a {quad.kind} quad has weights {quad.weights.tolist()}, which a rational "
+                          "Bézier patch cannot hold; the shape is its outline only")
+        return Part.makePolygon(_vectors(pts[[0, 1, 3, 2, 0]]))
+
+    def _results(self, obj, quad, frame):
+        w = [float(x) for x in quad.weights]
+        if list(obj.Weights) != w:
+            obj.Weights = w
+        if obj.Kind != quad.kind:
+            obj.Kind = quad.kind
+        obj.Rho = float(quad.rho) if np.isfinite(quad.rho) else 0.0
+        finite = []
+        for name, a in zip(("AxisS", "AxisT"), quad.axis_points()):
+            size = float(np.max(np.abs(quad.corners))) or 1.0
+            ok = abs(a[2]) > 1e-12 * np.linalg.norm(a[:2]) / size
+            finite.append(bool(ok))
+            if ok:
+                setattr(obj, name, _vectors(frame.to_world(a[:2] / a[2]))[0])
+        obj.AxisFinite = finite
+        segs_s, segs_t = pencil_segments(quad, int(obj.Isolines))
+        obj.PencilS = _vectors(frame.to_world(segs_s))
+        obj.PencilT = _vectors(frame.to_world(segs_t))
+
+
+def pencil_segments(quad, count):
+    """End points ``(2k, 2)`` of ``count`` isoparameter lines of each family inside the square's image, then the
+    extensions from each line's nearer end to its axis point (when finite): ``(s_pencil, t_pencil)``."""
+    u = np.linspace(0.0, 1.0, max(2, count))
+    a_s, a_t = quad.axis_points()
+    out = []
+    for axis, line in ((a_s, quad.s_isoline), (a_t, quad.t_isoline)):
+        segs = []
+        for x in u:
+            segs.extend(line(x, 2))
+        size = float(np.max(np.ptp(quad.corners, axis=0)))
+        if abs(axis[2]) > 1e-9 * np.linalg.norm(axis[:2]) / max(size, 1e-300):
+            ap = axis[:2] / axis[2]
+            if np.linalg.norm(ap - quad.corners.mean(axis=0)) < 50 * size:  # far axes would swamp the view
+                for x in u:
+                    a, b = line(x, 2)
+                    near = a if np.linalg.norm(a - ap) < np.linalg.norm(b - ap) else b
+                    segs.extend([near, ap])
+        out.append(np.array(segs))
+    return out[0], out[1]
+
+
+def make_quad(doc, vertices=None, face=None, corners=None, weights=None, free="auto", name="BirationalQuad"):
+    """A birational quad from linked ``vertices`` ``[(obj, "Vertex1"), ...]`` (Q00, Q10, Q01, Q11), a linked
+    ``face`` ``(obj, "Face1")``, or stored ``corners`` (4 points, 2-D or 3-D)."""
+    obj = BirationalQuadProxy.create(doc, name, label="Birational quad")
+    if vertices:
+        obj.Source = [(o, [s or "Vertex1"]) for o, s in vertices]
+        obj.Corners = _vectors(shapes.linked_points([(o, s or "Vertex1") for o, s in vertices]))
+    elif face is not None:
+        o, s = face if isinstance(face, (tuple, list)) else (face, "Face1")
+        obj.Source = [(o, [s or "Face1"])]
+    else:
+        c = np.asarray(corners, dtype=float)
+        if c.ndim == 2 and c.shape[1] == 2:
+            c = np.hstack([c, np.zeros((len(c), 1))])
+        obj.Corners = _vectors(c)
+    if weights is not None:
+        obj.ChosenWeights = [float(w) for w in weights]
+    obj.FreeCorner = free
+    return obj
+
+
+# --- mapping points into the unit square and back --------------------------------------------------
+class QuadMapPointsProxy(ProxyBase):
+    TYPE = "CAGD::QuadMapPoints"
+    ICON = "CAGD_MapPoints"
+    VIEW_PROVIDER = VP_MODULE + ":ViewProviderMapPoints"
+    PROPERTIES = [
+        Prop("App::PropertyLink", "Quad", "Map", "the CAGD birational quad"),
+        Prop("App::PropertyLinkSubListGlobal", "Points", "Map",
+             "vertices (or edges, sampled) mapped into the unit square"),
+        Prop("App::PropertyLinkListGlobal", "Objects", "Map",
+             "whole objects (a sketch) whose edges are sampled and mapped into the unit square"),
+        Prop("App::PropertyInteger", "Samples", "Map", "samples per edge", 48),
+        Prop("App::PropertyFloat", "SquareSize", "Display", "edge length of the drawn unit square (0: the quad's size)",
+             0.0),
+        Prop("App::PropertyVector", "SquareOrigin", "Display",
+             "lower left corner of the drawn square in the quad's plane coordinates (None: beside the quad)"),
+        Prop("App::PropertyBool", "SquarePlaced", "Display", "SquareOrigin was set", False, 2),
+        Prop("App::PropertyVectorList", "Parameters", "Result", "(s, t, 0) of every mapped point", None, 1),
+        Prop("App::PropertyFloat", "RoundTrip", "Result", "max |forward(inverse(P)) - P| (mm)", 0.0, 1),
+        Prop("App::PropertyInteger", "Singular", "Result", "points on the singular line (no unique pre-image)", 0, 1),
+    ]
+
+    def groups(self, obj):
+        """Point groups (world ``(n, 3)``) of the linked items: single vertices, or polylines along edges."""
+        groups = []
+        items = [(o, subs) for o, subs in obj.Points] + [(o, [""]) for o in obj.Objects]
+        for o, subs in items:
+            for s in (subs or [""]):
+                if s.startswith("Vertex"):
+                    groups.append(("point", shapes.linked_points([(o, s)])))
+                    continue
+                shape = shapes.sub_shape(o, s) if s else o.Shape
+                n = max(2, int(obj.Samples))
+                for e in shape.Edges:
+                    groups.append(("curve", np.array([[p.x, p.y, p.z] for p in e.discretize(n)])))
+                if not shape.Edges:
+                    groups.extend(("point", np.array([[v.X, v.Y, v.Z]])) for v in shape.Vertexes)
+        if not groups:
+            raise GeometryError("nothing to map: link vertices or a sketch in Points")
+        return groups
+
+    def build(self, obj):
+        import Part
+        if obj.Quad is None or not hasattr(obj.Quad, "Proxy") or not isinstance(obj.Quad.Proxy, BirationalQuadProxy):
+            raise GeometryError("Quad must link a CAGD birational quad")
+        quad, frame = obj.Quad.Proxy.quad(obj.Quad)
+        size = float(np.max(np.ptp(quad.corners, axis=0)))
+        side = float(obj.SquareSize) or size
+        if obj.SquarePlaced:
+            origin = np.array([obj.SquareOrigin.x, obj.SquareOrigin.y])
+        else:
+            origin = np.array([quad.corners[:, 0].max() + 0.25 * size, quad.corners[:, 1].min()])
+        params, edges, worst, singular = [], [], 0.0, 0
+        square = origin + side * np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)], float)
+        edges.append(Part.makePolygon(_vectors(frame.to_world(square))))
+        for kind, pts in self.groups(obj):
+            local = frame.to_local(pts)
+            st, flag = quad.inverse(local, return_singular=True)
+            singular += int(flag.sum())
+            good = ~flag & np.all(np.isfinite(st), axis=1)
+            back = quad.forward(*st[good].T)
+            if good.any():
+                worst = max(worst, float(np.max(np.abs(back - local[good]))))
+            params.extend(np.hstack([st, np.zeros((len(st), 1))]))
+            in_square = frame.to_world(origin + side * st[good])
+            if kind == "curve" and good.sum() >= 2:
+                edges.append(Part.makePolygon(_vectors(in_square)))
+                edges.append(Part.makePolygon(_vectors(frame.to_world(back))))
+            else:
+                edges.extend(Part.Vertex(v) for v in _vectors(in_square))
+                edges.extend(Part.Vertex(v) for v in _vectors(frame.to_world(back)))
+        obj.Parameters = _vectors(np.nan_to_num(np.array(params), nan=0.0))
+        obj.RoundTrip = worst
+        obj.Singular = singular
+        if singular:
+            report("warning", f"{obj.Label}: {singular} point(s) lie on the singular line (§21.3) and have no "
+                              "unique pre-image; they are left out")
+        return Part.makeCompound(edges)
+
+
+def make_map_points(doc, quad, points, name="QuadMapPoints"):
+    """Map ``points`` (``[(obj, "Vertex1"), (sketch, ""), ...]``) through the birational quad object ``quad``."""
+    obj = QuadMapPointsProxy.create(doc, name, label="Quad-mapped points")
+    obj.Quad = quad
+    obj.Points = [(o, [s]) for o, s in points if s]
+    obj.Objects = [o for o, s in points if not s]
+    return obj
+
+
+# --- image warping ---------------------------------------------------------------------------------
+class WarpedImageProxy(ProxyBase):
+    TYPE = "CAGD::WarpedImage"
+    ICON = "CAGD_BirationalQuad"
+    VIEW_PROVIDER = VP_MODULE + ":ViewProviderWarpedImage"
+    PROPERTIES = [
+        Prop("App::PropertyLink", "Quad", "Warp", "a CAGD birational quad (or leave empty and give a mesh)"),
+        Prop("App::PropertyVectorList", "MeshVertices", "Warp", "vertices of a grid quad mesh (rows x cols quads)"),
+        Prop("App::PropertyIntegerList", "MeshQuads", "Warp", "4 vertex indices per quad, Q00, Q10, Q01, Q11"),
+        Prop("App::PropertyInteger", "MeshColumns", "Warp", "quads per row of the texture layout", 1),
+        Prop("App::PropertyFile", "ImageFile", "Warp", "the PNG texture (8-bit RGB or RGBA)"),
+        Prop("App::PropertyInteger", "Resolution", "Warp", "pixels along the longer side of the warped image", 400),
+        Prop("App::PropertyString", "OutputFile", "Result", "the warped PNG (written beside the texture)", "", 1),
+        Prop("App::PropertyFloatList", "Rectangle", "Result", "xmin, ymin, xmax, ymax of the image (mm)", None, 1),
+    ]
+
+    def build(self, obj):
+        import Part
+        if not obj.ImageFile or not os.path.exists(obj.ImageFile):
+            raise GeometryError(f"ImageFile {obj.ImageFile!r} does not exist")
+        tex = read_png(obj.ImageFile)
+        if obj.Quad is not None:
+            quad, frame = obj.Quad.Proxy.quad(obj.Quad)
+            corners = quad.corners
+            warp = lambda bbox, shape: qm.warp_image(quad, tex, bbox, shape)  # noqa: E731
+        else:
+            verts = shapes.points_of_vectors(obj.MeshVertices)
+            if len(verts) < 4:
+                raise GeometryError("give a Quad or MeshVertices and MeshQuads")
+            frame = PlaneFrame(verts)
+            local = frame.to_local(verts)
+            quads = np.array(obj.MeshQuads, dtype=int).reshape(-1, 4)
+            mesh = qm.QuadMesh(local, quads)
+            cols = max(1, int(obj.MeshColumns))
+            rows = -(-len(quads) // cols)
+            uv = np.array([[[(k // rows) / cols, (k % rows) / rows], [(k // rows + 1) / cols, (k % rows + 1) / rows]]
+                           for k in range(len(quads))])
+            corners = local
+            warp = lambda bbox, shape: qm.warp_image_mesh(mesh, tex, bbox, shape, uv)  # noqa: E731
+        lo, hi = corners.min(axis=0), corners.max(axis=0)
+        ext = hi - lo
+        res = max(16, int(obj.Resolution))
+        shape = (max(2, int(round(res * ext[1] / ext.max()))), max(2, int(round(res * ext[0] / ext.max()))))
+        img = warp((lo[0], lo[1], hi[0], hi[1]), shape)
+        if img.shape[2] == 3:
+            alpha = (img.sum(axis=2) > 0) * 255.0
+            img = np.concatenate([img, alpha[..., None]], axis=2)
+        out = os.path.join(_output_folder(obj), f"{obj.Name}_warped.png")
+        write_png(out, np.clip(np.round(img), 0, 255).astype(np.uint8))
+        if obj.OutputFile != out:
+            obj.OutputFile = out
+        obj.Rectangle = [float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])]
+        rect = frame.to_world(np.array([(lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1]),
+                                        (lo[0], lo[1])]))
+        return Part.Face(Part.makePolygon(_vectors(rect)))
+
+
+def _output_folder(obj):
+    folder = os.path.dirname(obj.Document.FileName) if obj.Document.FileName else ""
+    if not folder or not os.access(folder, os.W_OK):
+        folder = os.path.join(tempfile.gettempdir(), "cagd_wb_images")
+    os.makedirs(folder, exist_ok=True)
+    return folder
+
+
+def make_warped_image(doc, image_file, quad=None, mesh=None, resolution=400, name="WarpedImage"):
+    """Warp ``image_file`` onto the birational quad object ``quad``, or onto ``mesh = (vertices, quads,
+    columns)`` (a grid of quads whose texture rectangles are laid out in ``columns`` columns)."""
+    obj = WarpedImageProxy.create(doc, name, label="Warped image")
+    obj.ImageFile = image_file
+    obj.Resolution = int(resolution)
+    if quad is not None:
+        obj.Quad = quad
+    else:
+        v, f, cols = mesh
+        v = np.asarray(v, dtype=float)
+        if v.shape[1] == 2:
+            v = np.hstack([v, np.zeros((len(v), 1))])
+        obj.MeshVertices = _vectors(v)
+        obj.MeshQuads = [int(i) for i in np.asarray(f).ravel()]
+        obj.MeshColumns = int(cols)
+    return obj
+
+
+# --- PNG, in numpy (no imaging library in FreeCAD's Python) ---------------------------------------
+def write_png(path, rgba):
+    """Write ``(H, W, 4)`` uint8 as an 8-bit RGBA PNG."""
+    a = np.ascontiguousarray(rgba, dtype=np.uint8)
+    h, w = a.shape[:2]
+    raw = b"".join(b"\x00" + a[y].tobytes() for y in range(h))
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
+    with open(path, "wb") as fh:
+        fh.write(png)
+
+
+def read_png(path):
+    """Read an 8-bit RGB/RGBA/grey PNG (non-interlaced) as ``(H, W, 4)`` floats 0..255."""
+    with open(path, "rb") as fh:
+        data = fh.read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        raise CagdError(f"{path} is not a PNG file")
+    pos, idat, hdr = 8, b"", None
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            hdr = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    w, h, depth, ctype, _, _, interlace = hdr
+    channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
+    if depth != 8 or channels is None or interlace:
+        raise CagdError(f"{path}: only 8-bit non-interlaced grey/RGB/RGBA PNGs are read (depth {depth}, "
+                        f"colour type {ctype}, interlace {interlace})")
+    raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 1 + w * channels)
+    out = np.zeros((h, w * channels), dtype=np.int32)
+    prev = np.zeros(w * channels, dtype=np.int32)
+    c = channels
+    for y in range(h):
+        f, line = raw[y, 0], raw[y, 1:].astype(np.int32)
+        if f == 0:
+            cur = line
+        elif f == 2:
+            cur = (line + prev) & 255
+        else:  # Sub, Average, Paeth depend on the pixel to the left: sequential
+            cur = line.copy()
+            for x in range(len(cur)):
+                left = cur[x - c] if x >= c else 0
+                up, ul = prev[x], (prev[x - c] if x >= c else 0)
+                if f == 1:
+                    cur[x] = (cur[x] + left) & 255
+                elif f == 3:
+                    cur[x] = (cur[x] + (left + up) // 2) & 255
+                else:
+                    p = left + up - ul
+                    pa, pb, pc = abs(p - left), abs(p - up), abs(p - ul)
+                    pred = left if pa <= pb and pa <= pc else (up if pb <= pc else ul)
+                    cur[x] = (cur[x] + pred) & 255
+        out[y] = cur
+        prev = cur
+    img = out.reshape(h, w, c).astype(float)
+    if c == 1:
+        img = np.repeat(img, 3, axis=2)
+    elif c == 2:
+        img = np.concatenate([np.repeat(img[..., :1], 3, axis=2), img[..., 1:]], axis=2)
+    if img.shape[2] == 3:
+        img = np.concatenate([img, np.full(img.shape[:2] + (1,), 255.0)], axis=2)
+    return img
+
+
+_FONT = {  # 5 x 7 bitmaps, one string a row
+    "C": ["01111", "10000", "10000", "10000", "10000", "10000", "01111"],
+    "A": ["01110", "10001", "10001", "11111", "10001", "10001", "10001"],
+    "G": ["01111", "10000", "10000", "10111", "10001", "10001", "01110"],
+    "D": ["11110", "10001", "10001", "10001", "10001", "10001", "11110"],
+    "2": ["01110", "10001", "00001", "00110", "01000", "10000", "11111"],
+    "1": ["00100", "01100", "00100", "00100", "00100", "00100", "01110"],
+}
+
+
+def checker_texture(size=256, squares=8, text="CAGD 21"):
+    """A test texture: a two-colour checkerboard, a red border, coloured corners and ``text`` in the middle."""
+    n = size
+    y, x = np.mgrid[0:n, 0:n]
+    check = ((x * squares // n) + (y * squares // n)) % 2
+    img = np.zeros((n, n, 4))
+    img[..., :3] = np.where(check[..., None] == 1, [40, 90, 200], [235, 235, 225])
+    img[..., 3] = 255
+    border = (x < n // 64 + 2) | (y < n // 64 + 2) | (x >= n - n // 64 - 2) | (y >= n - n // 64 - 2)
+    img[border, :3] = [200, 30, 30]
+    img[: n // 8, : n // 8, :3] = [250, 200, 0]  # top-left (s = 0, t = 1) marked yellow
+    chars = [c for c in text]
+    scale = max(1, n // (6 * len(chars) + 4))
+    width = 6 * len(chars) * scale
+    x0, y0 = (n - width) // 2, (n - 7 * scale) // 2
+    img[y0 - scale: y0 + 8 * scale, x0 - scale: x0 + width, :3] = [255, 255, 255]
+    for k, ch in enumerate(chars):
+        rows = _FONT.get(ch)
+        if rows is None:
+            continue
+        bm = np.array([[c == "1" for c in r] for r in rows])
+        big = np.kron(bm, np.ones((scale, scale), dtype=bool))
+        block = img[y0: y0 + 7 * scale, x0 + 6 * k * scale: x0 + 6 * k * scale + 5 * scale]
+        block[big, :3] = [0, 0, 0]
+    return img

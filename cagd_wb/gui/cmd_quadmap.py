@@ -1,0 +1,118 @@
+"""Quad-map commands (seed ch. 21): a birational quad from four vertices or a quad face, and points mapped
+into its unit square and back.
+
+Each command echoes a ``cagd_wb.features.quadmap.make_*`` call (so it replays as a macro) inside one
+transaction and recomputes; a failed recompute aborts the transaction and reports the object's message.
+With the wrong selection it says what to select and changes nothing.
+"""
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD quad maps")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Quad maps")]
+ORDER = 50
+
+
+def _obj(doc, o):
+    return f"{doc_expr(doc)}.getObject({o.Name!r})"
+
+
+def create(doc, title, code):
+    """Run ``code`` in one transaction and recompute; abort on failure (the document stays as it was)."""
+    before = {o.Name for o in doc.Objects}
+    with commands.transaction(doc, title):
+        commands.echo("import cagd_wb.features.quadmap")
+        commands.echo(code)
+        commands.echo(f"{doc_expr(doc)}.recompute()")
+        created = commands.new_objects(doc, before)
+        if not created:
+            raise CagdError(f"{title}: nothing was created")
+        failed = commands.failed_objects(created)
+        if failed:
+            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+    return created
+
+
+def _is_quad(obj):
+    return getattr(getattr(obj, "Proxy", None), "TYPE", None) == "CAGD::BirationalQuad"
+
+
+class BirationalQuadCommand(BaseCommand):
+    NAME = "CAGD_BirationalQuad"
+    ICON = "CAGD_BirationalQuad"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BirationalQuad", "Birational quad")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BirationalQuad",
+                                "Select four vertices in the order Q00, Q10, Q01, Q11 (or one quad face).\n"
+                                "Makes a rational bilinear patch whose weights satisfy (21.6): both families of\n"
+                                "isoparameter lines are pencils and the inverse map is rational linear.")
+
+    def run(self, doc):
+        picked = complete_selection()
+        faces = [(o, s) for o, s in picked if s.startswith("Face")]
+        verts = [(o, s) for o, s in picked if s.startswith("Vertex")]
+        if len(faces) == 1 and not verts:
+            o, s = faces[0]
+            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, face=({_obj(doc, o)}, {s!r}))"
+        elif len(verts) == 4 and not faces:
+            items = ", ".join(f"({_obj(doc, o)}, {s!r})" for o, s in verts)
+            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, vertices=[{items}])"
+        else:
+            raise SelectionError("select four vertices in the order Q00, Q10, Q01, Q11, or one quad face "
+                                 f"({len(verts)} vertices and {len(faces)} faces selected)")
+        create(doc, "Birational quad", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """The seed's Fig. 21.1 quad as four point objects, selected in order."""
+        import FreeCADGui as Gui
+        made = []
+        for i, (x, y) in enumerate([(0, 0), (12, 0), (8, 6), (12, 4)]):
+            p = doc.addObject("Part::Vertex", f"QuadCorner{i}")
+            p.X, p.Y = float(x) * 5, float(y) * 5
+            made.append(p)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        for p in made:
+            Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
+
+
+class MapPointsCommand(BaseCommand):
+    NAME = "CAGD_MapPoints"
+    ICON = "CAGD_MapPoints"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_MapPoints", "Map points through a quad")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_MapPoints",
+                                "Select a birational quad, then vertices or a sketch: they are mapped into the\n"
+                                "unit square by the rational linear inverse (drawn beside the quad) and back.")
+
+    def run(self, doc):
+        picked = complete_selection()
+        quads = [o for o, _ in picked if _is_quad(o)]
+        others = [(o, s) for o, s in picked if not _is_quad(o)]
+        if len(quads) != 1 or not others:
+            raise SelectionError("select one birational quad and the vertices or sketch to map "
+                                 f"({len(quads)} quads and {len(others)} other items selected)")
+        items = ", ".join(f"({_obj(doc, o)}, {s!r})" for o, s in others)
+        code = f"cagd_wb.features.quadmap.make_map_points({doc_expr(doc)}, {_obj(doc, quads[0])}, [{items}])"
+        create(doc, "Map points", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """A birational quad and a sketch (a triangle inside it), both selected."""
+        import FreeCAD
+        import FreeCADGui as Gui
+        import Part
+        from cagd_wb.features import quadmap
+        quad = quadmap.make_quad(doc, corners=[(0, 0), (60, 0), (40, 30), (60, 20)], name="MapQuad")
+        sketch = doc.addObject("Sketcher::SketchObject", "MapSketch")
+        pts = [FreeCAD.Vector(x, y, 0) for x, y in [(10, 3), (50, 5), (45, 18), (10, 3)]]
+        for a, b in zip(pts[:-1], pts[1:]):
+            sketch.addGeometry(Part.LineSegment(a, b), False)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, quad.Name)
+        Gui.Selection.addSelection(doc.Name, sketch.Name)
+
+
+COMMANDS = [BirationalQuadCommand, MapPointsCommand]
