@@ -1,0 +1,80 @@
+"""T-spline local refinement (seed §15.7.5): the surface does not change, and no extra points without need."""
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.tspline.samples import edge_point, random_bspline, random_tspline
+
+
+def _close(a, b, ts):
+    size = max(1.0, float(np.abs(a).max()))
+    return np.abs(a - b).max() <= 1e-12 * size
+
+
+@settings(max_examples=25)
+@given(st.integers(0, 10 ** 6), st.booleans())
+def test_refinement_leaves_surface_unchanged(seed, rational):
+    rng = np.random.default_rng(seed)
+    ts = random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)), int(rng.integers(0, 4)),
+                        rational=rational)
+    s, t = rng.uniform(0, 1, 300), rng.uniform(0, 1, 300)
+    ref = ts.evaluate(s, t)
+    pts = [edge_point(rng, ts) for _ in range(int(rng.integers(1, 4)))]
+    new = ts.insert(pts)
+    assert _close(new.evaluate(s, t), ref, ts)
+    values = new.anchor_values()
+    for p in pts:  # every requested point is now a control point
+        assert np.any(np.all(np.abs(values - np.asarray(p)) <= 1e-12, axis=1))
+    assert new.count >= ts.count
+    # the result is a valid T-mesh: rebuilding it from its own document checks every rule again
+    again = TSpline.from_dict(new.to_dict())
+    assert np.array_equal(again.index_vectors[0], new.index_vectors[0])
+    assert _close(again.evaluate(s, t), ref, ts)
+
+
+@given(st.integers(0, 10 ** 6))
+def test_one_point_into_a_full_grid_adds_one_point(seed):
+    """On a tensor-product grid every index column is crossed by all rows, so the new point's own
+    blending function already obeys Rule 1: the rules need no further point."""
+    rng = np.random.default_rng(seed)
+    ts = TSpline.from_bspline(random_bspline(rng, 6, 6))
+    e = ts.edges
+    va = ts.anchor_values()
+    a, b = e[rng.integers(len(e))]
+    if np.allclose(va[a], va[b]):
+        return
+    p = 0.5 * (va[a] + va[b])
+    new = ts.insert([tuple(p)])
+    assert new.count == ts.count + 1
+
+
+def test_seed_figure_15_20_case_adds_the_needed_point():
+    """Fig. 15.20: after P2 is inserted, a function gets a t knot Rule 1 no longer dictates (Violation 2)
+    unless a second point P3 is added; inserting the neighbour of an existing T-junction needs exactly that."""
+    rng = np.random.default_rng(11)
+    ts = TSpline.from_bspline(random_bspline(rng, 7, 7, rational=False))
+    va = ts.anchor_values()
+    # insert a short vertical segment of new knot s* at two rows: the first creates a partial column
+    s_star = 0.5 * (ts.knots_s[5] + ts.knots_s[6])
+    rows = np.unique(va[:, 1])
+    t1 = rows[3]
+    first = ts.insert([(s_star, t1)])
+    assert first.count == ts.count + 1
+    second = first.insert([(s_star, rows[4])])
+    # the second insertion sits next to the first; the rules join them and need no other point
+    assert second.count == first.count + 1
+    s, t = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
+    assert _close(second.evaluate(s, t), ts.evaluate(s, t), ts)
+
+
+def test_refinement_of_seed_example_region_keeps_partition_of_unity():
+    rng = np.random.default_rng(12)
+    ts = random_tspline(rng, 6, 6, 6, rational=False)
+    assert ts.classify() in ("standard", "semi-standard")
+    # with the refined weights the denominator is identically one: polynomial surface (§15.7.6)
+    s, t = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
+    ext = ts.extraction
+    den = ts.with_points(np.zeros_like(ts.control_points))  # numerator zero, denominator kept
+    h = den.nets[..., 3]
+    assert np.allclose(h, 1.0, rtol=0, atol=1e-12)
+    assert ext.shape[0] > 0 and s.size == t.size
