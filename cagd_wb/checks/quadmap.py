@@ -142,3 +142,41 @@ def bench_quadmap(quick):
         {"benchmark": "quadmap inverse vs Newton on the bilinear map", "ours": rate, "peer": n / t_newton,
          "peer_name": "numpy Newton, 8 steps", "unit": "points/s", "higher_is_better": True, "note": note},
     ]
+
+
+def demo_texture(folder=None):
+    """Write the demo's checkerboard texture (numpy only) and return its path."""
+    import os
+    import tempfile
+    from cagd_wb.features import quadmap as fq
+    folder = folder or os.path.join(tempfile.gettempdir(), "cagd_wb_images")
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, "quadmap_checker.png")
+    fq.write_png(path, fq.checker_texture(256).astype(np.uint8))
+    return path
+
+
+def demo_quadmap(doc):
+    """The seed's Fig. 21.1 quad (x5) with its pencils and axis points; a sketch mapped into the unit square and
+    back; a checkerboard warped onto a concave-looking quad and onto a 3 x 2 quad mesh."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.features import quadmap as fq
+    quad = fq.make_quad(doc, corners=[(0, 0), (60, 0), (40, 30), (60, 20)], name="DemoQuad")
+    quad.Label = "Birational quad (Fig. 21.2)"
+    doc.recompute()
+    sketch = doc.addObject("Sketcher::SketchObject", "DemoMapSketch")
+    pts = [FreeCAD.Vector(x, y, 0) for x, y in [(12, 3), (50, 4), (44, 17), (25, 13), (12, 3)]]
+    for a, b in zip(pts[:-1], pts[1:]):
+        sketch.addGeometry(Part.LineSegment(a, b), False)
+    sketch.addGeometry(Part.Circle(FreeCAD.Vector(40, 10, 0), FreeCAD.Vector(0, 0, 1), 4.0), False)
+    doc.recompute()
+    fq.make_map_points(doc, quad, [(sketch, "")], name="DemoMapPoints")
+    texture = demo_texture()
+    target = fq.make_quad(doc, corners=[(0, -70), (70, -60), (10, -15), (55, -35)], name="DemoWarpQuad")
+    target.Label = "Warp target quad"
+    doc.recompute()
+    fq.make_warped_image(doc, texture, quad=target, resolution=400, name="DemoWarpedImage")
+    v, f = grid_mesh(np.random.default_rng(21), 3, 2, jitter=0.2)
+    v = v * 25 + np.array([100.0, -70.0])
+    fq.make_warped_image(doc, texture, mesh=(v, f, 3), resolution=400, name="DemoWarpedMesh")
+    doc.recompute()

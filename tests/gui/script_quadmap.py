@@ -1,0 +1,145 @@
+"""GUI script of tests/gui/test_quadmap.py: the quad-map commands, view providers and screenshots.
+
+1. CAGD_BirationalQuad from four selected vertices: weights by (21.6), pencil overlay nodes, axis markers
+2. CAGD_BirationalQuad from a quad face (a Part plane)
+3. CAGD_MapPoints on a sketch: parameters in the unit square, round trip, one undo step
+4. bad input: nothing selected, three vertices: a message, the document unchanged
+5. a warped image on a quad and on a quad mesh (texture node loaded)
+6. save, reopen, recompute
+7. screenshots into $CAGD_SCREENSHOTS (docs/images): quadmap_pencils.png, quadmap_warp.png
+"""
+import os
+import tempfile
+
+import FreeCAD
+import FreeCADGui as Gui
+
+from cagd_wb.gui import launch, testing
+
+checks = testing.Checks()
+OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
+
+
+def shot(doc, name, objs):
+    view = Gui.activeDocument().activeView()
+    shown = {o.Name: o.ViewObject.Visibility for o in doc.Objects}
+    keep = {o.Name for o in objs}
+    for o in doc.Objects:
+        o.ViewObject.Visibility = o.Name in keep
+    view.viewTop()
+    view.fitAll()
+    testing.settle()
+    os.makedirs(OUT, exist_ok=True)
+    path = os.path.join(OUT, name)
+    view.saveImage(path, 1000, 700, "White")
+    for o in doc.Objects:
+        o.ViewObject.Visibility = shown[o.Name]
+    return os.path.exists(path) and os.path.getsize(path) > 5000
+
+
+def main():
+    from cagd_wb.gui import commands
+    from cagd_wb.gui.cmd_quadmap import BirationalQuadCommand, MapPointsCommand
+    Gui.activateWorkbench("CagdWorkbench")
+    doc = FreeCAD.newDocument("QuadMap")
+    quad = None
+    with checks.step("birational quad from four vertices"):
+        BirationalQuadCommand.prepare_test(doc)
+        before, undo = {o.Name for o in doc.Objects}, doc.UndoCount
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        testing.settle()
+        made = commands.new_objects(doc, before)
+        checks.expect("one object", len(made) == 1, [o.Name for o in made])
+        quad = made[0]
+        checks.expect("valid", not commands.failed_objects(made), quad.getStatusString())
+        checks.expect("w01 = 5/3 by (21.6)", abs(quad.Weights[2] - 5 / 3) < 1e-15, quad.Weights)
+        checks.expect("kind convex", quad.Kind == "convex", quad.Kind)
+        checks.expect("axis A_s = (60, 45)", (quad.AxisS - FreeCAD.Vector(60, 45, 0)).Length < 1e-9, quad.AxisS)
+        checks.expect("axis A_t = (100, 0)", (quad.AxisT - FreeCAD.Vector(100, 0, 0)).Length < 1e-9, quad.AxisT)
+        checks.expect("a rational Bezier face", quad.Shape.Faces and
+                      quad.Shape.Faces[0].Surface.TypeId == "Part::GeomBezierSurface", quad.Shape.ShapeType)
+        vp = quad.ViewObject.Proxy
+        n_s = vp.families[0][0].point.getNum()
+        checks.expect("pencil overlay holds the s-lines and extensions", n_s == 4 * quad.Isolines, n_s)
+        checks.expect("two axis markers", vp.axis_markers.numPoints.getValue() == 2)
+        checks.expect("overlay shown", vp.switch.whichChild.getValue() == 0)
+        quad.ViewObject.ShowPencils = False
+        checks.expect("ShowPencils toggles the overlay", vp.switch.whichChild.getValue() == -1)
+        quad.ViewObject.ShowPencils = True
+        checks.expect("one undo step", doc.UndoCount == undo + 1, f"{undo} -> {doc.UndoCount}")
+    with checks.step("birational quad from a face"):
+        plane = doc.addObject("Part::Plane", "QuadFace")
+        plane.Length, plane.Width = 20.0, 10.0
+        plane.Placement.Base = FreeCAD.Vector(-40, 0, 0)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, plane.Name, "Face1")
+        before = {o.Name for o in doc.Objects}
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        made = commands.new_objects(doc, before)
+        checks.expect("made from the face", len(made) == 1 and made[0].Weights == [1.0] * 4,
+                      [list(o.Weights) for o in made])
+        checks.expect("same area", len(made) == 1 and abs(made[0].Shape.Area - 200) < 1e-9)
+    with checks.step("map points of a sketch"):
+        MapPointsCommand.prepare_test(doc)
+        before, undo = {o.Name for o in doc.Objects}, doc.UndoCount
+        Gui.runCommand(MapPointsCommand.NAME)
+        testing.settle()
+        made = commands.new_objects(doc, before)
+        checks.expect("one object", len(made) == 1, [o.Name for o in made])
+        mp = made[0]
+        params = [(p.x, p.y) for p in mp.Parameters]
+        checks.expect("parameters inside the unit square", params and all(-1e-12 <= c <= 1 + 1e-12 for p in params
+                                                                           for c in p), params[:3])
+        checks.expect("round trip within 1e-12 mm", mp.RoundTrip < 1e-12, mp.RoundTrip)
+        checks.expect("one undo step", doc.UndoCount == undo + 1, f"{undo} -> {doc.UndoCount}")
+    with checks.step("bad input"):
+        before = testing.snapshot(doc)
+        Gui.Selection.clearSelection()
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        Gui.runCommand(MapPointsCommand.NAME)
+        for i in range(3):
+            Gui.Selection.addSelection(doc.Name, f"QuadCorner{i}", "Vertex1")
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        text = testing.report_text()
+        checks.expect("says what to select", "select four vertices in the order Q00, Q10, Q01, Q11" in text)
+        checks.expect("says what MapPoints needs", "select one birational quad" in text)
+        checks.expect("document unchanged", not testing.diff(before, testing.snapshot(doc)),
+                      testing.diff(before, testing.snapshot(doc))[:5])
+    warped = []
+    with checks.step("warped images"):
+        from cagd_wb.checks.quadmap import demo_quadmap
+        before = {o.Name for o in doc.Objects}
+        demo_quadmap(doc)
+        doc.recompute()
+        made = commands.new_objects(doc, before)
+        checks.expect("demo objects valid", made and not commands.failed_objects(made),
+                      [(o.Label, o.getStatusString()) for o in commands.failed_objects(made)])
+        warped = [o for o in made if o.Name.startswith("DemoWarped")]
+        checks.expect("two warped images", len(warped) == 2, [o.Name for o in warped])
+        for o in warped:
+            checks.expect(f"{o.Name} wrote its PNG", os.path.getsize(o.OutputFile) > 1000, o.OutputFile)
+            checks.expect(f"{o.Name} texture node", o.ViewObject.Proxy.texture.filename.getValue() == o.OutputFile)
+    with checks.step("screenshots"):
+        quads = [o for o in doc.Objects if o.Name in ("DemoQuad", "DemoMapPoints", "DemoMapSketch")]
+        checks.expect("quadmap_pencils.png", shot(doc, "quadmap_pencils.png", quads))
+        targets = warped + [o for o in doc.Objects if o.Name == "DemoWarpQuad"]
+        checks.expect("quadmap_warp.png", shot(doc, "quadmap_warp.png", targets))
+    with checks.step("save and reopen"):
+        path = os.path.join(tempfile.mkdtemp(), "quadmap.FCStd")
+        weights = list(quad.Weights) if quad is not None else []
+        name = quad.Name if quad is not None else "BirationalQuad"
+        doc.saveAs(path)
+        FreeCAD.closeDocument(doc.Name)
+        doc = FreeCAD.openDocument(path)
+        doc.recompute()
+        q2 = doc.getObject(name)
+        checks.expect("restored weights", q2 is not None and list(q2.Weights) == weights)
+        checks.expect("proxy restored", q2 is not None and type(q2.Proxy).__name__ == "BirationalQuadProxy")
+        checks.expect("overlay rebuilt on restore", q2 is not None and q2.ViewObject.Proxy.axis_markers.numPoints.getValue() == 2)
+        bad = [o.Label for o in doc.Objects if "Invalid" in o.State or "Error" in o.State]
+        checks.expect("everything recomputes", not bad, bad)
+    return checks.results()
+
+
+launch.run_in_gui(main)
