@@ -335,6 +335,7 @@ class OffsetCurve:
             _check_hodograph(p)
         self._check_corners()
         self._cusps = None
+        self._approx = {}
 
     def _check_corners(self):
         for left, right in zip(self._pieces[:-1], self._pieces[1:]):
@@ -480,7 +481,10 @@ class OffsetCurve:
             raise GeometryError(f"the approximation degree must be >= 2, got {degree}")
         if self._d == 0.0:
             return _as_bspline(self._base), 0.0
-        return _approximate(self, tol, degree)
+        key = (tol, degree)
+        if key not in self._approx:  # an immutable value: the result can be kept
+            self._approx[key] = _approximate(self, tol, degree)
+        return self._approx[key]
 
     def certify(self, spline, tol=None, max_boxes=400000):
         """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain)."""

@@ -1,0 +1,207 @@
+"""Offset feature (seed ch. 8, issue 4): ``CAGD::Offset`` of edges, a wire or a sketch.
+
+The source edges are linked (never copied) and converted to kernel B-splines through :mod:`cagd_wb.occ`; the
+offset comes from :mod:`cagd_wb.core.offset`: one edge gives :meth:`OffsetCurve.trimmed` (or the certified
+approximation with its loops when ``Trim`` is off), several edges in a chain give :func:`offset_wire` with the
+chosen ``Join``. Results written back: the cusp points (drawn by the view provider), the proven error bound,
+the largest deviation of the exact offset from ``Part.OffsetCurve`` and the pole count.
+Offsets are planar: the edges must lie in a plane z = const (the XY plane of a sketch without rotation).
+"""
+import numpy as np
+
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.offset import JOINS, OffsetCurve, offset_wire
+from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
+from cagd_wb.features.base import Prop, ProxyBase
+
+
+def _part():
+    from cagd_wb.occ.freecad import import_freecad
+    return import_freecad()
+
+
+def source_edges(links):
+    """The ``Part.Edge`` list of a PropertyLinkSubList value: named edges, or every edge of an object."""
+    from cagd_wb.occ import shapes
+    edges = []
+    for obj, subs in links or []:
+        subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
+        if subs:
+            for s in subs:
+                sh = shapes.sub_shape(obj, s)
+                if sh.ShapeType != "Edge":
+                    raise SelectionError(f"{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
+                edges.append(sh)
+        else:
+            edges.extend(shapes.sub_shape(obj, "").Edges)
+    if not edges:
+        raise SelectionError("no edges to offset: link edges, a wire or a sketch in Source")
+    return edges
+
+
+def _reverse(c):
+    a, b = c.domain
+    w = None if c.weights is None else c.weights[::-1]
+    return BSplineCurve(c.degree, (a + b) - c.knots[::-1], c.points[::-1], w)
+
+
+def core_chain(edges):
+    """Kernel B-splines of the edges, ordered and oriented into one chain (end of each = start of the next)."""
+    FreeCAD, Part = _part()
+    from cagd_wb.occ import from_part
+    groups = Part.sortEdges(list(edges))
+    if len(groups) != 1:
+        raise GeometryError(f"the edges form {len(groups)} separate chains; offset one connected chain at a time")
+    chain, prev_end = [], None
+    for e in groups[0]:
+        geom = e.Curve.toBSpline(e.FirstParameter, e.LastParameter)
+        c = from_part(geom)
+        if prev_end is not None:
+            start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
+            if np.linalg.norm(end - prev_end) < np.linalg.norm(start - prev_end):
+                c = _reverse(c)
+        elif len(groups[0]) > 1:
+            nxt = groups[0][1]
+            pts = [np.array([v.X, v.Y, v.Z]) for v in nxt.Vertexes]
+            start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
+            if min(np.linalg.norm(start - p) for p in pts) < min(np.linalg.norm(end - p) for p in pts):
+                c = _reverse(c)
+        prev_end = c.evaluate(c.domain[1])
+        chain.append(c)
+    return chain
+
+
+def occ_deviation(curve, distance, samples=64):
+    """Largest distance between our exact offset and ``Part.OffsetCurve`` at ``samples`` parameters."""
+    FreeCAD, Part = _part()
+    from cagd_wb.occ import to_part
+    oc = OffsetCurve(curve, distance)
+    occ = Part.OffsetCurve(to_part(curve, three_d=True), float(distance), FreeCAD.Vector(0, 0, 1))
+    t = np.linspace(*oc.domain, samples)
+    ours = oc.evaluate(t)[:, :2]
+    theirs = np.array([[v.x, v.y] for v in (occ.value(float(x)) for x in t)])
+    return float(np.abs(ours - theirs).max())
+
+
+class OffsetProxy(ProxyBase):
+    TYPE = "CAGD::Offset"
+    ICON = "CAGD_Offset"
+    VIEW_PROVIDER = "cagd_wb.gui.vp_offset:ViewProviderOffset"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSubListGlobal", "Source", "Offset",
+             "edges, a wire or a sketch to offset (one connected chain, in a plane z = const)"),
+        Prop("App::PropertyFloat", "Distance", "Offset",
+             "signed distance: positive on the right of the direction of travel (outside of a counter-clockwise "
+             "profile)", 1.0),
+        Prop("App::PropertyFloat", "Tolerance", "Offset",
+             "largest distance between the B-spline result and the exact offset (proven)", 1e-3),
+        Prop("App::PropertyEnumeration", "Join", "Offset", "how gaps at corners are closed: arc, miter, extension"),
+        Prop("App::PropertyBool", "Trim", "Offset", "remove local loops and self-intersections", True),
+        Prop("App::PropertyVectorList", "CuspPoints", "Result", "points where the offset has a cusp", [], 1),
+        Prop("App::PropertyFloat", "ErrorBound", "Result", "proven bound of the distance to the exact offset",
+             0.0, 1),
+        Prop("App::PropertyFloat", "DeviationOCC", "Result",
+             "largest distance between the exact offset and Part.OffsetCurve (sampled)", 0.0, 1),
+        Prop("App::PropertyInteger", "Poles", "Result", "control points of the result", 0, 1),
+    ]
+
+    def __init__(self, obj):
+        super().__init__(obj)
+        obj.Join = list(JOINS)
+        obj.Join = "arc"
+
+    def onDocumentRestored(self, obj):
+        super().onDocumentRestored(obj)
+        if not obj.getEnumerationsOfProperty("Join"):
+            obj.Join = list(JOINS)
+
+    def build(self, obj):
+        FreeCAD, Part = _part()
+        from cagd_wb.occ import to_edge
+        d, tol = float(obj.Distance), float(obj.Tolerance)
+        if not np.isfinite(tol) or tol <= 0:
+            raise ToleranceError(f"Tolerance must be > 0, got {tol}")
+        chain = core_chain(source_edges(obj.Source))
+        z = float(chain[0].points[0, 2]) if chain[0].points.shape[1] == 3 else 0.0
+        cusps, bound, dev = [], 0.0, 0.0
+        if d != 0.0:
+            for c in chain:
+                oc = OffsetCurve(c, d)
+                cusps.extend(oc.evaluate(oc.cusps()).reshape(-1, oc.evaluate(oc.domain[0]).size))
+                dev = max(dev, occ_deviation(c, d))
+        if len(chain) == 1:
+            oc = OffsetCurve(chain[0], d)
+            if obj.Trim:
+                pieces = oc.trimmed(tol)
+                bound = tol if d != 0.0 else 0.0
+            else:
+                spline, bound = oc.approximate(tol)
+                pieces = [spline]
+        else:
+            pieces = offset_wire(chain, d, tol, join=str(obj.Join))
+            bound = tol if d != 0.0 else 0.0
+        if not pieces:
+            raise GeometryError("the trimmed offset is empty (the distance exceeds the profile's size)")
+        if len(chain) == 1 and obj.Trim and d != 0.0:
+            # trimmed() cuts the certified approximation made at tol/2 (cached): report its proven bound.
+            bound = oc.approximate(0.5 * tol)[1]
+        self._set(obj, "CuspPoints", [FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else z)
+                                      for p in cusps])
+        self._set(obj, "ErrorBound", float(bound))
+        self._set(obj, "DeviationOCC", float(dev))
+        self._set(obj, "Poles", int(sum(p.points.shape[0] for p in pieces)))
+        edges = [to_edge(p) for p in pieces]
+        try:
+            return Part.Wire(Part.sortEdges(edges)[0]) if len(Part.sortEdges(edges)) == 1 else Part.Compound(edges)
+        except Exception:  # not one connected wire: a compound of the pieces
+            return Part.Compound(edges)
+
+    @staticmethod
+    def _set(obj, name, value):
+        if getattr(obj, name) != value:
+            setattr(obj, name, value)
+
+
+def make_offset(doc, source, distance=1.0, tolerance=1e-3, join="arc", trim=True, name="Offset"):
+    """An offset of ``source = [(obj, ["Edge1", ...]), (sketch, [])]`` (or one object / one pair)."""
+    if not isinstance(source, list):
+        source = [source]
+    links = []
+    for item in source:
+        obj, subs = item if isinstance(item, (tuple, list)) else (item, [])
+        subs = [subs] if isinstance(subs, str) else list(subs or [])
+        links.append((obj, subs or [""]))  # an empty list would drop the link; "" means the whole object
+    obj = OffsetProxy.create(doc, name, label="Offset")
+    obj.Source = links
+    obj.Distance = float(distance)
+    obj.Tolerance = float(tolerance)
+    obj.Join = str(join)
+    obj.Trim = bool(trim)
+    return obj
+
+
+def dented_sketch(doc, name="OffsetProfile", dent=10.0, radius=30.0):
+    """A sketch holding one closed periodic B-spline with two dents (counter-clockwise), in mm."""
+    FreeCAD, Part = _part()
+    from cagd_wb.checks.offset import dented_profile
+    from cagd_wb.occ import to_part
+    base = dented_profile(dent / radius)
+    pts = base.points * (radius / 3.0)
+    scaled = BSplineCurve(base.degree, base.knots, pts, None, periodic=True)
+    sketch = doc.addObject("Sketcher::SketchObject", name)
+    sketch.addGeometry(to_part(scaled, three_d=True), False)
+    doc.recompute()
+    return sketch
+
+
+def make_offset_demo(doc):
+    """The demo: a dented profile, its inward offset with cusps and loops, and the trimmed offset."""
+    sketch = dented_sketch(doc, "OffsetDemoProfile")
+    loops = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=False, name="OffsetWithLoops")
+    loops.Label = "Offset with loops and cusps"
+    trimmed = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=True, name="OffsetTrimmed")
+    trimmed.Label = "Offset trimmed"
+    outer = make_offset(doc, [(sketch, [])], distance=5.0, tolerance=1e-3, trim=True, name="OffsetOutside")
+    outer.Label = "Offset outside"
+    doc.recompute()
+    return [sketch, loops, trimmed, outer]
