@@ -195,7 +195,35 @@ def _cross(a, b):
 
 
 # --- Bézier clipping (§7.7), vectorized over live pairs --------------------------------------------
-def _clip_range(A, B, delta):
+_XS = {}
+
+
+def _ray_clip(y):
+    """The clip of §7.7.8: the range of u where the explicit curve ``(i/n, y_i)`` can reach ``y <= 0``.
+
+    From ``E_0`` (above the axis) the lines ``E_0 E_i`` fan out; the steepest one bounds the convex hull from
+    below, so where it meets the axis is a safe left clip (the seed's V_i), likewise from ``E_n`` on the right.
+    O(n) per row instead of the exact hull's O(n^2), and equal to it in most cases (Fig. 7.13).
+    Returns ``(lo, hi)``, ``lo > hi`` when every ``y_i > 0``.
+    """
+    m = y.shape[1]
+    xs = _XS.get(m)
+    if xs is None:
+        xs = _XS[m] = np.linspace(0.0, 1.0, m)
+    y0 = y[:, :1]
+    yn = y[:, -1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        left = np.where(y < y0, xs * (y0 / (y0 - y)), np.inf)
+        right = np.where(y < yn, 1.0 - (1.0 - xs) * (yn / (yn - y)), -np.inf)
+    lo = np.where(y0[:, 0] <= 0, 0.0, left[:, 1:].min(axis=1))
+    hi = np.where(yn[:, 0] <= 0, 1.0, right[:, :-1].max(axis=1))
+    empty = ~(y <= 0).any(axis=1)
+    lo = np.where(empty, np.inf, lo)
+    hi = np.where(empty, -np.inf, hi)
+    return lo, hi
+
+
+def _clip_range(A, B, delta, perpendicular=True, exact=True):
     """The range of u on each curve of stack A that can meet the fat lines (§7.7.1, §7.7.4) of stack B.
 
     Distances of A's homogeneous control points to a line are ``w_i (a x_i + b y_i + c)`` (§7.7.6); the part of
@@ -215,7 +243,7 @@ def _clip_range(A, B, delta):
         ln = np.hypot(d[:, 0], d[:, 1])
     ok = ln > 0
     d = np.where(ok[:, None], d / np.where(ok, ln, 1.0)[:, None], np.array([1.0, 0.0]))
-    normals = (np.stack([-d[:, 1], d[:, 0]], axis=1), d)
+    normals = (np.stack([-d[:, 1], d[:, 0]], axis=1), d) if perpendicular else (np.stack([-d[:, 1], d[:, 0]], axis=1),)
     rows = []
     W = A[:, :, 2]
     for nv in normals:
@@ -225,13 +253,41 @@ def _clip_range(A, B, delta):
         e = np.einsum("kid,kd->ki", A[:, :, :2] - b0[:, None] * A[:, :, 2:3], nv)
         rows.append(e - dmax[:, None] * W)  # <= 0 inside
         rows.append(dmin[:, None] * W - e)  # <= 0 inside
-    lo, hi = hull_clip(np.concatenate(rows, axis=0))
-    lo = lo.reshape(4, K).max(axis=0)
-    hi = hi.reshape(4, K).min(axis=0)
+    lo, hi = (hull_clip if exact else _ray_clip)(np.concatenate(rows, axis=0))
+    lo = lo.reshape(-1, K).max(axis=0)
+    hi = hi.reshape(-1, K).min(axis=0)
     return np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0), lo <= hi
 
 
-def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True):
+def _cone(c):
+    """Chord direction and half-angle of the cone holding the hodograph's control vectors (polynomial rows)."""
+    x = c[:, :, :2]
+    d = np.diff(x, axis=1)
+    u = x[:, -1] - x[:, 0]
+    ln = np.hypot(u[:, 0], u[:, 1])
+    u = u / np.where(ln > 0, ln, 1.0)[:, None]
+    dot = np.einsum("kid,kd->ki", d, u)
+    crs = np.abs(d[..., 0] * u[:, None, 1] - d[..., 1] * u[:, None, 0])
+    ang = np.arctan2(crs, dot)
+    ang = np.where((crs == 0) & (dot == 0), 0.0, ang)
+    return u, np.where(ln > 0, ang.max(axis=1), np.pi)
+
+
+def _at_most_one(cp, cq):
+    """True where two polynomial sub-curves can meet at most once (sound test, see below).
+
+    If the cone of P's hodograph vectors and the cone of Q's never hold parallel directions, two common points
+    would give parallel chords ``P(s2) - P(s1) = Q(t2) - Q(t1)`` from the two cones: impossible.
+    """
+    poly = np.all(cp[:, :, 2] == 1.0, axis=1) & np.all(cq[:, :, 2] == 1.0, axis=1)
+    up, ap = _cone(cp)
+    uq, aq = _cone(cq)
+    theta = np.arctan2(np.abs(_cross(up, uq)), np.abs(np.einsum("kd,kd->k", up, uq)))
+    return poly & (ap < 0.5) & (aq < 0.5) & (ap + aq < theta - 1e-9)
+
+
+def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True,
+                 perpendicular=True, exact=True, shortcut=True):
     """Bézier clipping of the pairs ``(P[k], Q[k])`` (stacks of normalized homogeneous control points).
 
     Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
@@ -249,18 +305,36 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
     for _ in range(max_rounds):
         if pid.size == 0:
             break
-        a, b, ok = _clip_range(cp, cq, delta)
+        a, b, ok = _clip_range(cp, cq, delta, perpendicular, exact)
         if not ok.all():
             pid, cp, cq, s0, s1, t0, t1, a, b = (x[ok] for x in (pid, cp, cq, s0, s1, t0, t1, a, b))
         kp = b - a
         cp = _segment(cp, a, b)
         s0, s1 = s0 + (s1 - s0) * a, s0 + (s1 - s0) * b
-        c, d, ok = _clip_range(cq, cp, delta)
+        if pid.size == 0:
+            break
+        c, d, ok = _clip_range(cq, cp, delta, perpendicular, exact)
         if not ok.all():
             pid, cp, cq, s0, s1, t0, t1, c, d, kp = (x[ok] for x in (pid, cp, cq, s0, s1, t0, t1, c, d, kp))
         kq = d - c
         cq = _segment(cq, c, d)
         t0, t1 = t0 + (t1 - t0) * c, t0 + (t1 - t0) * d
+        if shortcut and pid.size:
+            # A sub-pair whose tangent cones cannot be parallel meets at most once: Newton finishes it.
+            one = _at_most_one(cp, cq)
+            if one.any():
+                idx = np.flatnonzero(one)
+                half = np.full(idx.size, 0.5)
+                u, v, res, _ = _newton(cp[idx], cq[idx], half, half, steps=3)
+                hit = res <= 1e-13
+                if hit.any():
+                    h = idx[hit]
+                    out_p.append(pid[h])
+                    out_s.append(s0[h] + (s1[h] - s0[h]) * u[hit])
+                    out_t.append(t0[h] + (t1[h] - t0[h]) * v[hit])
+                    keep = np.ones(pid.size, dtype=bool)
+                    keep[h] = False
+                    pid, cp, cq, s0, s1, t0, t1, kp, kq = (x[keep] for x in (pid, cp, cq, s0, s1, t0, t1, kp, kq))
         done = (s1 - s0 <= ptol) & (t1 - t0 <= ptol)
         if done.any():
             out_p.append(pid[done])
@@ -983,8 +1057,10 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
         raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
     HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
     HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
-    pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64)
-    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t)
+    # The batch uses the seed's O(n) clip of §7.7.8 against the parallel fat line (the scalar path adds the
+    # perpendicular one of §7.7.4 and the exact hull): fewer operations per round on every live pair.
+    pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False, exact=False)
+    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=4)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
     tang = np.zeros(N, dtype=bool)

@@ -121,19 +121,27 @@ def hull_clip(y, x=None):
     """
     y = np.atleast_2d(np.asarray(y, dtype=float))
     m = y.shape[1]
-    if x is None:
-        x = np.linspace(0.0, 1.0, m)
-    x = np.broadcast_to(x, y.shape)
-    below = y <= 0
-    lo = np.where(below, x, np.inf).min(axis=1)
-    hi = np.where(below, x, -np.inf).max(axis=1)
     i, j = _pairs(m)
-    yi, yj = y[:, i], y[:, j]
+    if x is None:
+        xs = np.linspace(0.0, 1.0, m)
+        xi, dx = xs[i], xs[j] - xs[i]
+        below = y <= 0
+        anyb = below.any(axis=1)
+        lo = np.where(anyb, xs[np.argmax(below, axis=1)], np.inf)
+        hi = np.where(anyb, xs[m - 1 - np.argmax(below[:, ::-1], axis=1)], -np.inf)
+    else:
+        x = np.broadcast_to(x, y.shape)
+        xi, dx = x[:, i], x[:, j] - x[:, i]
+        below = y <= 0
+        lo = np.where(below, x, np.inf).min(axis=1)
+        hi = np.where(below, x, -np.inf).max(axis=1)
+    yi = y[:, i]
     cross = below[:, i] != below[:, j]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xc = x[:, i] + (x[:, j] - x[:, i]) * (yi / (yi - yj))
-    lo = np.minimum(lo, np.where(cross, xc, np.inf).min(axis=1, initial=np.inf))
-    hi = np.maximum(hi, np.where(cross, xc, -np.inf).max(axis=1, initial=-np.inf))
+    if cross.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = xi + dx * (yi / (yi - y[:, j]))
+        lo = np.minimum(lo, np.where(cross, xc, np.inf).min(axis=1))
+        hi = np.maximum(hi, np.where(cross, xc, -np.inf).max(axis=1))
     return lo, hi
 
 
