@@ -37,7 +37,7 @@ import time
 import traceback
 
 #: The checkout (the folder holding InitGui.py and package.xml).
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 RESULTS_ENV = "CAGD_GUI_RESULTS"
 SCREEN = "1600x1000x24"
 

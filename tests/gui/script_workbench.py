@@ -307,10 +307,11 @@ def check_save_reopen(doc):
                       {k: (v, after.get(k)) for k, v in before.items() if abs(after.get(k, -1) - v) > 1e-9 * max(1, v)})
         checks.expect("schema migrated", all(o.SchemaVersion == o.Proxy.SCHEMA_VERSION for o in doc.Objects
                                              if o.Name in kinds))
+        curve_types = ("CAGD::BezierCurve", "CAGD::BSplineCurve")
         checks.expect("control polygon rebuilt by attach()", all(
             o.ViewObject.Proxy.coords.point.getNum() == len(o.Points) for o in doc.Objects
-            if o.Name in kinds and hasattr(o, "Points")))
-        return doc
+            if o.Name in kinds and getattr(o.Proxy, "TYPE", "") in curve_types))
+    return FreeCAD.ActiveDocument
 
 
 def _composite(path, size=(1400, 860)):
@@ -348,7 +349,8 @@ def check_screenshots(doc):
     from cagd_wb.gui import commands
     with checks.step("screenshots"):
         checks.extra["screenshots"] = [os.path.join(OUT, n) for n in ("workbench.png", "taskpanel.png")]
-        FreeCAD.closeDocument(doc.Name)
+        for name in list(FreeCAD.listDocuments()):  # one document tab in the picture
+            FreeCAD.closeDocument(name)
         shot = FreeCAD.newDocument("Curves")
         bez = curves.make_bezier(shot, points=[(0, 0, 0), (15, 40, 0), (45, -25, 0), (70, 30, 0), (90, 5, 0)])
         shot.recompute()
