@@ -26,12 +26,6 @@ class CagdWorkbench(Workbench):  # noqa: F821 (Workbench is provided by FreeCAD 
     def Deactivated(self):
         pass
 
-    def ContextMenu(self, recipient):
-        from cagd_wb.gui import commands
-        if recipient == "Tree":
-            for menu, names in commands.context_menus():
-                self.appendContextMenu(menu, names)
-
     def GetClassName(self):
         return "Gui::PythonWorkbench"
 

@@ -42,17 +42,6 @@ def exec_dialog(dialog):
     return run()
 
 
-def flag_value(flag):
-    """The integer value of a Qt enum or flag (PySide6 enums have ``.value`` and refuse ``int()``)."""
-    value = getattr(flag, "value", flag)
-    return int(value)
-
-
-def item_flags_without(item_flags, flag):
-    """``item_flags`` with ``flag`` cleared, for both PySide2 and PySide6 flag types."""
-    return item_flags & ~flag
-
-
 # --- FreeCAD ------------------------------------------------------------------------------------
 def complete_selection():
     """The selection in pick order, one ``(object, subelement)`` pair per picked item.
