@@ -54,7 +54,7 @@ def verify_quadmap(rng):
     from cagd_wb.occ import to_part
     names = {"fwd": "forward (21.2) vs OCC BezierSurface.value, / max|P|",
              "inv": "inverse (21.8)-(21.11) vs OCC Surface.parameter, convex, |d(s,t)|",
-             "invj": "inverse vs OCC Surface.parameter, all, |J d(s,t)| / max|P|",
+             "invj": "inverse vs OCC Surface.parameter, all, |Q(ours) - Q(OCC)| in mm",
              "conv": "to_part(quad.to_bezier_surface()) vs setPole/setWeight",
              "rt": "round trip forward(inverse(P)) in ulps of max|P|",
              "mesh": "C0 quad mesh forward vs OCC, per patch, / max|P|"}
@@ -81,8 +81,8 @@ def verify_quadmap(rng):
         if quad.kind == "convex":
             keep("inv", np.max(np.abs(d_st)))
         # a twisted quad pinches the segment s = s_hat to A_t (§21.3): there (s, t) is ill conditioned, so
-        # compare where the two answers land, to first order
-        keep("invj", np.max(np.abs(np.einsum("nij,nj->ni", quad.jacobian(*occ_st.T), d_st))) / scale)
+        # compare where the two answers land
+        keep("invj", np.max(np.abs(quad.forward(*occ_st.T) - quad.forward(*(d_st + occ_st).T))))
         g2 = to_part(quad.to_bezier_surface())
         other = np.array([[v.x, v.y] for v in (g2.value(float(s), float(t)) for s, t in st[:5])])
         keep("conv", np.max(np.abs(other - occ[:5])) / scale)
@@ -99,7 +99,9 @@ def verify_quadmap(rng):
             keep("mesh", np.max(np.abs(mesh.forward(k, st[:, 0], st[:, 1]) - occ)) / np.max(np.abs(occ)))
     tols = {"fwd": 16 * EPS,
             # OCC's parameter() projects iteratively: its own tolerance, not ours, limits these rows
-            "inv": 1e-9, "invj": 1e-12,
+            # (near a twisted quad's pinch OCC stops at its Precision::Confusion, 1e-7 mm, off the point, while
+            # ours lands on it: the round-trip row)
+            "inv": 1e-9, "invj": 1e-7,
             "conv": 0.0, "rt": 8.0, "mesh": 16 * EPS}
     return [{"capability": f"quadmap.{names[k]}", "cases": cases, "max_dev": dev, "tol": tols[k]}
             for k, dev in worst.items()]
