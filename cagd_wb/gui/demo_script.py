@@ -1,8 +1,9 @@
 """Runs inside the FreeCAD GUI (``python -m cagd_wb demo --out DIR`` starts it through :mod:`.launch`).
 
 Creates a document, calls every ``demo_*(doc)`` entry of :mod:`cagd_wb.checks`, recomputes, saves
-``demo.FCStd`` into ``$CAGD_DEMO_OUT`` and renders ``overview.png`` plus one ``<module>_<entry>.png`` per entry
-(the other objects hidden, the view fitted). Prints a summary; exits non-zero if any entry raised or left an
+``demo.FCStd`` into ``$CAGD_DEMO_OUT`` and renders one ``<module>_<entry>.png`` per entry (the other objects
+hidden, the view fitted; top view for flat results, isometric otherwise) and ``overview.png``, a contact sheet
+of those renders. Prints a summary; exits non-zero if any entry raised or left an
 object that failed to recompute.
 """
 import os
@@ -34,6 +35,30 @@ def render(path, objs):
     return os.path.exists(path) and os.path.getsize(path) > 0
 
 
+def contact_sheet(path, tiles, columns=2, scale=0.5):
+    """``overview.png``: the per-entry renders side by side with their names (every entry's demo sits near
+    the origin, so one render of everything would pile them up)."""
+    from cagd_wb import compat
+    QtCore, QtGui, _ = compat.qt()
+    w, h, caption = int(WIDTH * scale), int(HEIGHT * scale), 28
+    rows = (len(tiles) + columns - 1) // columns
+    sheet = QtGui.QImage(columns * w, rows * (h + caption), QtGui.QImage.Format_RGB32)
+    sheet.fill(QtGui.QColor("white"))
+    painter = QtGui.QPainter(sheet)
+    font = painter.font()
+    font.setPixelSize(18)
+    painter.setFont(font)
+    for i, (name, file) in enumerate(tiles):
+        x, y = (i % columns) * w, (i // columns) * (h + caption)
+        painter.drawText(QtCore.QRect(x, y, w, caption), QtCore.Qt.AlignCenter, name)
+        painter.drawImage(QtCore.QRect(x, y + caption, w, h), QtGui.QImage(file))
+        painter.setPen(QtGui.QColor("#c0c0c0"))
+        painter.drawRect(x, y, w - 1, h + caption - 1)
+        painter.setPen(QtGui.QColor("black"))
+    painter.end()
+    return sheet.save(path)
+
+
 def main():
     from cagd_wb.checks import entries
     out = os.path.abspath(os.environ.get("CAGD_DEMO_OUT", "demo"))
@@ -61,8 +86,6 @@ def main():
     path = os.path.join(out, "demo.FCStd")
     doc.saveAs(path)
     images = []
-    if render(os.path.join(out, "overview.png"), doc.Objects):
-        images.append("overview.png")
     shown = {o.Name: o.ViewObject.Visibility for o in doc.Objects}
     for row, created in groups:
         if not created:
@@ -76,6 +99,9 @@ def main():
             images.append(image)
     for o in doc.Objects:
         o.ViewObject.Visibility = shown[o.Name]
+    tiles = [(r["entry"], os.path.join(out, r["image"])) for r in rows if r["image"]]
+    if tiles and contact_sheet(os.path.join(out, "overview.png"), tiles):
+        images.insert(0, "overview.png")
     bad = [r for r in rows if r["error"] or r["failed"]]
     print(f"{'demo entry':<40} {'objects':>7}  result")
     for r in rows:
