@@ -1,4 +1,4 @@
-"""GUI script of tests/gui/test_quadmap.py: the quad-map commands, view providers and screenshots.
+"""GUI script of tests/gui/test_quadmap_gui.py: the quad-map commands, view providers and screenshots.
 
 1. CAGD_BirationalQuad from four selected vertices: weights by (21.6), pencil overlay nodes, axis markers
 2. CAGD_BirationalQuad from a quad face (a Part plane)
