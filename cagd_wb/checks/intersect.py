@@ -1,0 +1,201 @@
+"""Entries of curve intersection (issue 7): ours against OCC's ``Geom2d`` intersector, speed against the peers.
+
+- ``verify_intersect_occ``: random crossing pairs of degree 3, 5 and 10 (polynomial) and 3 (rational): every
+  point OCC's ``BezierCurve2d.intersectCC`` finds, we find (same count), and our parameter equals OCC's
+  ``parameter(point)`` of its point; the deviation is the largest parameter difference.
+- ``bench_intersect``: cubic, quintic and degree-10 pairs per second, our batch (:func:`intersect_batch`) against
+  OCC's ``intersectCC`` and the PyPI ``bezier`` package's ``Curve.intersect`` (installed into a cache folder as a
+  peer, never a dependency), same pairs, same run; and the seed's Table 7.1 redone: the time of each of our four
+  methods relative to Bézier clipping on the same pairs.
+- ``demo_intersect(doc)``: two curves and their intersection points, labelled with both parameters.
+"""
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from cagd_wb.checks._timing import median_time
+from cagd_wb.occ.freecad import import_freecad
+
+TOL = 1e-10
+
+
+def crossing_pairs(rng, count, n, rational=False):
+    """``count`` random pairs of degree n that cross: one runs left to right, the other bottom to top.
+
+    Returns ``(P, Q, wP, wQ)`` with control points ``(count, n+1, 2)`` and weights (None when polynomial).
+    """
+    x = np.linspace(0, 1, n + 1)
+    P = np.stack([np.broadcast_to(x, (count, n + 1)), rng.uniform(-0.5, 0.5, (count, n + 1))], axis=2)
+    Q = np.stack([rng.uniform(0, 1, (count, n + 1)), np.broadcast_to(x - 0.5, (count, n + 1))], axis=2)
+    P = P + rng.normal(0, 0.05, P.shape)
+    Q = Q + rng.normal(0, 0.05, Q.shape)
+    if not rational:
+        return P, Q, None, None
+    return P, Q, rng.uniform(0.5, 2.0, (count, n + 1)), rng.uniform(0.5, 2.0, (count, n + 1))
+
+
+def occ_curve(points, weights=None):
+    """A ``Part.Geom2d.BezierCurve2d`` with these poles (and weights)."""
+    FreeCAD, Part = import_freecad()
+    c = Part.Geom2d.BezierCurve2d()
+    c.setPoles([FreeCAD.Base.Vector2d(float(x), float(y)) for x, y in points])
+    if weights is not None:
+        for i, w in enumerate(weights):
+            c.setWeight(i + 1, float(w))  # OCC counts from 1
+    return c
+
+
+def occ_parameters(a, b):
+    """OCC's answer for one pair: ``(s, t)`` of every point ``a.intersectCC(b)`` returns, sorted by s."""
+    pts = a.intersectCC(b)
+    out = sorted((a.parameter(p), b.parameter(p)) for p in pts)
+    return np.array(out).reshape(-1, 2)
+
+
+def compare_with_occ(P, Q, wP=None, wQ=None):
+    """``(cases, count_mismatches, max_param_dev)`` of :func:`intersect_batch` against OCC on the pairs."""
+    from cagd_wb.core.intersect import intersect_batch
+    pid, prm = intersect_batch(P, Q, wP, wQ)
+    bad, worst = 0, 0.0
+    for k in range(P.shape[0]):
+        a = occ_curve(P[k], None if wP is None else wP[k])
+        b = occ_curve(Q[k], None if wQ is None else wQ[k])
+        ref = occ_parameters(a, b)
+        mine = prm[pid == k]
+        if ref.shape != mine.shape:
+            bad += 1
+            continue
+        if ref.size:
+            worst = max(worst, float(np.abs(ref - mine).max()))
+    return P.shape[0], bad, worst
+
+
+def verify_intersect_occ(rng):
+    rows = []
+    for n, rational, count in ((3, False, 200), (5, False, 100), (10, False, 40), (3, True, 100)):
+        P, Q, wP, wQ = crossing_pairs(rng, count, n, rational)
+        cases, bad, worst = compare_with_occ(P, Q, wP, wQ)
+        label = f"intersect vs OCC intersectCC, degree {n}{' rational' if rational else ''} (param)"
+        rows.append({"capability": label, "cases": cases, "max_dev": np.inf if bad else worst, "tol": TOL})
+        if bad:
+            rows[-1]["error"] = f"{bad} pairs with a different number of points"
+    # The four methods agree with each other on the same pairs (no OCC needed, but same table).
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.intersect import intersect
+    P, Q, _, _ = crossing_pairs(rng, 20, 3)
+    worst, bad = 0.0, 0
+    for p, q in zip(P, Q):
+        ref = intersect(BezierCurve(p), BezierCurve(q))
+        for m in ("subdivision", "interval", "implicit"):
+            other = intersect(BezierCurve(p), BezierCurve(q), method=m)
+            if other.shape != ref.shape:
+                bad += 1
+            elif ref.size:
+                worst = max(worst, float(np.abs(other - ref).max()))
+    rows.append({"capability": "intersect: four methods agree (degree 3, param)", "cases": 60,
+                 "max_dev": np.inf if bad else worst, "tol": 1e-9})
+    return rows
+
+
+# --- the bezier peer ------------------------------------------------------------------------------
+def peer_dir():
+    base = os.environ.get("CAGD_PEER_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "cagd_wb", "peers")
+    return os.path.join(base, "bezier")
+
+
+def load_bezier_peer():
+    """Import PyPI's ``bezier`` from the bench's own folder, installing it there first if needed (or None).
+
+    ``pip install --no-deps --target DIR bezier`` with this interpreter: the system numpy stays in charge (the
+    folder is appended to ``sys.path``), and nothing of the workbench depends on it.
+    """
+    folder = peer_dir()
+    if not os.path.isdir(os.path.join(folder, "bezier")):
+        os.makedirs(folder, exist_ok=True)
+        cmd = [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", folder, "bezier"]
+        try:
+            subprocess.run(cmd, check=True, timeout=600, capture_output=True)
+        except (OSError, subprocess.SubprocessError) as exc:
+            print(f"# bezier peer not available: {exc}", file=sys.stderr)
+            return None
+    if folder not in sys.path:
+        sys.path.append(folder)
+    try:
+        import bezier
+    except ImportError as exc:
+        print(f"# bezier peer not importable: {exc}", file=sys.stderr)
+        return None
+    return bezier
+
+
+def bench_intersect(quick):
+    from cagd_wb.core.intersect import intersect_batch
+    rng = np.random.default_rng(7)
+    bez = load_bezier_peer()
+    rows = []
+    repeats = 3 if quick else 5
+    for n in (3, 5, 10):
+        count = (1000 if quick else 4000) if n < 10 else (400 if quick else 1500)
+        P, Q, _, _ = crossing_pairs(rng, count, n)
+        A = [occ_curve(p) for p in P]
+        B = [occ_curve(q) for q in Q]
+        t_ours = median_time(lambda: intersect_batch(P, Q), repeats=repeats, min_time=0.0)
+        t_occ = median_time(lambda: [a.intersectCC(b) for a, b in zip(A, B)], repeats=repeats, min_time=0.0)
+        note = f"{count} random crossing pairs, batch"
+        rows.append({"benchmark": f"intersect degree {n}", "ours": count / t_ours, "peer": count / t_occ,
+                     "peer_name": "OCC Geom2d intersectCC", "unit": "pairs/s", "higher_is_better": True,
+                     "note": note})
+        if bez is not None:
+            C1 = [bez.Curve(np.asfortranarray(p.T), degree=n) for p in P]
+            C2 = [bez.Curve(np.asfortranarray(q.T), degree=n) for q in Q]
+            t_bez = median_time(lambda: [c1.intersect(c2) for c1, c2 in zip(C1, C2)], repeats=repeats, min_time=0.0)
+            rows.append({"benchmark": f"intersect degree {n}", "ours": count / t_ours, "peer": count / t_bez,
+                         "peer_name": f"PyPI bezier {bez.__version__} Curve.intersect", "unit": "pairs/s",
+                         "higher_is_better": True, "note": note})
+    rows += _table_7_1(rng, quick)
+    return rows
+
+
+def _table_7_1(rng, quick):
+    """Table 7.1 redone: each method's time relative to Bézier clipping, same pairs (curves one at a time)."""
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.intersect import intersect
+    rows = []
+    count = 6 if quick else 20
+    for example, n in ((1, 3), (2, 3), (3, 5), (4, 10)):
+        P, Q, _, _ = crossing_pairs(rng, count, n)
+        curves = [(BezierCurve(p), BezierCurve(q)) for p, q in zip(P, Q)]
+
+        def run(method):
+            return lambda: [intersect(a, b, method=method) for a, b in curves]
+        t_clip = median_time(run("clip"), repeats=3, min_time=0.0)
+        for method in ("implicit", "interval", "subdivision"):
+            if method == "implicit" and n > 5:
+                continue  # "na" in the seed's table: unreliable beyond degree 5
+            t = median_time(run(method), repeats=3, min_time=0.0)
+            rows.append({"benchmark": f"Table 7.1 example {example} (degree {n}): {method} time / clip time",
+                         "ours": t_clip / count, "peer": t / count, "peer_name": f"our {method}", "unit": "s/pair",
+                         "higher_is_better": False, "note": "ratio = relative time with clip = 1"})
+    return rows
+
+
+def demo_intersect(doc):
+    """Two Bézier edges crossing three times and a tangent parabola, with their intersection points."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.intersect import intersections
+    c1 = BezierCurve([[0, 0], [10, 20], [20, -20], [30, 0.0]])
+    c2 = BezierCurve([[0, 10], [10, -20], [20, 20], [30, -10.0]])
+    for name, c in (("IntersectCurveA", c1), ("IntersectCurveB", c2)):
+        g = Part.BezierCurve()
+        g.setPoles([FreeCAD.Vector(float(x), float(y), 0) for x, y in c.points])
+        obj = doc.addObject("Part::Feature", name)
+        obj.Shape = g.toShape()
+    res = intersections(c1, c2)
+    for k, ((s, t), p, tan) in enumerate(zip(res.params, res.points, res.tangent)):
+        v = doc.addObject("Part::Vertex", f"IntersectPoint{k}")
+        v.X, v.Y, v.Z = float(p[0]), float(p[1]), 0.0
+        v.Label = f"s={s:.6f} t={t:.6f}{' tangent' if tan else ''}"
+    doc.recompute()

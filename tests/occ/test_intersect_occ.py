@@ -1,0 +1,39 @@
+"""Curve intersection against OCC's Geom2d intersector (Part.Geom2d.BezierCurve2d.intersectCC)."""
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from cagd_wb.checks.intersect import compare_with_occ, crossing_pairs, occ_curve, occ_parameters
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.intersect import intersect, intersections
+
+
+@pytest.mark.parametrize("n,rational", [(3, False), (5, False), (10, False), (3, True), (4, True)])
+def test_hits_and_places_match_occ(n, rational):
+    rng = np.random.default_rng(100 + n + 10 * rational)
+    P, Q, wP, wQ = crossing_pairs(rng, 60 if n < 10 else 15, n, rational)
+    cases, bad, worst = compare_with_occ(P, Q, wP, wQ)
+    assert bad == 0
+    assert worst <= 1e-10
+
+
+@given(st.integers(0, 2 ** 32 - 1), st.sampled_from(["clip", "subdivision", "interval", "implicit"]))
+def test_each_method_matches_occ_on_random_pairs(seed, method):
+    rng = np.random.default_rng(seed)
+    P, Q, _, _ = crossing_pairs(rng, 1, 3)
+    ref = occ_parameters(occ_curve(P[0]), occ_curve(Q[0]))
+    ours = intersect(BezierCurve(P[0]), BezierCurve(Q[0]), method=method)
+    assert ours.shape == ref.shape
+    assert np.abs(ours - ref).max(initial=0.0) <= 1e-10
+
+
+def test_tangency_once_where_occ_gives_two_points():
+    """OCC reports the tangency of y = (x - 1/2)^2 with the x axis as two nearby points; we report it once."""
+    par = bn.elevate(np.array([[0, 0.25], [0.5, -0.25], [1, 0.25]]))
+    axis = np.array([[-0.5, 0.0], [0.2, 0.0], [0.8, 0.0], [1.5, 0.0]])
+    ref = occ_parameters(occ_curve(par), occ_curve(axis))
+    assert ref.shape[0] >= 1 and np.allclose(ref[:, 0], 0.5, atol=1e-4)
+    res = intersections(BezierCurve(par), BezierCurve(axis))
+    assert len(res) == 1 and res.tangent[0]
+    assert abs(res.params[0, 0] - 0.5) <= 1e-7
