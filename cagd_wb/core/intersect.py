@@ -325,7 +325,7 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             if one.any():
                 idx = np.flatnonzero(one)
                 half = np.full(idx.size, 0.5)
-                u, v, res, _ = _newton(cp[idx], cq[idx], half, half, steps=3)
+                u, v, res, _ = _newton(cp[idx], cq[idx], half, half, steps=2)
                 hit = res <= 1e-13
                 if hit.any():
                     h = idx[hit]
@@ -1060,7 +1060,7 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     # The batch uses the seed's O(n) clip of §7.7.8 against the parallel fat line (the scalar path adds the
     # perpendicular one of §7.7.4 and the exact hull): fewer operations per round on every live pair.
     pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False, exact=False)
-    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=4)
+    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
     tang = np.zeros(N, dtype=bool)

@@ -138,8 +138,7 @@ def test_batch_matches_single_pairs():
 
 
 def test_bspline_parameters_mapped_back_and_knots_deduplicated():
-    knots = clamped_knots(3, 7, [0.25, 0.5, 0.75], domain=(2.0, 6.0))
-    knots = np.concatenate([[2.0] * 4, [3.0, 4.0, 5.0], [6.0] * 4])
+    knots = clamped_knots(3, 7, [3.0, 4.0, 5.0], domain=(2.0, 6.0))
     pts = np.array([[0, 0], [1, 1], [2, -1], [3, 1], [4, -1], [5, 1], [6, 0.0]])
     bs = BSplineCurve(3, knots, pts)
     line = BezierCurve([[-1, 0.0], [7, 0.0]])
@@ -149,8 +148,12 @@ def test_bspline_parameters_mapped_back_and_knots_deduplicated():
     assert np.all((prm[:, 0] >= 2) & (prm[:, 0] <= 6))
     ref = intersect_line(bs, (0.0, 1.0, 0.0))
     assert np.allclose(prm[:, 0], ref, atol=1e-12)
-    # A crossing exactly at a knot (x = 3 at u = 4 by symmetry of this polygon?) is found once: no duplicates.
     assert np.all(np.diff(prm[:, 0]) > 1e-9)
+    # A crossing exactly at a knot is found once although two Bézier pieces share it.
+    at_knot = bs.evaluate(4.0)
+    probe = BezierCurve([at_knot + [-0.3, -1.0], at_knot + [0.3, 1.0]])
+    hit = intersect(bs, probe)
+    assert hit.shape == (1, 2) and abs(hit[0, 0] - 4.0) <= 1e-10
 
 
 def test_overlap_ranges():
