@@ -140,3 +140,14 @@ def bench_tspline(quick):
                  "ours": t_reb * 1e3, "peer": t_occ * 1e3, "peer_name": "OCC setPole + toShape + Shell",
                  "unit": "ms", "higher_is_better": False, "note": "issue target 50 ms"})
     return rows
+
+
+def demo_tspline(doc):
+    """A default patch refined at three points (T-junctions in the net), and its exact B-spline faces."""
+    from cagd_wb.features import tspline
+    obj = tspline.make_tspline(doc, name="DemoTSpline")
+    tspline.insert_points(obj, [(0.25, 0.5)])
+    tspline.insert_points(obj, [(0.75, 0.5)])
+    tspline.move_point(obj, obj.Proxy.tspline(obj).mesh.vid[(4, 4)], (4.0, 4.0, 6.0))
+    obj.Label = "T-spline (refined, one point lifted)"
+    doc.recompute()

@@ -35,7 +35,7 @@ def random_tspline(rng, nu=6, nv=6, inserts=5, degree=(3, 3), rational=True):
     return ts
 
 
-def default_patch(size=10.0, n=4):
+def default_patch(size=10.0, n=5):
     """A bicubic n x n patch, gently domed, on [0, 1]^2 (what the FreeCAD command makes by default)."""
     ku = np.r_[[0.0] * 4, np.linspace(0, 1, n - 2)[1:-1], [1.0] * 4]
     x, y = np.meshgrid(np.linspace(0, size, n), np.linspace(0, size, n), indexing="ij")

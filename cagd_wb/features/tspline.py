@@ -1,0 +1,205 @@
+"""T-spline feature (seed §15.7): the whole T-mesh in JSON-safe properties, the surface as B-spline faces.
+
+``CAGD::TSpline`` keeps the cagd-tmesh v1 document (``docs/formats.md``) in plain properties: ``Degree``,
+``KnotsS``, ``KnotsT``, ``Anchors`` (flat i, j pairs), ``Points``, ``Weights``, ``Edges`` (flat a, b pairs), so
+save/reopen loses nothing and the document never holds a pickle. ``execute`` converts the T-spline exactly
+into one B-spline surface (all knot lines extended, §15.7.6; the largest patch the knot structure allows)
+and makes a Part shell of it, which FreeCAD exports to STEP/IGES/BREP as it is. A bad T-mesh keeps the last
+good shape and the message names the vertex or face.
+
+The proxy keeps a cache (rebuildable, never saved): the last T-spline by topology, so that moving control
+points reuses the extraction and the refinement matrix (only a re-multiplication).
+
+Use the ``make_*`` / edit functions here: they are what the GUI commands echo, so they replay as macros.
+"""
+import json
+
+import numpy as np
+
+from cagd_wb.core.tspline import TSpline
+from cagd_wb.errors import GeometryError, SelectionError
+from cagd_wb.features.base import Prop, ProxyBase
+
+TYPE = "CAGD::TSpline"
+
+
+def _vectors(points):
+    import FreeCAD
+    return [FreeCAD.Vector(*map(float, p)) for p in np.asarray(points, dtype=float).reshape(-1, 3)]
+
+
+class TSplineProxy(ProxyBase):
+    TYPE = TYPE
+    SCHEMA_VERSION = 1
+    ICON = "CAGD_TSpline"
+    VIEW_PROVIDER = "cagd_wb.gui.vp_tspline:ViewProviderTSpline"
+    PROPERTIES = [
+        Prop("App::PropertyIntegerList", "Degree", "T-mesh", "degrees [p, q] (odd)", [3, 3]),
+        Prop("App::PropertyFloatList", "KnotsS", "T-mesh", "knot value of each index column (non-decreasing)"),
+        Prop("App::PropertyFloatList", "KnotsT", "T-mesh", "knot value of each index row (non-decreasing)"),
+        Prop("App::PropertyIntegerList", "Anchors", "T-mesh", "index anchors (i, j) of the control points, flat"),
+        Prop("App::PropertyVectorList", "Points", "T-mesh", "control points (Cartesian)"),
+        Prop("App::PropertyFloatList", "Weights", "T-mesh", "one weight > 0 per control point"),
+        Prop("App::PropertyIntegerList", "Edges", "T-mesh", "edges as vertex pairs (a, b), flat"),
+        Prop("App::PropertyString", "Classification", "Analysis",
+             "standard / semi-standard / non-standard (§15.7.6)", "", 1),
+        Prop("App::PropertyInteger", "ControlPointCount", "Analysis", "number of control points", 0, 1),
+        Prop("App::PropertyInteger", "TJunctionCount", "Analysis", "number of T-junctions", 0, 1),
+        Prop("App::PropertyBool", "AnalysisSuitable", "Analysis",
+             "no horizontal T-junction extension meets a vertical one", False, 1),
+    ]
+
+    def __init__(self, obj):
+        super().__init__(obj)
+        self._cache = None
+
+    def loads(self, state):
+        self._cache = None
+        return None
+
+    # --- the T-spline of the object ------------------------------------------------------------
+    def tspline(self, obj):
+        """The kernel T-spline of ``obj``'s properties (cached by topology; moving points re-multiplies)."""
+        pts = np.array([[v.x, v.y, v.z] for v in obj.Points], dtype=float).reshape(-1, 3)
+        n = pts.shape[0]
+        weights = np.array(obj.Weights, dtype=float) if len(obj.Weights) else np.ones(n)
+        anchors = np.array(obj.Anchors, dtype=np.int64)
+        edges = np.array(obj.Edges, dtype=np.int64)
+        if anchors.size != 2 * n:
+            raise GeometryError(f"{len(obj.Anchors)} anchor indices for {n} control points; give one (i, j) pair "
+                                "a point")
+        if edges.size % 2:
+            raise GeometryError(f"Edges holds {edges.size} numbers; it must hold (a, b) pairs")
+        if weights.shape != (n,):
+            raise GeometryError(f"{weights.size} weights for {n} control points")
+        key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
+        cache = getattr(self, "_cache", None)
+        if cache is not None and cache[0] == key:
+            base = cache[1]
+            if np.array_equal(base.control_points, pts) and np.array_equal(base.weights, weights):
+                return base
+            changed = np.nonzero(np.any(base.control_points != pts, axis=1) | (base.weights != weights))[0]
+            ts = base
+            if changed.size <= 4:
+                for k in changed.tolist():
+                    ts = ts.with_point(k, pts[k], weights[k])
+            else:
+                ts = base.with_points(pts, weights)
+        else:
+            ts = TSpline(list(obj.Degree), list(obj.KnotsS), list(obj.KnotsT), anchors.reshape(-1, 2), pts,
+                         weights, edges.reshape(-1, 2))
+        self._cache = (key, ts)
+        return ts
+
+    def build(self, obj):
+        import Part
+        from cagd_wb.occ import to_part
+        ts = self.tspline(obj)
+        face = to_part(ts.to_bspline()).toShape()
+        info = {"Classification": ts.classify(), "ControlPointCount": ts.count,
+                "TJunctionCount": int(ts.mesh.t_junctions().size), "AnalysisSuitable": ts.is_analysis_suitable()}
+        for name, value in info.items():
+            if getattr(obj, name) != value:
+                setattr(obj, name, value)
+        return Part.Shell([face])
+
+
+def set_tspline(obj, ts):
+    """Write the T-spline ``ts`` into ``obj``'s properties (the cagd-tmesh document, property by property)."""
+    obj.Degree = [int(d) for d in ts.degree]
+    obj.KnotsS = [float(x) for x in ts.knots_s]
+    obj.KnotsT = [float(x) for x in ts.knots_t]
+    obj.Anchors = [int(x) for x in ts.anchors.ravel()]
+    obj.Edges = [int(x) for x in ts.edges.ravel()]
+    obj.Points = _vectors(ts.control_points)
+    obj.Weights = [float(w) for w in ts.weights]
+    proxy = getattr(obj, "Proxy", None)
+    if isinstance(proxy, TSplineProxy):
+        key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
+        proxy._cache = (key, ts)
+
+
+def tspline_of(obj):
+    return obj.Proxy.tspline(obj)
+
+
+def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
+    """A T-spline object from a kernel ``TSpline``, a B-spline face ``(obj, "FaceN")``, a file, or (none of
+    them) the default domed bicubic patch."""
+    from cagd_wb.core.tspline.samples import default_patch
+    if tspline is None and face is not None:
+        tspline = tspline_from_face(*face)
+    if tspline is None and path is not None:
+        tspline = TSpline.load(path)
+    if tspline is None:
+        tspline = default_patch()
+    obj = TSplineProxy.create(doc, name)
+    set_tspline(obj, tspline)
+    return obj
+
+
+def tspline_from_face(obj, sub):
+    """The T-spline equal to a B-spline face's surface (placement applied; odd degrees)."""
+    from cagd_wb.core.bspline import BSplineSurface
+    from cagd_wb.occ import from_part
+    from cagd_wb.occ.shapes import sub_shape
+    face = sub_shape(obj, sub)
+    surf = face.Surface
+    if surf.TypeId not in ("Part::GeomBSplineSurface", "Part::GeomBezierSurface"):
+        raise SelectionError(f"{obj.Label}.{sub} is a {surf.TypeId.split('::')[-1]}, not a B-spline face")
+    if surf.TypeId == "Part::GeomBezierSurface":
+        bs = surf.toBSpline() if hasattr(surf, "toBSpline") else None
+        if bs is None:
+            raise SelectionError(f"{obj.Label}.{sub}: cannot read this Bézier face as a B-spline")
+        surf = bs
+    core = from_part(surf)
+    if core.degree_u % 2 == 0 or core.degree_v % 2 == 0:
+        raise SelectionError(f"{obj.Label}.{sub} has degrees ({core.degree_u}, {core.degree_v}); T-splines here "
+                             "need odd degrees (for example a cubic surface)")
+    pl = face.Placement if hasattr(face, "Placement") else None
+    pts = np.asarray(core.points, dtype=float)
+    if pl is not None and not pl.isIdentity():
+        m = pl.toMatrix()
+        a = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
+        pts = pts @ a.T + np.array([m.A14, m.A24, m.A34])
+        core = BSplineSurface(core.degree_u, core.degree_v, core.knots_u, core.knots_v, pts, core.weights)
+    return TSpline.from_bspline(core)
+
+
+def insert_points(obj, points):
+    """Refine ``obj``'s T-spline so it holds control points at the knot coordinates ``[(s, t), ...]``."""
+    set_tspline(obj, tspline_of(obj).insert([tuple(map(float, p)) for p in points]))
+
+
+def move_point(obj, k, point=None, weight=None):
+    """Move control point ``k`` (and/or set its weight): only the Bézier nets around it are re-multiplied."""
+    import FreeCAD
+    k = int(k)
+    if not 0 <= k < len(obj.Points):
+        raise GeometryError(f"{obj.Label} has no control point {k} (0..{len(obj.Points) - 1})")
+    if point is not None:
+        pts = list(obj.Points)
+        pts[k] = FreeCAD.Vector(*map(float, point))
+        obj.Points = pts
+    if weight is not None:
+        w = list(obj.Weights) or [1.0] * len(obj.Points)
+        w[k] = float(weight)
+        obj.Weights = w
+
+
+def export_json(obj, path):
+    """Write ``obj``'s T-mesh as cagd-tmesh v1 JSON."""
+    with open(path, "w") as fh:
+        json.dump(tspline_of(obj).to_dict(), fh)
+
+
+def make_bspline_faces(doc, source, name="TSplineFaces"):
+    """A plain Part feature holding the T-spline's exact B-spline shell (a copy, for export)."""
+    import Part
+    from cagd_wb.occ import to_part
+    ts = tspline_of(source)
+    shell = Part.Shell([to_part(ts.to_bspline()).toShape()])
+    feat = doc.addObject("Part::Feature", name)
+    feat.Shape = shell
+    feat.Label = f"{source.Label} B-spline faces"
+    return feat

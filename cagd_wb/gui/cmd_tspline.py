@@ -1,0 +1,158 @@
+"""T-spline commands (seed §15.7).
+
+- ``CAGD_TSpline``: a T-spline from the selected B-spline face (odd degrees, e.g. cubic), or with nothing
+  selected a default domed bicubic patch; its control-net panel opens (edit points and weights, drag them
+  in the 3D view, insert control points on edges, export .json).
+- ``CAGD_TSplineToBSpline``: the selected T-spline as a Part shell of B-spline faces (exact, §15.7.6), a plain
+  Part feature ready for STEP/IGES/BREP export.
+- ``CAGD_TSplineImport``: a T-spline from a cagd-tmesh ``.json`` or a Rhino ``.tsm`` file.
+
+Editing an existing T-spline (double-click, or "Edit control net" in its context menu) opens the same panel;
+inserting control points and exporting .json are in that panel and in the context menu, as they change or
+read an object rather than create one. Every command echoes a ``cagd_wb.features.tspline`` call inside one
+transaction (one undo step, replayable as a macro).
+"""
+import os
+import tempfile
+
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD T-splines")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "T-splines")]
+ORDER = 60
+
+
+def _obj(doc, o):
+    return f"{doc_expr(doc)}.getObject({o.Name!r})"
+
+
+def _is_tspline(obj):
+    return getattr(getattr(obj, "Proxy", None), "TYPE", None) == "CAGD::TSpline"
+
+
+def create(doc, title, code, edit=False):
+    """Run ``code`` in one transaction and recompute; abort on failure. With ``edit`` the new object's panel
+    opens inside the still-open transaction (OK commits it, Cancel removes the object)."""
+    before = {o.Name for o in doc.Objects}
+    doc.openTransaction(title)
+    try:
+        commands.echo("import cagd_wb.features.tspline")
+        commands.echo(code)
+        commands.echo(f"{doc_expr(doc)}.recompute()")
+        created = commands.new_objects(doc, before)
+        if not created:
+            raise CagdError(f"{title}: nothing was created")
+        failed = commands.failed_objects(created)
+        if failed:
+            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+    except Exception:
+        doc.abortTransaction()
+        raise
+    if edit:
+        created[0].ViewObject.Proxy.edit_new(created[0].ViewObject)
+    else:
+        doc.commitTransaction()
+    return created
+
+
+class TSplineCommand(BaseCommand):
+    NAME = "CAGD_TSpline"
+    ICON = "CAGD_TSpline"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSpline", "T-spline")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSpline",
+                                "T-spline from the selected B-spline face (odd degrees), or a default bicubic\n"
+                                "patch with nothing selected. Edit the control net, drag points, insert\n"
+                                "control points on edges: the surface stays one exact B-spline face.")
+
+    def run(self, doc):
+        picked = complete_selection()
+        faces = [(o, s) for o, s in picked if s.startswith("Face")]
+        if not picked:
+            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)})"
+        elif len(faces) == 1 and len(picked) == 1:
+            o, s = faces[0]
+            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, face=({_obj(doc, o)}, {s!r}))"
+        else:
+            raise SelectionError("select one B-spline face (or nothing, for a default patch); "
+                                 f"{len(picked)} items selected")
+        create(doc, "T-spline", code, edit=True)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """A cubic B-spline face (Part feature), selected."""
+        import FreeCAD
+        import FreeCADGui as Gui
+        import Part
+        surf = Part.BSplineSurface()
+        poles = [[FreeCAD.Vector(10 * i, 10 * j, 3.0 * ((i + j) % 3)) for j in range(5)] for i in range(5)]
+        surf.buildFromPolesMultsKnots(poles, [4, 1, 4], [4, 1, 4], [0, 0.5, 1], [0, 0.5, 1], False, False, 3, 3)
+        feat = doc.addObject("Part::Feature", "TSplineSourceFace")
+        feat.Shape = surf.toShape()
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, feat.Name, "Face1")
+
+
+class TSplineToBSplineCommand(BaseCommand):
+    NAME = "CAGD_TSplineToBSpline"
+    ICON = "CAGD_TSplineToBSpline"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline", "T-spline to B-spline faces")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline",
+                                "Select a T-spline: makes a Part shell of B-spline faces equal to it (exact,\n"
+                                "§15.7.6), a plain Part feature for STEP / IGES / BREP export.")
+
+    def run(self, doc):
+        picked = [o for o, _ in complete_selection()]
+        ts = [o for o in picked if _is_tspline(o)]
+        if len(ts) != 1 or len(picked) != 1:
+            raise SelectionError(f"select one T-spline ({len(ts)} T-splines among {len(picked)} items selected)")
+        create(doc, "T-spline to B-spline faces",
+               f"cagd_wb.features.tspline.make_bspline_faces({doc_expr(doc)}, {_obj(doc, ts[0])})")
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        from cagd_wb.features import tspline
+        obj = tspline.make_tspline(doc, name="TSplineToConvert")
+        tspline.insert_points(obj, [(0.25, 0.5)])
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, obj.Name)
+
+
+class TSplineImportCommand(BaseCommand):
+    NAME = "CAGD_TSplineImport"
+    ICON = "CAGD_TSplineImport"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineImport", "Import T-spline (.json, .tsm)")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineImport",
+                                "Read a T-mesh: cagd-tmesh .json (docs/formats.md) or Rhino T-Splines .tsm\n"
+                                "(without star points).")
+    test_path = None  # set by prepare_test: the GUI test must not wait on a file dialog
+
+    def run(self, doc):
+        path = type(self).test_path
+        type(self).test_path = None
+        if path is None:
+            from cagd_wb import compat
+            _, _, QtWidgets = compat.qt()
+            import FreeCADGui as Gui
+            path, _ = QtWidgets.QFileDialog.getOpenFileName(Gui.getMainWindow(), "Import T-spline", "",
+                                                            "T-meshes (*.json *.tsm)")
+            if not path:
+                return
+        name = os.path.splitext(os.path.basename(path))[0] or "TSpline"
+        create(doc, "Import T-spline",
+               f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, path={path!r}, name={name!r})")
+
+    @classmethod
+    def prepare_test(cls, doc):
+        from cagd_wb.core.tspline.samples import default_patch
+        path = os.path.join(tempfile.mkdtemp(prefix="cagd_tsp_"), "imported.json")
+        default_patch(20.0, 5).insert([(0.5, 0.25)]).save(path)
+        cls.test_path = path
+
+
+COMMANDS = [TSplineCommand, TSplineToBSplineCommand, TSplineImportCommand]
