@@ -237,9 +237,9 @@ def _base():
     (lambda d: d["knots_s"].__setitem__(5, -1.0), KnotVectorError, "decreases"),
     (lambda d: d["vertices"].append([0, 0, 1, 2, 3, 1]), TopologyError, "outside the anchor region"),
     (lambda d: d["vertices"].append(list(d["vertices"][0])), TopologyError, "share the anchor"),
-    (lambda d: d["edges"].append([0, 5]), TopologyError, "neither the same index row"),
+    (lambda d: d["edges"].append([0, 6]), TopologyError, "neither the same index row"),
     (lambda d: d["vertices"][3].__setitem__(5, 0.0), GeometryError, "weight of vertex 3"),
-    (lambda d: d.update(edges=[e for e in d["edges"] if 5 not in e]), TopologyError, "isolated"),
+    (lambda d: d.update(edges=[e for e in d["edges"] if 12 not in e]), TopologyError, "isolated"),
     (lambda d: d.update(edges=d["edges"][1:]), TopologyError, "boundary"),
 ])
 def test_bad_documents(edit, err, text):
