@@ -276,3 +276,21 @@ def test_domain_and_insert_errors():
         ts.insert([(0.3, 0.3)])
     with pytest.raises(CagdError):
         TSpline.load("mesh.xyz")
+
+
+def test_bezier_extraction_files(tmp_path):
+    from cagd_wb.core.bezier_surface import BezierSurface
+    from cagd_wb.core.tspline import io
+    rng = np.random.default_rng(9)
+    ts = random_tspline(rng, 5, 6, 3)
+    ts.save(tmp_path / "x.bext")
+    d = json.loads((tmp_path / "x.bext").read_text())
+    assert d["format"] == "cagd-bext" and len(d["nodes"]) == ts.count
+    for (s0, s1), (t0, t1), pts, w in io.read_bext(d)[::4]:
+        u, v = rng.uniform(0, 1, 8), rng.uniform(0, 1, 8)
+        patch = BezierSurface(pts, w)
+        assert np.allclose(patch.evaluate(u, v), ts.evaluate(s0 + u * (s1 - s0), t0 + v * (t1 - t0)), atol=1e-12)
+    ts.save(tmp_path / "x.iga")
+    text = (tmp_path / "x.iga").read_text().splitlines()
+    assert text[0] == "type plane" and text[1] == f"nodeN {ts.count}"
+    assert sum(1 for line in text if line.startswith("belem")) == int(text[2].split()[1])

@@ -91,9 +91,55 @@ def load(path):
     raise CagdError(f"cannot load a T-spline from {ext!r}: use .json or .tsm")
 
 
-def iga_text(ts):
-    raise NotImplementedError
+def _elements(ts):
+    """Per element: parameter box, function numbers and extraction operator rows (15.7)-(15.9), §15.8."""
+    ext = ts.extraction
+    na, nb = ext.shape
+    p, q = ts.degree
+    out = []
+    for e in range(na * nb):
+        a, b = divmod(e, nb)
+        lo, hi = ext.ptr[e], ext.ptr[e + 1]
+        rows = (ext.cs[lo:hi, :, None] * ext.ct[lo:hi, None, :]).reshape(hi - lo, (p + 1) * (q + 1))
+        out.append(((float(ext.su[a]), float(ext.su[a + 1])), (float(ext.tu[b]), float(ext.tu[b + 1])),
+                    [int(k) for k in ext.func[lo:hi]], rows))
+    return out
 
 
 def bext_dict(ts):
-    raise NotImplementedError
+    """Bézier extraction as JSON (Coreform BEXT style, ``docs/formats.md``): nodes and, per element, the
+    functions supported on it and the operator ``C_e`` whose transpose maps ``(w P, w)`` to Bézier points."""
+    nodes = [[float(x) for x in row] for row in np.concatenate([ts.control_points, ts.weights[:, None]], 1)]
+    elements = [{"s": list(s), "t": list(t), "functions": f, "operator": [[float(x) for x in r] for r in rows]}
+                for s, t, f, rows in _elements(ts)]
+    return {"format": "cagd-bext", "version": 1, "degree": [int(d) for d in ts.degree], "nodes": nodes,
+            "elements": elements}
+
+
+def iga_text(ts):
+    """The same extraction as text: ``type plane``, counts, ``node x y z w`` lines, then per element
+    ``belem p q s0 s1 t0 t1``, a line of function numbers and one line of coefficients per function."""
+    p, q = ts.degree
+    els = _elements(ts)
+    lines = ["type plane", f"nodeN {ts.count}", f"elemN {len(els)}"]
+    for (x, y, z), w in zip(ts.control_points.tolist(), ts.weights.tolist()):
+        lines.append(f"node {x!r} {y!r} {z!r} {w!r}")
+    for (s0, s1), (t0, t1), funcs, rows in els:
+        lines.append(f"belem {len(funcs)} {p} {q} {s0!r} {s1!r} {t0!r} {t1!r}")
+        lines.append(" ".join(str(k) for k in funcs))
+        for r in rows:
+            lines.append(" ".join(repr(float(x)) for x in r))
+    return "\n".join(lines) + "\n"
+
+
+def read_bext(d):
+    """Bézier patches ``[(s, t, points (p+1, q+1, 3), weights)]`` from a BEXT dict (for checks)."""
+    p, q = d["degree"]
+    nodes = np.asarray(d["nodes"], dtype=float)
+    hp = np.concatenate([nodes[:, :3] * nodes[:, 3:], nodes[:, 3:]], axis=1)
+    out = []
+    for el in d["elements"]:
+        c = np.asarray(el["operator"], dtype=float)
+        h = (c.T @ hp[np.asarray(el["functions"])]).reshape(p + 1, q + 1, 4)
+        out.append((tuple(el["s"]), tuple(el["t"]), h[..., :3] / h[..., 3:], h[..., 3]))
+    return out
