@@ -20,7 +20,8 @@ def test_refinement_leaves_surface_unchanged(seed, rational):
     s, t = rng.uniform(0, 1, 300), rng.uniform(0, 1, 300)
     ref = ts.evaluate(s, t)
     pts = [edge_point(rng, ts) for _ in range(int(rng.integers(1, 4)))]
-    new = ts.insert(pts)
+    from cagd_wb.core.tspline import refine
+    new = refine.insert(ts, pts, validate=True)
     assert _close(new.evaluate(s, t), ref, ts)
     values = new.anchor_values()
     for p in pts:  # every requested point is now a control point
@@ -28,7 +29,8 @@ def test_refinement_leaves_surface_unchanged(seed, rational):
     assert new.count >= ts.count
     # the result is a valid T-mesh: rebuilding it from its own document checks every rule again
     again = TSpline.from_dict(new.to_dict())
-    assert np.array_equal(again.index_vectors[0], new.index_vectors[0])
+    assert np.array_equal(again.index_vectors[0], new.index_vectors[0])  # incremental Rule 1 = full Rule 1
+    assert np.array_equal(again.index_vectors[1], new.index_vectors[1])
     assert _close(again.evaluate(s, t), ref, ts)
 
 

@@ -25,20 +25,43 @@ from cagd_wb.core.tspline.tmesh import TMesh
 from cagd_wb.errors import ConvergenceError, DomainError, TopologyError
 
 
+class _Verts:
+    """Membership of anchors: the parent mesh's plus the new ones (no copy of the parent's set)."""
+
+    def __init__(self, base):
+        self.base, self.extra = base, {}
+
+    def __contains__(self, v):
+        return v in self.extra or v in self.base
+
+    def get(self, v):
+        k = self.extra.get(v)
+        return self.base.get(v) if k is None else k
+
+
 class _Mesh:
-    """A mutable copy of a T-mesh's line structures."""
+    """A copy-on-write view of a T-mesh's line structures: a line's list is copied the first time it
+    changes, so a local refinement costs what it touches, not the size of the mesh."""
 
     def __init__(self, m):
         self.h = m.h
         self.ns, self.nt = m.ns, m.nt
-        self.rows = {k: list(v) for k, v in m.rows.items()}
-        self.cols = {k: list(v) for k, v in m.cols.items()}
-        self.hlink = {k: list(v) for k, v in m.hlink.items()}
-        self.vlink = {k: list(v) for k, v in m.vlink.items()}
-        self.row_cross = {k: list(v) for k, v in m.row_cross.items()}
-        self.col_cross = {k: list(v) for k, v in m.col_cross.items()}
-        self.verts = set(m.vid)
+        self.n0 = m.ij.shape[0]
+        names = ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink", "row_cross", "col_cross")
+        for name in names:
+            setattr(self, name, dict(getattr(m, name)))
+        self._owned = {name: set() for name in names}
+        self.verts = _Verts(m.vid)
         self.new = []
+
+    def own(self, name, key):
+        """The writable list ``self.<name>[key]`` (created empty when missing)."""
+        d = getattr(self, name)
+        owned = self._owned[name]
+        if key not in owned:
+            d[key] = list(d.get(key, ()))
+            owned.add(key)
+        return d[key]
 
     s_vector = lambda self, a, b: TMesh._ray(self.row_cross.get(b, []), a, self.h[0], self.ns)  # noqa: E731
     t_vector = lambda self, a, b: TMesh._ray(self.col_cross.get(a, []), b, self.h[1], self.nt)  # noqa: E731
@@ -55,9 +78,10 @@ class _Mesh:
         return a in self.cols and self._on(self.cols[a], self.vlink[a], b)
 
     @staticmethod
-    def _insert_line(line, link, x):
+    def _insert_line(line, link, ids, x, k):
         m = bisect.bisect_left(line, x)
         line.insert(m, x)
+        ids.insert(m, k)
         if 0 < m < len(line) - 1:
             link.insert(m, link[m - 1])
         elif m == 0:
@@ -65,43 +89,47 @@ class _Mesh:
         else:
             link.append(False)
 
-    @staticmethod
-    def _add_cross(d, key, x):
-        lst = d.setdefault(key, [])
+    def _add_cross(self, name, key, x):
+        lst = getattr(self, name).get(key, ())
         m = bisect.bisect_left(lst, x)
         if m == len(lst) or lst[m] != x:
-            lst.insert(m, x)
+            self.own(name, key).insert(m, x)
             return True
         return False
 
     def _place(self, a, b, changed):
         """Put a vertex at (a, b) splitting whatever edges pass there (no new edges)."""
-        self._insert_line(self.rows.setdefault(b, []), self.hlink.setdefault(b, []), a)
-        self._insert_line(self.cols.setdefault(a, []), self.vlink.setdefault(a, []), b)
-        self.verts.add((a, b))
+        k = self.n0 + len(self.new)
+        self._insert_line(self.own("rows", b), self.own("hlink", b), self.own("row_ids", b), a, k)
+        self._insert_line(self.own("cols", a), self.own("vlink", a), self.own("col_ids", a), b, k)
+        self.verts.extra[(a, b)] = k
         self.new.append((a, b))
-        if self._add_cross(self.row_cross, b, a):
+        if self._add_cross("row_cross", b, a):
             changed.append(("row", b, a))
-        if self._add_cross(self.col_cross, a, b):
+        if self._add_cross("col_cross", a, b):
             changed.append(("col", a, b))
 
     def _link_v(self, a, r0, r1, changed):
-        line, link = self.cols[a], self.vlink[a]
+        line, link = self.cols[a], self.own("vlink", a)
         m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
         for m in range(m0, m1):
             link[m] = True
         for r in range(r0 + 1, r1):
-            if self._add_cross(self.row_cross, r, a):
+            if self._add_cross("row_cross", r, a):
                 changed.append(("row", r, a))
 
     def _link_h(self, b, c0, c1, changed):
-        line, link = self.rows[b], self.hlink[b]
+        line, link = self.rows[b], self.own("hlink", b)
         m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
         for m in range(m0, m1):
             link[m] = True
         for c in range(c0 + 1, c1):
-            if self._add_cross(self.col_cross, c, b):
+            if self._add_cross("col_cross", c, b):
                 changed.append(("col", c, b))
+
+    def mesh(self, parent, ij):
+        """The refined :class:`TMesh` sharing every unchanged line with ``parent``."""
+        return TMesh._from_parts(parent, ij, None, {name: getattr(self, name) for name in self._owned})
 
     def add_vertex(self, a, b, along, changed):
         """Add a control point at (a, b); ``along`` ('s' or 't') is the ray direction that needs it, used
@@ -141,14 +169,14 @@ class _Mesh:
 
     def join_facing(self, a, b, changed):
         """Join vertex (a, b) to a T-junction facing it across one face (second rule of §15.7.1)."""
-        col, vl = self.cols[a], self.vlink[a]
-        row, hl = self.rows[b], self.hlink[b]
         for side in (1, -1):
+            col, vl = self.cols[a], self.vlink[a]
             if not self._has(col, vl, b, side):
                 cr = self.col_cross.get(a, [])
                 m = bisect.bisect_left(cr, b) + (1 if side > 0 else -1)
                 if 0 <= m < len(cr) and (a, cr[m]) in self.verts and not self._has(col, vl, cr[m], -side):
                     self._link_v(a, min(b, cr[m]), max(b, cr[m]), changed)
+            row, hl = self.rows[b], self.hlink[b]
             if not self._has(row, hl, a, side):
                 cr = self.row_cross.get(b, [])
                 m = bisect.bisect_left(cr, a) + (1 if side > 0 else -1)
@@ -176,24 +204,31 @@ def _index_of(values, x, what):
 
 
 def _with_lines(ts, new_s, new_t):
-    """The same T-spline re-indexed with extra (empty) index lines at the knot values given."""
+    """The same T-spline re-indexed with extra (empty) index lines at the knot values given: every index at
+    or after a new line moves up by one (the line carries no vertex and no edge, so Rule 1 is unchanged)."""
     from cagd_wb.core.tspline.surface import TSpline
-    ks, kt = np.array(ts.knots_s), np.array(ts.knots_t)
-    ij = ts.anchors.copy()
+    mesh = ts.mesh
+    sv, tv = ts.index_vectors
     for x in sorted(set(new_s)):
-        pos = int(np.searchsorted(ks, x, "right"))
-        ks = np.insert(ks, pos, x)
-        ij[:, 0] += (ij[:, 0] >= pos)
+        pos = int(np.searchsorted(mesh.knots_s, x, "right"))
+        mesh = mesh.with_line(0, pos, x)
+        sv = sv + (sv >= pos)
     for x in sorted(set(new_t)):
-        pos = int(np.searchsorted(kt, x, "right"))
-        kt = np.insert(kt, pos, x)
-        ij[:, 1] += (ij[:, 1] >= pos)
-    return TSpline(ts.degree, ks, kt, ij, ts.control_points, ts.weights, ts.edges)
+        pos = int(np.searchsorted(mesh.knots_t, x, "right"))
+        mesh = mesh.with_line(1, pos, x)
+        tv = tv + (tv >= pos)
+    return TSpline._make(mesh, ts.control_points, ts.weights, (sv, tv))
 
 
-def insert(ts, points, max_steps=100000):
+def insert(ts, points, max_steps=100000, validate=False):
     """Refine ``ts`` so that it holds control points at the knot coordinates ``points`` ``[(s, t), ...]``
-    (each on an existing edge), with the surface unchanged. Returns a new TSpline."""
+    (each on an existing edge), with the surface unchanged. Returns a new TSpline.
+
+    The refined mesh shares every line the refinement did not touch with ``ts``'s, and Rule 1 is
+    recomputed only for the anchors whose rays the new points cross, so the cost follows the change,
+    not the mesh size (apart from index shifts when a new knot value opens a new index line).
+    ``validate=True`` re-checks the whole refined mesh (the tests do; by construction it holds).
+    """
     from cagd_wb.core.tspline.surface import TSpline
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     (s0, s1), (t0, t1) = ts.domain()
@@ -214,14 +249,12 @@ def insert(ts, points, max_steps=100000):
     mesh = ts.mesh
     work = _Mesh(mesh)
     changed = []
-    requested = []
     for s, t in pts:
         cand = [(a, b) for a in _index_of(ts.knots_s, s, "s") for b in _index_of(ts.knots_t, t, "t")]
         hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
         if not hit:
             raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
         a, b = hit[0]
-        requested.append((a, b))
         if (a, b) not in work.verts:
             work._place(a, b, changed)
     for v in list(work.new):
@@ -301,15 +334,13 @@ def insert(ts, points, max_steps=100000):
     # --- geometry phase: (15.21)-(15.23) --------------------------------------------------------
     hp = ts.homogeneous()
     n_old = ts.count
-    old_ij = [tuple(x) for x in ts.anchors.tolist()]
-    new_ij = [v for v in work.new if v not in mesh.vid]
-    all_ij = old_ij + new_ij
-    H = np.empty((len(all_ij), 4))
+    new_ij = list(work.new)
+    H = np.empty((n_old + len(new_ij), 4))
     H[:n_old] = hp
-    for k, v in enumerate(all_ij):
+    touched = set(materialized) | {n_old + k for k in range(len(new_ij))}
+    for k in sorted(touched):
+        v = tuple(int(x) for x in ts.anchors[k]) if k < n_old else new_ij[k - n_old]
         group = pieces.get(v)
-        if k < n_old and k not in materialized and not group:
-            continue
         if not group:
             raise TopologyError(f"refinement left the control point at index {v} without a blending function "
                                 f"(Violation 3)")
@@ -317,25 +348,21 @@ def insert(ts, points, max_steps=100000):
             raise TopologyError(f"refinement left {len(group)} different blending functions at index {v}")
         coef = next(iter(group.values()))
         H[k] = sum(c * hp[i] for i, c in coef.items())
-    edges = _edges(work, {v: k for k, v in enumerate(all_ij)})
     w = H[:, 3]
     if np.any(w <= 0):
         k = int(np.argwhere(w <= 0)[0][0])
-        raise TopologyError(f"refinement gave the control point at index {all_ij[k]} weight {w[k]:g}")
-    return TSpline(ts.degree, ts.knots_s, ts.knots_t, np.array(all_ij), H[:, :3] / w[:, None], w, edges)
-
-
-def _edges(work, vid):
-    out = []
-    for j, line in work.rows.items():
-        for m, on in enumerate(work.hlink[j]):
-            if on:
-                out.append((vid[(line[m], j)], vid[(line[m + 1], j)]))
-    for i, line in work.cols.items():
-        for m, on in enumerate(work.vlink[i]):
-            if on:
-                out.append((vid[(i, line[m])], vid[(i, line[m + 1])]))
-    return np.array(out, dtype=np.int64).reshape(-1, 2)
+        raise TopologyError(f"refinement gave a control point weight {w[k]:g}")
+    ij = np.concatenate([ts.anchors, np.array(new_ij, dtype=np.int64).reshape(-1, 2)])
+    new_mesh = work.mesh(mesh, ij)
+    nsv = np.concatenate([sv, np.zeros((len(new_ij), sv.shape[1]), dtype=np.int64)])
+    ntv = np.concatenate([tv, np.zeros((len(new_ij), tv.shape[1]), dtype=np.int64)])
+    for k in touched:  # Rule 1 changed only where the refinement looked
+        a, b = (int(x) for x in ij[k])
+        nsv[k] = work.s_vector(a, b)
+        ntv[k] = work.t_vector(a, b)
+    if validate:
+        new_mesh.validate()
+    return TSpline._make(new_mesh, H[:, :3] / w[:, None], w, (nsv, ntv))
 
 
 def _resolve(ts, psv, ptv, rs, rt):

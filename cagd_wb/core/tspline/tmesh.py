@@ -73,6 +73,66 @@ class TMesh:
         self.ij.flags.writeable = False
         self._build(edges, validate)
 
+    @classmethod
+    def _from_parts(cls, parent, ij, vid, parts):
+        """A mesh of ``parent``'s degrees and knots with the given anchors, anchor map and line structures
+        (shared with the parent where unchanged; nothing is re-validated)."""
+        m = cls.__new__(cls)
+        m.degree, m.h, m.knots_s, m.knots_t = parent.degree, parent.h, parent.knots_s, parent.knots_t
+        m.ij = ij
+        m.ij.flags.writeable = False
+        for name, value in parts.items():
+            setattr(m, name, value)
+        return m
+
+    def with_line(self, axis, pos, value):
+        """The same mesh with an empty index line of knot ``value`` inserted at index ``pos`` of ``axis``
+        (0: a column, 1: a row); every index at or after ``pos`` moves up by one."""
+        def up(x):
+            return x + 1 if x >= pos else x
+
+        def shift_keys(d):
+            return {up(k): v for k, v in d.items()}
+
+        def shift_vals(d):
+            out = {}
+            for k, v in d.items():
+                if not v or v[-1] < pos:
+                    out[k] = v  # unchanged lines stay shared
+                else:
+                    m = bisect.bisect_left(v, pos)
+                    out[k] = v[:m] + [x + 1 for x in v[m:]]
+            return out
+
+        ij = self.ij.copy()
+        ij[:, axis] += ij[:, axis] >= pos
+        if axis == 0:
+            parts = {"rows": shift_vals(self.rows), "row_ids": self.row_ids, "hlink": self.hlink,
+                     "cols": shift_keys(self.cols), "col_ids": shift_keys(self.col_ids),
+                     "vlink": shift_keys(self.vlink), "row_cross": shift_vals(self.row_cross),
+                     "col_cross": shift_keys(self.col_cross)}
+            ks = np.insert(np.asarray(self.knots_s), pos, value)
+            kt = self.knots_t
+        else:
+            parts = {"cols": shift_vals(self.cols), "col_ids": self.col_ids, "vlink": self.vlink,
+                     "rows": shift_keys(self.rows), "row_ids": shift_keys(self.row_ids),
+                     "hlink": shift_keys(self.hlink), "col_cross": shift_vals(self.col_cross),
+                     "row_cross": shift_keys(self.row_cross)}
+            ks = self.knots_s
+            kt = np.insert(np.asarray(self.knots_t), pos, value)
+        # the edges that now pass over the new line cross it there
+        lines, links = (parts["rows"], parts["hlink"]) if axis == 0 else (parts["cols"], parts["vlink"])
+        cross = []
+        for key in sorted(lines):
+            line, link = lines[key], links[key]
+            k = bisect.bisect_left(line, pos)
+            if 0 < k < len(line) and link[k - 1]:
+                cross.append(key)
+        parts["col_cross" if axis == 0 else "row_cross"][pos] = cross
+        m = TMesh._from_parts(self, ij, None, parts)
+        m.knots_s, m.knots_t = _knots(ks, self.degree[0], "knots_s"), _knots(kt, self.degree[1], "knots_t")
+        return m
+
     # --- construction ----------------------------------------------------------------------
     @property
     def ns(self):
@@ -104,7 +164,6 @@ class TMesh:
             dup = uniq[counts > 1][0]
             ks = np.argwhere(key == dup).ravel()
             raise TopologyError(f"vertices {ks[0]} and {ks[1]} share the anchor ({ij[ks[0], 0]}, {ij[ks[0], 1]})")
-        self.vid = {(int(a), int(b)): k for k, (a, b) in enumerate(ij.tolist())}
         rows, row_ids, cols, col_ids = {}, {}, {}, {}
         order = np.lexsort((ij[:, 0], ij[:, 1]))
         for k in order.tolist():
@@ -160,6 +219,11 @@ class TMesh:
                         col_cross.setdefault(cc, []).append(j)
         self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
         self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
+
+    @property
+    def vid(self):
+        """``{(i, j): vertex number}`` as a view on the rows (no storage, O(log) lookups)."""
+        return AnchorMap(self.rows, self.row_ids)
 
     # --- per-vertex edge flags ---------------------------------------------------------------
     def flags(self, k):
@@ -313,6 +377,31 @@ class TMesh:
             if f != (LEFT | RIGHT | UP | DOWN):
                 out.append(k)
         return np.asarray(out, dtype=np.int64)
+
+
+class AnchorMap:
+    """Read-only mapping ``(i, j) -> vertex number`` over a mesh's sorted rows."""
+
+    __slots__ = ("rows", "ids")
+
+    def __init__(self, rows, ids):
+        self.rows, self.ids = rows, ids
+
+    def get(self, v, default=None):
+        line = self.rows.get(v[1])
+        if not line:
+            return default
+        m = bisect.bisect_left(line, v[0])
+        return self.ids[v[1]][m] if m < len(line) and line[m] == v[0] else default
+
+    def __contains__(self, v):
+        return self.get(v) is not None
+
+    def __getitem__(self, v):
+        k = self.get(v)
+        if k is None:
+            raise KeyError(v)
+        return k
 
 
 def check_points(points, weights, n):
