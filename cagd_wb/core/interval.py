@@ -365,6 +365,13 @@ def _binom_iv(n, k):
     return Interval._raw(np.asarray(float(math.comb(n, k))), np.asarray(float(math.comb(n, k))))
 
 
+def eval_rounding(n, size):
+    """Upper bound of the extra width that outward rounding adds when a degree-n interval curve with
+    coefficients of magnitude <= ``size`` is evaluated on [0, 1] (basis recurrence, products, the
+    rigorous sum): about ``(n+2)^2`` ulps of ``size``; we allow eight times that."""
+    return 8.0 * (n + 2) ** 2 * 2.0 ** -52 * np.asarray(size, dtype=float) + 1e-300
+
+
 def _max_basis(n):
     """Upper bounds of ``max_[0,1] B_k^n`` = ``C(n,k) (k/n)^k (1-k/n)^(n-k)``, rounded up generously."""
     if n == 0:
@@ -575,9 +582,14 @@ class IntervalBezier:
         return _up(_up(w.sum(axis=0) * (1 + 2.0 ** -50)) / (self.degree + 1))
 
     def max_box_width(self):
-        """Upper bound of ``max_[0,1] (hi(t) - lo(t))`` per coordinate: ``sum w_k max B_k^n`` (rigorous)."""
+        """Upper bound of ``max_[0,1] (hi(t) - lo(t))`` per coordinate, as :meth:`evaluate` returns it.
+
+        ``sum w_k max B_k^n`` bounds the exact box; :func:`eval_rounding` adds the outward rounding of the
+        evaluation itself.
+        """
         w = _up(self._c.hi - self._c.lo)
-        return _up((w * _max_basis(self.degree)[:, None]).sum(axis=0) * (1 + 2.0 ** -48))
+        exact = (w * _max_basis(self.degree)[:, None]).sum(axis=0)
+        return _up((exact + eval_rounding(self.degree, self._c.mag().max(axis=0))) * (1 + 2.0 ** -48))
 
     def max_diagonal(self):
         """Upper bound of the largest box diagonal ``|hi(t) - lo(t)|`` over [0, 1]."""
@@ -631,14 +643,15 @@ class IntervalBezier:
         return IntervalBezier.from_interval(self._c + _iv(box))
 
     # --- containment ---------------------------------------------------------------------------
-    def contains_curve(self, curve, max_depth=24):
+    def contains_curve(self, curve, max_depth=24, slack=0.0, max_nodes=4000):
         """Does ``curve(t)`` lie in ``[P](t)`` for every t in [0, 1] (curve on its own interval mapped to [0, 1])?
 
         ``curve`` is a core :class:`BezierCurve` (polynomial or rational) or IntervalBezier-free array of
         control points. Certified with interval Bernstein coefficients: ``Q - Lo >= 0`` and ``Hi - Q >= 0``
         (times the weight for rational Q), refined by subdivision. Returns ``(inside, t, excess)``:
         ``(True, None, 0.0)`` certified inside; ``(False, t, d)`` certified outside at parameter ``t`` by
-        ``d``; ``(None, t, 0.0)`` undecided within ``max_depth`` subdivisions (touching the boundary).
+        ``d``; ``(None, t, 0.0)`` undecided within ``max_depth`` subdivisions or ``max_nodes`` tests (a
+        curve touching the boundary). ``slack`` >= 0 widens the band for the test (touching counts inside).
         """
         from cagd_wb.core.bezier import BezierCurve
         if isinstance(curve, BezierCurve):
@@ -651,7 +664,7 @@ class IntervalBezier:
             raise GeometryError(f"curve has dimension {h.shape[1] - 1}, the interval curve {self.dim}")
         q = _iv(h[:, :-1])
         w = _iv(h[:, -1:])
-        lo, hi = _iv(self._c.lo), _iv(self._c.hi)
+        lo, hi = _iv(self._c.lo - slack), _iv(self._c.hi + slack)
         if rational:
             wlo, whi = _iv_multiply(w, lo), _iv_multiply(w, hi)
         else:
@@ -666,8 +679,10 @@ class IntervalBezier:
                           np.moveaxis(diffs.hi, 1, 0).reshape(q.shape[0], -1))   # (m+1, 2*dim)
         stackq = [(d, 0.0, 1.0, 0)]
         undecided = None
+        nodes = 0
         while stackq:
             c, a, b, depth = stackq.pop()
+            nodes += 1
             if np.all(c.lo >= 0):
                 continue
             # Any end coefficient is the exact value there: certified outside when its upper bound < 0.
@@ -677,7 +692,7 @@ class IntervalBezier:
             mid = _iv_evaluate(c, np.array([0.5]))
             if np.any(mid.hi[0] < 0):
                 return False, 0.5 * (a + b), float(-mid.hi[0].min())
-            if depth >= max_depth:
+            if depth >= max_depth or nodes >= max_nodes:
                 undecided = undecided if undecided is not None else 0.5 * (a + b)
                 continue
             left, right = _iv_de_casteljau_split(c.reshape(1, *c.shape), np.array([0.5]))

@@ -57,7 +57,7 @@ import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
-                                   _iv_evaluate, _iv_hodograph, _max_basis, _up, interval_basis,
+                                   _iv_evaluate, _iv_hodograph, _max_basis, _up, eval_rounding, interval_basis,
                                    interval_const, stack)
 from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
 
@@ -94,6 +94,7 @@ class _Spans:
         self.domain = (spans[0][0], spans[-1][1])
         self.breaks = np.asarray(breaks, dtype=float)
         self.starts = np.array([s[0] for s in spans])
+        self.cell_edges = np.array([s[0] for s in spans] + [spans[-1][1]])
         self._hod = []
         for _, _, h in spans:
             hs = [h]
@@ -470,9 +471,10 @@ class IntervalSpline:
         if np.any(t < a - slack) or np.any(t > b + slack):
             bad = t[(t < a - slack) | (t > b + slack)][0]
             raise DomainError(f"parameter {bad:.17g} is outside the band's domain [{a:g}, {b:g}]")
+        t = np.clip(t, a, b)
         idx = np.clip(np.searchsorted(self._t0, t, side="right") - 1, 0, len(self._pieces) - 1)
         # Gaps: a parameter in a gap has no piece.
-        inside = (t >= self._t0[idx] - slack) & (t <= self._t1[idx] + slack)
+        inside = (t >= self._t0[idx]) & (t <= self._t1[idx])
         return t, idx, inside
 
     def evaluate_interval(self, t, chunk=100000):
@@ -686,6 +688,9 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     for ra, rb in zip(breaks[:-1], breaks[1:]):
         t = np.linspace(ra, rb, 17)
         t[-1] = rb
+        # Cells never straddle a span boundary (the N-th derivative jumps there).
+        edges = np.asarray(getattr(prov, "cell_edges", ()), dtype=float)
+        t = np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]]))
         R = prov.cell_bounds(t[:-1], t[1:], N)
         rlo, rhi = R.lo.copy(), R.hi.copy()
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
@@ -815,7 +820,8 @@ def _build(prov, pieces, N):
     pad = _up(PAD * scale)[None, :, None]
     lo, hi = np.nextafter(lo - pad, -np.inf), np.nextafter(hi + pad, np.inf)
     w = _up(hi - lo)
-    W = _up((w * _max_basis(N)[:, None, None]).sum(axis=0) * (1 + 2.0 ** -48))
+    mags = np.maximum(np.abs(lo), np.abs(hi)).max(axis=0)                 # (P, dim)
+    W = _up(((w * _max_basis(N)[:, None, None]).sum(axis=0) + eval_rounding(N, mags)) * (1 + 2.0 ** -48))
     with np.errstate(invalid="ignore", over="ignore"):
         diag = _up(np.sqrt(np.sum(W * W, axis=1)) * (1 + 2.0 ** -48))
     diag = np.where(np.isfinite(diag), diag, np.inf)

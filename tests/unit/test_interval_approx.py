@@ -1,0 +1,227 @@
+"""approximate(): certified interval splines (§12.4) around Bézier, rational, B-spline, arc and duck-typed curves."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from cagd_wb.core.bezier import BezierCurve, circular_arc
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.interval import Interval, approximate
+from cagd_wb.core.interval_approx import Arc, CallableCurve, IntervalSpline
+from cagd_wb.errors import CertificationError, GeometryError, ToleranceError
+
+
+def _samples(band, count, rng):
+    a, b = band.domain
+    return np.concatenate([np.linspace(a, b, count), rng.uniform(a, b, count), band.nodes])
+
+
+def _check(curve, tol, rng, count=3000, **kw):
+    band = approximate(curve, tol, **kw)
+    assert isinstance(band, IntervalSpline)
+    t = _samples(band, count, rng)
+    p = curve.evaluate(t)
+    inside = band.encloses(p, t)
+    assert inside.all(), f"{(~inside).sum()} escapes, worst at t = {t[~inside][:3]}"
+    lo, hi = band.evaluate(t)
+    assert np.linalg.norm(hi - lo, axis=1).max() <= band.max_width() <= tol
+    # Pieces cover the domain in order, each an IntervalBezier on [0, 1] of the requested degree.
+    pcs = band.pieces
+    assert pcs[0][0] == band.domain[0] and pcs[-1][1] == band.domain[1]
+    for (a0, b0, ib), (a1, _, _) in zip(pcs, pcs[1:]):
+        assert b0 == a1 and a0 < b0 and ib.degree == kw.get("degree", 4)
+    return band
+
+
+def adversarial_curves(rng):
+    """Degree 15, near-degenerate hodographs, strongly rational: the curves the goals name."""
+    yield "degree 15", BezierCurve(rng.normal(size=(16, 3)))
+    cusp = np.array([[0, 0], [1, 1], [1 + 1e-9, 1 - 1e-9], [0, 0.0 + 1e-3]])
+    yield "near cusp", BezierCurve(cusp)                   # P1 ~ P2 crossing: hodograph nearly vanishes
+    yield "stalled", BezierCurve([[0, 0], [0, 0], [0, 0], [1, 1.0]])   # zero hodograph at t = 0 (double)
+    yield "strongly rational", BezierCurve(rng.normal(size=(5, 2)), [1.0, 200.0, 0.05, 300.0, 1.0])
+    yield "rational deg 9", BezierCurve(rng.normal(size=(10, 3)), rng.uniform(0.02, 50, 10))
+    kn = np.concatenate([[0] * 6, [0.2, 0.2, 0.5, 0.7, 0.7, 0.7], [1] * 6])
+    yield "B-spline deg 5", BSplineCurve(5, kn, rng.normal(size=(12, 2)), rng.uniform(0.1, 10, 12))
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-5])
+def test_adversarial_zero_escapes(tol):
+    rng = np.random.default_rng(3)
+    for name, c in adversarial_curves(rng):
+        _check(c, tol, rng, count=2000)
+
+
+@given(st.integers(1, 9), st.sampled_from([2, 3]), st.integers(0, 2 ** 31), st.booleans(),
+       st.sampled_from([1e-1, 1e-3, 1e-6]))
+@settings(max_examples=25)
+def test_random_bezier_bands(n, dim, seed, rational, tol):
+    rng = np.random.default_rng(seed)
+    w = rng.uniform(0.1, 10, n + 1) if rational else None
+    _check(BezierCurve(rng.normal(size=(n + 1, dim)) * 3, w), tol, rng, count=400)
+
+
+@given(st.integers(1, 5), st.integers(0, 2 ** 31), st.booleans())
+@settings(max_examples=15)
+def test_random_bspline_bands(p, seed, rational):
+    rng = np.random.default_rng(seed)
+    count = p + 1 + int(rng.integers(0, 6))
+    interior = np.sort(np.round(rng.uniform(0.05, 0.95, count - p - 1), 2))
+    vals, mult = np.unique(interior, return_counts=True)
+    interior = np.repeat(vals, np.minimum(mult, p))
+    count = p + 1 + interior.size
+    kn = np.concatenate([[0.0] * (p + 1), interior, [1.0] * (p + 1)])
+    w = rng.uniform(0.2, 5, count) if rational else None
+    _check(BSplineCurve(p, kn, rng.normal(size=(count, 3)), w), 1e-4, rng, count=400)
+
+
+def test_arcs_and_trimmed_domain():
+    rng = np.random.default_rng(4)
+    _check(Arc([1.0, 2.0], 3.0, 0.3, 5.9), 1e-6, rng)
+    _check(Arc([0, 0, 1.0], 2.0, -1.0, 2.0, [0, 1, 0], [0, 0, 1], minor_radius=0.5), 1e-4, rng)
+    _check(circular_arc([0, 0], 1.0, 0.0, 2.5), 1e-7, rng)            # rational quadratic arc
+    band = approximate(Arc([0, 0], 1.0, 0.0, 6.0), 1e-4, domain=(1.0, 2.0))
+    assert band.domain == (1.0, 2.0)
+
+
+def test_seed_quarter_circle_one_piece():
+    """(12.78): with a loose tol the quarter circle is one quartic piece with the seed's middle box."""
+    band = approximate(Arc([0.0, 0.0], 1.0, 0.0, math.pi / 2), 0.03)
+    assert len(band) == 1
+    t0, t1, ib = band.pieces[0]
+    # Our parameter is the angle; the seed's is t = angle/(pi/2): same local Bézier form.
+    assert np.allclose(np.round(ib.lo[2], 4), [0.7618, 0.7618]) and np.allclose(np.round(ib.hi[2], 4), [0.8041, 0.8041])
+    assert np.allclose(ib.center()[1], [1, math.pi / 8])
+
+
+def test_c1_joins_of_center_curves():
+    rng = np.random.default_rng(6)
+    c = BezierCurve(rng.normal(size=(9, 2)))
+    band = approximate(c, 1e-5)
+    centers = band.center_curves()
+    assert len(centers) > 3
+    for left, right in zip(centers, centers[1:]):
+        assert left.continuity(right, tol=1e-9)["C"] >= 1
+    # The center B-spline is the same geometry.
+    t = np.linspace(*band.domain, 301)
+    assert np.allclose(band.center_bspline().evaluate(t), c.evaluate(t), atol=1e-5)
+
+
+def test_c0_knots_break_and_cubics_are_exact():
+    rng = np.random.default_rng(7)
+    kn = np.array([0, 0, 0, 0, 0.3, 0.3, 0.3, 0.6, 1, 1, 1, 1.0])
+    c = BSplineCurve(3, kn, rng.normal(size=(8, 2)))
+    band = _check(c, 1e-3, rng)
+    assert 0.3 in band.nodes and 0.6 in band.nodes
+    # A cubic span has P'''' = 0: every box is as thin as the rounding pad, one piece a span.
+    assert len(band) == 3 and band.max_width() < 1e-9
+
+
+def _optimal_pieces(curve, tol, N=4):
+    """Fewest quartic Hermite pieces on the exact 4th-derivative ranges (independent of the interval code):
+    greedy with continuous, bisected breakpoints, optimal for this monotone test."""
+    d4 = BezierCurve(np.asarray(curve.points) if True else None).hodograph()
+    for _ in range(3):
+        d4 = d4.hodograph() if d4.degree > 1 else d4
+    beta = 6 * 0.5 ** 4
+    k = beta / (6 * 24)
+
+    def ok(a, b):
+        if d4.degree >= 1 and b > a:
+            lo, hi = d4.segment(a, b).bounding_box()
+        else:
+            lo = hi = d4.evaluate(a)
+        return np.linalg.norm((hi - lo) * (b - a) ** 4 * k) <= tol
+
+    a, count = 0.0, 0
+    while a < 1.0:
+        lo_b, hi_b = a, 1.0
+        if ok(a, 1.0):
+            lo_b = 1.0
+        else:
+            for _ in range(24):
+                m = 0.5 * (lo_b + hi_b)
+                lo_b, hi_b = (m, hi_b) if ok(a, m) else (lo_b, m)
+        a = max(lo_b, a + 1e-9)
+        count += 1
+    return count
+
+
+@pytest.mark.parametrize("seed,tol", [(0, 1e-3), (1, 1e-6)])
+def test_fewest_pieces_within_1_5(seed, tol):
+    rng = np.random.default_rng(seed)
+    c = BezierCurve(rng.normal(size=(12, 2)))
+    if True:
+        band = approximate(c, tol)
+        best = _optimal_pieces(c, tol)
+        assert len(band) <= 1.5 * best, (len(band), best)
+
+
+def test_bad_input():
+    c = BezierCurve([[0, 0], [1, 1], [2, 0.0]])
+    for tol in (0.0, -1.0, np.nan, np.inf, "x"):
+        with pytest.raises(ToleranceError):
+            approximate(c, tol)
+    with pytest.raises(ToleranceError):
+        approximate(c, 1e-16)
+    with pytest.raises(GeometryError):
+        approximate(c, 1e-3, degree=3)
+    with pytest.raises(GeometryError):
+        approximate(object(), 1e-3)
+    with pytest.raises(GeometryError):
+        BezierCurve([[0, np.nan], [1, 1]])
+    with pytest.raises(GeometryError):
+        Arc([0, 0], -1.0, 0, 1)
+
+
+def _cusp_offset():
+    """A duck-typed curve with a singular derivative at t = 0.5: P(t) = (t, |t - 1/2|^(3/2)) (a cusp)."""
+    def ev(t):
+        t = np.atleast_1d(np.asarray(t, float))
+        return np.column_stack([t, np.abs(t - 0.5) ** 1.5])
+
+    def bounds(a, b, k):
+        x = Interval(a, b)
+        d = (x - 0.5).abs()
+        if k == 0:
+            return np.array([a, (d ** 3).sqrt().lo]), np.array([b, (d ** 3).sqrt().hi])
+        if k == 1:
+            y = d.sqrt() * 1.5
+            return np.array([1.0, -y.hi]), np.array([1.0, y.hi])
+        if d.lo <= 0:
+            raise CertificationError("derivative unbounded at the cusp")
+        # |d^k/dt^k s^(3/2)| = c_k s^(3/2 - k) for s = |t - 1/2| > 0.
+        ck = abs(np.prod([1.5 - j for j in range(k)]))
+        m = (ck * (d.reciprocal() ** (2 * k - 3)).sqrt()).hi
+        return np.array([0.0, -m]), np.array([0.0, m])
+    return CallableCurve(ev, bounds, (0.0, 1.0), dim=2)
+
+
+def test_cusp_raises_or_reports_gap():
+    c = _cusp_offset()
+    with pytest.raises(CertificationError, match="could not certify"):
+        approximate(c, 1e-3)
+    band = approximate(c, 1e-3, allow_gaps=True)
+    assert band.gaps and all(a <= 0.5 <= b for a, b in band.gaps) and all(b - a < 1e-6 for a, b in band.gaps)
+    rng = np.random.default_rng(8)
+    t = rng.uniform(0, 1, 3000)
+    t = t[np.array([not any(a <= x <= b for a, b in band.gaps) for x in t])]
+    assert band.encloses(c.evaluate(t), t).all()
+    lo, hi = band.evaluate(np.array([0.5]))
+    assert np.isinf(lo).all()     # no box inside a gap
+
+
+def test_duck_typed_helix():
+    def ev(t):
+        t = np.atleast_1d(np.asarray(t, float))
+        return np.column_stack([np.cos(t), np.sin(t), 0.3 * t])
+
+    def bounds(a, b, k):
+        x = Interval(a, b)
+        c, s = x.cos(), x.sin()
+        cyc = [(c, s), (-s, c), (-c, -s), (s, -c)][k % 4]
+        z = x * 0.3 if k == 0 else (Interval(0.3) if k == 1 else Interval(0.0))
+        return np.array([cyc[0].lo, cyc[1].lo, z.lo]), np.array([cyc[0].hi, cyc[1].hi, z.hi])
+    helix = CallableCurve(ev, bounds, (0.0, 12.0))
+    _check(helix, 1e-5, np.random.default_rng(9), count=2000)
