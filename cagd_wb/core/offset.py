@@ -433,8 +433,29 @@ class OffsetCurve:
                     kval = bn.de_casteljau(p.K, r)
                     if d * kval < 0:
                         found.append(p.to_global(r))
+        found = [self._polish_cusp(t) for t in found]
         self._cusps = _dedupe(found, self.domain)
         return self._cusps.copy()
+
+    def _polish_cusp(self, t):
+        """Newton on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the square's)."""
+        a, b = self.domain
+        d = self._d
+        for _ in range(3):
+            dd = self._base_ders(t, 3)
+            p1, p2, p3 = dd[1][0], dd[2][0], dd[3][0]
+            s2 = float(p1 @ p1)
+            c = p1[0] * p2[1] - p1[1] * p2[0]
+            c1 = p1[0] * p3[1] - p1[1] * p3[0]
+            g = 1.0 + d * c / s2 ** 1.5
+            dg = d * (c1 * s2 - 3.0 * c * float(p1 @ p2)) / s2 ** 2.5
+            if dg == 0.0:
+                break
+            nt = min(max(t - g / dg, a), b)
+            if abs(nt - t) > 1e-6 * max(1.0, b - a) or abs(self.speed_factor(nt)) > abs(g):
+                break
+            t = float(nt)
+        return t
 
     def inflections(self):
         """Sorted parameters where the base's curvature changes sign (roots of ``x'y'' - y'x''``)."""

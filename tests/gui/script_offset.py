@@ -1,4 +1,4 @@
-"""GUI script of tests/gui/test_offset.py: the offset command, its task panel, view provider and screenshot.
+"""GUI script of tests/gui/test_offset_gui.py: the offset command, its task panel, view provider and screenshot.
 
 1. CAGD_Offset on a sketch with a dented closed B-spline: one object, valid, cusps marked (Coin markers),
    proven bound within the tolerance, deviation from Part.OffsetCurve below 1e-9, one undo step
