@@ -114,3 +114,31 @@ def diff(before, after):
                 if a.get(p) != b.get(p):
                     lines.append(f"{name}.{p}: {b.get(p)} -> {a.get(p)}")
     return lines
+
+
+class ModalGuard:
+    """Closes any modal dialog (file dialogs, message boxes) that would block the script, and remembers its
+    title: a GUI test must never wait for a human. ``take()`` returns (and forgets) the titles seen."""
+
+    def __init__(self, interval_ms=200):
+        from cagd_wb import compat
+        QtCore, _, QtWidgets = compat.qt()
+        self._widgets = QtWidgets
+        self.seen = []
+        self.timer = QtCore.QTimer()
+        self.timer.timeout.connect(self._poll)
+        self.timer.start(interval_ms)
+
+    def _poll(self):
+        w = self._widgets.QApplication.activeModalWidget()
+        if w is None:
+            return
+        self.seen.append(w.windowTitle() or w.metaObject().className())
+        if isinstance(w, self._widgets.QDialog):
+            w.done(0)  # like Cancel / Escape
+        else:
+            w.close()
+
+    def take(self):
+        seen, self.seen = self.seen, []
+        return seen

@@ -25,6 +25,7 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
+guard = None  # testing.ModalGuard, started in main()
 
 
 def _screenshot_dir():
@@ -79,10 +80,15 @@ def run_command(doc, cls):
     undo = doc.UndoCount
     Gui.runCommand(cls.NAME)
     testing.settle()
+    modal = guard.take()
+    checks.expect("no modal dialog (prepare_test must make it unnecessary)", not modal, modal)
     panel = commands.active_panel()
     if panel is not None:
         checks.expect("accept returns True", panel.accept() is True)
         testing.settle()
+    elif Gui.Control.activeDialog():
+        checks.expect("the task dialog is registered with commands.show_panel", False)
+        Gui.Control.closeDialog()
     created = commands.new_objects(doc, before)
     doc.recompute()
     checks.expect("creates objects", len(created) >= 1, [o.Name for o in created])
@@ -228,21 +234,38 @@ def check_undo_redo(doc, made):
         checks.expect("restored proxy is ours", back is not None and type(back.Proxy).__name__ == "CurvatureCombProxy")
 
 
+def nothing_selected(doc, cls):
+    """With nothing selected a command either says what to select (and changes nothing), or opens what it
+    creates without a selection (a task panel, a file dialog): then Cancel must leave the document as it was."""
+    from cagd_wb.gui import commands
+    Gui.Selection.clearSelection()
+    before, undo = testing.snapshot(doc), doc.UndoCount
+    seen = len(testing.report_text())
+    Gui.runCommand(cls.NAME)
+    testing.settle()
+    modal = guard.take()
+    panel = commands.active_panel()
+    if panel is not None:
+        panel.reject()
+        testing.settle()
+    elif Gui.Control.activeDialog():
+        Gui.Control.closeDialog()
+    said = testing.report_text()[seen:]
+    told = f"{cls.NAME}: " in said and "select" in said
+    checks.expect(f"{cls.NAME} with nothing selected says what to select, or opens a panel/dialog",
+                  told or panel is not None or bool(modal), said[-300:])
+    changes = testing.diff(before, testing.snapshot(doc))
+    checks.expect(f"{cls.NAME} with nothing selected (and Cancel) changes nothing",
+                  not changes and doc.UndoCount == undo and not Gui.Control.activeDialog(), changes[:5])
+
+
 def check_bad_input(doc):
     from cagd_wb.gui import commands
     from cagd_wb.gui.cmd_curves import BezierCurveCommand
+    for _, cls in commands.command_classes():
+        with checks.step(f"bad input / {cls.NAME}"):
+            nothing_selected(doc, cls)
     with checks.step("bad input"):
-        for _, cls in commands.command_classes():
-            Gui.Selection.clearSelection()
-            before, undo = testing.snapshot(doc), doc.UndoCount
-            Gui.runCommand(cls.NAME)
-            testing.settle()
-            text = testing.report_text()
-            checks.expect(f"{cls.NAME} with nothing selected says what to select",
-                          f"{cls.NAME}: select" in text, text[-300:])
-            checks.expect(f"{cls.NAME} with nothing selected changes nothing",
-                          not testing.diff(before, testing.snapshot(doc)) and doc.UndoCount == undo
-                          and not Gui.Control.activeDialog())
         # the same vertex twice: a degenerate curve, refused with the kernel's message
         pts = [o for o in doc.Objects if o.TypeId == "Part::Vertex"]
         Gui.Selection.clearSelection()
@@ -368,6 +391,8 @@ def check_screenshots(doc):
 
 
 def main():
+    global guard
+    guard = testing.ModalGuard()
     check_workbench()
     doc = FreeCAD.newDocument("Commands")
     made = check_commands(doc)

@@ -18,7 +18,7 @@ GUI_DIR = os.path.join(launch.ROOT, "cagd_wb", "gui")
 
 @pytest.fixture(scope="module")
 def run():
-    return launch.run_freecad_gui(SCRIPT, timeout=240)
+    return launch.run_freecad_gui(SCRIPT, timeout=180)
 
 
 def declared_commands():
@@ -38,9 +38,9 @@ def declared_commands():
 
 def test_freecad_exits_cleanly(run):
     assert not run.timed_out, run.output[-3000:]
-    assert run.returncode == 0, run.output[-3000:]
     assert run.results is not None, "the script wrote no results:\n" + run.output[-3000:]
     assert "error" not in run.results, run.results.get("traceback", run.results)
+    assert run.returncode == run.results["exit_code"], run.output[-3000:]  # 1 when a check failed
 
 
 def test_no_traceback(run):

@@ -103,7 +103,15 @@ class TransactionPanel:
         self.close()
         return True
 
+    def alive(self):
+        """False once ``obj`` is gone (Cancel of a creation deletes it before :meth:`close` runs)."""
+        try:
+            return self.doc.getObject(self.obj.Name) is not None
+        except (ReferenceError, RuntimeError):
+            return False
+
     def close(self):
+        """Leave edit mode and close the dialog. Overrides must not touch ``self.obj`` unless :meth:`alive`."""
         import FreeCADGui as Gui
         from cagd_wb.gui import commands
         self.closed = True
