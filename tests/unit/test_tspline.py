@@ -294,3 +294,27 @@ def test_bezier_extraction_files(tmp_path):
     text = (tmp_path / "x.iga").read_text().splitlines()
     assert text[0] == "type plane" and text[1] == f"nodeN {ts.count}"
     assert sum(1 for line in text if line.startswith("belem")) == int(text[2].split()[1])
+
+
+def test_tsm_round_trip_and_star_points(tmp_path):
+    from cagd_wb.core.tspline import io
+    rng = np.random.default_rng(13)
+    for _ in range(4):
+        ts = random_tspline(rng, 5, 6, 5)
+        path = tmp_path / "mesh.tsm"
+        ts.save(path)
+        back = TSpline.load(path)
+        assert back.count == ts.count and back.domain() == ts.domain()
+        s, t = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
+        assert np.abs(back.evaluate(s, t) - ts.evaluate(s, t)).max() <= 1e-12 * np.abs(ts.control_points).max()
+    # three quads around one vertex: a valence-3 star point (a cube corner)
+    star = "\n".join(["v 0 0 0"] + [f"v {np.cos(a):.6f} {np.sin(a):.6f} 0" for a in np.linspace(0, 6, 6)] +
+                     ["f 1 2 3 4", "f 1 4 5 6", "f 1 6 7 2"])
+    with pytest.raises(TopologyError, match="vertex 1 is a star point"):
+        io.read_tsm(star, "star.tsm")
+    with pytest.raises(TopologyError, match="star point"):
+        io.read_tsm("v 0 0 0\nstar 1\n", "marked.tsm")
+    with pytest.raises(TopologyError, match="has 3 corners"):
+        io.read_tsm("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3t 4\n", "bad.tsm")
+    with pytest.raises(GeometryError, match="line 1"):
+        io.read_tsm("v 0 zero 0\n", "nan.tsm")
