@@ -31,10 +31,13 @@ Fewest pieces: the parameter range is cut into cells with certified ``[P^(N)]``;
 from each node the longest run of cells that meets tol (optimal for a monotone test on that grid), and
 cells are refined wherever a piece spans fewer than 8 of them, so the grid costs little.
 
-Every box is also widened by ``2^-42`` times the piece's coordinate size (about 1000 ulps) so that a
-caller who computes the local parameter ``(t - t0)/(t1 - t0)`` in floating point, or evaluates the curve
-with another floating-point evaluator (OpenCASCADE), still finds the point inside; tolerances below
-``2^-36`` times the curve's size are refused.
+Every box is also widened by ``2^-42`` times the piece's coordinate size (about 1000 ulps), and at
+least by the rounding error of a power-basis evaluator on the curve's spans (see
+:func:`_evaluator_slack`: OpenCASCADE's cached Taylor form loses ``~0.4 eps sum |a_j|``, 3e-10 for a
+random degree-15 Bézier), so that a caller who computes the local parameter ``(t - t0)/(t1 - t0)`` in
+floating point, or evaluates the curve with OpenCASCADE, still finds the point inside. The band encloses
+the exact curve without this widening; it is there for foreign samples. Tolerances below ``2^-36`` times
+the curve's size, or below 64 times that evaluator error, are refused.
 
 Curve protocol (duck-typed; offset curves and any other curve)
 --------------------------------------------------------------
@@ -104,6 +107,7 @@ class _Spans:
         mags = [np.abs(np.concatenate([h.lo, h.hi])) for _, _, h in spans]
         w = [m[:, -1:] for m in mags]
         self.size = max(float((m[:, :-1] / np.maximum(wi, 1e-300)).max()) for m, wi in zip(mags, w))
+        self.slack = max(_evaluator_slack(T0, T1, h.mid(), rational) for T0, T1, h in spans)
 
     def _span_of(self, t, side):
         if side == "left":
@@ -178,6 +182,32 @@ class _Spans:
             for j in range(K + 1):
                 out[j][0][sel], out[j][1][sel] = res[j].lo, res[j].hi
         return [Interval._raw(lo, hi) for lo, hi in out]
+
+
+def _evaluator_slack(T0, T1, h, rational):
+    """Rounding error of a foreign floating-point evaluator on this span, which the band also covers.
+
+    OpenCASCADE evaluates B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
+    rounding error is about ``eps sum_j |a_j|`` (a_j the span's power coefficients; we measured 0.33-0.46
+    times that for degrees 5-25), and it rounds the local parameter, moving the point by up to
+    ``eps |t| / (T1 - T0) |P'|``. Four times the sum of both.
+    """
+    from cagd_wb.core import bernstein as bn
+    eps = 2.0 ** -52
+    a = np.abs(bn.bernstein_to_power(h)).sum(axis=0)              # (d+1,)
+    n = h.shape[0] - 1
+    if rational:
+        w = h[:, -1]
+        pts = h[:, :-1] / w[:, None]
+        num = a[:-1].max() + np.abs(pts).max() * a[-1]
+        horner = num / w.min()
+        dp = n * (np.abs(np.diff(h[:, :-1], axis=0)).max()
+                  + np.abs(pts).max() * np.abs(np.diff(w)).max()) / w.min() if n else 0.0
+    else:
+        horner = a[:-1].max()
+        dp = n * np.abs(np.diff(h[:, :-1], axis=0)).max() if n else 0.0
+    par = (abs(T0) + abs(T1)) / (T1 - T0) + 1.0
+    return float(4.0 * eps * (horner + par * dp))
 
 
 def _bezier_provider(curve, N):
@@ -276,6 +306,8 @@ class _ArcProvider:
         self.breaks = np.array(arc.domain)
         self.size = float(np.abs(arc.center).max() + max(arc.radius, arc.minor_radius)
                           * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max()))
+        tmax = max(abs(arc.domain[0]), abs(arc.domain[1]), 1.0)
+        self.slack = float(16 * 2.0 ** -52 * self.size * (1.0 + tmax))
 
     def _bounds(self, th, k):
         c, s = th.cos(), th.sin()
@@ -304,6 +336,7 @@ class _LineProvider:
         self.domain = (float(domain[0]), float(domain[1]))
         self.breaks = np.array(self.domain)
         self.size = float(np.abs(self.o).max() + np.abs(self.d).max() * max(abs(self.domain[0]), abs(self.domain[1])))
+        self.slack = float(16 * 2.0 ** -52 * self.size)
 
     def _b(self, t, k):
         m = t.shape[0]
@@ -677,9 +710,11 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
             raise DomainError(f"domain [{da}, {db}] is not inside the curve's [{a}, {b}]")
         a, b = da, db
     size = max(float(getattr(prov, "size", 1.0)), 1e-300)
-    if tol < MIN_REL_TOL * size:
-        raise ToleranceError(f"tol {tol:g} is below what double precision can certify for a curve of size "
-                             f"{size:g}: use tol >= {MIN_REL_TOL * size:.3g}")
+    slack = float(getattr(prov, "slack", 0.0))
+    floor = max(MIN_REL_TOL * size, 64.0 * slack)
+    if tol < floor:
+        raise ToleranceError(f"tol {tol:g} is below what double precision can certify for this curve (size "
+                             f"{size:g}, evaluator rounding {slack:.2g}): use tol >= {floor:.3g}")
     breaks = np.asarray(prov.breaks, dtype=float)
     breaks = np.unique(np.concatenate([[a, b], breaks[(breaks > a) & (breaks < b)]]))
     target = 0.95 * tol
@@ -766,7 +801,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         splits = [(idx[i], idx[i + 1]) for i in range(len(idx) - 1)]
         pieces = [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0)) for i0, i1 in splits]
         for _ in range(60):
-            lo, hi, diag = _build(prov, pieces, N)
+            lo, hi, diag = _build(prov, pieces, N, slack)
             over = diag > tol
             if not over.any():
                 break
@@ -804,7 +839,7 @@ def _merge(ranges):
     return out
 
 
-def _build(prov, pieces, N):
+def _build(prov, pieces, N, slack=0.0):
     """Hermite interval boxes for pieces [(t0, t1, bound_lo, bound_hi)]: (lo, hi) (N+1, P, dim), diag (P,)."""
     m = N // 2 - 1
     t0 = np.array([p[0] for p in pieces])
@@ -817,7 +852,7 @@ def _build(prov, pieces, N):
     with np.errstate(invalid="ignore", over="ignore"):
         lo, hi = _hermite_pieces(Ld, Rd, Interval._raw(blo, bhi), hh, N)
     scale = np.maximum(np.abs(lo), np.abs(hi)).max(axis=(0, 2))          # (P,)
-    pad = _up(PAD * scale)[None, :, None]
+    pad = _up(np.maximum(PAD * scale, slack))[None, :, None]
     lo, hi = np.nextafter(lo - pad, -np.inf), np.nextafter(hi + pad, np.inf)
     w = _up(hi - lo)
     mags = np.maximum(np.abs(lo), np.abs(hi)).max(axis=0)                 # (P, dim)

@@ -1,0 +1,81 @@
+"""Bands around FreeCAD edges enclose OCC's own samples (edge.valueAt) at the edge's parameters."""
+import math
+
+import numpy as np
+import pytest
+
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.interval import approximate
+from cagd_wb.occ import to_part
+from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.occ.interval_edges import edge_curve
+from cagd_wb.errors import GeometryError
+
+FreeCAD, Part = import_freecad()
+V = FreeCAD.Vector
+
+
+def _occ_samples(edge, count, rng):
+    a, b = edge.ParameterRange
+    t = np.concatenate([np.linspace(a, b, count), rng.uniform(a, b, count)])
+    pts = np.array([[p.x, p.y, p.z] for p in (edge.valueAt(float(x)) for x in t)])
+    return t, pts
+
+
+def _edges(rng):
+    bs = Part.BSplineCurve()
+    bs.interpolate([V(*p) for p in rng.normal(size=(9, 3))])
+    bz = Part.BezierCurve()
+    bz.setPoles([V(*p) for p in rng.normal(size=(8, 3))])
+    rat = Part.BezierCurve()
+    rat.setPoles([V(*p) for p in rng.normal(size=(5, 3))])
+    for i, w in enumerate([1.0, 30.0, 0.2, 8.0, 1.0]):
+        rat.setWeight(i + 1, w)
+    circle = Part.makeCircle(2.0, V(1, 1, 0), V(0, 0, 1), 10, 300)
+    placed = Part.makeCircle(1.5, V(0, 0, 0), V(0, 1, 1), 0, 120)
+    placed.Placement = FreeCAD.Placement(V(5, 0, 2), FreeCAD.Rotation(V(1, 1, 0), 30))
+    return {
+        "line": Part.makeLine(V(1, 2, 3), V(4, 6, 3)),
+        "circle arc": circle,
+        "placed arc": placed,
+        "ellipse": Part.Ellipse(V(1, 0, 0), 3, 1).toShape(),
+        "interpolating B-spline": bs.toShape(),
+        "trimmed B-spline": Part.Edge(bs, 0.2, 0.7),
+        "Bézier degree 7": bz.toShape(),
+        "strongly rational Bézier": rat.toShape(),
+    }
+
+
+@pytest.mark.parametrize("tol", [1e-3, 1e-6])
+def test_bands_enclose_occ_samples(tol):
+    rng = np.random.default_rng(11)
+    for name, edge in _edges(rng).items():
+        band = approximate(edge, tol)
+        assert band.domain == pytest.approx(edge.ParameterRange, abs=1e-12), name
+        t, pts = _occ_samples(edge, 1500, rng)
+        inside = band.encloses(pts, t)
+        assert inside.all(), f"{name}: {(~inside).sum()} OCC samples escape"
+        assert band.max_width() <= tol
+
+
+def test_core_curves_through_to_part():
+    """A core curve and its OCC twin give bands that hold each other's samples."""
+    rng = np.random.default_rng(12)
+    kn = np.concatenate([[0] * 4, [0.25, 0.5, 0.5, 0.8], [1] * 4])
+    curves = [BSplineCurve(3, kn, rng.normal(size=(8, 3)), rng.uniform(0.3, 3, 8)),
+              BezierCurve(rng.normal(size=(16, 3)))]
+    for c in curves:
+        edge = to_part(c, three_d=True).toShape()
+        band = approximate(c, 1e-5)
+        t, pts = _occ_samples(edge, 2000, rng)
+        assert band.encloses(pts, t).all()
+
+
+def test_edge_curve_and_unsupported():
+    rng = np.random.default_rng(13)
+    curve, rng_ = edge_curve(_edges(rng)["circle arc"])
+    assert rng_ == pytest.approx((math.radians(10), math.radians(300)))
+    off = Part.OffsetCurve(Part.Circle(V(0, 0, 0), V(0, 0, 1), 2.0), 0.5, V(0, 0, 1))
+    with pytest.raises(GeometryError):
+        approximate(off.toShape(0, 1), 1e-3)
