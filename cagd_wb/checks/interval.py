@@ -1,0 +1,216 @@
+"""Entries of the interval capability (seed ch. 12-13).
+
+- ``verify_interval_enclosure``: bands from :func:`cagd_wb.core.interval.approximate` around random curves
+  (degree 1-15 Bézier, strongly rational, near-cusp, B-splines with C⁰ knots, circles, ellipses, lines)
+  must hold OpenCASCADE's own samples ``edge.valueAt(t)`` at the same parameters: 10⁶ samples in all,
+  the deviation is the largest distance of a sample outside its box (0 = no escape, the tolerance is 0).
+  A second row checks every sampled box diagonal against tol (ratio <= 1).
+- ``verify_interval_seed``: the seed's numbers (12.65), (12.66), (12.78)-(12.79), relative deviation.
+- ``bench_interval``: interval de Casteljau evaluation of an interval Bézier curve, ours (numpy, outward
+  rounding with nextafter) against ``mpmath.iv`` at 53-bit precision (also outward rounded: equal rigour),
+  same curve, same parameters. mpmath ships with Debian (python3-mpmath) and with FreeCAD's Python on
+  most platforms; it is a peer of the benchmark only, never a dependency of the workbench. When it is
+  missing the bench says so and is skipped.
+- ``demo_interval(doc)``: a tolerance band around a Bézier edge and a check of an edge that leaves it.
+"""
+import math
+import time
+
+import numpy as np
+
+from cagd_wb.occ.freecad import import_freecad
+
+#: Total OCC samples the enclosure entry draws (the goal: zero escapes in 10^6).
+SAMPLES = 1_000_000
+
+
+def _vec(FreeCAD, p):
+    return FreeCAD.Vector(*map(float, p))
+
+
+def random_edges(rng):
+    """``[(name, edge)]``: the adversarial and ordinary curves of the enclosure check, as Part edges."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.bspline import BSplineCurve
+    from cagd_wb.occ import to_part
+    out = []
+    for n in (1, 2, 3, 5, 8, 12, 15):
+        out.append((f"Bézier degree {n}", BezierCurve(rng.uniform(-10, 10, (n + 1, 3)))))
+    out.append(("Bézier degree 15 (2-D)", BezierCurve(rng.normal(size=(16, 2)))))
+    out.append(("rational degree 4, weights 0.05..300",
+                BezierCurve(rng.normal(size=(5, 3)) * 5, [1.0, 300.0, 0.05, 200.0, 1.0])))
+    out.append(("rational degree 9, random weights",
+                BezierCurve(rng.normal(size=(10, 3)), rng.uniform(0.02, 50.0, 10))))
+    cusp = np.array([[0, 0, 0], [4, 4, 0], [4 + 1e-9, 4 - 1e-9, 0], [0, 1e-3, 0]])
+    out.append(("near-cusp cubic (hodograph ~ 0)", BezierCurve(cusp)))
+    out.append(("stalled start (P0 = P1 = P2)", BezierCurve([[0, 0, 0], [0, 0, 0], [0, 0, 0], [3, 1, 2.0]])))
+    kn = np.concatenate([[0] * 4, [0.2, 0.2, 0.2, 0.45, 0.7], [1] * 4])
+    out.append(("cubic B-spline with a C0 knot", BSplineCurve(3, kn, rng.uniform(-5, 5, (9, 3)))))
+    kn5 = np.concatenate([[0] * 6, [0.3, 0.5, 0.5, 0.8], [1] * 6])
+    out.append(("rational quintic B-spline", BSplineCurve(5, kn5, rng.uniform(-5, 5, (10, 3)),
+                                                          rng.uniform(0.1, 10, 10))))
+    edges = [(name, to_part(c, three_d=True).toShape()) for name, c in out]
+    placement = FreeCAD.Placement(_vec(FreeCAD, rng.uniform(-5, 5, 3)), FreeCAD.Rotation(*map(float, rng.uniform(-90, 90, 3))))
+    circle = Part.makeCircle(float(rng.uniform(0.5, 20)), _vec(FreeCAD, rng.uniform(-5, 5, 3)),
+                             _vec(FreeCAD, rng.normal(size=3)), 0.0, float(rng.uniform(30, 360)))
+    circle.Placement = placement
+    edges.append(("placed circular arc", circle))
+    edges.append(("ellipse", Part.Ellipse(_vec(FreeCAD, [1, 2, 0]), 7.0, 2.0).toShape()))
+    edges.append(("line", Part.makeLine(_vec(FreeCAD, rng.uniform(-9, 9, 3)), _vec(FreeCAD, rng.uniform(-9, 9, 3)))))
+    interp = Part.BSplineCurve()
+    interp.interpolate([_vec(FreeCAD, p) for p in rng.uniform(-10, 10, (12, 3))])
+    edges.append(("interpolating B-spline, trimmed", Part.Edge(interp, 0.1, 0.9)))
+    return edges
+
+
+def _edge_points(edge, t):
+    return np.array([[p.x, p.y, p.z] for p in map(edge.valueAt, map(float, t))])
+
+
+def verify_interval_enclosure(rng, samples=SAMPLES):
+    from cagd_wb.core.interval import approximate
+    edges = random_edges(rng)
+    per = samples // len(edges) + 1
+    worst_out, worst_ratio, total, cases = 0.0, 0.0, 0, 0
+    for name, edge in edges:
+        size = max(1.0, max(abs(edge.BoundBox.XMin), abs(edge.BoundBox.XMax), abs(edge.BoundBox.YMin),
+                            abs(edge.BoundBox.YMax), abs(edge.BoundBox.ZMin), abs(edge.BoundBox.ZMax)))
+        tol = float(size * 10.0 ** rng.uniform(-7, -2))
+        band = approximate(edge, tol)
+        a, b = edge.ParameterRange
+        t = np.concatenate([rng.uniform(a, b, per - len(band.nodes)), band.nodes])
+        pts = _edge_points(edge, t)
+        worst_out = max(worst_out, float(band.excess(pts, t).max()))
+        lo, hi = band.evaluate(t)
+        worst_ratio = max(worst_ratio, float(np.linalg.norm(hi - lo, axis=1).max() / tol), band.max_width() / tol)
+        total += t.size
+        cases += 1
+    return [{"capability": f"interval.enclosure of {total} OCC samples (distance outside the box)",
+             "cases": cases, "max_dev": worst_out, "tol": 0.0},
+            {"capability": "interval.box diagonal / tol", "cases": cases, "max_dev": worst_ratio, "tol": 1.0}]
+
+
+def verify_interval_seed(rng):
+    from cagd_wb.core.interval import Interval, hermite_quartic, iv_e, iv_pi
+    from cagd_wb.core.interval_approx import Arc
+    from cagd_wb.core.interval import approximate
+    e, pi = iv_e(), iv_pi()
+    w1 = hermite_quartic(1.0, 1.0, e, e, Interval(1.0).hull(e)).width()[0]
+    w2 = hermite_quartic(0.0, pi / 2, 1.0, 0.0, Interval(0.0).hull(pi ** 4 / 16)).width()[0]
+    ib = approximate(Arc([0.0, 0.0], 1.0, 0.0, math.pi / 2), 0.03).pieces[0][2]
+    bound = 6 * (ib.hi[2, 0] - ib.lo[2, 0]) / 2 / 16
+    devs = [abs(w1 / ((math.e - 1) / 720) - 1), abs(w2 / (math.pi ** 4 / 11520) - 1),
+            abs(round(bound, 4) - 0.0079) / 0.0079]
+    return [{"capability": "interval.seed (12.65) (12.66) (12.79) relative deviation", "cases": 3,
+             "max_dev": float(max(devs)), "tol": 1e-9}]
+
+
+def bench_interval(quick):
+    rows = []
+    try:
+        from mpmath import iv
+    except ImportError:
+        return [{"benchmark": "interval de Casteljau (mpmath missing: skipped)", "ours": 1.0, "peer": 1.0,
+                 "peer_name": "mpmath.iv (not installed)", "unit": "boxes/s", "higher_is_better": True,
+                 "note": "install python3-mpmath to run this peer"}]
+    from cagd_wb.checks._timing import median_time
+    from cagd_wb.core.interval import IntervalBezier
+    rng = np.random.default_rng(0)
+    n, dim = 7, 2
+    c = rng.normal(size=(n + 1, dim))
+    e = rng.uniform(0, 0.01, size=(n + 1, dim))
+    ib = IntervalBezier(c - e, c + e)
+    count = 200 if quick else 1000
+    t = rng.uniform(0, 1, count)
+    iv.prec = 53
+    ctrl = [[iv.mpf([float(lo), float(hi)]) for lo, hi in zip(l, h)] for l, h in zip(ib.lo, ib.hi)]
+
+    def peer():
+        out = []
+        for x in t:
+            tt = iv.mpf(float(x))
+            s = 1 - tt
+            pts = ctrl
+            for _ in range(n):
+                pts = [[s * p + tt * q for p, q in zip(a, b)] for a, b in zip(pts[:-1], pts[1:])]
+            out.append(pts[0])
+        return out
+
+    def ours():
+        return ib.evaluate(t)
+
+    # Same answers first (equal rigour: both enclose; ours evaluates the basis form (12.29)).
+    ref = peer()
+    lo, hi = ours()
+    for k in range(min(count, 50)):
+        for d in range(dim):
+            a, b = float(ref[k][d].a), float(ref[k][d].b)
+            assert lo[k, d] <= b and a <= hi[k, d], "enclosures disagree"
+    reps = 3 if quick else 5
+    tp = median_time(peer, repeats=reps, min_time=0.05)
+    to = median_time(ours, repeats=reps, min_time=0.05)
+    rows.append({"benchmark": f"interval Bézier evaluation, degree {n}, {count} boxes", "ours": count / to,
+                 "peer": count / tp, "peer_name": "mpmath.iv (prec 53)", "unit": "boxes/s",
+                 "higher_is_better": True,
+                 "note": "both round outward on every operation; mpmath via de Casteljau (12.19)"})
+    # Approximation throughput: certified quartic pieces per second (no peer computes this; mpmath.iv
+    # evaluating the same Hermite formula (12.77) per piece is the equal-rigour reference).
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.interval import approximate
+    curve = BezierCurve(rng.normal(size=(10, 2)))
+    band = approximate(curve, 1e-6)
+    nodes = band.nodes
+    hod = [curve.points]
+    for _ in range(4):
+        hod.append(np.diff(hod[-1], axis=0) * (len(hod[-1]) - 1))
+
+    def peer_hermite():
+        # Per piece: P, P' at both ends by interval de Casteljau, [P''''] by interval hull, then (12.77).
+        def ev(coefs, x):
+            pts = [[iv.mpf(float(v)) for v in p] for p in coefs]
+            for _ in range(len(pts) - 1):
+                pts = [[(1 - x) * p + x * q for p, q in zip(a, b)] for a, b in zip(pts[:-1], pts[1:])]
+            return pts[0]
+        out = []
+        for a, b in zip(nodes[:-1], nodes[1:]):
+            xa, xb = iv.mpf(float(a)), iv.mpf(float(b))
+            h = xb - xa
+            p0, p1 = ev(hod[0], xa), ev(hod[0], xb)
+            d0, d1 = ev(hod[1], xa), ev(hod[1], xb)
+            d4 = ev(hod[4], iv.mpf([float(a), float(b)]))
+            mid = [(u + v) / 2 + (h * du - h * dv) / 6 + h ** 4 * w / 144 for u, v, du, dv, w in zip(p0, p1, d0, d1, d4)]
+            out.append(mid)
+        return out
+
+    def ours_approx():
+        return approximate(curve, 1e-6)
+
+    tp = median_time(peer_hermite, repeats=reps, min_time=0.05)
+    to = median_time(ours_approx, repeats=reps, min_time=0.05)
+    pieces = len(nodes) - 1
+    rows.append({"benchmark": f"certified quartic band, degree 9 Bézier, {pieces} pieces", "ours": pieces / to,
+                 "peer": pieces / tp, "peer_name": "mpmath.iv (12.77) per piece", "unit": "pieces/s",
+                 "higher_is_better": True,
+                 "note": "ours includes the search for the fewest pieces; the peer only evaluates (12.77) "
+                         "on our nodes with a cruder [P''''] (interval de Casteljau on the parameter box)"})
+    return rows
+
+
+def demo_interval(doc):
+    """A tolerance band around a Bézier edge, and the check of an edge that leaves it."""
+    from cagd_wb.features import interval as feat
+    FreeCAD, Part = import_freecad()
+    base = Part.BezierCurve()
+    base.setPoles([FreeCAD.Vector(x, y, 0) for x, y in [(0, 120), (25, 170), (60, 95), (95, 160), (120, 125)]])
+    src = doc.addObject("Part::Feature", "BandSource")
+    src.Shape = base.toShape()
+    other = Part.BezierCurve()
+    other.setPoles([FreeCAD.Vector(x, y, 0) for x, y in [(0, 121), (25, 171), (60, 99), (95, 157), (120, 126)]])
+    probe = doc.addObject("Part::Feature", "BandProbe")
+    probe.Shape = other.toShape()
+    doc.recompute()
+    band = feat.make_band(doc, (src, "Edge1"), tolerance=3.0)
+    doc.recompute()
+    feat.make_check(doc, band, (probe, "Edge1"))
+    doc.recompute()
