@@ -178,10 +178,20 @@ class TSplinePanel(TransactionPanel):
             from cagd_wb.features.tspline import export_json
             export_json(self.obj, path)
 
-    def close(self):
-        vp = getattr(getattr(self.obj, "ViewObject", None), "Proxy", None)
+    def hide_dragger(self):
+        try:
+            vp = getattr(getattr(self.obj, "ViewObject", None), "Proxy", None)
+        except ReferenceError:  # Cancel after create: the aborted transaction removed the object
+            return
         if vp is not None and hasattr(vp, "hide_dragger"):
             vp.hide_dragger()
+
+    def reject(self):
+        self.hide_dragger()  # before the abort may delete the object
+        return super().reject()
+
+    def close(self):
+        self.hide_dragger()
         super().close()
 
 
