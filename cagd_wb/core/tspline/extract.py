@@ -171,9 +171,15 @@ def evaluate_grid(ext, nets, s, t, order=0):
     applied block by block while the block is in cache.
     """
     p, q = ext.degree
-    d = nets.shape[-1]
     na, nb = ext.shape
     order = min(int(order), 1)
+    w = nets[..., -1]
+    if np.all(np.abs(w - 1.0) <= 1e-14):
+        # every element's denominator net is 1 to rounding: the denominator is the constant 1 (a standard or
+        # semi-standard T-spline with its partition-of-unity weights, §15.7.6): evaluate the polynomial
+        # patches with Cartesian Bézier points (error below 1e-14 relative)
+        return _grid_polynomial(ext, nets[..., :-1] / w[..., None], s, t, order)
+    d = nets.shape[-1]
     a, _, u, _, ds, _ = ext.locate(s, np.full(s.shape, ext.tu[0]))
     _, b, _, v, _, dt = ext.locate(np.full(t.shape, ext.su[0]), t)
     bu = _bases(p, u, order, ds)
@@ -219,6 +225,40 @@ def evaluate_grid(ext, nets, s, t, order=0):
         if not view:
             for o, x in zip(out, dst):
                 o[:, :, cols] = x
+    return out
+
+
+def _grid_polynomial(ext, nets, s, t, order):
+    p, q = ext.degree
+    d = nets.shape[-1]
+    na, nb = ext.shape
+    a, _, u, _, ds, _ = ext.locate(s, np.full(s.shape, ext.tu[0]))
+    _, b, _, v, _, dt = ext.locate(np.full(t.shape, ext.su[0]), t)
+    bu = _bases(p, u, order, ds)
+    bv = _bases(q, v, order, dt)
+    sord = np.argsort(a, kind="stable")
+    sstart = np.searchsorted(a[sord], np.arange(na + 1))
+    tord = np.argsort(b, kind="stable")
+    tstart = np.searchsorted(b[tord], np.arange(nb + 1))
+    out = [np.empty((d, s.size, t.size)) for _ in range(1 + 2 * order)]
+    pairs = [(0, 0, 0)] + ([(1, 1, 0), (2, 0, 1)] if order else [])
+    xs = {}
+    for k in sorted({pk for _, pk, _ in pairs}):
+        x = np.empty((nb, q + 1, d, s.size))
+        for e in range(na):
+            rows = sord[sstart[e]:sstart[e + 1]]
+            if rows.size:
+                x[..., rows] = np.tensordot(nets[e * nb:(e + 1) * nb], bu[k][rows], axes=([1], [1]))
+        xs[k] = x
+    for e in range(nb):
+        cols = tord[tstart[e]:tstart[e + 1]]
+        if cols.size == 0:
+            continue
+        if np.all(np.diff(cols) == 1):
+            cols = slice(int(cols[0]), int(cols[-1]) + 1)
+        for m, k, l in pairs:
+            y = (bv[l][cols] @ xs[k][e].reshape(q + 1, d * s.size)).reshape(-1, d, s.size)
+            out[m][:, :, cols] = y.transpose(1, 2, 0)
     return out
 
 

@@ -90,6 +90,16 @@ class TSpline:
             self._cache["nets"] = self.extraction.nets(self.homogeneous())
         return self._cache["nets"]
 
+    @property
+    def polynomial_nets(self):
+        """Cartesian Bézier nets when the denominator of (15.7) is 1 on every element (to 1e-14: standard
+        or semi-standard weights, §15.7.6), else ``None``; the polynomial case skips the quotient."""
+        if "poly" not in self._cache:
+            nets = self.nets
+            w = nets[..., -1]
+            self._cache["poly"] = nets[..., :-1] / w[..., None] if np.all(np.abs(w - 1.0) <= 1e-14) else None
+        return self._cache["poly"]
+
     def _st(self, s, t):
         (s0, s1), (t0, t1) = self.domain()
         s = np.atleast_1d(np.asarray(s, dtype=float)).ravel()
@@ -104,11 +114,20 @@ class TSpline:
 
     def evaluate(self, s, t):
         """Points ``(N, 3)`` of (15.7) at equal-length arrays ``s``, ``t``."""
+        poly = self.polynomial_nets
+        if poly is not None:
+            s, t = self._st(s, t)
+            return ex.evaluate_scattered(self.extraction, poly, s, t, 0)[0, 0]
         return ex.cartesian(self._hders(s, t, 0), 0)
 
     def derivatives(self, s, t, order=1):
         """``(S, S_s, S_t)`` for ``order=1``; ``order=2`` adds ``(S_ss, S_st, S_tt)``."""
-        d = ex.cartesian(self._hders(s, t, order), order)
+        poly = self.polynomial_nets
+        if poly is not None:
+            s, t = self._st(s, t)
+            d = ex.evaluate_scattered(self.extraction, poly, s, t, order)
+        else:
+            d = ex.cartesian(self._hders(s, t, order), order)
         out = (d[0, 0], d[1, 0], d[0, 1])
         if order >= 2:
             out += (d[2, 0], d[1, 1], d[0, 2])
