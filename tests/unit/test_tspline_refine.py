@@ -80,3 +80,17 @@ def test_refinement_of_seed_example_region_keeps_partition_of_unity():
     h = den.nets[..., 3]
     assert np.allclose(h, 1.0, rtol=0, atol=1e-12)
     assert ext.shape[0] > 0 and s.size == t.size
+
+
+@settings(max_examples=12)
+@given(st.integers(0, 10 ** 6), st.sampled_from([(1, 1), (1, 3), (5, 3), (5, 5)]))
+def test_refinement_in_other_odd_degrees(seed, degree):
+    from cagd_wb.core.tspline import refine
+    rng = np.random.default_rng(seed)
+    ts = TSpline.from_bspline(random_bspline(rng, 8, 8, degree))
+    s, t = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
+    ref = ts.evaluate(s, t)
+    for _ in range(4):
+        ts = refine.insert(ts, [edge_point(rng, ts)], validate=True)
+    assert _close(ts.evaluate(s, t), ref, ts)
+    assert _close(ts.to_bspline().evaluate(s, t), ref, ts)
