@@ -487,6 +487,22 @@ class IntervalSpline:
     def __repr__(self):
         return f"IntervalSpline({len(self)} pieces, degree {self.degree}, tol {self.tol:g})"
 
+    def widen(self, radius):
+        """A tolerance zone: every control box grown by ``radius`` (scalar or per coordinate) on each side.
+
+        For t in [0, 1] the Bernstein basis sums to 1, so every box ``[P](t)`` grows by exactly
+        ``[-radius, radius]`` (12.13), (12.23): the zone holds every point within ``radius`` (per coordinate)
+        of the curve point of the same parameter. ``max_width`` grows by ``2 |radius|``.
+        """
+        r = np.broadcast_to(np.asarray(radius, dtype=float), (self.dim,))
+        if not np.all(np.isfinite(r)) or np.any(r < 0):
+            raise ToleranceError(f"the zone radius must be finite and >= 0, got {radius!r}")
+        lo = np.nextafter(self._lo - r, -np.inf)
+        hi = np.nextafter(self._hi + r, np.inf)
+        diag = _up(self._diag + _up(2.0 * np.sqrt(np.sum(r * r)) * (1 + 2.0 ** -48)))
+        return IntervalSpline(list(zip(self._t0, self._t1)), lo, hi, self.tol + 2 * float(np.sqrt(np.sum(r * r))),
+                              diag, self.gaps)
+
     def max_width(self):
         """Rigorous upper bound of the largest box diagonal over the whole band (<= tol)."""
         return float(self._diag.max())
@@ -590,6 +606,18 @@ class IntervalSpline:
             out.append([ib.corner_curve(c) for c in itertools.product((0, 1), repeat=self.dim)])
         return out
 
+    def _box_samples(self, samples):
+        cache = self.__dict__.setdefault("_sample_cache", {})
+        if samples not in cache:
+            u = np.linspace(0.0, 1.0, samples + 1)
+            los, his = [], []
+            for _, _, ib in self._pieces:
+                lo, hi = ib.evaluate(u)
+                los.append(lo)
+                his.append(hi)
+            cache[samples] = (np.concatenate(los), np.concatenate(his))
+        return cache[samples]
+
     def classify_points(self, points, samples=64, depth=12):
         """Parameter-free test: does each point lie in the region the band covers (the union of its boxes)?
 
@@ -598,32 +626,45 @@ class IntervalSpline:
         0 undecided at this resolution; distance is an upper bound of the distance to the region (0 inside).
         """
         p = np.atleast_2d(np.asarray(points, dtype=float))
-        status = np.zeros(len(p), dtype=int)
-        dist = np.full(len(p), np.inf)
-        for a, b, ib in self._pieces:
-            u = np.linspace(0.0, 1.0, samples + 1)
-            lo, hi = ib.evaluate(u)
-            gap = np.maximum(np.maximum(lo[None] - p[:, None], p[:, None] - hi[None]), 0.0)
-            d = np.linalg.norm(gap, axis=2).min(axis=1)
-            dist = np.minimum(dist, d)
-        status[dist == 0] = 1
+        if p.shape[1] != self.dim:
+            raise GeometryError(f"points must have {self.dim} coordinates, got {p.shape[1]}")
+        lo, hi = self._box_samples(samples)
+        dist = np.empty(len(p))
+        for s in range(0, len(p), 256):
+            q = p[s:s + 256]
+            gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
+            dist[s:s + 256] = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap).min(axis=1))
+        status = np.where(dist == 0, 1, 0)
         todo = np.flatnonzero(status == 0)
         if todo.size:
+            # Search every piece by subdivision: a sub-piece whose hull misses the point is dropped; the box
+            # at the sub-piece's middle parameter certifies "inside"; no surviving sub-piece, "outside".
             maybe = np.zeros(todo.size, dtype=bool)
-            for a, b, ib in self._pieces:
-                stackp = [(ib, 0)]
+            found = np.zeros(todo.size, dtype=bool)
+            q = p[todo]
+            for _, _, ib in self._pieces:
+                stackp = [(ib, 0.0, 1.0, 0)]
                 while stackp:
-                    cur, lev = stackp.pop()
+                    cur, ua, ub, lev = stackp.pop()
                     hlo, hhi = cur.lo.min(axis=0), cur.hi.max(axis=0)
-                    hit = np.all((p[todo] >= hlo) & (p[todo] <= hhi), axis=1) & ~maybe
+                    hit = np.all((q >= hlo) & (q <= hhi), axis=1) & ~found
+                    if not hit.any():
+                        continue
+                    blo, bhi = ib.evaluate(np.array([0.5 * (ua + ub)]))
+                    inside = hit & np.all((q >= blo[0]) & (q <= bhi[0]), axis=1)
+                    found |= inside
+                    hit &= ~inside
                     if not hit.any():
                         continue
                     if lev >= depth:
                         maybe |= hit
                         continue
                     l, r = cur.subdivide(0.5)
-                    stackp += [(l, lev + 1), (r, lev + 1)]
-            status[todo[~maybe]] = -1
+                    um = 0.5 * (ua + ub)
+                    stackp += [(l, ua, um, lev + 1), (r, um, ub, lev + 1)]
+            status[todo[found]] = 1
+            dist[todo[found]] = 0.0
+            status[todo[~found & ~maybe]] = -1
         return status, dist
 
 

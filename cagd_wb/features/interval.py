@@ -1,0 +1,347 @@
+"""Tolerance band features (seed ch. 12-13, issue 3): ``CAGD::ToleranceBand`` and ``CAGD::CheckInBand``.
+
+``CAGD::ToleranceBand`` links one edge (never a copy) and holds the certified interval spline of
+:func:`cagd_wb.core.interval.approximate` around it: every box ``[P](t)`` contains the edge's point of the
+same parameter, in floating point, and its diagonal is at most ``Tolerance``. ``Zone`` > 0 grows every box
+by that much on each side: a tolerance zone that holds every point within ``Zone`` of the edge. Its shape is the envelope of
+the band (§12.2.4) as Part geometry: for an edge in a plane z = const the closed boundary of the planar
+band (corner Bézier curves and box edges), otherwise the 2^3 corner curves of every piece. The view
+provider draws the center curve and, optionally, the boxes.
+
+``CAGD::CheckInBand`` links a band and another edge (the probe): it samples the probe, classifies each
+sample as inside the band's region (in some box), outside (outside a rigorous hull of every piece's boxes)
+or undecided, refines every crossing by bisection, and reports where the probe leaves the band and how far
+(an upper bound of the distance to the band, from boxes sampled along every piece). Its shape holds the
+probe's parts outside the band and the exit points.
+
+Both recompute when their links change. The proxies hold no state: the band is rebuilt from the edge.
+"""
+import numpy as np
+
+from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
+from cagd_wb.features.base import Prop, ProxyBase
+
+DEGREES = ["4", "2", "6", "8"]
+
+
+def _part():
+    from cagd_wb.occ.freecad import import_freecad
+    return import_freecad()
+
+
+def planar_curve(edge):
+    """``(curve_2d, z)`` when the edge lies in a plane z = const, else ``(None, None)``; plus the 3-D curve.
+
+    Returns ``(curve_2d, z, curve_3d, (t0, t1))``; the curves are core curves (or a line tuple) on the edge's
+    own parameter.
+    """
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.bspline import BSplineCurve
+    from cagd_wb.core.interval_approx import Arc
+    from cagd_wb.occ.interval_edges import edge_curve
+    curve, rng = edge_curve(edge)
+    bb = edge.BoundBox
+    size = max(1.0, bb.DiagonalLength)
+    if isinstance(curve, (BezierCurve, BSplineCurve)):
+        z = curve.points[:, 2]
+        if np.ptp(z) <= 1e-12 * size:
+            if isinstance(curve, BezierCurve):
+                c2 = BezierCurve(curve.points[:, :2], curve.weights, curve.interval)
+            else:
+                c2 = BSplineCurve(curve.degree, curve.knots, curve.points[:, :2], curve.weights, curve.periodic)
+            return c2, float(z[0]), curve, rng
+    elif isinstance(curve, Arc):
+        if curve.xaxis[2] == 0 and curve.yaxis[2] == 0:
+            c2 = Arc(curve.center[:2], curve.radius, curve.domain[0], curve.domain[1], curve.xaxis[:2],
+                     curve.yaxis[:2], minor_radius=curve.minor_radius)
+            return c2, float(curve.center[2]), curve, rng
+    else:  # a line
+        _, o, d = curve
+        if d[2] == 0:
+            return ("line", o[:2], d[:2]), float(o[2]), curve, rng
+    return None, None, curve, rng
+
+
+def _provider(curve, rng, degree):
+    from cagd_wb.core.interval_approx import _LineProvider, provider_for
+    import copy
+    if isinstance(curve, tuple):
+        return _LineProvider(curve[1], curve[2], rng)
+    prov = copy.copy(provider_for(curve, degree))
+    lo, hi = prov.domain
+    a = max(rng[0], lo) if abs(rng[0] - lo) < 1e-12 * max(1.0, abs(lo)) else rng[0]
+    b = min(rng[1], hi) if abs(rng[1] - hi) < 1e-12 * max(1.0, abs(hi)) else rng[1]
+    prov.domain = (a, b)
+    br = np.asarray(prov.breaks, dtype=float)
+    prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
+    return prov
+
+
+def band_for_edge(edge, tol, degree=4, zone=0.0):
+    """``(band, z)``: the certified band of a Part edge; planar (2-D, z the plane's height) when possible.
+
+    ``zone`` >= 0 grows every box by that much on each side (a tolerance zone around the enclosure).
+    """
+    from cagd_wb.core.interval import approximate
+    tol = float(tol)
+    if not np.isfinite(tol) or tol <= 0:
+        raise ToleranceError(f"Tolerance must be > 0, got {tol}")
+    zone = float(zone)
+    if not np.isfinite(zone) or zone < 0:
+        raise ToleranceError(f"Zone must be >= 0, got {zone}")
+    c2, z, c3, rng = planar_curve(edge)
+    curve = c2 if c2 is not None else c3
+    band = approximate(_provider(curve, rng, degree), tol, degree=degree)
+    return (band.widen(zone) if zone > 0 else band), z
+
+
+def _vec(p, z=None):
+    FreeCAD, _ = _part()
+    if z is not None:
+        return FreeCAD.Vector(float(p[0]), float(p[1]), float(z))
+    return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
+
+
+def _lift(curve, z):
+    """A 2-D core Bézier curve at height z as a 3-D one."""
+    from cagd_wb.core.bezier import BezierCurve
+    pts = np.column_stack([curve.points, np.full(len(curve.points), z)])
+    return BezierCurve(pts, curve.weights, curve.interval)
+
+
+def envelope_shape(band, z):
+    """The band's envelope as Part geometry: a closed wire (planar) or the corner curves (3-D)."""
+    FreeCAD, Part = _part()
+    from cagd_wb.occ import to_edge
+    if z is not None:
+        loop = band.envelope()
+        edges = []
+        for c in loop:
+            p0, p1 = c.evaluate(c.interval[0]), c.evaluate(c.interval[1])
+            if c.degree >= 1 and np.linalg.norm(p1 - p0) == 0 and np.ptp(c.points, axis=0).max() == 0:
+                continue
+            edges.append(to_edge(_lift(c, z)))
+        try:
+            return Part.Wire(edges)
+        except Exception:  # rounding gaps between pieces: keep the edges
+            return Part.Compound(edges)
+    edges = [to_edge(c) for group in band.corner_curves() for c in group]
+    return Part.Compound(edges)
+
+
+def center_points(band, z, per_piece=12):
+    """Points along the center curve (12.23), for drawing: list of FreeCAD vectors."""
+    out = []
+    for c in band.center_curves():
+        t = np.linspace(*c.interval, per_piece + 1)
+        pts = c.evaluate(t)
+        out.extend(pts if not out else pts[1:])
+    return [_vec(p, z) for p in out]
+
+
+def box_outlines(band, z, per_piece=None):
+    """Axis-aligned boxes [P](t) at ``per_piece`` parameters of every piece (planar bands): list of 4-point loops."""
+    loops = []
+    if z is None:
+        return loops
+    per_piece = per_piece or max(2, 60 // len(band))
+    for a, b, ib in band.pieces:
+        lo, hi = ib.evaluate(np.linspace(0, 1, per_piece + 1)[:-1] if len(loops) else np.linspace(0, 1, per_piece + 1))
+        for l, h in zip(lo, hi):
+            loops.append([_vec((l[0], l[1]), z), _vec((h[0], l[1]), z), _vec((h[0], h[1]), z), _vec((l[0], h[1]), z)])
+    return loops
+
+
+class ToleranceBandProxy(ProxyBase):
+    TYPE = "CAGD::ToleranceBand"
+    ICON = "CAGD_ToleranceBand"
+    VIEW_PROVIDER = "cagd_wb.gui.vp_interval:ViewProviderToleranceBand"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSub", "Source", "Band", "the edge the band encloses (linked, never copied)"),
+        Prop("App::PropertyFloat", "Tolerance", "Band",
+             "largest diagonal of a box [P](t) of the band (mm); every box provably holds the edge's point", 1.0),
+        Prop("App::PropertyFloat", "Zone", "Band",
+             "tolerance zone: every box grows by this much on each side (0: the certified enclosure alone)", 0.0),
+        Prop("App::PropertyEnumeration", "Degree", "Band",
+             "degree of the interval Bézier pieces: 4 is the seed's quartic Hermite form (12.77)"),
+        Prop("App::PropertyInteger", "Pieces", "Result", "interval Bézier pieces of the band", 0, 1),
+        Prop("App::PropertyFloat", "MaxWidth", "Result", "proven upper bound of the largest box diagonal", 0.0, 1),
+        Prop("App::PropertyBool", "Planar", "Result", "the edge lies in a plane z = const (a planar band)", False, 1),
+        Prop("App::PropertyVectorList", "CenterPoints", "Result", "samples of the center curve (drawing)", [], 2),
+        Prop("App::PropertyVectorList", "BoxCorners", "Result", "corners of sampled boxes, 4 per box (drawing)",
+             [], 2),
+    ]
+
+    def __init__(self, obj):
+        super().__init__(obj)
+        obj.Degree = list(DEGREES)
+        obj.Degree = "4"
+
+    def onDocumentRestored(self, obj):
+        super().onDocumentRestored(obj)
+        if not obj.getEnumerationsOfProperty("Degree"):
+            obj.Degree = list(DEGREES)
+
+    def band(self, obj):
+        from cagd_wb.occ import shapes
+        edge = shapes.linked_edge(obj.Source)
+        return band_for_edge(edge, obj.Tolerance, int(obj.Degree or 4), obj.Zone)
+
+    def build(self, obj):
+        band, z = self.band(obj)
+        shape = envelope_shape(band, z)
+        _set(obj, "Pieces", len(band))
+        _set(obj, "MaxWidth", float(band.max_width()))
+        _set(obj, "Planar", z is not None)
+        obj.CenterPoints = center_points(band, z)
+        obj.BoxCorners = [v for loop in box_outlines(band, z) for v in loop]
+        return shape
+
+
+def _set(obj, name, value):
+    if getattr(obj, name) != value:
+        setattr(obj, name, value)
+
+
+def band_of(band_obj):
+    """``(band, z)`` of a ToleranceBand object (rebuilt from its edge)."""
+    from cagd_wb.features.base import is_proxy
+    if not is_proxy(band_obj, ToleranceBandProxy.TYPE):
+        raise SelectionError(f"{getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
+    return band_obj.Proxy.band(band_obj)
+
+
+def check_edge(band, z, edge, samples=400, iterations=40):
+    """Classify samples of ``edge`` against the band; refine the crossings. Returns a dict of results."""
+    a, b = edge.ParameterRange
+    t = np.linspace(a, b, int(samples))
+    pts3 = np.array([[p.x, p.y, p.z] for p in map(edge.valueAt, map(float, t))])
+
+    def proj(p):
+        return p[:, :2] if z is not None else p
+
+    status, dist = band.classify_points(proj(pts3))
+    out = status == -1
+    exits = []
+    for i in range(len(t) - 1):
+        if (status[i] >= 0) != (status[i + 1] >= 0):
+            lo, hi = t[i], t[i + 1]
+            lo_in = status[i] >= 0
+            for _ in range(iterations):
+                m = 0.5 * (lo + hi)
+                pm = edge.valueAt(float(m))
+                s, _ = band.classify_points(proj(np.array([[pm.x, pm.y, pm.z]])))
+                if (s[0] >= 0) == lo_in:
+                    lo = m
+                else:
+                    hi = m
+            x = 0.5 * (lo + hi)
+            p = edge.valueAt(float(x))
+            exits.append((float(x), np.array([p.x, p.y, p.z]), "leaves" if lo_in else "enters"))
+    ranges = []
+    start = None
+    for i, o in enumerate(out):
+        if o and start is None:
+            start = i
+        if (not o or i == len(out) - 1) and start is not None:
+            end = i if o else i - 1
+            ranges.append((float(t[max(start - 1, 0)]), float(t[min(end + 1, len(t) - 1)])))
+            start = None
+    d_out = np.where(out, dist, 0.0)
+    worst = int(np.argmax(d_out)) if out.any() else None
+    return {"inside": not out.any(), "undecided": int(np.sum(status == 0)), "outside": int(out.sum()),
+            "samples": len(t), "exits": exits, "ranges": ranges,
+            "max_distance": float(d_out.max()) if out.any() else 0.0,
+            "worst": (float(t[worst]), pts3[worst]) if worst is not None else None}
+
+
+class CheckInBandProxy(ProxyBase):
+    TYPE = "CAGD::CheckInBand"
+    ICON = "CAGD_CheckInBand"
+    VIEW_PROVIDER = "cagd_wb.gui.vp_interval:ViewProviderCheckInBand"
+    PROPERTIES = [
+        Prop("App::PropertyLink", "Band", "Check", "the tolerance band"),
+        Prop("App::PropertyLinkSub", "Probe", "Check", "the edge that should lie inside the band"),
+        Prop("App::PropertyIntegerConstraint", "Samples", "Check",
+             "probe samples classified against the band (each classification is certified)"),
+        Prop("App::PropertyBool", "Inside", "Result", "every sample of the probe lies in the band", False, 1),
+        Prop("App::PropertyString", "Verdict", "Result", "where the probe leaves the band, and how far", "", 1),
+        Prop("App::PropertyFloat", "MaxDistance", "Result",
+             "largest distance of a probe sample outside the band (upper bound)", 0.0, 1),
+        Prop("App::PropertyVectorList", "ExitPoints", "Result", "points where the probe leaves or re-enters the band",
+             [], 1),
+        Prop("App::PropertyVector", "WorstPoint", "Result", "the probe sample furthest outside the band", None, 1),
+    ]
+
+    def __init__(self, obj):
+        super().__init__(obj)
+        obj.Samples = (400, 16, 100000, 100)
+
+    def build(self, obj):
+        FreeCAD, Part = _part()
+        from cagd_wb.occ import shapes
+        if obj.Band is None:
+            raise SelectionError("no band is linked; set Band to a tolerance band")
+        band, z = band_of(obj.Band)
+        probe = shapes.linked_edge(obj.Probe)
+        res = check_edge(band, z, probe, obj.Samples)
+        _set(obj, "Inside", bool(res["inside"]))
+        _set(obj, "MaxDistance", float(res["max_distance"]))
+        obj.ExitPoints = [_vec(p) for _, p, _ in res["exits"]]
+        if res["worst"] is not None:
+            obj.WorstPoint = _vec(res["worst"][1])
+        if res["inside"]:
+            verdict = f"inside the band ({res['samples']} samples"
+            verdict += f", {res['undecided']} on its boundary)" if res["undecided"] else ")"
+        else:
+            first = next((e for e in res["exits"] if e[2] == "leaves"), res["exits"][0] if res["exits"] else None)
+            where = (f"leaves the band at ({first[1][0]:.6g}, {first[1][1]:.6g}, {first[1][2]:.6g}), "
+                     f"parameter {first[0]:.6g}; ") if first else "outside the band from its start; "
+            verdict = (f"{where}{res['outside']} of {res['samples']} samples outside, largest distance "
+                       f"{res['max_distance']:.4g} at parameter {res['worst'][0]:.6g}")
+        _set(obj, "Verdict", verdict)
+        parts = []
+        for a, b in res["ranges"]:
+            if b > a:
+                try:
+                    parts.append(Part.Edge(probe.Curve, a, b))
+                except Exception:  # a curve OCC cannot trim here: mark the range by its ends
+                    pass
+        parts += [Part.Vertex(p) for p in obj.ExitPoints]
+        return Part.Compound(parts)
+
+
+def make_band(doc, source, tolerance=1.0, degree=4, zone=0.0, name="ToleranceBand"):
+    """A tolerance band around ``source = (obj, "EdgeN")`` (or a one-edge object), grown by ``zone``."""
+    obj_, sub = source if isinstance(source, (tuple, list)) else (source, "")
+    obj = ToleranceBandProxy.create(doc, name, label="Tolerance band")
+    obj.Source = (obj_, [sub] if sub else [])
+    obj.Tolerance = float(tolerance)
+    obj.Degree = str(int(degree))
+    obj.Zone = float(zone)
+    return obj
+
+
+def make_check(doc, band, probe, samples=400, name="CheckInBand"):
+    """A check whether the edge ``probe = (obj, "EdgeN")`` lies inside ``band``."""
+    obj_, sub = probe if isinstance(probe, (tuple, list)) else (probe, "")
+    obj = CheckInBandProxy.create(doc, name, label="Check in band")
+    obj.Band = band
+    obj.Probe = (obj_, [sub] if sub else [])
+    obj.Samples = int(samples)
+    return obj
+
+
+def demo_edges(doc, prefix="Band"):
+    """Two Part::Feature Bézier edges: a source and a probe that follows it and then leaves its band."""
+    FreeCAD, Part = _part()
+    V = FreeCAD.Vector
+    base = Part.BezierCurve()
+    base.setPoles([V(0, 0, 0), V(25, 50, 0), V(60, -25, 0), V(95, 40, 0), V(120, 5, 0)])
+    src = doc.addObject("Part::Feature", f"{prefix}Source")
+    src.Shape = base.toShape()
+    other = Part.BezierCurve()
+    other.setPoles([V(0, 0.5, 0), V(25, 50.5, 0), V(60, -21, 0), V(95, 37.5, 0), V(120, 5.2, 0)])
+    probe = doc.addObject("Part::Feature", f"{prefix}Probe")
+    probe.Shape = other.toShape()
+    return src, probe

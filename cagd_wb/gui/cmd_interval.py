@@ -1,0 +1,118 @@
+"""Tolerance band commands (seed ch. 12-13, issue 3): ``CAGD_ToleranceBand`` and ``CAGD_CheckInBand``.
+
+Both echo a ``cagd_wb.features.interval`` call (a macro can replay it) inside a transaction, recompute and open
+the new object's task panel: OK commits the one transaction, Cancel aborts it. With a wrong selection they say
+what to select and change nothing.
+"""
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.features.base import is_proxy
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD tolerances")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Tolerances")]
+ORDER = 30
+
+
+def _edge_of(obj, sub):
+    if sub.startswith("Edge"):
+        return obj, sub
+    shape = getattr(obj, "Shape", None)
+    if not sub and shape is not None and not shape.isNull() and len(shape.Edges) == 1:
+        return obj, "Edge1"
+    raise SelectionError(f"{sub or obj.Label} is not an edge; select one edge")
+
+
+def _create(doc, title, code):
+    before = {o.Name for o in doc.Objects}
+    doc.openTransaction(title)
+    try:
+        commands.echo("import cagd_wb.features.interval")
+        commands.echo(code)
+        commands.echo(f"{doc_expr(doc)}.recompute()")
+        created = commands.new_objects(doc, before)
+        if not created:
+            raise CagdError(f"{title}: nothing was created")
+        failed = commands.failed_objects(created)
+        if failed:
+            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+    except Exception:
+        doc.abortTransaction()
+        raise
+    obj = created[-1]
+    obj.ViewObject.Proxy.edit_new(obj.ViewObject)
+    return obj
+
+
+def _default_tolerance(obj, sub):
+    shape = obj.getSubObject(sub)
+    size = max(shape.BoundBox.DiagonalLength, 1e-3)
+    return float(f"{size * 1e-3:.1g}")
+
+
+class ToleranceBandCommand(BaseCommand):
+    NAME = "CAGD_ToleranceBand"
+    ICON = "CAGD_ToleranceBand"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_ToleranceBand", "Tolerance band")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_ToleranceBand",
+                                "A certified band around the selected edge: interval Bézier pieces whose boxes\n"
+                                "provably hold the edge (in floating point), each box within the tolerance;\n"
+                                "optionally grown into a tolerance zone. Draws the envelope and the center curve.")
+
+    def run(self, doc):
+        picked = complete_selection()
+        if len(picked) != 1:
+            raise SelectionError(f"select one edge to put a tolerance band around; {len(picked)} items selected")
+        obj, sub = _edge_of(*picked[0])
+        tol = _default_tolerance(obj, sub)
+        code = (f"cagd_wb.features.interval.make_band({doc_expr(doc)}, ({doc_expr(doc)}.getObject({obj.Name!r}), "
+                f"{sub!r}), tolerance={tol!r}, zone={10 * tol!r})")
+        return _create(doc, "Tolerance band", code)
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        from cagd_wb.features.interval import demo_edges
+        src, _ = demo_edges(doc, "BandTest")
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, src.Name, "Edge1")
+
+
+class CheckInBandCommand(BaseCommand):
+    NAME = "CAGD_CheckInBand"
+    ICON = "CAGD_CheckInBand"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_CheckInBand", "Check in band")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_CheckInBand",
+                                "Select a tolerance band and another edge: does the edge lie inside the band?\n"
+                                "Where it leaves, the exit points are marked and the distance is reported.")
+
+    def run(self, doc):
+        picked = complete_selection()
+        bands = [o for o, _ in picked if is_proxy(o, "CAGD::ToleranceBand")]
+        others = [(o, s) for o, s in picked if not is_proxy(o, "CAGD::ToleranceBand")]
+        if len({b.Name for b in bands}) != 1 or len(others) != 1:
+            raise SelectionError("select one tolerance band and one edge to check against it")
+        band = bands[0]
+        obj, sub = _edge_of(*others[0])
+        code = (f"cagd_wb.features.interval.make_check({doc_expr(doc)}, {doc_expr(doc)}.getObject({band.Name!r}), "
+                f"({doc_expr(doc)}.getObject({obj.Name!r}), {sub!r}))")
+        made = _create(doc, "Check in band", code)
+        commands.tell_user(f"{made.Label}: {made.Verdict}", "message" if made.Inside else "warning")
+        return made
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        from cagd_wb.features import interval as fi
+        src, probe = fi.demo_edges(doc, "CheckTest")
+        doc.recompute()
+        band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=1.0)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, band.Name)
+        Gui.Selection.addSelection(doc.Name, probe.Name, "Edge1")
+
+
+COMMANDS = [ToleranceBandCommand, CheckInBandCommand]
