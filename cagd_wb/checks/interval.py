@@ -198,19 +198,11 @@ def bench_interval(quick):
 
 
 def demo_interval(doc):
-    """A tolerance band around a Bézier edge, and the check of an edge that leaves it."""
+    """A tolerance zone around a Bézier edge, and the check of an edge that leaves it (marked in red)."""
     from cagd_wb.features import interval as feat
-    FreeCAD, Part = import_freecad()
-    base = Part.BezierCurve()
-    base.setPoles([FreeCAD.Vector(x, y, 0) for x, y in [(0, 120), (25, 170), (60, 95), (95, 160), (120, 125)]])
-    src = doc.addObject("Part::Feature", "BandSource")
-    src.Shape = base.toShape()
-    other = Part.BezierCurve()
-    other.setPoles([FreeCAD.Vector(x, y, 0) for x, y in [(0, 121), (25, 171), (60, 99), (95, 157), (120, 126)]])
-    probe = doc.addObject("Part::Feature", "BandProbe")
-    probe.Shape = other.toShape()
+    src, probe = feat.demo_edges(doc, "Demo")
     doc.recompute()
-    band = feat.make_band(doc, (src, "Edge1"), tolerance=3.0)
+    band = feat.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0, name="DemoToleranceBand")
     doc.recompute()
-    feat.make_check(doc, band, (probe, "Edge1"))
+    feat.make_check(doc, band, (probe, "Edge1"), name="DemoCheckInBand")
     doc.recompute()

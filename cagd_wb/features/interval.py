@@ -12,7 +12,7 @@ provider draws the center curve and, optionally, the boxes.
 sample as inside the band's region (in some box), outside (outside a rigorous hull of every piece's boxes)
 or undecided, refines every crossing by bisection, and reports where the probe leaves the band and how far
 (an upper bound of the distance to the band, from boxes sampled along every piece). Its shape holds the
-probe's parts outside the band and the exit points.
+probe's parts outside the band and the exit points (the whole probe when it lies inside).
 
 Both recompute when their links change. The proxies hold no state: the band is rebuilt from the edge.
 """
@@ -308,6 +308,8 @@ class CheckInBandProxy(ProxyBase):
                 except Exception:  # a curve OCC cannot trim here: mark the range by its ends
                     pass
         parts += [Part.Vertex(p) for p in obj.ExitPoints]
+        if not parts:  # inside: the whole probe (drawn green by the view provider); never an empty shape
+            parts = [probe.copy()]
         return Part.Compound(parts)
 
 
@@ -341,7 +343,7 @@ def demo_edges(doc, prefix="Band"):
     src = doc.addObject("Part::Feature", f"{prefix}Source")
     src.Shape = base.toShape()
     other = Part.BezierCurve()
-    other.setPoles([V(0, 0.5, 0), V(25, 50.5, 0), V(60, -21, 0), V(95, 37.5, 0), V(120, 5.2, 0)])
+    other.setPoles([V(0, 0.5, 0), V(25, 50.5, 0), V(60, -16, 0), V(95, 37.5, 0), V(120, 5.2, 0)])
     probe = doc.addObject("Part::Feature", f"{prefix}Probe")
     probe.Shape = other.toShape()
     return src, probe

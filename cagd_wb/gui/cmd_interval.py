@@ -108,7 +108,7 @@ class CheckInBandCommand(BaseCommand):
         from cagd_wb.features import interval as fi
         src, probe = fi.demo_edges(doc, "CheckTest")
         doc.recompute()
-        band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=1.0)
+        band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0)
         doc.recompute()
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(doc.Name, band.Name)

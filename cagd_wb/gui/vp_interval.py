@@ -2,8 +2,8 @@
 
 - :class:`ViewProviderToleranceBand`: Part draws the envelope (§12.2.4); Coin overlays the center curve
   (12.23) as a dashed line (``ShowCenter``) and sampled boxes ``[P](t)`` of a planar band (``ShowBoxes``).
-- :class:`ViewProviderCheckInBand`: Part draws the probe's parts outside the band (thick red); Coin marks the
-  exit points with crosses sized in screen pixels (``MarkerSize``).
+- :class:`ViewProviderCheckInBand`: Part draws the probe's parts outside the band (thick red), or the whole
+  probe in green when it lies inside; Coin marks the exit points with crosses sized in screen pixels (``MarkerSize``).
 
 Nodes are built in ``attach`` (which also runs on restore) and refreshed in ``updateData``; double-click opens
 the object's task panel.
@@ -15,6 +15,7 @@ BAND_RGB = (0.2, 0.4, 0.75)
 CENTER_RGB = (0.1, 0.1, 0.1)
 BOX_RGB = (0.55, 0.7, 0.9)
 OUT_RGB = (0.85, 0.0, 0.0)
+IN_RGB = (0.1, 0.6, 0.1)
 
 
 def _coin():
@@ -152,6 +153,9 @@ class ViewProviderCheckInBand(ViewProviderBase):
     def updateData(self, obj, prop):
         if prop in ("ExitPoints", "Shape"):
             self.refresh()
+        if prop == "Inside":
+            # Outside parts red; a probe that lies inside is drawn whole, in green.
+            self.ViewObject.LineColor = IN_RGB if obj.Inside else OUT_RGB
 
     def onChanged(self, vobj, prop):
         if not hasattr(self, "switch"):
