@@ -588,7 +588,8 @@ class IntervalBezier:
         evaluation itself.
         """
         w = _up(self._c.hi - self._c.lo)
-        exact = (w * _max_basis(self.degree)[:, None]).sum(axis=0)
+        c = w.min(axis=0)   # the basis sums to 1: a width common to every box adds exactly itself
+        exact = c + ((w - c) * _max_basis(self.degree)[:, None]).sum(axis=0)
         return _up((exact + eval_rounding(self.degree, self._c.mag().max(axis=0))) * (1 + 2.0 ** -48))
 
     def max_diagonal(self):

@@ -68,7 +68,7 @@ from cagd_wb.errors import CertificationError, DomainError, GeometryError, Toler
 PAD = 2.0 ** -42
 #: Smallest tol accepted, relative to the curve's coordinate size.
 MIN_REL_TOL = 2.0 ** -36
-_MIN_CELLS = 8
+_MIN_CELLS = 16
 
 
 # --- providers: rigorous derivative enclosures ---------------------------------------------------------
@@ -133,25 +133,24 @@ class _Spans:
             L = _iv(T1) - T0
             ua = ((_iv(ta[sel]) - T0) / L).lo
             ub = ((_iv(tb[sel]) - T0) / L).hi
-            ctrl = Interval._raw(np.broadcast_to(H.lo, (sel.size,) + H.shape).copy(),
-                                 np.broadcast_to(H.hi, (sel.size,) + H.shape).copy())
-            left, _ = _iv_de_casteljau_split(ctrl, ub)
             with np.errstate(divide="ignore", invalid="ignore"):
                 s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
-            _, seg = _iv_de_casteljau_split(left, s_par)        # covers u in [s ub, ub] which holds [ua, ub]
-            dtdv = (_iv(ub) * (1.0 - _iv(s_par))) * L            # dt/dv of the cell's local parameter v
             hd = []
-            cur = seg
             for j in range(k + 1):
-                hull = Interval._raw(cur.lo.min(axis=1), cur.hi.max(axis=1))
-                hd.append(hull / (dtdv.reshape(-1, 1) ** j) if j else hull)
-                if j < k:
-                    n = cur.shape[1] - 1
-                    if n == 0:
-                        z = np.zeros((cur.shape[0], 1, cur.shape[2]))
-                        cur = Interval._raw(z, z.copy())
-                    else:
-                        cur = (cur[:, 1:] - cur[:, :-1]) * float(n)
+                # (12.68)-(12.69): the j-th hodograph of the whole span (scaled once), cut to the cell by
+                # interval de Casteljau, then its convex hull. Differencing the cell's own control points
+                # instead would divide rounding by the cell length^j and lose everything on small cells.
+                if (j >= len(self._hod[s])) or (not self.rational and j < k):
+                    z = np.zeros((sel.size, self.dim + 1))   # polynomial: only the k-th is needed
+                    hd.append(Interval._raw(z, z.copy()))
+                    continue
+                hj = self._hod[s][j]
+                ctrl = Interval._raw(np.broadcast_to(hj.lo, (sel.size,) + hj.shape).copy(),
+                                     np.broadcast_to(hj.hi, (sel.size,) + hj.shape).copy())
+                left, _ = _iv_de_casteljau_split(ctrl, ub)
+                _, seg = _iv_de_casteljau_split(left, s_par)    # covers u in [s ub, ub], which holds [ua, ub]
+                hull = Interval._raw(seg.lo.min(axis=1), seg.hi.max(axis=1))
+                hd.append(hull / (L ** j) if j else hull)
             if not self.rational:
                 res = hd[k][:, :-1]
             else:
@@ -694,8 +693,8 @@ def _hermite_pieces(Ld, Rd, bound, hh, N):
     return lo, hi
 
 
-def _greedy(t, rlo, rhi, target, N):
-    """Longest feasible runs of cells from the left: node indices into t."""
+def _greedy(t, rlo, rhi, target, N, extra=0.0):
+    """Longest feasible runs of cells from the left: node indices into t (``extra``: width added per coordinate)."""
     kappa = 1.0 / (math.comb(N, N // 2) * math.factorial(N)) * _max_basis(N)[N // 2]
     M = len(t) - 1
     idx = [0]
@@ -708,7 +707,7 @@ def _greedy(t, rlo, rhi, target, N):
             lo_acc = np.minimum.accumulate(rlo[i:i + window], axis=0)
             h = t[i + 1:i + window + 1] - t[i]
             with np.errstate(invalid="ignore", over="ignore"):
-                w = (hi_acc - lo_acc) * (h[:, None] ** N) * kappa
+                w = (hi_acc - lo_acc) * (h[:, None] ** N) * kappa + extra
                 diag = np.sqrt(np.sum(w * w, axis=1))
             ok = np.isfinite(diag) & (diag <= target)
             first_bad = np.argmin(ok) if not ok.all() else window
@@ -758,7 +757,8 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
                              f"{size:g}, evaluator rounding {slack:.2g}): use tol >= {floor:.3g}")
     breaks = np.asarray(prov.breaks, dtype=float)
     breaks = np.unique(np.concatenate([[a, b], breaks[(breaks > a) & (breaks < b)]]))
-    target = 0.95 * tol
+    target = 0.97 * tol
+    extra = 2.0 * max(slack, PAD * size) * (1 + 1e-6)
     node_runs = []    # (t array of nodes) per certified run
     gaps = []
     for ra, rb in zip(breaks[:-1], breaks[1:]):
@@ -771,7 +771,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         rlo, rhi = R.lo.copy(), R.hi.copy()
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
         for _ in range(40):
-            idx, bad = _greedy(t, rlo, rhi, target, N)
+            idx, bad = _greedy(t, rlo, rhi, target, N, extra)
             counts = np.diff(idx)
             refine = np.zeros(len(t) - 1, dtype=bool)
             for p_i, c in enumerate(counts):
@@ -808,7 +808,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
                 Rn = prov.cell_bounds(t_new[:-1][need], t_new[1:][need], N)
                 nlo[need], nhi[need] = Rn.lo, Rn.hi
             t, rlo, rhi = t_new, nlo, nhi
-        idx, bad = _greedy(t, rlo, rhi, target, N)
+        idx, bad = _greedy(t, rlo, rhi, target, N, extra)
         if bad:
             # Cells that cannot meet tol at the finest resolution: no certified bound there.
             bad_ranges = _merge([(t[i], t[i + 1]) for i in bad])
@@ -897,7 +897,10 @@ def _build(prov, pieces, N, slack=0.0):
     lo, hi = np.nextafter(lo - pad, -np.inf), np.nextafter(hi + pad, np.inf)
     w = _up(hi - lo)
     mags = np.maximum(np.abs(lo), np.abs(hi)).max(axis=0)                 # (P, dim)
-    W = _up(((w * _max_basis(N)[:, None, None]).sum(axis=0) + eval_rounding(N, mags)) * (1 + 2.0 ** -48))
+    # max_t sum w_k B_k(t) <= c + sum (w_k - c) max B_k with c = min_k w_k (the basis sums to 1): exact for the
+    # uniform pad, (12.64) for the middle box.
+    c = w.min(axis=0)
+    W = _up((c + ((w - c) * _max_basis(N)[:, None, None]).sum(axis=0) + eval_rounding(N, mags)) * (1 + 2.0 ** -46))
     with np.errstate(invalid="ignore", over="ignore"):
         diag = _up(np.sqrt(np.sum(W * W, axis=1)) * (1 + 2.0 ** -48))
     diag = np.where(np.isfinite(diag), diag, np.inf)
