@@ -550,12 +550,15 @@ class IntervalSpline:
         return v.lo, v.hi
 
     def encloses(self, points, t):
-        """For each (point, parameter) pair: is the point in the band's box at that parameter? (N,) bools."""
+        """For each (point, parameter) pair: is the point in the band's box at that parameter? (N,) bools.
+
+        False inside a gap (a range that could not be certified has no box).
+        """
         p = np.atleast_2d(np.asarray(points, dtype=float))
         lo, hi = self.evaluate(t)
         if p.shape != lo.shape:
             raise GeometryError(f"points must have shape {lo.shape}, got {p.shape}")
-        return np.all((lo <= p) & (p <= hi), axis=1)
+        return np.all((lo <= p) & (p <= hi) & np.isfinite(lo), axis=1)
 
     def excess(self, points, t):
         """How far each point lies outside its box (0 inside): the distance to the box."""

@@ -232,7 +232,8 @@ def test_width_12_10(data):
     ib, _ = data
     t = np.linspace(0, 1, 4001)
     lo, hi = ib.evaluate(t)
-    area = np.trapz(hi - lo, t, axis=0)
+    w = hi - lo
+    area = ((w[1:] + w[:-1]) * np.diff(t)[:, None] / 2).sum(axis=0)   # trapezoid rule (np.trapz is gone in numpy 2)
     assert np.allclose(ib.width(), area, rtol=1e-5, atol=1e-8)
     assert np.all((hi - lo).max(axis=0) <= ib.max_box_width() * (1 + 1e-12) + 1e-15)
 

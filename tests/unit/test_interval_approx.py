@@ -121,7 +121,7 @@ def test_c0_knots_break_and_cubics_are_exact():
 def _optimal_pieces(curve, tol, N=4):
     """Fewest quartic Hermite pieces on the exact 4th-derivative ranges (independent of the interval code):
     greedy with continuous, bisected breakpoints, optimal for this monotone test."""
-    d4 = BezierCurve(np.asarray(curve.points) if True else None).hodograph()
+    d4 = curve.hodograph()
     for _ in range(3):
         d4 = d4.hodograph() if d4.degree > 1 else d4
     beta = 6 * 0.5 ** 4
@@ -209,7 +209,8 @@ def test_cusp_raises_or_reports_gap():
     t = t[np.array([not any(a <= x <= b for a, b in band.gaps) for x in t])]
     assert band.encloses(c.evaluate(t), t).all()
     lo, hi = band.evaluate(np.array([0.5]))
-    assert np.isinf(lo).all()     # no box inside a gap
+    assert np.isinf(lo).all()     # no box inside a gap, and nothing is enclosed there
+    assert not band.encloses(c.evaluate(np.array([0.5])), [0.5]).any()
 
 
 def test_duck_typed_helix():
