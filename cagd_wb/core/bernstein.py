@@ -278,28 +278,39 @@ def definite_integral(coeffs):
     return p.sum(axis=0) / p.shape[0]
 
 
+def _stirling2(n):
+    """Stirling numbers of the second kind ``S[i][k]`` for i, k <= n, as exact integers."""
+    s = [[0] * (n + 1) for _ in range(n + 1)]
+    s[0][0] = 1
+    for i in range(1, n + 1):
+        for k in range(1, i + 1):
+            s[i][k] = k * s[i - 1][k] + s[i - 1][k - 1]
+    return s
+
+
 def forward_difference(coeffs, steps):
     """Evaluate at ``t = 0, 1/steps, ..., 1`` by forward differencing (ch. 4): ``steps+1`` values.
 
-    The first n forward differences come from exact evaluation at the first n+1 steps; after that each
-    value costs n additions. Error grows with ``steps`` (ch. 4 discusses it), so this suits display.
+    The starting differences come from the power coefficients ``a_i`` (§3.3) and step ``d = 1/steps``:
+    ``Delta^k p(0) = sum_(i>=k) a_i d^i k! S(i, k)`` with Stirling numbers S of the second kind (the
+    closed form of the seed's difference table). Taking them from sampled values instead would start
+    ``Delta^n`` with an absolute error of about ``2^n eps``, which the n nested sums amplify by
+    ``C(steps, n)``. After the start each value costs n additions.
     """
     c = np.asarray(coeffs, dtype=float)
     n = c.shape[0] - 1
     if steps < 1:
         raise GeometryError(f"forward differencing needs at least one step, got {steps}")
-    start = de_casteljau(c, np.arange(min(n, steps) + 1) / steps)
-    # Difference table of the first n+1 values: d[k] = Delta^k p_0.
-    d = [start[0]]
-    row = start
-    for _ in range(min(n, steps)):
-        row = np.diff(row, axis=0)
-        d.append(row[0])
-    d = np.array(d)
+    a = bernstein_to_power(c)
+    s2 = _stirling2(n)
+    d = np.zeros_like(a)
+    for k in range(n + 1):
+        for i in range(k, n + 1):
+            d[k] = d[k] + a[i] * (float(math.factorial(k) * s2[i][k]) * (1.0 / steps) ** i)
     out = np.empty((steps + 1,) + c.shape[1:])
     out[0] = d[0]
     for s in range(1, steps + 1):
-        for k in range(len(d) - 1):
+        for k in range(n):
             d[k] = d[k] + d[k + 1]
         out[s] = d[0]
     return out

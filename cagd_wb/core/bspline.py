@@ -30,7 +30,8 @@ def validate_knots(knots, degree, count, what="knot vector"):
         raise KnotVectorError(f"{what}: knot {int(np.argwhere(~np.isfinite(k))[0][0])} is not finite")
     dec = np.flatnonzero(np.diff(k) < 0)
     if dec.size:
-        raise KnotVectorError(f"{what} decreases at index {int(dec[0]) + 1}")
+        i = int(dec[0]) + 1
+        raise KnotVectorError(f"{what} decreases at index {i} ({k[i]:g} < {k[i - 1]:g})")
     if k[degree] >= k[count]:
         raise KnotVectorError(f"{what} has an empty domain [t_{degree}, t_{count}]")
     # A knot of multiplicity > p+1 inside would break the curve into unrelated pieces.
@@ -53,8 +54,13 @@ def find_span(knots, degree, u):
     """Index ``i`` with ``t_i <= u < t_(i+1)`` in ``[p, n]`` (the last span includes the domain's end)."""
     knots = np.asarray(knots)
     n = knots.size - degree - 2
-    span = np.searchsorted(knots, u, side="right") - 1
-    return np.clip(span, degree, n)
+    span = np.clip(np.searchsorted(knots, u, side="right") - 1, degree, n)
+    # At the domain's end (and only there) the span found can be empty; take the last nonempty one.
+    empty = knots[span] == knots[span + 1]
+    if np.any(empty):
+        back = np.clip(np.searchsorted(knots, u, side="left") - 1, degree, n)
+        span = np.where(empty, back, span)
+    return span
 
 
 def basis_funs(knots, degree, span, u):
@@ -71,10 +77,14 @@ def basis_funs(knots, degree, span, u):
         right[:, j] = knots[span + j] - u
         saved = np.zeros(m)
         for r in range(j):
+            # N/denom could overflow on a tiny span; right/denom and left/denom lie in [0, 1].
             denom = right[:, r + 1] + left[:, j - r]
-            temp = np.divide(n[:, r], denom, out=np.zeros(m), where=denom != 0)
-            n[:, r] = saved + right[:, r + 1] * temp
-            saved = left[:, j - r] * temp
+            nz = denom != 0
+            a = np.divide(right[:, r + 1], denom, out=np.zeros(m), where=nz)
+            b = np.divide(left[:, j - r], denom, out=np.zeros(m), where=nz)
+            nr = n[:, r].copy()
+            n[:, r] = saved + a * nr
+            saved = b * nr
         n[:, j] = saved
     return n
 
@@ -97,9 +107,11 @@ def ders_basis_funs(knots, degree, span, u, k):
         saved = np.zeros(m)
         for r in range(j):
             ndu[j, r] = right[r + 1] + left[j - r]
-            temp = np.divide(ndu[r, j - 1], ndu[j, r], out=np.zeros(m), where=ndu[j, r] != 0)
-            ndu[r, j] = saved + right[r + 1] * temp
-            saved = left[j - r] * temp
+            nz = ndu[j, r] != 0
+            a = np.divide(right[r + 1], ndu[j, r], out=np.zeros(m), where=nz)
+            b = np.divide(left[j - r], ndu[j, r], out=np.zeros(m), where=nz)
+            ndu[r, j] = saved + a * ndu[r, j - 1]
+            saved = b * ndu[r, j - 1]
         ndu[j, j] = saved
     ders = np.zeros((k + 1, m, p + 1))
     for j in range(p + 1):
@@ -159,8 +171,9 @@ def _insert_homogeneous(knots, degree, ctrl, u, r):
     p = degree
     for _ in range(r):
         s = int(np.sum(k == u))
-        if s >= p + 1:
-            raise KnotVectorError(f"knot {u:g} already has multiplicity {s}; at most {p} inside the domain")
+        if s >= p:
+            raise KnotVectorError(f"knot {u:g} already has multiplicity {s}; a B-spline of degree {p} "
+                                  f"allows at most {p}")
         i = int(np.searchsorted(k, u, side="right") - 1)
         # New points Q_j = (1-a_j) P_(j-1) + a_j P_j, a_j = (u - t_j)/(t_(j+p) - t_j), j = i-p+1..i-s;
         # P_0..P_(i-p) and P_(i-s)..P_n are kept.
@@ -171,6 +184,21 @@ def _insert_homogeneous(knots, degree, ctrl, u, r):
         ctrl = np.concatenate([ctrl[: i - p + 1], new, ctrl[i - s:]], axis=0)
         k = np.insert(k, i + 1, u)
     return k, ctrl
+
+
+def widest_span(knots, degree, lo, hi):
+    """The nonempty span of the domain overlapping [lo, hi] the most (the widest if none overlaps).
+
+    Blossoms may be evaluated through any span a control point influences, but a short span makes the
+    de Boor steps extrapolate with factors of (span width)^-1: the widest one is the stable choice.
+    """
+    k = np.asarray(knots)
+    n = k.size - degree - 2
+    s = np.arange(degree, n + 1)
+    overlap = np.minimum(k[s + 1], hi) - np.maximum(k[s], lo)
+    width = k[s + 1] - k[s]
+    score = np.where(width > 0, np.where(overlap > 0, overlap, -1.0 / (1.0 + width)), -np.inf)
+    return int(s[np.argmax(score)])
 
 
 def _blossom_segment(knots, degree, ctrl, span, args):
@@ -363,17 +391,20 @@ class BSplineCurve:
         p, k = self._degree, self._knots
         vals, mult = np.unique(k, return_counts=True)
         nk = np.repeat(vals, mult + 1)
+        a, b = self.domain
+        # Keep exactly p+1 knots up to the last copy of a and from the first copy of b: more (an
+        # unclamped curve's doubled outer knots) would add control points whose basis functions miss
+        # the domain, defined only by extrapolating a piece.
+        last_a = int(np.flatnonzero(nk == a)[-1])
+        first_b = int(np.flatnonzero(nk == b)[0])
+        nk = nk[last_a - (p + 1): first_b + p + 2]
         count = nk.size - (p + 1) - 1
         h = self.homogeneous()
-        a, b = self.domain
         out = np.empty((count, h.shape[1]))
         for j in range(count):
             args = nk[j + 1: j + p + 2]
-            # A span inside the support of the new basis function, mapped to the old knot vector.
-            lo = min(max(args[0], a), b)
-            hi = max(min(args[-1], b), a)
-            mid = 0.5 * (lo + hi)
-            span = int(find_span(k, p, mid))
+            # Any span of the new basis function's support [nk_j, nk_(j+p+2)] serves; take the widest.
+            span = widest_span(k, p, nk[j], nk[j + p + 2])
             acc = np.zeros(h.shape[1])
             for i in range(p + 1):
                 acc += _blossom_segment(k, p, h, span, np.delete(args, i))
