@@ -29,7 +29,8 @@ def _create(doc, title, code):
     doc.openTransaction(title)
     try:
         commands.echo("import cagd_wb.features.interval")
-        commands.echo(code)
+        for line in ([code] if isinstance(code, str) else code):
+            commands.echo(line)
         commands.echo(f"{doc_expr(doc)}.recompute()")
         created = commands.new_objects(doc, before)
         if not created:
@@ -40,7 +41,7 @@ def _create(doc, title, code):
     except Exception:
         doc.abortTransaction()
         raise
-    obj = created[-1]
+    obj = created[0]   # the panel edits the first; OK commits (Cancel removes) every object of the transaction
     obj.ViewObject.Proxy.edit_new(obj.ViewObject)
     return obj
 
@@ -62,13 +63,15 @@ class ToleranceBandCommand(BaseCommand):
 
     def run(self, doc):
         picked = complete_selection()
-        if len(picked) != 1:
-            raise SelectionError(f"select one edge to put a tolerance band around; {len(picked)} items selected")
-        obj, sub = _edge_of(*picked[0])
-        tol = _default_tolerance(obj, sub)
-        code = (f"cagd_wb.features.interval.make_band({doc_expr(doc)}, ({doc_expr(doc)}.getObject({obj.Name!r}), "
-                f"{sub!r}), tolerance={tol!r}, zone={10 * tol!r})")
-        return _create(doc, "Tolerance band", code)
+        if not picked:
+            raise SelectionError("select one edge to put a tolerance band around (or several: one band each)")
+        lines = []
+        for item in picked:
+            obj, sub = _edge_of(*item)
+            tol = _default_tolerance(obj, sub)
+            lines.append(f"cagd_wb.features.interval.make_band({doc_expr(doc)}, ({doc_expr(doc)}.getObject("
+                         f"{obj.Name!r}), {sub!r}), tolerance={tol!r}, zone={10 * tol!r})")
+        return _create(doc, "Tolerance band", lines)
 
     @classmethod
     def prepare_test(cls, doc):

@@ -122,6 +122,23 @@ def main():
         checks.expect("screenshot", shot(doc, "interval_band.png", [band, probe, chk]))
         for o in doc.Objects:
             o.ViewObject.Visibility = True
+    with checks.step("two edges: two bands, Cancel removes both"):
+        snap = testing.snapshot(doc)
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, src.Name, "Edge1")
+        Gui.Selection.addSelection(doc.Name, "BandTestProbe", "Edge1")
+        before = {o.Name for o in doc.Objects}
+        Gui.runCommand(ToleranceBandCommand.NAME)
+        testing.settle()
+        made = commands.new_objects(doc, before)
+        checks.expect("two bands", len(made) == 2 and not commands.failed_objects(made), [o.Name for o in made])
+        panel = commands.active_panel()
+        checks.expect("panel open", panel is not None)
+        if panel is not None:
+            panel.reject()
+        testing.settle()
+        checks.expect("cancel: document unchanged", not testing.diff(snap, testing.snapshot(doc)),
+                      testing.diff(snap, testing.snapshot(doc)))
     with checks.step("bad input"):
         Gui.Selection.clearSelection()
         snap = testing.snapshot(doc)
