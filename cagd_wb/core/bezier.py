@@ -167,7 +167,8 @@ class BezierCurve:
         if a == 0:
             raise GeometryError("the first leg of the control polygon has zero length; (2.13) does not apply")
         v = p[2] - p[0]
-        h = np.sqrt(max(np.dot(v, v) - np.dot(v, leg) ** 2 / a ** 2, 0.0))
+        # h as the norm of the residual orthogonal to the leg (sqrt(|v|^2 - (v.leg)^2/a^2) would cancel).
+        h = np.linalg.norm(v - np.dot(v, leg) / a ** 2 * leg)
         return float(w[0] * w[2] / w[1] ** 2 * (n - 1) / n * h / a ** 2)
 
     def endpoint_derivatives(self, end=0):
@@ -324,11 +325,14 @@ def curvature_from_derivatives(d1, d2):
     d1 = np.atleast_2d(d1)
     d2 = np.atleast_2d(d2)
     speed = np.linalg.norm(d1, axis=1)
-    if d1.shape[1] == 2:
-        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-    else:
-        cross = np.sqrt(np.maximum((speed ** 2) * np.sum(d2 * d2, axis=1) - np.sum(d1 * d2, axis=1) ** 2, 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
+        if d1.shape[1] == 2:
+            cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        elif d1.shape[1] == 3:
+            cross = np.linalg.norm(np.cross(d1, d2), axis=1)
+        else:  # |P''_perp| |P'|; sqrt(|P'|^2 |P''|^2 - (P'.P'')^2) would lose half the digits
+            perp = d2 - (np.sum(d1 * d2, axis=1) / speed ** 2)[:, None] * d1
+            cross = np.linalg.norm(perp, axis=1) * speed
         return cross / speed ** 3
 
 
