@@ -13,7 +13,8 @@ BezierSurface                       Part.BezierSurface
 BSplineSurface                      Part.BSplineSurface
 ==================================  =====================================================
 
-A periodic core B-spline stores its first p control points again at the end and OCC's flat
+Weights are read whether or not OCC calls the geometry rational (OCC drops the flag when all weights are
+equal); all-unit weights come back as ``None`` (the same curve, polynomial). A periodic core B-spline stores its first p control points again at the end and OCC's flat
 ``KnotSequence``; OCC stores the distinct poles of one period. FreeCAD is imported lazily, through
 :mod:`cagd_wb.occ.freecad`, so this module can be imported where FreeCAD is missing.
 """
@@ -89,7 +90,7 @@ def to_part(obj, three_d=False):
         args = [[_vec(q) for q in pts], mults, knots, obj.periodic, p]
         if w is not None:
             args.append([float(x) for x in w])
-        geom.buildFromPolesMultsKnots(*args)
+        _build(geom, args)
         return geom
     if isinstance(obj, BezierSurface):
         if obj.dim != 3:
@@ -125,9 +126,17 @@ def to_part(obj, three_d=False):
         args = [poles, um, vm, uk, vk, obj.periodic_u, obj.periodic_v, pu, pv]
         if weights is not None:
             args.append(weights)
-        geom.buildFromPolesMultsKnots(*args)
+        _build(geom, args)
         return geom
     raise GeometryError(f"to_part does not know {type(obj).__name__}")
+
+
+def _build(geom, args):
+    """``buildFromPolesMultsKnots`` with OCC's refusals (knots an ulp apart, ...) as GeometryError."""
+    try:
+        geom.buildFromPolesMultsKnots(*args)
+    except Exception as exc:  # Part.OCCError is not importable by name on every FreeCAD
+        raise GeometryError(f"OCC refused the B-spline: {exc}") from exc
 
 
 def _flat_knots(geom, attr="KnotSequence", knots="getKnots", mults="getMultiplicities"):
@@ -144,12 +153,11 @@ def from_part(geom):
     dim = 2 if two_d else 3
     if isinstance(geom, (Part.BezierCurve, Part.Geom2d.BezierCurve2d)):
         pts = _arr(geom.getPoles(), dim)
-        w = np.array(geom.getWeights(), dtype=float) if geom.isRational() else None
-        return BezierCurve(pts, w)
+        return BezierCurve(pts, _weights(geom.getWeights()))
     if isinstance(geom, (Part.BSplineCurve, Part.Geom2d.BSplineCurve2d)):
         p = geom.Degree
         pts = _arr(geom.getPoles(), dim)
-        w = np.array(geom.getWeights(), dtype=float) if geom.isRational() else None
+        w = _weights(geom.getWeights())
         flat = _flat_knots(geom)
         periodic = bool(geom.isPeriodic())
         if periodic:
@@ -161,14 +169,12 @@ def from_part(geom):
     if isinstance(geom, Part.BezierSurface):
         poles = geom.getPoles()
         pts = np.array([[[v.x, v.y, v.z] for v in row] for row in poles], dtype=float)
-        w = np.array(geom.getWeights(), dtype=float) if geom.isURational() or geom.isVRational() else None
-        return BezierSurface(pts, w)
+        return BezierSurface(pts, _weights(geom.getWeights()))
     if isinstance(geom, Part.BSplineSurface):
         pu, pv = geom.UDegree, geom.VDegree
         poles = geom.getPoles()
         pts = np.array([[[v.x, v.y, v.z] for v in row] for row in poles], dtype=float)
-        rational = geom.isURational() or geom.isVRational()
-        w = np.array(geom.getWeights(), dtype=float) if rational else None
+        w = _weights(geom.getWeights())
         ku = np.array(geom.UKnotSequence, dtype=float)
         kv = np.array(geom.VKnotSequence, dtype=float)
         per_u, per_v = bool(geom.isUPeriodic()), bool(geom.isVPeriodic())
@@ -180,6 +186,11 @@ def from_part(geom):
             w = None if w is None else np.concatenate([w, w[:, :pv]], axis=1)
         return BSplineSurface(pu, pv, ku, kv, pts, w, per_u, per_v)
     raise GeometryError(f"from_part does not know {type(geom).__name__}")
+
+
+def _weights(raw):
+    w = np.array(raw, dtype=float)
+    return None if np.all(w == 1.0) else w
 
 
 def _periodic_flat(geom, p, count):
