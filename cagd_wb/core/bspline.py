@@ -292,7 +292,33 @@ class BSplineCurve:
         """``[C, C', ..., C^(k)]`` at ``t``: shape ``(k+1, len(t), dim)``."""
         return self._eval_ders(np.atleast_1d(t), k)
 
+    def _pieces(self):
+        """``(breaks, rows)``: the Bézier pieces' (homogeneous when rational) points, one row a span, cached."""
+        cache = getattr(self, "_piece_cache", None)
+        if cache is None:
+            pieces = self.to_bezier()
+            breaks = np.array([pc.interval[0] for pc in pieces] + [pieces[-1].interval[1]])
+            rows = np.array([(pc.homogeneous() if self.is_rational else pc.points).ravel() for pc in pieces])
+            cache = self._piece_cache = (breaks, rows)
+        return cache
+
+    def _eval_points(self, t):
+        """Points through the cached Bézier pieces: Bernstein basis of the local parameter times one row."""
+        scalar = np.ndim(t) == 0
+        u = np.atleast_1d(self._params(t))
+        breaks, rows = self._pieces()
+        i = np.clip(np.searchsorted(breaks, u, side="right") - 1, 0, breaks.size - 2)
+        x = (u - breaks[i]) / (breaks[i + 1] - breaks[i])
+        p = self._degree
+        net = rows[i].reshape(u.size, p + 1, -1)
+        out = np.einsum("mi,mid->md", _bernstein(p, x), net)
+        if self._weights is not None:
+            out = out[:, :-1] / out[:, -1:]
+        return out[0] if scalar else out
+
     def _eval_ders(self, t, k):
+        if k == 0:
+            return self._eval_points(t)[None]
         scalar = np.ndim(t) == 0
         u = np.atleast_1d(self._params(t))
         span = find_span(self._knots, self._degree, u)
@@ -445,6 +471,19 @@ class BSplineCurve:
         return BSplineCurve(self._degree, self._knots, self._points @ a.T + b, self._weights, self._periodic)
 
 
+def _bernstein(n, x):
+    """Bernstein basis of degree n at x, closed form for the common low degrees (hot path of evaluation)."""
+    if n == 3:
+        s = 1.0 - x
+        s2, x2 = s * s, x * x
+        return np.stack([s2 * s, 3.0 * s2 * x, 3.0 * s * x2, x2 * x], axis=1)
+    if n == 2:
+        s = 1.0 - x
+        return np.stack([s * s, 2.0 * s * x, x * x], axis=1)
+    from cagd_wb.core.bernstein import basis
+    return basis(n, x)
+
+
 class BSplineSurface:
     """A tensor-product B-spline surface (§15.6), optionally rational; points ``(nu, nv, dim)``."""
 
@@ -505,26 +544,50 @@ class BSplineSurface:
             raise GeometryError(f"u and v must have equal lengths, got {u.shape} and {v.shape}")
         return u.ravel(), v.ravel()
 
-    def evaluate(self, u, v, chunk=65536):
-        """Points at the parameter pairs ``(u[i], v[i])``: shape ``(N, dim)`` (or ``(dim,)`` for scalars)."""
+    def _patches(self):
+        """Bézier patches of every span pair, cached on this immutable object (§6.3 on both directions).
+
+        Returns ``(breaks_u, breaks_v, H)`` with ``H[i, j]`` the homogeneous (or Cartesian, when
+        polynomial) control net of the patch over span pair (i, j), flattened to one row.
+        """
+        cache = getattr(self, "_patch_cache", None)
+        if cache is None:
+            pieces = self.to_bezier()
+            bu = np.unique([p[0][0] for p in pieces] + [pieces[-1][0][1]])
+            bv = np.unique([p[1][0] for p in pieces] + [pieces[-1][1][1]])
+            width = (self._pu + 1) * (self._pv + 1) * self._ctrl().shape[2]
+            rows = np.empty((bu.size - 1, bv.size - 1, width))
+            for (u0, _), (v0, _), h in pieces:
+                i = int(np.searchsorted(bu, u0))
+                j = int(np.searchsorted(bv, v0))
+                rows[i, j] = (h if self._weights is not None else h[..., :-1]).ravel()
+            cache = (bu, bv, rows.reshape(-1, width))
+            self._patch_cache = cache
+        return cache
+
+    def evaluate(self, u, v, chunk=131072):
+        """Points at the pairs ``(u[i], v[i])``: shape ``(N, dim)`` (or ``(dim,)`` for scalars).
+
+        Each point is evaluated on the Bézier patch of its span pair: the Bernstein basis of the local
+        parameters times that patch's net (one row gathered per point), equal to Cox-de Boor to rounding.
+        """
         scalar = np.ndim(u) == 0 and np.ndim(v) == 0
         u, v = self._uv(u, v)
-        ctrl = self._ctrl()
-        out = np.empty((u.size, ctrl.shape[2]))
+        bu, bv, rows = self._patches()
+        p, q = self._pu, self._pv
+        d = self._ctrl().shape[2]
+        out = np.empty((u.size, d))
+        nsv = bv.size - 1
         for s in range(0, u.size, chunk):
             uu, vv = u[s:s + chunk], v[s:s + chunk]
-            su = find_span(self._ku, self._pu, uu)
-            sv = find_span(self._kv, self._pv, vv)
-            nu = basis_funs(self._ku, self._pu, su, uu)
-            nv = basis_funs(self._kv, self._pv, sv, vv)
-            iu = su[:, None] - self._pu + np.arange(self._pu + 1)
-            iv = sv[:, None] - self._pv + np.arange(self._pv + 1)
-            # Sum over the (p+1)(q+1) local control points, one row per point.
-            acc = np.zeros((uu.size, ctrl.shape[2]))
-            for a in range(self._pu + 1):
-                row = np.einsum("mj,mjd->md", nv, ctrl[iu[:, a][:, None], iv])
-                acc += nu[:, a:a + 1] * row
-            out[s:s + chunk] = acc
+            i = np.clip(np.searchsorted(bu, uu, side="right") - 1, 0, bu.size - 2)
+            j = np.clip(np.searchsorted(bv, vv, side="right") - 1, 0, nsv - 1)
+            x = (uu - bu[i]) / (bu[i + 1] - bu[i])
+            y = (vv - bv[j]) / (bv[j + 1] - bv[j])
+            net = rows[i * nsv + j].reshape(-1, p + 1, (q + 1) * d)
+            # Contract u first: (m, p+1) x (m, p+1, (q+1) d) -> (m, (q+1), d), then v.
+            tmp = np.einsum("mi,mik->mk", _bernstein(p, x), net).reshape(-1, q + 1, d)
+            out[s:s + chunk] = np.einsum("mj,mjd->md", _bernstein(q, y), tmp)
         if self._weights is not None:
             out = out[:, :-1] / out[:, -1:]
         return out[0] if scalar else out
@@ -537,8 +600,12 @@ class BSplineSurface:
         bu = basis_matrix(self._ku, self._pu, self._points.shape[0], u)
         bv = basis_matrix(self._kv, self._pv, self._points.shape[1], v)
         ctrl = self._ctrl()
-        tmp = np.tensordot(bu, ctrl, axes=(1, 0))          # (Nu, nv, dim)
-        out = np.einsum("vj,ujd->uvd", bv, tmp)
+        dim = ctrl.shape[2]
+        # (Nu, nu) @ (nu, nv*dim) -> (Nu, nv, dim); then per coordinate (Nu, nv) @ (nv, Nv): BLAS products.
+        tmp = (bu @ ctrl.reshape(ctrl.shape[0], -1)).reshape(u.size, ctrl.shape[1], dim)
+        out = np.empty((u.size, v.size, dim))
+        for k in range(dim):
+            out[:, :, k] = tmp[:, :, k] @ bv.T
         if self._weights is not None:
             out = out[..., :-1] / out[..., -1:]
         return out
