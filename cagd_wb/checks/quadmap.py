@@ -146,7 +146,7 @@ def bench_quadmap(quick):
     ]
 
 
-def demo_texture(folder=None):
+def _demo_texture(folder=None):
     """Write the demo's checkerboard texture (numpy only) and return its path."""
     import os
     import tempfile
@@ -173,7 +173,7 @@ def demo_quadmap(doc):
     sketch.addGeometry(Part.Circle(FreeCAD.Vector(40, 10, 0), FreeCAD.Vector(0, 0, 1), 4.0), False)
     doc.recompute()
     fq.make_map_points(doc, quad, [(sketch, "")], name="DemoMapPoints")
-    texture = demo_texture()
+    texture = _demo_texture()
     target = fq.make_quad(doc, corners=[(0, -70), (70, -60), (10, -15), (55, -35)], name="DemoWarpQuad")
     target.Label = "Warp target quad"
     doc.recompute()
