@@ -67,8 +67,9 @@ def _same(a, b):
     wa = ones if a.weights is None else a.weights
     wb = ones if b.weights is None else b.weights
     if np.all(wa == wa.flat[0]):
-        # OCC stores all-equal weights as ones: the same curve (a common weight factor cancels).
-        assert np.array_equal(wb, ones)
+        # OCC may store all-equal weights as ones (curves do, surfaces don't): the same geometry, since a
+        # common weight factor cancels. Either exact form is lossless.
+        assert np.array_equal(wb, wa) or np.array_equal(wb, ones)
     else:
         assert np.array_equal(wa, wb)
 
