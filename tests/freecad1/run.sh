@@ -16,7 +16,9 @@
 # Settings (environment): CAGD_FREECAD1_CACHE (cache folder), CAGD_FREECAD1_MIRROR (Debian mirror),
 # CAGD_FREECAD1_REBUILD=1 (discard the cached root first), CAGD_FREECAD1_GUI=0 (skip the GUI phase, said so),
 # CAGD_FREECAD1_KEEP=1 (keep the per-run folder with logs, documents, JUnit files), CAGD_FREECAD1_ONLY=build
-# (build/check the root only), PY (this machine's Python, default /usr/bin/python3).
+# (build/check the root only), CAGD_FREECAD1_PHASE_TIMEOUT (seconds a phase in the root may take, default 900),
+# PY (this machine's Python, default /usr/bin/python3). `run.sh --run CMD...` runs one command in the root
+# (in /cagd, the checkout), e.g. `bash tests/freecad1/run.sh --run python3 -m pytest tests/occ -x`.
 set -euo pipefail
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -32,7 +34,7 @@ PKGS=(freecad freecad-python3 python3-numpy python3-pytest python3-hypothesis xv
 # What the marker promises. Change RECIPE (or PKGS) and every cached root is rebuilt once.
 RECIPE="recipe=3 suite=$SUITE variant=minbase packages=${PKGS[*]}"
 MARKER_NAME=.cagd-freecad1-ok
-MIN_FREE_MB=4500          # the root takes about 2.6 GB, apt's downloads another 0.5 GB during the build
+MIN_FREE_MB="${CAGD_FREECAD1_MIN_FREE_MB:-4500}"   # the root takes about 2.6 GB, apt's downloads another 0.5 GB
 IN_ROOT_PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 
 say() { printf 'freecad1: %s\n' "$*"; }
@@ -97,10 +99,11 @@ for tool in unshare chroot mount findmnt flock; do
 done
 
 mkdir -p "$CACHE"
+# Runs share the root (shared lock); only a build takes it alone (exclusive lock).
 exec 9>"$CACHE/.lock"
-if ! flock -n -x 9; then
-  say "waiting for another run that holds $CACHE/.lock"
-  flock -x 9
+if ! flock -n -s 9; then
+  say "waiting for the root build of another run ($CACHE/.lock)"
+  flock -s 9
 fi
 
 # Paths under which something is mounted in this (the host's) namespace.
@@ -220,26 +223,44 @@ EOF
   mv "$PARTIAL" "$ROOT"
 }
 
+root_healthy() {  # root_healthy: the marker matches this recipe and the smoke test passes
+  local versions
+  [ -f "$ROOT/$MARKER_NAME" ] && [ "$(head -n 1 "$ROOT/$MARKER_NAME")" = "$RECIPE" ] || return 1
+  versions="$(smoke "$ROOT" 2>"$RUN_TMP/smoke.log")" || return 2
+  say "cached root $ROOT: $versions"
+}
+
 ensure_root() {
-  local t0 versions
+  local t0 why=0
   t0=$(now)
-  safe_remove "$PARTIAL"                                        # an interrupted build never counts
-  if [ "${CAGD_FREECAD1_REBUILD:-0}" = 1 ] && [ -e "$ROOT" ]; then
-    say "CAGD_FREECAD1_REBUILD=1: discarding $ROOT"
-    safe_remove "$ROOT"
+  if [ "${CAGD_FREECAD1_REBUILD:-0}" != 1 ]; then
+    root_healthy && { record "root: cached, smoke test" "$(secs "$t0" "$(now)")" ok; return 0; } || why=$?
   fi
-  if [ -f "$ROOT/$MARKER_NAME" ] && [ "$(head -n 1 "$ROOT/$MARKER_NAME")" = "$RECIPE" ]; then
-    if versions="$(smoke "$ROOT" 2>"$CACHE/smoke.log")"; then
-      record "root: cached, smoke test" "$(secs "$t0" "$(now)")" ok
-      say "cached root $ROOT: $versions"
-      return 0
+  # Rebuild, alone: wait until no other run uses the root, then look again (another run may have built it).
+  flock -u 9
+  if ! flock -n -x 9; then
+    say "waiting for the other runs using $ROOT to finish before rebuilding it"
+    flock -x 9
+  fi
+  safe_remove "$PARTIAL"                                        # an interrupted build never counts
+  if [ "${CAGD_FREECAD1_REBUILD:-0}" = 1 ]; then
+    say "CAGD_FREECAD1_REBUILD=1: discarding $ROOT"
+  elif root_healthy; then
+    record "root: cached (built by another run)" "$(secs "$t0" "$(now)")" ok
+    flock -s 9
+    return 0
+  else
+    why=$?
+    if [ "$why" = 2 ]; then
+      say "the cached root $ROOT fails its smoke test: rebuilding it; the smoke test said:"
+      tail -n 5 "$RUN_TMP/smoke.log" | sed 's/^/    /'
+    elif [ -e "$ROOT" ]; then
+      say "$ROOT has no valid marker (half-built or an older recipe): rebuilding it"
     fi
-    say "the cached root $ROOT fails its smoke test (see $CACHE/smoke.log): rebuilding it"
-  elif [ -e "$ROOT" ]; then
-    say "$ROOT has no valid marker (half-built or an older recipe): rebuilding it"
   fi
   safe_remove "$ROOT"
   build_root
+  flock -s 9        # the root is healthy: let other runs use it too
 }
 
 # --- per-run folder (the root's /tmp), removed at exit ------------------------------------------------------
@@ -264,7 +285,6 @@ trap 'exit 130' INT
 trap 'exit 143' TERM HUP
 
 ensure_root
-flock -s 9        # the root is healthy: let other runs use it too (a rebuild needs the exclusive lock)
 if [ "${CAGD_FREECAD1_ONLY:-}" = build ]; then
   say "root ready ($ROOT)"
   exit 0
@@ -297,12 +317,15 @@ phase() {  # phase NAME -- cmd... : time it, record ok / FAILED (pytest's exit 5
   case "$rc" in
     0) status=ok ;;
     5) status="no tests collected" ;;
+    124|137) status="FAILED (timed out after ${PHASE_TIMEOUT} s)"; FAILED=1 ;;
     *) status="FAILED (exit $rc)"; FAILED=1 ;;
   esac
   record "$name" "$(secs "$t0" "$(now)")" "$status"
 }
 
-PYTEST_IN=(python3 -m pytest -p no:cacheprovider)
+# A hung test must not eat CI's 90 minutes: each phase inside the root is killed after PHASE_TIMEOUT.
+PHASE_TIMEOUT="${CAGD_FREECAD1_PHASE_TIMEOUT:-900}"
+PYTEST_IN=(timeout -k 10 "$PHASE_TIMEOUT" python3 -m pytest -p no:cacheprovider)
 cd "$REPO"
 
 # 0.20 writes the document that 1.0 restores.
