@@ -94,7 +94,12 @@ def bench_tspline(quick):
     s, t = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
     t_sc = median_time(lambda: ts.evaluate(s, t), repeats=3, min_time=0.0)
     rows.append({"benchmark": f"T-spline scattered points ({n})", "ours": n / t_sc, "peer": occ_v,
-                 "peer_name": "OCC value() per point from Python", "unit": "points/s", "higher_is_better": True})
+                 "peer_name": "OCC value() per point from Python", "unit": "points/s", "higher_is_better": True,
+                 "note": "issue target 2e6 points/s"})
+    t_sd = median_time(lambda: ts.derivatives(s, t), repeats=3, min_time=0.0)
+    rows.append({"benchmark": f"T-spline scattered points + first derivatives ({n})", "ours": n / t_sd,
+                 "peer": occ_1, "peer_name": "OCC value+getDN(1,0)+getDN(0,1) per point from Python",
+                 "unit": "points/s", "higher_is_better": True})
     for size in ((10, 100) if quick else (10, 100, 300)):
         big = _grid_tspline(rng, size)
         pts = [edge_point(rng, big) for _ in range(5)]

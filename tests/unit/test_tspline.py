@@ -154,6 +154,43 @@ def test_grid_equals_scattered():
     assert np.allclose(ts.evaluate_grid(g, h), P, rtol=0, atol=0)
 
 
+@given(st.integers(0, 10 ** 6), st.sampled_from([(3, 3), (1, 3), (5, 1)]), st.booleans())
+def test_scattered_paths_agree_with_direct_sum(seed, degree, rational):
+    """Both scattered strategies (points sorted by element; each point's net gathered) equal (15.7) summed
+    over the blending functions, points on element breaks and the domain ends included."""
+    from cagd_wb.core.tspline import extract as ex
+    rng = np.random.default_rng(seed)
+    p, q = degree
+    ts = random_tspline(rng, p + 1 + int(rng.integers(1, 4)), q + 1 + int(rng.integers(1, 4)), int(rng.integers(0, 4)),
+                        degree, rational)
+    ext, nets = ts.extraction, ts.nets
+    n = 30 * nets.shape[0]  # many points per element: the sorted path
+    s, t = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
+    s[:ext.su.size], t[:ext.tu.size] = ext.su, ext.tu
+    sorted_ = ex.evaluate_scattered(ext, nets, s, t, 2, slab=64)  # small slabs: several per call
+    few = slice(0, 10 * nets.shape[0])  # few points per element: the gather path
+    gathered = ex.evaluate_scattered(ext, nets, s[few], t[few], 2, slab=64)
+    for k in range(3):
+        for l in range(3 - k):
+            # rounding scale of a k, l derivative: net size times (degree / element width)^order
+            scale = np.abs(nets).max() * (p * ext.inv_s.max()) ** k * (q * ext.inv_t.max()) ** l
+            assert np.abs(sorted_[k, l, few] - gathered[k, l]).max() <= 1e-13 * scale
+    p = ex.cartesian(sorted_, 0)
+    size = max(1.0, np.abs(p).max())
+    m = min(n, 300)
+    assert np.abs(ts.evaluate_direct(s[:m], t[:m]) - p[:m]).max() <= 1e-12 * size
+    assert np.abs(ts.evaluate(s, t) - p).max() <= 1e-13 * size
+
+
+def test_locator_matches_binary_search():
+    from cagd_wb.core.tspline.extract import Locator
+    rng = np.random.default_rng(8)
+    for br, cap in ((np.sort(rng.uniform(0, 1, 12)), 1 << 16), (np.r_[0, 1e-9, 2e-9, np.linspace(0.1, 1, 5)], 64)):
+        x = np.r_[rng.uniform(br[0], br[-1], 2000), br, np.nextafter(br, -np.inf)[1:], np.nextafter(br, np.inf)[:-1]]
+        want = np.clip(np.searchsorted(br, x, side="right") - 1, 0, br.size - 2)
+        assert np.array_equal(Locator(br, cap)(x), want)
+
+
 def test_bezier_patches_match():
     rng = np.random.default_rng(5)
     ts = random_tspline(rng, 5, 5, 3)

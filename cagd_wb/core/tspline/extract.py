@@ -29,6 +29,8 @@ class Extraction:
         self.degree = (p, q)
         na, nb = self.su.size - 1, self.tu.size - 1
         self.shape = (na, nb)
+        self.inv_s, self.inv_t = 1.0 / np.diff(self.su), 1.0 / np.diff(self.tu)
+        self._locators = None
         ks = np.asarray(knots_s)[sv]  # (n, p+2) knot values
         kt = np.asarray(knots_t)[tv]
         ia, ca = self._pieces(ks, self.su)
@@ -91,6 +93,13 @@ class Extraction:
         m = np.nonzero(self.func == k)[0]
         np.add.at(nets, self.cell[m], np.einsum("mi,mj,d->mijd", self.cs[m], self.ct[m], delta))
 
+    @property
+    def locators(self):
+        """Lookup tables for the element index in s and in t (built on first use)."""
+        if self._locators is None:
+            self._locators = (Locator(self.su), Locator(self.tu))
+        return self._locators
+
     def locate(self, s, t):
         a = np.clip(np.searchsorted(self.su, s, side="right") - 1, 0, self.shape[0] - 1)
         b = np.clip(np.searchsorted(self.tu, t, side="right") - 1, 0, self.shape[1] - 1)
@@ -127,38 +136,179 @@ def _bases(deg, u, order, scale):
     return out
 
 
-def evaluate_scattered(ext, nets, s, t, order=0, chunk=262144):
-    """Homogeneous partial derivatives ``H_(k,l)`` ``(order+1, order+1, N, 4)`` at scattered points.
+class Locator:
+    """Element index along one direction through a uniform lookup table (no binary search per point).
 
-    Points are grouped by element (a counting sort), so that each element's net meets its points in
-    one matrix product ``(tensor basis) @ net``.
+    ``br`` are the element breaks. Bin k of the table covers ``[x0 + k w, x0 + (k+1) w)`` with w at most
+    half the shortest element where the table size allows, so a bin holds at most one break and one
+    comparison finishes the search; points in the (rare) bins that hold several breaks fall back to
+    ``searchsorted``. Returns the same index as ``searchsorted(br, x, 'right') - 1`` clipped to the
+    elements, so a parameter on a break belongs to the element on its right (the last break to the last
+    element).
+    """
+
+    def __init__(self, br, cap=1 << 16):
+        br = np.asarray(br, dtype=float)
+        self.br = br
+        self.n = br.size - 1
+        x0, x1 = float(br[0]), float(br[-1])
+        width = float(np.diff(br).min())
+        size = int(min(cap, max(16, math.ceil(2.0 * (x1 - x0) / width))))
+        self.size, self.x0, self.scale = size, x0, size / (x1 - x0)
+        starts = x0 + np.arange(size + 1) / self.scale
+        lo = np.clip(np.searchsorted(br, starts[:-1], side="right") - 1, 0, self.n - 1)
+        hi = np.clip(np.searchsorted(br, starts[1:], side="right") - 1, 0, self.n - 1)
+        self.table = lo.astype(np.int64)
+        self.multi = (hi - lo) > 1
+        self.any_multi = bool(self.multi.any())
+        self.next = br[1:].copy()
+        self.next[-1] = np.inf  # the last element takes the domain end
+
+    def __call__(self, x):
+        k = ((x - self.x0) * self.scale).astype(np.int64)
+        np.clip(k, 0, self.size - 1, out=k)
+        a = self.table[k]
+        a += x >= self.next[a]
+        if self.any_multi:
+            m = np.flatnonzero(self.multi[k])
+            if m.size:
+                a[m] = np.clip(np.searchsorted(self.br, x[m], side="right") - 1, 0, self.n - 1)
+        return a
+
+
+def _bernstein_rows(n, u, out):
+    """``B_i^n(u)`` as rows ``out[i]`` (channels first: each row a contiguous vector operation)."""
+    w = 1.0 - u
+    if n == 1:
+        out[0] = w
+        out[1] = u
+        return out
+    if n == 3:
+        u2, w2 = u * u, w * w
+        np.multiply(w2, w, out=out[0])
+        np.multiply(w2, u, out=out[1])
+        out[1] *= 3.0
+        np.multiply(u2, w, out=out[2])
+        out[2] *= 3.0
+        np.multiply(u2, u, out=out[3])
+        return out
+    pu, pw = [np.ones_like(u)], [np.ones_like(u)]
+    for _ in range(n):
+        pu.append(pu[-1] * u)
+        pw.append(pw[-1] * w)
+    for i in range(n + 1):
+        np.multiply(pu[i], pw[n - i], out=out[i])
+        if 0 < i < n:
+            out[i] *= math.comb(n, i)
+    return out
+
+
+def _basis_rows(deg, u, order, inv):
+    """Rows of the Bernstein basis and its derivatives w.r.t. the global parameter: a list of
+    ``(deg+1, m)`` arrays, entry k the k-th derivative (hodograph rule, §2.7; ``inv`` = 1 / interval)."""
+    m = u.size
+    out = [_bernstein_rows(deg, u, np.empty((deg + 1, m)))]
+    for k in range(1, order + 1):
+        d = np.zeros((deg + 1, m))
+        if k <= deg:
+            low = _bernstein_rows(deg - k, u, np.empty((deg - k + 1, m)))
+            # k-th derivative of B_i^n: n!/(n-k)! sum_j (-1)^(k-j) C(k, j) B_(i-j)^(n-k)
+            for j in range(k + 1):
+                d[j:j + deg - k + 1] += ((-1) ** (k - j) * math.comb(k, j)) * low
+            d *= math.perm(deg, k) * inv ** k
+        out.append(d)
+    return out
+
+
+def _tensor_rows(ext, u, v, ia, ib, order, out=None):
+    """Tensor-product basis rows ``(len(pairs), (p+1)(q+1), m)`` for the derivative pairs (k, l)."""
+    p, q = ext.degree
+    bu = _basis_rows(p, u, order, ext.inv_s[ia] if order else None)
+    bv = _basis_rows(q, v, order, ext.inv_t[ib] if order else None)
+    pairs = [(k, l) for k in range(order + 1) for l in range(order + 1 - k)]
+    tb = np.empty((len(pairs), (p + 1) * (q + 1), u.size)) if out is None else out
+    for r, (k, l) in enumerate(pairs):
+        for i in range(p + 1):
+            for j in range(q + 1):
+                np.multiply(bu[k][i], bv[l][j], out=tb[r, i * (q + 1) + j])
+    return pairs, tb
+
+
+def evaluate_scattered(ext, nets, s, t, order=0, slab=32768):
+    """Partial derivatives ``H_(k,l)`` ``(order+1, order+1, N, d)`` (k + l <= order filled) of the
+    Bézier nets ``nets`` ``(elements, p+1, q+1, d)`` at scattered points (15.7)-(15.8).
+
+    Each point's element comes from a lookup table (:class:`Locator`). When elements hold many points,
+    the points are sorted by element (a radix sort of small integers) and each element's net meets all
+    its points in one matrix product ``net^T (tensor basis rows)``; the work runs in slabs of whole
+    elements of about ``slab`` points whose buffers stay in cache, the basis built channels first (one
+    contiguous vector operation per basis function). When elements hold few points, each point's net is
+    gathered and contracted by one batched product per slab instead (no Python loop over elements).
     """
     p, q = ext.degree
-    n = s.size
-    d = nets.shape[-1]
+    na, nb = ext.shape
     nel = nets.shape[0]
-    flat = nets.reshape(nel, (p + 1) * (q + 1), d)
-    out = np.zeros((order + 1, order + 1, n, d))
-    idt = np.int16 if nel < 32000 else np.int64  # small ints sort by radix (linear time)
-    for c0 in range(0, n, chunk):
-        sl = slice(c0, c0 + chunk)
-        a, b, u, v, ds, dt = ext.locate(s[sl], t[sl])
-        ids = (a * ext.shape[1] + b).astype(idt)
-        order_ = np.argsort(ids, kind="stable")
-        ids_s = ids[order_]
-        bounds = np.flatnonzero(np.diff(ids_s)) + 1
-        starts = np.r_[0, bounds]
-        ends = np.r_[bounds, ids_s.size]
-        bu = _bases(p, u[order_], order, ds[order_])
-        bv = _bases(q, v[order_], order, dt[order_])
-        for k in range(order + 1):
-            for l in range(order + 1 - k):
-                tb = (bu[k][:, :, None] * bv[l][:, None, :]).reshape(-1, (p + 1) * (q + 1))
-                res = np.empty((tb.shape[0], d))
-                for i0, i1 in zip(starts.tolist(), ends.tolist()):
-                    np.matmul(tb[i0:i1], flat[ids_s[i0]], out=res[i0:i1])
-                dst = out[k, l, sl]
-                dst[order_] = res
+    d = nets.shape[-1]
+    K = (p + 1) * (q + 1)
+    flat = nets.reshape(nel, K, d)
+    n = s.size
+    out = np.zeros((order + 1, order + 1, n, d))  # entries with k + l > order stay 0
+    pairs = [(k, l) for k in range(order + 1) for l in range(order + 1 - k)]
+    views = [out[k, l] for k, l in pairs]
+    if n == 0:
+        return out
+    ia, ib = ext.locators[0](s), ext.locators[1](t)
+    ids = ia * nb + ib
+    if n < 24 * nel:  # few points per element: gather each point's net
+        for i0 in range(0, n, slab):
+            sl = slice(i0, i0 + slab)
+            a, b = ia[sl], ib[sl]
+            u = (s[sl] - ext.su[a]) * ext.inv_s[a]
+            v = (t[sl] - ext.tu[b]) * ext.inv_t[b]
+            _, tb = _tensor_rows(ext, u, v, a, b, order)
+            X = np.take(flat, ids[sl], axis=0)  # (m, K, d)
+            for r, dst in enumerate(views):
+                dst[sl] = np.matmul(tb[r].T[:, None, :], X)[:, 0]
+        return out
+    if nel < 32767:  # radix sort of 16-bit keys
+        perm = np.argsort(ids.astype(np.int16), kind="stable")
+    elif na < 32767 and nb < 32767:  # two stable radix passes: by t-element, then by s-element
+        o1 = np.argsort(ib.astype(np.int16), kind="stable")
+        perm = o1[np.argsort(np.take(ia, o1).astype(np.int16), kind="stable")]
+    else:
+        perm = np.argsort(ids, kind="stable")
+    cnt = np.bincount(ids, minlength=nel)
+    ptr = np.zeros(nel + 1, dtype=np.int64)
+    np.cumsum(cnt, out=ptr[1:])
+    used = np.flatnonzero(cnt)
+    ends = ptr[used + 1]
+    # sorted order: parameters gathered once, element coordinates repeated run by run (no gathers)
+    a_s = np.repeat(used // nb, cnt[used])
+    b_s = np.repeat(used % nb, cnt[used])
+    u = (np.take(s, perm) - ext.su[a_s]) * ext.inv_s[a_s]
+    v = (np.take(t, perm) - ext.tu[b_s]) * ext.inv_t[b_s]
+    tbuf = np.empty((len(pairs), K, slab))
+    rbuf = np.empty((len(pairs), d, slab))
+    k0 = 0
+    while k0 < used.size:
+        i0 = int(ptr[used[k0]])
+        k1 = max(int(np.searchsorted(ends, i0 + slab, side="right")), k0 + 1)
+        i1 = int(ends[k1 - 1])
+        m = i1 - i0
+        if m > tbuf.shape[2]:  # one element with more points than a slab
+            tbuf = np.empty((len(pairs), K, m))
+            rbuf = np.empty((len(pairs), d, m))
+        sl = slice(i0, i1)
+        _, tb = _tensor_rows(ext, u[sl], v[sl], a_s[sl], b_s[sl], order, tbuf[:, :, :m])
+        res = rbuf[:, :, :m]
+        for e in used[k0:k1].tolist():
+            j0, j1 = int(ptr[e]) - i0, int(ptr[e + 1]) - i0
+            np.matmul(flat[e].T, tb[:, :, j0:j1], out=res[:, :, j0:j1])
+        idx = perm[sl]
+        for r, dst in enumerate(views):
+            for c in range(d):  # column by column: a scatter of contiguous values
+                dst[:, c][idx] = res[r, c]
+        k0 = k1
     return out
 
 
