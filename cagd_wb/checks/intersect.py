@@ -7,7 +7,7 @@
   OCC's ``intersectCC`` and the PyPI ``bezier`` package's ``Curve.intersect`` (installed into a cache folder as a
   peer, never a dependency), same pairs, same run; and the seed's Table 7.1 redone: the time of each of our four
   methods relative to Bézier clipping on the same pairs.
-- ``demo_intersect(doc)``: two curves and their intersection points, labelled with both parameters.
+- ``demo_intersect(doc)``: the ``CAGD::Intersect`` feature on a sketch of two crossing curves and a tangent line.
 """
 import os
 import subprocess
@@ -182,20 +182,11 @@ def _table_7_1(rng, quick):
 
 
 def demo_intersect(doc):
-    """Two Bézier edges crossing three times and a tangent parabola, with their intersection points."""
-    FreeCAD, Part = import_freecad()
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.intersect import intersections
-    c1 = BezierCurve([[0, 0], [10, 20], [20, -20], [30, 0.0]])
-    c2 = BezierCurve([[0, 10], [10, -20], [20, 20], [30, -10.0]])
-    for name, c in (("IntersectCurveA", c1), ("IntersectCurveB", c2)):
-        g = Part.BezierCurve()
-        g.setPoles([FreeCAD.Vector(float(x), float(y), 0) for x, y in c.points])
-        obj = doc.addObject("Part::Feature", name)
-        obj.Shape = g.toShape()
-    res = intersections(c1, c2)
-    for k, ((s, t), p, tan) in enumerate(zip(res.params, res.points, res.tangent)):
-        v = doc.addObject("Part::Vertex", f"IntersectPoint{k}")
-        v.X, v.Y, v.Z = float(p[0]), float(p[1]), 0.0
-        v.Label = f"s={s:.6f} t={t:.6f}{' tangent' if tan else ''}"
+    """A sketch with two B-spline curves crossing five times and a line tangent to one of them; the
+    intersection feature on every pair of its edges (crossings as red dots, the tangency as a magenta diamond)."""
+    from cagd_wb.features.intersect import crossing_sketch, make_intersect
+    sketch = crossing_sketch(doc, "IntersectDemoSketch", tangent=True)
+    obj = make_intersect(doc, [(sketch, [])], name="IntersectDemo")
+    obj.Label = "Intersection points"
     doc.recompute()
+    return [sketch, obj]

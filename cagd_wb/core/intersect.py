@@ -438,6 +438,13 @@ def _finish(P, Q, s, t, res_tol, merge_tol=1e-9):
     Qk = np.broadcast_to(Q, (s.size,) + Q.shape)
     s, t, res, sin = _newton(Pk, Qk, s, t)
     good = res <= res_tol
+    # Newton converges only linearly onto a tangency (a double root, singular Jacobian): a candidate left short
+    # with nearly parallel tangents gets the tangency system instead.
+    near = ~good & (sin <= 1e-2) & (res <= 1e-4)
+    for k in np.flatnonzero(near):
+        ss, tt, r = _tangent_point(P[None], Q[None], s[k], t[k])
+        if r <= res_tol:
+            s[k], t[k], sin[k], good[k] = ss, tt, 0.0, True
     s, t, sin = s[good], t[good], sin[good]
     if s.size == 0:
         return s, t, np.zeros(0, dtype=bool)
@@ -449,8 +456,10 @@ def _finish(P, Q, s, t, res_tol, merge_tol=1e-9):
     while i < s.size:
         j = i + 1
         # Tangent candidates cluster within the width where the curves stay closer than rounding.
-        tol = 1e-5 if tan[i] else merge_tol
-        while j < s.size and abs(s[j] - s[j - 1]) <= tol and abs(t[j] - t[i]) <= max(tol, 1e-5 if tan[j] else 0):
+        while j < s.size:
+            tol = 1e-5 if (tan[i:j].any() or tan[j]) else merge_tol
+            if abs(s[j] - s[j - 1]) > tol or abs(t[j] - t[i]) > tol:
+                break
             j += 1
         if tan[i:j].any():
             k = i + int(np.argmin(np.abs(s[i:j] - np.median(s[i:j]))))
@@ -481,6 +490,26 @@ def _seg_hits(p0, p1, q0, q1):
     return np.where(ok, np.clip(u, 0, 1), np.nan), np.where(ok, np.clip(v, 0, 1), np.nan)
 
 
+def _seg_closest(p0, p1, q0, q1):
+    """Closest approach of segments p0p1 and q0q1 (stacks), over the four end-to-segment distances:
+    ``(u, v, distance)``."""
+    def foot(a, b, x):
+        d = b - a
+        dd = np.maximum(np.einsum("kd,kd->k", d, d), 1e-300)
+        return np.clip(np.einsum("kd,kd->k", x - a, d) / dd, 0.0, 1.0)
+    cands = []
+    for u_fixed, pt in ((0.0, p0), (1.0, p1)):
+        v = foot(q0, q1, pt)
+        cands.append((np.full(v.shape, u_fixed), v, np.hypot(*(q0 + v[:, None] * (q1 - q0) - pt).T)))
+    for v_fixed, pt in ((0.0, q0), (1.0, q1)):
+        u = foot(p0, p1, pt)
+        cands.append((u, np.full(u.shape, v_fixed), np.hypot(*(p0 + u[:, None] * (p1 - p0) - pt).T)))
+    us, vs, ds = (np.stack(x) for x in zip(*cands))
+    k = np.argmin(ds, axis=0)
+    idx = np.arange(us.shape[1])
+    return us[k, idx], vs[k, idx], ds[k, idx]
+
+
 def _subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60):
     """§7.5: boxes of the control polygons; halve both curves; flat pieces meet as line segments."""
     cp, cq = P[None].copy(), Q[None].copy()
@@ -502,6 +531,11 @@ def _subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60):
         both = fp & fq
         if both.any():
             u, v = _seg_hits(xp[both, 0], xp[both, -1], xq[both, 0], xq[both, -1])
+            # Flat pieces that touch (a tangency) may have chords that miss by up to the flatness: their closest
+            # approach is a candidate too (the polish decides).
+            nu, nv, dist = _seg_closest(xp[both, 0], xp[both, -1], xq[both, 0], xq[both, -1])
+            miss = ~np.isfinite(u) & (dist <= 4 * flat)
+            u, v = np.where(miss, nu, u), np.where(miss, nv, v)
             hit = np.isfinite(u)
             out_s.append((s0[both] + (s1[both] - s0[both]) * u)[hit])
             out_t.append((t0[both] + (t1[both] - t0[both]) * v)[hit])
@@ -580,6 +614,10 @@ def _interval(P, Q, small=1e-7, max_tasks=MAX_TASKS, max_levels=80):
         both = sp & sq
         if both.any():
             u, v = _seg_hits(ps0[both], ps1[both], qt0[both], qt1[both])
+            # A tangency at the end of a monotone piece (an extremum): the chords may touch only within rounding.
+            nu, nv, dist = _seg_closest(ps0[both], ps1[both], qt0[both], qt1[both])
+            miss = ~np.isfinite(u) & (dist <= small)
+            u, v = np.where(miss, nu, u), np.where(miss, nv, v)
             hit = np.isfinite(u)
             out_s.append((s0[both] + (s1[both] - s0[both]) * u)[hit])
             out_t.append((t0[both] + (t1[both] - t0[both]) * v)[hit])

@@ -43,6 +43,21 @@ def test_tangency_found_once(method):
 
 
 @pytest.mark.parametrize("method", METHODS)
+def test_tangent_line_at_a_cubic_extremum_found_once(method):
+    """A line touching a cubic at an interior maximum (a tilted, non-symmetric contact; the subdivision method's
+    flat chords miss each other there by up to their flatness, and Newton only crawls onto a double root)."""
+    cubic = BezierCurve([[0, 12], [25, -20], [50, 30], [75, -8.0]])
+    u = bernstein_roots(np.diff(cubic.points[:, 1]))
+    top = u[np.argmax(cubic.evaluate(u)[:, 1])]
+    x0, y0 = cubic.evaluate(top)
+    line = BezierCurve([[x0 - 15, y0], [x0 + 15, y0]])
+    res = intersections(cubic, line, method=method)
+    assert len(res) == 1 and res.tangent[0]
+    assert abs(res.params[0, 0] - top) <= 1e-7
+    assert abs(res.params[0, 1] - 0.5) <= 1e-7 * 30
+
+
+@pytest.mark.parametrize("method", METHODS)
 def test_three_crossings_all_methods(method):
     c1 = BezierCurve([[0, 0], [1, 2], [2, -2], [3, 0.0]])
     c2 = BezierCurve([[0, 1], [1, -2], [2, 2], [3, -1.0]])

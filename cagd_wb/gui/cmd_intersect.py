@@ -1,0 +1,97 @@
+"""Intersection command: ``CAGD_Intersect`` on two selected edges or a sketch (seed ch. 7, issue 7).
+
+Echoes a ``cagd_wb.features.intersect.make_intersect`` call (a macro can replay it) inside a transaction,
+recomputes and opens the intersection's task panel: OK commits the one transaction, Cancel aborts it. With
+nothing suitable selected it says what to select and changes nothing.
+"""
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD intersections")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Intersections")]
+ORDER = 50
+
+WHAT = "select two edges (Ctrl+click), or one sketch whose edges cross each other"
+
+
+def _edge_count(obj):
+    shape = getattr(obj, "Shape", None)
+    if shape is None or shape.isNull():
+        return 0
+    return len(shape.Edges)
+
+
+def selected_source():
+    """``[(obj, [subs])]``: two picked edges (grouped by object), or one whole object with several edges."""
+    picked = complete_selection()
+    if not picked:
+        raise SelectionError(WHAT)
+    if len(picked) == 1 and not picked[0][1]:
+        obj = picked[0][0]
+        if _edge_count(obj) < 2:
+            raise SelectionError(f"{obj.Label} has {_edge_count(obj)} edge(s); {WHAT}")
+        return [(obj, [])]
+    groups, order = {}, []
+    for obj, sub in picked:
+        if sub and not sub.startswith("Edge"):
+            raise SelectionError(f"{obj.Label}.{sub} is not an edge; {WHAT}")
+        if not sub:
+            if _edge_count(obj) != 1:
+                raise SelectionError(f"{obj.Label} has {_edge_count(obj)} edges; pick the edges themselves: {WHAT}")
+            sub = "Edge1"
+        if obj.Name not in groups:
+            groups[obj.Name] = (obj, [])
+            order.append(obj.Name)
+        groups[obj.Name][1].append(sub)
+    count = sum(len(subs) for _, subs in groups.values())
+    if count != 2:
+        raise SelectionError(f"{count} edges selected; {WHAT}")
+    return [groups[n] for n in order]
+
+
+class IntersectCommand(BaseCommand):
+    NAME = "CAGD_Intersect"
+    ICON = "CAGD_Intersect"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Intersect", "Curve intersection")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Intersect",
+                                "Intersection points of two selected edges, or of every pair of a sketch's edges\n"
+                                "(Bézier clipping and three other methods): both parameters of every point,\n"
+                                "tangencies marked and reported once, checked against OCC's intersectCC.")
+
+    def run(self, doc):
+        source = selected_source()
+        items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in source)
+        code = f"cagd_wb.features.intersect.make_intersect({doc_expr(doc)}, [{items}])"
+        before = {o.Name for o in doc.Objects}
+        doc.openTransaction("Intersection")
+        try:
+            commands.echo("import cagd_wb.features.intersect")
+            commands.echo(code)
+            commands.echo(f"{doc_expr(doc)}.recompute()")
+            created = commands.new_objects(doc, before)
+            if not created:
+                raise CagdError("Intersection: nothing was created")
+            failed = commands.failed_objects(created)
+            if failed:
+                raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+        except Exception:
+            doc.abortTransaction()
+            raise
+        obj = created[0]
+        obj.ViewObject.Proxy.edit_new(obj.ViewObject)
+        return obj
+
+    @classmethod
+    def prepare_test(cls, doc):
+        """A sketch with two B-spline curves crossing five times; its first two edges are selected."""
+        import FreeCADGui as Gui
+        from cagd_wb.features.intersect import crossing_sketch
+        sketch = crossing_sketch(doc, "IntersectTestSketch", tangent=False)
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge1")
+        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge2")
+
+
+COMMANDS = [IntersectCommand]
