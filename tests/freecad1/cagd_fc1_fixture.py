@@ -216,20 +216,48 @@ def proxy_state(obj):
     return None
 
 
+def status_of(obj):
+    """FreeCAD's own words for an object's state (the recompute error when it failed)."""
+    try:
+        return obj.getStatusString()
+    except Exception:
+        return ",".join(obj.State)
+
+
+_STATIC = {}
+
+
+def static_properties(type_id):
+    """The properties every object of ``type_id`` has in this FreeCAD (those of a fresh one): the others of
+    an object are dynamic (added by its proxy, restored by any version)."""
+    if type_id not in _STATIC:
+        scratch = FreeCAD.newDocument("CagdScratch")
+        try:
+            _STATIC[type_id] = set(scratch.addObject(type_id, "Probe").PropertiesList)
+        except Exception:
+            _STATIC[type_id] = None
+        finally:
+            FreeCAD.closeDocument(scratch.Name)
+    return _STATIC[type_id]
+
+
 def describe(doc):
     out = {}
     for obj in doc.Objects:
         props = {}
+        static = static_properties(obj.TypeId) or set()
         for name in obj.PropertiesList:
             if name in VOLATILE or obj.getTypeIdOfProperty(name) not in SIMPLE:
                 continue
-            props[name] = {"type": obj.getTypeIdOfProperty(name), "value": _value(getattr(obj, name))}
+            props[name] = {"type": obj.getTypeIdOfProperty(name), "value": _value(getattr(obj, name)),
+                           "static": name in static}
         out[obj.Name] = {
             "type": obj.TypeId, "label": obj.Label, "proxy": proxy_name(obj),
             "state": json.loads(json.dumps(proxy_state(obj))) if proxy_name(obj) else None,
             "properties": props,
             "shape": shape_summary(obj.Shape) if hasattr(obj, "Shape") else None,
             "invalid": "Invalid" in obj.State or "Error" in obj.State,
+            "status": status_of(obj),
         }
     return out
 

@@ -89,12 +89,21 @@ def compare_shapes(expected, actual, what):
     for i, (x, y) in enumerate(zip(bb, actual["bbox"])):
         if not close(x, y, scale):
             out.append(f"{what}: bounding box[{i}] {x!r} != {y!r}")
-    if len(expected["vertices"]) == len(actual["vertices"]):
-        worst = max((abs(p - q) for u, v in zip(expected["vertices"], actual["vertices"]) for p, q in zip(u, v)),
-                    default=0.0)
-        if worst > REL * scale:
-            out.append(f"{what}: vertices moved by up to {worst:.3g}")
+    worst = vertex_distance(expected["vertices"], actual["vertices"])
+    if worst > REL * scale:
+        out.append(f"{what}: vertices moved by up to {worst:.3g}")
     return out
+
+
+def vertex_distance(a, b):
+    """Hausdorff distance of two vertex sets (sorting alone would pair the wrong vertices when two of them
+    differ in the last bit of x)."""
+    import numpy as np
+    a, b = np.asarray(a, dtype=float).reshape(-1, 3), np.asarray(b, dtype=float).reshape(-1, 3)
+    if len(a) == 0 or len(b) == 0:
+        return 0.0 if len(a) == len(b) else math.inf
+    d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
 
 
 @pytest.fixture(scope="module")
@@ -134,6 +143,9 @@ def test_object_restores(doc, name):
     for prop, spec in want["properties"].items():
         new = prop if prop in got["properties"] else RENAMED.get(prop)
         if new not in got["properties"]:
+            known_here = fixture.static_properties(want["type"]) or set()
+            if spec.get("static") and prop not in known_here and new not in known_here:
+                continue  # a built-in property this FreeCAD does not have (1.0's AttacherEngine in 0.20)
             problems.append(f"property {prop} is gone")
             continue
         if got["properties"][new]["type"] != spec["type"]:
@@ -146,7 +158,8 @@ def test_object_restores(doc, name):
 @pytest.mark.parametrize("name", sorted(OBJECTS))
 def test_object_recomputes(recomputed, name):
     got = recomputed[name]
-    assert not got["invalid"], f"{name} is marked invalid after recompute in FreeCAD {fixture.version_string()}"
+    assert not got["invalid"], (f"{name} is marked invalid after recompute in FreeCAD {fixture.version_string()}: "
+                                f"{got['status']}")
     problems = compare_shapes(OBJECTS[name]["shape"], got["shape"], "recomputed shape")
     assert problems == [], f"{name}: " + "; ".join(problems)
 
