@@ -66,9 +66,9 @@ def _same(a, b):
     ones = np.ones(a.points.shape[:-1])
     wa = ones if a.weights is None else a.weights
     wb = ones if b.weights is None else b.weights
-    if np.all(wa == wa.flat[0]):
-        # OCC may store all-equal weights as ones (curves do, surfaces don't): the same geometry, since a
-        # common weight factor cancels. Either exact form is lossless.
+    if np.all(np.abs(wa - wa.flat[0]) <= 4 * np.spacing(np.abs(wa).max())):
+        # OCC may store all-equal weights as ones (curves do, surfaces don't; it calls weights a few ulps
+        # apart equal): the same geometry to rounding, since a common weight factor cancels.
         assert np.array_equal(wb, wa) or np.array_equal(wb, ones)
     else:
         assert np.array_equal(wa, wb)
