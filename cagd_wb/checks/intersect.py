@@ -189,4 +189,9 @@ def demo_intersect(doc):
     obj = make_intersect(doc, [(sketch, [])], name="IntersectDemo")
     obj.Label = "Intersection points"
     doc.recompute()
+    view = getattr(sketch, "ViewObject", None)
+    if view is not None:  # the GUI is up: show the curves under their points, in a colour that reads on white
+        view.Visibility = True
+        view.LineColor = (0.1, 0.3, 0.85)
+        view.LineWidth = 2.0
     return [sketch, obj]
