@@ -3,9 +3,10 @@
 ``CAGD::TSpline`` keeps the cagd-tmesh v1 document (``docs/formats.md``) in plain properties: ``Degree``,
 ``KnotsS``, ``KnotsT``, ``Anchors`` (flat i, j pairs), ``Points``, ``Weights``, ``Edges`` (flat a, b pairs), so
 save/reopen loses nothing and the document never holds a pickle. ``execute`` converts the T-spline exactly
-into one B-spline surface (all knot lines extended, §15.7.6; the largest patch the knot structure allows)
-and makes a Part shell of it, which FreeCAD exports to STEP/IGES/BREP as it is. A bad T-mesh keeps the last
-good shape and the message names the vertex or face.
+into a few B-spline patches (:mod:`cagd_wb.core.tspline.patches`: a face per region of the domain, each with
+only the knot lines its region needs, merged as far as that saves control points) and sews them into a
+Part shell, which FreeCAD exports to STEP/IGES/BREP as it is. A bad T-mesh keeps the last good shape and the
+message names the vertex or face.
 
 The proxy keeps a cache (rebuildable, never saved): the last T-spline by topology, so that moving control
 points reuses the extraction and the refinement matrix (only a re-multiplication).
@@ -30,7 +31,7 @@ def _vectors(points):
 
 class TSplineProxy(ProxyBase):
     TYPE = TYPE
-    SCHEMA_VERSION = 1
+    SCHEMA_VERSION = 2  # 2: FaceCount, FacePoleCount, ExtendedPoleCount (added on restore)
     ICON = "CAGD_TSpline"
     VIEW_PROVIDER = "cagd_wb.gui.vp_tspline:ViewProviderTSpline"
     PROPERTIES = [
@@ -47,6 +48,11 @@ class TSplineProxy(ProxyBase):
         Prop("App::PropertyInteger", "TJunctionCount", "Analysis", "number of T-junctions", 0, 1),
         Prop("App::PropertyBool", "AnalysisSuitable", "Analysis",
              "no horizontal T-junction extension meets a vertical one", False, 1),
+        Prop("App::PropertyInteger", "FaceCount", "Analysis", "B-spline faces of the shape", 0, 1),
+        Prop("App::PropertyInteger", "FacePoleCount", "Analysis",
+             "control points of the B-spline faces together", 0, 1),
+        Prop("App::PropertyInteger", "ExtendedPoleCount", "Analysis",
+             "control points of the single B-spline with every knot line extended", 0, 1),
     ]
 
     def __init__(self, obj):
@@ -92,16 +98,31 @@ class TSplineProxy(ProxyBase):
         return ts
 
     def build(self, obj):
-        import Part
-        from cagd_wb.occ import to_part
+        from cagd_wb.core.tspline.patches import pole_counts
         ts = self.tspline(obj)
-        face = to_part(ts.to_bspline()).toShape()
+        shell = tspline_shell(ts)
+        counts = pole_counts(ts)
         info = {"Classification": ts.classify(), "ControlPointCount": ts.count,
-                "TJunctionCount": int(ts.mesh.t_junctions().size), "AnalysisSuitable": ts.is_analysis_suitable()}
+                "TJunctionCount": int(ts.mesh.t_junctions().size), "AnalysisSuitable": ts.is_analysis_suitable(),
+                "FaceCount": counts["faces"], "FacePoleCount": counts["patches"],
+                "ExtendedPoleCount": counts["bspline"]}
         for name, value in info.items():
-            if getattr(obj, name) != value:
+            if hasattr(obj, name) and getattr(obj, name) != value:
                 setattr(obj, name, value)
-        return Part.Shell([face])
+        return shell
+
+
+def tspline_shell(ts):
+    """The exact Part shell of a kernel T-spline: one B-spline face per patch of
+    :func:`cagd_wb.core.tspline.patches.to_bspline_patches`, sewn along the shared edges."""
+    import Part
+    from cagd_wb.core.tspline.patches import to_bspline_patches
+    from cagd_wb.occ import to_part
+    faces = [to_part(srf).toShape() for srf, _, _ in to_bspline_patches(ts)]
+    shell = Part.Shell(faces)
+    if len(faces) > 1:
+        shell.sewShape()
+    return shell
 
 
 def set_tspline(obj, ts):
@@ -195,10 +216,7 @@ def export_json(obj, path):
 
 def make_bspline_faces(doc, source, name="TSplineFaces"):
     """A plain Part feature holding the T-spline's exact B-spline shell (a copy, for export)."""
-    import Part
-    from cagd_wb.occ import to_part
-    ts = tspline_of(source)
-    shell = Part.Shell([to_part(ts.to_bspline()).toShape()])
+    shell = tspline_shell(tspline_of(source))
     feat = doc.addObject("Part::Feature", name)
     feat.Shape = shell
     feat.Label = f"{source.Label} B-spline faces"

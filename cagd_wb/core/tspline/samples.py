@@ -3,6 +3,7 @@ import numpy as np
 
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline.surface import TSpline
+from cagd_wb.errors import TopologyError
 
 
 def random_bspline(rng, nu, nv, degree=(3, 3), rational=True, scale=1.0):
@@ -41,3 +42,22 @@ def default_patch(size=10.0, n=5):
     x, y = np.meshgrid(np.linspace(0, size, n), np.linspace(0, size, n), indexing="ij")
     z = size * 0.15 * np.sin(np.pi * x / size) * np.sin(np.pi * y / size)
     return TSpline.from_bspline(BSplineSurface(3, 3, ku, ku, np.stack([x, y, z], axis=2)))
+
+
+def locally_refined(rng, n=20, levels=2, region=0.3, rational=False):
+    """A random bicubic n x n B-spline refined ``levels`` times inside ``[0, region]^2`` (every edge of the
+    region halved per level): the T-spline stays sparse outside the region, while the B-spline with every
+    knot line extended carries the new lines across the whole domain (the seed's head-model point, §15.7)."""
+    ts = TSpline.from_bspline(random_bspline(rng, n, n, rational=rational))
+    for _ in range(levels):
+        xs = np.unique(ts.knots_s)
+        ys = np.unique(ts.knots_t)
+        xs, ys = xs[xs <= region], ys[ys <= region]
+        mid_s, mid_t = 0.5 * (xs[1:] + xs[:-1]), 0.5 * (ys[1:] + ys[:-1])
+        pts = [(x, y) for x in mid_s for y in ys] + [(x, y) for x in xs for y in mid_t]
+        for pt in pts:  # one by one: a point on a partial line is on an edge only once its neighbours are in
+            try:
+                ts = ts.insert([pt])
+            except TopologyError:  # not on an edge (yet): skip it, the mesh stays valid
+                pass
+    return ts

@@ -1,0 +1,171 @@
+"""A T-spline as a few exact B-spline patches, each as small as the local knot structure allows (§15.7.6).
+
+``to_bspline`` extends every knot line across the whole domain (``M_(1,n)``): one face, but a T-junction
+far away costs a full row of control points everywhere. Here the domain is cut into rectangles of
+elements, and each rectangle gets its own B-spline with only the knot lines its surface needs.
+
+Which knot lines a rectangle needs follows from the blending functions (15.9): across an element break
+``x`` a function whose local knot vector holds x r times is ``C^(p-r)`` (§6.14; a function that ends at x
+counts too), and a function without x is polynomial there. So on element row b the surface is at least
+``C^(p - m(x, b))`` across x, with ``m(x, b)`` the largest such r among the functions on the elements
+beside the break. A rectangle's s knot vector takes each interior break x with multiplicity
+``max_b m(x, b)`` over its rows (breaks with 0 drop out) and is clamped at its ends; likewise in t. The
+tensor-product spline space over a rectangular grid is the space of piecewise polynomials with those
+smoothness conditions along whole grid lines, so the rectangle's surface lies in it exactly: no
+approximation. The poles come from the elements' Bézier nets through a left inverse of the knot-insertion
+matrix from the patch's knots to the Bézier knots (exact, residual checked).
+
+The rectangles come from guillotine cuts chosen greedily to lower the total pole count, starting from the
+whole domain, so a mesh that is a tensor grid stays one patch and regions separated by T-junction lines
+become separate faces when that saves control points.
+"""
+import numpy as np
+
+from cagd_wb.core.bspline import BSplineSurface
+from cagd_wb.core.tspline.blend import bezier_coefficients
+from cagd_wb.errors import GeometryError
+
+
+def break_multiplicities(ts):
+    """``(ms, mt)``: ``ms[x, b]`` the multiplicity s-break x (index into ``extraction.su``) needs on element
+    row b, ``mt[a, y]`` the multiplicity t-break y needs on element column a (the largest count of the
+    break value in the local knot vectors of the functions on the elements beside it)."""
+    ext = ts.extraction
+    na, nb = ext.shape
+    sv, tv = ts.index_vectors
+    ks, kt = ts.knots_s[sv], ts.knots_t[tv]
+    f, cell = ext.func, ext.cell
+    a, b = cell // nb, cell % nb
+    ms = np.zeros((na + 1, nb), dtype=np.int64)
+    mt = np.zeros((na, nb + 1), dtype=np.int64)
+    for side in (0, 1):
+        np.maximum.at(ms, (a + side, b), np.sum(ks[f] == ext.su[a + side][:, None], axis=1))
+        np.maximum.at(mt, (a, b + side), np.sum(kt[f] == ext.tu[b + side][:, None], axis=1))
+    return ms, mt
+
+
+class _Plan:
+    """Greedy guillotine partition of the element grid that lowers the pole count."""
+
+    def __init__(self, ms, mt, degree):
+        self.ms, self.mt = ms, mt
+        self.p, self.q = degree
+
+    def mult(self, a0, a1, b0, b1):
+        """Multiplicities of the interior s-breaks a0+1..a1-1 and t-breaks b0+1..b1-1 of a rectangle."""
+        return self.ms[a0 + 1:a1, b0:b1].max(axis=1), self.mt[a0:a1, b0 + 1:b1].max(axis=0)
+
+    def cost(self, a0, a1, b0, b1):
+        us, ut = self.mult(a0, a1, b0, b1)
+        if np.any(us > self.p) or np.any(ut > self.q):
+            return np.inf  # a discontinuity inside: the patch must be cut there
+        return float((self.p + 1 + us.sum()) * (self.q + 1 + ut.sum()))
+
+    def split(self, a0, a1, b0, b1):
+        whole = self.cost(a0, a1, b0, b1)
+        best = (whole, None)
+        for c in range(a0 + 1, a1):
+            v = self.cost(a0, c, b0, b1) + self.cost(c, a1, b0, b1)
+            if v < best[0]:
+                best = (v, (0, c))
+        for c in range(b0 + 1, b1):
+            v = self.cost(a0, a1, b0, c) + self.cost(a0, a1, c, b1)
+            if v < best[0]:
+                best = (v, (1, c))
+        if best[1] is None:
+            return [(a0, a1, b0, b1)]
+        axis, c = best[1]
+        if axis == 0:
+            return self.split(a0, c, b0, b1) + self.split(c, a1, b0, b1)
+        return self.split(a0, a1, b0, c) + self.split(a0, a1, c, b1)
+
+
+def _clamped(br, mult, degree):
+    """Knot vector over the breaks ``br`` (ends clamped, interior break k repeated ``mult[k-1]`` times)."""
+    inner = np.repeat(br[1:-1], mult)
+    return np.concatenate([[br[0]] * (degree + 1), inner, [br[-1]] * (degree + 1)])
+
+
+def _to_bezier_matrix(knots, br, degree):
+    """Matrix ``(len(br)-1) * degree + 1`` x ``n`` taking B-spline coefficients over ``knots`` to the
+    Bézier points of the pieces on ``br`` (shared ends), from the blossoms of each basis function."""
+    n = knots.size - degree - 1
+    ne = br.size - 1
+    f = np.repeat(np.arange(n), ne)
+    e = np.tile(np.arange(ne), n)
+    c = bezier_coefficients(knots[f[:, None] + np.arange(degree + 2)], br[e], br[e + 1])  # (n*ne, deg+1)
+    a = np.zeros((ne * degree + 1, n))
+    rows = e[:, None] * degree + np.arange(degree + 1)
+    a[rows, f[:, None]] = c  # the shared end of two pieces gets the same value from both
+    return a
+
+
+def _sandwich(L, X, R):
+    """``L X R^T`` on the first two axes of ``X`` (two matrix products)."""
+    y = np.tensordot(L, X, axes=(1, 0))  # (l, b, d)
+    return np.tensordot(y, R, axes=(1, 1)).transpose(0, 2, 1)  # (l, r, d)
+
+
+def patch_plan(ts):
+    """The rectangles ``(a0, a1, b0, b1)`` of elements and, per rectangle, its knot vectors and the left
+    inverses that give its poles from the Bézier nets. Depends on the topology only (cached)."""
+    topo = ts._topo
+    if "patches" in topo:
+        return topo["patches"]
+    ext = ts.extraction
+    p, q = ts.degree
+    ms, mt = break_multiplicities(ts)
+    rects = _Plan(ms, mt, (p, q)).split(0, ext.shape[0], 0, ext.shape[1])
+    plan = []
+    for a0, a1, b0, b1 in rects:
+        us, ut = _Plan(ms, mt, (p, q)).mult(a0, a1, b0, b1)
+        bs, bt = ext.su[a0:a1 + 1], ext.tu[b0:b1 + 1]
+        ku, kv = _clamped(bs, us, p), _clamped(bt, ut, q)
+        A, B = _to_bezier_matrix(ku, bs, p), _to_bezier_matrix(kv, bt, q)
+        plan.append(((a0, a1, b0, b1), ku, kv, A, B, np.linalg.pinv(A), np.linalg.pinv(B)))
+    topo["patches"] = plan
+    return plan
+
+
+def to_bspline_patches(ts, check=True):
+    """``[(BSplineSurface, (s0, s1), (t0, t1))]``: exact B-spline patches that tile the domain, each with
+    only the knot lines its region needs (rational when the weights require it). With ``check`` the
+    patch's Bézier nets are compared with the T-spline's (relative 1e-11 of the net size)."""
+    nets = ts.nets
+    ext = ts.extraction
+    p, q = ts.degree
+    na, nb = ext.shape
+    grid = nets.reshape(na, nb, p + 1, q + 1, -1)
+    out = []
+    for (a0, a1, b0, b1), ku, kv, A, B, Ai, Bi in patch_plan(ts):
+        blk = grid[a0:a1, b0:b1]  # (ea, eb, p+1, q+1, 4)
+        ea, eb = a1 - a0, b1 - b0
+        X = np.empty((ea * p + 1, eb * q + 1, blk.shape[-1]))
+        for i in range(p + 1):
+            for j in range(q + 1):
+                X[i:i + ea * p:p, j:j + eb * q:q] = blk[:, :, i, j]
+        C = _sandwich(Ai, X, Bi)
+        if check:
+            back = _sandwich(A, C, B)
+            dev = float(np.abs(back - X).max())
+            if dev > 1e-11 * max(1.0, float(np.abs(X).max())):
+                raise GeometryError(f"patch [{ext.su[a0]:g}, {ext.su[a1]:g}] x [{ext.tu[b0]:g}, {ext.tu[b1]:g}] "
+                                    f"does not reproduce its Bézier nets (deviation {dev:.3g})")
+        w = C[..., -1]
+        if np.any(w <= 0):
+            raise GeometryError(f"patch [{ext.su[a0]:g}, {ext.su[a1]:g}] x [{ext.tu[b0]:g}, {ext.tu[b1]:g}] gets "
+                                f"a weight {w.min():g} <= 0")
+        rational = not np.allclose(w, 1.0, rtol=0, atol=1e-13)
+        srf = BSplineSurface(p, q, ku, kv, C[..., :-1] / w[..., None], w if rational else None)
+        out.append((srf, (float(ext.su[a0]), float(ext.su[a1])), (float(ext.tu[b0]), float(ext.tu[b1]))))
+    return out
+
+
+def pole_counts(ts):
+    """Control points: ``{"tspline": n, "bspline": all-lines-extended count, "patches": sum over patches,
+    "faces": number of patches}`` (the seed's head-model comparison, §15.7)."""
+    from cagd_wb.core.tspline.convert import bspline_matrix
+    _, (nu, nv), _ = bspline_matrix(ts)
+    plan = patch_plan(ts)
+    return {"tspline": int(ts.count), "bspline": int(nu * nv),
+            "patches": int(sum(A.shape[1] * B.shape[1] for _, _, _, A, B, _, _ in plan)), "faces": len(plan)}
