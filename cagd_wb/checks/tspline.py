@@ -4,8 +4,9 @@
   ``value``/``getDN`` on ``to_part(ts.to_bspline())`` at random parameters, relative to the surface size.
 - ``bench_tspline``: points + first derivatives on a 1000 x 1000 grid and scattered points vs OCC's
   per-point loop from Python; one insertion into 10x10, 100x100, 300x300 meshes vs OCC's ``insertUKnot``;
-  rebuilding the FreeCAD shape after moving one control point of a ~1000-point T-spline vs OCC's
-  ``setPole`` + ``toShape`` on the converted B-spline.
+  rebuilding the FreeCAD shape (the sewn shell of B-spline patches) after moving one control point of a
+  ~1000-point T-spline vs OCC's ``setPole`` + ``toShape`` on the converted B-spline; control-point counts of
+  the T-spline, of its B-spline faces and of the single all-lines-extended B-spline.
 - ``demo_tspline(doc)``: a refined T-spline feature with its net.
 """
 import time
@@ -43,9 +44,32 @@ def verify_tspline(rng):
                                               float(np.abs(bs.evaluate(s, t) - p).max() / size))
         cases += 1
     tol = {"points": TOL, "first derivatives": TOL, "to_bspline vs evaluate": TOL}
-    return [{"capability": f"tspline.{name} vs Part.BSplineSurface" if name != "to_bspline vs evaluate"
+    rows = [{"capability": f"tspline.{name} vs Part.BSplineSurface" if name != "to_bspline vs evaluate"
              else "tspline.to_bspline vs evaluate", "cases": cases, "max_dev": dev, "tol": tol[name]}
             for name, dev in worst.items()]
+    rows.append(_verify_patch_shell(rng))
+    return rows
+
+
+def _verify_patch_shell(rng):
+    """The feature's shape (sewn B-spline patches, each with only the knot lines its region needs): every
+    Part face's ``value`` against the T-spline's ``evaluate`` at random parameters of the face."""
+    from cagd_wb.core.tspline.samples import locally_refined, random_tspline
+    from cagd_wb.features.tspline import tspline_shell
+    worst, cases = 0.0, 0
+    for k in range(4):
+        ts = locally_refined(rng, int(rng.integers(10, 17)), 1 + k % 2, rational=bool(k % 2)) if k < 2 else \
+            random_tspline(rng, int(rng.integers(4, 9)), int(rng.integers(4, 9)), 6, rational=bool(k % 2))
+        size = max(1.0, float(np.abs(ts.control_points).max()))
+        for face in tspline_shell(ts).Faces:
+            surf = face.Surface
+            u0, u1, v0, v1 = surf.bounds()
+            s, t = rng.uniform(u0, u1, 100), rng.uniform(v0, v1, 100)
+            occ = np.array([[*surf.value(float(a), float(b))] for a, b in zip(s, t)])
+            worst = max(worst, float(np.abs(occ - ts.evaluate(s, t)).max() / size))
+        cases += 1
+    return {"capability": "tspline.B-spline patch shell (Part faces) vs evaluate", "cases": cases,
+            "max_dev": worst, "tol": TOL}
 
 
 def _grid_tspline(rng, n):
@@ -127,9 +151,12 @@ def bench_tspline(quick):
     pole = ts.count // 2
     ts.nets  # noqa: B018  (build once)
 
+    from cagd_wb.features.tspline import tspline_shell
+    tspline_shell(ts)  # the patch plan is per topology (cached); moving a point only re-multiplies
+
     def rebuild():
         moved[0] = moved[0].with_point(pole, moved[0].control_points[pole] + 0.01)
-        Part.Shell([to_part(moved[0].to_bspline()).toShape()])
+        tspline_shell(moved[0])
 
     t_reb = median_time(rebuild, repeats=3, min_time=0.0)
     bs = ts.to_bspline()
@@ -144,6 +171,29 @@ def bench_tspline(quick):
     rows.append({"benchmark": f"T-spline shape rebuild after moving one of {ts.count} control points",
                  "ours": t_reb * 1e3, "peer": t_occ * 1e3, "peer_name": "OCC setPole + toShape + Shell",
                  "unit": "ms", "higher_is_better": False, "note": "issue target 50 ms"})
+    rows += _count_rows(rng, ts)
+    return rows
+
+
+def _count_rows(rng, ts):
+    """Control points of the T-spline vs the B-spline forms FreeCAD gets (the seed's head-model point:
+    4712 NURBS control points vs 1109 in the T-spline): the bench mesh, the demo patch, locally refined
+    meshes."""
+    from cagd_wb.core.tspline.patches import pole_counts
+    from cagd_wb.core.tspline.samples import default_patch, locally_refined
+    demo = default_patch().insert([(0.25, 0.5)]).insert([(0.75, 0.5)])
+    meshes = [("bench mesh (32x32 + 3 insertions)", ts), ("demo patch (5x5 + 2 insertions)", demo),
+              ("20x20 refined twice in a corner", locally_refined(rng, 20, 2)),
+              ("32x32 refined three times in a corner", locally_refined(rng, 32, 3))]
+    rows = []
+    for name, m in meshes:
+        c = pole_counts(m)
+        rows.append({"benchmark": f"control points, {name}: T-spline vs one B-spline with every line extended",
+                     "ours": c["tspline"], "peer": c["bspline"], "peer_name": "to_bspline()", "unit": "points",
+                     "higher_is_better": False})
+        rows.append({"benchmark": f"control points, {name}: {c['faces']} B-spline face(s) of the shape vs one "
+                                  "extended B-spline", "ours": c["patches"], "peer": c["bspline"],
+                     "peer_name": "to_bspline()", "unit": "points", "higher_is_better": False})
     return rows
 
 
@@ -153,6 +203,8 @@ def demo_tspline(doc):
     obj = tspline.make_tspline(doc, name="DemoTSpline")
     tspline.insert_points(obj, [(0.25, 0.5)])
     tspline.insert_points(obj, [(0.75, 0.5)])
-    tspline.move_point(obj, obj.Proxy.tspline(obj).mesh.vid[(4, 4)], (4.0, 4.0, 6.0))
+    ts = obj.Proxy.tspline(obj)
+    centre = int(np.argmin(np.abs(ts.anchor_values() - 0.5).sum(axis=1)))  # the control point at (0.5, 0.5)
+    tspline.move_point(obj, centre, (4.0, 4.0, 6.0))
     obj.Label = "T-spline (refined, one point lifted)"
     doc.recompute()
