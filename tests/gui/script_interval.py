@@ -28,8 +28,11 @@ def shot(doc, name, objs):
     view.viewTop()
     view.fitAll()
     testing.settle()
-    os.makedirs(OUT, exist_ok=True)
-    path = os.path.join(OUT, name)
+    out = OUT
+    os.makedirs(out, exist_ok=True)
+    if not os.access(out, os.W_OK):  # a read-only checkout (the FreeCAD 1.0 root): saveImage would hang
+        out = tempfile.mkdtemp()
+    path = os.path.join(out, name)
     view.saveImage(path, 1200, 520, "White")
     return os.path.exists(path) and os.path.getsize(path) > 5000
 
