@@ -65,6 +65,11 @@ def compare_with_occ(P, Q, wP=None, wQ=None):
         ref = occ_parameters(a, b)
         mine = prm[pid == k]
         if ref.shape != mine.shape:
+            # OCC's intersectCC misses a transversal crossing now and then in one argument order (seen at
+            # degree 10, the point found with the curves swapped): ask it the other way round too.
+            swapped = occ_parameters(b, a)[:, ::-1]
+            ref = swapped[np.argsort(swapped[:, 0])] if swapped.size else swapped
+        if ref.shape != mine.shape:
             bad += 1
             continue
         if ref.size:

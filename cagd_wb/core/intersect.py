@@ -1059,6 +1059,310 @@ def _monotone(h):
     return bool(gaps.max() > np.pi + 1e-9)
 
 
+# --- polynomial batch engine: Bézier clipping with the pair population as numpy's fast axis ---------------
+# Stacks are (2, n+1, K): coordinate, control point, pair. Every operation of a round then runs on contiguous
+# rows of K values, and a round costs the same few dozen numpy calls whatever K is.
+_COLS = {}
+_BINOMS = {}
+
+
+def _col(m):
+    xs = _COLS.get(m)
+    if xs is None:
+        xs = _COLS[m] = np.linspace(0.0, 1.0, m)[:, None]
+    return xs
+
+
+def _binoms(n):
+    b = _BINOMS.get(n)
+    if b is None:
+        b = _BINOMS[n] = [float(math.comb(n, i)) for i in range(n + 1)]
+    return b
+
+
+def _fan_clip(y):
+    """:func:`_ray_clip` on the columns of ``y`` (m, K): the clip of §7.7.8 from both ends."""
+    m = y.shape[0]
+    xs = _col(m)
+    y0 = y[:1]
+    yn = y[-1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        left = np.where(y[1:] < y0, xs[1:] * (y0 / (y0 - y[1:])), np.inf).min(axis=0)
+        right = np.where(y[:-1] < yn, 1.0 - (1.0 - xs[:-1]) * (yn / (yn - y[:-1])), -np.inf).max(axis=0)
+    return np.where(y0[0] <= 0, 0.0, left), np.where(yn[0] <= 0, 1.0, right)
+
+
+def _poly_fat_clip(A, B, delta):
+    """The range ``[lo, hi]`` of A's parameter that can lie in B's fat line (7.6) parallel to B's chord, for
+    polynomial stacks; ``ok`` False where none can.
+
+    The distances of A's control points to B's chord form the explicit curve (7.10); one fan clip (§7.7.8)
+    against both bounding lines. For B of degree 2 or 3 the chord's end distances vanish and the fat line is
+    the tighter one of Sederberg and Nishita (1990): ``d_1 / 2`` for a quadratic, and for a cubic 3/4 of the
+    extreme inner distance when ``d_1 d_2 > 0`` (``B_1 + B_2 <= 3/4``), else 4/9 (``max B_1 = 4/9``).
+    """
+    bx, by = B[0], B[1]
+    x0, y0 = bx[0], by[0]
+    dx, dy = bx[-1] - x0, by[-1] - y0
+    ln = np.hypot(dx, dy)
+    closed = ln <= 1e-9
+    if closed.any():  # a closed piece: any direction gives a valid (if wide) fat line
+        ln = np.where(closed, 1.0, ln)
+        dx = np.where(closed, 0.0, dx)
+        dy = np.where(closed, -1.0, dy)
+    a = -dy / ln
+    b = dx / ln
+    c = -(a * x0 + b * y0)
+    db = a * bx + b * by + c
+    m = B.shape[1] - 1
+    if m in (2, 3) and not closed.any():
+        e = np.maximum(np.abs(db[0]), np.abs(db[-1])) + delta  # the end distances vanish up to rounding
+        if m == 2:
+            dmin = 0.5 * np.minimum(db[1], 0.0) - e
+            dmax = 0.5 * np.maximum(db[1], 0.0) + e
+        else:
+            f = np.where(db[1] * db[2] > 0, 0.75, 4.0 / 9.0)
+            dmin = f * np.minimum(np.minimum(db[1], db[2]), 0.0) - e
+            dmax = f * np.maximum(np.maximum(db[1], db[2]), 0.0) + e
+    else:
+        dmin = db.min(axis=0) - delta
+        dmax = db.max(axis=0) + delta
+    da = a * A[0] + b * A[1] + c
+    K = da.shape[1]
+    rows = np.concatenate([da - dmax, dmin - da], axis=1)  # <= 0 inside
+    lo, hi = _fan_clip(rows)
+    some = (rows <= 0).any(axis=0)
+    lo = np.maximum(lo[:K], lo[K:])
+    hi = np.minimum(hi[:K], hi[K:])
+    ok = (lo <= hi) & some[:K] & some[K:]
+    return np.maximum(lo, 0.0), np.minimum(hi, 1.0), ok
+
+
+def _poly_segment(C, a, b):
+    """The pieces over ``[a, b]`` of the stack ``C`` (2, n+1, K), on [0, 1]: de Casteljau (2.4) at b, then
+    the right part of that at a / b; in place on one work array."""
+    n = C.shape[1] - 1
+    left = np.empty_like(C)
+    work = C.copy()
+    tmp = np.empty_like(C)
+    left[:, 0] = C[:, 0]
+    for j in range(1, n + 1):
+        m = n + 1 - j
+        w, t = work[:, :m], tmp[:, :m]
+        np.subtract(work[:, 1:m + 1], w, out=t)
+        t *= b
+        w += t
+        left[:, j] = work[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(b > 0, a / b, 0.0)
+    out = np.empty_like(C)
+    out[:, n] = left[:, n]
+    for j in range(1, n + 1):
+        m = n + 1 - j
+        w, t = left[:, :m], tmp[:, :m]
+        np.subtract(left[:, 1:m + 1], w, out=t)
+        t *= r
+        w += t
+        out[:, n - j] = left[:, m - 1]
+    return out
+
+
+def _poly_halves(C):
+    n = C.shape[1] - 1
+    left = np.empty_like(C)
+    right = np.empty_like(C)
+    pts = C
+    left[:, 0], right[:, n] = C[:, 0], C[:, n]
+    for j in range(1, n + 1):
+        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
+        left[:, j] = pts[:, 0]
+        right[:, n - j] = pts[:, -1]
+    return left, right
+
+
+def _bernstein_rows(C, u):
+    """Values (d, K) of the Bernstein stack ``C`` (d, n+1, K) at ``u`` ((K,) or (d, K)): sum c_i C(n,i) u^i
+    (1-u)^(n-i) by the nested scheme without division, O(n) rows instead of de Casteljau's O(n^2); on [0, 1]
+    its rounding error is of the size of de Casteljau's."""
+    n = C.shape[1] - 1
+    if n == 0:
+        return C[:, 0] + 0.0 * u
+    s = 1.0 - u
+    bc = _binoms(n)
+    acc = C[:, 0] * s
+    un = u
+    for i in range(1, n):
+        acc = (acc + (bc[i] * un) * C[:, i]) * s
+        un = un * u
+    return acc + un * C[:, n]
+
+
+def _elevate_rows(C):
+    """Degree elevation by one (§2.4) along axis 1 of a stack (d, n+1, K)."""
+    n = C.shape[1] - 1
+    out = np.empty((C.shape[0], n + 2) + C.shape[2:])
+    out[:, 0] = C[:, 0]
+    out[:, -1] = C[:, -1]
+    if n > 0:
+        r = (np.arange(1, n + 1) / (n + 1.0))[:, None]
+        out[:, 1:-1] = r * C[:, :-1] + (1.0 - r) * C[:, 1:]
+    return out
+
+
+def _poly_newton(A, B, s, t, steps):
+    """Newton's method on ``A(s) = B(t)`` for polynomial stacks; returns ``s, t, residual, A'(s), B'(t)``.
+
+    With equal degrees the curves and their hodographs (raised to the same degree) are one stack of 8 rows:
+    a step is one pass of :func:`_bernstein_rows`."""
+    n, m = A.shape[1] - 1, B.shape[1] - 1
+    dA = n * (A[:, 1:] - A[:, :-1])
+    dB = m * (B[:, 1:] - B[:, :-1])
+    if n == m:
+        S = np.concatenate([A, B, _elevate_rows(dA), _elevate_rows(dB)], axis=0)
+
+        def ev(s, t):
+            v = _bernstein_rows(S, np.stack([s, s, t, t, s, s, t, t]))
+            return v[0:2] - v[2:4], v[4:6], v[6:8]
+    else:
+        def ev(s, t):
+            return _bernstein_rows(A, s) - _bernstein_rows(B, t), _bernstein_rows(dA, s), _bernstein_rows(dB, t)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        for _ in range(steps):
+            s = np.minimum(np.maximum(s, -0.5), 1.5)  # a step far off the piece is lost anyway: stay finite
+            t = np.minimum(np.maximum(t, -0.5), 1.5)
+            f, dx, dy = ev(s, t)
+            det = dy[0] * dx[1] - dx[0] * dy[1]
+            ok = np.abs(det) > 1e-300
+            sd = np.where(ok, det, 1.0)
+            s = np.where(ok, s - (dy[0] * f[1] - f[0] * dy[1]) / sd, s)
+            t = np.where(ok, t - (dx[0] * f[1] - f[0] * dx[1]) / sd, t)
+        f, dx, dy = ev(s, t)
+        res = np.hypot(f[0], f[1])
+    return s, t, res, dx, dy
+
+
+def _poly_cone(C):
+    d = C[:, 1:] - C[:, :-1]
+    u = C[:, -1] - C[:, 0]
+    ln = np.hypot(u[0], u[1])
+    u = u / np.where(ln > 0, ln, 1.0)
+    ang = np.arctan2(np.abs(d[0] * u[1] - d[1] * u[0]), d[0] * u[0] + d[1] * u[1]).max(axis=0)
+    return u, np.where(ln > 0, ang, np.pi)
+
+
+def _poly_at_most_one(A, B):
+    """:func:`_at_most_one` for polynomial stacks (hodograph cones that hold no parallel directions)."""
+    up, ap = _poly_cone(A)
+    uq, aq = _poly_cone(B)
+    theta = np.arctan2(np.abs(up[0] * uq[1] - up[1] * uq[0]), np.abs(up[0] * uq[0] + up[1] * uq[1]))
+    return (ap < 0.5) & (aq < 0.5) & (ap + aq < theta - 1e-9)
+
+
+def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4):
+    """Bézier clipping (§7.7) of the polynomial pairs ``(C1[..., k], C2[..., k])``, stacks (2, n+1, K).
+
+    Each round clips A to B's fat line and B to A's, lets Newton's method finish every sub-pair that can meet
+    at most once (accepted only when it converges inside the sub-pair), hands boxes narrower than ``ptol`` on
+    as candidates and splits the longer curve of a pair where the clips kept more than 80 % (§7.7.5).
+    Returns ``(pair, s, t, converged, hard)``: hits and candidates (``converged`` False: a box centre that
+    still needs polishing) and the pairs that exceeded ``max_tasks`` or ``max_rounds``.
+    """
+    K = C1.shape[2]
+    delta = 64 * EPS * max(1.0, float(np.abs(C1).max()), float(np.abs(C2).max()))
+    pid = np.arange(K)
+    A, B = C1, C2
+    box = np.tile(np.array([[0.0], [1.0], [0.0], [1.0]]), (1, K))  # s0, s1, t0, t1
+    out_p, out_s, out_t, out_c = [], [], [], []
+    hard = np.zeros(K, dtype=bool)
+    for _ in range(max_rounds):
+        if pid.size == 0:
+            break
+        a, b, ok = _poly_fat_clip(A, B, delta)
+        if not ok.all():
+            pid, A, B, box, a, b = pid[ok], A[:, :, ok], B[:, :, ok], box[:, ok], a[ok], b[ok]
+            if pid.size == 0:
+                break
+        kp = b - a
+        A = _poly_segment(A, a, b)
+        w = box[1] - box[0]
+        box[1] = box[0] + w * b
+        box[0] += w * a
+        c, d, ok = _poly_fat_clip(B, A, delta)
+        if not ok.all():
+            pid, A, B, box, c, d, kp = pid[ok], A[:, :, ok], B[:, :, ok], box[:, ok], c[ok], d[ok], kp[ok]
+            if pid.size == 0:
+                break
+        kq = d - c
+        B = _poly_segment(B, c, d)
+        w = box[3] - box[2]
+        box[3] = box[2] + w * d
+        box[2] += w * c
+        keep = None
+        one = _poly_at_most_one(A, B)
+        if one.any():
+            idx = np.flatnonzero(one)
+            half = np.full(idx.size, 0.5)
+            u, v, res, _, _ = _poly_newton(A[:, :, idx], B[:, :, idx], half, half, newton_steps)
+            # The sub-pair holds at most one common point: one that Newton finds inside it is the one.
+            hit = (res <= 1e-13) & (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
+            if hit.any():
+                h = idx[hit]
+                bx = box[:, h]
+                out_p.append(pid[h])
+                out_s.append(bx[0] + (bx[1] - bx[0]) * u[hit])
+                out_t.append(bx[2] + (bx[3] - bx[2]) * v[hit])
+                out_c.append(np.ones(h.size, dtype=bool))
+                keep = np.ones(pid.size, dtype=bool)
+                keep[h] = False
+        done = (box[1] - box[0] <= ptol) & (box[3] - box[2] <= ptol)
+        if keep is not None:
+            done &= keep
+        if done.any():
+            out_p.append(pid[done])
+            out_s.append(0.5 * (box[0, done] + box[1, done]))
+            out_t.append(0.5 * (box[2, done] + box[3, done]))
+            out_c.append(np.zeros(int(done.sum()), dtype=bool))
+            keep = ~done if keep is None else keep & ~done
+        if keep is not None:
+            pid, A, B, box, kp, kq = pid[keep], A[:, :, keep], B[:, :, keep], box[:, keep], kp[keep], kq[keep]
+        split = (kp > 0.8) & (kq > 0.8)
+        if split.any():
+            sp = split & ((box[1] - box[0]) >= (box[3] - box[2]))
+            sq = split & ~sp
+            rest = ~split
+            parts = [(pid[rest], A[:, :, rest], B[:, :, rest], box[:, rest])]
+            for mask, first in ((sp, True), (sq, False)):
+                if not mask.any():
+                    continue
+                bx = box[:, mask]
+                lo_row = 0 if first else 2
+                mid = 0.5 * (bx[lo_row] + bx[lo_row + 1])
+                bl, br = bx.copy(), bx.copy()
+                bl[lo_row + 1] = mid
+                br[lo_row] = mid
+                if first:
+                    l, r = _poly_halves(A[:, :, mask])
+                    other = B[:, :, mask]
+                    parts += [(pid[mask], l, other, bl), (pid[mask], r, other, br)]
+                else:
+                    l, r = _poly_halves(B[:, :, mask])
+                    other = A[:, :, mask]
+                    parts += [(pid[mask], other, l, bl), (pid[mask], other, r, br)]
+            pid = np.concatenate([p[0] for p in parts])
+            A = np.concatenate([p[1] for p in parts], axis=2)
+            B = np.concatenate([p[2] for p in parts], axis=2)
+            box = np.concatenate([p[3] for p in parts], axis=1)
+            over = np.bincount(pid, minlength=K) > max_tasks
+            if over.any():
+                hard |= over
+                keep = ~over[pid]
+                pid, A, B, box = pid[keep], A[:, :, keep], B[:, :, keep], box[:, keep]
+    else:
+        hard[pid] = True
+    cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
+    return cat(out_p, int), cat(out_s), cat(out_t), cat(out_c, bool), hard
+
+
 # --- batch form ------------------------------------------------------------------------------------
 def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     """Intersections of many pairs at once: ``P`` (N, n+1, 2) and ``Q`` (N, m+1, 2) control points.
@@ -1093,12 +1397,29 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     degenerate = (np.ptp(Pn, axis=1).max(axis=1) <= 1e-14) | (np.ptp(Qn, axis=1).max(axis=1) <= 1e-14)
     if degenerate.any():
         raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
-    HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
-    HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
-    # The batch uses the seed's O(n) clip of §7.7.8 against the parallel fat line (the scalar path adds the
-    # perpendicular one of §7.7.4 and the exact hull): fewer operations per round on every live pair.
-    pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False, exact=False)
-    s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
+    if wP is None and wQ is None:
+        # Polynomial pairs: the engine with the pairs as the contiguous axis, the tight cubic fat lines and the
+        # O(n) clip of §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish.
+        C1 = np.ascontiguousarray(Pn.transpose(2, 1, 0))
+        C2 = np.ascontiguousarray(Qn.transpose(2, 1, 0))
+        pid, s, t, conv, hard = _poly_engine(C1, C2)
+        if (~conv).any():
+            k = np.flatnonzero(~conv)
+            s[k], t[k], _, _, _ = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3)
+        # One more step for every hit (from a residual <= 1e-13 it reaches rounding level), then on [0, 1].
+        s, t, _, _, _ = _poly_newton(C1[:, :, pid], C2[:, :, pid], s, t, 1)
+        s = np.minimum(np.maximum(s, 0.0), 1.0)
+        t = np.minimum(np.maximum(t, 0.0), 1.0)
+        _, _, res, dx, dy = _poly_newton(C1[:, :, pid], C2[:, :, pid], s, t, 0)
+        sin = np.abs(dx[0] * dy[1] - dx[1] * dy[0]) / np.maximum(np.hypot(dx[0], dx[1]) * np.hypot(dy[0], dy[1]),
+                                                                  1e-300)
+    else:
+        HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
+        HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
+        # Rational pairs: the seed's O(n) clip of §7.7.8 against each line of the parallel fat line (§7.7.6).
+        pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False,
+                                       exact=False)
+        s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
     tang = np.zeros(N, dtype=bool)

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve, circular_arc
@@ -150,6 +150,46 @@ def test_batch_matches_single_pairs():
     pid2, prm2 = intersect_batch(P2, Q2)
     last = prm2[pid2 == len(P)]
     assert last.shape[0] == 1 and abs(par.evaluate(last[0, 0])[1]) <= 1e-12
+
+
+@settings(deadline=None)
+@given(st.integers(0, 2 ** 32 - 1), st.sampled_from([(2, 2), (3, 3), (4, 4), (3, 5), (5, 2), (7, 7)]))
+def test_polynomial_batch_engine_matches_the_scalar_path(seed, degrees):
+    """The batch's polynomial engine (tight fat lines, Newton inside one-crossing sub-pairs, equal and unequal
+    degrees) finds the points of the scalar clip path: same count per pair, same parameters."""
+    rng = np.random.default_rng(seed)
+    n, m = degrees
+    pairs = [crossing_pair(rng, n, m) for _ in range(12)]
+    # Several crossings per pair too: a wavy curve against a flat one.
+    x = np.linspace(0, 1, n + 1)
+    wavy = BezierCurve(np.stack([x, np.where(np.arange(n + 1) % 2, 0.6, -0.6)], axis=1))
+    flat = BezierCurve(np.stack([np.linspace(-0.1, 1.1, m + 1), rng.uniform(-0.05, 0.05, m + 1)], axis=1))
+    pairs.append((wavy, flat))
+    P = np.array([p.points for p, _ in pairs])
+    Q = np.array([q.points for _, q in pairs])
+    pid, prm = intersect_batch(P, Q)
+    assert np.all(np.diff(pid) >= 0)
+    for k, (p, q) in enumerate(pairs):
+        mine = prm[pid == k]
+        ref = intersect(p, q)
+        assert mine.shape == ref.shape, (k, mine, ref)
+        assert np.abs(mine - ref).max(initial=0.0) <= 1e-11
+        assert residual(p, q, mine) <= 1e-13
+
+
+def test_polynomial_batch_closed_piece_and_ends():
+    """A closed loop (chord of length 0: the fat line takes another direction) and pairs meeting at their ends."""
+    loop = np.array([[0, 0], [1, 1.5], [-1, 1.5], [0, 0.0]])
+    line = np.array([[-1, 1.0], [-0.3, 1.0], [0.3, 1.0], [1, 1.0]])
+    a = np.array([[0, 0], [1, 1], [2, 1], [3, 0.0]])
+    b = np.array([[3, 0], [4, 1], [5, -1], [6, 0.0]])
+    pid, prm = intersect_batch(np.array([loop, a]), np.array([line, b]))
+    for k, (p, q) in enumerate(((loop, line), (a, b))):
+        ref = intersect(BezierCurve(p), BezierCurve(q))
+        mine = prm[pid == k]
+        assert mine.shape == ref.shape and np.allclose(mine, ref, atol=1e-12)
+    assert prm[pid == 0].shape[0] == 2
+    assert np.allclose(prm[pid == 1], [[1.0, 0.0]])
 
 
 def test_bspline_parameters_mapped_back_and_knots_deduplicated():
