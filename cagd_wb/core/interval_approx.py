@@ -588,8 +588,14 @@ class IntervalSpline:
         left, right = [], []
         for _, _, ib in self._pieces:
             l, r, _ = ib.envelope_sides()
-            left += l
-            right += r
+            for side, new in ((left, l), (right, r)):
+                if side:
+                    # A tangency exactly at a node switches corners between pieces: join with the box edge.
+                    a = side[-1].evaluate(side[-1].interval[1])
+                    b = new[0].evaluate(new[0].interval[0])
+                    if np.linalg.norm(b - a) > 1e-12 * max(1.0, np.abs(a).max()):
+                        side.append(BezierCurve([a, b]))
+                side += new
         return left, right
 
     def envelope(self):
@@ -625,17 +631,28 @@ class IntervalSpline:
 
         Returns ``(status, distance)``: status 1 certainly inside (in some box ``[P](t)`` at a sampled t),
         -1 certainly outside (outside a rigorous hull of every piece's boxes, refined by subdivision),
-        0 undecided at this resolution; distance is an upper bound of the distance to the region (0 inside).
+        0 undecided at this resolution; distance is an upper bound of the distance to the region (0 inside),
+        from ``samples`` boxes a piece sharpened by 128 more around the nearest one.
         """
         p = np.atleast_2d(np.asarray(points, dtype=float))
         if p.shape[1] != self.dim:
             raise GeometryError(f"points must have {self.dim} coordinates, got {p.shape[1]}")
         lo, hi = self._box_samples(samples)
         dist = np.empty(len(p))
+        best = np.empty(len(p), dtype=int)
         for s in range(0, len(p), 256):
             q = p[s:s + 256]
             gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
-            dist[s:s + 256] = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap).min(axis=1))
+            d2 = np.einsum("ijk,ijk->ij", gap, gap)
+            best[s:s + 256] = d2.argmin(axis=1)
+            dist[s:s + 256] = np.sqrt(d2.min(axis=1))
+        # Sharpen the distance bound near the best sampled box: 64 more boxes on each side of it.
+        for i in np.flatnonzero(dist > 0):
+            piece, j = divmod(int(best[i]), samples + 1)
+            u = np.linspace(max(j - 1, 0), min(j + 1, samples), 129) / samples
+            blo, bhi = self._pieces[piece][2].evaluate(u)
+            gap = np.maximum(np.maximum(blo - p[i], p[i] - bhi), 0.0)
+            dist[i] = min(dist[i], float(np.sqrt(np.einsum("ij,ij->i", gap, gap).min())))
         status = np.where(dist == 0, 1, 0)
         todo = np.flatnonzero(status == 0)
         if todo.size:

@@ -223,15 +223,19 @@ def check_edge(band, z, edge, samples=400, iterations=40):
     status, dist = band.classify_points(proj(pts3))
     out = status == -1
     exits = []
-    for i in range(len(t) - 1):
-        if (status[i] >= 0) != (status[i + 1] >= 0):
-            lo, hi = t[i], t[i + 1]
-            lo_in = status[i] >= 0
+    # Crossings: between a certified-inside sample and a certified-outside one (undecided samples, touching
+    # the boundary, count on neither side), refined by bisection on "certified inside", which converges to
+    # the boundary at the resolution of the boxes (the outside test's hulls are coarser).
+    known = np.flatnonzero(status != 0)
+    for i0, i1 in zip(known[:-1], known[1:]):
+        if status[i0] != status[i1]:
+            lo, hi = t[i0], t[i1]
+            lo_in = status[i0] == 1
             for _ in range(iterations):
                 m = 0.5 * (lo + hi)
                 pm = edge.valueAt(float(m))
                 s, _ = band.classify_points(proj(np.array([[pm.x, pm.y, pm.z]])))
-                if (s[0] >= 0) == lo_in:
+                if (s[0] == 1) == lo_in:
                     lo = m
                 else:
                     hi = m

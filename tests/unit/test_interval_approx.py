@@ -226,3 +226,34 @@ def test_duck_typed_helix():
         return np.array([cyc[0].lo, cyc[1].lo, z.lo]), np.array([cyc[0].hi, cyc[1].hi, z.hi])
     helix = CallableCurve(ev, bounds, (0.0, 12.0))
     _check(helix, 1e-5, np.random.default_rng(9), count=2000)
+
+
+def test_zone_classification_and_envelope():
+    rng = np.random.default_rng(10)
+    c = BezierCurve(rng.normal(size=(7, 2)) * 10)
+    band = approximate(c, 1e-3)
+    zone = band.widen(0.5)
+    t = np.linspace(*band.domain, 801)
+    lo0, hi0 = band.evaluate(t)
+    lo1, hi1 = zone.evaluate(t)
+    # Every box grows by exactly [-r, r] (the basis sums to 1), up to rounding.
+    assert np.allclose(lo0 - lo1, 0.5, atol=1e-9) and np.allclose(hi1 - hi0, 0.5, atol=1e-9)
+    assert zone.max_width() <= band.max_width() + 2 * 0.5 * math.sqrt(2) + 1e-9
+    p = c.evaluate(t)
+    assert zone.encloses(p + rng.uniform(-0.49, 0.49, p.shape), t).all()
+    # Parameter-free classification: the curve is inside, points 2 units off the band are outside.
+    status, dist = zone.classify_points(p[::20])
+    assert (status == 1).all() and (dist == 0).all()
+    d1 = c.derivative(t[::20])
+    normal = np.column_stack([-d1[:, 1], d1[:, 0]]) / np.linalg.norm(d1, axis=1)[:, None]
+    far = p[::20] + 3.0 * normal
+    status, dist = zone.classify_points(far)
+    near_ends = (t[::20] < 0.05) | (t[::20] > 0.95)
+    assert (status[~near_ends] <= 0).all() and (dist[status == -1] > 0).all()
+    # The envelope is a closed loop whose points lie in the region.
+    loop = zone.envelope()
+    ends = [(s.evaluate(s.interval[0]), s.evaluate(s.interval[1])) for s in loop]
+    for (a0, a1), (b0, b1) in zip(ends, ends[1:] + ends[:1]):
+        assert np.linalg.norm(a1 - b0) < 1e-9
+    with pytest.raises(ToleranceError):
+        band.widen(-1.0)
