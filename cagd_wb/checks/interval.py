@@ -8,13 +8,14 @@
 - ``verify_interval_seed``: the seed's numbers (12.65), (12.66), (12.78)-(12.79), relative deviation.
 - ``bench_interval``: interval de Casteljau evaluation of an interval Bézier curve, ours (numpy, outward
   rounding with nextafter) against ``mpmath.iv`` at 53-bit precision (also outward rounded: equal rigour),
-  same curve, same parameters. mpmath ships with Debian (python3-mpmath) and with FreeCAD's Python on
-  most platforms; it is a peer of the benchmark only, never a dependency of the workbench. When it is
-  missing the bench says so and is skipped.
+  same curve, same parameters. mpmath ships with Debian (python3-mpmath; on Debian 13 FreeCAD pulls it in
+  through sympy); it is a peer of the benchmark only, never a dependency of the workbench. When it is
+  missing the bench installs it with pip into ``~/.cache/cagd-wb/bench-peers`` for itself and says so in
+  the row's note (skipped, with the reason, when pip cannot).
 - ``demo_interval(doc)``: a tolerance band around a Bézier edge and a check of an edge that leaves it.
 """
 import math
-import time
+import os
 
 import numpy as np
 
@@ -106,14 +107,40 @@ def verify_interval_seed(rng):
              "max_dev": float(max(devs)), "tol": 1e-9}]
 
 
-def bench_interval(quick):
-    rows = []
+PEER_DIR = os.path.join(os.path.expanduser("~"), ".cache", "cagd-wb", "bench-peers")
+
+
+def _mpmath_iv():
+    """``(mpmath.iv, note)``. When mpmath is missing it is installed with pip into a private folder used only by
+    this benchmark (never a dependency of the workbench), and the note says so; ``(None, reason)`` otherwise."""
     try:
         from mpmath import iv
+        import mpmath
+        return iv, f"mpmath {mpmath.__version__} (already installed)"
     except ImportError:
-        return [{"benchmark": "interval de Casteljau (mpmath missing: skipped)", "ours": 1.0, "peer": 1.0,
-                 "peer_name": "mpmath.iv (not installed)", "unit": "boxes/s", "higher_is_better": True,
-                 "note": "install python3-mpmath to run this peer"}]
+        pass
+    import subprocess
+    import sys
+    os.makedirs(PEER_DIR, exist_ok=True)
+    cmd = [sys.executable, "-m", "pip", "install", "--quiet", "--target", PEER_DIR, "mpmath"]
+    try:
+        subprocess.run(cmd, check=True, timeout=300, capture_output=True)
+    except (OSError, subprocess.SubprocessError) as exc:
+        return None, f"mpmath missing and pip could not install it ({type(exc).__name__})"
+    if PEER_DIR not in sys.path:
+        sys.path.append(PEER_DIR)
+    from mpmath import iv
+    import mpmath
+    return iv, f"mpmath {mpmath.__version__} installed by this bench into {PEER_DIR} (a peer only)"
+
+
+def bench_interval(quick):
+    rows = []
+    iv, peer_note = _mpmath_iv()
+    if iv is None:
+        return [{"benchmark": "interval de Casteljau (skipped)", "ours": 1.0, "peer": 1.0,
+                 "peer_name": "mpmath.iv (not available)", "unit": "boxes/s", "higher_is_better": True,
+                 "note": peer_note}]
     from cagd_wb.checks._timing import median_time
     from cagd_wb.core.interval import IntervalBezier
     rng = np.random.default_rng(0)
@@ -153,7 +180,7 @@ def bench_interval(quick):
     rows.append({"benchmark": f"interval Bézier evaluation, degree {n}, {count} boxes", "ours": count / to,
                  "peer": count / tp, "peer_name": "mpmath.iv (prec 53)", "unit": "boxes/s",
                  "higher_is_better": True,
-                 "note": "both round outward on every operation; mpmath via de Casteljau (12.19)"})
+                 "note": "both round outward on every operation; mpmath via de Casteljau (12.19); " + peer_note})
     # Approximation throughput: certified quartic pieces per second (no peer computes this; mpmath.iv
     # evaluating the same Hermite formula (12.77) per piece is the equal-rigour reference).
     from cagd_wb.core.bezier import BezierCurve
