@@ -18,7 +18,7 @@ Both recompute when their links change. The proxies hold no state: the band is r
 """
 import numpy as np
 
-from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
+from cagd_wb.errors import SelectionError, ToleranceError
 from cagd_wb.features.base import Prop, ProxyBase
 
 DEGREES = ["4", "2", "6", "8"]

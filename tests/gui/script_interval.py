@@ -38,7 +38,6 @@ def shot(doc, name, objs):
 
 
 def main():
-    import Part
     from cagd_wb.features import interval as fi
     from cagd_wb.gui import commands
     from cagd_wb.gui.cmd_interval import CheckInBandCommand, ToleranceBandCommand
