@@ -1092,52 +1092,6 @@ def _fan_clip(y):
     return np.where(y0[0] <= 0, 0.0, left), np.where(yn[0] <= 0, 1.0, right)
 
 
-def _poly_fat_clip(A, B, delta):
-    """The range ``[lo, hi]`` of A's parameter that can lie in B's fat line (7.6) parallel to B's chord, for
-    polynomial stacks; ``ok`` False where none can.
-
-    The distances of A's control points to B's chord form the explicit curve (7.10); one fan clip (§7.7.8)
-    against both bounding lines. For B of degree 2 or 3 the chord's end distances vanish and the fat line is
-    the tighter one of Sederberg and Nishita (1990): ``d_1 / 2`` for a quadratic, and for a cubic 3/4 of the
-    extreme inner distance when ``d_1 d_2 > 0`` (``B_1 + B_2 <= 3/4``), else 4/9 (``max B_1 = 4/9``).
-    """
-    bx, by = B[0], B[1]
-    x0, y0 = bx[0], by[0]
-    dx, dy = bx[-1] - x0, by[-1] - y0
-    ln = np.hypot(dx, dy)
-    closed = ln <= 1e-9
-    if closed.any():  # a closed piece: any direction gives a valid (if wide) fat line
-        ln = np.where(closed, 1.0, ln)
-        dx = np.where(closed, 0.0, dx)
-        dy = np.where(closed, -1.0, dy)
-    a = -dy / ln
-    b = dx / ln
-    c = -(a * x0 + b * y0)
-    db = a * bx + b * by + c
-    m = B.shape[1] - 1
-    if m in (2, 3) and not closed.any():
-        e = np.maximum(np.abs(db[0]), np.abs(db[-1])) + delta  # the end distances vanish up to rounding
-        if m == 2:
-            dmin = 0.5 * np.minimum(db[1], 0.0) - e
-            dmax = 0.5 * np.maximum(db[1], 0.0) + e
-        else:
-            f = np.where(db[1] * db[2] > 0, 0.75, 4.0 / 9.0)
-            dmin = f * np.minimum(np.minimum(db[1], db[2]), 0.0) - e
-            dmax = f * np.maximum(np.maximum(db[1], db[2]), 0.0) + e
-    else:
-        dmin = db.min(axis=0) - delta
-        dmax = db.max(axis=0) + delta
-    da = a * A[0] + b * A[1] + c
-    K = da.shape[1]
-    rows = np.concatenate([da - dmax, dmin - da], axis=1)  # <= 0 inside
-    lo, hi = _fan_clip(rows)
-    some = (rows <= 0).any(axis=0)
-    lo = np.maximum(lo[:K], lo[K:])
-    hi = np.minimum(hi[:K], hi[K:])
-    ok = (lo <= hi) & some[:K] & some[K:]
-    return np.maximum(lo, 0.0), np.minimum(hi, 1.0), ok
-
-
 def _poly_segment(C, a, b):
     """The pieces over ``[a, b]`` of the stack ``C`` (2, n+1, K), on [0, 1]: de Casteljau (2.4) at b, then
     the right part of that at a / b; in place on one work array."""
@@ -1250,113 +1204,203 @@ def _poly_cone(C):
     return u, np.where(ln > 0, ang, np.pi)
 
 
-def _poly_at_most_one(A, B):
-    """:func:`_at_most_one` for polynomial stacks (hodograph cones that hold no parallel directions)."""
-    up, ap = _poly_cone(A)
-    uq, aq = _poly_cone(B)
-    theta = np.arctan2(np.abs(up[0] * uq[1] - up[1] * uq[0]), np.abs(up[0] * uq[0] + up[1] * uq[1]))
-    return (ap < 0.5) & (aq < 0.5) & (ap + aq < theta - 1e-9)
+def _poly_fat_lines(S, delta):
+    """The fat line (7.6) parallel to the chord of every curve of the stack ``S`` (2, n+1, J): unit normal
+    ``(a, b)``, offset ``c`` (distance ``a x + b y + c``) and band ``[dmin, dmax]``.
+
+    For degree 2 or 3 the chord's end distances vanish and the band is the tighter one of Sederberg and
+    Nishita (1990): ``d_1 / 2`` for a quadratic; for a cubic 3/4 of the extreme inner distance when
+    ``d_1 d_2 > 0`` (``B_1 + B_2 <= 3/4``), else 4/9 (``max B_1 = 4/9``).
+    """
+    x0, y0 = S[0, 0], S[1, 0]
+    dx, dy = S[0, -1] - x0, S[1, -1] - y0
+    ln = np.hypot(dx, dy)
+    closed = ln <= 1e-9
+    if closed.any():  # a closed piece: any direction gives a valid (if wide) fat line
+        ln = np.where(closed, 1.0, ln)
+        dx = np.where(closed, 0.0, dx)
+        dy = np.where(closed, -1.0, dy)
+    a = -dy / ln
+    b = dx / ln
+    c = -(a * x0 + b * y0)
+    d = a * S[0] + b * S[1] + c
+    n = S.shape[1] - 1
+    if n in (2, 3):
+        e = np.maximum(np.abs(d[0]), np.abs(d[-1])) + delta  # the end distances vanish up to rounding
+        if n == 2:
+            dmin = 0.5 * np.minimum(d[1], 0.0) - e
+            dmax = 0.5 * np.maximum(d[1], 0.0) + e
+        else:
+            f = np.where(d[1] * d[2] > 0, 0.75, 4.0 / 9.0)
+            dmin = f * np.minimum(np.minimum(d[1], d[2]), 0.0) - e
+            dmax = f * np.maximum(np.maximum(d[1], d[2]), 0.0) + e
+        if closed.any():
+            dmin = np.where(closed, d.min(axis=0) - delta, dmin)
+            dmax = np.where(closed, d.max(axis=0) + delta, dmax)
+    else:
+        dmin = d.min(axis=0) - delta
+        dmax = d.max(axis=0) + delta
+    return a, b, c, dmin, dmax
 
 
-def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4):
-    """Bézier clipping (§7.7) of the polynomial pairs ``(C1[..., k], C2[..., k])``, stacks (2, n+1, K).
+def _clip_to(T, L, delta):
+    """``lo, hi, ok`` of every curve of the stack T inside the fat line of the matching curve of L: the
+    distances of T's control points to L's chord are an explicit curve (7.10), clipped by one fan (§7.7.8)
+    against both bounding lines; ``ok`` False where no part of T can lie in the fat line."""
+    a, b, c, dmin, dmax = _poly_fat_lines(L, delta)
+    d = a * T[0] + b * T[1] + c
+    J = d.shape[1]
+    rows = np.concatenate([d - dmax, dmin - d], axis=1)  # <= 0 inside
+    lo, hi = _fan_clip(rows)
+    some = (rows <= 0).any(axis=0)
+    lo = np.maximum(np.maximum(lo[:J], lo[J:]), 0.0)
+    hi = np.minimum(np.minimum(hi[:J], hi[J:]), 1.0)
+    return lo, hi, (lo <= hi) & some[:J] & some[J:]
 
-    Each round clips A to B's fat line and B to A's, lets Newton's method finish every sub-pair that can meet
-    at most once (accepted only when it converges inside the sub-pair), hands boxes narrower than ``ptol`` on
-    as candidates and splits the longer curve of a pair where the clips kept more than 80 % (§7.7.5).
+
+def _apply_clip(S, lo, hi, lo0, hi0, skip=None):
+    """Segment the curves of S to their clips ``[lo, hi]`` and map the parameter boxes ``[lo0, hi0]``; the
+    columns in ``skip`` stay as they are (their pair is split next, §7.7.5: the de Casteljau work of a clip
+    that keeps more than 80 % is better spent on the halves). Returns ``S, lo0, hi0``."""
+    if skip is not None and skip.any():
+        lo, hi = np.where(skip, 0.0, lo), np.where(skip, 1.0, hi)
+        cols = np.flatnonzero(~skip)
+        if cols.size:
+            S = S.copy()
+            S[:, :, cols] = _poly_segment(S[:, :, cols], lo[cols], hi[cols])
+    else:
+        S = _poly_segment(S, lo, hi)
+    w = hi0 - lo0
+    return S, lo0 + w * lo, lo0 + w * hi
+
+
+def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4, simultaneous=None):
+    """Bézier clipping (§7.7) of the polynomial pairs ``(C1[..., k], C2[..., k])``, stacks (2, n+1, K) of one
+    degree (raise the lower one first).
+
+    Both curves of a pair live in one stack ``S = [A | B]`` (2, n+1, 2K). A round clips every curve to its
+    partner's fat line (§7.7.1, §7.7.8) and segments it, either both at once against the partners' fat lines
+    from the start of the round (``simultaneous``, the default up to degree 3: one pass of numpy calls for
+    all curves) or A first and B against A's clipped fat line (fewer rounds for wavy high-degree curves).
+    Newton's method then finishes every sub-pair that can meet at most once (accepted only when it converges
+    inside the sub-pair); boxes narrower than ``ptol`` are candidates; where the clips kept more than 80 %
+    the longer curve is split (§7.7.5).
     Returns ``(pair, s, t, converged, hard)``: hits and candidates (``converged`` False: a box centre that
-    still needs polishing) and the pairs that exceeded ``max_tasks`` or ``max_rounds``.
+    still needs polishing) and the pairs that exceeded ``max_tasks`` live sub-pairs or ``max_rounds``.
     """
     K = C1.shape[2]
+    if simultaneous is None:
+        simultaneous = C1.shape[1] <= 4
     delta = 64 * EPS * max(1.0, float(np.abs(C1).max()), float(np.abs(C2).max()))
     pid = np.arange(K)
-    A, B = C1, C2
-    box = np.tile(np.array([[0.0], [1.0], [0.0], [1.0]]), (1, K))  # s0, s1, t0, t1
+    S = np.concatenate([C1, C2], axis=2)
+    lo0 = np.zeros(2 * K)  # [s0 | t0]
+    hi0 = np.ones(2 * K)   # [s1 | t1]
     out_p, out_s, out_t, out_c = [], [], [], []
     hard = np.zeros(K, dtype=bool)
     for _ in range(max_rounds):
-        if pid.size == 0:
+        if K == 0:
             break
-        a, b, ok = _poly_fat_clip(A, B, delta)
-        if not ok.all():
-            pid, A, B, box, a, b = pid[ok], A[:, :, ok], B[:, :, ok], box[:, ok], a[ok], b[ok]
-            if pid.size == 0:
-                break
-        kp = b - a
-        A = _poly_segment(A, a, b)
-        w = box[1] - box[0]
-        box[1] = box[0] + w * b
-        box[0] += w * a
-        c, d, ok = _poly_fat_clip(B, A, delta)
-        if not ok.all():
-            pid, A, B, box, c, d, kp = pid[ok], A[:, :, ok], B[:, :, ok], box[:, ok], c[ok], d[ok], kp[ok]
-            if pid.size == 0:
-                break
-        kq = d - c
-        B = _poly_segment(B, c, d)
-        w = box[3] - box[2]
-        box[3] = box[2] + w * d
-        box[2] += w * c
+        if simultaneous:
+            lo, hi, ok = _clip_to(S, np.concatenate([S[:, :, K:], S[:, :, :K]], axis=2), delta)
+            ok = ok[:K] & ok[K:]
+            if not ok.all():
+                both = np.concatenate([ok, ok])
+                pid, S, lo0, hi0, lo, hi = pid[ok], S[:, :, both], lo0[both], hi0[both], lo[both], hi[both]
+                K = pid.size
+                if K == 0:
+                    break
+            kept = hi - lo
+            weak = (kept[:K] > 0.8) & (kept[K:] > 0.8)
+            S, lo0, hi0 = _apply_clip(S, lo, hi, lo0, hi0, np.concatenate([weak, weak]))
+        else:
+            la, ha, ok = _clip_to(S[:, :, :K], S[:, :, K:], delta)
+            if not ok.all():
+                both = np.concatenate([ok, ok])
+                pid, S, lo0, hi0, la, ha = pid[ok], S[:, :, both], lo0[both], hi0[both], la[ok], ha[ok]
+                K = pid.size
+                if K == 0:
+                    break
+            A, l0, h0 = _apply_clip(S[:, :, :K], la, ha, lo0[:K], hi0[:K])
+            B, m0, g0, kp = S[:, :, K:], lo0[K:], hi0[K:], ha - la
+            lb, hb, ok = _clip_to(B, A, delta)
+            if not ok.all():
+                pid, A, B, l0, h0, m0, g0, kp, lb, hb = (x[..., ok] for x in (pid, A, B, l0, h0, m0, g0, kp, lb, hb))
+                K = pid.size
+                if K == 0:
+                    break
+            weak = (kp > 0.8) & (hb - lb > 0.8)
+            B, m0, g0 = _apply_clip(B, lb, hb, m0, g0, weak)
+            S = np.concatenate([A, B], axis=2)
+            lo0, hi0 = np.concatenate([l0, m0]), np.concatenate([h0, g0])
+            kept = np.concatenate([kp, np.where(weak, 1.0, hb - lb)])
         keep = None
-        one = _poly_at_most_one(A, B)
+        u, ang = _poly_cone(S)
+        theta = np.arctan2(np.abs(u[0, :K] * u[1, K:] - u[1, :K] * u[0, K:]),
+                           np.abs(u[0, :K] * u[0, K:] + u[1, :K] * u[1, K:]))
+        ap, aq = ang[:K], ang[K:]
+        one = (ap < 0.5) & (aq < 0.5) & (ap + aq < theta - 1e-9)  # see _at_most_one
         if one.any():
             idx = np.flatnonzero(one)
             half = np.full(idx.size, 0.5)
-            u, v, res, _, _ = _poly_newton(A[:, :, idx], B[:, :, idx], half, half, newton_steps)
+            uu, vv, res, _, _ = _poly_newton(S[:, :, idx], S[:, :, idx + K], half, half, newton_steps)
             # The sub-pair holds at most one common point: one that Newton finds inside it is the one.
-            hit = (res <= 1e-13) & (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
+            hit = (res <= 1e-13) & (uu >= -1e-9) & (uu <= 1 + 1e-9) & (vv >= -1e-9) & (vv <= 1 + 1e-9)
             if hit.any():
                 h = idx[hit]
-                bx = box[:, h]
                 out_p.append(pid[h])
-                out_s.append(bx[0] + (bx[1] - bx[0]) * u[hit])
-                out_t.append(bx[2] + (bx[3] - bx[2]) * v[hit])
+                out_s.append(lo0[h] + (hi0[h] - lo0[h]) * uu[hit])
+                out_t.append(lo0[h + K] + (hi0[h + K] - lo0[h + K]) * vv[hit])
                 out_c.append(np.ones(h.size, dtype=bool))
-                keep = np.ones(pid.size, dtype=bool)
+                keep = np.ones(K, dtype=bool)
                 keep[h] = False
-        done = (box[1] - box[0] <= ptol) & (box[3] - box[2] <= ptol)
+        width = hi0 - lo0
+        done = (width[:K] <= ptol) & (width[K:] <= ptol)
         if keep is not None:
             done &= keep
         if done.any():
             out_p.append(pid[done])
-            out_s.append(0.5 * (box[0, done] + box[1, done]))
-            out_t.append(0.5 * (box[2, done] + box[3, done]))
+            mid = 0.5 * (lo0 + hi0)
+            out_s.append(mid[:K][done])
+            out_t.append(mid[K:][done])
             out_c.append(np.zeros(int(done.sum()), dtype=bool))
             keep = ~done if keep is None else keep & ~done
         if keep is not None:
-            pid, A, B, box, kp, kq = pid[keep], A[:, :, keep], B[:, :, keep], box[:, keep], kp[keep], kq[keep]
-        split = (kp > 0.8) & (kq > 0.8)
+            both = np.concatenate([keep, keep])
+            pid, S, lo0, hi0, kept, width = pid[keep], S[:, :, both], lo0[both], hi0[both], kept[both], width[both]
+            K = pid.size
+        split = (kept[:K] > 0.8) & (kept[K:] > 0.8)
         if split.any():
-            sp = split & ((box[1] - box[0]) >= (box[3] - box[2]))
+            sp = split & (width[:K] >= width[K:])
             sq = split & ~sp
             rest = ~split
-            parts = [(pid[rest], A[:, :, rest], B[:, :, rest], box[:, rest])]
-            for mask, first in ((sp, True), (sq, False)):
-                if not mask.any():
-                    continue
-                bx = box[:, mask]
-                lo_row = 0 if first else 2
-                mid = 0.5 * (bx[lo_row] + bx[lo_row + 1])
-                bl, br = bx.copy(), bx.copy()
-                bl[lo_row + 1] = mid
-                br[lo_row] = mid
-                if first:
-                    l, r = _poly_halves(A[:, :, mask])
-                    other = B[:, :, mask]
-                    parts += [(pid[mask], l, other, bl), (pid[mask], r, other, br)]
-                else:
-                    l, r = _poly_halves(B[:, :, mask])
-                    other = A[:, :, mask]
-                    parts += [(pid[mask], other, l, bl), (pid[mask], other, r, br)]
-            pid = np.concatenate([p[0] for p in parts])
-            A = np.concatenate([p[1] for p in parts], axis=2)
-            B = np.concatenate([p[2] for p in parts], axis=2)
-            box = np.concatenate([p[3] for p in parts], axis=1)
-            over = np.bincount(pid, minlength=K) > max_tasks
+            A, B = S[:, :, :K], S[:, :, K:]
+            la, ha, lb, hb = lo0[:K], hi0[:K], lo0[K:], hi0[K:]
+            blocks = [(pid[rest], A[:, :, rest], B[:, :, rest], la[rest], ha[rest], lb[rest], hb[rest])]
+            if sp.any():
+                l, r = _poly_halves(A[:, :, sp])
+                m = 0.5 * (la[sp] + ha[sp])
+                other = B[:, :, sp]
+                blocks.append((pid[sp], l, other, la[sp], m, lb[sp], hb[sp]))
+                blocks.append((pid[sp], r, other, m, ha[sp], lb[sp], hb[sp]))
+            if sq.any():
+                l, r = _poly_halves(B[:, :, sq])
+                m = 0.5 * (lb[sq] + hb[sq])
+                other = A[:, :, sq]
+                blocks.append((pid[sq], other, l, la[sq], ha[sq], lb[sq], m))
+                blocks.append((pid[sq], other, r, la[sq], ha[sq], m, hb[sq]))
+            pid = np.concatenate([x[0] for x in blocks])
+            S = np.concatenate([x[1] for x in blocks] + [x[2] for x in blocks], axis=2)
+            lo0 = np.concatenate([x[3] for x in blocks] + [x[5] for x in blocks])
+            hi0 = np.concatenate([x[4] for x in blocks] + [x[6] for x in blocks])
+            K = pid.size
+            over = np.bincount(pid, minlength=hard.size) > max_tasks
             if over.any():
                 hard |= over
                 keep = ~over[pid]
-                pid, A, B, box = pid[keep], A[:, :, keep], B[:, :, keep], box[:, keep]
+                both = np.concatenate([keep, keep])
+                pid, S, lo0, hi0 = pid[keep], S[:, :, both], lo0[both], hi0[both]
+                K = pid.size
     else:
         hard[pid] = True
     cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
@@ -1402,7 +1446,13 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
         # O(n) clip of §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish.
         C1 = np.ascontiguousarray(Pn.transpose(2, 1, 0))
         C2 = np.ascontiguousarray(Qn.transpose(2, 1, 0))
-        pid, s, t, conv, hard = _poly_engine(C1, C2)
+        n, m = C1.shape[1] - 1, C2.shape[1] - 1
+        E1, E2 = C1, C2
+        if n < m:  # one degree for the engine's single stack (degree elevation, §2.4, is exact up to rounding)
+            E1 = np.einsum("ij,djk->dik", bn.elevation_matrix(n, m - n), C1)
+        elif m < n:
+            E2 = np.einsum("ij,djk->dik", bn.elevation_matrix(m, n - m), C2)
+        pid, s, t, conv, hard = _poly_engine(E1, E2)
         if (~conv).any():
             k = np.flatnonzero(~conv)
             s[k], t[k], _, _, _ = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3)
