@@ -79,6 +79,28 @@ def report_text():
     return ""
 
 
+def _value_text(value):
+    """``repr`` of a property value, by value for objects whose repr is only their address.
+
+    FreeCAD 1.0 returns a new ``App.Material`` on every read of ``ShapeMaterial``; its repr
+    (``<Material object at 0x...>``) would differ between two reads of an unchanged document.
+    """
+    text = repr(value)
+    if " at 0x" not in text:
+        return text
+    fields = {}
+    for name in dir(value):
+        if name.startswith("_"):
+            continue
+        try:
+            attr = getattr(value, name)
+        except Exception:
+            continue
+        if not callable(attr):
+            fields[name] = repr(attr)
+    return f"{type(value).__name__}{sorted(fields.items())}"
+
+
 def snapshot(doc):
     """A comparable summary of ``doc``: object names, types, labels and every property value as text."""
     out = {}
@@ -88,7 +110,7 @@ def snapshot(doc):
             if p in ("Shape", "Proxy", "ExpressionEngine", "Label2"):
                 continue
             try:
-                props[p] = repr(getattr(o, p))
+                props[p] = _value_text(getattr(o, p))
             except Exception as exc:  # a property that cannot be read is part of the state too
                 props[p] = f"<{type(exc).__name__}>"
         shape = getattr(o, "Shape", None)
