@@ -94,3 +94,54 @@ def test_refinement_in_other_odd_degrees(seed, degree):
         ts = refine.insert(ts, [edge_point(rng, ts)], validate=True)
     assert _close(ts.evaluate(s, t), ref, ts)
     assert _close(ts.to_bspline().evaluate(s, t), ref, ts)
+
+
+def _refine_many(seed, count):
+    rng = np.random.default_rng(seed)
+    ts = random_tspline(rng, 6, 6, 0, rational=True)
+    out = [ts]
+    for _ in range(count):
+        out.append(refine_insert(out[-1], [edge_point(rng, out[-1])]))
+    return out
+
+
+def refine_insert(ts, pts):
+    from cagd_wb.core.tspline import refine
+    return refine.insert(ts, pts, validate=True)
+
+
+def test_new_index_lines_renumber_nothing():
+    """A new knot value opens an index line with a free key between its neighbours: the keys of every
+    existing line and anchor stay as they were (the cost of an insertion does not grow with the mesh)."""
+    seq = _refine_many(5, 12)
+    for old, new in zip(seq, seq[1:]):
+        assert new.mesh.kij[:old.count].tolist() == old.mesh.kij.tolist()
+        assert set(old.mesh.keys_s) <= set(new.mesh.keys_s) and set(old.mesh.keys_t) <= set(new.mesh.keys_t)
+        assert new.mesh.keys_s == sorted(new.mesh.keys_s) and new.mesh.keys_t == sorted(new.mesh.keys_t)
+
+
+def test_running_out_of_key_gaps_renumbers_with_the_same_result(monkeypatch):
+    """With gaps of 2 between line keys a gap runs out after one new line in it, so refinement has to
+    renumber often; the refined T-splines equal those refined with the usual wide gaps, exactly."""
+    from cagd_wb.core.tspline import tmesh
+    wide = _refine_many(9, 10)
+    calls = []
+    plain = tmesh.TMesh.renumbered
+
+    def counted(self):
+        calls.append(1)
+        return plain(self)
+
+    monkeypatch.setattr(tmesh, "_GAP", 2)
+    monkeypatch.setattr(tmesh.TMesh, "renumbered", counted)
+    narrow = _refine_many(9, 10)
+    assert len(calls) >= 2
+    for a, b in zip(wide, narrow):
+        assert a.to_dict() == b.to_dict()
+        assert np.array_equal(a.index_vectors[0], b.index_vectors[0])
+        assert np.array_equal(a.index_vectors[1], b.index_vectors[1])
+    s, t = np.random.default_rng(1).uniform(0, 1, (2, 200))
+    assert _close(narrow[-1].evaluate(s, t), wide[0].evaluate(s, t), wide[0])
+    again = TSpline.from_dict(narrow[-1].to_dict())
+    assert np.array_equal(again.index_vectors[0], narrow[-1].index_vectors[0])
+    assert np.array_equal(again.index_vectors[1], narrow[-1].index_vectors[1])

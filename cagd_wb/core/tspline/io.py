@@ -351,7 +351,7 @@ def write_tsm(ts):
         if not (flags[k] & RIGHT and flags[k] & UP):
             continue
         loop = [(k, False)]
-        i, j = (int(x) for x in m.ij[k])
+        i, j = (int(x) for x in m.kij[k])  # line keys, as the line structures use
         # bottom side: right until a vertex with an UP edge
         row, ids = m.rows[j], m.row_ids[j]
         c = bisect.bisect_left(row, i)

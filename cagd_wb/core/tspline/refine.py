@@ -21,7 +21,7 @@ import bisect
 import numpy as np
 
 from cagd_wb.core.tspline.blend import split
-from cagd_wb.core.tspline.tmesh import TMesh
+from cagd_wb.core.tspline.tmesh import TMesh, _between
 from cagd_wb.errors import ConvergenceError, DomainError, TopologyError
 
 
@@ -45,13 +45,13 @@ class _Mesh:
 
     def __init__(self, m):
         self.h = m.h
-        self.ns, self.nt = m.ns, m.nt
-        self.n0 = m.ij.shape[0]
+        self.keys_s, self.keys_t = m.keys_s, m.keys_t
+        self.n0 = m.kij.shape[0]
         names = ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink", "row_cross", "col_cross")
         for name in names:
             setattr(self, name, dict(getattr(m, name)))
         self._owned = {name: set() for name in names}
-        self.verts = _Verts(m.vid)
+        self.verts = _Verts(m.kvid)
         self.new = []
 
     def own(self, name, key):
@@ -63,8 +63,8 @@ class _Mesh:
             owned.add(key)
         return d[key]
 
-    s_vector = lambda self, a, b: TMesh._ray(self.row_cross.get(b, []), a, self.h[0], self.ns)  # noqa: E731
-    t_vector = lambda self, a, b: TMesh._ray(self.col_cross.get(a, []), b, self.h[1], self.nt)  # noqa: E731
+    s_vector = lambda self, a, b: TMesh._ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)  # noqa: E731
+    t_vector = lambda self, a, b: TMesh._ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)  # noqa: E731
 
     @staticmethod
     def _on(line, link, x):
@@ -114,7 +114,7 @@ class _Mesh:
         m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
         for m in range(m0, m1):
             link[m] = True
-        for r in range(r0 + 1, r1):
+        for r in _between(self.keys_t, r0, r1):
             if self._add_cross("row_cross", r, a):
                 changed.append(("row", r, a))
 
@@ -123,13 +123,13 @@ class _Mesh:
         m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
         for m in range(m0, m1):
             link[m] = True
-        for c in range(c0 + 1, c1):
+        for c in _between(self.keys_s, c0, c1):
             if self._add_cross("col_cross", c, b):
                 changed.append(("col", c, b))
 
-    def mesh(self, parent, ij):
+    def mesh(self, parent, kij):
         """The refined :class:`TMesh` sharing every unchanged line with ``parent``."""
-        return TMesh._from_parts(parent, ij, None, {name: getattr(self, name) for name in self._owned})
+        return TMesh._from_parts(parent, kij, {name: getattr(self, name) for name in self._owned})
 
     def add_vertex(self, a, b, along, changed):
         """Add a control point at (a, b); ``along`` ('s' or 't') is the ray direction that needs it, used
@@ -203,21 +203,26 @@ def _index_of(values, x, what):
     return list(range(int(lo), int(hi)))
 
 
-def _with_lines(ts, new_s, new_t):
-    """The same T-spline re-indexed with extra (empty) index lines at the knot values given: every index at
-    or after a new line moves up by one (the line carries no vertex and no edge, so Rule 1 is unchanged)."""
-    from cagd_wb.core.tspline.surface import TSpline
-    mesh = ts.mesh
-    sv, tv = ts.index_vectors
-    for x in sorted(set(new_s)):
-        pos = int(np.searchsorted(mesh.knots_s, x, "right"))
-        mesh = mesh.with_line(0, pos, x)
-        sv = sv + (sv >= pos)
-    for x in sorted(set(new_t)):
-        pos = int(np.searchsorted(mesh.knots_t, x, "right"))
-        mesh = mesh.with_line(1, pos, x)
-        tv = tv + (tv >= pos)
-    return TSpline._make(mesh, ts.control_points, ts.weights, (sv, tv))
+def _with_lines(mesh, vectors, new_s, new_t):
+    """The same mesh with extra (empty) index lines at the knot values given, and the Rule-1 vectors
+    ``vectors`` (line keys) to go with it. A new line takes a free key between its neighbours, so no key
+    changes (the line carries no vertex and no edge, so Rule 1 is unchanged); only when a gap has run out
+    are all lines renumbered (O(mesh), rare)."""
+    for axis, values in ((0, new_s), (1, new_t)):
+        for x in sorted(set(values)):
+            knots = mesh.knots_s if axis == 0 else mesh.knots_t
+            pos = int(np.searchsorted(knots, x, "right"))
+            if not mesh.has_gap(axis, pos):
+                dense = mesh.to_dense(vectors)
+                mesh = mesh.renumbered()
+                vectors = mesh.to_keys(dense)
+            mesh = mesh.with_line(axis, pos, x)
+    return mesh, vectors
+
+
+def _value(keys, knots, key):
+    """Knot value of the index line with the given key."""
+    return knots[bisect.bisect_left(keys, key)]
 
 
 def insert(ts, points, max_steps=100000, validate=False):
@@ -244,13 +249,15 @@ def insert(ts, points, max_steps=100000, validate=False):
                 pts[r, col] = knots[near]
     new_s = [s for s in pts[:, 0] if not np.any(ts.knots_s == s)]
     new_t = [t for t in pts[:, 1] if not np.any(ts.knots_t == t)]
+    mesh, (sv, tv) = ts.mesh, ts._kv
     if new_s or new_t:
-        ts = _with_lines(ts, new_s, new_t)
-    mesh = ts.mesh
+        mesh, (sv, tv) = _with_lines(mesh, (sv, tv), new_s, new_t)
+    keys_s, keys_t = mesh.keys_s, mesh.keys_t
     work = _Mesh(mesh)
     changed = []
     for s, t in pts:
-        cand = [(a, b) for a in _index_of(ts.knots_s, s, "s") for b in _index_of(ts.knots_t, t, "t")]
+        cand = [(keys_s[a], keys_t[b]) for a in _index_of(mesh.knots_s, s, "s")
+                for b in _index_of(mesh.knots_t, t, "t")]
         hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
         if not hit:
             raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
@@ -259,12 +266,11 @@ def insert(ts, points, max_steps=100000, validate=False):
             work._place(a, b, changed)
     for v in list(work.new):
         work.join_facing(*v, changed)
-    sv, tv = ts.index_vectors
     pieces = {}
     materialized = set()
 
     def materialize(v):
-        k = mesh.vid.get(v)
+        k = mesh.kvid.get(v)
         if k is not None and k not in materialized:
             materialized.add(k)
             key = (tuple(sv[k].tolist()), tuple(tv[k].tolist()))
@@ -306,7 +312,7 @@ def insert(ts, points, max_steps=100000, validate=False):
             psv, ptv = key
             if key == (rs, rt):
                 continue
-            act = _resolve(ts, psv, ptv, rs, rt)
+            act = _resolve(mesh, psv, ptv, rs, rt)
             if act is None:
                 continue
             kind, data = act
@@ -315,7 +321,8 @@ def insert(ts, points, max_steps=100000, validate=False):
                 for (nsv, ntv), c in data:
                     if c == 0.0:
                         continue
-                    if ts.knots_s[nsv[0]] == ts.knots_s[nsv[-1]] or ts.knots_t[ntv[0]] == ts.knots_t[ntv[-1]]:
+                    if (_value(keys_s, mesh.knots_s, nsv[0]) == _value(keys_s, mesh.knots_s, nsv[-1])
+                            or _value(keys_t, mesh.knots_t, ntv[0]) == _value(keys_t, mesh.knots_t, ntv[-1])):
                         continue  # empty support: the function is zero
                     anc = (nsv[len(nsv) // 2], ntv[len(ntv) // 2])
                     g = pieces.setdefault(anc, {}).setdefault((nsv, ntv), {})
@@ -331,49 +338,68 @@ def insert(ts, points, max_steps=100000, validate=False):
                 flush()
                 break
         flush()
-    # --- geometry phase: (15.21)-(15.23) --------------------------------------------------------
-    hp = ts.homogeneous()
+    # --- geometry phase: (15.21)-(15.23): only the touched control points are recomputed ----------
+    pts_old, w_old = ts.control_points, ts.weights
     n_old = ts.count
     new_ij = list(work.new)
-    H = np.empty((n_old + len(new_ij), 4))
-    H[:n_old] = hp
-    touched = set(materialized) | {n_old + k for k in range(len(new_ij))}
-    for k in sorted(touched):
-        v = tuple(int(x) for x in ts.anchors[k]) if k < n_old else new_ij[k - n_old]
+    n = n_old + len(new_ij)
+    touched = sorted(set(materialized) | {n_old + k for k in range(len(new_ij))})
+    kij = np.concatenate([mesh.kij, np.array(new_ij, dtype=np.int64).reshape(-1, 2)])
+    rows, src, coefs = [], [], []
+    for r, k in enumerate(touched):
+        v = tuple(int(x) for x in kij[k])
         group = pieces.get(v)
         if not group:
-            raise TopologyError(f"refinement left the control point at index {v} without a blending function "
-                                f"(Violation 3)")
+            raise TopologyError(f"refinement left the control point at index {_dense(mesh, v)} without a "
+                                f"blending function (Violation 3)")
         if len(group) != 1:
-            raise TopologyError(f"refinement left {len(group)} different blending functions at index {v}")
-        coef = next(iter(group.values()))
-        H[k] = sum(c * hp[i] for i, c in coef.items())
-    w = H[:, 3]
-    if np.any(w <= 0):
-        k = int(np.argwhere(w <= 0)[0][0])
-        raise TopologyError(f"refinement gave a control point weight {w[k]:g}")
-    ij = np.concatenate([ts.anchors, np.array(new_ij, dtype=np.int64).reshape(-1, 2)])
-    new_mesh = work.mesh(mesh, ij)
+            raise TopologyError(f"refinement left {len(group)} different blending functions at index "
+                                f"{_dense(mesh, v)}")
+        for i, c in next(iter(group.values())).items():
+            rows.append(r)
+            src.append(i)
+            coefs.append(c)
+    src = np.asarray(src, dtype=np.int64)
+    hp = np.concatenate([pts_old[src] * w_old[src, None], w_old[src, None]], axis=1)
+    H = np.zeros((len(touched), 4))
+    np.add.at(H, np.asarray(rows, dtype=np.int64), np.asarray(coefs)[:, None] * hp)
+    w_new = H[:, 3]
+    if np.any(w_new <= 0) or not np.all(np.isfinite(H)):
+        r = int(np.argwhere((w_new <= 0) | ~np.isfinite(H).all(axis=1))[0][0])
+        raise TopologyError(f"refinement gave a control point weight {w_new[r]:g}")
+    points = np.empty((n, 3))
+    points[:n_old] = pts_old
+    weights = np.empty(n)
+    weights[:n_old] = w_old
+    points[touched] = H[:, :3] / w_new[:, None]
+    weights[touched] = w_new
+    new_mesh = work.mesh(mesh, kij)
     nsv = np.concatenate([sv, np.zeros((len(new_ij), sv.shape[1]), dtype=np.int64)])
     ntv = np.concatenate([tv, np.zeros((len(new_ij), tv.shape[1]), dtype=np.int64)])
     for k in touched:  # Rule 1 changed only where the refinement looked
-        a, b = (int(x) for x in ij[k])
+        a, b = (int(x) for x in kij[k])
         nsv[k] = work.s_vector(a, b)
         ntv[k] = work.t_vector(a, b)
     if validate:
         new_mesh.validate()
-    return TSpline._make(new_mesh, H[:, :3] / w[:, None], w, (nsv, ntv))
+    return TSpline._make(new_mesh, points, weights, (nsv, ntv), trusted=True)
 
 
-def _resolve(ts, psv, ptv, rs, rt):
+def _dense(mesh, v):
+    """Dense index of a key pair (for messages)."""
+    return (bisect.bisect_left(mesh.keys_s, v[0]), bisect.bisect_left(mesh.keys_t, v[1]))
+
+
+def _resolve(mesh, psv, ptv, rs, rt):
     """The first action that brings a function ``(psv, ptv)`` centred at an anchor closer to Rule 1
     ``(rs, rt)``: ``("split", [((sv, tv), c), ...])`` or ``("vertex", (a, b, along))``."""
-    for vec, rule, values, axis in ((psv, rs, ts.knots_s, 0), (ptv, rt, ts.knots_t, 1)):
+    for vec, rule, keys, knots, axis in ((psv, rs, mesh.keys_s, mesh.knots_s, 0),
+                                         (ptv, rt, mesh.keys_t, mesh.knots_t, 1)):
         missing = [x for x in rule if vec[0] < x < vec[-1] and x not in vec]
         if missing:
             k = missing[0]
             pos = max(i for i, x in enumerate(vec) if x < k)
-            c, d = split(values[list(vec)], pos, values[k])
+            c, d = split(np.array([_value(keys, knots, x) for x in vec]), pos, _value(keys, knots, k))
             v1 = vec[:pos + 1] + (k,) + vec[pos + 1:-1]
             v2 = vec[1:pos + 1] + (k,) + vec[pos + 1:]
             if axis == 0:

@@ -29,13 +29,24 @@ class TSpline:
         self._points, self._weights = check_points(points, weights, mesh.ij.shape[0])
         self._points.flags.writeable = False
         self._weights.flags.writeable = False
-        self._sv, self._tv = _vectors if _vectors is not None else mesh.index_vectors()
+        self._kv = _vectors if _vectors is not None else mesh.key_vectors()  # Rule 1 in line keys
         self._cache = {}  # depends on the control points (Bézier nets)
-        self._topo = {}  # depends on the topology only (extraction, refinement matrices): shared
+        self._topo = {}  # depends on the topology only (extraction, dense Rule 1): shared
 
     @classmethod
-    def _make(cls, mesh, points, weights, vectors=None, topo=None):
-        ts = cls(None, None, None, None, points, weights, _mesh=mesh, _vectors=vectors)
+    def _make(cls, mesh, points, weights, vectors=None, topo=None, trusted=False):
+        """``vectors``: Rule 1 as line keys (``mesh.key_vectors()``). ``trusted``: points and weights are
+        fresh float arrays already checked by the caller (refinement), not re-validated."""
+        if trusted:
+            ts = cls.__new__(cls)
+            ts._mesh, ts._points, ts._weights = mesh, points, weights
+            points.flags.writeable = False
+            weights.flags.writeable = False
+            ts._kv = vectors if vectors is not None else mesh.key_vectors()
+            ts._cache = {}
+            ts._topo = {}
+        else:
+            ts = cls(None, None, None, None, points, weights, _mesh=mesh, _vectors=vectors)
         if topo is not None:
             ts._topo = topo
         return ts
@@ -56,12 +67,16 @@ class TSpline:
 
     @property
     def index_vectors(self):
-        """Rule-1 local knot vectors as index lines: ``(n, p+2)``, ``(n, q+2)``."""
-        return self._sv, self._tv
+        """Rule-1 local knot vectors as index lines: ``(n, p+2)``, ``(n, q+2)`` (from the line keys on
+        first use, shared by every T-spline on the same mesh)."""
+        if "dense" not in self._topo:
+            self._topo["dense"] = self._mesh.to_dense(self._kv)
+        return self._topo["dense"]
 
     def local_knots(self, k):
         """Knot vectors ``(s_k, t_k)`` (15.10), (15.11) of the blending function of vertex k."""
-        return self.knots_s[self._sv[k]], self.knots_t[self._tv[k]]
+        sv, tv = self.index_vectors
+        return self.knots_s[sv[k]], self.knots_t[tv[k]]
 
     def anchor_values(self):
         """Knot coordinates ``(n, 2)`` of the control points (their pre-images, §15.7.1)."""
@@ -79,8 +94,8 @@ class TSpline:
     @property
     def extraction(self):
         if "ext" not in self._topo:
-            self._topo["ext"] = ex.Extraction(self.degree, self.knots_s, self.knots_t, self._sv, self._tv,
-                                              self.domain())
+            sv, tv = self.index_vectors
+            self._topo["ext"] = ex.Extraction(self.degree, self.knots_s, self.knots_t, sv, tv, self.domain())
         return self._topo["ext"]
 
     @property
@@ -176,7 +191,7 @@ class TSpline:
             pts[k] = np.asarray(point, dtype=float)
         if weight is not None:
             w[k] = float(weight)
-        new = TSpline._make(self._mesh, pts, w, (self._sv, self._tv), self._topo)
+        new = TSpline._make(self._mesh, pts, w, self._kv, self._topo)
         if "nets" in self._cache:
             nets = self._cache["nets"].copy()
             delta = new.homogeneous()[k] - self.homogeneous()[k]
@@ -187,7 +202,7 @@ class TSpline:
     def with_points(self, points, weights=None):
         """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
         return TSpline._make(self._mesh, points, self._weights if weights is None else weights,
-                             (self._sv, self._tv), self._topo)
+                             self._kv, self._topo)
 
     # --- conversions and i/o (implemented in sibling modules) --------------------------------
     def to_dict(self):

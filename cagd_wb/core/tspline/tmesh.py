@@ -22,6 +22,12 @@ import numpy as np
 from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError, TopologyError
 
 LEFT, RIGHT, DOWN, UP = 1, 2, 4, 8
+_GAP = 1 << 32  # spacing of fresh line keys: room for 32 bisections between two lines before a renumbering
+
+
+def _between(keys, a, b):
+    """The line keys strictly between keys a < b (``keys`` sorted)."""
+    return keys[bisect.bisect_right(keys, a):bisect.bisect_left(keys, b)]
 
 
 def _knots(k, degree, what):
@@ -45,7 +51,11 @@ def _knots(k, degree, what):
 class TMesh:
     """Immutable T-mesh topology: degrees, index knots, anchors ``ij`` ``(n, 2)`` and edges.
 
-    Internal per-line structures (all keyed by index line):
+    Every index line has a stable integer *key* (``keys_s``, ``keys_t``: sorted, one per line, in index
+    order), and the internal structures are stored by key, so opening a new index line (a new knot value)
+    renumbers nothing: it takes a key in the gap between its neighbours (a renumbering happens only when a
+    gap runs out, see :meth:`renumbered`). Dense indices are computed on demand (``ij``, ``index_vectors``,
+    ``vid``, ``bounds``). Internal per-line structures (keys of lines, values are keys of crossing lines):
 
     - ``rows[j]`` sorted columns of the vertices on row j, ``row_ids[j]`` their vertex numbers,
       ``hlink[j][k]`` whether vertices k and k+1 of row j are joined by an edge; ``cols``, ``col_ids``,
@@ -69,68 +79,92 @@ class TMesh:
         if not np.all(ij == np.round(ij)):
             raise TopologyError(f"vertex {int(np.argwhere(ij != np.round(ij))[0][0])} has a non-integer index")
         ij = ij.astype(np.int64)
-        self.ij = ij
-        self.ij.flags.writeable = False
+        ij.flags.writeable = False
+        self._ij = ij
+        self.keys_s = list(range(0, self.ns * _GAP, _GAP))
+        self.keys_t = list(range(0, self.nt * _GAP, _GAP))
+        self.kij = ij * _GAP
+        self.kij.flags.writeable = False
         self._build(edges, validate)
 
     @classmethod
-    def _from_parts(cls, parent, ij, vid, parts):
-        """A mesh of ``parent``'s degrees and knots with the given anchors, anchor map and line structures
-        (shared with the parent where unchanged; nothing is re-validated)."""
+    def _from_parts(cls, parent, kij, parts):
+        """A mesh of ``parent``'s degrees, knots and line keys with the given anchors (as keys) and line
+        structures (shared with the parent where unchanged; nothing is re-validated)."""
         m = cls.__new__(cls)
         m.degree, m.h, m.knots_s, m.knots_t = parent.degree, parent.h, parent.knots_s, parent.knots_t
-        m.ij = ij
-        m.ij.flags.writeable = False
+        m.keys_s, m.keys_t = parent.keys_s, parent.keys_t
+        m.kij = kij
+        m.kij.flags.writeable = False
+        m._ij = None
         for name, value in parts.items():
             setattr(m, name, value)
         return m
 
+    # --- keys and dense indices --------------------------------------------------------------
+    @property
+    def ij(self):
+        """Anchors as dense index pairs ``(n, 2)`` (computed from the keys on first use)."""
+        if self._ij is None:
+            ks, kt = np.asarray(self.keys_s, dtype=np.int64), np.asarray(self.keys_t, dtype=np.int64)
+            ij = np.stack([np.searchsorted(ks, self.kij[:, 0]), np.searchsorted(kt, self.kij[:, 1])], axis=1)
+            ij = ij.astype(np.int64)
+            ij.flags.writeable = False
+            self._ij = ij
+        return self._ij
+
+    def to_dense(self, vectors):
+        """Key-space local knot vectors ``(sv, tv)`` as dense index lines."""
+        sv, tv = vectors
+        return (np.searchsorted(np.asarray(self.keys_s, dtype=np.int64), sv).astype(np.int64),
+                np.searchsorted(np.asarray(self.keys_t, dtype=np.int64), tv).astype(np.int64))
+
+    def to_keys(self, vectors):
+        """Dense local knot vectors ``(sv, tv)`` as line keys."""
+        sv, tv = vectors
+        return (np.asarray(self.keys_s, dtype=np.int64)[sv], np.asarray(self.keys_t, dtype=np.int64)[tv])
+
+    def has_gap(self, axis, pos):
+        """Whether a new line fits between index lines ``pos - 1`` and ``pos`` without renumbering."""
+        keys = self.keys_s if axis == 0 else self.keys_t
+        return keys[pos] - keys[pos - 1] >= 2
+
+    def renumbered(self):
+        """The same mesh with fresh, evenly spaced line keys (O(mesh); needed only when a gap runs out)."""
+        return TMesh(self.degree, self.knots_s, self.knots_t, self.ij, self.edges(), validate=False)
+
     def with_line(self, axis, pos, value):
         """The same mesh with an empty index line of knot ``value`` inserted at index ``pos`` of ``axis``
-        (0: a column, 1: a row); every index at or after ``pos`` moves up by one."""
-        def up(x):
-            return x + 1 if x >= pos else x
-
-        def shift_keys(d):
-            return {up(k): v for k, v in d.items()}
-
-        def shift_vals(d):
-            out = {}
-            for k, v in d.items():
-                if not v or v[-1] < pos:
-                    out[k] = v  # unchanged lines stay shared
-                else:
-                    m = bisect.bisect_left(v, pos)
-                    out[k] = v[:m] + [x + 1 for x in v[m:]]
-            return out
-
-        ij = self.ij.copy()
-        ij[:, axis] += ij[:, axis] >= pos
-        if axis == 0:
-            parts = {"rows": shift_vals(self.rows), "row_ids": self.row_ids, "hlink": self.hlink,
-                     "cols": shift_keys(self.cols), "col_ids": shift_keys(self.col_ids),
-                     "vlink": shift_keys(self.vlink), "row_cross": shift_vals(self.row_cross),
-                     "col_cross": shift_keys(self.col_cross)}
-            ks = np.insert(np.asarray(self.knots_s), pos, value)
-            kt = self.knots_t
-        else:
-            parts = {"cols": shift_vals(self.cols), "col_ids": self.col_ids, "vlink": self.vlink,
-                     "rows": shift_keys(self.rows), "row_ids": shift_keys(self.row_ids),
-                     "hlink": shift_keys(self.hlink), "col_cross": shift_vals(self.col_cross),
-                     "row_cross": shift_keys(self.row_cross)}
-            ks = self.knots_s
-            kt = np.insert(np.asarray(self.knots_t), pos, value)
-        # the edges that now pass over the new line cross it there
-        lines, links = (parts["rows"], parts["hlink"]) if axis == 0 else (parts["cols"], parts["vlink"])
+        (0: a column, 1: a row): every dense index at or after ``pos`` moves up by one, but no key
+        changes, so the cost is that of the new line's crossings. Needs :meth:`has_gap`."""
+        keys = self.keys_s if axis == 0 else self.keys_t
+        lo, hi = keys[pos - 1], keys[pos]
+        if hi - lo < 2:
+            raise ValueError("no free key between the index lines; renumber first")
+        key = (lo + hi) // 2
+        nkeys = keys[:pos] + [key] + keys[pos:]
+        # the edges that now pass over the new line cross it there; each also crosses line ``lo``
+        lines, links = (self.rows, self.hlink) if axis == 0 else (self.cols, self.vlink)
+        name = "col_cross" if axis == 0 else "row_cross"
         cross = []
-        for key in sorted(lines):
-            line, link = lines[key], links[key]
-            k = bisect.bisect_left(line, pos)
-            if 0 < k < len(line) and link[k - 1]:
-                cross.append(key)
-        parts["col_cross" if axis == 0 else "row_cross"][pos] = cross
-        m = TMesh._from_parts(self, ij, None, parts)
-        m.knots_s, m.knots_t = _knots(ks, self.degree[0], "knots_s"), _knots(kt, self.degree[1], "knots_t")
+        for other in getattr(self, name).get(lo, ()):
+            line = lines.get(other)
+            if line:
+                k = bisect.bisect_left(line, key)
+                if 0 < k < len(line) and links[other][k - 1]:
+                    cross.append(other)
+        crossings = dict(getattr(self, name))
+        crossings[key] = cross
+        parts = {n: getattr(self, n) for n in ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink",
+                                                "row_cross", "col_cross")}
+        parts[name] = crossings
+        m = TMesh._from_parts(self, self.kij, parts)
+        if axis == 0:
+            m.keys_s = nkeys
+            m.knots_s = _knots(np.insert(np.asarray(self.knots_s), pos, value), self.degree[0], "knots_s")
+        else:
+            m.keys_t = nkeys
+            m.knots_t = _knots(np.insert(np.asarray(self.knots_t), pos, value), self.degree[1], "knots_t")
         return m
 
     # --- construction ----------------------------------------------------------------------
@@ -148,8 +182,14 @@ class TMesh:
         hs, ht = self.h
         return hs, self.ns - 1 - hs, ht, self.nt - 1 - ht
 
+    @property
+    def kbounds(self):
+        """Keys of the anchor rectangle's lines: ``(i0, i1, j0, j1)``."""
+        i0, i1, j0, j1 = self.bounds
+        return self.keys_s[i0], self.keys_s[i1], self.keys_t[j0], self.keys_t[j1]
+
     def _build(self, edges, validate):
-        ij = self.ij
+        ij = self._ij
         n = ij.shape[0]
         i0, i1, j0, j1 = self.bounds
         bad = (ij[:, 0] < i0) | (ij[:, 0] > i1) | (ij[:, 1] < j0) | (ij[:, 1] > j1)
@@ -165,6 +205,7 @@ class TMesh:
             ks = np.argwhere(key == dup).ravel()
             raise TopologyError(f"vertices {ks[0]} and {ks[1]} share the anchor ({ij[ks[0], 0]}, {ij[ks[0], 1]})")
         rows, row_ids, cols, col_ids = {}, {}, {}, {}
+        dense, ij = ij, self.kij
         order = np.lexsort((ij[:, 0], ij[:, 1]))
         for k in order.tolist():
             a, b = int(ij[k, 0]), int(ij[k, 1])
@@ -184,12 +225,14 @@ class TMesh:
             if not (0 <= a < n and 0 <= b < n) or a == b:
                 raise TopologyError(f"edge {m} [{a}, {b}] does not join two different vertices 0..{n - 1}")
             (ia, ja), (ib, jb) = ij[a].tolist(), ij[b].tolist()
+            da, db = dense[a].tolist(), dense[b].tolist()
             if ja == jb:
                 line, lo, hi, link = rows[ja], min(ia, ib), max(ia, ib), hlink[ja]
             elif ia == ib:
                 line, lo, hi, link = cols[ia], min(ja, jb), max(ja, jb), vlink[ia]
             else:
-                raise TopologyError(f"edge {m} joins vertices {a} ({ia}, {ja}) and {b} ({ib}, {jb}), which are "
+                raise TopologyError(f"edge {m} joins vertices {a} ({da[0]}, {da[1]}) and {b} ({db[0]}, {db[1]}), "
+                                    f"which are "
                                     f"on neither the same index row nor the same index column")
             ka, kb = bisect.bisect_left(line, lo), bisect.bisect_left(line, hi)
             for k in range(ka, kb):  # an edge passing over vertices is split at them
@@ -207,7 +250,7 @@ class TMesh:
             for k, r in enumerate(line):
                 row_cross.setdefault(r, []).append(i)
                 if k < len(link) and link[k]:
-                    for rr in range(r + 1, line[k + 1]):
+                    for rr in _between(self.keys_t, r, line[k + 1]):
                         row_cross.setdefault(rr, []).append(i)
         col_cross = {}
         for j, line in self.rows.items():
@@ -215,20 +258,25 @@ class TMesh:
             for k, c in enumerate(line):
                 col_cross.setdefault(c, []).append(j)
                 if k < len(link) and link[k]:
-                    for cc in range(c + 1, line[k + 1]):
+                    for cc in _between(self.keys_s, c, line[k + 1]):
                         col_cross.setdefault(cc, []).append(j)
         self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
         self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
 
     @property
-    def vid(self):
-        """``{(i, j): vertex number}`` as a view on the rows (no storage, O(log) lookups)."""
+    def kvid(self):
+        """``{(column key, row key): vertex number}`` as a view on the rows (no storage, O(log) lookups)."""
         return AnchorMap(self.rows, self.row_ids)
+
+    @property
+    def vid(self):
+        """``{(i, j): vertex number}`` in dense indices (a view, O(log) lookups)."""
+        return DenseAnchorMap(self)
 
     # --- per-vertex edge flags ---------------------------------------------------------------
     def flags(self, k):
         """Edge directions at vertex k as a bit set of LEFT, RIGHT, DOWN, UP."""
-        a, b = (int(x) for x in self.ij[k])
+        a, b = (int(x) for x in self.kij[k])
         f = 0
         line, link = self.rows[b], self.hlink[b]
         m = bisect.bisect_left(line, a)
@@ -269,10 +317,11 @@ class TMesh:
             if c not in self.vid:
                 raise TopologyError(f"the mesh corner at index {c} has no vertex; the anchors must fill the "
                                     f"rectangle columns {i0}..{i1}, rows {j0}..{j1}")
+        i0, i1, j0, j1 = self.kbounds
         flags = self.all_flags()
         for k, f in enumerate(flags.tolist()):
-            a, b = (int(x) for x in self.ij[k])
-            where = f"vertex {k} at index ({a}, {b})"
+            a, b = (int(x) for x in self.kij[k])
+            where = f"vertex {k} at index ({self.ij[k, 0]}, {self.ij[k, 1]})"
             if f == 0:
                 raise TopologyError(f"{where} is isolated (no edge)")
             need = 0
@@ -303,56 +352,62 @@ class TMesh:
     def connectable(self, k, f=None):
         """``(k, m)`` when vertex k and vertex m face each other across one face without an edge, else None."""
         f = self.flags(k) if f is None else f
-        a, b = (int(x) for x in self.ij[k])
+        a, b = (int(x) for x in self.kij[k])
         if not f & UP:
             cr = self.col_cross.get(a, [])
             m = bisect.bisect_right(cr, b)
             if m < len(cr):
-                other = self.vid.get((a, cr[m]))
+                other = self.kvid.get((a, cr[m]))
                 if other is not None and not self.flags(other) & DOWN:
                     return k, other
         if not f & RIGHT:
             cr = self.row_cross.get(b, [])
             m = bisect.bisect_right(cr, a)
             if m < len(cr):
-                other = self.vid.get((cr[m], b))
+                other = self.kvid.get((cr[m], b))
                 if other is not None and not self.flags(other) & LEFT:
                     return k, other
         return None
 
     # --- Rule 1 ------------------------------------------------------------------------------
     @staticmethod
-    def _ray(cr, a, h, n):
-        """Rule 1 along one line: the ``h`` crossings before and after ``a`` (implicit end lines added)."""
+    def _ray(cr, a, h, keys):
+        """Rule 1 along one line: the ``h`` crossings before and after ``a`` (implicit end lines, the first
+        and last ``h`` of ``keys``, added)."""
         m = bisect.bisect_left(cr, a)
         r0 = m + 1 if m < len(cr) and cr[m] == a else m
-        right = (cr[r0:r0 + h] + list(range(n - h, n)))[:h]
-        left = (list(range(h)) + cr[max(0, m - h):m])[-h:]
+        right = (cr[r0:r0 + h] + keys[len(keys) - h:])[:h]
+        left = (keys[:h] + cr[max(0, m - h):m])[-h:]
         return tuple(left) + (a,) + tuple(right)
 
     def s_vector(self, a, b):
-        """Index knot vector in s (length p+2) of an anchor at ``(a, b)`` by Rule 1."""
-        return self._ray(self.row_cross.get(b, []), a, self.h[0], self.ns)
+        """Knot vector in s (length p+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
+        return self._ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)
 
     def t_vector(self, a, b):
-        """Index knot vector in t (length q+2) of an anchor at ``(a, b)`` by Rule 1."""
-        return self._ray(self.col_cross.get(a, []), b, self.h[1], self.nt)
+        """Knot vector in t (length q+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
+        return self._ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)
 
     def index_vectors(self):
         """Rule 1 for every anchor: integer arrays ``(n, p+2)`` and ``(n, q+2)`` of index lines."""
-        n = self.ij.shape[0]
+        return self.to_dense(self.key_vectors())
+
+    def key_vectors(self):
+        """Rule 1 for every anchor as line keys: integer arrays ``(n, p+2)`` and ``(n, q+2)``."""
+        n = self.kij.shape[0]
+        ks, kt = self.keys_s, self.keys_t
         hs, ht = self.h
         sv = np.empty((n, 2 * hs + 1), dtype=np.int64)
         tv = np.empty((n, 2 * ht + 1), dtype=np.int64)
         off = np.arange(-hs, hs + 1)
         for j, line in self.rows.items():
-            ext = np.concatenate([np.arange(hs), np.asarray(self.row_cross[j]), np.arange(self.ns - hs, self.ns)])
-            pos = np.searchsorted(ext, np.asarray(line))
+            ext = np.asarray(ks[:hs] + self.row_cross[j] + ks[len(ks) - hs:], dtype=np.int64)
+            pos = np.searchsorted(ext, np.asarray(line, dtype=np.int64))
             sv[np.asarray(self.row_ids[j])] = ext[pos[:, None] + off]
         off = np.arange(-ht, ht + 1)
         for i, line in self.cols.items():
-            ext = np.concatenate([np.arange(ht), np.asarray(self.col_cross[i]), np.arange(self.nt - ht, self.nt)])
-            pos = np.searchsorted(ext, np.asarray(line))
+            ext = np.asarray(kt[:ht] + self.col_cross[i] + kt[len(kt) - ht:], dtype=np.int64)
+            pos = np.searchsorted(ext, np.asarray(line, dtype=np.int64))
             tv[np.asarray(self.col_ids[i])] = ext[pos[:, None] + off]
         return sv, tv
 
@@ -368,10 +423,10 @@ class TMesh:
     def t_junctions(self):
         """Vertex numbers of the T-junctions (valence 3, or valence 2 on a straight line inside the mesh)."""
         flags = self.all_flags()
-        i0, i1, j0, j1 = self.bounds
+        i0, i1, j0, j1 = self.kbounds
         out = []
         for k, f in enumerate(flags.tolist()):
-            a, b = (int(x) for x in self.ij[k])
+            a, b = (int(x) for x in self.kij[k])
             if a in (i0, i1) or b in (j0, j1):
                 continue
             if f != (LEFT | RIGHT | UP | DOWN):
@@ -393,6 +448,31 @@ class AnchorMap:
             return default
         m = bisect.bisect_left(line, v[0])
         return self.ids[v[1]][m] if m < len(line) and line[m] == v[0] else default
+
+    def __contains__(self, v):
+        return self.get(v) is not None
+
+    def __getitem__(self, v):
+        k = self.get(v)
+        if k is None:
+            raise KeyError(v)
+        return k
+
+
+class DenseAnchorMap:
+    """Read-only mapping ``(i, j) -> vertex number`` in dense indices over a mesh's keyed rows."""
+
+    __slots__ = ("mesh",)
+
+    def __init__(self, mesh):
+        self.mesh = mesh
+
+    def get(self, v, default=None):
+        m = self.mesh
+        i, j = (int(x) for x in v)
+        if not (0 <= i < len(m.keys_s) and 0 <= j < len(m.keys_t)):
+            return default
+        return m.kvid.get((m.keys_s[i], m.keys_t[j]), default)
 
     def __contains__(self, v):
         return self.get(v) is not None
