@@ -1431,21 +1431,22 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     w2 = np.ones(Q.shape[:2]) if wQ is None else np.asarray(wQ, dtype=float)
     if np.any(w1 <= 0) or np.any(w2 <= 0):
         raise GeometryError("weights must be > 0")
-    # Per-pair similarity normalization (parameters unchanged).
-    allp = np.concatenate([P, Q], axis=1)
-    lo, hi = allp.min(axis=1), allp.max(axis=1)
+    # Per-pair similarity normalization (parameters unchanged), on stacks (2, n+1, N) whose last axis is
+    # contiguous (reductions over the control points of (N, n+1, 2) arrays are many times slower).
+    T1 = np.ascontiguousarray(P.transpose(2, 1, 0))
+    T2 = np.ascontiguousarray(Q.transpose(2, 1, 0))
+    lo1, hi1, lo2, hi2 = T1.min(axis=1), T1.max(axis=1), T2.min(axis=1), T2.max(axis=1)
+    lo, hi = np.minimum(lo1, lo2), np.maximum(hi1, hi2)
     centre = 0.5 * (lo + hi)
-    rad = np.maximum(0.5 * (hi - lo).max(axis=1), 1e-300)
-    Pn = (P - centre[:, None]) / rad[:, None, None]
-    Qn = (Q - centre[:, None]) / rad[:, None, None]
-    degenerate = (np.ptp(Pn, axis=1).max(axis=1) <= 1e-14) | (np.ptp(Qn, axis=1).max(axis=1) <= 1e-14)
+    rad = np.maximum(0.5 * (hi - lo).max(axis=0), 1e-300)
+    degenerate = ((hi1 - lo1).max(axis=0) <= 1e-14 * rad) | ((hi2 - lo2).max(axis=0) <= 1e-14 * rad)
     if degenerate.any():
         raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
+    C1 = (T1 - centre[:, None]) / rad
+    C2 = (T2 - centre[:, None]) / rad
     if wP is None and wQ is None:
         # Polynomial pairs: the engine with the pairs as the contiguous axis, the tight cubic fat lines and the
         # O(n) clip of §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish.
-        C1 = np.ascontiguousarray(Pn.transpose(2, 1, 0))
-        C2 = np.ascontiguousarray(Qn.transpose(2, 1, 0))
         n, m = C1.shape[1] - 1, C2.shape[1] - 1
         E1, E2 = C1, C2
         if n < m:  # one degree for the engine's single stack (degree elevation, §2.4, is exact up to rounding)
@@ -1456,14 +1457,18 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
         if (~conv).any():
             k = np.flatnonzero(~conv)
             s[k], t[k], _, _, _ = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3)
-        # One more step for every hit (from a residual <= 1e-13 it reaches rounding level), then on [0, 1].
-        s, t, _, _, _ = _poly_newton(C1[:, :, pid], C2[:, :, pid], s, t, 1)
-        s = np.minimum(np.maximum(s, 0.0), 1.0)
-        t = np.minimum(np.maximum(t, 0.0), 1.0)
-        _, _, res, dx, dy = _poly_newton(C1[:, :, pid], C2[:, :, pid], s, t, 0)
+        # One more step for every hit (from a residual <= 1e-13 it reaches rounding level); hits a hair off
+        # [0, 1] (an intersection at an end) are put on it and evaluated again.
+        s, t, res, dx, dy = _poly_newton(C1[:, :, pid], C2[:, :, pid], s, t, 1)
+        off = (s < 0) | (s > 1) | (t < 0) | (t > 1)
+        if off.any():
+            k = np.flatnonzero(off)
+            s[k], t[k] = np.minimum(np.maximum(s[k], 0.0), 1.0), np.minimum(np.maximum(t[k], 0.0), 1.0)
+            _, _, res[k], dx[:, k], dy[:, k] = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 0)
         sin = np.abs(dx[0] * dy[1] - dx[1] * dy[0]) / np.maximum(np.hypot(dx[0], dx[1]) * np.hypot(dy[0], dy[1]),
                                                                   1e-300)
     else:
+        Pn, Qn = C1.transpose(2, 1, 0), C2.transpose(2, 1, 0)
         HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
         HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
         # Rational pairs: the seed's O(n) clip of §7.7.8 against each line of the parallel fat line (§7.7.6).
@@ -1472,9 +1477,7 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
         s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
-    tang = np.zeros(N, dtype=bool)
-    np.logical_or.at(tang, pid, sin <= TANGENT_TOL)
-    hard |= tang
+    hard[pid[sin <= TANGENT_TOL]] = True
     keep = ~hard[pid]
     pid, s, t = pid[keep], s[keep], t[keep]
     order = np.lexsort((t, s, pid))
