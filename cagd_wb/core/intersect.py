@@ -1092,32 +1092,59 @@ def _fan_clip(y):
     return np.where(y0[0] <= 0, 0.0, left), np.where(yn[0] <= 0, 1.0, right)
 
 
-def _poly_segment(C, a, b):
-    """The pieces over ``[a, b]`` of the stack ``C`` (2, n+1, K), on [0, 1]: de Casteljau (2.4) at b, then
-    the right part of that at a / b; in place on one work array."""
+def _de_casteljau_left(C, u, tmp):
+    """Left parts on [0, u] of the stack C (2, n+1, J) (de Casteljau, 2.4), in place on one work array."""
     n = C.shape[1] - 1
     left = np.empty_like(C)
     work = C.copy()
-    tmp = np.empty_like(C)
     left[:, 0] = C[:, 0]
     for j in range(1, n + 1):
         m = n + 1 - j
         w, t = work[:, :m], tmp[:, :m]
         np.subtract(work[:, 1:m + 1], w, out=t)
-        t *= b
+        t *= u
         w += t
         left[:, j] = work[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.where(b > 0, a / b, 0.0)
+    return left
+
+
+def _de_casteljau_right(C, u, tmp):
+    """Right parts on [u, 1] of the stack C; overwrites C."""
+    n = C.shape[1] - 1
     out = np.empty_like(C)
-    out[:, n] = left[:, n]
+    out[:, n] = C[:, n]
     for j in range(1, n + 1):
         m = n + 1 - j
-        w, t = left[:, :m], tmp[:, :m]
-        np.subtract(left[:, 1:m + 1], w, out=t)
-        t *= r
+        w, t = C[:, :m], tmp[:, :m]
+        np.subtract(C[:, 1:m + 1], w, out=t)
+        t *= u
         w += t
-        out[:, n - j] = left[:, m - 1]
+        out[:, n - j] = C[:, m - 1]
+    return out
+
+
+def _poly_segment(C, a, b):
+    """The pieces over ``[a, b]`` of the stack ``C`` (2, n+1, J), on [0, 1]: de Casteljau (2.4) at b, then
+    the right part of that at a / b. Columns with ``b = 1`` (or ``a = 0``) skip the first (second) pass when
+    they are many: a clip often keeps one end."""
+    J = C.shape[2]
+    out = C.copy()
+    cut = b < 1.0
+    cols = np.flatnonzero(cut) if cut.sum() < 0.8 * J else None
+    if cols is None:
+        out = _de_casteljau_left(C, b, np.empty_like(C))
+    elif cols.size:
+        sub = C[:, :, cols]
+        out[:, :, cols] = _de_casteljau_left(sub, b[cols], np.empty_like(sub))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(b > 0, a / b, 0.0)
+    cut = r > 0.0
+    cols = np.flatnonzero(cut) if cut.sum() < 0.8 * J else None
+    if cols is None:
+        return _de_casteljau_right(out, r, np.empty_like(out))
+    if cols.size:
+        sub = out[:, :, cols]
+        out[:, :, cols] = _de_casteljau_right(sub, r[cols], np.empty_like(sub))
     return out
 
 
@@ -1274,6 +1301,11 @@ def _apply_clip(S, lo, hi, lo0, hi0, skip=None):
     return S, lo0 + w * lo, lo0 + w * hi
 
 
+#: Largest half-angle of a hodograph cone for the one-crossing test of the batch engine: uniqueness needs only
+#: < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
+CONE_LIMIT = 1.0
+
+
 def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4, simultaneous=None):
     """Bézier clipping (§7.7) of the polynomial pairs ``(C1[..., k], C2[..., k])``, stacks (2, n+1, K) of one
     degree (raise the lower one first).
@@ -1339,7 +1371,7 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
         theta = np.arctan2(np.abs(u[0, :K] * u[1, K:] - u[1, :K] * u[0, K:]),
                            np.abs(u[0, :K] * u[0, K:] + u[1, :K] * u[1, K:]))
         ap, aq = ang[:K], ang[K:]
-        one = (ap < 0.5) & (aq < 0.5) & (ap + aq < theta - 1e-9)  # see _at_most_one
+        one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < theta - 1e-9)  # see _at_most_one
         if one.any():
             idx = np.flatnonzero(one)
             half = np.full(idx.size, 0.5)
