@@ -76,6 +76,7 @@ if [ "${1:-}" = "__inside" ]; then
   chroot "$root" /usr/bin/env -i PATH="$IN_ROOT_PATH" LANG=C.UTF-8 LC_ALL=C.UTF-8 HOME=/tmp/home \
     XDG_RUNTIME_DIR=/tmp/runtime DEBIAN_FRONTEND=noninteractive FREECAD_LIB=/usr/lib/freecad/lib \
     QTWEBENGINE_DISABLE_SANDBOX=1 PYTHONDONTWRITEBYTECODE=1 HYPOTHESIS_STORAGE_DIRECTORY=/tmp/hypothesis \
+    CAGD_SCREENSHOTS=/tmp/screenshots \
     CI="${CI:-}" CAGD_RESTORE_DOC="${CAGD_RESTORE_DOC:-}" CAGD_SAVE_DOC="${CAGD_SAVE_DOC:-}" "$@"
   rc=$?
   set -e
