@@ -135,27 +135,40 @@ def load_bezier_peer():
     return bezier
 
 
+def interleaved_medians(fns, repeats):
+    """Median time of each function of ``fns``, their runs interleaved (a, b, c, a, b, c, ...): on a shared
+    machine a burst of load then hits every contender alike instead of one of them."""
+    samples = [[] for _ in fns]
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            samples[i].append(median_time(fn, repeats=1, min_time=0.0))
+    return [sorted(x)[len(x) // 2] for x in samples]
+
+
 def bench_intersect(quick):
     from cagd_wb.core.intersect import intersect_batch
     rng = np.random.default_rng(7)
     bez = load_bezier_peer()
     rows = []
-    repeats = 3 if quick else 5
+    repeats = 3 if quick else 7
     for n in (3, 5, 10):
         count = (1000 if quick else 4000) if n < 10 else (400 if quick else 1500)
         P, Q, _, _ = crossing_pairs(rng, count, n)
         A = [occ_curve(p) for p in P]
         B = [occ_curve(q) for q in Q]
-        t_ours = median_time(lambda: intersect_batch(P, Q), repeats=repeats, min_time=0.0)
-        t_occ = median_time(lambda: [a.intersectCC(b) for a, b in zip(A, B)], repeats=repeats, min_time=0.0)
-        note = f"{count} random crossing pairs, batch"
+        fns = [lambda: intersect_batch(P, Q), lambda: [a.intersectCC(b) for a, b in zip(A, B)]]
+        if bez is not None:
+            C1 = [bez.Curve(np.asfortranarray(p.T), degree=n) for p in P]
+            C2 = [bez.Curve(np.asfortranarray(q.T), degree=n) for q in Q]
+            fns.append(lambda: [c1.intersect(c2) for c1, c2 in zip(C1, C2)])
+        times = interleaved_medians(fns, repeats)
+        t_ours, t_occ = times[0], times[1]
+        note = f"{count} random crossing pairs, batch; median of {repeats} interleaved runs"
         rows.append({"benchmark": f"intersect degree {n}", "ours": count / t_ours, "peer": count / t_occ,
                      "peer_name": "OCC Geom2d intersectCC", "unit": "pairs/s", "higher_is_better": True,
                      "note": note})
         if bez is not None:
-            C1 = [bez.Curve(np.asfortranarray(p.T), degree=n) for p in P]
-            C2 = [bez.Curve(np.asfortranarray(q.T), degree=n) for q in Q]
-            t_bez = median_time(lambda: [c1.intersect(c2) for c1, c2 in zip(C1, C2)], repeats=repeats, min_time=0.0)
+            t_bez = times[2]
             rows.append({"benchmark": f"intersect degree {n}", "ours": count / t_ours, "peer": count / t_bez,
                          "peer_name": f"PyPI bezier {bez.__version__} Curve.intersect", "unit": "pairs/s",
                          "higher_is_better": True, "note": note})
