@@ -39,9 +39,13 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
-from cagd_wb.errors import CertificationError, GeometryError, ToleranceError
+from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
 
 EPS = np.finfo(float).eps
+#: Offset smoothness (C^k) that interval bands may assume between :attr:`OffsetCurve.breakpoints`.
+_BAND_SMOOTHNESS = 5
+#: Highest derivative order of :meth:`OffsetCurve.derivative_bounds`.
+_MAX_BOUND_ORDER = 8
 
 
 # --- root finding -----------------------------------------------------------------------------------
@@ -525,6 +529,93 @@ class OffsetCurve:
                            closed=_is_closed(spline))
 
 
+    # --- rigorous derivative enclosures: the curve protocol of cagd_wb.core.interval_approx -------------
+    @property
+    def dim(self):
+        """2 for a 2-D base, 3 for a base in a plane z = const."""
+        return 2 if self._z is None else 3
+
+    @property
+    def breakpoints(self):
+        """Base knots where the offset is less than C^5 (a band of degree N <= 6 never crosses them).
+
+        At a knot of multiplicity m of a degree-p base, P is C^(p-m) and O = P + d N(P') is C^(p-m-1).
+        """
+        base = self._base2
+        if isinstance(base, BezierCurve):
+            return ()
+        a, b = base.domain
+        k = np.asarray(base.knots, dtype=float)
+        out = []
+        for u in np.unique(k[(k > a) & (k < b)]):
+            if base.degree - int(np.sum(k == u)) - 1 < _BAND_SMOOTHNESS:
+                out.append(float(u))
+        return tuple(out)
+
+    def derivative_bounds(self, a, b, k):
+        """``(lo, hi)`` (dim,): a rigorous enclosure of ``O^(k)(t)`` for every t in [a, b] (``a == b``: a point).
+
+        See :meth:`derivative_bounds_many`. Infinite bounds where ``|P'|`` cannot be certified non-zero.
+        """
+        lo, hi = self.derivative_bounds_many(np.array([a], dtype=float), np.array([b], dtype=float), k)
+        return lo[0], hi[0]
+
+    def derivative_bounds_many(self, a, b, k):
+        """Enclosures of ``O^(k)`` over the cells ``[a_i, b_i]``: ``(lo, hi)``, each ``(M, dim)``.
+
+        ``P^(j)`` (j <= k + 1) is enclosed over each cell by interval de Casteljau on the base's hodographs
+        (12.68)-(12.69), rational pieces through the quotient rule on the homogeneous hodographs
+        (:mod:`cagd_wb.core.interval_approx`), all outward rounded. These boxes hold the Taylor
+        coefficients ``P^(j)(t)/j!`` at every t of the cell; truncated Taylor series with interval
+        coefficients then give ``N = J P' (P'.P')^(-1/2)``: the Cauchy product for ``S = P'.P'``, the power
+        recurrence ``n s_0 r_n = sum_(j=1..n) (j/2 - n) s_j r_(n-j)`` for ``R = S^(-1/2)`` and a Cauchy
+        product for ``J P' R``, so that ``O^(k) = P^(k) + d k! N_k`` (8.2). A cell crossing a base knot is
+        split there and the parts hulled; a point at a knot gets the hull of both one-sided limits. Where
+        the enclosure of ``P'.P'`` reaches 0 (the normal may not exist) the bounds are infinite.
+        """
+        k = int(k)
+        if k < 0 or k > _MAX_BOUND_ORDER:
+            raise GeometryError(f"offset derivative bounds are available for orders 0..{_MAX_BOUND_ORDER}, got {k}")
+        a = np.atleast_1d(np.asarray(a, dtype=float)).ravel()
+        b = np.atleast_1d(np.asarray(b, dtype=float)).ravel()
+        if a.shape != b.shape:
+            raise GeometryError(f"derivative_bounds_many needs equal-length a and b, got {a.size} and {b.size}")
+        if np.any(~np.isfinite(a) | ~np.isfinite(b)) or np.any(a > b):
+            raise GeometryError("derivative bound cells need finite a <= b")
+        t0, t1 = self.domain
+        if a.size and (a.min() < t0 or b.max() > t1):
+            raise DomainError(f"derivative bound cells leave the domain [{t0}, {t1}]")
+        lo = np.full((a.size, 2), np.inf)
+        hi = np.full((a.size, 2), -np.inf)
+        provs = self._span_providers()
+        for T0, T1, prov in provs:
+            point = a == b
+            on = np.where(point, (a >= T0) & (a <= T1), (a < T1) & (b > T0))
+            sel = np.flatnonzero(on)
+            if not sel.size:
+                continue
+            ua, ub = np.maximum(a[sel], T0), np.minimum(b[sel], T1)
+            ivl, ivh = _offset_series_bounds(prov, ua, ub, k, self._d)
+            lo[sel] = np.minimum(lo[sel], ivl)
+            hi[sel] = np.maximum(hi[sel], ivh)
+        bad = ~(np.isfinite(lo) & np.isfinite(hi))
+        lo[bad], hi[bad] = -np.inf, np.inf
+        if self._z is not None:
+            z = self._z if k == 0 else 0.0
+            lo = np.hstack([lo, np.full((a.size, 1), z)])
+            hi = np.hstack([hi, np.full((a.size, 1), z)])
+        return lo, hi
+
+    def _span_providers(self):
+        """``[(T0, T1, single-span interval provider)]`` for the base's Bézier spans (cached: a value)."""
+        if getattr(self, "_spanprov", None) is None:
+            from cagd_wb.core.interval_approx import _Spans, provider_for
+            whole = provider_for(self._base2)
+            self._spanprov = [(T0, T1, _Spans([(T0, T1, H)], whole.rational, [T0, T1]))
+                              for T0, T1, H in whole.spans]
+        return self._spanprov
+
+
 def _check_tol(tol):
     try:
         t = float(tol)
@@ -825,6 +916,62 @@ def _box_bounds(piece, d, span_bez, t0, t1, m):
     ey = (ay - oy) + (day - doy * inv_h) * rad
     mag2 = ex.sqr() + ey.sqr()
     return _up(np.sqrt(mag2.hi))
+
+
+# --- interval Taylor series for the band protocol ------------------------------------------------------
+def _offset_series_bounds(prov, ua, ub, k, d):
+    """Enclosures (lo, hi), each (M, 2), of ``O^(k)`` over cells inside one span (see derivative_bounds_many)."""
+    from cagd_wb.core.interval import Interval
+    m = ua.size
+    with np.errstate(all="ignore"):
+        try:
+            enc = [prov.cell_bounds(ua, ub, j) for j in range(k + 2)] if d != 0.0 else [prov.cell_bounds(ua, ub, k)]
+        except CertificationError:
+            if m == 1:
+                return np.full((1, 2), -np.inf), np.full((1, 2), np.inf)
+            parts = [_offset_series_bounds(prov, ua[i:i + 1], ub[i:i + 1], k, d) for i in range(m)]
+            return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
+        if d == 0.0:
+            return enc[0].lo, enc[0].hi
+        fact = [float(math.factorial(j)) for j in range(k + 1)]
+        # Taylor coefficients of P' at any t of the cell: P^(j+1)(t) / j!
+        dx = [enc[j + 1][:, 0] / fact[j] for j in range(k + 1)]
+        dy = [enc[j + 1][:, 1] / fact[j] for j in range(k + 1)]
+        s = []
+        for n in range(k + 1):                        # S = P'.P' (Cauchy product, symmetric terms once)
+            acc = None
+            for i in range((n + 1) // 2):
+                term = (dx[i] * dx[n - i] + dy[i] * dy[n - i]) * 2.0
+                acc = term if acc is None else acc + term
+            if n % 2 == 0:
+                h = n // 2
+                sq = dx[h] ** 2 + dy[h] ** 2
+                acc = sq if acc is None else acc + sq
+            s.append(acc)
+        ok = s[0].lo > 0
+        s0 = Interval._raw(np.where(ok, s[0].lo, 1.0), np.where(ok, s[0].hi, 1.0))
+        r = [s0.sqrt().reciprocal()]                 # R = S^(-1/2)
+        for n in range(1, k + 1):
+            acc = None
+            for j in range(1, n + 1):
+                term = (s[j] * r[n - j]) * (0.5 * j - n)
+                acc = term if acc is None else acc + term
+            r.append(acc / (s0 * float(n)))
+        nx = None                                    # N_k = (J P' R)_k, J(x, y) = (y, -x)
+        ny = None
+        for i in range(k + 1):
+            tx, ty = dy[i] * r[k - i], dx[i] * r[k - i]
+            nx = tx if nx is None else nx + tx
+            ny = ty if ny is None else ny + ty
+        ny = -ny
+        scale = Interval(d) * fact[k]
+        ox = enc[k][:, 0] + scale * nx
+        oy = enc[k][:, 1] + scale * ny
+        lo = np.stack([ox.lo, oy.lo], axis=1)
+        hi = np.stack([ox.hi, oy.hi], axis=1)
+    bad = ~ok | np.isnan(lo).any(axis=1) | np.isnan(hi).any(axis=1)
+    lo[bad], hi[bad] = -np.inf, np.inf
+    return lo, hi
 
 
 # --- trimming --------------------------------------------------------------------------------------
