@@ -3,6 +3,8 @@
 - ``verify_intersect_occ``: random crossing pairs of degree 3, 5 and 10 (polynomial) and 3 (rational): every
   point OCC's ``BezierCurve2d.intersectCC`` finds, we find (same count), and our parameter equals OCC's
   ``parameter(point)`` of its point; the deviation is the largest parameter difference.
+- ``verify_intersect_edges``: the feature's path (Part edges of every kind in a tilted plane, exact NURBS,
+  the common plane, parameters back on each edge) against OCC's ``intersectCC`` and the edges' ``valueAt``.
 - ``bench_intersect``: cubic, quintic and degree-10 pairs per second, our batch (:func:`intersect_batch`) against
   OCC's ``intersectCC`` and the PyPI ``bezier`` package's ``Curve.intersect`` (installed into a cache folder as a
   peer, never a dependency), same pairs, same run; and the seed's Table 7.1 redone: the time of each of our four
@@ -101,6 +103,76 @@ def verify_intersect_occ(rng):
                 worst = max(worst, float(np.abs(other - ref).max()))
     rows.append({"capability": "intersect: four methods agree (degree 3, param)", "cases": 60,
                  "max_dev": np.inf if bad else worst, "tol": 1e-9})
+    return rows
+
+
+def random_edges(rng, count):
+    """``count`` random planar edges in the box [0, 10]^2: segments, arcs of circles and ellipses, B-splines."""
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    edges = []
+    for i in range(count):
+        kind = i % 4
+        if kind == 0:
+            a, b = rng.uniform(0, 10, (2, 2))
+            edges.append(Part.LineSegment(V(*a, 0), V(*b, 0)).toShape())
+        elif kind == 1:
+            c = rng.uniform(3, 7, 2)
+            t0 = rng.uniform(0, 6.2)
+            edges.append(Part.ArcOfCircle(Part.Circle(V(*c, 0), V(0, 0, 1), rng.uniform(1, 4)), t0,
+                                          t0 + rng.uniform(1, 5)).toShape())
+        elif kind == 2:
+            e = Part.Ellipse(V(*rng.uniform(3, 7, 2), 0), rng.uniform(2, 4), rng.uniform(0.5, 2))
+            t0 = rng.uniform(0, 6.2)
+            edges.append(Part.ArcOfEllipse(e, t0, t0 + rng.uniform(1, 5)).toShape())
+        else:
+            g = Part.BSplineCurve()
+            g.buildFromPoles([V(*p, 0) for p in rng.uniform(0, 10, (6, 2))], False, 3)
+            edges.append(g.toShape())
+    return edges
+
+
+def verify_intersect_edges(rng):
+    """The feature's path: Part edges (segments, arcs, conics, B-splines) in a tilted plane, converted exactly
+    (``toNurbs``), intersected in their plane, parameters mapped back to each edge; against OCC's intersectCC
+    on the same 2-D curves (same count, distance of the points in mm) and the edges' own ``valueAt``."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.features.intersect import common_plane, edge_nurbs, intersect_edges, occ_points, to_plane
+    place = FreeCAD.Placement(FreeCAD.Vector(5, -3, 2), FreeCAD.Rotation(FreeCAD.Vector(1, 2, 3), 37))
+    pairs, bad, worst, on_edge = 0, 0, 0.0, 0.0
+    for k in range(12):
+        edges = random_edges(rng, 4)
+        for e in edges:  # moved geometry, or a located shape (as a sketch's edges are)
+            if k % 2:
+                e.Placement = place
+        if k % 2 == 0:
+            edges = [e.transformGeometry(place.toMatrix()).Edges[0] for e in edges]
+        for i in range(4):
+            for j in range(i + 1, 4):
+                pair = [(f"e{i}", edges[i]), (f"e{j}", edges[j])]
+                res = intersect_edges(pair, with_occ=False)
+                curves = [edge_nurbs(e) for _, e in pair]
+                origin, axes = common_plane(curves)
+                flat = [to_plane(c, origin, axes) for c in curves]
+                ref = occ_points(*flat)
+                if ref.shape[0] != len(res["points"]):
+                    ref = occ_points(flat[1], flat[0])  # OCC misses a crossing in one order now and then
+                pairs += 1
+                mine = np.array([(np.asarray(p) - origin) @ axes.T for p in res["points"]]).reshape(-1, 2)
+                if ref.shape[0] != mine.shape[0] or any(res["tangent"]):
+                    bad += ref.shape[0] != mine.shape[0]
+                    continue
+                for q in ref:
+                    worst = max(worst, float(np.hypot(*(mine - q).T).min()))
+                for p, s, t in zip(res["points"], res["s"], res["t"]):
+                    v = FreeCAD.Vector(*map(float, p))
+                    on_edge = max(on_edge, (edges[i].valueAt(s) - v).Length, (edges[j].valueAt(t) - v).Length)
+    rows = [{"capability": "intersect edges (segments, arcs, conics, B-splines; tilted plane) vs OCC (mm)",
+             "cases": pairs, "max_dev": np.inf if bad else worst, "tol": 1e-9},
+            {"capability": "intersect edges: both parameters land on the edges (valueAt, mm)", "cases": pairs,
+             "max_dev": on_edge, "tol": 1e-9}]
+    if bad:
+        rows[0]["error"] = f"{bad} pairs with a different number of points"
     return rows
 
 

@@ -37,3 +37,39 @@ def test_tangency_once_where_occ_gives_two_points():
     res = intersections(BezierCurve(par), BezierCurve(axis))
     assert len(res) == 1 and res.tangent[0]
     assert abs(res.params[0, 0] - 0.5) <= 1e-7
+
+
+def test_edges_of_every_kind_in_a_tilted_plane():
+    """The feature's path (exact NURBS of segments, arcs, conic arcs, B-splines; moved or located; the common
+    plane; parameters mapped back): OCC finds the same points and both parameters land on the edges."""
+    from cagd_wb.checks.intersect import verify_intersect_edges
+    rows = verify_intersect_edges(np.random.default_rng(11))
+    for row in rows:
+        assert row["cases"] > 50 and row["max_dev"] <= row["tol"], row
+
+
+def test_arc_end_is_exact():
+    """FreeCAD 0.20's Circle.toNurbs(first, last) misplaces the end of an arc; the edge's own conversion doesn't."""
+    from cagd_wb.features.intersect import edge_nurbs
+    from cagd_wb.occ.freecad import import_freecad
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    for t0, t1 in ((0.3, 2.0), (5.0, 7.0), (0.5, 6.0)):
+        e = Part.ArcOfCircle(Part.Circle(V(1, 2, 0), V(0, 0, 1), 3), t0, t1).toShape()
+        c = edge_nurbs(e)
+        for u, end in zip(c.domain, e.ParameterRange):
+            p = e.valueAt(end)
+            assert np.linalg.norm(c.evaluate(u)[:3] - [p.x, p.y, p.z]) <= 1e-12
+
+
+def test_edges_off_one_plane_are_refused():
+    import pytest as _pytest
+    from cagd_wb.errors import GeometryError
+    from cagd_wb.features.intersect import intersect_edges
+    from cagd_wb.occ.freecad import import_freecad
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    a = Part.LineSegment(V(0, 0, 0), V(10, 0, 0)).toShape()
+    b = Part.ArcOfCircle(Part.Circle(V(5, 0, 1), V(1, 0, 0), 3), 0.0, 3.0).toShape()
+    with _pytest.raises(GeometryError, match="do not lie in one plane"):
+        intersect_edges([("a", a), ("b", b)])
