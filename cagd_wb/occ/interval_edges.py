@@ -9,7 +9,13 @@ Part geometry               enclosure provider
 BezierCurve, BSplineCurve   core curve via :func:`cagd_wb.occ.from_part` (lossless), interval Bézier spans
 Circle, Ellipse             ``Arc(Center, Radius, ..., XAxis, YAxis)``: interval cos/sin
 Line                        ``Location + t Direction``
+OffsetCurve                 (:func:`edge_provider` only) :class:`cagd_wb.core.offset.OffsetCurve` of the
+                            Bézier/B-spline basis, when the basis lies in a plane z = const and the
+                            offset direction is ±Z: rigorous interval Taylor series (8.2)
 ==========================  ==================================================================
+
+:func:`edge_curve` keeps its three kinds of result (core Bézier/B-spline, Arc, line tuple) that callers
+unpack; offset edges are recognized by :func:`offset_curve` and enter the band through :func:`edge_provider`.
 """
 import copy
 
@@ -45,10 +51,40 @@ def edge_curve(obj):
                         "B-spline first (the band would then follow the B-spline's parametrization)")
 
 
+def offset_curve(obj):
+    """``(OffsetCurve, (t0, t1))`` for a Part.Edge on a Part.OffsetCurve (or the curve itself), else None.
+
+    OCC's offset is ``P + d (P' x V)/|P' x V|``; with ``V = (0, 0, v)`` that is the seed's (8.2) at distance
+    ``d sign(v)`` (for v > 0 the right of travel, the convention of :mod:`cagd_wb.core.offset`). The parameter
+    is the basis curve's, so the band's parameter is the edge's own.
+    """
+    from cagd_wb.core.offset import OffsetCurve
+    from cagd_wb.occ import from_part
+    _, Part = import_freecad()
+    if isinstance(obj, Part.Edge):
+        geom, rng = obj.Curve, tuple(obj.ParameterRange)
+    else:
+        geom, rng = obj, (obj.FirstParameter, obj.LastParameter)
+    if not isinstance(geom, Part.OffsetCurve):
+        return None
+    basis = geom.BasisCurve
+    if not isinstance(basis, (Part.BezierCurve, Part.BSplineCurve)):
+        raise GeometryError(f"no certified enclosure for an offset of a {type(basis).__name__}; convert the "
+                            "offset's basis curve to a B-spline first")
+    v = geom.OffsetDirection
+    n = (v.x * v.x + v.y * v.y + v.z * v.z) ** 0.5
+    if n == 0.0 or abs(v.x) > 1e-12 * n or abs(v.y) > 1e-12 * n:
+        raise GeometryError(f"offset direction ({v.x:g}, {v.y:g}, {v.z:g}) is not ±Z: only planar offsets in a "
+                            "plane z = const have a certified enclosure")
+    d = float(geom.OffsetValue) * (1.0 if v.z > 0 else -1.0)
+    return OffsetCurve(from_part(basis), d), rng
+
+
 def edge_provider(obj, N=4):
     """The provider for ``approximate`` restricted to the edge's parameter range."""
     from cagd_wb.core.interval_approx import _LineProvider, provider_for
-    curve, (a, b) = edge_curve(obj)
+    found = offset_curve(obj)
+    curve, (a, b) = found if found is not None else edge_curve(obj)
     if isinstance(curve, tuple):
         return _LineProvider(curve[1], curve[2], (a, b))
     prov = copy.copy(provider_for(curve, N))
