@@ -1,4 +1,5 @@
-"""Add up pytest JUnit XML files: prints ``N passed, N failed, N skipped`` (errors count as failed)."""
+"""Add up pytest JUnit XML files: prints ``N passed, N failed, N skipped`` (errors count as failed;
+``--crashed N`` adds N failed for runs that died before writing their file, e.g. on a segfault)."""
 import sys
 import xml.etree.ElementTree as ET
 
@@ -19,5 +20,10 @@ def counts(paths):
 
 
 if __name__ == "__main__":
-    p, f, s = counts(sys.argv[1:])
+    args = sys.argv[1:]
+    crashed = 0
+    if args[:1] == ["--crashed"]:
+        crashed, args = int(args[1]), args[2:]
+    p, f, s = counts(args)
+    f += crashed
     print(f"{p} passed, {f} failed, {s} skipped")

@@ -306,9 +306,10 @@ if [ "${1:-}" = "--run" ]; then   # run.sh --run CMD...: one command in the root
 fi
 FAILED=0
 
-phase() {  # phase NAME -- cmd... : time it, record ok / FAILED (pytest's exit 5, no tests: said so)
-  local name="$1" t0 rc status
-  shift 2
+CRASHED=0
+phase() {  # phase NAME JUNIT -- cmd... : time it, record ok / FAILED (pytest's exit 5, no tests: said so)
+  local name="$1" junit="$2" t0 rc status
+  shift 3
   say "---- $name ----"
   t0=$(now)
   set +e
@@ -321,6 +322,10 @@ phase() {  # phase NAME -- cmd... : time it, record ok / FAILED (pytest's exit 5
     124|137) status="FAILED (timed out after ${PHASE_TIMEOUT} s)"; FAILED=1 ;;
     *) status="FAILED (exit $rc)"; FAILED=1 ;;
   esac
+  if [ "$rc" != 0 ] && [ "$rc" != 5 ] && [ "$junit" != - ] && [ ! -s "$RUN_TMP/junit/$junit.xml" ]; then
+    status="$status, crashed before writing its results"   # counted below as one failed test
+    CRASHED=$((CRASHED + 1))
+  fi
   record "$name" "$(secs "$t0" "$(now)")" "$status"
 }
 
@@ -330,13 +335,13 @@ PYTEST_IN=(timeout -k 10 "$PHASE_TIMEOUT" python3 -m pytest -p no:cacheprovider)
 cd "$REPO"
 
 # 0.20 writes the document that 1.0 restores.
-phase "0.20: save the fixture document" -- \
+phase "0.20: save the fixture document" - -- \
   "$PY" "$HERE/cagd_fc1_fixture.py" save "$RUN_TMP/docs/saved-by-0.20.FCStd"
 
-phase "1.0: tests/unit tests/occ" -- \
+phase "1.0: tests/unit tests/occ" unit-occ -- \
   in_root "$ROOT" -- sh -c "cd /cagd && exec ${PYTEST_IN[*]} --junitxml=/tmp/junit/unit-occ.xml tests/unit tests/occ"
 
-phase "1.0: restore the 0.20 document, save one" -- \
+phase "1.0: restore the 0.20 document, save one" restore10 -- \
   env CAGD_RESTORE_DOC=/tmp/docs/saved-by-0.20.FCStd CAGD_SAVE_DOC=/tmp/docs/saved-by-1.0.FCStd \
   unshare --mount --propagation private -- bash "$SELF" __inside "$ROOT" "$RUN_TMP" -- sh -c \
   "cd /cagd && exec ${PYTEST_IN[*]} --junitxml=/tmp/junit/restore10.xml tests/freecad1/restore_check.py"
@@ -344,19 +349,25 @@ phase "1.0: restore the 0.20 document, save one" -- \
 if [ "${CAGD_FREECAD1_GUI:-1}" = 0 ]; then
   record "1.0: tests/gui" 0 "skipped (CAGD_FREECAD1_GUI=0)"
 else
-  phase "1.0: GUI smoke (Xvfb in the root)" -- \
+  phase "1.0: GUI smoke (Xvfb in the root)" - -- \
     in_root "$ROOT" -- sh -c "cd /tmp && exec timeout 180 python3 /cagd/tests/freecad1/gui_smoke.py"
   if [ "${PHASES[-1]##*|}" = ok ]; then
-    phase "1.0: tests/gui" -- \
+    phase "1.0: tests/gui" gui -- \
       in_root "$ROOT" -- sh -c "cd /cagd && exec ${PYTEST_IN[*]} --junitxml=/tmp/junit/gui.xml tests/gui"
   else
-    record "1.0: tests/gui" 0 "not run: the GUI smoke test failed (Xvfb/FreeCAD GUI in the root)"
+    record "1.0: tests/gui" 0 "FAILED: not run, the GUI smoke test failed (Xvfb/FreeCAD GUI in the root)"
+    CRASHED=$((CRASHED + 1))
   fi
 fi
 
-phase "0.20: restore the 1.0 document" -- \
+if [ ! -f "$RUN_TMP/docs/saved-by-1.0.FCStd" ]; then
+  record "0.20: restore the 1.0 document" 0 "FAILED: not run, FreeCAD 1.0 saved no document"
+  FAILED=1; CRASHED=$((CRASHED + 1))
+else
+phase "0.20: restore the 1.0 document" restore020 -- \
   env CAGD_RESTORE_DOC="$RUN_TMP/docs/saved-by-1.0.FCStd" \
   "$PY" -m pytest -p no:cacheprovider --junitxml="$RUN_TMP/junit/restore020.xml" "$HERE/restore_check.py"
+fi
 
 # --- summary ------------------------------------------------------------------------------------------------
 T_END=$(now)
@@ -372,7 +383,7 @@ if [ -n "$(mounts_under "$ROOT")" ]; then
 else
   say "nothing left mounted under $ROOT"
 fi
-counts="$("$PY" "$HERE/junit_counts.py" "$RUN_TMP"/junit/*.xml)"
+counts="$("$PY" "$HERE/junit_counts.py" --crashed "$CRASHED" "$RUN_TMP"/junit/*.xml)"
 [ "$FAILED" = 0 ] || say "some phases FAILED (see above)"
 echo "freecad1: $counts"
 exit "$FAILED"
