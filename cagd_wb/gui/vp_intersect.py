@@ -1,9 +1,9 @@
 """View provider of ``CAGD::Intersect``: crossings as red dots, tangencies as magenta diamonds in a square frame.
 
 Part draws the compound of vertices (kept small); the Coin overlay marks every point in screen pixels
-(``MarkerSize``), a crossing with a filled circle and a tangency (``Tangent`` true, multiplicity >= 2) with a
-filled diamond framed by a square in another colour, toggled by ``ShowMarkers``. Built in ``attach`` (which also runs on restore),
-refreshed in ``updateData``; double-click opens the intersection's task panel.
+(``MarkerSize``): a crossing with a filled circle, a tangency (``Tangent`` true, multiplicity >= 2) with a
+filled diamond framed by a square in another colour; ``ShowMarkers`` toggles them. Built in ``attach`` (which
+also runs on restore), refreshed in ``updateData``; double-click opens the intersection's task panel.
 """
 from cagd_wb import compat
 from cagd_wb.gui.viewproviders import ViewProviderBase
