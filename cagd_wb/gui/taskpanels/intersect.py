@@ -38,7 +38,10 @@ class IntersectPanel(TransactionPanel):
         layout.addRow(self.ends)
         self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
         self.table.setHorizontalHeaderLabels([_tr(c) for c in COLUMNS])
-        self.table.setEditTriggers(QtWidgets.QAbstractItemView.NoEditTriggers)
+        view = QtWidgets.QAbstractItemView
+        # PySide6 keeps the scoped name; older shims only the flat one.
+        triggers = getattr(getattr(view, "EditTrigger", None), "NoEditTriggers", None)
+        self.table.setEditTriggers(triggers if triggers is not None else view.NoEditTriggers)
         self.table.setMinimumHeight(160)
         layout.addRow(self.table)
         self.info = QtWidgets.QLabel("")
