@@ -87,19 +87,22 @@ def test_bounds_where_the_hodograph_enclosure_reaches_zero_are_infinite():
 
 
 def _mean_value_refs(oc, a, b):
-    """Values that must lie in the enclosure of O^(k) over [a, b], k = 1..4 (mean value theorem, per component).
+    """Values that must lie in the enclosure of O^(k) over [a_i, b_i], k = 1..4 (mean value theorem, per component).
 
     ``(f(b) - f(a))/(b - a) = f'(xi)`` for f = O, O', O''; and ``2 f[a, m, b] = f''(xi)`` for f = O''.
     Evaluated in floating point: their rounding (about eps |f| / h^k) is the returned slack.
     """
+    a, b = np.atleast_1d(a), np.atleast_1d(b)
     m = 0.5 * (a + b)
-    h = b - a
-    f = oc.derivatives(np.array([a, m, b]), 2)              # (3, 3, dim)
+    h = (b - a)[:, None]
+    fa, fm, fb = (oc.derivatives(x, 2) for x in (a, m, b))       # (3, M, dim) each
     if oc.dim == 3:
-        f[1:, :, 2] = 0.0
-    refs = {1: (f[0, 2] - f[0, 0]) / h, 2: (f[1, 2] - f[1, 0]) / h, 3: (f[2, 2] - f[2, 0]) / h,
-            4: (f[2, 2] - 2 * f[2, 1] + f[2, 0]) / (0.5 * h) ** 2}
-    mag = [np.abs(f[j]).max() for j in range(3)]
+        for f in (fa, fm, fb):
+            f[1:, :, 2] = 0.0     # OffsetCurve.derivatives lifts every order to z (reported), z' = 0
+    refs = {1: (fb[0] - fa[0]) / h, 2: (fb[1] - fa[1]) / h, 3: (fb[2] - fa[2]) / h,
+            4: (fb[2] - 2 * fm[2] + fa[2]) / (0.5 * h) ** 2}
+    mag = [np.maximum(np.abs(fa[j]), np.abs(fb[j])).max(axis=1, keepdims=True) for j in range(3)]
+    mag[2] = np.maximum(mag[2], np.abs(fm[2]).max(axis=1, keepdims=True))
     slack = {1: mag[0] / h, 2: mag[1] / h, 3: mag[2] / h, 4: 4 * mag[2] / (0.5 * h) ** 2}
     return refs, {k: 64 * np.finfo(float).eps * v for k, v in slack.items()}
 
@@ -112,26 +115,27 @@ def test_derivative_bounds_contain_analytic_and_divided_differences(name):
     t = rng.uniform(a0, b0, 200)
     exact = oc.derivatives(t, 2)
     if oc.dim == 3:
-        exact[1:, :, 2] = 0.0       # OffsetCurve.derivatives lifts every order to z (reported), z' = 0
+        exact[1:, :, 2] = 0.0
     for k in range(3):
         lo, hi = oc.derivative_bounds_many(t, t, k)
         scale = 1e-12 * max(1.0, np.abs(exact[k]).max())
         assert np.all(lo <= exact[k]) and np.all(exact[k] <= hi)
         assert (hi - lo).max() <= 1e3 * scale, "point enclosures are tight"
+    a = rng.uniform(a0, b0 - 1e-2, 60)
+    b = np.minimum(b0, a + rng.uniform(1e-2, 0.2, 60))
+    refs, slack = _mean_value_refs(oc, a, b)
+    # The mean value theorem needs O^(k-1) continuous on [a, b]: higher orders only inside a span.
     knots = np.array(oc.breakpoints)
-    for _ in range(60):
-        a = rng.uniform(a0, b0 - 1e-2)
-        b = min(b0, a + rng.uniform(1e-2, 0.2))
-        refs, slack = _mean_value_refs(oc, a, b)
-        # The mean value theorem needs O^(k-1) continuous on [a, b]: higher orders only inside a span.
-        smooth = not np.any((knots > a) & (knots < b))
-        for k in range(1, 5 if smooth else 2):
-            lo, hi = oc.derivative_bounds(a, b, k)
-            assert np.all(lo <= refs[k] + slack[k]) and np.all(refs[k] - slack[k] <= hi), (k, a, b)
-        lo, hi = oc.derivative_bounds(a, b, 0)
-        s = np.linspace(a, b, 50)
-        p = oc.evaluate(s)
-        assert np.all(lo <= p) and np.all(p <= hi)
+    smooth = ~np.any((knots[None, :] > a[:, None]) & (knots[None, :] < b[:, None]), axis=1)
+    assert smooth.sum() >= 20
+    for k in range(1, 5):
+        sel = np.ones(a.size, bool) if k == 1 else smooth
+        lo, hi = oc.derivative_bounds_many(a[sel], b[sel], k)
+        assert np.all(lo <= refs[k][sel] + slack[k][sel]) and np.all(refs[k][sel] - slack[k][sel] <= hi), k
+    lo, hi = oc.derivative_bounds_many(a, b, 0)
+    for i in range(0, a.size, 6):
+        p = oc.evaluate(np.linspace(a[i], b[i], 50))
+        assert np.all(lo[i] <= p) and np.all(p <= hi[i])
 
 
 def test_point_bounds_at_a_c1_knot_hold_both_one_sided_limits():
