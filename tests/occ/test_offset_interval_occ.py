@@ -53,6 +53,14 @@ def test_offset_edges_enter_the_band_through_the_edge_path():
     flipped = Part.OffsetCurve(to_part(base), -0.25, FreeCAD.Vector(0, 0, -1))
     band2 = approximate(flipped, 1e-3)
     assert band2.encloses(_occ_points(occ, t), t).all()
+    # Placed edges (a rotation about Z, and a half turn about X that makes the direction -Z): edge.Curve is
+    # the placed geometry, and the band holds edge.valueAt.
+    for rot in (FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), 37), FreeCAD.Rotation(FreeCAD.Vector(1, 0, 0), 180)):
+        placed = occ.toShape()
+        placed.Placement = FreeCAD.Placement(FreeCAD.Vector(5, -2, 3), rot)
+        tt = np.linspace(*placed.ParameterRange, 800)
+        pts = np.array([[v.x, v.y, v.z] for v in (placed.valueAt(float(x)) for x in tt)])
+        assert approximate(placed, 1e-4).encloses(pts, tt).all()
     tilted = Part.OffsetCurve(to_part(base), 0.25, FreeCAD.Vector(0, 1, 1))
     with pytest.raises(GeometryError, match="not ±Z"):
         approximate(tilted, 1e-3)
