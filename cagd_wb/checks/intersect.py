@@ -137,7 +137,8 @@ def verify_intersect_edges(rng):
     (``toNurbs``), intersected in their plane, parameters mapped back to each edge; against OCC's intersectCC
     on the same 2-D curves (same count, distance of the points in mm) and the edges' own ``valueAt``."""
     FreeCAD, Part = import_freecad()
-    from cagd_wb.features.intersect import common_plane, edge_nurbs, intersect_edges, occ_points, to_plane
+    from cagd_wb.features.intersect import common_plane, intersect_edges, occ_points, to_plane
+    from cagd_wb.occ.shapes import edge_nurbs
     place = FreeCAD.Placement(FreeCAD.Vector(5, -3, 2), FreeCAD.Rotation(FreeCAD.Vector(1, 2, 3), 37))
     pairs, bad, worst, on_edge = 0, 0, 0.0, 0.0
     for k in range(12):

@@ -15,10 +15,10 @@ Points where two edges merely meet at their ends (the joints of a profile) are l
 """
 import numpy as np
 
-from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.intersect import METHODS, intersections
 from cagd_wb.errors import GeometryError, SelectionError
 from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.occ.shapes import edge_nurbs
 
 #: Distance between edges' planes (relative to their size) under which they count as coplanar.
 PLANE_TOL = 1e-9
@@ -50,30 +50,6 @@ def source_edges(links):
         raise SelectionError(f"intersection needs at least two edges; Source gives {len(out)}: link two edges or "
                              "a sketch with several edges")
     return out
-
-
-def edge_nurbs(edge):
-    """The kernel B-spline (3-D, rational where needed) exactly equal to ``edge`` over its parameter range.
-
-    Through the shape's own conversion (``BRepBuilderAPI_NurbsConvert``): on FreeCAD 0.20 the geometry's
-    ``Circle.toNurbs(first, last)`` ends at the wrong point (measured: 0.1 to 0.4 mm off on arcs of radius 3).
-    The parametrization may differ from the edge's: hits are mapped back by :func:`_edge_parameter`."""
-    from cagd_wb.occ import from_part
-    try:
-        converted = edge.toNurbs().Edges[0]
-        geom = converted.Curve
-        lo, hi = converted.ParameterRange
-        if abs(lo - geom.FirstParameter) > 1e-12 or abs(hi - geom.LastParameter) > 1e-12:
-            geom = geom.copy()
-            geom.segment(lo, hi)
-    except Exception as exc:  # OCC refuses some curves (offset curves of offsets, ...)
-        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) has no exact NURBS form: {exc}")
-    if not hasattr(geom, "getPoles"):
-        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) did not convert to a NURBS curve")
-    c = from_part(geom)
-    if not isinstance(c, BSplineCurve):
-        c = BSplineCurve.from_bezier(c)
-    return c
 
 
 def common_plane(curves):

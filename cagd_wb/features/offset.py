@@ -48,14 +48,14 @@ def _reverse(c):
 def core_chain(edges):
     """Kernel B-splines of the edges, ordered and oriented into one chain (end of each = start of the next)."""
     FreeCAD, Part = _part()
-    from cagd_wb.occ import from_part
+    from cagd_wb.occ import shapes
     groups = Part.sortEdges(list(edges))
     if len(groups) != 1:
         raise GeometryError(f"the edges form {len(groups)} separate chains; offset one connected chain at a time")
     chain, prev_end = [], None
     for e in groups[0]:
-        geom = e.Curve.toBSpline(e.FirstParameter, e.LastParameter)
-        c = from_part(geom)
+        # Exact (rational where needed): Curve.toBSpline(first, last) approximates arcs (~4e-8 mm off).
+        c = shapes.edge_nurbs(e)
         if prev_end is not None:
             start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
             if np.linalg.norm(end - prev_end) < np.linalg.norm(start - prev_end):

@@ -7,6 +7,7 @@ curvature comb. Everything returns numpy arrays or Part shapes in global coordin
 import numpy as np
 
 from cagd_wb.core.bezier import comb_from_derivatives
+from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.errors import GeometryError, SelectionError
 from cagd_wb.occ import from_part, to_edge
 from cagd_wb.occ.freecad import import_freecad
@@ -155,3 +156,26 @@ def polyline(points):
 def curve_shape(curve):
     """The ``Part.Edge`` of a core curve (through the bridge)."""
     return to_edge(curve)
+
+
+def edge_nurbs(edge):
+    """The kernel B-spline (3-D, rational where needed) exactly equal to ``edge`` over its parameter range.
+
+    Through the shape's own conversion (``BRepBuilderAPI_NurbsConvert``): on FreeCAD 0.20 the geometry's
+    ``Circle.toNurbs(first, last)`` ends at the wrong point (measured: 0.1 to 0.4 mm off on arcs of radius 3).
+    The parametrization may differ from the edge's: hits are mapped back by :func:`_edge_parameter`."""
+    try:
+        converted = edge.toNurbs().Edges[0]
+        geom = converted.Curve
+        lo, hi = converted.ParameterRange
+        if abs(lo - geom.FirstParameter) > 1e-12 or abs(hi - geom.LastParameter) > 1e-12:
+            geom = geom.copy()
+            geom.segment(lo, hi)
+    except Exception as exc:  # OCC refuses some curves (offset curves of offsets, ...)
+        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) has no exact NURBS form: {exc}")
+    if not hasattr(geom, "getPoles"):
+        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) did not convert to a NURBS curve")
+    c = from_part(geom)
+    if not isinstance(c, BSplineCurve):
+        c = BSplineCurve.from_bezier(c)
+    return c

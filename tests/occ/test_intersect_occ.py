@@ -50,7 +50,7 @@ def test_edges_of_every_kind_in_a_tilted_plane():
 
 def test_arc_end_is_exact():
     """FreeCAD 0.20's Circle.toNurbs(first, last) misplaces the end of an arc; the edge's own conversion doesn't."""
-    from cagd_wb.features.intersect import edge_nurbs
+    from cagd_wb.occ.shapes import edge_nurbs
     from cagd_wb.occ.freecad import import_freecad
     FreeCAD, Part = import_freecad()
     V = FreeCAD.Vector
