@@ -391,8 +391,14 @@ class OffsetCurve:
                 c1 = p1[:, 0] * p3[:, 1] - p1[:, 1] * p3[:, 0]
                 kp = (c1 * s2 - 3.0 * c * np.sum(p1 * p2, axis=1)) / (s2 * s2 * s)
                 out.append(p2 * fac[:, None] + d * kp[:, None] * p1)
-        res = np.array([self._lift(o) for o in out])
+        # The base lies in the plane z = const: z is constant, so its derivatives are 0.
+        res = np.array([self._lift(o) if j == 0 else self._lift_zero(o) for j, o in enumerate(out)])
         return res
+
+    def _lift_zero(self, xy):
+        if self._z is None:
+            return xy
+        return np.concatenate([xy, np.zeros(xy.shape[:-1] + (1,))], axis=-1)
 
     def evaluate(self, t):
         """Points of the exact offset (8.2), shape ``(len(t), dim)`` or ``(dim,)`` for a scalar t."""

@@ -132,7 +132,8 @@ def test_cusps_are_roots_of_speed(pts, factor, rational):
     s = 1 + d * k
     changes = np.flatnonzero(np.sign(s[:-1]) != np.sign(s[1:]))
     cusps = oc.cusps()
-    assert cusps.size >= 1
+    # One cusp per sign change of 1 + d kappa; none when the whole curve lies beyond the radius
+    # (e.g. the symmetric cubic (-1,1),(0,0),(2,0),(3,1) at twice its smallest radius).
     assert cusps.size == changes.size
     for c, j in zip(cusps, changes):
         ref = _bisect(oc.speed_factor, t[j], t[j + 1])
@@ -322,3 +323,14 @@ def test_wire_joins_on_a_square():
         offset_wire(sq, d, 1e-6, join="round")
     with pytest.raises(GeometryError, match="does not start"):
         offset_wire([sq[0], sq[2]], d, 1e-6)
+
+
+def test_derivatives_of_an_offset_in_a_plane_z_const():
+    # A 3-D base in the plane z = 2: the offset stays there, and its derivatives have no z component.
+    base3 = BezierCurve([[0, 0, 2], [1, 2, 2], [3, -1, 2], [4, 1, 2]])
+    base2 = BezierCurve([[0, 0], [1, 2], [3, -1], [4, 1]])
+    t = np.linspace(0.1, 0.9, 7)
+    d3 = OffsetCurve(base3, 0.2).derivatives(t, 2)
+    d2 = OffsetCurve(base2, 0.2).derivatives(t, 2)
+    assert np.allclose(d3[..., :2], d2)
+    assert np.all(d3[0, :, 2] == 2.0) and np.all(d3[1:, :, 2] == 0.0)

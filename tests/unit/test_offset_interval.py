@@ -96,9 +96,6 @@ def _mean_value_refs(oc, a, b):
     m = 0.5 * (a + b)
     h = (b - a)[:, None]
     fa, fm, fb = (oc.derivatives(x, 2) for x in (a, m, b))       # (3, M, dim) each
-    if oc.dim == 3:
-        for f in (fa, fm, fb):
-            f[1:, :, 2] = 0.0     # OffsetCurve.derivatives lifts every order to z (reported), z' = 0
     refs = {1: (fb[0] - fa[0]) / h, 2: (fb[1] - fa[1]) / h, 3: (fb[2] - fa[2]) / h,
             4: (fb[2] - 2 * fm[2] + fa[2]) / (0.5 * h) ** 2}
     mag = [np.maximum(np.abs(fa[j]), np.abs(fb[j])).max(axis=1, keepdims=True) for j in range(3)]
@@ -114,8 +111,6 @@ def test_derivative_bounds_contain_analytic_and_divided_differences(name):
     rng = np.random.default_rng(11)
     t = rng.uniform(a0, b0, 200)
     exact = oc.derivatives(t, 2)
-    if oc.dim == 3:
-        exact[1:, :, 2] = 0.0
     for k in range(3):
         lo, hi = oc.derivative_bounds_many(t, t, k)
         scale = 1e-12 * max(1.0, np.abs(exact[k]).max())
