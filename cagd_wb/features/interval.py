@@ -38,7 +38,11 @@ def planar_curve(edge):
     from cagd_wb.core.bezier import BezierCurve
     from cagd_wb.core.bspline import BSplineCurve
     from cagd_wb.core.interval_approx import Arc
-    from cagd_wb.occ.interval_edges import edge_curve
+    from cagd_wb.occ.interval_edges import edge_curve, offset_curve
+    found = offset_curve(edge)
+    if found is not None:  # a Part.OffsetCurve: the exact offset of its (planar) basis, (8.2)
+        oc, rng = found
+        return _planar_offset(oc), float(oc.evaluate(oc.domain[0])[2]), oc, rng
     curve, rng = edge_curve(edge)
     bb = edge.BoundBox
     size = max(1.0, bb.DiagonalLength)
@@ -60,6 +64,21 @@ def planar_curve(edge):
         if d[2] == 0:
             return ("line", o[:2], d[:2]), float(o[2]), curve, rng
     return None, None, curve, rng
+
+
+def _planar_offset(oc):
+    """The same offset on the 2-D copy of its basis (which lies in a plane z = const)."""
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.offset import OffsetCurve
+    base = oc.base
+    if base.dim == 2:
+        return oc
+    if isinstance(base, BezierCurve):
+        b2 = BezierCurve(base.points[:, :2], base.weights, base.interval)
+    else:
+        from cagd_wb.core.bspline import BSplineCurve
+        b2 = BSplineCurve(base.degree, base.knots, base.points[:, :2], base.weights, base.periodic)
+    return OffsetCurve(b2, oc.distance)
 
 
 def _provider(curve, rng, degree):

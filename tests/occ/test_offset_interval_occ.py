@@ -100,3 +100,18 @@ def test_tolerance_band_feature_on_an_offset_feature_edge(doc):
     occ = Part.OffsetCurve(to_part(BASES["bspline"]), 0.3, FreeCAD.Vector(0, 0, 1))
     exact = _occ_points(occ, t)[:, :2]
     assert b.widen(off.ErrorBound).encloses(exact, t).all()
+
+
+def test_tolerance_band_feature_path_accepts_part_offset_edges():
+    # The CAGD_ToleranceBand feature's path (band_for_edge) on a raw Part.OffsetCurve edge in z = 1.
+    from cagd_wb.features.interval import band_for_edge
+    V = FreeCAD.Vector
+    b = Part.BSplineCurve()
+    b.buildFromPoles([V(0, 0, 1), V(1, 2, 1), V(3, -1, 1), V(4, 1, 1)])
+    oc = Part.OffsetCurve(b, 0.2, V(0, 0, 1))
+    edge = oc.toShape()
+    band, z = band_for_edge(edge, 1e-4)
+    assert z == 1.0 and band.max_width() <= 1e-4
+    t = np.linspace(*edge.ParameterRange, 3001)
+    pts = np.array([[p.x, p.y] for p in (oc.value(float(x)) for x in t)])
+    assert band.encloses(pts, t).all()
