@@ -47,7 +47,9 @@ An object with
 - ``derivative_bounds(a, b, k) -> (lo, hi)``, arrays of shape ``(dim,)``: a rigorous enclosure of the k-th
   derivative ``P^(k)(t)`` for all t in [a, b] (k = 0 is the point; ``a == b`` asks for a point
   enclosure). Raise :class:`~cagd_wb.errors.CertificationError` or return non-finite bounds where no
-  bound exists (a cusp of an offset): the band refuses, or with ``allow_gaps=True`` reports the range;
+  bound exists (an offset where |P'| may vanish, so its normal is undefined; at an offset cusp O stays
+  smooth, only O' vanishes, and the bounds are finite): the band refuses, or with ``allow_gaps=True``
+  reports the range;
 - optionally ``dim``, ``breakpoints`` (parameters where P is less smooth than C^(N-1)),
   ``evaluate(t)`` (nominal points, for display), and ``derivative_bounds_many(a, b, k)`` taking arrays
   ``(M,)`` and returning ``(M, dim)`` bounds (faster).
