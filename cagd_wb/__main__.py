@@ -48,7 +48,7 @@ def _markdown(rows):
              "|---|---:|---|---:|---|---:|"]
     for r in rows:
         lines.append(f"| {r['benchmark']} | {r['ours']:.4g} | {r['peer_name']} | {r['peer']:.4g} | "
-                     f"{r['unit']} | {r['ratio']:.2f}× |")
+                     f"{r['unit']} | {r['ratio']:.3g}× |")
     return "\n".join(lines) + "\n"
 
 

@@ -175,7 +175,8 @@ def bench_offset(quick):
                      "peer": theirs.NbPoles, "peer_name": "OCC approximateBSpline C2", "unit": "poles",
                      "higher_is_better": False})
         repeats = 3 if quick else 5
-        ours_t = median_time(lambda: oc.approximate(tol), repeats=repeats, min_time=0.01)
+        # A fresh OffsetCurve per call: approximate() keeps its result on the (immutable) object.
+        ours_t = median_time(lambda: OffsetCurve(base, 0.2).approximate(tol), repeats=repeats, min_time=0.0)
         occ_t = median_time(lambda: occ.approximateBSpline(tol, 200, 3, "C2"), repeats=repeats, min_time=0.01)
         ours_seg = len(spline.to_bezier())
         occ_seg = theirs.NbKnots - 1
