@@ -49,6 +49,11 @@ _MAX_BOUND_ORDER = 8
 
 
 # --- root finding -----------------------------------------------------------------------------------
+
+def _trapezoid(y, x):
+    """The trapezoid rule (np.trapz is deprecated in numpy 2, np.trapezoid missing in numpy 1.24)."""
+    return float(np.sum((y[1:] + y[:-1]) * np.diff(x)) / 2)
+
 def _roots01(coeffs):
     """Real roots in [0, 1] of a scalar Bernstein polynomial by the Bernstein root finder (ch. 9, §9.2)."""
     c = np.asarray(coeffs, dtype=float)
@@ -723,7 +728,7 @@ class _Run:
         self.weights = []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
             sel = (self.tm >= a) & (self.tm <= b)
-            self.weights.append(max(np.trapz(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else 0.0, 1e-300))
+            self.weights.append(max(_trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else 0.0, 1e-300))
 
     def knots(self, n):
         """Interior knots (with multiplicity) for about n spans."""

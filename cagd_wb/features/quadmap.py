@@ -295,7 +295,7 @@ class QuadMapPointsProxy(ProxyBase):
         if singular:
             report("warning", f"{obj.Label}: {singular} point(s) lie on the singular line (§21.3) and have no "
                               "unique pre-image; they are left out")
-        return Part.makeCompound(edges)
+        return Part.Compound(edges)
 
 
 def make_map_points(doc, quad, points, name="QuadMapPoints"):
@@ -311,17 +311,29 @@ def make_map_points(doc, quad, points, name="QuadMapPoints"):
 class WarpedImageProxy(ProxyBase):
     TYPE = "CAGD::WarpedImage"
     ICON = "CAGD_BirationalQuad"
+    SCHEMA_VERSION = 2
     VIEW_PROVIDER = VP_MODULE + ":ViewProviderWarpedImage"
     PROPERTIES = [
         Prop("App::PropertyLink", "Quad", "Warp", "a CAGD birational quad (or leave empty and give a mesh)"),
         Prop("App::PropertyVectorList", "MeshVertices", "Warp", "vertices of a grid quad mesh (rows x cols quads)"),
         Prop("App::PropertyIntegerList", "MeshQuads", "Warp", "4 vertex indices per quad, Q00, Q10, Q01, Q11"),
         Prop("App::PropertyInteger", "MeshColumns", "Warp", "quads per row of the texture layout", 1),
-        Prop("App::PropertyFile", "ImageFile", "Warp", "the PNG texture (8-bit RGB or RGBA)"),
+        Prop("App::PropertyFileIncluded", "ImageFile", "Warp",
+             "the PNG texture (8-bit RGB or RGBA), kept inside the document file"),
         Prop("App::PropertyInteger", "Resolution", "Warp", "pixels along the longer side of the warped image", 400),
         Prop("App::PropertyString", "OutputFile", "Result", "the warped PNG (written beside the texture)", "", 1),
         Prop("App::PropertyFloatList", "Rectangle", "Result", "xmin, ymin, xmax, ymax of the image (mm)", None, 1),
     ]
+
+    def migrate_2(self, obj):
+        """Schema 1 kept the texture as an outside path (App::PropertyFile): include the file itself."""
+        if obj.getTypeIdOfProperty("ImageFile") != "App::PropertyFileIncluded":
+            path = obj.ImageFile
+            obj.removeProperty("ImageFile")
+            p = next(p for p in self.PROPERTIES if p.name == "ImageFile")
+            obj.addProperty(p.type, p.name, p.group, p.tooltip)
+            if path and os.path.exists(path):
+                obj.ImageFile = path
 
     def build(self, obj):
         import Part

@@ -135,9 +135,9 @@ def comb_shape(base, tips):
     for b, t in zip(base, tips):
         if np.linalg.norm(t - b) > 1e-9 * size:
             edges.append(Part.LineSegment(_vector(b), _vector(t)).toShape())
-    teeth = Part.makeCompound(edges)
+    teeth = Part.Compound(edges)
     envelope = polyline(tips)
-    return Part.makeCompound([teeth] + ([envelope] if envelope is not None else []))
+    return Part.Compound([teeth] + ([envelope] if envelope is not None else []))
 
 
 def polyline(points):
@@ -163,11 +163,18 @@ def edge_nurbs(edge):
 
     Through the shape's own conversion (``BRepBuilderAPI_NurbsConvert``): on FreeCAD 0.20 the geometry's
     ``Circle.toNurbs(first, last)`` ends at the wrong point (measured: 0.1 to 0.4 mm off on arcs of radius 3).
-    The parametrization may differ from the edge's: hits are mapped back by :func:`_edge_parameter`."""
+    The parametrization may differ from the edge's: hits are mapped back by :func:`_edge_parameter`.
+    Bézier and B-spline edges are their own curve trimmed to the edge's range (exact, same parameter): on
+    FreeCAD 1.0 reading ``Curve`` of their ``toNurbs()`` result raises."""
+    _, Part = import_freecad()
     try:
-        converted = edge.toNurbs().Edges[0]
-        geom = converted.Curve
-        lo, hi = converted.ParameterRange
+        if isinstance(edge.Curve, (Part.BSplineCurve, Part.BezierCurve)):
+            geom = edge.Curve
+            lo, hi = edge.ParameterRange
+        else:
+            converted = edge.toNurbs().Edges[0]
+            geom = converted.Curve
+            lo, hi = converted.ParameterRange
         if abs(lo - geom.FirstParameter) > 1e-12 or abs(hi - geom.LastParameter) > 1e-12:
             geom = geom.copy()
             geom.segment(lo, hi)

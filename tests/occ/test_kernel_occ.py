@@ -86,7 +86,11 @@ def test_bezier_round_trip_and_evaluation(c):
     assert np.allclose(c.evaluate(t), ref, rtol=0, atol=REL * scale * 4)
     if c.dim == 3:
         d1 = np.array([vec(g.getD1(float(x))[1], 3) for x in t])
-        assert np.allclose(c.derivative(t), d1, rtol=0, atol=1e-11 * scale * max(1.0, np.abs(d1).max()))
+        # The quotient rule's rounding grows with the degree and the spread of the weights (OCC 7.8 is off by
+        # 4e-12 relative on degree-12 rational curves): the tolerance carries that condition factor.
+        spread = 1.0 if c.weights is None else c.weights.max() / c.weights.min()
+        tol = 1e-13 * c.degree * spread * scale * max(1.0, np.abs(d1).max())
+        assert np.allclose(c.derivative(t), d1, rtol=0, atol=tol)
 
 
 @given(bspline_curves())

@@ -10,6 +10,11 @@ from cagd_wb.errors import DegreeError, GeometryError
 from strategies import params, points
 
 
+def _trapezoid(y, x):
+    """The trapezoid rule (np.trapz is deprecated in numpy 2, np.trapezoid missing in numpy 1.24)."""
+    return np.sum((y[1:] + y[:-1]) * np.diff(x)) / 2
+
+
 @given(st.integers(0, 20), st.lists(params, min_size=1, max_size=20))
 def test_partition_of_unity_and_nonnegative(n, ts):
     b = bn.basis(n, ts)
@@ -59,8 +64,8 @@ def test_reduction_is_the_l2_best_approximation():
     t = np.linspace(0, 1, 20001)
     resid = bn.evaluate(p, t) - bn.evaluate(q, t)
     for i in range(3):
-        assert abs(np.trapz(resid * bn.basis(2, t)[:, i], t)) < 1e-8
-    assert err == pytest.approx(np.sqrt(np.trapz(resid ** 2, t)), rel=1e-6)
+        assert abs(_trapezoid(resid * bn.basis(2, t)[:, i], t)) < 1e-8
+    assert err == pytest.approx(np.sqrt(_trapezoid(resid ** 2, t)), rel=1e-6)
 
 
 @given(points(n_min=3), st.lists(params, min_size=1, max_size=5))
@@ -101,7 +106,7 @@ def test_integral(p, t):
     assert bn.evaluate(q, 0.0) == 0.0
     assert np.isclose(bn.evaluate(q, 1.0), bn.definite_integral(p))
     x = np.linspace(0, t, 2001)
-    assert np.isclose(bn.evaluate(q, t), np.trapz(bn.evaluate(p, x), x), atol=1e-5)
+    assert np.isclose(bn.evaluate(q, t), _trapezoid(bn.evaluate(p, x), x), atol=1e-5)
 
 
 @given(points(), st.integers(1, 200))
