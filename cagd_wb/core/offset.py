@@ -189,6 +189,9 @@ class _I:
         self.lo = np.asarray(lo, dtype=float)
         self.hi = self.lo if hi is None else np.asarray(hi, dtype=float)
 
+    def __getitem__(self, item):
+        return _I(self.lo[item], self.hi[item])
+
     def __add__(self, o):
         o = o if isinstance(o, _I) else _I(o)
         return _I(_down(self.lo + o.lo), _up(self.hi + o.hi))
@@ -231,32 +234,39 @@ class _I:
         return np.maximum(np.abs(self.lo), np.abs(self.hi))
 
 
-def _enclose_bernstein(coeffs, u0, u1):
-    """Enclosures of a polynomial (Bernstein coefficients, any trailing shape) over every ``[u0_k, u1_k]``.
+def _enclose_segments(c, u0, u1):
+    """Enclosures ``(lo, hi)`` (M, dim) of M polynomials over the u-boxes ``[u0_k, u1_k]`` (one pass for all).
 
-    The Bernstein coefficients of each segment (blossoms ``f(u0^(n-i), u1^i)``, §6.1) bound the polynomial
-    (convex hull, (12.69)); they are widened by an a-priori bound of their rounding error: each blossom level
-    is a convex combination, so ``n`` levels err by at most ``(2n + 2) eps max|c|`` (generously rounded up).
+    ``c`` (M, n+1, dim) holds the Bernstein coefficients on [0, 1] of the polynomial of box k. Two de Casteljau
+    subdivisions (§2.4) give the Bernstein coefficients of the segment: at ``u1`` (left part, ``[0, u1]``), then
+    of that part at ``r = u0/u1`` rounded down, so that the segment ``[r u1, u1]`` holds ``[u0, u1]``; their hull
+    bounds the polynomial there (convex hull, (12.69)). Each level is a convex combination erring by at most
+    ``4 u max|c|`` (u = eps/2: ``1 - s``, two products, a sum); the ``2n`` levels are covered by the a-priori
+    slack ``(8n + 16) eps max|c|``, twice the bound, plus 1e-300 for underflow.
     """
-    c = np.asarray(coeffs, dtype=float)
-    n = c.shape[0] - 1
-    u0 = np.asarray(u0, dtype=float)
-    u1 = np.asarray(u1, dtype=float)
-    tail = c.shape[1:]
-    lo = np.full((u0.size,) + tail, np.inf)
-    hi = np.full((u0.size,) + tail, -np.inf)
-    shape = (-1,) + (1,) * (len(tail) + 1)
-    for i in range(n + 1):
-        pts = np.broadcast_to(c, (u0.size,) + c.shape).copy()
-        args = [u0] * (n - i) + [u1] * i
-        for u in args:
-            uu = u.reshape(shape)
-            pts = (1.0 - uu) * pts[:, :-1] + uu * pts[:, 1:]
-        v = pts[:, 0]
-        lo = np.minimum(lo, v)
-        hi = np.maximum(hi, v)
-    slack = (4 * n + 8) * EPS * np.abs(c).max(axis=0) + 1e-300
-    return _I(_down(lo - slack), _up(hi + slack))
+    n = c.shape[1] - 1
+    mag = np.abs(c).max(axis=1)
+    slack = (8 * n + 16) * EPS * mag + 1e-300
+    if n == 0:
+        v = c[:, 0]
+        return _I(_down(v - slack), _up(v + slack))
+    s = u1[:, None, None]
+    q = 1.0 - s
+    pts, left = c, [c[:, :1]]
+    for _ in range(n):
+        pts = q * pts[:, :-1] + s * pts[:, 1:]
+        left.append(pts[:, :1])
+    pos = u1 > 0
+    r = np.where(pos, np.clip(_down(u0 / np.where(pos, u1, 1.0)), 0.0, 1.0), 0.0)
+    s = r[:, None, None]
+    q = 1.0 - s
+    pts = np.concatenate(left, axis=1)
+    right = [pts[:, -1:]]
+    for _ in range(n):
+        pts = q * pts[:, :-1] + s * pts[:, 1:]
+        right.append(pts[:, -1:])
+    seg = np.concatenate(right, axis=1)
+    return _I(_down(seg.min(axis=1) - slack), _up(seg.max(axis=1) + slack))
 
 
 def _coef_slack(c, order):
@@ -265,63 +275,114 @@ def _coef_slack(c, order):
     return (2 ** order) * math.perm(n, order) * (order + 1) * 2 * EPS * np.abs(c).max(axis=0)
 
 
-def _widen(iv, slack):
+def _cols(iv):
+    """The columns of an (M, dim) interval as a list of (M,) intervals."""
+    return [_I(iv.lo[:, j], iv.hi[:, j]) for j in range(iv.lo.shape[1])]
+
+
+def _recip_masked(iv, bad):
+    """``1 / [lo, hi]`` where ``lo > 0``; elsewhere a placeholder, and ``bad`` (M,) is set there (in place)."""
+    ok = iv.lo > 0
+    bad |= ~ok
+    lo = np.where(ok, iv.lo, 1.0)
+    hi = np.where(ok, iv.hi, 1.0)
+    return _I(_down(1.0 / hi), _up(1.0 / lo))
+
+
+def _to_unit(t, a, h, down, steps):
+    """``u = (t - a)/h`` with the rounding of both operations pushed outward (``steps`` ulps), clipped to [0, 1]."""
+    v = (t - a) / h
+    for _ in range(steps):
+        v = _down(v) if down else _up(v)
+    return np.clip(v, 0.0, 1.0)
+
+
+class _BaseGroup:
+    """Base pieces of one degree and kind, stacked for batched enclosures: homogeneous coefficients ``H``
+    (G, n+1, 3) and their first and second hodographs with the slack of their floating-point differences."""
+
+    def __init__(self, pieces, index):
+        self.index = np.asarray(index)
+        self.rational = pieces[0].rational
+        n = pieces[0].bez.degree
+        hs = [p.h for p in pieces]
+        self.H = np.stack(hs)
+        self.H1 = np.stack([bn.hodograph(h) for h in hs])
+        self.H2 = np.stack([bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3)) for h in hs])
+        self.S1 = np.stack([_coef_slack(h, 1) for h in hs])
+        self.S2 = np.stack([_coef_slack(h, 2) for h in hs])
+        self.a = np.array([p.a for p in pieces])
+        self.h = np.array([p.b - p.a for p in pieces])
+        # d/dt = (1/h) d/du with h = b - a enclosed (b - a is rounded to nearest: one ulp each way holds it).
+        self.inv_lo = _down(1.0 / _up(self.h))
+        self.inv_hi = _up(1.0 / _down(self.h))
+
+
+def _base_groups(oc):
+    """The base pieces grouped by (degree, rational), kept on the OffsetCurve (an immutable value)."""
+    groups = getattr(oc, "_cert_groups", None)
+    if groups is None:
+        keys = {}
+        for i, p in enumerate(oc._pieces):
+            keys.setdefault((p.bez.degree, p.rational), []).append(i)
+        groups = [_BaseGroup([oc._pieces[i] for i in idx], idx) for idx in keys.values()]
+        oc._cert_groups = groups
+    return groups
+
+
+def _enclose_widened(c, slack, u0, u1):
+    iv = _enclose_segments(c, u0, u1)
     return _I(_down(iv.lo - slack), _up(iv.hi + slack))
 
 
-def _piece_derivative_enclosures(piece, u0, u1):
-    """Interval enclosures of ``P``, ``P'``, ``P''`` (derivatives in the local parameter) over the u-boxes."""
-    n = piece.bez.degree
-    h = piece.h
-    hs = [h, bn.hodograph(h), bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3))]
-    enc = []
-    for k, c in enumerate(hs):
-        iv = _enclose_bernstein(c, u0, u1)
-        enc.append(_widen(iv, _coef_slack(h, k)) if k else iv)
-    comps = [[_I(e.lo[:, j], e.hi[:, j]) for j in range(3)] for e in enc]
-    (x, y, w), (x1, y1, w1), (x2, y2, w2) = comps
-    if not piece.rational:
-        return (x, y), (x1, y1), (x2, y2)
-    # Quotient rule: P = H/w, P' = (H' - w' P)/w, P'' = (H'' - 2 w' P' - w'' P)/w (the rule of rational.py).
-    rw = w.recip_pos()
-    px, py = x * rw, y * rw
-    p1x, p1y = (x1 - w1 * px) * rw, (y1 - w1 * py) * rw
-    p2x = (x2 - 2.0 * (w1 * p1x) - w2 * px) * rw
-    p2y = (y2 - 2.0 * (w1 * p1y) - w2 * py) * rw
-    return (px, py), (p1x, p1y), (p2x, p2y)
+def _offset_box_terms(g, loc, d, t0, t1, m):
+    """For boxes in base group ``g`` (``loc``: local piece indices): enclosures of ``O(m)`` and ``dO/dt([t])``.
 
-
-def _offset_enclosures(piece, d, u0, u1, want_value=True):
-    """Enclosures of O and dO/du over u-boxes: ``O = P + d J(P')/|P'|``, ``O' = P' (1 + d (P' x P'')/|P'|^3)``."""
-    (px, py), (p1x, p1y), (p2x, p2y) = _piece_derivative_enclosures(piece, u0, u1)
-    s2 = p1x.sqr() + p1y.sqr()
-    rs = s2.sqrt().recip_pos()
-    out = []
-    if want_value:
-        out.append((px + d * (p1y * rs), py - d * (p1x * rs)))
-    cross = p1x * p2y - p1y * p2x
-    fac = 1.0 + d * (cross * (rs * rs.sqr()))
-    out.append((p1x * fac, p1y * fac))
-    return out
-
-
-def _spline_enclosures(span_bez, t0, t1, k):
-    """Enclosures of the approximant's k-th derivative (k = 0, 1) over t-boxes inside one Bézier span."""
-    a, b = span_bez.interval
-    h = b - a
-    u0 = _down((t0 - a) / h)
-    u1 = _up((t1 - a) / h)
-    u0 = np.clip(_down(u0), 0.0, 1.0)
-    u1 = np.clip(_up(u1), 0.0, 1.0)
-    c = span_bez.points
-    if k == 0:
-        iv = _enclose_bernstein(c, u0, u1)
-        return [_I(iv.lo[:, j], iv.hi[:, j]) for j in range(c.shape[1])]
-    c1 = bn.hodograph(c)
-    iv = _widen(_enclose_bernstein(c1, u0, u1), _coef_slack(c, 1))
-    hi_h, lo_h = _up(h), _down(h)
-    inv = _I(_down(1.0 / hi_h), _up(1.0 / lo_h))
-    return [_I(iv.lo[:, j], iv.hi[:, j]) * inv for j in range(c.shape[1])]
+    ``O = P + d J(P')/|P'|`` and ``O' = P' (1 + d (P' x P'')/|P'|^3)`` (8.2), with ``P``, ``P'``, ``P''`` from the
+    interval enclosures of the homogeneous hodographs and, for a rational piece, the quotient rule
+    ``P = H/w``, ``P' = (H' - w' P)/w``, ``P'' = (H'' - 2 w' P' - w'' P)/w``. Returns ``(ox, oy, dox, doy, bad)``;
+    ``bad`` marks boxes where a denominator (``w`` or ``|P'|``) could not be certified positive.
+    """
+    M = t0.size
+    a, h = g.a[loc], g.h[loc]
+    u0, u1 = _to_unit(t0, a, h, True, 3), _to_unit(t1, a, h, False, 3)
+    um0, um1 = _to_unit(m, a, h, True, 3), _to_unit(m, a, h, False, 3)
+    bad = np.zeros(M, dtype=bool)
+    # One call for the point (at m) and the box enclosures of each homogeneous derivative.
+    both0, both1 = np.concatenate([um0, u0]), np.concatenate([um1, u1])
+    loc2 = np.concatenate([loc, loc])
+    e1 = _enclose_widened(g.H1[loc2], g.S1[loc2], both0, both1)
+    e2 = _enclose_widened(g.H2[loc], g.S2[loc], u0, u1)
+    if g.rational:
+        e0 = _enclose_segments(g.H[loc2], both0, both1)
+    else:
+        e0 = _enclose_segments(g.H[loc], um0, um1)
+    x1, y1, w1 = _cols(e1)
+    x2, y2, w2 = _cols(e2)
+    x0, y0, w0 = _cols(e0)
+    pt, bx = slice(None, M), slice(M, None)
+    if g.rational:
+        bad2 = np.zeros(2 * M, dtype=bool)
+        rw = _recip_masked(w0, bad2)
+        bad |= bad2[pt] | bad2[bx]
+        px, py = x0 * rw, y0 * rw
+        p1x, p1y = (x1 - w1 * px) * rw, (y1 - w1 * py) * rw
+        qx, qy, b1x, b1y, brw, bw1 = (v[bx] for v in (px, py, p1x, p1y, rw, w1))
+        p2x = (x2 - 2.0 * (bw1 * b1x) - w2 * qx) * brw
+        p2y = (y2 - 2.0 * (bw1 * b1y) - w2 * qy) * brw
+        px, py = px[pt], py[pt]
+    else:
+        px, py, b1x, b1y = x0, y0, x1[bx], y1[bx]
+        p2x, p2y = x2, y2
+    # The point: O(m) = P + d J(P') / |P'|.
+    mx, my = p1x[pt] if g.rational else x1[pt], p1y[pt] if g.rational else y1[pt]
+    rs = _recip_masked((mx.sqr() + my.sqr()).sqrt(), bad)
+    ox, oy = px + d * (my * rs), py - d * (mx * rs)
+    # The box: dO/du = P' (1 + d (P' x P'') / |P'|^3), then d/dt = (1/h) d/du.
+    rb = _recip_masked((b1x.sqr() + b1y.sqr()).sqrt(), bad)
+    fac = 1.0 + d * ((b1x * p2y - b1y * p2x) * (rb * rb.sqr()))
+    inv = _I(g.inv_lo[loc], g.inv_hi[loc])
+    return ox, oy, (b1x * fac) * inv, (b1y * fac) * inv, bad
 
 
 # --- the offset curve ----------------------------------------------------------------------------
@@ -840,24 +901,55 @@ def _join(parts):
     return spline
 
 
+
 # --- certification ---------------------------------------------------------------------------------
+class _SpanStack:
+    """The approximant's Bézier spans stacked for batched enclosures: coefficients (S, p+1, 2), hodographs."""
+
+    def __init__(self, spline):
+        if spline.weights is not None and np.ptp(spline.weights) > 0:
+            raise GeometryError("certify() bounds a polynomial B-spline; this one is rational")
+        spans = spline.to_bezier()
+        self.C = np.stack([sb.points[:, :2] for sb in spans])
+        p = self.C.shape[1] - 1
+        self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((len(spans), 1, 2))
+        self.S1 = np.stack([_coef_slack(c, 1) for c in self.C])
+        self.a = np.array([sb.interval[0] for sb in spans])
+        self.b = np.array([sb.interval[1] for sb in spans])
+        self.h = self.b - self.a
+        self.inv_lo = _down(1.0 / _up(self.h))
+        self.inv_hi = _up(1.0 / _down(self.h))
+
+
+def _initial_boxes(sp, breaks):
+    """Four boxes per span, split at the base's piece boundaries (a box must lie in one base piece)."""
+    edges = [np.linspace(a, b, 5) for a, b in zip(sp.a, sp.b)]
+    t0 = np.concatenate([e[:-1] for e in edges])
+    t1 = np.concatenate([e[1:] for e in edges])
+    si = np.repeat(np.arange(sp.a.size), 4)
+    for u in breaks:
+        cut = (t0 < u) & (u < t1)
+        if cut.any():
+            t0, t1, si = (np.concatenate([t0, np.full(int(cut.sum()), u)]), np.concatenate([np.where(cut, u, t1), t1[cut]]),
+                          np.concatenate([si, si[cut]]))
+    return t0, t1, si
+
+
 def _certify(oc, spline, tol=None, max_boxes=400000):
     """Proven upper bound of ``max |spline(t) - O(t)|`` by the interval mean value form on t-boxes.
 
-    Boxes start as four per span of the spline; every box lies in one span and one base piece. A box
-    whose bound exceeds the target (``1.1 x the largest sampled error``, clamped to ``[tol/20, tol]``) is bisected until none
-    does or the box budget is spent; the result is the largest bound of the final boxes (infinite when
-    a box cannot be bounded, e.g. where the hodograph vanishes).
+    Boxes start as four per span of the spline (split at the base's piece boundaries); every box lies in
+    one span and one base piece. A box whose bound exceeds the target (``1.1 x the largest sampled error``,
+    clamped to ``[tol/20, tol]``) is bisected until none does or the box budget is spent; the result is the
+    largest bound of the final boxes (infinite when a box cannot be bounded, e.g. where the hodograph
+    vanishes). Each bisection round bounds all open boxes of all spans at once (:func:`_round_bounds`).
     """
     d = oc._d
-    spans = spline.to_bezier()
-    base_pieces = oc._pieces
-    starts = np.array([p.a for p in base_pieces])
-    edges = [np.linspace(*sb.interval, 5) for sb in spans]
-    t0 = np.concatenate([e[:-1] for e in edges])
-    t1 = np.concatenate([e[1:] for e in edges])
-    si = np.repeat(np.arange(len(spans)), 4)
-    sample = np.concatenate([np.linspace(*sb.interval, 33) for sb in spans])
+    sp = _SpanStack(spline)
+    groups = _base_groups(oc)
+    starts = np.array([p.a for p in oc._pieces])
+    t0, t1, si = _initial_boxes(sp, starts[1:])
+    sample = np.concatenate([np.linspace(a, b, 33) for a, b in zip(sp.a, sp.b)])
     measured = float(_point_errors(oc, spline, sample).max())
     target = 1.1 * measured + 1e-300
     if tol is not None:
@@ -869,7 +961,7 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     total = 0
     while t0.size:
         total += t0.size
-        bnd = _bounds(oc, spans, base_pieces, starts, d, t0, t1, si)
+        bnd = _round_bounds(groups, starts, sp, d, t0, t1, si)
         over = bnd > target
         final.append(bnd[~over])
         if not over.any():
@@ -884,49 +976,40 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     return float(_up(max(vals))) if vals else 0.0
 
 
-def _bounds(oc, spans, base_pieces, starts, d, t0, t1, si):
-    mid = 0.5 * (t0 + t1)
-    pidx = np.clip(np.searchsorted(starts, mid, side="right") - 1, 0, len(base_pieces) - 1)
-    bnd = np.empty(t0.size)
-    key = si * len(base_pieces) + pidx
-    for k in np.unique(key):
-        sel = key == k
-        j, pi = divmod(int(k), len(base_pieces))
-        with np.errstate(all="ignore"):
-            try:
-                bnd[sel] = _box_bounds(base_pieces[pi], d, spans[j], t0[sel], t1[sel], mid[sel])
-            except CertificationError:
-                bnd[sel] = np.inf
+def _round_bounds(groups, starts, sp, d, t0, t1, si):
+    """Upper bounds of ``|A(t) - O(t)|`` on every box ``[t0, t1]`` (span ``si``), all boxes in one pass.
+
+    Mean value form: ``E([t]) ⊂ E(m) + (A'([t]) - O'([t])) ([t] - m)`` with ``E = A - O`` and m the box's
+    midpoint, every term an outward-rounded enclosure; NaN or an uncertified denominator gives infinity.
+    """
+    m = 0.5 * (t0 + t1)
+    with np.errstate(all="ignore"):
+        a, h = sp.a[si], sp.h[si]
+        ax, ay = _cols(_enclose_segments(sp.C[si], _to_unit(m, a, h, True, 2), _to_unit(m, a, h, False, 2)))
+        inv = _I(sp.inv_lo[si], sp.inv_hi[si])
+        dax, day = (v * inv for v in _cols(_enclose_widened(sp.C1[si], sp.S1[si], _to_unit(t0, a, h, True, 2),
+                                                             _to_unit(t1, a, h, False, 2))))
+        r = np.maximum(_up(m - t0), _up(t1 - m))
+        rad = _I(-r, r)
+        pidx = np.clip(np.searchsorted(starts, m, side="right") - 1, 0, starts.size - 1)
+        bnd = np.empty(t0.size)
+        for g in groups:
+            if len(groups) == 1:
+                sel, loc = slice(None), pidx
+            else:
+                sel = np.flatnonzero(np.isin(pidx, g.index))
+                loc = np.searchsorted(g.index, pidx[sel])
+            ox, oy, dox, doy, bad = _offset_box_terms(g, loc, d, t0[sel], t1[sel], m[sel])
+            ex = (ax[sel] - ox) + (dax[sel] - dox) * rad[sel]
+            ey = (ay[sel] - oy) + (day[sel] - doy) * rad[sel]
+            b = _up(np.sqrt((ex.sqr() + ey.sqr()).hi))
+            b[bad] = np.inf
+            bnd[sel] = b
     return np.where(np.isnan(bnd), np.inf, bnd)
 
 
 def _point_errors(oc, spline, t):
     return np.linalg.norm(spline.evaluate(t)[:, :2] - oc.derivatives(t, 0)[0][:, :2], axis=1)
-
-
-def _box_bounds(piece, d, span_bez, t0, t1, m):
-    """Upper bounds of ``|A(t) - O(t)|`` on each box ``[t0, t1]`` (mean value form, outward rounded)."""
-    a, b = piece.a, piece.b
-    hb = b - a
-    inv_h = _I(_down(hb), _up(hb)).recip_pos()
-
-    def to_u(t, down):
-        # u = (t - a)/(b - a) with the rounding of both operations pushed outward.
-        v = (t - a) / hb
-        v = _down(_down(_down(v))) if down else _up(_up(_up(v)))
-        return np.clip(v, 0.0, 1.0)
-
-    u0, u1 = to_u(t0, True), to_u(t1, False)
-    (ox, oy), = _offset_enclosures(piece, d, to_u(m, True), to_u(m, False), want_value=True)[:1]
-    (dox, doy), = _offset_enclosures(piece, d, u0, u1, want_value=False)
-    ax, ay = _spline_enclosures(span_bez, m, m, 0)[:2]
-    dax, day = _spline_enclosures(span_bez, t0, t1, 1)[:2]
-    r = np.maximum(_up(m - t0), _up(t1 - m))
-    rad = _I(-r, r)
-    ex = (ax - ox) + (dax - dox * inv_h) * rad
-    ey = (ay - oy) + (day - doy * inv_h) * rad
-    mag2 = ex.sqr() + ey.sqr()
-    return _up(np.sqrt(mag2.hi))
 
 
 # --- interval Taylor series for the band protocol ------------------------------------------------------

@@ -1,0 +1,72 @@
+"""Batched certification of offset approximations (issue 4): segment enclosures, boxes across base knots."""
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.offset import OffsetCurve, _enclose_segments
+from cagd_wb.errors import GeometryError
+
+coords = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
+
+
+@given(hnp.arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 7), st.integers(1, 3)), elements=coords),
+       st.data())
+def test_segment_enclosures_hold_the_polynomial(c, data):
+    """Every box's enclosure holds the polynomial at its ends, its midpoint and random points inside."""
+    m = c.shape[0]
+    ends = data.draw(hnp.arrays(np.float64, (m, 2), elements=st.floats(0, 1)))
+    u0, u1 = ends.min(axis=1), ends.max(axis=1)
+    iv = _enclose_segments(c, u0, u1)
+    assert iv.lo.shape == iv.hi.shape == (m, c.shape[2])
+    for k in range(m):
+        u = np.concatenate([[u0[k], u1[k], 0.5 * (u0[k] + u1[k])], u0[k] + (u1[k] - u0[k]) * np.linspace(0, 1, 9)])
+        v = bn.evaluate(c[k], u)
+        # The float evaluation errs by a few ulps of max|c|: compare with that margin on the sample side.
+        err = 64 * np.finfo(float).eps * np.abs(c[k]).max(axis=0)
+        assert np.all(v >= iv.lo[k] - err) and np.all(v <= iv.hi[k] + err)
+    # Tightness: the enclosure of a degenerate box is within rounding of the value.
+    point = _enclose_segments(c, u0, u0)
+    assert np.all(point.hi - point.lo <= 64 * (c.shape[1] + 2) * np.finfo(float).eps * np.abs(c).max(axis=1) + 1e-290)
+
+
+def test_certify_boxes_are_split_at_base_knots():
+    """A spline whose spans straddle the base's knots (a single Bézier span) is still bounded over the whole
+    domain: the bound holds against dense samples and exceeds the largest sampled error."""
+    base = BSplineCurve(3, [0, 0, 0, 0, 0.3, 0.7, 1, 1, 1, 1],
+                        np.array([[0, 0], [1, 1.5], [2, -0.5], [3, 1.0], [4, 0.2], [5, 0.8]]))
+    oc = OffsetCurve(base, 0.15)
+    t = np.linspace(0, 1, 9)
+    pts = oc.evaluate(t)
+    # A deliberately coarse single-span cubic (least squares through nine offset points).
+    mat = bn.basis(3, t)
+    poles, *_ = np.linalg.lstsq(mat, pts, rcond=None)
+    coarse = BSplineCurve(3, [0, 0, 0, 0, 1, 1, 1, 1], poles)
+    bound = oc.certify(coarse)
+    dense = np.linspace(0, 1, 20001)
+    measured = np.linalg.norm(coarse.evaluate(dense) - oc.evaluate(dense), axis=1).max()
+    assert np.isfinite(bound) and bound >= measured
+    assert bound <= 1.5 * measured  # refined down to the 1.1 x sampled error target
+
+
+@pytest.mark.parametrize("weights", [None, [1.0, 0.7, 1.4, 1.0]])
+def test_batched_bound_covers_dense_error(weights):
+    """Rational and polynomial bases, both signs of d: bound >= dense measured error, bound <= tol."""
+    base = BezierCurve(np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]]), weights)
+    for d in (0.2, -0.3):
+        oc = OffsetCurve(base, d)
+        spline, bound = oc.approximate(1e-5)
+        dense = np.linspace(0, 1, 40001)
+        measured = np.linalg.norm(spline.evaluate(dense) - oc.evaluate(dense), axis=1).max()
+        assert measured <= bound <= 1e-5
+
+
+def test_certify_rejects_a_rational_spline():
+    oc = OffsetCurve(BezierCurve(np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])), 0.2)
+    sp = BSplineCurve(2, [0, 0, 0, 1, 1, 1], np.array([[0, 0], [1, 1], [2, 0.0]]), [1.0, 2.0, 1.0])
+    with pytest.raises(GeometryError, match="rational"):
+        oc.certify(sp)
