@@ -126,15 +126,17 @@ def verify_operations(rng, cases=40):
         for o, th in zip(ours, theirs):
             dev_ext = max(dev_ext, np.abs(o.points - th.points).max() / scale)
         length = sum(piece.arc_length() for piece in ours)
-        dev_len = max(dev_len, abs(length - to_part(c).length()) / max(length, 1e-300))
+        # OCC's default length() tolerance is loose (4.6e-6 relative seen); ask it for 1e-12.
+        occ_len = to_part(c).length(a, b, 1e-12)
+        dev_len = max(dev_len, abs(length - occ_len) / max(length, 1e-300))
         back = from_part(to_part(c))
         dev_rt = max(dev_rt, np.abs(back.points - c.points).max(), np.abs(back.knots - c.knots).max())
     return [{"capability": "knot insertion vs OCC insertKnot", "cases": cases, "max_dev": dev_ins, "tol": 1e-12},
             {"capability": "degree elevation vs OCC increaseDegree", "cases": cases, "max_dev": dev_elev,
              "tol": 1e-11},
             {"capability": "Bézier extraction vs OCC toBezier", "cases": cases, "max_dev": dev_ext, "tol": 1e-12},
-            {"capability": "arc length vs OCC length() (relative)", "cases": cases, "max_dev": dev_len,
-             "tol": 1e-8},
+            {"capability": "arc length vs OCC length(tol=1e-12) (relative)", "cases": cases, "max_dev": dev_len,
+             "tol": 1e-11},
             {"capability": "to_part/from_part round trip", "cases": cases, "max_dev": dev_rt, "tol": 0.0}]
 
 
