@@ -299,7 +299,7 @@ def _to_unit(t, a, h, down, steps):
 
 class _BaseGroup:
     """Base pieces of one degree and kind, stacked for batched enclosures: homogeneous coefficients ``H``
-    (G, n+1, 3) and their first and second hodographs with the slack of their floating-point differences."""
+    (G, n+1, 3) and their first three hodographs with the slack of their floating-point differences."""
 
     def __init__(self, pieces, index):
         self.index = np.asarray(index)
@@ -311,6 +311,8 @@ class _BaseGroup:
         self.H2 = np.stack([bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3)) for h in hs])
         self.S1 = np.stack([_coef_slack(h, 1) for h in hs])
         self.S2 = np.stack([_coef_slack(h, 2) for h in hs])
+        self.H3 = np.stack([bn.hodograph(h, 3) if n >= 3 else np.zeros((1, 3)) for h in hs])
+        self.S3 = np.stack([_coef_slack(h, 3) for h in hs])
         self.a = np.array([p.a for p in pieces])
         self.h = np.array([p.b - p.a for p in pieces])
         # d/dt = (1/h) d/du with h = b - a enclosed (b - a is rounded to nearest: one ulp each way holds it).
@@ -336,53 +338,54 @@ def _enclose_widened(c, slack, u0, u1):
 
 
 def _offset_box_terms(g, loc, d, t0, t1, m):
-    """For boxes in base group ``g`` (``loc``: local piece indices): enclosures of ``O(m)`` and ``dO/dt([t])``.
+    """For boxes in base group ``g`` (``loc``: local piece indices): enclosures of the offset's t-derivatives.
 
-    ``O = P + d J(P')/|P'|`` and ``O' = P' (1 + d (P' x P'')/|P'|^3)`` (8.2), with ``P``, ``P'``, ``P''`` from the
-    interval enclosures of the homogeneous hodographs and, for a rational piece, the quotient rule
-    ``P = H/w``, ``P' = (H' - w' P)/w``, ``P'' = (H'' - 2 w' P' - w'' P)/w``. Returns ``(ox, oy, dox, doy, bad)``;
-    ``bad`` marks boxes where a denominator (``w`` or ``|P'|``) could not be certified positive.
+    Returns ``(o0, o1m, o1, o2, bad)``: ``O(m)``, ``O'(m)``, ``O'([t])``, ``O''([t])`` as (x, y) pairs of
+    intervals, and ``bad`` where a denominator (``w`` or ``|P'|``) could not be certified positive. With the
+    u-derivatives of the base piece, ``O = P + d J(P')/|P'|``, ``O' = P' f`` with ``f = 1 + d kappa``,
+    ``kappa = c/s^3``, ``c = P' x P''``, ``s = |P'|`` (8.2), and ``O'' = P'' f + d kappa' P'`` with
+    ``kappa' = (c' s^2 - 3 c (P'.P''))/s^5``, ``c' = P' x P'''``; ``d/dt = (1/h) d/du``. A rational piece goes
+    through the quotient rule ``P = H/w``, ``P' = (H' - w'P)/w``, ``P'' = (H'' - 2w'P' - w''P)/w``,
+    ``P''' = (H''' - 3w'P'' - 3w''P' - w'''P)/w``. Points m and boxes are evaluated together (first M
+    entries: the points).
     """
     M = t0.size
     a, h = g.a[loc], g.h[loc]
-    u0, u1 = _to_unit(t0, a, h, True, 3), _to_unit(t1, a, h, False, 3)
-    um0, um1 = _to_unit(m, a, h, True, 3), _to_unit(m, a, h, False, 3)
-    bad = np.zeros(M, dtype=bool)
-    # One call for the point (at m) and the box enclosures of each homogeneous derivative.
-    both0, both1 = np.concatenate([um0, u0]), np.concatenate([um1, u1])
+    u0 = np.concatenate([_to_unit(m, a, h, True, 3), _to_unit(t0, a, h, True, 3)])
+    u1 = np.concatenate([_to_unit(m, a, h, False, 3), _to_unit(t1, a, h, False, 3)])
     loc2 = np.concatenate([loc, loc])
-    e1 = _enclose_widened(g.H1[loc2], g.S1[loc2], both0, both1)
-    e2 = _enclose_widened(g.H2[loc], g.S2[loc], u0, u1)
+    bad2 = np.zeros(2 * M, dtype=bool)
+    h0 = _cols(_enclose_segments(g.H[loc2], u0, u1))
+    h1 = _cols(_enclose_widened(g.H1[loc2], g.S1[loc2], u0, u1))
+    h2 = _cols(_enclose_widened(g.H2[loc2], g.S2[loc2], u0, u1))
+    h3 = _cols(_enclose_widened(g.H3[loc2], g.S3[loc2], u0, u1))
     if g.rational:
-        e0 = _enclose_segments(g.H[loc2], both0, both1)
+        w1, w2, w3 = h1[2], h2[2], h3[2]
+        rw = _recip_masked(h0[2], bad2)
+        p0 = [v * rw for v in h0[:2]]
+        p1 = [(v - w1 * p) * rw for v, p in zip(h1[:2], p0)]
+        p2 = [(v - 2.0 * (w1 * q) - w2 * p) * rw for v, p, q in zip(h2[:2], p0, p1)]
+        p3 = [(v - 3.0 * (w1 * r) - 3.0 * (w2 * q) - w3 * p) * rw for v, p, q, r in zip(h3[:2], p0, p1, p2)]
     else:
-        e0 = _enclose_segments(g.H[loc], um0, um1)
-    x1, y1, w1 = _cols(e1)
-    x2, y2, w2 = _cols(e2)
-    x0, y0, w0 = _cols(e0)
+        p0, p1, p2, p3 = h0[:2], h1[:2], h2[:2], h3[:2]
+    (x1, y1), (x2, y2), (x3, y3) = p1, p2, p3
+    s2 = x1.sqr() + y1.sqr()
+    rs = _recip_masked(s2.sqrt(), bad2)
+    rs2 = rs.sqr()
+    c = x1 * y2 - y1 * x2
+    fac = 1.0 + d * (c * (rs * rs2))
+    inv = _I(g.inv_lo[loc2], g.inv_hi[loc2])
+    o1 = [(x1 * fac) * inv, (y1 * fac) * inv]
     pt, bx = slice(None, M), slice(M, None)
-    if g.rational:
-        bad2 = np.zeros(2 * M, dtype=bool)
-        rw = _recip_masked(w0, bad2)
-        bad |= bad2[pt] | bad2[bx]
-        px, py = x0 * rw, y0 * rw
-        p1x, p1y = (x1 - w1 * px) * rw, (y1 - w1 * py) * rw
-        qx, qy, b1x, b1y, brw, bw1 = (v[bx] for v in (px, py, p1x, p1y, rw, w1))
-        p2x = (x2 - 2.0 * (bw1 * b1x) - w2 * qx) * brw
-        p2y = (y2 - 2.0 * (bw1 * b1y) - w2 * qy) * brw
-        px, py = px[pt], py[pt]
-    else:
-        px, py, b1x, b1y = x0, y0, x1[bx], y1[bx]
-        p2x, p2y = x2, y2
-    # The point: O(m) = P + d J(P') / |P'|.
-    mx, my = p1x[pt] if g.rational else x1[pt], p1y[pt] if g.rational else y1[pt]
-    rs = _recip_masked((mx.sqr() + my.sqr()).sqrt(), bad)
-    ox, oy = px + d * (my * rs), py - d * (mx * rs)
-    # The box: dO/du = P' (1 + d (P' x P'') / |P'|^3), then d/dt = (1/h) d/du.
-    rb = _recip_masked((b1x.sqr() + b1y.sqr()).sqrt(), bad)
-    fac = 1.0 + d * ((b1x * p2y - b1y * p2x) * (rb * rb.sqr()))
-    inv = _I(g.inv_lo[loc], g.inv_hi[loc])
-    return ox, oy, (b1x * fac) * inv, (b1y * fac) * inv, bad
+    o0 = ((p0[0] + d * (y1 * rs))[pt], (p0[1] - d * (x1 * rs))[pt])
+    # The second derivative on the boxes only.
+    x1, y1, x2, y2, x3, y3, s2, rs, rs2, c, fac = (v[bx] for v in (x1, y1, x2, y2, x3, y3, s2, rs, rs2, c, fac))
+    c1 = x1 * y3 - y1 * x3
+    dot = x1 * x2 + y1 * y2
+    kp = (c1 * s2 - 3.0 * (c * dot)) * (rs * rs2.sqr())
+    inv2 = inv[bx].sqr()
+    o2 = ((x2 * fac + d * (kp * x1)) * inv2, (y2 * fac + d * (kp * y1)) * inv2)
+    return o0, (o1[0][pt], o1[1][pt]), (o1[0][bx], o1[1][bx]), o2, bad2[pt] | bad2[bx]
 
 
 # --- the offset curve ----------------------------------------------------------------------------
@@ -914,6 +917,8 @@ class _SpanStack:
         p = self.C.shape[1] - 1
         self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((len(spans), 1, 2))
         self.S1 = np.stack([_coef_slack(c, 1) for c in self.C])
+        self.C2 = p * (p - 1) * np.diff(self.C, 2, axis=1) if p >= 2 else np.zeros((len(spans), 1, 2))
+        self.S2 = np.stack([_coef_slack(c, 2) for c in self.C])
         self.a = np.array([sb.interval[0] for sb in spans])
         self.b = np.array([sb.interval[1] for sb in spans])
         self.h = self.b - self.a
@@ -979,30 +984,45 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
 def _round_bounds(groups, starts, sp, d, t0, t1, si):
     """Upper bounds of ``|A(t) - O(t)|`` on every box ``[t0, t1]`` (span ``si``), all boxes in one pass.
 
-    Mean value form: ``E([t]) ⊂ E(m) + (A'([t]) - O'([t])) ([t] - m)`` with ``E = A - O`` and m the box's
-    midpoint, every term an outward-rounded enclosure; NaN or an uncertified denominator gives infinity.
+    With ``E = A - O``, m the box's midpoint and r its radius, two enclosures of ``E([t])``, intersected:
+    the mean value form ``E(m) + E'([t]) [-r, r]`` (12.21)-(12.24) and the second-order Taylor form
+    ``E(m) + E'(m) [-r, r] + E''([t]) [0, r^2] / 2``, whose excess shrinks like ``r^3`` instead of ``r^2``
+    (the widths of the separate enclosures of A' and O' no longer multiply r). Every term is an
+    outward-rounded enclosure; NaN or an uncertified denominator gives infinity.
     """
     m = 0.5 * (t0 + t1)
+    M = t0.size
     with np.errstate(all="ignore"):
         a, h = sp.a[si], sp.h[si]
-        ax, ay = _cols(_enclose_segments(sp.C[si], _to_unit(m, a, h, True, 2), _to_unit(m, a, h, False, 2)))
-        inv = _I(sp.inv_lo[si], sp.inv_hi[si])
-        dax, day = (v * inv for v in _cols(_enclose_widened(sp.C1[si], sp.S1[si], _to_unit(t0, a, h, True, 2),
-                                                             _to_unit(t1, a, h, False, 2))))
+        si2 = np.concatenate([si, si])
+        u0 = np.concatenate([_to_unit(m, a, h, True, 2), _to_unit(t0, a, h, True, 2)])
+        u1 = np.concatenate([_to_unit(m, a, h, False, 2), _to_unit(t1, a, h, False, 2)])
+        pt, bx = slice(None, M), slice(M, None)
+        a0 = _cols(_enclose_segments(sp.C[si], u0[pt], u1[pt]))
+        inv = _I(sp.inv_lo[si2], sp.inv_hi[si2])
+        a1 = [v * inv for v in _cols(_enclose_widened(sp.C1[si2], sp.S1[si2], u0, u1))]
+        inv2 = inv[bx].sqr()
+        a2 = [v * inv2 for v in _cols(_enclose_widened(sp.C2[si], sp.S2[si], u0[bx], u1[bx]))]
         r = np.maximum(_up(m - t0), _up(t1 - m))
         rad = _I(-r, r)
+        rad2 = _I(np.zeros_like(r), _up(r * r))
         pidx = np.clip(np.searchsorted(starts, m, side="right") - 1, 0, starts.size - 1)
-        bnd = np.empty(t0.size)
+        bnd = np.empty(M)
         for g in groups:
             if len(groups) == 1:
                 sel, loc = slice(None), pidx
             else:
                 sel = np.flatnonzero(np.isin(pidx, g.index))
                 loc = np.searchsorted(g.index, pidx[sel])
-            ox, oy, dox, doy, bad = _offset_box_terms(g, loc, d, t0[sel], t1[sel], m[sel])
-            ex = (ax[sel] - ox) + (dax[sel] - dox) * rad[sel]
-            ey = (ay[sel] - oy) + (day[sel] - doy) * rad[sel]
-            b = _up(np.sqrt((ex.sqr() + ey.sqr()).hi))
+            o0, o1m, o1, o2, bad = _offset_box_terms(g, loc, d, t0[sel], t1[sel], m[sel])
+            mag2 = None
+            for j in range(2):
+                e0 = a0[j][sel] - o0[j]
+                first = e0 + (a1[j][bx][sel] - o1[j]) * rad[sel]
+                second = e0 + (a1[j][pt][sel] - o1m[j]) * rad[sel] + (0.5 * (a2[j][sel] - o2[j])) * rad2[sel]
+                e = _I(np.maximum(first.lo, second.lo), np.minimum(first.hi, second.hi))
+                mag2 = e.sqr() if mag2 is None else mag2 + e.sqr()
+            b = _up(np.sqrt(mag2.hi))
             b[bad] = np.inf
             bnd[sel] = b
     return np.where(np.isnan(bnd), np.inf, bnd)

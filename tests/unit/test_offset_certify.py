@@ -8,7 +8,7 @@ from hypothesis.extra import numpy as hnp
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.offset import OffsetCurve, _enclose_segments
+from cagd_wb.core.offset import OffsetCurve, _enclose_segments, _offset_box_terms
 from cagd_wb.errors import GeometryError
 
 coords = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
@@ -70,3 +70,30 @@ def test_certify_rejects_a_rational_spline():
     sp = BSplineCurve(2, [0, 0, 0, 1, 1, 1], np.array([[0, 0], [1, 1], [2, 0.0]]), [1.0, 2.0, 1.0])
     with pytest.raises(GeometryError, match="rational"):
         oc.certify(sp)
+
+
+@pytest.mark.parametrize("weights", [None, [1.0, 0.6, 1.7, 0.9]])
+@pytest.mark.parametrize("d", [0.25, -0.4])
+def test_box_terms_enclose_the_offset_derivatives(weights, d):
+    """The enclosures used by the certificate hold O(m), O'(m), O'(t) and O''(t) of the exact offset
+    (derivatives (8.2) evaluated in floating point, compared with a margin of a few ulps)."""
+    from cagd_wb.core.offset import _base_groups
+    oc = OffsetCurve(BezierCurve(np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]]), weights), d)
+    (g,) = _base_groups(oc)
+    t0 = np.linspace(0, 1, 41)[:-1]
+    t1 = t0 + 1.0 / 40
+    m = 0.5 * (t0 + t1)
+    o0, o1m, o1, o2, bad = _offset_box_terms(g, np.zeros(t0.size, dtype=int), d, t0, t1, m)
+    assert not bad.any()
+    at_m = oc.derivatives(m, 2)
+    inside = t0[:, None] + (t1 - t0)[:, None] * np.linspace(0, 1, 7)[None, :]
+    ders = oc.derivatives(inside.ravel(), 2)
+    for j in range(2):
+        for iv, val in ((o0[j], at_m[0][:, j]), (o1m[j], at_m[1][:, j])):
+            margin = 1e-12 * (1 + np.abs(val))
+            assert np.all(iv.lo <= val + margin) and np.all(val - margin <= iv.hi)
+        for iv, val in ((o1[j], ders[1][:, j].reshape(inside.shape)), (o2[j], ders[2][:, j].reshape(inside.shape))):
+            margin = 1e-10 * (1 + np.abs(val))
+            assert np.all(iv.lo[:, None] <= val + margin) and np.all(val - margin <= iv.hi[:, None])
+        # Not vacuous: the O'' enclosures over boxes of width 1/40 stay finite and moderately tight.
+        assert np.all(np.isfinite(o2[j].lo)) and np.all(o2[j].hi - o2[j].lo < 50 * (1 + np.abs(ders[2][:, j]).max()))
