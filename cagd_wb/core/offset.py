@@ -829,7 +829,8 @@ class _Run:
             poles = ends
         spline = BSplineCurve(p, knots, poles)
         check = (breaks[:-1, None] + np.diff(breaks)[:, None] * np.linspace(0, 1, 4 * p + 6)[None, 1:]).ravel()
-        err = np.linalg.norm(spline.evaluate(check) - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
+        vals = basis_matrix(knots, p, count, check) @ poles
+        err = np.linalg.norm(vals - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
         return spline, float(err), spans
 
 
@@ -954,8 +955,10 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     groups = _base_groups(oc)
     starts = np.array([p.a for p in oc._pieces])
     t0, t1, si = _initial_boxes(sp, starts[1:])
-    sample = np.concatenate([np.linspace(a, b, 33) for a, b in zip(sp.a, sp.b)])
-    measured = float(_point_errors(oc, spline, sample).max())
+    us = np.linspace(0.0, 1.0, 33)
+    sample = np.minimum(sp.a[:, None] + sp.h[:, None] * us[None, :], sp.b[:, None]).ravel()
+    vals = np.einsum("uk,skd->sud", bn.basis(sp.C.shape[1] - 1, us), sp.C).reshape(-1, 2)
+    measured = float(np.linalg.norm(vals - oc.derivatives(sample, 0)[0][:, :2], axis=1).max())
     target = 1.1 * measured + 1e-300
     if tol is not None:
         # Refining far below the tolerance buys nothing: 5% of tol is tight enough.
@@ -1026,10 +1029,6 @@ def _round_bounds(groups, starts, sp, d, t0, t1, si):
             b[bad] = np.inf
             bnd[sel] = b
     return np.where(np.isnan(bnd), np.inf, bnd)
-
-
-def _point_errors(oc, spline, t):
-    return np.linalg.norm(spline.evaluate(t)[:, :2] - oc.derivatives(t, 0)[0][:, :2], axis=1)
 
 
 # --- interval Taylor series for the band protocol ------------------------------------------------------
