@@ -71,13 +71,16 @@ def _edge_points(edge, t):
 
 def verify_interval_enclosure(rng, samples=SAMPLES):
     from cagd_wb.core.interval import approximate
+    from cagd_wb.core.interval_approx import certifiable_tol
     edges = random_edges(rng)
     per = samples // len(edges) + 1
     worst_out, worst_ratio, total, cases = 0.0, 0.0, 0, 0
     for name, edge in edges:
         size = max(1.0, max(abs(edge.BoundBox.XMin), abs(edge.BoundBox.XMax), abs(edge.BoundBox.YMin),
                             abs(edge.BoundBox.YMax), abs(edge.BoundBox.ZMin), abs(edge.BoundBox.ZMax)))
-        tol = float(size * 10.0 ** rng.uniform(-7, -2))
+        # From twice the certifiable floor (degree-15 edges can't go to 1e-7 of their size) up to 1e-2.
+        floor = 2.0 * certifiable_tol(edge)
+        tol = float(10.0 ** rng.uniform(np.log10(max(size * 1e-7, floor)), np.log10(max(size * 1e-2, 2 * floor))))
         band = approximate(edge, tol)
         a, b = edge.ParameterRange
         t = np.concatenate([rng.uniform(a, b, per - len(band.nodes)), band.nodes])

@@ -744,6 +744,19 @@ def _greedy(t, rlo, rhi, target, N, extra=0.0):
     return np.array(idx), bad
 
 
+
+def _tol_floor(prov):
+    """``(size, evaluator slack, smallest certifiable tol)`` of a provider (see the module docstring)."""
+    size = max(float(getattr(prov, "size", 1.0)), 1e-300)
+    slack = float(getattr(prov, "slack", 0.0))
+    return size, slack, max(MIN_REL_TOL * size, 64.0 * slack)
+
+
+def certifiable_tol(curve, degree=4):
+    """The smallest ``tol`` that :func:`approximate` accepts for ``curve``: below it the boxes would be
+    dominated by rounding (of our arithmetic, or of a power-basis evaluator such as OpenCASCADE's)."""
+    return _tol_floor(provider_for(curve, int(degree)))[2]
+
 def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=200000):
     """Certified interval spline (§12.4) around ``curve``, every box diagonal <= ``tol``.
 
@@ -771,9 +784,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         if not (a <= da < db <= b):
             raise DomainError(f"domain [{da}, {db}] is not inside the curve's [{a}, {b}]")
         a, b = da, db
-    size = max(float(getattr(prov, "size", 1.0)), 1e-300)
-    slack = float(getattr(prov, "slack", 0.0))
-    floor = max(MIN_REL_TOL * size, 64.0 * slack)
+    size, slack, floor = _tol_floor(prov)
     if tol < floor:
         raise ToleranceError(f"tol {tol:g} is below what double precision can certify for this curve (size "
                              f"{size:g}, evaluator rounding {slack:.2g}): use tol >= {floor:.3g}")

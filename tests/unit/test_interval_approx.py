@@ -257,3 +257,16 @@ def test_zone_classification_and_envelope():
         assert np.linalg.norm(a1 - b0) < 1e-9
     with pytest.raises(ToleranceError):
         band.widen(-1.0)
+
+
+def test_certifiable_tol_is_the_floor_approximate_accepts():
+    from cagd_wb.core.bezier import BezierCurve
+    from cagd_wb.core.interval_approx import certifiable_tol
+    from cagd_wb.errors import ToleranceError
+    rng = np.random.default_rng(5)
+    curve = BezierCurve(rng.uniform(-1, 1, (16, 2)))  # degree 15: its evaluator rounding sets the floor
+    floor = certifiable_tol(curve)
+    band = approximate(curve, floor * 1.0001)
+    assert band.max_width() <= floor * 1.0001
+    with pytest.raises(ToleranceError, match="use tol >="):
+        approximate(curve, floor * 0.999)
