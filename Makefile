@@ -26,7 +26,7 @@ verify: setup
 	$(PY) -m cagd_wb verify
 
 bench: setup
-	$(PY) -m cagd_wb bench --json docs/benchmarks.json --md docs/benchmarks.md
+	$(PY) -m cagd_wb bench --json docs/benchmarks.json --md docs/benchmarks.md --plot docs/images/benchmarks.png
 
 # Link this checkout into FreeCAD's user Mod folder (FreeCAD itself says where that is).
 install:

@@ -68,10 +68,51 @@ def _run_bench(args):
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(rows, fh, indent=1)
+    if args.plot:
+        _plot(rows, args.plot)
     if args.md:
         with open(args.md, "w") as fh:
-            fh.write(md)
+            fh.write(_page(md, args))
     return 0
+
+
+def _page(table, args):
+    """``docs/benchmarks.md``: how the figures were made, the table, the plot."""
+    import datetime
+    import platform
+    head = ["# Benchmarks", "",
+            f"Made by `python -m cagd_wb bench{' --quick' if args.quick else ''}` on "
+            f"{datetime.date.today().isoformat()} ({platform.machine()}, {os.cpu_count()} cores, Python "
+            f"{platform.python_version()}, numpy {np.__version__}). Every ratio compares ours with a peer timed "
+            "in the same run on the same data (median of repeats); ratios above 1 favour ours (for times and "
+            "counts the ratio is peer / ours). These machines are shared and noisy: single runs scatter by "
+            "tens of percent.", ""]
+    if args.plot:
+        rel = os.path.relpath(args.plot, os.path.dirname(os.path.abspath(args.md)))
+        head += [f"![ratios, log scale]({rel})", ""]
+    return "\n".join(head) + table
+
+
+def _plot(rows, path):
+    """Horizontal bars of the ratios on a log scale, with the parity line."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = [f"{r['benchmark']} vs {r['peer_name']}" for r in rows]
+    ratios = [max(r["ratio"], 1e-6) for r in rows]
+    fig, ax = plt.subplots(figsize=(11, 0.28 * len(rows) + 1.2))
+    colors = ["#2e7d32" if x >= 1 else "#c62828" for x in ratios]
+    ax.barh(range(len(rows)), ratios, color=colors)
+    ax.set_xscale("log")
+    ax.axvline(1.0, color="black", lw=0.8)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels(labels, fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlabel("ratio (ours vs peer, same run; > 1 favours ours)")
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _run_demo(args):
@@ -100,7 +141,8 @@ def main(argv=None):
     b.add_argument("--quick", action="store_true")
     b.add_argument("--only", default="")
     b.add_argument("--json")
-    b.add_argument("--md")
+    b.add_argument("--md", help="write a Markdown page (table, plot) to this file")
+    b.add_argument("--plot", help="write a PNG plot of the ratios to this file")
     d = sub.add_parser("demo", help="build demo.FCStd in the FreeCAD GUI (Xvfb) and render it")
     d.add_argument("--out", default="demo")
     d.add_argument("--timeout", type=float, default=600)
