@@ -1,36 +1,5 @@
-"""The offset command in the real FreeCAD GUI under Xvfb (tests/gui/script_offset.py), with a screenshot."""
-import os
+"""The offset command in the real FreeCAD GUI under Xvfb (tests/gui/script_offset.py), with screenshots."""
+from guitest import script_tests
 
-import pytest
-
-from cagd_wb.gui import launch
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-@pytest.fixture(scope="module")
-def run():
-    return launch.run_freecad_gui(os.path.join(HERE, "script_offset.py"), timeout=300)
-
-
-def test_exits_cleanly(run):
-    assert not run.timed_out, run.output[-3000:]
-    assert run.returncode == 0, run.output[-3000:]
-    assert run.results is not None, run.output[-3000:]
-
-
-def test_no_traceback(run):
-    unexpected = launch.unexpected_tracebacks(run.output, (run.results or {}).get("expected_errors", []))
-    assert not unexpected, "\n\n".join(unexpected)
-
-
-def test_every_check_passes(run):
-    rows = (run.results or {}).get("checks", [])
-    assert len(rows) > 15, f"only {len(rows)} checks ran"
-    failed = [f"{r['name']}: {r['detail']}" for r in rows if not r["ok"]]
-    assert not failed, "\n".join(failed)
-
-
-def test_screenshot_written(run):
-    path = os.path.join(launch.ROOT, "docs", "images", "offset_cusps.png")
-    assert os.path.getsize(path) > 5000, path
+run, test_exits_cleanly, test_no_traceback, test_every_check_passes, test_screenshots_written = script_tests(
+    "script_offset.py", min_checks=15, screenshots=['offset_cusps.png'], timeout=300)
