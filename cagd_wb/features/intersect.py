@@ -32,20 +32,7 @@ def _part():
 def source_edges(links):
     """``[(label, Part.Edge)]`` of a PropertyLinkSubList value: named edges, or every edge of an object."""
     from cagd_wb.occ import shapes
-    out = []
-    for obj, subs in links or []:
-        subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
-        if subs:
-            for s in subs:
-                sh = shapes.sub_shape(obj, s)
-                if sh.ShapeType != "Edge":
-                    raise SelectionError(f"{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
-                out.append((f"{obj.Label}.{s}", sh))
-        else:
-            if obj is None:
-                raise SelectionError("a linked object is missing (was it deleted?)")
-            for i, e in enumerate(shapes.sub_shape(obj, "").Edges):
-                out.append((f"{obj.Label}.Edge{i + 1}", e))
+    out = shapes.linked_edges(links)
     if len(out) < 2:
         raise SelectionError(f"intersection needs at least two edges; Source gives {len(out)}: link two edges or "
                              "a sketch with several edges")

@@ -23,17 +23,7 @@ def _part():
 def source_edges(links):
     """The ``Part.Edge`` list of a PropertyLinkSubList value: named edges, or every edge of an object."""
     from cagd_wb.occ import shapes
-    edges = []
-    for obj, subs in links or []:
-        subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
-        if subs:
-            for s in subs:
-                sh = shapes.sub_shape(obj, s)
-                if sh.ShapeType != "Edge":
-                    raise SelectionError(f"{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
-                edges.append(sh)
-        else:
-            edges.extend(shapes.sub_shape(obj, "").Edges)
+    edges = [e for _, e in shapes.linked_edges(links)]
     if not edges:
         raise SelectionError("no edges to offset: link edges, a wire or a sketch in Source")
     return edges

@@ -69,6 +69,25 @@ def linked_edge(link):
     return shape
 
 
+def linked_edges(links):
+    """``[(label, Part.Edge)]`` of a PropertyLinkSubList value: the named edges, or every edge of an object."""
+    out = []
+    for obj, subs in links or []:
+        if obj is None:
+            raise SelectionError("a linked object is missing (was it deleted?)")
+        subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
+        if subs:
+            for s in subs:
+                sh = sub_shape(obj, s)
+                if sh.ShapeType != "Edge":
+                    raise SelectionError(f"{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
+                out.append((f"{obj.Label}.{s}", sh))
+        else:
+            for i, e in enumerate(sub_shape(obj, "").Edges):
+                out.append((f"{obj.Label}.Edge{i + 1}", e))
+    return out
+
+
 def points_of_vectors(vectors):
     return np.array([[v.x, v.y, v.z] for v in vectors], dtype=float).reshape(-1, 3)
 
