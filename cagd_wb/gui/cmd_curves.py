@@ -5,7 +5,7 @@ transaction, recomputes, and opens the object's task panel: OK commits the one t
 and the document is as it was. With the wrong selection it says what to select and changes nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
 
@@ -59,28 +59,8 @@ def _links_expr(doc, links):
 
 
 def create_and_edit(doc, title, code):
-    """Run ``code`` (a make_* call) in a new transaction, recompute, and open the new object's task panel.
-
-    A failed recompute aborts the transaction and raises CagdError with the object's message.
-    """
-    before = {o.Name for o in doc.Objects}
-    doc.openTransaction(title)
-    try:
-        commands.echo("import cagd_wb.features.curves")
-        commands.echo(code)
-        commands.echo(f"{doc_expr(doc)}.recompute()")
-        created = commands.new_objects(doc, before)
-        if not created:
-            raise CagdError(f"{title}: nothing was created")
-        failed = commands.failed_objects(created)
-        if failed:
-            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-    except Exception:
-        doc.abortTransaction()
-        raise
-    obj = created[0]
-    obj.ViewObject.Proxy.edit_new(obj.ViewObject)
-    return obj
+    """Run ``code`` (a make_* call) in a new transaction, recompute, and open the new object's task panel."""
+    return commands.create_in_transaction(doc, title, "cagd_wb.features.curves", code)[0]
 
 
 def _prepare_points(doc, coords, prefix):

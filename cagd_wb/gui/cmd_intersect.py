@@ -5,7 +5,7 @@ recomputes and opens the intersection's task panel: OK commits the one transacti
 nothing suitable selected it says what to select and changes nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
 
@@ -64,24 +64,7 @@ class IntersectCommand(BaseCommand):
         source = selected_source()
         items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in source)
         code = f"cagd_wb.features.intersect.make_intersect({doc_expr(doc)}, [{items}])"
-        before = {o.Name for o in doc.Objects}
-        doc.openTransaction("Intersection")
-        try:
-            commands.echo("import cagd_wb.features.intersect")
-            commands.echo(code)
-            commands.echo(f"{doc_expr(doc)}.recompute()")
-            created = commands.new_objects(doc, before)
-            if not created:
-                raise CagdError("Intersection: nothing was created")
-            failed = commands.failed_objects(created)
-            if failed:
-                raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-        except Exception:
-            doc.abortTransaction()
-            raise
-        obj = created[0]
-        obj.ViewObject.Proxy.edit_new(obj.ViewObject)
-        return obj
+        return commands.create_in_transaction(doc, "Intersection", "cagd_wb.features.intersect", code)[0]
 
     @classmethod
     def prepare_test(cls, doc):

@@ -5,7 +5,7 @@ the new object's task panel: OK commits the one transaction, Cancel aborts it. W
 what to select and change nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.features.base import is_proxy
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
@@ -25,25 +25,8 @@ def _edge_of(obj, sub):
 
 
 def _create(doc, title, code):
-    before = {o.Name for o in doc.Objects}
-    doc.openTransaction(title)
-    try:
-        commands.echo("import cagd_wb.features.interval")
-        for line in ([code] if isinstance(code, str) else code):
-            commands.echo(line)
-        commands.echo(f"{doc_expr(doc)}.recompute()")
-        created = commands.new_objects(doc, before)
-        if not created:
-            raise CagdError(f"{title}: nothing was created")
-        failed = commands.failed_objects(created)
-        if failed:
-            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-    except Exception:
-        doc.abortTransaction()
-        raise
-    obj = created[0]   # the panel edits the first; OK commits (Cancel removes) every object of the transaction
-    obj.ViewObject.Proxy.edit_new(obj.ViewObject)
-    return obj
+    # the panel edits the first object; OK commits (Cancel removes) every object of the transaction
+    return commands.create_in_transaction(doc, title, "cagd_wb.features.interval", code)[0]
 
 
 def _default_tolerance(obj, sub):

@@ -5,7 +5,7 @@ recomputes and opens the offset's task panel: OK commits the one transaction, Ca
 suitable selected it says what to select and changes nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
 
@@ -48,24 +48,7 @@ class OffsetCommand(BaseCommand):
         source = selected_source()
         items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in source)
         code = f"cagd_wb.features.offset.make_offset({doc_expr(doc)}, [{items}], distance=-10.0)"
-        before = {o.Name for o in doc.Objects}
-        doc.openTransaction("Offset")
-        try:
-            commands.echo("import cagd_wb.features.offset")
-            commands.echo(code)
-            commands.echo(f"{doc_expr(doc)}.recompute()")
-            created = commands.new_objects(doc, before)
-            if not created:
-                raise CagdError("Offset: nothing was created")
-            failed = commands.failed_objects(created)
-            if failed:
-                raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-        except Exception:
-            doc.abortTransaction()
-            raise
-        obj = created[0]
-        obj.ViewObject.Proxy.edit_new(obj.ViewObject)
-        return obj
+        return commands.create_in_transaction(doc, "Offset", "cagd_wb.features.offset", code)[0]
 
     @classmethod
     def prepare_test(cls, doc):

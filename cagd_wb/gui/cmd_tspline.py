@@ -16,7 +16,7 @@ import os
 import tempfile
 
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
 
@@ -36,26 +36,7 @@ def _is_tspline(obj):
 def create(doc, title, code, edit=False):
     """Run ``code`` in one transaction and recompute; abort on failure. With ``edit`` the new object's panel
     opens inside the still-open transaction (OK commits it, Cancel removes the object)."""
-    before = {o.Name for o in doc.Objects}
-    doc.openTransaction(title)
-    try:
-        commands.echo("import cagd_wb.features.tspline")
-        commands.echo(code)
-        commands.echo(f"{doc_expr(doc)}.recompute()")
-        created = commands.new_objects(doc, before)
-        if not created:
-            raise CagdError(f"{title}: nothing was created")
-        failed = commands.failed_objects(created)
-        if failed:
-            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-    except Exception:
-        doc.abortTransaction()
-        raise
-    if edit:
-        created[0].ViewObject.Proxy.edit_new(created[0].ViewObject)
-    else:
-        doc.commitTransaction()
-    return created
+    return commands.create_in_transaction(doc, title, "cagd_wb.features.tspline", code, edit=edit)
 
 
 class TSplineCommand(BaseCommand):

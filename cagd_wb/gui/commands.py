@@ -122,6 +122,38 @@ def transaction(doc, title):
     doc.commitTransaction()
 
 
+def create_in_transaction(doc, title, module, code, edit=True):
+    """Echo ``import module`` and ``code`` (a make_* call, or a list of lines) in a new transaction, recompute.
+
+    Nothing created, or a failed recompute, aborts the transaction (the document is as it was) and raises
+    CagdError with the object's message. With ``edit`` the first new object's task panel opens inside the
+    still-open transaction (OK commits it, Cancel removes every new object); otherwise it is committed.
+    Returns the new objects.
+    """
+    from cagd_wb.errors import CagdError
+    before = {o.Name for o in doc.Objects}
+    doc.openTransaction(title)
+    try:
+        echo(f"import {module}")
+        for line in ([code] if isinstance(code, str) else code):
+            echo(line)
+        echo(f"{doc_expr(doc)}.recompute()")
+        created = new_objects(doc, before)
+        if not created:
+            raise CagdError(f"{title}: nothing was created")
+        failed = failed_objects(created)
+        if failed:
+            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
+    except Exception:
+        doc.abortTransaction()
+        raise
+    if edit:
+        created[0].ViewObject.Proxy.edit_new(created[0].ViewObject)
+    else:
+        doc.commitTransaction()
+    return created
+
+
 def new_objects(doc, before):
     """Objects of ``doc`` whose names are not in the set ``before``, in document order."""
     return [o for o in doc.Objects if o.Name not in before]
