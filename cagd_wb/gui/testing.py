@@ -164,3 +164,42 @@ class ModalGuard:
     def take(self):
         seen, self.seen = self.seen, []
         return seen
+
+
+def screenshot_folder():
+    """``$CAGD_SCREENSHOTS``, else ``docs/images`` of the checkout when writable; a read-only checkout (the
+    FreeCAD 1.0 root) gets a temporary folder: ``saveImage`` into an unwritable folder hangs the GUI."""
+    import os
+    import tempfile
+    from cagd_wb.gui import launch
+    folder = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
+    try:
+        os.makedirs(folder, exist_ok=True)
+        if os.access(folder, os.W_OK):
+            return folder
+    except OSError:
+        pass
+    return tempfile.mkdtemp(prefix="cagd-screenshots-")
+
+
+def screenshot(doc, name, objs, size=(1000, 700), restore=False):
+    """Render only ``objs`` of ``doc`` from the top, fitted, into ``screenshot_folder()/name``.
+
+    ``restore`` puts every object's visibility back afterwards. True when a real PNG was written.
+    """
+    import os
+    import FreeCADGui as Gui
+    view = Gui.activeDocument().activeView()
+    shown = {o.Name: o.ViewObject.Visibility for o in doc.Objects}
+    keep = {o.Name for o in objs}
+    for o in doc.Objects:
+        o.ViewObject.Visibility = o.Name in keep
+    view.viewTop()
+    view.fitAll()
+    settle()
+    path = os.path.join(screenshot_folder(), name)
+    view.saveImage(path, int(size[0]), int(size[1]), "White")
+    if restore:
+        for o in doc.Objects:
+            o.ViewObject.Visibility = shown[o.Name]
+    return os.path.exists(path) and os.path.getsize(path) > 5000

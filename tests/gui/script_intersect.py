@@ -19,21 +19,6 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
-
-
-def shot(doc, name, objs):
-    view = Gui.activeDocument().activeView()
-    keep = {o.Name for o in objs}
-    for o in doc.Objects:
-        o.ViewObject.Visibility = o.Name in keep
-    view.viewTop()
-    view.fitAll()
-    testing.settle()
-    os.makedirs(OUT, exist_ok=True)
-    path = os.path.join(OUT, name)
-    view.saveImage(path, 1000, 700, "White")
-    return os.path.exists(path) and os.path.getsize(path) > 5000
 
 
 def on_edges(obj):
@@ -135,7 +120,7 @@ def main():
         Gui.Selection.clearSelection()  # a selected sketch is drawn in the highlight colour
         sketch.ViewObject.LineColor = (0.1, 0.3, 0.85)
         sketch.ViewObject.LineWidth = 2.0
-        checks.expect("screenshot", shot(doc, "intersect.png", [sketch, whole]))
+        checks.expect("screenshot", testing.screenshot(doc, "intersect.png", [sketch, whole]))
         for o in doc.Objects:
             o.ViewObject.Visibility = True
     with checks.step("follows the sketch"):

@@ -17,24 +17,6 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
-
-
-def shot(doc, name, objs):
-    view = Gui.activeDocument().activeView()
-    keep = {o.Name for o in objs}
-    for o in doc.Objects:
-        o.ViewObject.Visibility = o.Name in keep
-    view.viewTop()
-    view.fitAll()
-    testing.settle()
-    out = OUT
-    os.makedirs(out, exist_ok=True)
-    if not os.access(out, os.W_OK):  # a read-only checkout (the FreeCAD 1.0 root): saveImage would hang
-        out = tempfile.mkdtemp()
-    path = os.path.join(out, name)
-    view.saveImage(path, 1200, 520, "White")
-    return os.path.exists(path) and os.path.getsize(path) > 5000
 
 
 def main():
@@ -121,7 +103,7 @@ def main():
         probe.ViewObject.LineWidth = 2.0
         src.ViewObject.LineColor = (0.3, 0.3, 0.3)
         Gui.Selection.clearSelection()
-        checks.expect("screenshot", shot(doc, "interval_band.png", [band, probe, chk]))
+        checks.expect("screenshot", testing.screenshot(doc, "interval_band.png", [band, probe, chk], size=(1200, 520)))
         for o in doc.Objects:
             o.ViewObject.Visibility = True
     with checks.step("two edges: two bands, Cancel removes both"):

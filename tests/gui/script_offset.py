@@ -17,21 +17,6 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
-
-
-def shot(doc, name, objs):
-    view = Gui.activeDocument().activeView()
-    keep = {o.Name for o in objs}
-    for o in doc.Objects:
-        o.ViewObject.Visibility = o.Name in keep
-    view.viewTop()
-    view.fitAll()
-    testing.settle()
-    os.makedirs(OUT, exist_ok=True)
-    path = os.path.join(OUT, name)
-    view.saveImage(path, 1000, 700, "White")
-    return os.path.exists(path) and os.path.getsize(path) > 5000
 
 
 def main():
@@ -100,7 +85,7 @@ def main():
                       wire.Shape.Length)
         loops.ViewObject.LineColor = (0.9, 0.55, 0.0)
         loops.ViewObject.LineWidth = 1.5
-        checks.expect("screenshot", shot(doc, "offset_cusps.png", [sketch, loops, trimmed, wire]))
+        checks.expect("screenshot", testing.screenshot(doc, "offset_cusps.png", [sketch, loops, trimmed, wire]))
         for o in doc.Objects:
             o.ViewObject.Visibility = True
     with checks.step("bad input"):

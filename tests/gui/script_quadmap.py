@@ -17,24 +17,6 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
-
-
-def shot(doc, name, objs):
-    view = Gui.activeDocument().activeView()
-    shown = {o.Name: o.ViewObject.Visibility for o in doc.Objects}
-    keep = {o.Name for o in objs}
-    for o in doc.Objects:
-        o.ViewObject.Visibility = o.Name in keep
-    view.viewTop()
-    view.fitAll()
-    testing.settle()
-    os.makedirs(OUT, exist_ok=True)
-    path = os.path.join(OUT, name)
-    view.saveImage(path, 1000, 700, "White")
-    for o in doc.Objects:
-        o.ViewObject.Visibility = shown[o.Name]
-    return os.path.exists(path) and os.path.getsize(path) > 5000
 
 
 def main():
@@ -122,9 +104,9 @@ def main():
             checks.expect(f"{o.Name} texture node", o.ViewObject.Proxy.texture.filename.getValue() == o.OutputFile)
     with checks.step("screenshots"):
         quads = [o for o in doc.Objects if o.Name in ("DemoQuad", "DemoMapPoints", "DemoMapSketch")]
-        checks.expect("quadmap_pencils.png", shot(doc, "quadmap_pencils.png", quads))
+        checks.expect("quadmap_pencils.png", testing.screenshot(doc, "quadmap_pencils.png", quads, restore=True))
         targets = warped + [o for o in doc.Objects if o.Name == "DemoWarpQuad"]
-        checks.expect("quadmap_warp.png", shot(doc, "quadmap_warp.png", targets))
+        checks.expect("quadmap_warp.png", testing.screenshot(doc, "quadmap_warp.png", targets, restore=True))
     with checks.step("save and reopen"):
         path = os.path.join(tempfile.mkdtemp(), "quadmap.FCStd")
         weights = list(quad.Weights) if quad is not None else []

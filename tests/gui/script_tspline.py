@@ -18,7 +18,7 @@ import FreeCADGui as Gui
 from cagd_wb.gui import launch, testing
 
 checks = testing.Checks()
-OUT = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
+OUT = testing.screenshot_folder()
 PROPS = ("Degree", "KnotsS", "KnotsT", "Anchors", "Points", "Weights", "Edges")
 
 

@@ -28,20 +28,7 @@ checks = testing.Checks()
 guard = None  # testing.ModalGuard, started in main()
 
 
-def _screenshot_dir():
-    """$CAGD_SCREENSHOTS, else docs/images of the checkout when writable (a read-only checkout, as in the
-    FreeCAD 1.0 root, gets a temporary folder)."""
-    folder = os.environ.get("CAGD_SCREENSHOTS") or os.path.join(launch.ROOT, "docs", "images")
-    try:
-        os.makedirs(folder, exist_ok=True)
-        if os.access(folder, os.W_OK):
-            return folder
-    except OSError:
-        pass
-    return tempfile.mkdtemp(prefix="cagd-screenshots-")
-
-
-OUT = _screenshot_dir()
+OUT = testing.screenshot_folder()
 
 
 def lengths(doc):
