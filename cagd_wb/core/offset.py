@@ -23,9 +23,10 @@ between two cusps, where the radius of curvature on the offset side is smaller t
   inflections and at the base's knots, and proves its distance from the exact offset with interval
   arithmetic (ch. 12) with outward rounding: for every parameter box ``[t]`` with centre m,
   ``E([t]) ⊂ E(m) + (O'([t]) - A'([t])) ([t] - m)`` (the mean value form), where ``O'`` is enclosed from
-  interval Bernstein bounds of ``P'`` and ``P''`` (ch. 12, (12.69)) and the boxes are bisected until
-  the bound is certified. The bound returned is a proven upper bound of ``max_t |A(t) - O(t)|`` for
-  the exact mathematical curves (the B-spline with its stored floating-point poles).
+  interval Bernstein bounds of ``P'`` and ``P''`` (ch. 12, (12.69)), intersected with the second-order
+  form ``E(m) + E'(m) ([t] - m) + E''([t]) ([t] - m)^2 / 2`` (``O''`` through ``P'''`` as well), and the
+  boxes are bisected until the bound is certified (each round bounds the boxes of all spans in one pass).
+  The bound returned is a proven upper bound of ``max_t |A(t) - O(t)|`` for the exact mathematical curves (the B-spline with its stored floating-point poles).
 - :meth:`OffsetCurve.trimmed` removes local loops (between cusps) and global self-intersections: the
   approximant is split at its self-intersections and a piece is kept when its points lie at distance
   ``|d|`` (not closer) from the base curve.
@@ -289,10 +290,14 @@ def _recip_masked(iv, bad):
     return _I(_down(1.0 / hi), _up(1.0 / lo))
 
 
-def _to_unit(t, a, h, down, steps):
-    """``u = (t - a)/h`` with the rounding of both operations pushed outward (``steps`` ulps), clipped to [0, 1]."""
+def _to_unit(t, a, h, down):
+    """``u = (t - a)/(b - a)`` pushed outward, clipped to [0, 1]; ``h`` is ``b - a`` rounded to nearest.
+
+    Three roundings (``b - a``, ``t - a``, the quotient) err by at most ``3u |v| + O(u^2)``, and one ulp
+    is at least ``u |v|`` (u = 2^-53): four ulps cover them.
+    """
     v = (t - a) / h
-    for _ in range(steps):
+    for _ in range(4):
         v = _down(v) if down else _up(v)
     return np.clip(v, 0.0, 1.0)
 
@@ -351,8 +356,8 @@ def _offset_box_terms(g, loc, d, t0, t1, m):
     """
     M = t0.size
     a, h = g.a[loc], g.h[loc]
-    u0 = np.concatenate([_to_unit(m, a, h, True, 3), _to_unit(t0, a, h, True, 3)])
-    u1 = np.concatenate([_to_unit(m, a, h, False, 3), _to_unit(t1, a, h, False, 3)])
+    u0 = np.concatenate([_to_unit(m, a, h, True), _to_unit(t0, a, h, True)])
+    u1 = np.concatenate([_to_unit(m, a, h, False), _to_unit(t1, a, h, False)])
     loc2 = np.concatenate([loc, loc])
     bad2 = np.zeros(2 * M, dtype=bool)
     h0 = _cols(_enclose_segments(g.H[loc2], u0, u1))
@@ -874,7 +879,12 @@ def _fit_run(run, tol, target=0.6):
 def _approximate(oc, tol, degree):
     a, b = oc.domain
     cusps = [t for t in oc.cusps() if a < t < b]
-    forced = sorted(_base_breaks(oc, degree) + [(float(t), 1) for t in oc.inflections()])
+    # Span boundaries at inflections help the fit but are not needed for the certificate: one within
+    # 1e-9 of a run's end (a subnormal span length, e.g. an inflection at t = 1e-309) is dropped.
+    ends = np.array([a] + cusps + [b])
+    gap = 1e-9 * max(b - a, np.finfo(float).tiny)
+    infl = [(float(t), 1) for t in oc.inflections() if np.abs(ends - t).min() > gap]
+    forced = sorted(_base_breaks(oc, degree) + infl)
     # An inflection at a base knot: keep the knot's multiplicity.
     merged = []
     for t, m in forced:
@@ -951,6 +961,9 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
     vanishes). Each bisection round bounds all open boxes of all spans at once (:func:`_round_bounds`).
     """
     d = oc._d
+    (a, b), (s0, s1) = oc.domain, spline.domain
+    if s0 < a or s1 > b:
+        raise DomainError(f"the spline's domain [{s0:g}, {s1:g}] leaves the offset's domain [{a:g}, {b:g}]")
     sp = _SpanStack(spline)
     groups = _base_groups(oc)
     starts = np.array([p.a for p in oc._pieces])
@@ -998,8 +1011,8 @@ def _round_bounds(groups, starts, sp, d, t0, t1, si):
     with np.errstate(all="ignore"):
         a, h = sp.a[si], sp.h[si]
         si2 = np.concatenate([si, si])
-        u0 = np.concatenate([_to_unit(m, a, h, True, 2), _to_unit(t0, a, h, True, 2)])
-        u1 = np.concatenate([_to_unit(m, a, h, False, 2), _to_unit(t1, a, h, False, 2)])
+        u0 = np.concatenate([_to_unit(m, a, h, True), _to_unit(t0, a, h, True)])
+        u1 = np.concatenate([_to_unit(m, a, h, False), _to_unit(t1, a, h, False)])
         pt, bx = slice(None, M), slice(M, None)
         a0 = _cols(_enclose_segments(sp.C[si], u0[pt], u1[pt]))
         inv = _I(sp.inv_lo[si2], sp.inv_hi[si2])

@@ -97,3 +97,22 @@ def test_box_terms_enclose_the_offset_derivatives(weights, d):
             assert np.all(iv.lo[:, None] <= val + margin) and np.all(val - margin <= iv.hi[:, None])
         # Not vacuous: the O'' enclosures over boxes of width 1/40 stay finite and moderately tight.
         assert np.all(np.isfinite(o2[j].lo)) and np.all(o2[j].hi - o2[j].lo < 50 * (1 + np.abs(ders[2][:, j]).max()))
+
+
+def test_certify_rejects_a_spline_beyond_the_domain():
+    from cagd_wb.errors import DomainError
+    oc = OffsetCurve(BezierCurve(np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])), 0.2)
+    sp = BSplineCurve(2, [0, 0, 0, 1.5, 1.5, 1.5], np.array([[0, 0], [1, 1], [2, 0.0]]))
+    with pytest.raises(DomainError, match="leaves the offset's domain"):
+        oc.certify(sp)
+
+
+def test_inflection_at_a_subnormal_parameter():
+    """Found by hypothesis: an inflection at t = 1.2e-309 made a span of subnormal length (1/h overflows,
+    the bound was infinite and certification failed). Such a span boundary is dropped."""
+    pts = np.array([[0, 0], [0, -1.0], [-1.21661946e-309, 0], [1, 0]])
+    oc = OffsetCurve(BezierCurve(pts), 1.0)
+    spline, bound = oc.approximate(1e-3, degree=2)
+    dense = np.linspace(0, 1, 20001)
+    measured = np.linalg.norm(spline.evaluate(dense) - oc.evaluate(dense), axis=1).max()
+    assert measured <= bound <= 1e-3
