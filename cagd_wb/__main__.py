@@ -90,7 +90,7 @@ def _page(table, args):
     if args.plot:
         rel = os.path.relpath(args.plot, os.path.dirname(os.path.abspath(args.md)))
         head += [f"![ratios, log scale]({rel})", ""]
-    return "\n".join(head) + table
+    return "\n".join(head) + "\n" + table
 
 
 def _plot(rows, path):
