@@ -69,6 +69,31 @@ class TransactionPanel:
         text = status() if status else "recompute failed"
         return f"Not valid: {text}"
 
+    def add_info_rows(self, layout):
+        """Append the panel's two message rows to a QFormLayout: ``info`` (figures of the result, from
+        :meth:`info_text`) and ``status`` (red, shown only when the recompute fails)."""
+        _, _, QtWidgets = compat.qt()
+        self.info = QtWidgets.QLabel("")
+        self.info.setWordWrap(True)
+        layout.addRow(self.info)
+        self.status = QtWidgets.QLabel("")
+        self.status.setStyleSheet("color: #c00000")
+        self.status.setWordWrap(True)
+        self.status.setVisible(False)
+        layout.addRow(self.status)
+
+    def on_change(self, name, value):
+        """A widget changed property ``name``: set it (with preview) and refresh the info row."""
+        self.set_property(name, value)
+        self.show_info()
+
+    def info_text(self):
+        return ""
+
+    def show_info(self):
+        if hasattr(self, "info"):
+            self.info.setText(self.info_text())
+
     def show_status(self, text):
         label = getattr(self, "status", None)
         if label is not None:

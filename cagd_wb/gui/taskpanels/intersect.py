@@ -44,20 +44,9 @@ class IntersectPanel(TransactionPanel):
         self.table.setEditTriggers(triggers if triggers is not None else view.NoEditTriggers)
         self.table.setMinimumHeight(160)
         layout.addRow(self.table)
-        self.info = QtWidgets.QLabel("")
-        self.info.setWordWrap(True)
-        layout.addRow(self.info)
-        self.status = QtWidgets.QLabel("")
-        self.status.setStyleSheet("color: #c00000")
-        self.status.setWordWrap(True)
-        self.status.setVisible(False)
-        layout.addRow(self.status)
+        self.add_info_rows(layout)
         self.show_info()
         return form
-
-    def on_change(self, name, value):
-        self.set_property(name, value)
-        self.show_info()
 
     def rows(self):
         o = self.obj

@@ -7,14 +7,6 @@ def _tr(text):
     return compat.translate("CAGD", text)
 
 
-def _status_label(QtWidgets):
-    status = QtWidgets.QLabel("")
-    status.setStyleSheet("color: #c00000")
-    status.setWordWrap(True)
-    status.setVisible(False)
-    return status
-
-
 class ToleranceBandPanel(TransactionPanel):
     TITLE = "Tolerance band"
     ICON = "CAGD_ToleranceBand"
@@ -47,27 +39,15 @@ class ToleranceBandPanel(TransactionPanel):
         self.degree.setToolTip(_tr("degree of the interval Bézier pieces (4: the seed's quartic Hermite form)"))
         self.degree.currentIndexChanged.connect(lambda i: self.on_change("Degree", degrees[i]))
         layout.addRow(_tr("Degree"), self.degree)
-        self.info = QtWidgets.QLabel("")
-        self.info.setWordWrap(True)
-        layout.addRow(self.info)
-        self.status = _status_label(QtWidgets)
-        layout.addRow(self.status)
+        self.add_info_rows(layout)
         self.show_info()
         return form
-
-    def on_change(self, name, value):
-        self.set_property(name, value)
-        self.show_info()
 
     def info_text(self):
         o = self.obj
         kind = _tr("planar band") if o.Planar else _tr("3-D band")
         return (f"{kind}: {o.Pieces} {_tr('pieces')}\n"
                 f"{_tr('Proven largest box diagonal')}: {o.MaxWidth:.4g}")
-
-    def show_info(self):
-        if hasattr(self, "info"):
-            self.info.setText(self.info_text())
 
 
 class CheckInBandPanel(TransactionPanel):
@@ -89,18 +69,9 @@ class CheckInBandPanel(TransactionPanel):
         self.samples.setToolTip(_tr("probe samples classified against the band"))
         self.samples.valueChanged.connect(lambda v: self.on_change("Samples", int(v)))
         layout.addRow(_tr("Samples"), self.samples)
-        self.info = QtWidgets.QLabel("")
-        self.info.setWordWrap(True)
-        layout.addRow(self.info)
-        self.status = _status_label(QtWidgets)
-        layout.addRow(self.status)
+        self.add_info_rows(layout)
         self.show_info()
         return form
 
-    def on_change(self, name, value):
-        self.set_property(name, value)
-        self.show_info()
-
-    def show_info(self):
-        if hasattr(self, "info"):
-            self.info.setText(self.obj.Verdict)
+    def info_text(self):
+        return self.obj.Verdict

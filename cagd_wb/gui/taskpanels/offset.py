@@ -45,20 +45,9 @@ class OffsetPanel(TransactionPanel):
         self.trim.setChecked(bool(self.obj.Trim))
         self.trim.toggled.connect(lambda b: self.on_change("Trim", bool(b)))
         layout.addRow(self.trim)
-        self.info = QtWidgets.QLabel("")
-        self.info.setWordWrap(True)
-        layout.addRow(self.info)
-        self.status = QtWidgets.QLabel("")
-        self.status.setStyleSheet("color: #c00000")
-        self.status.setWordWrap(True)
-        self.status.setVisible(False)
-        layout.addRow(self.status)
+        self.add_info_rows(layout)
         self.show_info()
         return form
-
-    def on_change(self, name, value):
-        self.set_property(name, value)
-        self.show_info()
 
     def info_text(self):
         o = self.obj
@@ -66,6 +55,3 @@ class OffsetPanel(TransactionPanel):
                 f"{_tr('Cusps')}: {len(o.CuspPoints)}    {_tr('Poles')}: {o.Poles}\n"
                 f"{_tr('Deviation of the exact offset from Part.OffsetCurve')}: {o.DeviationOCC:.3g}")
 
-    def show_info(self):
-        if hasattr(self, "info"):
-            self.info.setText(self.info_text())
