@@ -2,11 +2,12 @@
 into its unit square and back.
 
 Each command echoes a ``cagd_wb.features.quadmap.make_*`` call (so it replays as a macro) inside one
-transaction and recomputes; a failed recompute aborts the transaction and reports the object's message.
+transaction, recomputes and opens the new object's task panel (``cagd_wb.gui.taskpanels.quadmap``): OK commits
+the transaction, Cancel aborts it. A failed recompute aborts the transaction and reports the object's message.
 With the wrong selection it says what to select and changes nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import CagdError, SelectionError
+from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
 
@@ -20,19 +21,9 @@ def _obj(doc, o):
 
 
 def create(doc, title, code):
-    """Run ``code`` in one transaction and recompute; abort on failure (the document stays as it was)."""
-    before = {o.Name for o in doc.Objects}
-    with commands.transaction(doc, title):
-        commands.echo("import cagd_wb.features.quadmap")
-        commands.echo(code)
-        commands.echo(f"{doc_expr(doc)}.recompute()")
-        created = commands.new_objects(doc, before)
-        if not created:
-            raise CagdError(f"{title}: nothing was created")
-        failed = commands.failed_objects(created)
-        if failed:
-            raise CagdError(f"{failed[0].Label}: {failed[0].getStatusString()}")
-    return created
+    """Echo ``code`` in a new transaction, recompute and open the new object's task panel (OK commits the one
+    transaction, Cancel removes the object); a failed recompute aborts (the document stays as it was)."""
+    return commands.create_in_transaction(doc, title, "cagd_wb.features.quadmap", code, edit=True)
 
 
 def _is_quad(obj):

@@ -4,6 +4,9 @@
   pencils of isoparameter lines (s-lines blue, t-lines green), their thin extensions to the axis points, and
   the axis points A_s, A_t as markers (screen-pixel size); ``ShowPencils`` toggles it.
 - :class:`ViewProviderMapPoints`: the default Part look, in the pencil colours.
+
+Both open their task panel (``cagd_wb.gui.taskpanels.quadmap``) on double-click (``setEdit`` mode 0) and, through
+``edit_new``, right after the command created them (``ViewProviderBase`` implements the three).
 - :class:`ViewProviderWarpedImage`: the warped PNG drawn as a texture on the image rectangle (mode "Image").
 """
 from cagd_wb import compat
@@ -26,6 +29,7 @@ def _set_points(coords, pts):
 
 
 class ViewProviderBirationalQuad(ViewProviderBase):
+    PANEL = "cagd_wb.gui.taskpanels.quadmap:QuadPanel"
     def __init__(self, vobj):
         super().__init__(vobj)
         vobj.ShapeColor = (0.93, 0.86, 0.62)
@@ -112,6 +116,7 @@ class ViewProviderBirationalQuad(ViewProviderBase):
 
 
 class ViewProviderMapPoints(ViewProviderBase):
+    PANEL = "cagd_wb.gui.taskpanels.quadmap:MapPointsPanel"
     def __init__(self, vobj):
         super().__init__(vobj)
         vobj.LineColor = T_RGB

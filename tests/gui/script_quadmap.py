@@ -1,8 +1,13 @@
 """GUI script of tests/gui/test_quadmap_gui.py: the quad-map commands, view providers and screenshots.
 
-1. CAGD_BirationalQuad from four selected vertices: weights by (21.6), pencil overlay nodes, axis markers
-2. CAGD_BirationalQuad from a quad face (a Part plane)
-3. CAGD_MapPoints on a sketch: parameters in the unit square, round trip, one undo step
+1. CAGD_BirationalQuad from four selected vertices: weights by (21.6), pencil overlay nodes, axis markers; its
+   task panel (solved weight read-only), OK commits one undo step
+2. Cancel of a new quad after a previewed weight change: the document exactly as it was
+3. double-click (setEdit) re-opens the quad's panel: free corner and pencil toggle preview, Cancel restores
+   everything, an Isolines edit with OK is one undo step
+4. CAGD_BirationalQuad from a quad face (a Part plane)
+5. CAGD_MapPoints on a sketch: parameters in the unit square, round trip, its panel previews, OK is one undo
+   step; setEdit re-opens it and Cancel restores the document
 4. bad input: nothing selected, three vertices: a message, the document unchanged
 5. a warped image on a quad and on a quad mesh (texture node loaded)
 6. save, reopen, recompute
@@ -22,6 +27,7 @@ checks = testing.Checks()
 def main():
     from cagd_wb.gui import commands
     from cagd_wb.gui.cmd_quadmap import BirationalQuadCommand, MapPointsCommand
+    from cagd_wb.gui.taskpanels.quadmap import MapPointsPanel, QuadPanel
     Gui.activateWorkbench("CagdWorkbench")
     doc = FreeCAD.newDocument("QuadMap")
     quad = None
@@ -48,7 +54,72 @@ def main():
         quad.ViewObject.ShowPencils = False
         checks.expect("ShowPencils toggles the overlay", vp.switch.whichChild.getValue() == -1)
         quad.ViewObject.ShowPencils = True
+        panel = commands.active_panel()
+        checks.expect("the command opens the quad panel", isinstance(panel, QuadPanel) and panel.creating,
+                      type(panel).__name__)
+        checks.expect("solved corner Q01: its weight box read-only, showing 5/3",
+                      not panel.weights[2].isEnabled() and abs(panel.weights[2].value() - 5 / 3) < 1e-6
+                      and all(panel.weights[i].isEnabled() for i in (0, 1, 3)), panel.weights[2].value())
+        info = panel.info.text()
+        checks.expect("info row: weights, kind, axis points",
+                      "1.66667" in info and "convex" in info and "A_s: (60, 45, 0)" in info
+                      and "A_t: (100, 0, 0)" in info, info)
+        checks.expect("OK accepted", panel.accept() is True)
+        testing.settle()
+        checks.expect("panel closed", not Gui.Control.activeDialog())
         checks.expect("one undo step", doc.UndoCount == undo + 1, f"{undo} -> {doc.UndoCount}")
+    with checks.step("cancel a new quad after a preview"):
+        Gui.Selection.clearSelection()
+        for i in range(4):
+            Gui.Selection.addSelection(doc.Name, f"QuadCorner{i}", "Vertex1")
+        before, undo = testing.snapshot(doc), doc.UndoCount
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        testing.settle()
+        panel = commands.active_panel()
+        checks.expect("panel opened", isinstance(panel, QuadPanel))
+        new = panel.obj
+        w01 = new.Weights[2]
+        panel.weights[0].setValue(2.0)
+        checks.expect("w00 = 2 previews: w01 solves to twice its value",
+                      new.Weights[0] == 2.0 and abs(new.Weights[2] - 2 * w01) < 1e-12, list(new.Weights))
+        checks.expect("info row follows the preview", "2, 1, 3.33333" in panel.info.text(), panel.info.text())
+        panel.reject()
+        testing.settle()
+        changes = testing.diff(before, testing.snapshot(doc))
+        checks.expect("Cancel leaves the document exactly as it was", not changes, changes[:5])
+        checks.expect("no undo step", doc.UndoCount == undo, f"{undo} -> {doc.UndoCount}")
+        checks.expect("panel closed", not Gui.Control.activeDialog())
+    with checks.step("double-click re-opens the quad panel"):
+        before, undo = testing.snapshot(doc), doc.UndoCount
+        checks.expect("doubleClicked handled", quad.ViewObject.Proxy.doubleClicked(quad.ViewObject) is True)
+        testing.settle()
+        panel = commands.active_panel()
+        checks.expect("panel opened in edit mode", isinstance(panel, QuadPanel) and not panel.creating)
+        weights = list(quad.Weights)
+        panel.free.setCurrentIndex(panel.free.findText("Q11"))
+        checks.expect("free corner Q11 previews: w11 solves, w01 = 1",
+                      quad.Weights[2] == 1.0 and abs(quad.Weights[3] - weights[3]) > 1e-6
+                      and not panel.weights[3].isEnabled() and panel.weights[2].isEnabled(), list(quad.Weights))
+        panel.pencils.setChecked(False)
+        checks.expect("the pencil toggle hides the overlay", vp.switch.whichChild.getValue() == -1)
+        panel.reject()
+        testing.settle()
+        changes = testing.diff(before, testing.snapshot(doc))
+        checks.expect("Cancel restores the document", not changes, changes[:5])
+        checks.expect("Cancel restores the pencils", quad.ViewObject.ShowPencils and
+                      vp.switch.whichChild.getValue() == 0)
+        checks.expect("no undo step", doc.UndoCount == undo, f"{undo} -> {doc.UndoCount}")
+        Gui.ActiveDocument.setEdit(quad, 0)
+        testing.settle()
+        panel = commands.active_panel()
+        checks.expect("setEdit re-opens it", isinstance(panel, QuadPanel))
+        panel.isolines.setValue(5)
+        checks.expect("isolines preview", quad.Isolines == 5 and vp.families[0][0].point.getNum() == 20,
+                      vp.families[0][0].point.getNum())
+        checks.expect("OK accepted", panel.accept() is True)
+        testing.settle()
+        checks.expect("one undo step", doc.UndoCount == undo + 1, f"{undo} -> {doc.UndoCount}")
+        checks.expect("panel closed", not Gui.Control.activeDialog() and not Gui.ActiveDocument.getInEdit())
     with checks.step("birational quad from a face"):
         plane = doc.addObject("Part::Plane", "QuadFace")
         plane.Length, plane.Width = 20.0, 10.0
@@ -62,6 +133,8 @@ def main():
         checks.expect("made from the face", len(made) == 1 and made[0].Weights == [1.0] * 4,
                       [list(o.Weights) for o in made])
         checks.expect("same area", len(made) == 1 and abs(made[0].Shape.Area - 200) < 1e-9)
+        panel = commands.active_panel()
+        checks.expect("panel opened", isinstance(panel, QuadPanel) and panel.accept() is True)
     with checks.step("map points of a sketch"):
         MapPointsCommand.prepare_test(doc)
         before, undo = {o.Name for o in doc.Objects}, doc.UndoCount
@@ -74,7 +147,32 @@ def main():
         checks.expect("parameters inside the unit square", params and all(-1e-12 <= c <= 1 + 1e-12 for p in params
                                                                            for c in p), params[:3])
         checks.expect("round trip within 1e-12 mm", mp.RoundTrip < 1e-12, mp.RoundTrip)
+        panel = commands.active_panel()
+        checks.expect("the command opens the map-points panel", isinstance(panel, MapPointsPanel) and panel.creating)
+        n = len(mp.Parameters)
+        panel.samples.setValue(10)
+        checks.expect("fewer samples preview", 0 < len(mp.Parameters) < n, f"{n} -> {len(mp.Parameters)}")
+        checks.expect("info row counts them", f"Mapped points: {len(mp.Parameters)}" in panel.info.text(),
+                      panel.info.text())
+        checks.expect("OK accepted", panel.accept() is True)
+        testing.settle()
         checks.expect("one undo step", doc.UndoCount == undo + 1, f"{undo} -> {doc.UndoCount}")
+        checks.expect("samples kept", mp.Samples == 10, mp.Samples)
+        before, undo = testing.snapshot(doc), doc.UndoCount
+        Gui.ActiveDocument.setEdit(mp, 0)
+        testing.settle()
+        panel = commands.active_panel()
+        checks.expect("setEdit re-opens it", isinstance(panel, MapPointsPanel) and not panel.creating)
+        bb = mp.Shape.BoundBox
+        panel.origin[0].setValue(500.0)
+        checks.expect("moving the square previews", panel.placed.isChecked() and mp.SquarePlaced
+                      and mp.Shape.BoundBox.XMax > bb.XMax + 100, mp.Shape.BoundBox)
+        panel.reject()
+        testing.settle()
+        changes = testing.diff(before, testing.snapshot(doc))
+        checks.expect("Cancel restores the document", not changes, changes[:5])
+        checks.expect("no undo step", doc.UndoCount == undo, f"{undo} -> {doc.UndoCount}")
+        checks.expect("panel closed", not Gui.Control.activeDialog())
     with checks.step("bad input"):
         before = testing.snapshot(doc)
         Gui.Selection.clearSelection()
