@@ -186,7 +186,7 @@ def test_bezier_surface_round_trip_and_evaluation(m, n, rational, data):
 @given(bspline_curves(), st.floats(0.05, 0.95))
 def test_knot_insertion_matches_occ(c, x):
     # OCC 7.6 leaves an unclamped curve unchanged when asked to raise an interior knot to multiplicity p
-    # (it does so on clamped curves); unclamped insertion is checked for invariance in tests/unit.
+    # (and some clamped ones, below); our insertion is checked for invariance in tests/unit.
     clamped = c.knots[0] == c.knots[c.degree] and c.knots[-1] == c.knots[-1 - c.degree]
     if c.periodic or not clamped:
         return
@@ -198,6 +198,8 @@ def test_knot_insertion_matches_occ(c, x):
     g = to_part(c)
     g.insertKnot(u, 1)
     theirs = from_part(g)
+    if theirs.points.shape[0] == c.points.shape[0] and np.sum(c.knots == u) == c.degree - 1:
+        return  # OCC 7.6 sometimes declines to raise a knot to multiplicity p (seen with [4, 2, 2, 4])
     assert ours.points.shape == theirs.points.shape
     scale = 1 + np.abs(c.points).max()
     assert np.allclose(ours.points, theirs.points, rtol=0, atol=1e-12 * scale * 10)
