@@ -89,7 +89,13 @@ def test_bezier_round_trip_and_evaluation(c):
         # The quotient rule's rounding grows with the degree and the spread of the weights (OCC 7.8 is off by
         # 4e-12 relative on degree-12 rational curves): the tolerance carries that condition factor.
         spread = 1.0 if c.weights is None else c.weights.max() / c.weights.min()
-        tol = 1e-13 * c.degree * spread * scale * max(1.0, np.abs(d1).max())
+        # OCC evaluates from a power-basis cache whose rounding is about eps sum|a_j| (cagd_wb.core.
+        # interval_approx measured it), times n for the derivative, over the smallest weight.
+        from cagd_wb.core.bernstein import bernstein_to_power
+        power = np.abs(bernstein_to_power(c.homogeneous())).sum(axis=0).max()
+        wmin = 1.0 if c.weights is None else c.weights.min()
+        tol = (1e-13 * c.degree * spread * scale * max(1.0, np.abs(d1).max())
+               + 16 * np.finfo(float).eps * c.degree * power / wmin)
         assert np.allclose(c.derivative(t), d1, rtol=0, atol=tol)
 
 
@@ -186,7 +192,7 @@ def test_bezier_surface_round_trip_and_evaluation(m, n, rational, data):
 @given(bspline_curves(), st.floats(0.05, 0.95))
 def test_knot_insertion_matches_occ(c, x):
     # OCC 7.6 leaves an unclamped curve unchanged when asked to raise an interior knot to multiplicity p
-    # (and some clamped ones, below); our insertion is checked for invariance in tests/unit.
+    # (and some clamped ones at existing knots, below); our insertion is checked for invariance in tests/unit.
     clamped = c.knots[0] == c.knots[c.degree] and c.knots[-1] == c.knots[-1 - c.degree]
     if c.periodic or not clamped:
         return
@@ -198,8 +204,8 @@ def test_knot_insertion_matches_occ(c, x):
     g = to_part(c)
     g.insertKnot(u, 1)
     theirs = from_part(g)
-    if theirs.points.shape[0] == c.points.shape[0] and np.sum(c.knots == u) == c.degree - 1:
-        return  # OCC 7.6 sometimes declines to raise a knot to multiplicity p (seen with [4, 2, 2, 4])
+    if theirs.points.shape[0] == c.points.shape[0] and np.any(c.knots == u):
+        return  # OCC 7.6 sometimes leaves the curve unchanged when u is already a knot: nothing to compare
     assert ours.points.shape == theirs.points.shape
     scale = 1 + np.abs(c.points).max()
     assert np.allclose(ours.points, theirs.points, rtol=0, atol=1e-12 * scale * 10)
