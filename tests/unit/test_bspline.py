@@ -165,19 +165,17 @@ def test_surface_knot_insertion_and_extraction(s, x, y):
         t = s.insert_knot_u(ui).insert_knot_v(vi)
         assert np.allclose(t.evaluate(u, v), s.evaluate(u, v), atol=1e-10 * sc)
     for (u0, u1), (v0, v1), h in s.to_bezier():
+        # A global parameter addresses a point inside a span of width w only to ~ulp/w of it: on the
+        # 1e-13-wide spans this strategy makes, that is 1e-3 (and rounding may land in the next span), so
+        # such patches cannot be compared through global parameters. Their neighbours still are.
+        if min(u1 - u0, v1 - v0) < 1e-8 * max(b - a, d - c):
+            continue
         from cagd_wb.core.bezier_surface import BezierSurface
         patch = BezierSurface(h[..., :-1] / h[..., -1:], h[..., -1] if s.is_rational else None)
         su, sv = np.array([0.2, 0.7]), np.array([0.5, 0.9])
         got = patch.evaluate(su, sv)
-        uu, vv = u0 + su * (u1 - u0), v0 + sv * (v1 - v0)
-        ref = s.evaluate(uu, vv)
-        # The global parameter is itself rounded (by ~2 ulps): on a span of width 1e-13 the surface is so
-        # steep that this moves the point by |dS/du| du, which the comparison must allow.
-        D = s.derivatives(uu, vv, 1)
-        du = 4 * np.spacing(np.maximum(np.abs(uu), np.abs(u1)))[:, None]
-        dv = 4 * np.spacing(np.maximum(np.abs(vv), np.abs(v1)))[:, None]
-        slack = np.abs(D[1, 0]) * du + np.abs(D[0, 1]) * dv
-        assert np.all(np.abs(got - ref) <= 1e-10 * sc + slack)
+        ref = s.evaluate(u0 + su * (u1 - u0), v0 + sv * (v1 - v0))
+        assert np.allclose(got, ref, atol=1e-10 * sc)
 
 
 @given(surfaces())
