@@ -216,7 +216,11 @@ def test_round_trip_inverse_forward(q):
     qc = np.max(np.abs(quad.corners - c), axis=1)
     fwd = (b @ qc + b.sum(axis=1) * np.max(np.abs(p - c), axis=1)) / np.abs(b @ np.sign(quad.weights))
     jn = np.max(np.abs(quad.jacobian(*st_.T)), axis=(1, 2))
-    tol = 6 * EPS * (fwd + np.max(np.abs(c)) + jn * (1 + np.max(np.abs(st_), axis=1)))
+    # Counted roundings, first order: forward's H = sum (b_i w_i) Q_i takes 3 for each b_i, 1 for w_i, 1 for
+    # Q_i and 3 for the sum (8), W takes 7, the division 1: 16 on the forward terms; the inverse's (s, t)
+    # carry about 8, through the Jacobian. (A single 6 undercounted: hypothesis found 9.8 on a twisted
+    # quad with a weight of 0.005.)
+    tol = EPS * (16 * (fwd + np.max(np.abs(c))) + 8 * jn * (1 + np.max(np.abs(st_), axis=1)))
     assert np.all(np.max(np.abs(back - p), axis=1) <= tol)
     if quad.kind == "convex":
         assert np.max(np.abs(back - p)) <= 6 * EPS * scale
