@@ -32,16 +32,18 @@ from cagd_wb.errors import CagdError
 
 
 class Prop:
-    """A property declaration: ``Prop(type, name, group, tooltip, default=None, mode=0)``.
+    """A property declaration: ``Prop(type, name, group, tooltip, default=None, mode=0, choices=None)``.
 
-    ``mode``: 0 editable, 1 read-only, 2 hidden (``setEditorMode``).
+    ``mode``: 0 editable, 1 read-only, 2 hidden (``setEditorMode``). ``choices``: the values of an
+    ``App::PropertyEnumeration`` (set before ``default``, and again on restore if a document lost them).
     """
 
-    __slots__ = ("type", "name", "group", "tooltip", "default", "mode")
+    __slots__ = ("type", "name", "group", "tooltip", "default", "mode", "choices")
 
-    def __init__(self, type, name, group, tooltip, default=None, mode=0):
+    def __init__(self, type, name, group, tooltip, default=None, mode=0, choices=None):
         self.type, self.name, self.group, self.tooltip = type, name, group, tooltip
         self.default, self.mode = default, mode
+        self.choices = None if choices is None else [str(c) for c in choices]
 
 
 def _freecad():
@@ -100,6 +102,8 @@ class ProxyBase:
             if p.name in obj.PropertiesList:
                 continue
             obj.addProperty(p.type, p.name, p.group, p.tooltip)
+            if p.choices is not None:
+                setattr(obj, p.name, list(p.choices))
             if p.default is not None:
                 setattr(obj, p.name, p.default)
             if p.mode:
@@ -126,6 +130,9 @@ class ProxyBase:
     def onDocumentRestored(self, obj):
         stored = obj.SchemaVersion if "SchemaVersion" in obj.PropertiesList else 0
         self.ensure_properties(obj)
+        for p in self.all_properties():
+            if p.choices is not None and not obj.getEnumerationsOfProperty(p.name):
+                setattr(obj, p.name, list(p.choices))
         for version in range(stored + 1, self.SCHEMA_VERSION + 1):
             step = getattr(self, f"migrate_{version}", None)
             if step is not None:

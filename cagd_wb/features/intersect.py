@@ -161,7 +161,7 @@ class IntersectProxy(ProxyBase):
              "two edges, or a sketch (every pair of its edges is intersected); the edges must be coplanar"),
         Prop("App::PropertyEnumeration", "Method", "Intersection",
              "Bézier clipping (§7.7), subdivision (§7.5), interval subdivision (§7.6) or implicitization "
-             "(§7.4, degree <= 5)"),
+             "(§7.4, degree <= 5)", "clip", choices=METHODS),
         Prop("App::PropertyBool", "EndContacts", "Intersection",
              "also report points where two edges only meet at their ends (the joints of a profile)", False),
         Prop("App::PropertyVectorList", "Points", "Result", "the intersection points", [], 1),
@@ -180,16 +180,6 @@ class IntersectProxy(ProxyBase):
         Prop("App::PropertyFloat", "DeviationOCC", "Result",
              "largest distance (mm) between OCC's intersectCC points and ours, crossings only", 0.0, 1),
     ]
-
-    def __init__(self, obj):
-        super().__init__(obj)
-        obj.Method = list(METHODS)
-        obj.Method = "clip"
-
-    def onDocumentRestored(self, obj):
-        super().onDocumentRestored(obj)
-        if not obj.getEnumerationsOfProperty("Method"):
-            obj.Method = list(METHODS)
 
     def build(self, obj):
         FreeCAD, Part = _part()

@@ -182,7 +182,8 @@ class ToleranceBandProxy(ProxyBase):
         Prop("App::PropertyFloat", "Zone", "Band",
              "tolerance zone: every box grows by this much on each side (0: the certified enclosure alone)", 0.0),
         Prop("App::PropertyEnumeration", "Degree", "Band",
-             "degree of the interval Bézier pieces: 4 is the seed's quartic Hermite form (12.77)"),
+             "degree of the interval Bézier pieces: 4 is the seed's quartic Hermite form (12.77)", "4",
+             choices=DEGREES),
         Prop("App::PropertyInteger", "Pieces", "Result", "interval Bézier pieces of the band", 0, 1),
         Prop("App::PropertyFloat", "MaxWidth", "Result", "proven upper bound of the largest box diagonal", 0.0, 1),
         Prop("App::PropertyBool", "Planar", "Result", "the edge lies in a plane z = const (a planar band)", False, 1),
@@ -190,16 +191,6 @@ class ToleranceBandProxy(ProxyBase):
         Prop("App::PropertyVectorList", "BoxCorners", "Result", "corners of sampled boxes, 4 per box (drawing)",
              [], 2),
     ]
-
-    def __init__(self, obj):
-        super().__init__(obj)
-        obj.Degree = list(DEGREES)
-        obj.Degree = "4"
-
-    def onDocumentRestored(self, obj):
-        super().onDocumentRestored(obj)
-        if not obj.getEnumerationsOfProperty("Degree"):
-            obj.Degree = list(DEGREES)
 
     def band(self, obj):
         from cagd_wb.occ import shapes

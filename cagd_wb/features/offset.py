@@ -85,7 +85,8 @@ class OffsetProxy(ProxyBase):
              "profile)", 1.0),
         Prop("App::PropertyFloat", "Tolerance", "Offset",
              "largest distance between the B-spline result and the exact offset (proven)", 1e-3),
-        Prop("App::PropertyEnumeration", "Join", "Offset", "how gaps at corners are closed: arc, miter, extension"),
+        Prop("App::PropertyEnumeration", "Join", "Offset", "how gaps at corners are closed: arc, miter, extension",
+             "arc", choices=JOINS),
         Prop("App::PropertyBool", "Trim", "Offset", "remove local loops and self-intersections", True),
         Prop("App::PropertyVectorList", "CuspPoints", "Result", "points where the offset has a cusp", [], 1),
         Prop("App::PropertyFloat", "ErrorBound", "Result", "proven bound of the distance to the exact offset",
@@ -94,16 +95,6 @@ class OffsetProxy(ProxyBase):
              "largest distance between the exact offset and Part.OffsetCurve (sampled)", 0.0, 1),
         Prop("App::PropertyInteger", "Poles", "Result", "control points of the result", 0, 1),
     ]
-
-    def __init__(self, obj):
-        super().__init__(obj)
-        obj.Join = list(JOINS)
-        obj.Join = "arc"
-
-    def onDocumentRestored(self, obj):
-        super().onDocumentRestored(obj)
-        if not obj.getEnumerationsOfProperty("Join"):
-            obj.Join = list(JOINS)
 
     def build(self, obj):
         FreeCAD, Part = _part()

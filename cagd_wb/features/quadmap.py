@@ -88,7 +88,8 @@ class BirationalQuadProxy(ProxyBase):
              "four vertices in the order Q00, Q10, Q01, Q11, or one quad face; empty: the stored Corners"),
         Prop("App::PropertyVectorList", "Corners", "Quad", "Q00, Q10, Q01, Q11 (follow Source when linked)"),
         Prop("App::PropertyEnumeration", "FreeCorner", "Weights",
-             "the corner whose weight (21.6) solves; auto: a collinear middle corner, else the concave one, else Q01"),
+             "the corner whose weight (21.6) solves; auto: a collinear middle corner, else the concave one, else Q01",
+             "auto", choices=CORNER_CHOICES),
         Prop("App::PropertyFloatList", "ChosenWeights", "Weights",
              "w00, w10, w01, w11: the three not solved are used as given", [1.0, 1.0, 1.0, 1.0]),
         Prop("App::PropertyFloatList", "Weights", "Result", "w00, w10, w01, w11 satisfying (21.6)", None, 1),
@@ -101,11 +102,6 @@ class BirationalQuadProxy(ProxyBase):
         Prop("App::PropertyVectorList", "PencilS", "Display", "segment end points of the s-pencil", None, 2),
         Prop("App::PropertyVectorList", "PencilT", "Display", "segment end points of the t-pencil", None, 2),
     ]
-
-    def __init__(self, obj):
-        super().__init__(obj)
-        obj.FreeCorner = CORNER_CHOICES
-        obj.FreeCorner = "auto"
 
     def corners3(self, obj):
         """``(4, 3)`` world corners from Source (vertices or a face) or the stored Corners."""
