@@ -2,7 +2,7 @@
 PY ?= /usr/bin/python3
 DEMO_OUT ?= demo
 
-.PHONY: setup demo test test-core test-freecad1 verify bench install uninstall
+.PHONY: setup demo test test-core test-freecad1 fuzz verify bench install uninstall
 
 setup:
 	bash .ci/install-deps
@@ -21,6 +21,13 @@ test-core: setup
 # The unit and OCC suites again on FreeCAD 1.0 (Debian 13 root, built once and cached).
 test-freecad1:
 	bash tests/freecad1/run.sh
+
+# Random exploration: the property tests with fresh seeds and FUZZ_EXAMPLES examples each (GUI tests left out).
+# Hypothesis prints each failing example with a @reproduce_failure blob; each one becomes a fixed regression test.
+FUZZ_EXAMPLES ?= 2000
+fuzz: setup
+	CAGD_HYPOTHESIS_PROFILE=fuzz CAGD_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest tests/unit tests/occ -q \
+		-p no:cacheprovider --hypothesis-show-statistics -k "not slow_gui"
 
 verify: setup
 	$(PY) -m cagd_wb verify

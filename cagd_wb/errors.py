@@ -43,3 +43,15 @@ class TopologyError(CagdError):
 
 class SelectionError(CagdError):
     """A GUI command was run without the selection it needs; the message says what to select."""
+
+
+class ResourceError(CagdError):
+    """A request would need more memory or work than the documented limit; the message says how much."""
+
+
+class FormatError(CagdError):
+    """A file does not follow its format; the message names the file, the line and the record."""
+
+
+class CancelledError(CagdError):
+    """The user cancelled a long computation; the last good result stays."""

@@ -14,14 +14,25 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
+UNIT = os.path.join(ROOT, "tests", "unit")  # the shared strategies and `examples` (occ tests use them too)
+if UNIT not in sys.path:
+    sys.path.insert(1, UNIT)
 
 from cagd_wb.occ import freecad as _fc  # noqa: E402
 
 try:
     from hypothesis import HealthCheck, settings
-    settings.register_profile("ci", max_examples=60, deadline=None,
-                              suppress_health_check=[HealthCheck.too_slow])
-    settings.load_profile("ci")
+    # `make test`: the same examples on every run and every clean checkout (no example database, derandomized),
+    # so a green run is reproducible. `make fuzz` (CAGD_HYPOTHESIS_PROFILE=fuzz): fresh random seeds and many
+    # more examples; what it finds becomes a fixed regression test. Per-test counts go through
+    # `strategies.examples(n)`, which the fuzz profile raises to its own count.
+    settings.register_profile("ci", max_examples=60, deadline=None, derandomize=True, database=None,
+                              print_blob=True, suppress_health_check=[HealthCheck.too_slow])
+    settings.register_profile("fuzz", max_examples=int(os.environ.get("CAGD_FUZZ_EXAMPLES", "2000")),
+                              deadline=None, derandomize=False, database=None, print_blob=True,
+                              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                                     HealthCheck.filter_too_much])
+    settings.load_profile(os.environ.get("CAGD_HYPOTHESIS_PROFILE", "ci"))
 except ImportError:  # hypothesis is installed by `make test`; without it the property tests fail to import
     pass
 

@@ -13,7 +13,8 @@
 # 3. Inside: tests/unit + tests/occ, the 0.20 -> 1.0 document restore check, the GUI tests under Xvfb; then
 #    the 1.0 -> 0.20 restore check on this machine. Each phase is timed; the last line counts the tests.
 #
-# Settings (environment): CAGD_FREECAD1_CACHE (cache folder), CAGD_FREECAD1_MIRROR (Debian mirror),
+# Settings (environment): CAGD_FREECAD1_CACHE (cache folder), CAGD_FREECAD1_MIRROR (Debian mirror; default: the
+# first one in this machine's apt sources),
 # CAGD_FREECAD1_REBUILD=1 (discard the cached root first), CAGD_FREECAD1_GUI=0 (skip the GUI phase, said so),
 # CAGD_FREECAD1_KEEP=1 (keep the per-run folder with logs, documents, JUnit files), CAGD_FREECAD1_ONLY=build
 # (build/check the root only), CAGD_FREECAD1_PHASE_TIMEOUT (seconds a phase in the root may take, default 900),
@@ -28,7 +29,23 @@ PY="${PY:-/usr/bin/python3}"
 CACHE="${CAGD_FREECAD1_CACHE:-/var/cache/cagd-wb}"
 ROOT="$CACHE/trixie-freecad1"
 PARTIAL="$ROOT.partial"
-MIRROR="${CAGD_FREECAD1_MIRROR:-http://deb.debian.org/debian}"
+# The Debian mirror: the host's own apt sources (the first deb822 `URIs:` line, else the first `deb` line of
+# sources.list), so the root comes from wherever this machine already gets its packages.
+host_mirror() {
+  local f u
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [ -r "$f" ] || continue
+    u=$(awk 'tolower($1) == "uris:" { print $2; exit }' "$f")
+    [ -n "$u" ] && { echo "$u"; return 0; }
+  done
+  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
+    [ -r "$f" ] || continue
+    u=$(awk '$1 == "deb" { for (i = 2; i <= NF; i++) if ($i !~ /^\[/ && $i !~ /\]$/) { print $i; exit } }' "$f")
+    [ -n "$u" ] && { echo "$u"; return 0; }
+  done
+  return 1
+}
+MIRROR="${CAGD_FREECAD1_MIRROR:-$(host_mirror || true)}"
 SUITE=trixie
 PKGS=(freecad freecad-python3 python3-numpy python3-pytest python3-hypothesis xvfb xauth openbox)
 # What the marker promises. Change RECIPE (or PKGS) and every cached root is rebuilt once.
@@ -166,6 +183,11 @@ build_root() {
   local log="$CACHE/build.log" t0 t1 rc free_mb
   : >"$log"
   safe_remove "$PARTIAL"
+  if [ -z "$MIRROR" ]; then
+    err "no Debian mirror: this machine's apt sources name none (/etc/apt/sources.list.d/*.sources URIs:," \
+        "/etc/apt/sources.list deb); set CAGD_FREECAD1_MIRROR and retry with: make test-freecad1"
+    exit 1
+  fi
   free_mb=$(df -Pm "$CACHE" | awk 'NR == 2 { print $4 }')
   if [ "$free_mb" -lt "$MIN_FREE_MB" ]; then
     err "not enough disk space in $CACHE: ${free_mb} MB free, the root needs about $MIN_FREE_MB MB;" \

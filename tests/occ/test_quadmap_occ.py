@@ -1,7 +1,7 @@
 """Birational quad maps against OCC: the same rational 1x1 Part.BezierSurface, value() and parameter()."""
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from cagd_wb.checks.quadmap import grid_mesh, part_surface, random_quad
@@ -9,6 +9,7 @@ from cagd_wb.core.quadmap import BirationalQuad, QuadMesh
 from cagd_wb.errors import GeometryError
 from cagd_wb.occ import from_part, to_part
 from cagd_wb.occ.freecad import import_freecad
+from strategies import examples
 
 FreeCAD, Part = import_freecad()
 EPS = np.finfo(float).eps
@@ -31,7 +32,7 @@ def test_seed_example_in_occ():
     assert np.allclose([u, v], [0.4, 2 / 3], atol=1e-12)
 
 
-@settings(max_examples=15)
+@examples(15)
 @given(st.integers(0, 2 ** 32 - 1))
 def test_forward_and_inverse_against_occ(seed):
     rng = np.random.default_rng(seed)

@@ -1,14 +1,15 @@
 """T-splines against OCC: the converted B-spline in Part evaluates like the T-spline; Part faces round-trip."""
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from cagd_wb.core.tspline import TSpline
 from cagd_wb.core.tspline.samples import random_tspline
 from cagd_wb.occ import from_part, to_part
 from cagd_wb.occ.freecad import import_freecad
+from strategies import examples
 
 
-@settings(max_examples=15)
+@examples(15)
 @given(st.integers(0, 10 ** 6), st.booleans())
 def test_tspline_matches_part_bspline(seed, rational):
     rng = np.random.default_rng(seed)

@@ -1,7 +1,16 @@
 """Hypothesis strategies shared by the unit tests: control polygons, weights, knot vectors."""
 import numpy as np
 from hypothesis import strategies as st
+from hypothesis import settings
 from hypothesis.extra import numpy as hnp
+
+
+def examples(n, **kwargs):
+    """Settings for a property test that runs ``n`` examples in `make test` (slow tests ask for fewer than the
+    profile's 60). Under `make fuzz` the fuzz profile's count (2000 by default) applies to every test."""
+    fuzz = settings.default.max_examples if not settings.default.derandomize else 0
+    return settings(max_examples=max(n, fuzz), **kwargs)
+
 
 coords = st.floats(-10, 10, allow_nan=False, allow_infinity=False, width=64)
 params = st.floats(0, 1, allow_nan=False)

@@ -3,13 +3,14 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from cagd_wb.core.bezier import BezierCurve, circular_arc
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.interval import Interval, approximate
 from cagd_wb.core.interval_approx import Arc, CallableCurve, IntervalSpline
 from cagd_wb.errors import CertificationError, GeometryError, ToleranceError
+from strategies import examples
 
 
 def _samples(band, count, rng):
@@ -55,7 +56,7 @@ def test_adversarial_zero_escapes(tol):
 
 @given(st.integers(1, 9), st.sampled_from([2, 3]), st.integers(0, 2 ** 31), st.booleans(),
        st.sampled_from([1e-1, 1e-3, 1e-6]))
-@settings(max_examples=25)
+@examples(25)
 def test_random_bezier_bands(n, dim, seed, rational, tol):
     rng = np.random.default_rng(seed)
     w = rng.uniform(0.1, 10, n + 1) if rational else None
@@ -63,7 +64,7 @@ def test_random_bezier_bands(n, dim, seed, rational, tol):
 
 
 @given(st.integers(1, 5), st.integers(0, 2 ** 31), st.booleans())
-@settings(max_examples=15)
+@examples(15)
 def test_random_bspline_bands(p, seed, rational):
     rng = np.random.default_rng(seed)
     count = p + 1 + int(rng.integers(0, 6))

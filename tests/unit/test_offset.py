@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -11,6 +11,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve, offset_wire, self_intersections, subcurve
 from cagd_wb.errors import CagdError, GeometryError, ToleranceError
+from strategies import examples
 
 BENCH = np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])
 coords = st.floats(-5, 5, allow_nan=False, allow_infinity=False)
@@ -117,7 +118,7 @@ def test_parabola_cusps_closed_form():
     assert OffsetCurve(par, -0.4).cusps().size == 0  # |d| below the smallest radius 0.5
 
 
-@settings(max_examples=30)
+@examples(30)
 @given(cubics(), st.floats(1.05, 3.0), st.booleans())
 def test_cusps_are_roots_of_speed(pts, factor, rational):
     assume(_usable(pts))
@@ -180,7 +181,7 @@ def test_approximation_certified_on_bench_cubic(tol, d):
 
 
 # Replaying the shrink of a stored failure (subnormal control points) overruns the buffer and is filtered.
-@settings(max_examples=15, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+@examples(15, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                             HealthCheck.filter_too_much])
 @given(cubics(), st.floats(-1.5, 1.5).filter(lambda d: abs(d) > 0.01), st.sampled_from([2, 3, 4]),
        st.sampled_from([1e-3, 1e-5]))

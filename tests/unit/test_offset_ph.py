@@ -1,6 +1,6 @@
 """Exact rational offsets (seed ch. 8): PH quintics (Farouki) and parabolas."""
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -11,11 +11,12 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.offset import OffsetCurve
 from cagd_wb.core.ph import PHQuintic, parabola_offset, parabola_parameter, parabola_t, ph_quintic_hermite
 from cagd_wb.errors import GeometryError
+from strategies import examples
 
 vec = hnp.arrays(np.float64, (2,), elements=st.floats(-3, 3))
 
 
-@settings(max_examples=30)
+@examples(30)
 @given(vec, vec, vec, vec, st.floats(-1, 1))
 def test_ph_hermite_interpolates_and_offsets_exactly(p0, p1, d0, d1, d):
     assume(np.linalg.norm(d0) > 0.2 and np.linalg.norm(d1) > 0.2 and np.linalg.norm(p1 - p0) > 0.2)

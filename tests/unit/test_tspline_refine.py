@@ -1,9 +1,10 @@
 """T-spline local refinement (seed §15.7.5): the surface does not change, and no extra points without need."""
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from cagd_wb.core.tspline import TSpline
 from cagd_wb.core.tspline.samples import edge_point, random_bspline, random_tspline
+from strategies import examples
 
 
 def _close(a, b, ts):
@@ -11,7 +12,7 @@ def _close(a, b, ts):
     return np.abs(a - b).max() <= 1e-12 * size
 
 
-@settings(max_examples=25)
+@examples(25)
 @given(st.integers(0, 10 ** 6), st.booleans())
 def test_refinement_leaves_surface_unchanged(seed, rational):
     rng = np.random.default_rng(seed)
@@ -82,7 +83,7 @@ def test_refinement_of_seed_example_region_keeps_partition_of_unity():
     assert ext.shape[0] > 0 and s.size == t.size
 
 
-@settings(max_examples=12)
+@examples(12)
 @given(st.integers(0, 10 ** 6), st.sampled_from([(1, 1), (1, 3), (5, 3), (5, 5)]))
 def test_refinement_in_other_odd_degrees(seed, degree):
     from cagd_wb.core.tspline import refine
