@@ -17,7 +17,9 @@ import numpy as np
 
 def _run_verify(args):
     from cagd_wb.checks import entries
-    rng = np.random.default_rng(args.seed)
+    seed = args.seed if args.seed is not None else int(np.random.SeedSequence().entropy % 2 ** 32)
+    print(f"verify: seed {seed} (repeat with --seed {seed})", flush=True)
+    rng = np.random.default_rng(seed)
     rows, failed = [], False
     for mod, name, fn in entries("verify_"):
         if args.only and args.only not in mod:
@@ -134,7 +136,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m cagd_wb", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="cmd", required=True)
     v = sub.add_parser("verify", help="ours against OCC on fresh random input; exit 1 on any failure")
-    v.add_argument("--seed", type=int, default=None)
+    v.add_argument("--seed", type=int, default=None, help="random seed (printed; fresh when not given)")
     v.add_argument("--only", default="", help="run only the entries of modules whose name contains this")
     v.add_argument("--json")
     b = sub.add_parser("bench", help="speed ratios against peers measured in the same run")
