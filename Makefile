@@ -18,7 +18,8 @@ test: setup
 test-core: setup
 	$(PY) -m pytest tests
 
-# The unit and OCC suites again on FreeCAD 1.0 (Debian 13 root, built once and cached).
+# The unit, OCC and GUI suites again on FreeCAD 1.0 (Debian 13 root, built once and cached), plus document
+# restore checks 0.20 <-> 1.0.
 test-freecad1:
 	bash tests/freecad1/run.sh
 
