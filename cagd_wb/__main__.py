@@ -46,11 +46,18 @@ def _run_verify(args):
 
 
 def _markdown(rows):
-    lines = ["| benchmark | ours | peer | peer value | unit | ratio (ours vs peer) |",
-             "|---|---:|---|---:|---|---:|"]
+    """The bench table: ours, the peer of the row, and where measured OCC's compiled anchor (same run)."""
+    lines = ["| benchmark | ours | peer | peer value | unit | ratio (ours vs peer) | vs OCC C++ |",
+             "|---|---:|---|---:|---|---:|---:|"]
     for r in rows:
+        if "anchor_ratio" in r:
+            anchor = f"{r['anchor_ratio']:.3g}×"
+        elif "anchor_note" in r:
+            anchor = f"not measured ({r['anchor_note']})"
+        else:
+            anchor = "—"
         lines.append(f"| {r['benchmark']} | {r['ours']:.4g} | {r['peer_name']} | {r['peer']:.4g} | "
-                     f"{r['unit']} | {r['ratio']:.3g}× |")
+                     f"{r['unit']} | {r['ratio']:.3g}× | {anchor} |")
     return "\n".join(lines) + "\n"
 
 
@@ -64,6 +71,8 @@ def _run_bench(args):
         for row in fn(args.quick):
             hib = row.get("higher_is_better", True)
             row["ratio"] = (row["ours"] / row["peer"]) if hib else (row["peer"] / row["ours"])
+            if "anchor" in row:
+                row["anchor_ratio"] = (row["ours"] / row["anchor"]) if hib else (row["anchor"] / row["ours"])
             rows.append(row)
     md = _markdown(rows)
     print(md)

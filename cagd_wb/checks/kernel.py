@@ -1,6 +1,7 @@
 """Verify and bench entries of the Bézier / B-spline kernel against OCC (FreeCAD's Part)."""
 import numpy as np
 
+from cagd_wb.checks import occ_anchor
 from cagd_wb.checks._timing import median_time
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bezier_surface import BezierSurface
@@ -140,36 +141,79 @@ def verify_operations(rng, cases=40):
             {"capability": "to_part/from_part round trip", "cases": cases, "max_dev": dev_rt, "tol": 0.0}]
 
 
-def _bench_surface(rng):
-    s = BSplineSurface(3, 3, clamped_knots(3, 12), clamped_knots(3, 12), rng.uniform(-5, 5, (12, 12, 3)))
+def _bench_surface(rng, n=20, rational=False):
+    """The bench's bicubic ``n x n`` surface (the issue's 20 x 20), polynomial or rational."""
+    w = rng.uniform(0.5, 2.0, (n, n)) if rational else None
+    s = BSplineSurface(3, 3, clamped_knots(3, n), clamped_knots(3, n), rng.uniform(-5, 5, (n, n, 3)), w)
     return s, to_part(s)
 
 
+def _anchor(kind, geom, params, ours_d0, repeats):
+    """OCC's compiled D0/D1 loop on the same parameters: ``(d0_seconds, d1_seconds, None)`` or
+    ``(None, None, reason)``. Its D0 points must equal ours to rounding, or the row is not comparable."""
+    try:
+        definition = (occ_anchor.curve_definition(geom) if kind == "curve" else occ_anchor.surface_definition(geom))
+        got = occ_anchor.time_anchor(kind, definition, params, repeats=repeats)
+    except occ_anchor.AnchorUnavailable as exc:
+        return None, None, str(exc)
+    scale = max(1.0, float(np.abs(ours_d0).max()))
+    dev = float(np.abs(got["d0"] - ours_d0).max()) / scale
+    if not dev <= 1e-12:  # both are backward stable evaluations of one polynomial: agreement to ~1e-15
+        return None, None, f"OCC's points differ from ours by {dev:.1e} (relative)"
+    return got["d0_seconds"], got["d1_seconds"], None
+
+
+def _row(benchmark, count, t_ours, t_peer, peer_count, anchor_seconds, anchor_note):
+    row = {"benchmark": benchmark, "ours": count / t_ours, "peer": peer_count / t_peer,
+           "peer_name": "OCC value() per point", "unit": "points/s", "higher_is_better": True,
+           "anchor_name": occ_anchor.PEER_NAME}
+    if anchor_seconds is not None:
+        row["anchor"] = count / anchor_seconds
+    else:
+        row["anchor_note"] = anchor_note
+    return row
+
+
 def bench_surface_evaluation(quick):
-    """``BSplineSurface`` on a grid and on scattered points against OCC's per-point ``value()`` from Python."""
+    """``BSplineSurface`` (bicubic 20x20) against OCC: C++ ``D0``/``D1`` loops (the anchor) and ``value()``
+    per point from Python, on the same parameters in the same run."""
     rng = np.random.default_rng(7)
     s, g = _bench_surface(rng)
+    sr, gr = _bench_surface(rng, rational=True)
     side = 300 if quick else 1000
     grid = np.linspace(0, 1, side)
     count = side * side
-    t_grid = median_time(lambda: s.evaluate_grid(grid, grid), repeats=3 if quick else 5)
+    reps = 3 if quick else 5
+    t_grid = median_time(lambda: s.evaluate_grid(grid, grid), repeats=reps)
     scattered = 100_000 if quick else 1_000_000
     u, v = rng.random(scattered), rng.random(scattered)
+    uv = np.column_stack([u, v])
     t_scat = median_time(lambda: s.evaluate(u, v), repeats=3)
+    t_d1 = median_time(lambda: s.derivatives(u, v, 1), repeats=3)
+    t_rat = median_time(lambda: sr.evaluate(u, v), repeats=3)
     # OCC's per-point rate from Python: value(u, v) in a loop on a sample of the same points.
     sample = 20_000 if quick else 100_000
     uu, vv = u[:sample].tolist(), v[:sample].tolist()
-    value = g.value
-    t_occ = median_time(lambda: [value(a, b) for a, b in zip(uu, vv)], repeats=3, min_time=0.0)
-    occ_rate = sample / t_occ
-    return [{"benchmark": f"B-spline surface (bicubic 12x12) {side}x{side} grid", "ours": count / t_grid,
-             "peer": occ_rate, "peer_name": "OCC value() per point", "unit": "points/s", "higher_is_better": True},
-            {"benchmark": f"B-spline surface (bicubic 12x12) {scattered} scattered points", "ours": scattered / t_scat,
-             "peer": occ_rate, "peer_name": "OCC value() per point", "unit": "points/s", "higher_is_better": True}]
+    t_occ = median_time(lambda: [g.value(a, b) for a, b in zip(uu, vv)], repeats=3, min_time=0.0)
+    # D0+D1 from Python (Part.BSplineSurface has no getD1 on 0.20): value, getDN(1, 0), getDN(0, 1) per point.
+    t_occ_d1 = median_time(lambda: [(g.value(a, b), g.getDN(a, b, 1, 0), g.getDN(a, b, 0, 1))
+                                     for a, b in zip(uu, vv)], repeats=3, min_time=0.0)
+    t_occ_rat = median_time(lambda: [gr.value(a, b) for a, b in zip(uu, vv)], repeats=3, min_time=0.0)
+    gu, gv = np.meshgrid(grid, grid, indexing="ij")
+    grid_uv = np.column_stack([gu.ravel(), gv.ravel()])
+    a_grid, _, note_grid = _anchor("surface", s, grid_uv, s.evaluate_grid(grid, grid).reshape(-1, 3), 3)
+    a_d0, a_d1, note = _anchor("surface", s, uv, s.evaluate(u, v), 3)
+    a_rat, _, note_rat = _anchor("surface", sr, uv, sr.evaluate(u, v), 3)
+    name = "B-spline surface (bicubic 20x20)"
+    return [_row(f"{name} {side}x{side} grid", count, t_grid, t_occ, sample, a_grid, note_grid),
+            _row(f"{name} {scattered} scattered D0", scattered, t_scat, t_occ, sample, a_d0, note),
+            _row(f"{name} {scattered} scattered D0+D1", scattered, t_d1, t_occ_d1, sample, a_d1, note),
+            _row(f"rational {name} {scattered} scattered D0", scattered, t_rat, t_occ_rat, sample, a_rat, note_rat)]
 
 
 def bench_curve_evaluation(quick):
-    """``BSplineCurve.evaluate`` on a parameter array against OCC's per-point ``value()`` from Python.
+    """``BSplineCurve`` (cubic, 20 poles) ``evaluate`` and ``derivatives`` on a parameter array against OCC's
+    C++ ``D0``/``D1`` loops and its per-point ``value()`` from Python.
 
     (OCC's ``discretize(Number=N)`` is no peer: it places points uniformly in arc length.)
     """
@@ -177,11 +221,13 @@ def bench_curve_evaluation(quick):
     c = BSplineCurve(3, clamped_knots(3, 20), rng.uniform(-5, 5, (20, 3)))
     g = to_part(c)
     count = 100_000 if quick else 1_000_000
-    t = np.linspace(0, 1, count)
-    t_ours = median_time(lambda: c.evaluate(t), repeats=3)
+    t = rng.random(count)
+    t_d0 = median_time(lambda: c.evaluate(t), repeats=3)
+    t_d1 = median_time(lambda: c.derivatives(t, 1), repeats=3)
     sample = t[:: max(1, count // 50_000)].tolist()
-    value = g.value
-    t_occ = median_time(lambda: [value(x) for x in sample], repeats=3, min_time=0.0)
-    return [{"benchmark": f"cubic B-spline curve, {count} parameters", "ours": count / t_ours,
-             "peer": len(sample) / t_occ, "peer_name": "OCC value() per point", "unit": "points/s",
-             "higher_is_better": True}]
+    t_occ = median_time(lambda: [g.value(x) for x in sample], repeats=3, min_time=0.0)
+    t_occ_d1 = median_time(lambda: [g.getD1(x) for x in sample], repeats=3, min_time=0.0)
+    a_d0, a_d1, note = _anchor("curve", c, t, c.evaluate(t), 3)
+    name = f"cubic B-spline curve (20 poles), {count} parameters"
+    return [_row(f"{name} D0", count, t_d0, t_occ, len(sample), a_d0, note),
+            _row(f"{name} D0+D1", count, t_d1, t_occ_d1, len(sample), a_d1, note)]

@@ -9,6 +9,7 @@ homogeneous coordinates ``(w P, w)``. Objects are immutable values.
 import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve, check_domain, validate_points, validate_weights
+from cagd_wb.core.elements import Locator, PatchGrid, evaluate_patch_grid, evaluate_patches, evaluate_pieces
 from cagd_wb.core.rational import curve_derivatives, surface_derivatives
 from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError
 
@@ -293,44 +294,31 @@ class BSplineCurve:
         return self._eval_ders(np.atleast_1d(t), k)
 
     def _pieces(self):
-        """``(breaks, rows)``: the Bézier pieces' (homogeneous when rational) points, one row a span, cached."""
+        """``(breaks, rows, locator)``: the Bézier pieces' (homogeneous when rational) points, one row a span,
+        and the span lookup table; cached on this immutable object."""
         cache = getattr(self, "_piece_cache", None)
         if cache is None:
             pieces = self.to_bezier()
             breaks = np.array([pc.interval[0] for pc in pieces] + [pieces[-1].interval[1]])
             rows = np.array([(pc.homogeneous() if self.is_rational else pc.points).ravel() for pc in pieces])
-            cache = self._piece_cache = (breaks, rows)
+            cache = self._piece_cache = (breaks, rows, Locator(breaks))
         return cache
 
     def _eval_points(self, t):
-        """Points through the cached Bézier pieces: Bernstein basis of the local parameter times one row."""
-        scalar = np.ndim(t) == 0
-        u = np.atleast_1d(self._params(t))
-        breaks, rows = self._pieces()
-        i = np.clip(np.searchsorted(breaks, u, side="right") - 1, 0, breaks.size - 2)
-        x = (u - breaks[i]) / (breaks[i + 1] - breaks[i])
-        p = self._degree
-        net = rows[i].reshape(u.size, p + 1, -1)
-        out = np.einsum("mi,mid->md", _bernstein(p, x), net)
-        if self._weights is not None:
-            out = out[:, :-1] / out[:, -1:]
-        return out[0] if scalar else out
+        """Points through the cached Bézier pieces (:func:`cagd_wb.core.elements.evaluate_pieces`)."""
+        return self._eval_ders(t, 0)[0]
 
     def _eval_ders(self, t, k):
-        if k == 0:
-            return self._eval_points(t)[None]
+        """``[C, C', ..., C^(k)]`` through the cached Bézier pieces: the Bernstein basis of the local parameter
+        and its derivatives (hodograph rule, §2.7) times the piece's points; rational curves by the quotient
+        rule on the homogeneous pieces. Equal to Cox-de Boor (§6.2) to rounding."""
         scalar = np.ndim(t) == 0
-        u = np.atleast_1d(self._params(t))
-        span = find_span(self._knots, self._degree, u)
-        if k == 0:
-            nb = basis_funs(self._knots, self._degree, span, u)[None]
-        else:
-            nb = ders_basis_funs(self._knots, self._degree, span, u, k)
-        idx = span[:, None] - self._degree + np.arange(self._degree + 1)[None, :]
-        ctrl = self._points if self._weights is None else self.homogeneous()
-        out = np.einsum("kmj,mjd->kmd", nb, ctrl[idx])
+        u = np.atleast_1d(self._params(t)).ravel()
+        breaks, rows, locator = self._pieces()
+        nets = rows.reshape(rows.shape[0], self._degree + 1, -1)
+        out = evaluate_pieces(breaks, nets, u, k, locator)
         if self._weights is not None:
-            out = curve_derivatives(out)
+            out = out[:, :, :-1] / out[0][None, :, -1:] if k == 0 else curve_derivatives(out)
         return out[:, 0] if scalar else out
 
     def derivative(self, t, k=1):
@@ -471,19 +459,6 @@ class BSplineCurve:
         return BSplineCurve(self._degree, self._knots, self._points @ a.T + b, self._weights, self._periodic)
 
 
-def _bernstein(n, x):
-    """Bernstein basis of degree n at x, closed form for the common low degrees (hot path of evaluation)."""
-    if n == 3:
-        s = 1.0 - x
-        s2, x2 = s * s, x * x
-        return np.stack([s2 * s, 3.0 * s2 * x, 3.0 * s * x2, x2 * x], axis=1)
-    if n == 2:
-        s = 1.0 - x
-        return np.stack([s * s, 2.0 * s * x, x * x], axis=1)
-    from cagd_wb.core.bernstein import basis
-    return basis(n, x)
-
-
 class BSplineSurface:
     """A tensor-product B-spline surface (§15.6), optionally rational; points ``(nu, nv, dim)``."""
 
@@ -547,86 +522,69 @@ class BSplineSurface:
     def _patches(self):
         """Bézier patches of every span pair, cached on this immutable object (§6.3 on both directions).
 
-        Returns ``(breaks_u, breaks_v, H)`` with ``H[i, j]`` the homogeneous (or Cartesian, when
-        polynomial) control net of the patch over span pair (i, j), flattened to one row.
+        Returns ``(grid, nets)``: the :class:`~cagd_wb.core.elements.PatchGrid` of the span breaks and the
+        nets ``(patches, p+1, q+1, d)``, homogeneous when rational (``d = dim + 1``), patch ``(i, j)`` being
+        number ``i * (spans in v) + j``.
         """
         cache = getattr(self, "_patch_cache", None)
         if cache is None:
             pieces = self.to_bezier()
             bu = np.unique([p[0][0] for p in pieces] + [pieces[-1][0][1]])
             bv = np.unique([p[1][0] for p in pieces] + [pieces[-1][1][1]])
-            width = (self._pu + 1) * (self._pv + 1) * self._ctrl().shape[2]
-            rows = np.empty((bu.size - 1, bv.size - 1, width))
+            d = self._ctrl().shape[2]
+            nets = np.empty((bu.size - 1, bv.size - 1, self._pu + 1, self._pv + 1, d))
             for (u0, _), (v0, _), h in pieces:
                 i = int(np.searchsorted(bu, u0))
                 j = int(np.searchsorted(bv, v0))
-                rows[i, j] = (h if self._weights is not None else h[..., :-1]).ravel()
-            cache = (bu, bv, rows.reshape(-1, width))
+                nets[i, j] = h if self._weights is not None else h[..., :-1]
+            cache = (PatchGrid((self._pu, self._pv), bu, bv), nets.reshape((-1,) + nets.shape[2:]))
             self._patch_cache = cache
         return cache
 
-    def evaluate(self, u, v, chunk=131072):
+    def _patch_ders(self, u, v, order, chunk=1 << 18):
+        """Homogeneous (or Cartesian, when polynomial) partials ``(order+1, order+1, N, d)`` through the
+        patches, in chunks of ``chunk`` points so that memory stays flat for any N."""
+        grid, nets = self._patches()
+        out = np.empty((order + 1, order + 1, u.size, nets.shape[-1]))
+        for s in range(0, u.size, chunk):
+            out[:, :, s:s + chunk] = evaluate_patches(grid, nets, u[s:s + chunk], v[s:s + chunk], order)
+        return out
+
+    def evaluate(self, u, v):
         """Points at the pairs ``(u[i], v[i])``: shape ``(N, dim)`` (or ``(dim,)`` for scalars).
 
-        Each point is evaluated on the Bézier patch of its span pair: the Bernstein basis of the local
-        parameters times that patch's net (one row gathered per point), equal to Cox-de Boor to rounding.
+        Each point is evaluated on the Bézier patch of its span pair: the tensor Bernstein basis of the local
+        parameters times that patch's net (:func:`cagd_wb.core.elements.evaluate_patches`), equal to
+        Cox-de Boor to rounding; rational surfaces divide by the weight (§15.2).
         """
         scalar = np.ndim(u) == 0 and np.ndim(v) == 0
         u, v = self._uv(u, v)
-        bu, bv, rows = self._patches()
-        p, q = self._pu, self._pv
-        d = self._ctrl().shape[2]
-        out = np.empty((u.size, d))
-        nsv = bv.size - 1
-        for s in range(0, u.size, chunk):
-            uu, vv = u[s:s + chunk], v[s:s + chunk]
-            i = np.clip(np.searchsorted(bu, uu, side="right") - 1, 0, bu.size - 2)
-            j = np.clip(np.searchsorted(bv, vv, side="right") - 1, 0, nsv - 1)
-            x = (uu - bu[i]) / (bu[i + 1] - bu[i])
-            y = (vv - bv[j]) / (bv[j + 1] - bv[j])
-            net = rows[i * nsv + j].reshape(-1, p + 1, (q + 1) * d)
-            # Contract u first: (m, p+1) x (m, p+1, (q+1) d) -> (m, (q+1), d), then v.
-            tmp = np.einsum("mi,mik->mk", _bernstein(p, x), net).reshape(-1, q + 1, d)
-            out[s:s + chunk] = np.einsum("mj,mjd->md", _bernstein(q, y), tmp)
+        out = self._patch_ders(u, v, 0)[0, 0]
         if self._weights is not None:
             out = out[:, :-1] / out[:, -1:]
         return out[0] if scalar else out
 
     def evaluate_grid(self, u, v):
-        """Points on the grid ``u x v``: shape ``(len(u), len(v), dim)``, by two basis-matrix products."""
+        """Points on the grid ``u x v``: shape ``(len(u), len(v), dim)``.
+
+        Through the Bézier patches with the tensor structure (:func:`cagd_wb.core.elements.evaluate_patch_grid`):
+        the u-contraction once per u value and patch row, then one matrix product per patch column.
+        """
         (a, b), (c, d) = self.domain
-        u = np.atleast_1d(check_domain(u, a, b, "u"))
-        v = np.atleast_1d(check_domain(v, c, d, "v"))
-        bu = basis_matrix(self._ku, self._pu, self._points.shape[0], u)
-        bv = basis_matrix(self._kv, self._pv, self._points.shape[1], v)
-        ctrl = self._ctrl()
-        dim = ctrl.shape[2]
-        # (Nu, nu) @ (nu, nv*dim) -> (Nu, nv, dim); then per coordinate (Nu, nv) @ (nv, Nv): BLAS products.
-        tmp = (bu @ ctrl.reshape(ctrl.shape[0], -1)).reshape(u.size, ctrl.shape[1], dim)
-        out = np.empty((u.size, v.size, dim))
-        for k in range(dim):
-            out[:, :, k] = tmp[:, :, k] @ bv.T
-        if self._weights is not None:
-            out = out[..., :-1] / out[..., -1:]
-        return out
+        u = np.atleast_1d(check_domain(u, a, b, "u")).ravel()
+        v = np.atleast_1d(check_domain(v, c, d, "v")).ravel()
+        grid, nets = self._patches()
+        pts = evaluate_patch_grid(grid, nets, u, v, 0, rational=self._weights is not None)[0]
+        return np.moveaxis(pts, 0, -1)
 
     def derivatives(self, u, v, order=1):
         """Partial derivatives ``D[k, l] = d^(k+l) S / du^k dv^l`` for ``k + l <= order``.
 
-        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero.
+        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero. Through the Bézier
+        patches (hodograph rule, §2.7, in each direction); rational surfaces by the quotient rule.
         """
         u, v = self._uv(u, v)
-        su = find_span(self._ku, self._pu, u)
-        sv = find_span(self._kv, self._pv, v)
-        du = ders_basis_funs(self._ku, self._pu, su, u, order)
-        dv = ders_basis_funs(self._kv, self._pv, sv, v, order)
-        iu = su[:, None] - self._pu + np.arange(self._pu + 1)
-        iv = sv[:, None] - self._pv + np.arange(self._pv + 1)
-        local = self._ctrl()[iu[:, :, None], iv[:, None, :]]        # (N, p+1, q+1, dim)
-        out = np.zeros((order + 1, order + 1, u.size, local.shape[3]))
-        for k in range(order + 1):
-            for l in range(order + 1 - k):
-                out[k, l] = np.einsum("ma,mb,mabd->md", du[k], dv[l], local)
+        out = self._patch_ders(u, v, order)
         if self._weights is not None:
             out = surface_derivatives(out)
         return out
