@@ -34,6 +34,7 @@ verify: setup
 	$(PY) -m cagd_wb verify
 
 bench: setup
+	bash .ci/install-deps bench
 	$(PY) -m cagd_wb bench --json docs/benchmarks.json --md docs/benchmarks.md --plot docs/images/benchmarks.png
 
 # Link this checkout into FreeCAD's user Mod folder (FreeCAD itself says where that is).
