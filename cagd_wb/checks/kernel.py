@@ -231,3 +231,39 @@ def bench_curve_evaluation(quick):
     name = f"cubic B-spline curve (20 poles), {count} parameters"
     return [_row(f"{name} D0", count, t_d0, t_occ, len(sample), a_d0, note),
             _row(f"{name} D0+D1", count, t_d1, t_occ_d1, len(sample), a_d1, note)]
+
+
+_MEMORY_PROBE = """
+import sys, tracemalloc
+import numpy as np
+from cagd_wb.core.bspline import BSplineSurface, clamped_knots
+n = int(sys.argv[1])
+rng = np.random.default_rng(7)
+s = BSplineSurface(3, 3, clamped_knots(3, 20), clamped_knots(3, 20), rng.uniform(-5, 5, (20, 20, 3)))
+s.evaluate(rng.random(1000), rng.random(1000))  # build the patch cache first
+u, v = rng.random(n), rng.random(n)
+tracemalloc.start()  # numpy reports its array buffers to tracemalloc
+before = tracemalloc.get_traced_memory()[0]
+out = s.evaluate(u, v)
+peak = tracemalloc.get_traced_memory()[1]
+print(peak - before, out.nbytes)
+"""
+
+
+def bench_surface_memory(quick):
+    """Peak memory of ``BSplineSurface.evaluate`` on many scattered points, in a fresh process: the peak of
+    the buffers allocated during the call (tracemalloc sees numpy's), output included, against twice the
+    output array (the target: below it)."""
+    import os
+    import subprocess
+    import sys
+    n = 2_000_000 if quick else 10_000_000
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    done = subprocess.run([sys.executable, "-c", _MEMORY_PROBE, str(n)], capture_output=True, text=True,
+                          cwd=root, timeout=600)
+    if done.returncode != 0:
+        raise RuntimeError(f"memory probe failed: {done.stderr.strip()[-200:]}")
+    grown, out_bytes = (int(x) for x in done.stdout.split())
+    return [{"benchmark": f"B-spline surface evaluate, {n} scattered points: peak memory growth",
+             "ours": max(grown, 1) / 2 ** 20, "peer": 2 * out_bytes / 2 ** 20, "peer_name": "2x the output array",
+             "unit": "MiB", "higher_is_better": False}]
