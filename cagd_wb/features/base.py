@@ -19,31 +19,50 @@ Rules this class enforces, so features need not repeat them:
   (FreeCAD 0.20) return a small JSON dict, never a pickle; the proxy is rebuilt from it on restore.
 - ``SchemaVersion`` (read-only, hidden) records the layout of the properties. ``onDocumentRestored``
   adds properties a newer schema introduced and runs ``migrate_<n>(obj)`` for each version ``n`` after the
-  stored one, then writes the new version.
+  stored one, then writes the new version. An object saved by a *newer* workbench (stored version above
+  ``SCHEMA_VERSION``) is left exactly as stored: the Report view says "saved by a newer CAGD Workbench
+  (schema N)" and ``execute`` refuses to recompute it. An enumeration whose stored index is out of range of
+  its choices is reported the same way.
 - ``onChanged`` ignores changes while the document restores (``'Restore' in obj.State``).
-- ``execute`` calls ``build``; on error it keeps the previous shape, writes ``<Label>: <message>`` to the
-  Report view and raises, so FreeCAD marks the object as failed and recompute reports it.
+- ``execute`` first checks what every feature needs (:meth:`ProxyBase.check_inputs`): the stored schema is
+  not newer than this code's, every enumeration holds one of its choices, every editable number is finite
+  and within its ``Prop(lo=, hi=)`` bounds, and no link property closes a cycle (a link to the object itself,
+  or to an object that depends on it). Then it calls ``build``. On any error it keeps the previous shape,
+  writes one line ``<Label>: <message>`` to the Report view (``PrintError``) and the traceback to the log
+  (``PrintLog``), and raises the error, stripped of its inner frames, so FreeCAD marks the object as failed.
 - The view provider is named by a string and imported only when the GUI is up: the App side never imports
   the GUI (FreeCAD does the same when it restores a document).
 """
 import importlib
+import io
+import math
+import re
+import traceback
+import zipfile
 
-from cagd_wb.errors import CagdError
+from cagd_wb.errors import CagdError, FormatError, GeometryError, ResourceError, SelectionError
 
 
 class Prop:
-    """A property declaration: ``Prop(type, name, group, tooltip, default=None, mode=0, choices=None)``.
+    """A property declaration: ``Prop(type, name, group, tooltip, default=None, mode=0, choices=None, lo=None,
+    hi=None, error=None)``.
 
     ``mode``: 0 editable, 1 read-only, 2 hidden (``setEditorMode``). ``choices``: the values of an
     ``App::PropertyEnumeration`` (set before ``default``, and again on restore if a document lost them).
+    ``lo``/``hi``: bounds of a number property that ``execute`` enforces (a spin box's range is only a hint:
+    Python, the property editor and a restored file all bypass it). ``hi`` on a count is its hard maximum.
+    ``error``: the CagdError class for a value out of bounds (default GeometryError below ``lo`` and
+    ResourceError above ``hi``; a degree says DegreeError).
     """
 
-    __slots__ = ("type", "name", "group", "tooltip", "default", "mode", "choices")
+    __slots__ = ("type", "name", "group", "tooltip", "default", "mode", "choices", "lo", "hi", "error")
 
-    def __init__(self, type, name, group, tooltip, default=None, mode=0, choices=None):
+    def __init__(self, type, name, group, tooltip, default=None, mode=0, choices=None, lo=None, hi=None,
+                 error=None):
         self.type, self.name, self.group, self.tooltip = type, name, group, tooltip
         self.default, self.mode = default, mode
         self.choices = None if choices is None else [str(c) for c in choices]
+        self.lo, self.hi, self.error = lo, hi, error
 
 
 def _freecad():
@@ -60,6 +79,15 @@ def report(kind, text):
     fn = {"message": console.PrintMessage, "warning": console.PrintWarning,
           "error": console.PrintError, "log": console.PrintLog}[kind]
     fn(text if text.endswith("\n") else text + "\n")
+
+
+def report_failure(obj, exc):
+    """One line ``<Label>: <message>`` in the Report view (error) and the traceback of ``exc`` in the log."""
+    line = f"{obj.Label}: {message_of(exc)}"
+    report("error", line.replace("\n", " "))
+    trace = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    report("log", f"{obj.Label}: recompute failed\n{trace}")
+    return line
 
 
 class ProxyBase:
@@ -129,6 +157,10 @@ class ProxyBase:
     # --- document callbacks ---------------------------------------------------------------------
     def onDocumentRestored(self, obj):
         stored = obj.SchemaVersion if "SchemaVersion" in obj.PropertiesList else 0
+        if stored > self.SCHEMA_VERSION:
+            # Never relabel or migrate what a newer workbench wrote: its meaning is unknown here.
+            report("error", f"{obj.Label}: {newer_schema_message(stored, self.SCHEMA_VERSION)}")
+            return
         self.ensure_properties(obj)
         for p in self.all_properties():
             if p.choices is not None and not obj.getEnumerationsOfProperty(p.name):
@@ -140,6 +172,11 @@ class ProxyBase:
         if stored != self.SCHEMA_VERSION:
             obj.SchemaVersion = self.SCHEMA_VERSION
             report("log", f"{obj.Label}: migrated from schema {stored} to {self.SCHEMA_VERSION}")
+        for p in self.all_properties():
+            if p.choices is not None:
+                problem = enumeration_problem(obj, p.name)
+                if problem:
+                    report("error", f"{obj.Label}: {problem}")
 
     def onChanged(self, obj, prop):
         if "Restore" in obj.State:
@@ -151,17 +188,159 @@ class ProxyBase:
 
     def execute(self, obj):
         try:
+            self.check_inputs(obj)
             shape = self.build(obj)
         except Exception as exc:
-            # Keep the previous shape: the user sees the last good result and the failed mark.
-            report("error", f"{obj.Label}: {message_of(exc)}")
-            raise
+            # Keep the previous shape: the user sees the last good result and the failed mark. One line for
+            # the Report view, the traceback for the log; FreeCAD gets the error without the inner frames.
+            report_failure(obj, exc)
+            raise exc.with_traceback(None) from None
         if shape is not None:
             obj.Shape = shape
+
+    def check_inputs(self, obj):
+        """Refuse what no feature can build from: a newer schema, an enumeration out of range, a non-finite or
+        out-of-bounds number, a link cycle. Each message names the property to fix."""
+        stored = obj.SchemaVersion if "SchemaVersion" in obj.PropertiesList else 0
+        if stored > self.SCHEMA_VERSION:
+            raise FormatError(newer_schema_message(stored, self.SCHEMA_VERSION))
+        for p in self.PROPERTIES:
+            if p.name not in obj.PropertiesList:
+                continue
+            if p.choices is not None:
+                problem = enumeration_problem(obj, p.name)
+                if problem:
+                    raise FormatError(problem)
+            elif p.mode == 0:
+                check_number(p, getattr(obj, p.name))
+        check_links(obj)
 
     def build(self, obj):
         """Return the new ``Part.Shape`` for ``obj`` (or ``None`` to leave it); raise CagdError on bad input."""
         raise NotImplementedError
+
+
+def newer_schema_message(stored, known):
+    return (f"saved by a newer CAGD Workbench (schema {stored}); this version reads schema {known} and older: "
+            "update the workbench to recompute it (the object is left as it was saved)")
+
+
+def enumeration_problem(obj, name):
+    """``None`` when enumeration ``name`` holds one of its choices, else the message that says why not."""
+    choices = obj.getEnumerationsOfProperty(name) or []
+    if getattr(obj, name) in choices:
+        return None
+    index = stored_enumeration_index(obj, name)
+    which = f"index {index}" if index is not None else "value"
+    return (f"{name}: the stored {which} is out of range of its {len(choices)} choices "
+            f"({', '.join(choices)}); choose one of them")
+
+
+def stored_enumeration_index(obj, name):
+    """The integer index an enumeration property holds (read from its saved form), or ``None``."""
+    try:
+        raw = bytes(obj.dumpPropertyContent(name))
+        with zipfile.ZipFile(io.BytesIO(raw)) as z:
+            xml = z.read(z.namelist()[0]).decode("utf-8", "replace")
+    except (AttributeError, RuntimeError, ValueError, OSError, IndexError, zipfile.BadZipFile):
+        return None
+    found = re.search(r'<Integer value="(-?\d+)"', xml)
+    return int(found.group(1)) if found else None
+
+
+_FLOAT_TYPES = ("Float", "Distance", "Length", "Angle", "Speed", "Acceleration", "Area", "Volume", "Quantity")
+
+
+def _numbers(value):
+    """The floats of a number, vector or list of them (flattened); ``None`` for anything else."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, (int, float)):
+        return [float(value)]
+    if hasattr(value, "x") and hasattr(value, "y") and hasattr(value, "z"):
+        return [float(value.x), float(value.y), float(value.z)]
+    if hasattr(value, "Value") and isinstance(getattr(value, "Value"), (int, float)):  # a Quantity
+        return [float(value.Value)]
+    if isinstance(value, (list, tuple)):
+        out = []
+        for v in value:
+            nums = _numbers(v)
+            if nums is None:
+                return None
+            out.extend(nums)
+        return out
+    return None
+
+
+def check_number(prop, value):
+    """Refuse a non-finite number (or vector, or list of them) and one outside ``prop.lo``/``prop.hi``."""
+    is_number = any(t in prop.type for t in _FLOAT_TYPES + ("Integer", "Vector"))
+    nums = _numbers(value) if is_number else None
+    if not nums:
+        return
+    for i, v in enumerate(nums):
+        if not math.isfinite(v):
+            where = f" (entry {i})" if len(nums) > 1 else ""
+            raise GeometryError(f"{prop.name}: must be finite, got {v}{where}")
+    if len(nums) != 1:
+        return
+    v = nums[0]
+    shown = f"{int(v)}" if "Integer" in prop.type else f"{v:g}"
+    if prop.lo is not None and v < prop.lo:
+        raise (prop.error or GeometryError)(f"{prop.name}: must be >= {prop.lo:g}, got {shown}")
+    if prop.hi is not None and v > prop.hi:
+        raise (prop.error or ResourceError)(f"{prop.name}: {shown} is above the limit of {prop.hi:g}")
+
+
+def linked_objects(value):
+    """The document objects in a link property's value (an object, ``(obj, subs)``, lists of them)."""
+    if value is None or isinstance(value, (str, bytes)):
+        return []
+    if hasattr(value, "Document") and hasattr(value, "OutList"):
+        return [value]
+    if isinstance(value, (list, tuple)):
+        return [o for v in value for o in linked_objects(v)]
+    return []
+
+
+def _key(o):
+    return (o.Document.Name, o.Name)
+
+
+def link_path(start, goal):
+    """Labels along the links from ``start`` to ``goal`` (breadth first over ``OutList``), or ``None``."""
+    previous = {_key(start): None}
+    labels = {_key(start): start.Label}
+    queue = [start]
+    while queue:
+        o = queue.pop(0)
+        if _key(o) == _key(goal):
+            path, key = [], _key(o)
+            while key is not None:
+                path.append(labels[key])
+                key = previous[key]
+            return path[::-1]
+        for nxt in o.OutList:
+            if _key(nxt) not in previous:
+                previous[_key(nxt)] = _key(o)
+                labels[_key(nxt)] = nxt.Label
+                queue.append(nxt)
+    return None
+
+
+def check_links(obj):
+    """Refuse a link property that points at ``obj`` itself or at an object that depends on ``obj``."""
+    for name in obj.PropertiesList:
+        if "Link" not in obj.getTypeIdOfProperty(name):
+            continue
+        for target in linked_objects(getattr(obj, name)):
+            if _key(target) == _key(obj):
+                raise SelectionError(f"{name}: links {obj.Label} to itself; link another object")
+            path = link_path(target, obj)
+            if path is not None:
+                cycle = " -> ".join([obj.Label] + path)
+                raise SelectionError(f"{name}: {target.Label} depends on {obj.Label} (a link cycle: {cycle}); "
+                                     "link an object that does not depend on this one")
 
 
 def message_of(exc):

@@ -6,6 +6,11 @@
   ``Knots`` (empty: clamped uniform, §6.6).
 - ``CAGD::CurvatureComb`` (§2.11): teeth ``-Scale * kappa N`` at ``Density`` parameters along any edge
   (Part, Sketcher, ours) and the envelope through their tips; it recomputes when the edge changes.
+  ``Density`` is at most :data:`MAX_TEETH` and the comb's memory (:data:`BYTES_PER_TOOTH` a tooth) is
+  checked against :data:`cagd_wb.core.validate.MAX_BYTES` before anything is allocated.
+
+Every message names the property to fix (``Vertices``, ``Points``, ``Weights``, ``Degree``, ``Knots``,
+``Edge``, ``Scale``, ``Density``).
 
 Geometry comes from :mod:`cagd_wb.core` and reaches Part through :mod:`cagd_wb.occ` only. Use the ``make_*``
 functions (they are what the GUI commands echo, so they replay as macros).
@@ -14,11 +19,20 @@ import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve, clamped_knots
-from cagd_wb.errors import CagdError, DegreeError, GeometryError
+from cagd_wb.core.validate import MAX_BYTES, MAX_DEGREE, as_array, as_weights, check_budget
+from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError
 from cagd_wb.features.base import Prop, ProxyBase
 from cagd_wb.occ import shapes
 
 VP_MODULE = "cagd_wb.gui.viewproviders"
+
+#: Hard maximum of a comb's ``Density`` (teeth), enforced at every recompute (the spin box stops at 5000).
+#: 100 000 teeth take about 4 s and 200 MB here; above it the GUI would freeze for minutes.
+MAX_TEETH = 100_000
+
+#: Memory a comb tooth needs (measured on FreeCAD 0.20.2: about 230 bytes of samples and 1.6 KiB for its
+#: Part edge), used to refuse a comb above ``MAX_BYTES`` before allocating it.
+BYTES_PER_TOOTH = 2048
 
 
 def _vectors(points):
@@ -58,30 +72,35 @@ class ControlPointCurve(ProxyBase):
     def control_points(self, obj):
         """``(n, 3)`` control points; linked vertices win (and are copied into ``Points`` for display)."""
         if obj.Vertices:
-            pts = shapes.linked_points(obj.Vertices)
+            pts = shapes.linked_points(obj.Vertices, "Vertices")
+            self.check_points("Vertices", pts)
             stored = shapes.points_of_vectors(obj.Points)
             if stored.shape != pts.shape or not np.array_equal(stored, pts):
                 obj.Points = _vectors(pts)
-            return self.check_points(obj, pts)
-        pts = shapes.points_of_vectors(obj.Points)
-        return self.check_points(obj, pts)
+            return pts
+        return self.check_points("Points", shapes.points_of_vectors(obj.Points))
 
     @staticmethod
-    def check_points(obj, pts):
+    def check_points(prop, pts):
+        """``pts`` when they make a curve; else the message names ``prop`` (``Vertices`` or ``Points``)."""
         if pts.shape[0] < 2:
-            raise GeometryError(f"a curve needs at least 2 control points, {obj.Label} has {pts.shape[0]}")
+            raise GeometryError(f"{prop}: a curve needs at least 2 control points, got {pts.shape[0]}")
+        if not np.all(np.isfinite(pts)):
+            row = int(np.flatnonzero(~np.all(np.isfinite(pts), axis=1))[0])
+            raise GeometryError(f"{prop}: control point {row} is not finite")
         size = max(1.0, float(np.abs(pts).max()))
         if np.all(np.linalg.norm(pts - pts[0], axis=1) <= 1e-12 * size):
-            raise GeometryError(f"all {pts.shape[0]} control points coincide: the curve would be a single point")
+            raise GeometryError(f"{prop}: all {pts.shape[0]} control points coincide: the curve would be a "
+                                "single point")
         return pts
 
     def weights(self, obj, count):
         if not obj.Weights:
             return None
         if len(obj.Weights) != count:
-            raise GeometryError(f"{len(obj.Weights)} weights for {count} control points; give one weight a "
-                                "point or none")
-        return np.array(obj.Weights, dtype=float)
+            raise GeometryError(f"Weights: {len(obj.Weights)} weights for {count} control points; give one "
+                                "weight a point or none")
+        return as_weights(list(obj.Weights), count, "Weights")
 
     def core_curve(self, obj):
         raise NotImplementedError
@@ -104,7 +123,8 @@ class BSplineCurveProxy(ControlPointCurve):
     TYPE = "CAGD::BSplineCurve"
     ICON = "CAGD_BSplineCurve"
     PROPERTIES = ControlPointCurve.PROPERTIES + [
-        Prop("App::PropertyInteger", "Degree", "B-spline", "polynomial degree p >= 1 (needs p+1 control points)", 3),
+        Prop("App::PropertyInteger", "Degree", "B-spline", "polynomial degree p >= 1 (needs p+1 control points)", 3,
+             lo=1, hi=MAX_DEGREE, error=DegreeError),
         Prop("App::PropertyFloatList", "Knots", "B-spline",
              "full knot vector (n+p+2 values, non-decreasing); empty: clamped uniform on [0, 1]"),
     ]
@@ -114,11 +134,15 @@ class BSplineCurveProxy(ControlPointCurve):
         pts = self.control_points(obj)
         degree = int(obj.Degree)
         if degree < 1:
-            raise DegreeError(f"degree must be an integer >= 1, got {degree}")
+            raise DegreeError(f"Degree: must be >= 1, got {degree}")
         if len(pts) < degree + 1:
-            raise GeometryError(f"degree {degree} needs at least {degree + 1} control points, got {len(pts)}")
-        knots = np.array(obj.Knots, dtype=float) if obj.Knots else clamped_knots(degree, len(pts))
-        return BSplineCurve(degree, knots, pts, self.weights(obj, len(pts)))
+            raise DegreeError(f"Degree: degree {degree} needs at least {degree + 1} control points, got {len(pts)}")
+        knots = as_array(list(obj.Knots), "Knots", ndim=1) if obj.Knots else clamped_knots(degree, len(pts))
+        weights = self.weights(obj, len(pts))
+        try:
+            return BSplineCurve(degree, knots, pts, weights)
+        except KnotVectorError as exc:
+            raise KnotVectorError(f"Knots: {exc}") from None
 
 
 class CurvatureCombProxy(ProxyBase):
@@ -129,22 +153,20 @@ class CurvatureCombProxy(ProxyBase):
         Prop("App::PropertyLinkSubGlobal", "Edge", "Comb", "the edge whose curvature is drawn"),
         Prop("App::PropertyFloat", "Scale", "Comb",
              "tooth length per unit curvature (mm per 1/mm): tooth = Scale * curvature; 0: chosen at the next "
-             "recompute so that the longest tooth is a quarter of the edge's length", 0.0),
-        Prop("App::PropertyInteger", "Density", "Comb", "number of teeth, evenly spaced in the edge's parameter",
-             64),
+             "recompute so that the longest tooth is a quarter of the edge's length", 0.0, lo=0.0),
+        Prop("App::PropertyInteger", "Density", "Comb",
+             f"number of teeth, evenly spaced in the edge's parameter (2 to {MAX_TEETH})", 64, lo=2, hi=MAX_TEETH),
         Prop("App::PropertyFloat", "MaxCurvature", "Result", "largest curvature among the teeth (1/mm)", 0.0, 1),
     ]
 
     def comb(self, obj):
-        """``(base, tips, curvature)`` of the linked edge."""
-        if int(obj.Density) < 2:
-            raise CagdError(f"Density must be at least 2 teeth, got {obj.Density}")
-        if not np.isfinite(obj.Scale):
-            raise CagdError(f"Scale must be finite, got {obj.Scale}")
-        edge = shapes.linked_edge(obj.Edge)
+        """``(base, tips, curvature)`` of the linked edge (``Density`` and ``Scale`` checked by ``execute``)."""
+        teeth = int(obj.Density)
+        check_budget(teeth * BYTES_PER_TOOTH, MAX_BYTES, f"Density: a comb of {teeth} teeth")
+        edge = shapes.linked_edge(obj.Edge, "Edge")
         if obj.Scale == 0:
             obj.Scale = shapes.auto_comb_scale(edge)
-        return shapes.comb(edge, int(obj.Density), float(obj.Scale))
+        return shapes.comb(edge, teeth, float(obj.Scale))
 
     def build(self, obj):
         base, tips, kappa = self.comb(obj)

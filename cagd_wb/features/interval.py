@@ -15,13 +15,26 @@ or undecided, refines every crossing by bisection, and reports where the probe l
 probe's parts outside the band and the exit points (the whole probe when it lies inside).
 
 Both recompute when their links change. The proxies hold no state: the band is rebuilt from the edge.
+``Samples`` is at most :data:`MAX_SAMPLES`, and the memory of the classification is estimated against
+:data:`cagd_wb.core.validate.MAX_BYTES` before it runs. Messages name the property to fix (``Source``,
+``Tolerance``, ``Zone``, ``Band``, ``Probe``, ``Samples``).
 """
 import numpy as np
 
-from cagd_wb.errors import SelectionError, ToleranceError
+from cagd_wb.core.validate import MAX_BYTES, as_tolerance, check_array_size
+from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
 from cagd_wb.features.base import Prop, ProxyBase
 
 DEGREES = ["4", "2", "6", "8"]
+
+#: Hard maximum of a check's ``Samples`` (the spin box's range too): every sample is classified with
+#: certified interval boxes, about 20 µs each here, so 100 000 samples take a few seconds.
+MAX_SAMPLES = 100_000
+
+#: Boxes a band piece is sampled at by ``classify_points`` (its default ``samples`` + 1), and how many
+#: arrays of ``(256 points, pieces * 65 boxes, dim)`` floats it holds at once: the memory estimate.
+BOXES_PER_PIECE = 65
+CLASSIFY_ARRAYS = 4
 
 
 def _part():
@@ -102,12 +115,10 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
     ``zone`` >= 0 grows every box by that much on each side (a tolerance zone around the enclosure).
     """
     from cagd_wb.core.interval import approximate
-    tol = float(tol)
-    if not np.isfinite(tol) or tol <= 0:
-        raise ToleranceError(f"Tolerance must be > 0, got {tol}")
+    tol = as_tolerance(tol, "Tolerance")
     zone = float(zone)
     if not np.isfinite(zone) or zone < 0:
-        raise ToleranceError(f"Zone must be >= 0, got {zone}")
+        raise ToleranceError(f"Zone: must be a finite number >= 0, got {zone}")
     c2, z, c3, rng = planar_curve(edge)
     curve = c2 if c2 is not None else c3
     band = approximate(_provider(curve, rng, degree), tol, degree=degree)
@@ -142,7 +153,7 @@ def envelope_shape(band, z):
             edges.append(to_edge(_lift(c, z)))
         try:
             return Part.Wire(edges)
-        except Exception:  # rounding gaps between pieces: keep the edges
+        except RuntimeError:  # Part.OCCError (a RuntimeError): rounding gaps between pieces, keep the edges
             return Part.Compound(edges)
     edges = [to_edge(c) for group in band.corner_curves() for c in group]
     return Part.Compound(edges)
@@ -194,8 +205,8 @@ class ToleranceBandProxy(ProxyBase):
 
     def band(self, obj):
         from cagd_wb.occ import shapes
-        edge = shapes.linked_edge(obj.Source)
-        return band_for_edge(edge, obj.Tolerance, int(obj.Degree or 4), obj.Zone)
+        edge = shapes.linked_edge(obj.Source, "Source")
+        return band_for_edge(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
 
     def build(self, obj):
         band, z = self.band(obj)
@@ -214,11 +225,21 @@ def _set(obj, name, value):
 
 
 def band_of(band_obj):
-    """``(band, z)`` of a ToleranceBand object (rebuilt from its edge)."""
+    """``(band, z)`` of a ToleranceBand object (rebuilt from its edge, after the band's own input checks)."""
     from cagd_wb.features.base import is_proxy
     if not is_proxy(band_obj, ToleranceBandProxy.TYPE):
-        raise SelectionError(f"{getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
+        raise SelectionError(f"Band: {getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
+    band_obj.Proxy.check_inputs(band_obj)
     return band_obj.Proxy.band(band_obj)
+
+
+def check_memory(band, samples):
+    """Refuse a classification whose arrays would exceed ``MAX_BYTES`` (before sampling anything)."""
+    chunk = min(int(samples), 256)
+    check_array_size((CLASSIFY_ARRAYS, chunk, len(band) * BOXES_PER_PIECE, band.dim),
+                     f"Samples: classifying {int(samples)} samples against a band of {len(band)} pieces "
+                     "(a larger band Tolerance gives fewer pieces)", limit=MAX_BYTES)
+    check_array_size((int(samples), 3, 4), f"Samples: {int(samples)} probe samples", limit=MAX_BYTES)
 
 
 def check_edge(band, z, edge, samples=400, iterations=40):
@@ -277,7 +298,8 @@ class CheckInBandProxy(ProxyBase):
         Prop("App::PropertyLink", "Band", "Check", "the tolerance band"),
         Prop("App::PropertyLinkSub", "Probe", "Check", "the edge that should lie inside the band"),
         Prop("App::PropertyIntegerConstraint", "Samples", "Check",
-             "probe samples classified against the band (each classification is certified)"),
+             f"probe samples classified against the band (each classification is certified; 16 to {MAX_SAMPLES})",
+             lo=16, hi=MAX_SAMPLES),
         Prop("App::PropertyBool", "Inside", "Result", "every sample of the probe lies in the band", False, 1),
         Prop("App::PropertyString", "Verdict", "Result", "where the probe leaves the band, and how far", "", 1),
         Prop("App::PropertyFloat", "MaxDistance", "Result",
@@ -289,15 +311,16 @@ class CheckInBandProxy(ProxyBase):
 
     def __init__(self, obj):
         super().__init__(obj)
-        obj.Samples = (400, 16, 100000, 100)
+        obj.Samples = (400, 16, MAX_SAMPLES, 100)
 
     def build(self, obj):
         FreeCAD, Part = _part()
         from cagd_wb.occ import shapes
         if obj.Band is None:
-            raise SelectionError("no band is linked; set Band to a tolerance band")
+            raise SelectionError("Band: no band is linked; link a tolerance band")
         band, z = band_of(obj.Band)
-        probe = shapes.linked_edge(obj.Probe)
+        probe = shapes.linked_edge(obj.Probe, "Probe")
+        check_memory(band, obj.Samples)
         res = check_edge(band, z, probe, obj.Samples)
         _set(obj, "Inside", bool(res["inside"]))
         _set(obj, "MaxDistance", float(res["max_distance"]))
@@ -314,17 +337,25 @@ class CheckInBandProxy(ProxyBase):
             verdict = (f"{where}{res['outside']} of {res['samples']} samples outside, largest distance "
                        f"{res['max_distance']:.4g} at parameter {res['worst'][0]:.6g}")
         _set(obj, "Verdict", verdict)
-        parts = []
-        for a, b in res["ranges"]:
-            if b > a:
-                try:
-                    parts.append(Part.Edge(probe.Curve, a, b))
-                except Exception:  # a curve OCC cannot trim here: mark the range by its ends
-                    pass
+        parts = [outside_part(probe, a, b) for a, b in res["ranges"] if b > a]
         parts += [Part.Vertex(p) for p in obj.ExitPoints]
         if not parts:  # inside: the whole probe (drawn green by the view provider); never an empty shape
             parts = [probe.copy()]
         return Part.Compound(parts)
+
+
+def outside_part(probe, a, b):
+    """The probe's part on ``[a, b]`` (a range outside the band) as an edge, never dropped.
+
+    ``Part.Edge(curve, a, b)`` trims the probe's curve; where OCC refuses that (an offset or otherwise
+    untrimmable curve) the range is drawn as the polyline through probe samples on it, so it still shows.
+    """
+    _, Part = _part()
+    try:
+        return Part.Edge(probe.Curve, a, b)
+    except RuntimeError:  # Part.OCCError is a RuntimeError on every FreeCAD (not importable by name on all)
+        pts = [probe.valueAt(float(t)) for t in np.linspace(a, b, 33)]
+        return Part.makePolygon(pts)
 
 
 def make_band(doc, source, tolerance=1.0, degree=4, zone=0.0, name="ToleranceBand"):

@@ -18,72 +18,83 @@ def _vector(p):
     return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
 
 
-def sub_shape(obj, sub):
-    """The sub-shape ``sub`` ("Edge2", "Vertex1", or "" for the whole shape) of ``obj``, placed globally."""
+def _named(prop):
+    """The message prefix naming the property the user must fix (``"Edge: "``), or nothing."""
+    return f"{prop}: " if prop else ""
+
+
+def sub_shape(obj, sub, prop=None):
+    """The sub-shape ``sub`` ("Edge2", "Vertex1", or "" for the whole shape) of ``obj``, placed globally.
+
+    ``prop`` names the link property the reference came from; every message starts with it."""
     if obj is None:
-        raise SelectionError("a linked object is missing (was it deleted?)")
+        raise SelectionError(f"{_named(prop)}a linked object is missing (was it deleted?)")
     shape = obj.getSubObject(sub) if sub else getattr(obj, "Shape", None)
     if shape is None or (hasattr(shape, "isNull") and shape.isNull()):
-        raise SelectionError(f"{obj.Label} has no sub-element {sub!r}")
+        what = f"no sub-element {sub!r}" if sub else "no shape"
+        raise SelectionError(f"{_named(prop)}{obj.Label} has {what}")
     return shape
 
 
-def vertex_point(obj, sub=""):
+def vertex_point(obj, sub="", prop=None):
     """``(3,)`` position of the vertex ``sub`` of ``obj``; with ``sub=""`` the object must be a single point."""
-    shape = sub_shape(obj, sub)
+    shape = sub_shape(obj, sub, prop)
     if not sub:
         vertexes = shape.Vertexes
         if len(vertexes) != 1:
-            raise SelectionError(f"{obj.Label} has {len(vertexes)} vertices; select one vertex of it")
+            raise SelectionError(f"{_named(prop)}{obj.Label} has {len(vertexes)} vertices; link one vertex of it")
         shape = vertexes[0]
     if shape.ShapeType != "Vertex":
-        raise SelectionError(f"{obj.Label}.{sub} is a {shape.ShapeType.lower()}, not a vertex")
+        raise SelectionError(f"{_named(prop)}{obj.Label}.{sub} is a {shape.ShapeType.lower()}, not a vertex")
     p = shape.Point
     return np.array([p.x, p.y, p.z], dtype=float)
 
 
-def linked_points(links):
+def linked_points(links, prop=None):
     """``(n, 3)`` positions of ``[(obj, sub), ...]`` links (a PropertyLinkSubList's value)."""
     pts = []
     for obj, subs in links:
         for sub in (subs if isinstance(subs, (list, tuple)) else [subs]) or [""]:
-            pts.append(vertex_point(obj, sub))
+            pts.append(vertex_point(obj, sub, prop))
     return np.array(pts, dtype=float).reshape(-1, 3)
 
 
-def linked_edge(link):
-    """The edge of a PropertyLinkSub value ``(obj, ["Edge3"])`` (or ``(obj, [])`` for a one-edge object)."""
-    if not link:
-        raise SelectionError("no edge is linked; set the Edge property to an edge of an object")
+def linked_edge(link, prop="Edge"):
+    """The edge of a PropertyLinkSub value ``(obj, ["Edge3"])`` (or ``(obj, [])`` for a one-edge object).
+
+    ``prop`` is the name of the link property (``Edge``, ``Source``, ``Probe``): messages start with it."""
+    if not link or link[0] is None:
+        raise SelectionError(f"{_named(prop)}no edge is linked; link an edge of an object")
     obj, subs = link
     subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
     if subs:
-        shape = sub_shape(obj, subs[0])
+        shape = sub_shape(obj, subs[0], prop)
     else:
-        shape = sub_shape(obj, "")
+        shape = sub_shape(obj, "", prop)
         if len(shape.Edges) != 1:
-            raise SelectionError(f"{obj.Label} has {len(shape.Edges)} edges; link one of them")
+            raise SelectionError(f"{_named(prop)}{obj.Label} has {len(shape.Edges)} edges; link one of them")
         shape = shape.Edges[0]
     if shape.ShapeType != "Edge":
-        raise SelectionError(f"{obj.Label}.{subs[0] if subs else ''} is a {shape.ShapeType.lower()}, not an edge")
+        raise SelectionError(f"{_named(prop)}{obj.Label}.{subs[0] if subs else ''} is a "
+                             f"{shape.ShapeType.lower()}, not an edge")
     return shape
 
 
-def linked_edges(links):
+def linked_edges(links, prop="Source"):
     """``[(label, Part.Edge)]`` of a PropertyLinkSubList value: the named edges, or every edge of an object."""
     out = []
     for obj, subs in links or []:
         if obj is None:
-            raise SelectionError("a linked object is missing (was it deleted?)")
+            raise SelectionError(f"{_named(prop)}a linked object is missing (was it deleted?)")
         subs = [s for s in (subs if isinstance(subs, (list, tuple)) else [subs]) if s]
         if subs:
             for s in subs:
-                sh = sub_shape(obj, s)
+                sh = sub_shape(obj, s, prop)
                 if sh.ShapeType != "Edge":
-                    raise SelectionError(f"{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
+                    raise SelectionError(f"{_named(prop)}{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
                 out.append((f"{obj.Label}.{s}", sh))
         else:
-            for i, e in enumerate(sub_shape(obj, "").Edges):
+            for i, e in enumerate(sub_shape(obj, "", prop).Edges):
                 out.append((f"{obj.Label}.Edge{i + 1}", e))
     return out
 

@@ -9,6 +9,7 @@ import pytest
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve, clamped_knots
+from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError
 from cagd_wb.occ.freecad import import_freecad
 
 FreeCAD, Part = import_freecad()
@@ -90,19 +91,24 @@ def test_comb_on_a_straight_edge_and_on_a_sketch(doc):
     assert abs(max(t.Length for t in arc.Shape.SubShapes[0].Edges) - 0.25 * 10.0) <= 1e-9  # automatic scale
 
 
-@pytest.mark.parametrize("setup, message", [
-    (lambda d: curves.make_bspline(d, points=PTS, degree=9), "degree 9 needs at least 10 control points"),
-    (lambda d: curves.make_bspline(d, points=PTS, degree=0), "degree must be an integer >= 1"),
-    (lambda d: curves.make_bspline(d, points=PTS, knots=[0, 0, 0, 0, 1, 0.5, 1, 1, 1]), "decrease"),
-    (lambda d: curves.make_bezier(d, points=PTS, weights=[1, 1, -1, 1, 1]), "weight 2 is -1"),
-    (lambda d: curves.make_bezier(d, points=PTS, weights=[1, 1]), "2 weights for 5 control points"),
-    (lambda d: curves.make_bezier(d, points=[(1, 2, 3), (1, 2, 3)]), "control points coincide"),
+@pytest.mark.parametrize("setup, error, message", [
+    (lambda d: curves.make_bspline(d, points=PTS, degree=9), DegreeError,
+     "Degree: degree 9 needs at least 10 control points, got 5"),
+    (lambda d: curves.make_bspline(d, points=PTS, degree=0), DegreeError, "Degree: must be >= 1, got 0"),
+    (lambda d: curves.make_bspline(d, points=PTS, knots=[0, 0, 0, 0, 1, 0.5, 1, 1, 1]), KnotVectorError,
+     "Knots: "),
+    (lambda d: curves.make_bezier(d, points=PTS, weights=[1, 1, -1, 1, 1]), GeometryError,
+     "Weights: weight 2 is -1"),
+    (lambda d: curves.make_bezier(d, points=PTS, weights=[1, 1]), GeometryError,
+     "Weights: 2 weights for 5 control points"),
+    (lambda d: curves.make_bezier(d, points=[(1, 2, 3), (1, 2, 3)]), GeometryError,
+     "Points: all 2 control points coincide"),
 ])
-def test_bad_input_names_the_problem_and_keeps_the_last_shape(doc, setup, message):
+def test_bad_input_names_the_problem_and_keeps_the_last_shape(doc, setup, error, message):
     obj = setup(doc)
-    with pytest.raises(Exception) as info:
+    with pytest.raises(error) as info:
         obj.Proxy.execute(obj)
-    assert message in str(info.value)
+    assert str(info.value).startswith(message)
     doc.recompute()
     assert "Invalid" in obj.State
 
