@@ -34,11 +34,8 @@ Rules this class enforces, so features need not repeat them:
   the GUI (FreeCAD does the same when it restores a document).
 """
 import importlib
-import io
 import math
-import re
 import traceback
-import zipfile
 
 from cagd_wb.errors import CagdError, FormatError, GeometryError, ResourceError, SelectionError
 
@@ -226,26 +223,14 @@ def newer_schema_message(stored, known):
 
 
 def enumeration_problem(obj, name):
-    """``None`` when enumeration ``name`` holds one of its choices, else the message that says why not."""
+    """``None`` when enumeration ``name`` holds one of its choices, else the message that says why not.
+
+    FreeCAD restores an index out of range of the choices as no value at all (the file's index is lost)."""
     choices = obj.getEnumerationsOfProperty(name) or []
     if getattr(obj, name) in choices:
         return None
-    index = stored_enumeration_index(obj, name)
-    which = f"index {index}" if index is not None else "value"
-    return (f"{name}: the stored {which} is out of range of its {len(choices)} choices "
-            f"({', '.join(choices)}); choose one of them")
-
-
-def stored_enumeration_index(obj, name):
-    """The integer index an enumeration property holds (read from its saved form), or ``None``."""
-    try:
-        raw = bytes(obj.dumpPropertyContent(name))
-        with zipfile.ZipFile(io.BytesIO(raw)) as z:
-            xml = z.read(z.namelist()[0]).decode("utf-8", "replace")
-    except (AttributeError, RuntimeError, ValueError, OSError, IndexError, zipfile.BadZipFile):
-        return None
-    found = re.search(r'<Integer value="(-?\d+)"', xml)
-    return int(found.group(1)) if found else None
+    return (f"{name}: the stored choice is out of range of its {len(choices)} choices ({', '.join(choices)}); "
+            "choose one of them")
 
 
 _FLOAT_TYPES = ("Float", "Distance", "Length", "Angle", "Speed", "Acceleration", "Area", "Volume", "Quantity")

@@ -18,6 +18,12 @@ def _vector(p):
     return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
 
 
+def _a(shape_type):
+    """``"an edge"``, ``"a face"``: the article and the lower-case shape type."""
+    word = shape_type.lower()
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
 def _named(prop):
     """The message prefix naming the property the user must fix (``"Edge: "``), or nothing."""
     return f"{prop}: " if prop else ""
@@ -45,7 +51,7 @@ def vertex_point(obj, sub="", prop=None):
             raise SelectionError(f"{_named(prop)}{obj.Label} has {len(vertexes)} vertices; link one vertex of it")
         shape = vertexes[0]
     if shape.ShapeType != "Vertex":
-        raise SelectionError(f"{_named(prop)}{obj.Label}.{sub} is a {shape.ShapeType.lower()}, not a vertex")
+        raise SelectionError(f"{_named(prop)}{obj.Label}.{sub} is {_a(shape.ShapeType)}, not a vertex")
     p = shape.Point
     return np.array([p.x, p.y, p.z], dtype=float)
 
@@ -75,8 +81,8 @@ def linked_edge(link, prop="Edge"):
             raise SelectionError(f"{_named(prop)}{obj.Label} has {len(shape.Edges)} edges; link one of them")
         shape = shape.Edges[0]
     if shape.ShapeType != "Edge":
-        raise SelectionError(f"{_named(prop)}{obj.Label}.{subs[0] if subs else ''} is a "
-                             f"{shape.ShapeType.lower()}, not an edge")
+        raise SelectionError(f"{_named(prop)}{obj.Label}.{subs[0] if subs else ''} is "
+                             f"{_a(shape.ShapeType)}, not an edge")
     return shape
 
 
@@ -91,7 +97,7 @@ def linked_edges(links, prop="Source"):
             for s in subs:
                 sh = sub_shape(obj, s, prop)
                 if sh.ShapeType != "Edge":
-                    raise SelectionError(f"{_named(prop)}{obj.Label}.{s} is a {sh.ShapeType.lower()}, not an edge")
+                    raise SelectionError(f"{_named(prop)}{obj.Label}.{s} is {_a(sh.ShapeType)}, not an edge")
                 out.append((f"{obj.Label}.{s}", sh))
         else:
             for i, e in enumerate(sub_shape(obj, "", prop).Edges):

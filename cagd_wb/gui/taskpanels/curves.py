@@ -166,9 +166,9 @@ class CombPanel(TransactionPanel):
         layout.addRow(_tr("Edge"), QtWidgets.QLabel(where))
         self.scale = QtWidgets.QDoubleSpinBox()
         self.scale.setDecimals(4)
-        self.scale.setRange(-1e9, 1e9)
+        self.scale.setRange(0.0, 1e9)  # Scale >= 0 (execute refuses a negative one); 0: automatic
         self.scale.setValue(float(self.obj.Scale))
-        self.scale.setToolTip(_tr("tooth length per unit curvature; negative flips the teeth"))
+        self.scale.setToolTip(_tr("tooth length per unit curvature (>= 0; 0: automatic)"))
         self.scale.valueChanged.connect(lambda v: self.set_property("Scale", float(v)))
         layout.addRow(_tr("Scale"), self.scale)
         self.density = QtWidgets.QSpinBox()
