@@ -9,7 +9,8 @@
 5. moving a linked vertex moves the curve and redraws the comb
 6. undo/redo of a creation
 7. bad input: nothing selected, a degenerate selection, an impossible degree: the message reaches the Report view
-   and the document is unchanged (the feature keeps its last good shape)
+   and the document is unchanged (the feature keeps its last good shape); self-links (a comb on its own edge, a
+   curve whose Vertices point at itself) are refused with one Report line naming the property
 8. save, close, reopen, recompute: the same objects, proxies restored from JSON (no pickles), schema migrated
 9. screenshots into $CAGD_SCREENSHOTS (docs/images): workbench.png and taskpanel.png
 """
@@ -285,6 +286,38 @@ def check_bad_input(doc):
         spline.Degree = 3
         doc.recompute()
         checks.expect("fixing it recovers", "Invalid" not in spline.State)
+    check_self_links(doc)
+
+
+def _ours(doc, proxy_type):
+    return [o for o in doc.Objects if getattr(getattr(o, "Proxy", None), "TYPE", "") == proxy_type]
+
+
+def check_self_links(doc):
+    """A link to the object itself: refused with one Report line that names the property, no traceback of
+    the feature's inner frames in the Report view, the last good shape kept, and fixing the link recovers."""
+    cases = [("CAGD::CurvatureComb", "Edge", lambda o: (o, ["Edge1"])),
+             ("CAGD::BSplineCurve", "Vertices", lambda o: [(o, "Vertex1"), (o, "Vertex2")])]
+    for proxy_type, prop, self_link in cases:
+        with checks.step(f"self-link / {proxy_type} {prop}"):
+            obj = _ours(doc, proxy_type)[0]
+            good, edges, length = getattr(obj, prop), len(obj.Shape.Edges), obj.Shape.Length
+            message = checks.provoke(f"{prop}: links {obj.Label} to itself; link another object")
+            seen = len(testing.report_text())
+            setattr(obj, prop, self_link(obj))
+            doc.recompute()
+            testing.settle()
+            said = testing.report_text()[seen:]
+            checks.expect("marked as failed", "Invalid" in obj.State, obj.State)
+            checks.expect("the status names the property", obj.getStatusString() == message,
+                          obj.getStatusString())
+            checks.expect("one Report line says so", said.count(f"{obj.Label}: {message}") == 1, said[-400:])
+            checks.expect("no inner frames in the Report view", "in build" not in said, said[-400:])
+            checks.expect("the last good shape stays",
+                          len(obj.Shape.Edges) == edges and obj.Shape.Length == length)
+            setattr(obj, prop, good)
+            doc.recompute()
+            checks.expect("relinking recovers", "Invalid" not in obj.State, obj.getStatusString())
 
 
 def check_save_reopen(doc):
