@@ -252,7 +252,8 @@ class QuadMapPointsProxy(ProxyBase):
                 if not shape.Edges:
                     groups.extend(("point", np.array([[v.X, v.Y, v.Z]])) for v in shape.Vertexes)
         if not groups:
-            raise GeometryError("nothing to map: link vertices or a sketch in Points")
+            raise GeometryError("Points, Objects: nothing to map; link vertices or edges in Points, a sketch in "
+                                "Objects")
         return groups
 
     def build(self, obj):

@@ -191,9 +191,11 @@ def tell_user(text, kind="warning"):
     report(kind, text)
     try:
         import FreeCADGui as Gui
-        Gui.getMainWindow().statusBar().showMessage(text, 10000)
-    except Exception:  # no main window (console mode): the Report line is enough
-        pass
+        window = Gui.getMainWindow()
+    except (ImportError, AttributeError, RuntimeError):  # console mode: the Report line above is enough
+        return
+    if window is not None:
+        window.statusBar().showMessage(text, 10000)
 
 
 class BaseCommand:

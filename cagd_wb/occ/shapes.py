@@ -215,7 +215,7 @@ def edge_nurbs(edge):
             geom = geom.copy()
             geom.segment(lo, hi)
     except Exception as exc:  # OCC refuses some curves (offset curves of offsets, ...)
-        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) has no exact NURBS form: {exc}")
+        raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) has no exact NURBS form: {exc}") from exc
     if not hasattr(geom, "getPoles"):
         raise GeometryError(f"this edge's curve ({type(edge.Curve).__name__}) did not convert to a NURBS curve")
     c = from_part(geom)
