@@ -19,6 +19,8 @@ Both recompute when their links change. The proxies hold no state: the band is r
 :data:`cagd_wb.core.validate.MAX_BYTES` before it runs. Messages name the property to fix (``Source``,
 ``Tolerance``, ``Zone``, ``Band``, ``Probe``, ``Samples``).
 """
+import re
+
 import numpy as np
 
 from cagd_wb.core.validate import MAX_BYTES, as_tolerance, check_array_size
@@ -121,7 +123,10 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
         raise ToleranceError(f"Zone: must be a finite number >= 0, got {zone}")
     c2, z, c3, rng = planar_curve(edge)
     curve = c2 if c2 is not None else c3
-    band = approximate(_provider(curve, rng, degree), tol, degree=degree)
+    try:
+        band = approximate(_provider(curve, rng, degree), tol, degree=degree)
+    except ToleranceError as exc:  # the kernel names its argument "tol": the user sets Tolerance
+        raise ToleranceError(re.sub(r"\btol\b", "Tolerance", str(exc))) from None
     return (band.widen(zone) if zone > 0 else band), z
 
 

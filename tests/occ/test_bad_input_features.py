@@ -286,6 +286,17 @@ def test_band_values_name_their_property(doc, prop, value, error, message):
     _fails(doc, band, error, message)
 
 
+def test_a_band_tolerance_below_the_certifiable_floor_names_tolerance(doc):
+    circle = doc.addObject("Part::Circle", "Circle")
+    circle.Radius = 50.0
+    band = fi.make_band(doc, (circle, "Edge1"), tolerance=0.01)
+    doc.recompute()
+    band.Tolerance = 1e-12
+    with pytest.raises(ToleranceError, match=r"^Tolerance 1e-12 is below what double precision can certify "
+                                             r".*: use Tolerance >= \S+$"):
+        band.Proxy.execute(band)
+
+
 # --- 5. counts: hard maxima and memory estimates before any allocation ------------------------------------------
 @pytest.mark.parametrize("density", [10 ** 7, 10 ** 9])
 def test_comb_density_has_a_hard_maximum(doc, density):
