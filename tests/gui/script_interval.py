@@ -132,7 +132,7 @@ def main():
         checks.expect("nothing selected: message", "select one edge to put a tolerance band around"
                       in testing.report_text() and "select one tolerance band and one edge" in testing.report_text())
         checks.expect("nothing selected: unchanged", not testing.diff(snap, testing.snapshot(doc)))
-        msg = checks.provoke("Tolerance must be > 0, got 0.0")
+        msg = checks.provoke("Tolerance: must be a finite number > 0, got 0.0")
         shape_len = band.Shape.Length
         band.Tolerance = 0.0
         doc.recompute()
