@@ -257,6 +257,14 @@ def _numbers(value):
     return None
 
 
+def _where(prop, i, count):
+    """Which entry of a list (or coordinate of a vector) the flat index ``i`` is, for a message."""
+    if "Vector" in prop.type:
+        axis = "xyz"[i % 3]
+        return f" (vector {i // 3}, {axis})" if "List" in prop.type else f" ({axis})"
+    return f" (entry {i})" if count > 1 else ""
+
+
 def check_number(prop, value):
     """Refuse a non-finite number (or vector, or list of them) and one outside ``prop.lo``/``prop.hi``."""
     is_number = any(t in prop.type for t in _FLOAT_TYPES + ("Integer", "Vector"))
@@ -265,8 +273,7 @@ def check_number(prop, value):
         return
     for i, v in enumerate(nums):
         if not math.isfinite(v):
-            where = f" (entry {i})" if len(nums) > 1 else ""
-            raise GeometryError(f"{prop.name}: must be finite, got {v}{where}")
+            raise GeometryError(f"{prop.name}: must be finite, got {v}{_where(prop, i, len(nums))}")
     if len(nums) != 1:
         return
     v = nums[0]

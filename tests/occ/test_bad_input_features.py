@@ -260,7 +260,7 @@ def test_curve_values_name_their_property(doc):
     obj = curves.make_bspline(doc, points=PTS)
     doc.recompute()
     obj.Points = [FreeCAD.Vector(*p) for p in PTS[:-1]] + [FreeCAD.Vector(90, float("nan"), 0)]
-    _fails(doc, obj, GeometryError, "Points: must be finite, got nan (entry 13)")
+    _fails(doc, obj, GeometryError, "Points: must be finite, got nan (vector 4, y)")
     obj.Points = [FreeCAD.Vector(*p) for p in PTS]
     obj.Weights = [1, float("inf"), 1, 1, 1]
     _fails(doc, obj, GeometryError, "Weights: must be finite, got inf (entry 1)")
@@ -385,3 +385,6 @@ def test_helpers_say_which_number_is_wrong():
     with pytest.raises(ResourceError, match=r"^Isolines: 101 is above the limit of 100$"):
         base.check_number(count, 101)
     assert base.check_number(count, 50) is None
+    origin = base.Prop("App::PropertyVector", "SquareOrigin", "x", "x")
+    with pytest.raises(GeometryError, match=r"^SquareOrigin: must be finite, got nan \(y\)$"):
+        base.check_number(origin, FreeCAD.Vector(0, float("nan"), 0))
