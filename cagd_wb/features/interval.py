@@ -24,7 +24,7 @@ import re
 import numpy as np
 
 from cagd_wb.core.validate import MAX_BYTES, as_tolerance, check_array_size
-from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
+from cagd_wb.errors import CagdError, SelectionError, ToleranceError
 from cagd_wb.features.base import Prop, ProxyBase
 
 DEGREES = ["4", "2", "6", "8"]
@@ -234,8 +234,11 @@ def band_of(band_obj):
     from cagd_wb.features.base import is_proxy
     if not is_proxy(band_obj, ToleranceBandProxy.TYPE):
         raise SelectionError(f"Band: {getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
-    band_obj.Proxy.check_inputs(band_obj)
-    return band_obj.Proxy.band(band_obj)
+    try:
+        band_obj.Proxy.check_inputs(band_obj)
+        return band_obj.Proxy.band(band_obj)
+    except CagdError as exc:  # the band's own problem: say which band, and its property to fix
+        raise type(exc)(f"Band: {band_obj.Label}: {exc}") from None
 
 
 def check_memory(band, samples):

@@ -47,18 +47,18 @@ def _vertices(doc, coords):
     return out
 
 
-def _fails(doc, obj, error, message, cycle=False):
+def _fails(doc, obj, error, message, skipped=False):
     """``obj.execute`` raises exactly ``error`` with ``message``; a recompute marks it and keeps its shape.
 
-    In a link cycle FreeCAD recomputes only some objects of the cycle ("The graph must be a DAG"): the others
-    stay touched, never valid."""
+    ``skipped``: FreeCAD may not recompute ``obj`` at all, in a link cycle (it recomputes only some objects of
+    it: "The graph must be a DAG") or after one of its inputs failed; it then stays touched, never valid."""
     length = obj.Shape.Length
     with pytest.raises(error) as info:
         obj.Proxy.execute(obj)
     assert str(info.value) == message
     obj.touch()
     doc.recompute()
-    if cycle:
+    if skipped:
         assert "Invalid" in obj.State or "Touched" in obj.State
     else:
         assert "Invalid" in obj.State and obj.getStatusString() == message
@@ -200,9 +200,9 @@ def test_a_cycle_of_two_features_is_refused_on_both(doc):
     b.Vertices = [(a, "Vertex1"), (a, "Vertex2")]
     a.Label, b.Label = "Curve A", "Curve B"
     _fails(doc, a, SelectionError, "Vertices: Curve B depends on Curve A (a link cycle: Curve A -> Curve B -> "
-                                   "Curve A); link an object that does not depend on this one", cycle=True)
+                                   "Curve A); link an object that does not depend on this one", skipped=True)
     _fails(doc, b, SelectionError, "Vertices: Curve A depends on Curve B (a link cycle: Curve B -> Curve A -> "
-                                   "Curve B); link an object that does not depend on this one", cycle=True)
+                                   "Curve B); link an object that does not depend on this one", skipped=True)
     assert "Invalid" in a.State or "Invalid" in b.State
 
 
@@ -295,6 +295,16 @@ def test_a_band_tolerance_below_the_certifiable_floor_names_tolerance(doc):
     with pytest.raises(ToleranceError, match=r"^Tolerance 1e-12 is below what double precision can certify "
                                              r".*: use Tolerance >= \S+$"):
         band.Proxy.execute(band)
+
+
+def test_a_check_on_a_broken_band_names_the_band_and_its_property(doc):
+    src, probe = fi.demo_edges(doc)
+    band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
+    chk = fi.make_check(doc, band, (probe, "Edge1"))
+    doc.recompute()
+    band.Tolerance = float("nan")
+    _fails(doc, chk, GeometryError, "Band: Tolerance band: Tolerance: must be finite, got nan", skipped=True)
+    assert "Invalid" in band.State
 
 
 # --- 5. counts: hard maxima and memory estimates before any allocation ------------------------------------------
