@@ -106,7 +106,12 @@ class ControlPointCurve(ProxyBase):
         raise NotImplementedError
 
     def build(self, obj):
-        return shapes.curve_shape(self.core_curve(obj))
+        curve = self.core_curve(obj)
+        try:
+            return shapes.curve_shape(curve)
+        except GeometryError as exc:  # OCC's own limits (a Bézier degree above 25): name the control points
+            source = "Vertices" if obj.Vertices else "Points"
+            raise GeometryError(f"{source}: {exc}") from None
 
 
 class BezierCurveProxy(ControlPointCurve):

@@ -272,6 +272,13 @@ def test_curve_values_name_their_property(doc):
     _fails(doc, obj, GeometryError, "Knots: must be finite, got nan (entry 4)")
 
 
+def test_too_many_bezier_points_name_points(doc):
+    obj = curves.make_bezier(doc, points=PTS)
+    doc.recompute()
+    obj.Points = [FreeCAD.Vector(i, (i % 3) * 5.0, 0) for i in range(30)]
+    _fails(doc, obj, GeometryError, "Points: OCC Bézier curves have degree <= 25, this one has 29")
+
+
 @pytest.mark.parametrize("prop, value, error, message", [
     ("Tolerance", float("nan"), GeometryError, "Tolerance: must be finite, got nan"),
     ("Tolerance", -1.0, ToleranceError, "Tolerance: must be a finite number > 0, got -1.0"),
