@@ -299,13 +299,15 @@ def _key(o):
     return (o.Document.Name, o.Name)
 
 
-def link_path(start, goal):
-    """Labels along the links from ``start`` to ``goal`` (breadth first over ``OutList``), or ``None``."""
-    previous = {_key(start): None}
-    labels = {_key(start): start.Label}
-    queue = [start]
-    while queue:
-        o = queue.pop(0)
+def link_path(starts, goal):
+    """The labels along links from one of ``starts`` to ``goal`` (one breadth-first walk over ``OutList``
+    from all of them), or ``None`` when ``goal`` is not reachable."""
+    previous, labels, queue = {}, {}, []
+    for o in starts:
+        if _key(o) not in previous:
+            previous[_key(o)], labels[_key(o)] = None, o.Label
+            queue.append(o)
+    for o in queue:  # the queue grows while it is walked: breadth first
         if _key(o) == _key(goal):
             path, key = [], _key(o)
             while key is not None:
@@ -314,8 +316,7 @@ def link_path(start, goal):
             return path[::-1]
         for nxt in o.OutList:
             if _key(nxt) not in previous:
-                previous[_key(nxt)] = _key(o)
-                labels[_key(nxt)] = nxt.Label
+                previous[_key(nxt)], labels[_key(nxt)] = _key(o), nxt.Label
                 queue.append(nxt)
     return None
 
@@ -325,14 +326,14 @@ def check_links(obj):
     for name in obj.PropertiesList:
         if "Link" not in obj.getTypeIdOfProperty(name):
             continue
-        for target in linked_objects(getattr(obj, name)):
-            if _key(target) == _key(obj):
-                raise SelectionError(f"{name}: links {obj.Label} to itself; link another object")
-            path = link_path(target, obj)
-            if path is not None:
-                cycle = " -> ".join([obj.Label] + path)
-                raise SelectionError(f"{name}: {target.Label} depends on {obj.Label} (a link cycle: {cycle}); "
-                                     "link an object that does not depend on this one")
+        targets = [t for t in linked_objects(getattr(obj, name)) if hasattr(t, "OutList")]
+        if any(_key(t) == _key(obj) for t in targets):
+            raise SelectionError(f"{name}: links {obj.Label} to itself; link another object")
+        path = link_path(targets, obj)
+        if path is not None:
+            cycle = " -> ".join([obj.Label] + path)
+            raise SelectionError(f"{name}: {path[0]} depends on {obj.Label} (a link cycle: {cycle}); "
+                                 "link an object that does not depend on this one")
 
 
 def message_of(exc):
