@@ -169,9 +169,12 @@ class CurvatureCombProxy(ProxyBase):
         teeth = int(obj.Density)
         check_budget(teeth * BYTES_PER_TOOTH, MAX_BYTES, f"Density: a comb of {teeth} teeth")
         edge = shapes.linked_edge(obj.Edge, "Edge")
-        if obj.Scale == 0:
-            obj.Scale = shapes.auto_comb_scale(edge)
-        return shapes.comb(edge, teeth, float(obj.Scale))
+        try:
+            if obj.Scale == 0:
+                obj.Scale = shapes.auto_comb_scale(edge)
+            return shapes.comb(edge, teeth, float(obj.Scale))
+        except GeometryError as exc:  # the edge's own geometry (a zero tangent): the property is Edge
+            raise GeometryError(f"Edge: {exc}") from None
 
     def build(self, obj):
         base, tips, kappa = self.comb(obj)

@@ -242,6 +242,16 @@ def test_missing_links_name_their_property(doc):
     _fails(doc, bez, SelectionError, "Vertices: BandProbe.Edge1 is an edge, not a vertex")
 
 
+def test_a_comb_on_an_edge_with_a_zero_tangent_names_edge(doc):
+    # A Bézier edge whose first two control points coincide has P'(0) = 0 (2.5): no curvature there.
+    cusp = curves.make_bezier(doc, points=[(0, 0, 0), (0, 0, 0), (10, 10, 0), (20, 0, 0)])
+    comb = curves.make_comb(doc, (cusp, "Edge1"), scale=1.0, density=16)
+    doc.recompute()
+    assert "Invalid" not in cusp.State
+    with pytest.raises(GeometryError, match=r"^Edge: the edge has a zero tangent"):
+        comb.Proxy.execute(comb)
+
+
 @pytest.mark.parametrize("prop, value, error, message", [
     ("Scale", float("nan"), GeometryError, "Scale: must be finite, got nan"),
     ("Scale", -2.0, GeometryError, "Scale: must be >= 0, got -2"),
