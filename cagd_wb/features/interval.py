@@ -321,6 +321,16 @@ class CheckInBandProxy(ProxyBase):
         super().__init__(obj)
         obj.Samples = (400, 16, MAX_SAMPLES, 100)
 
+    def onDocumentRestored(self, obj):
+        super().onDocumentRestored(obj)
+        # FreeCAD saves a constraint's value but not its bounds: put them back, so the property editor stops
+        # at them again. A value outside them is left as it is, and execute refuses it with a message.
+        if obj.SchemaVersion <= self.SCHEMA_VERSION and 16 <= obj.Samples <= MAX_SAMPLES:
+            touched = "Touched" in obj.State
+            obj.Samples = (int(obj.Samples), 16, MAX_SAMPLES, 100)
+            if not touched:
+                obj.purgeTouched()
+
     def build(self, obj):
         FreeCAD, Part = _part()
         from cagd_wb.occ import shapes

@@ -355,6 +355,35 @@ def test_check_samples_have_a_hard_maximum_even_without_the_constraint(doc, tmp_
     _fails(doc, chk, GeometryError, "Samples: must be >= 16, got 8")
 
 
+def test_check_samples_bounds_after_reopening(doc, tmp_path):
+    src, probe = fi.demo_edges(doc)
+    band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
+    fi.make_check(doc, band, (probe, "Edge1"), samples=64)
+    doc.recompute()
+    path = str(tmp_path / "check.FCStd")
+    doc.saveAs(path)
+    FreeCAD.closeDocument(doc.Name)
+    d = FreeCAD.openDocument(path)
+    try:
+        chk = d.getObject("CheckInBand")
+        assert "Touched" not in chk.State          # restoring the bounds does not ask for a recompute
+        chk.Samples = 200000                         # FreeCAD does not save the bounds; they are put back
+        assert chk.Samples == fi.MAX_SAMPLES
+    finally:
+        FreeCAD.closeDocument(d.Name)
+    # A file whose value lies beyond the bounds keeps it, and the check refuses to run.
+    bad = str(tmp_path / "many-samples.FCStd")
+    _rewrite(path, bad, lambda xml: re.sub(
+        r'(name="Samples" type="App::PropertyIntegerConstraint"[^>]*>\s*<Integer value=")\d+', r"\g<1>200000", xml))
+    d = FreeCAD.openDocument(bad)
+    try:
+        chk = d.getObject("CheckInBand")
+        assert chk.Samples == 200000
+        _fails(d, chk, ResourceError, f"Samples: 200000 is above the limit of {fi.MAX_SAMPLES}")
+    finally:
+        FreeCAD.closeDocument(d.Name)
+
+
 def test_check_memory_is_estimated_before_classifying(doc, monkeypatch):
     src, probe = fi.demo_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
