@@ -24,11 +24,14 @@ from cagd_wb.errors import GeometryError
 class Locator:
     """Piece index along one direction through a uniform lookup table (no binary search per point).
 
-    ``br`` are the piece breaks. Bin k of the table covers ``[x0 + k w, x0 + (k+1) w)`` with w at most half
-    the shortest piece where the table size allows, so a bin holds at most one break and one comparison
-    finishes the search; points in the (rare) bins that hold several breaks fall back to ``searchsorted``.
-    Returns the same index as ``searchsorted(br, x, 'right') - 1`` clipped to the pieces, so a parameter
-    on a break belongs to the piece on its right (the last break to the last piece).
+    ``br`` are the piece breaks. A parameter x falls in bin ``k = floor((x - x0) * scale)`` (clipped), and every
+    interior break b in bin ``k_b`` by the same formula. Floating-point multiplication is monotone, so a break
+    with ``k_b < k`` is <= x and one with ``k_b > k`` is > x, whatever the rounding: the table holds the count
+    of breaks in lower bins, and only breaks in x's own bin need comparing. The table has at least twice as
+    many bins as the domain is wide in units of the shortest piece (up to ``cap``), so a bin holds at most one
+    break and one comparison finishes the search; the (rare) bins that hold several fall back to
+    ``searchsorted``. Returns the same index as ``searchsorted(br, x, 'right') - 1`` clipped to the pieces, so a
+    parameter on a break belongs to the piece on its right (the last break to the last piece).
     """
 
     def __init__(self, br, cap=1 << 16):
@@ -39,20 +42,25 @@ class Locator:
         ratio = 2.0 * (x1 - x0) / float(np.diff(br).min())  # inf for a subnormal-wide piece
         size = cap if not ratio < cap else max(16, math.ceil(ratio))
         self.size, self.x0, self.scale = size, x0, size / (x1 - x0)
-        starts = x0 + np.arange(size + 1) / self.scale
-        lo = np.clip(np.searchsorted(br, starts[:-1], side="right") - 1, 0, self.n - 1)
-        hi = np.clip(np.searchsorted(br, starts[1:], side="right") - 1, 0, self.n - 1)
-        self.table = lo.astype(np.int64)
-        self.multi = (hi - lo) > 1
+        kb = self._bins(br[1:-1])  # the bins of the interior breaks, non-decreasing
+        k = np.arange(size)
+        self.table = np.searchsorted(kb, k, side="left").astype(np.int64)
+        count = np.searchsorted(kb, k, side="right") - self.table
+        self.multi = count > 1
         self.any_multi = bool(self.multi.any())
-        self.next = br[1:].copy()
-        self.next[-1] = np.inf  # the last piece takes the domain end
+        # the one break of a bin that holds one (+inf where it holds none: no comparison succeeds)
+        self.split = np.full(size, np.inf)
+        one = count == 1
+        self.split[one] = br[1:-1][self.table[one]]
+
+    def _bins(self, x):
+        k = ((x - self.x0) * self.scale).astype(np.int64)
+        return np.clip(k, 0, self.size - 1, out=k)
 
     def __call__(self, x):
-        k = ((x - self.x0) * self.scale).astype(np.int64)
-        np.clip(k, 0, self.size - 1, out=k)
+        k = self._bins(x)
         a = self.table[k]
-        a += x >= self.next[a]
+        a += x >= self.split[k]
         if self.any_multi:
             m = np.flatnonzero(self.multi[k])
             if m.size:

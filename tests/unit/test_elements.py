@@ -1,6 +1,6 @@
 """The shared piecewise-Bézier evaluators: against de Casteljau and Cox-de Boor, on ordinary and extreme breaks."""
 import numpy as np
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from cagd_wb.core import bernstein as bn
@@ -14,6 +14,9 @@ EPS = np.finfo(float).eps
 @examples(40)
 @given(st.lists(st.floats(-1e3, 1e3, allow_nan=False), min_size=2, max_size=12, unique=True),
        st.integers(0, 2 ** 32 - 1))
+# make fuzz found: pieces 1e-17 wide beside a piece of width 1 put two breaks into the last bin, whose end
+# x0 + size / scale rounded to 0 < x1; the table then promised at most one break there
+@example([0.0, 5.551115123125783e-17, 8.326672684688674e-17, -1.0], 0)
 def test_locator_equals_searchsorted(raw, seed):
     br = np.sort(np.array(raw))
     x = np.random.default_rng(seed).uniform(br[0], br[-1], 500)
