@@ -317,9 +317,28 @@ class _Solver:
                     return d0
                 if w >= 1.0:
                     return d1
-                return _cdc(orig, w) / (w ** k * (1.0 - w) ** l)
+                return _fine_evaluator(orig)(orig, w) / (w ** k * (1.0 - w) ** l)
             return [(r, 1) for r in illinois(c, u, v, evaluate=f)]
         return [(r, 1) for r in illinois(c, u, v)]
+
+
+#: Above this many coefficients the one-point evaluators run on numpy arrays (O(n) vector steps) instead
+#: of Python lists (O(n^2) interpreted steps, 40 ms a call at degree 128).
+_LIST_LIMIT = 24
+
+
+def _plain_evaluator(c):
+    if len(c) <= _LIST_LIMIT:
+        return _dc
+    arr = np.asarray(c, dtype=float)
+    return lambda _, u: float(bn.de_casteljau(arr, u))
+
+
+def _fine_evaluator(c):
+    if len(c) <= _LIST_LIMIT:
+        return _cdc
+    arr = np.asarray(c, dtype=float)
+    return lambda _, u: float(compensated_de_casteljau(arr, u)[0])
 
 
 def _dc(c, u):
@@ -400,7 +419,8 @@ def illinois(c, u, v, max_iter=4400, evaluate=None):
     (so the last digits are those of the doubled-precision value), to adjacent doubles or an exact zero.
     """
     cl = [float(x) for x in np.asarray(c, dtype=float)]
-    fine = _cdc if evaluate is None else evaluate
+    fine = _fine_evaluator(cl) if evaluate is None else evaluate
+    plain = _plain_evaluator(cl)
     out = []
     for a, b in zip(np.atleast_1d(u), np.atleast_1d(v)):
         a, b = float(a), float(b)
@@ -408,7 +428,7 @@ def illinois(c, u, v, max_iter=4400, evaluate=None):
         if fa == 0 or fb == 0 or (fa > 0) == (fb > 0):
             out.append(a if abs(fa) <= abs(fb) else b)
             continue
-        a, b, fa, fb = _illinois_one(cl, a, b, fa, fb, _dc, max_iter)
+        a, b, fa, fb = _illinois_one(cl, a, b, fa, fb, plain, max_iter)
         if fa == 0:
             out.append(a)
             continue
