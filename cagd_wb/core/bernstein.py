@@ -4,33 +4,44 @@ Coefficients are arrays of shape ``(n+1,)`` (scalar polynomials) or ``(n+1, dim)
 function works on both. Parameters are scalars or arrays; results gain a leading axis of the
 parameter's length. Everything here is polynomial: rational curves use these functions on homogeneous
 coordinates (see :func:`homogeneous`).
+
+Every public function validates its arguments through :mod:`cagd_wb.core.validate` (finite real
+coefficients, finite parameters, integer orders and counts, degrees up to ``MAX_DEGREE``) and raises a
+:mod:`cagd_wb.errors` exception that names the argument.
 """
 import math
 
 import numpy as np
 
+from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_order, as_params, as_real,
+                                   as_weights, check_array_size)
 from cagd_wb.errors import DegreeError, GeometryError
 
 
 def binomials(n):
-    """Row ``n`` of Pascal's triangle as floats: ``[C(n, 0), ..., C(n, n)]``."""
+    """Row ``n`` of Pascal's triangle as floats: ``[C(n, 0), ..., C(n, n)]`` (n <= MAX_DEGREE)."""
+    n = as_degree(n, "n")
     return np.array([math.comb(n, i) for i in range(n + 1)], dtype=float)
 
 
-def as_coefficients(coeffs, name="coefficients"):
-    """Validate Bernstein coefficients: a finite array with at least one row."""
-    c = np.asarray(coeffs, dtype=float)
-    if c.ndim not in (1, 2) or c.shape[0] < 1:
-        raise GeometryError(f"{name} must have shape (n+1,) or (n+1, dim), got {c.shape}")
-    bad = ~np.isfinite(c)
-    if bad.any():
-        raise GeometryError(f"{name} contain a non-finite value at row {int(np.argwhere(bad)[0][0])}")
+def as_coefficients(coeffs, name="coeffs", min_rows=1, max_degree=MAX_DEGREE):
+    """Validate Bernstein coefficients: a finite real array of shape ``(n+1, ...)`` with n <= ``max_degree``."""
+    c = as_array(coeffs, name)
+    if c.ndim < 1 or c.shape[0] < min_rows:
+        raise GeometryError(f"{name}: must have shape (n+1,) or (n+1, dim) with at least {min_rows} "
+                            f"row{'s' if min_rows != 1 else ''}, got {c.shape}")
+    if max_degree is not None and c.shape[0] - 1 > max_degree:
+        raise DegreeError(f"{name}: degree {c.shape[0] - 1} is above the maximum {max_degree}")
     return c
 
 
-def _params(t):
-    t = np.asarray(t, dtype=float)
-    return np.atleast_1d(t), t.ndim == 0
+def _params(t, name="t"):
+    return as_params(t, name)
+
+
+def _check_result(rows, t, c, what):
+    """Refuse a result array of ``len(t)`` x ``rows`` x trailing shape above the memory limit."""
+    check_array_size((t.size, rows) + tuple(c.shape[1:]), what)
 
 
 def basis(n, t):
@@ -39,9 +50,9 @@ def basis(n, t):
     Computed by the triangular recurrence ``B_i^n = (1-t) B_i^(n-1) + t B_(i-1)^(n-1)``, which is
     the de Casteljau algorithm run on unit coefficients: stable for all t in [0, 1].
     """
-    if n < 0:
-        raise DegreeError(f"degree must be >= 0, got {n}")
+    n = as_degree(n, "n")
     t, _ = _params(t)
+    check_array_size((t.size, n + 1), "basis")
     b = np.zeros((t.size, n + 1))
     b[:, 0] = 1.0
     s = 1.0 - t
@@ -56,10 +67,15 @@ def basis(n, t):
 def basis_derivatives(n, t, k=1):
     """k-th derivative of every ``B_i^n`` at ``t``, shape ``(len(t), n+1)``.
 
-    Uses ``d/dt B_i^n = n (B_(i-1)^(n-1) - B_i^(n-1))`` (the hodograph rule of §2.7) k times.
+    Uses ``d/dt B_i^n = n (B_(i-1)^(n-1) - B_i^(n-1))`` (the hodograph rule of §2.7) k times; for
+    ``k > n`` every derivative is zero (returned without work).
     """
+    n = as_degree(n, "n")
+    k = as_order(k, "k")
+    t, _ = _params(t)
     if k > n:
-        return np.zeros((np.atleast_1d(t).size, n + 1))
+        check_array_size((t.size, n + 1), "basis_derivatives")
+        return np.zeros((t.size, n + 1))
     b = basis(n - k, t)
     # Apply the difference operator k times to the identity: d^k B_i^n = n!/(n-k)! sum_j (-1)^(k-j) C(k,j) B_(i-j)^(n-k)
     out = np.zeros((b.shape[0], n + 1))
@@ -72,8 +88,9 @@ def basis_derivatives(n, t, k=1):
 
 def de_casteljau(coeffs, t):
     """Evaluate by the de Casteljau algorithm (2.4) at every t: shape ``(len(t), dim)`` or ``(len(t),)``."""
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
     t, scalar = _params(t)
+    _check_result(c.shape[0], t, c, "de_casteljau")
     pts = np.broadcast_to(c, (t.size,) + c.shape).copy()
     tt = t.reshape((-1,) + (1,) * c.ndim)
     for j in range(1, c.shape[0]):
@@ -87,7 +104,7 @@ def evaluate(coeffs, t):
 
     Equal to :func:`de_casteljau` to rounding; used for large parameter arrays.
     """
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
     t, scalar = _params(t)
     out = basis(c.shape[0] - 1, t) @ c
     return out[0] if scalar else out
@@ -99,7 +116,7 @@ def horner(coeffs, t):
     ``p(t) = (1-t)^n * sum_i C(n,i) p_i (t/(1-t))^i``, run on whichever of ``t`` and ``1-t`` is
     larger in magnitude so that the ratio stays bounded (the seed's remark for t near 1).
     """
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
     n = c.shape[0] - 1
     t, scalar = _params(t)
     cb = c * binomials(n).reshape((-1,) + (1,) * (c.ndim - 1))
@@ -121,9 +138,10 @@ def horner(coeffs, t):
 def subdivide(coeffs, t):
     """Split at ``t`` by de Casteljau (2.4): ``(left, right)`` over [0, t] and [t, 1], each reparametrized to [0, 1].
 
-    Works for any real t (t outside [0, 1] extrapolates).
+    Works for any finite real t (t outside [0, 1] extrapolates).
     """
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
+    t = as_real(t, "t")
     n = c.shape[0] - 1
     left = np.empty_like(c)
     right = np.empty_like(c)
@@ -138,10 +156,12 @@ def subdivide(coeffs, t):
 
 def subdivide_many(coeffs, ts):
     """Split at every parameter of the increasing array ``ts`` in (0, 1): ``len(ts)+1`` pieces on [0, 1] each."""
-    ts = np.asarray(ts, dtype=float)
+    ts = np.atleast_1d(as_params(ts, "ts")[0]).ravel()
     if ts.size and (np.any(np.diff(ts) <= 0) or ts[0] <= 0 or ts[-1] >= 1):
-        raise GeometryError("subdivision parameters must increase strictly inside (0, 1)")
-    pieces, rest, start = [], np.asarray(coeffs, dtype=float), 0.0
+        raise GeometryError("ts: subdivision parameters must increase strictly inside (0, 1)")
+    rest = as_coefficients(coeffs)
+    check_array_size((ts.size + 1,) + rest.shape, "subdivide_many")
+    pieces, start = [], 0.0
     for t in ts:
         left, rest = subdivide(rest, (t - start) / (1.0 - start))
         pieces.append(left)
@@ -151,28 +171,40 @@ def subdivide_many(coeffs, ts):
 
 
 def segment(coeffs, a, b):
-    """Coefficients of the piece over [a, b] reparametrized to [0, 1] (any real a != b; a > b reverses)."""
-    c = np.asarray(coeffs, dtype=float)
+    """Coefficients of the piece over [a, b] reparametrized to [0, 1] (any finite a, b; a > b reverses)."""
+    c = as_coefficients(coeffs)
+    a, b = as_real(a, "a"), as_real(b, "b")
     # Blossom P(u_1..u_n) with u's in {a, b}: the i-th coefficient is P(a^(n-i), b^i).
     n = c.shape[0] - 1
     out = np.empty_like(c)
     for i in range(n + 1):
-        out[i] = blossom(c, [a] * (n - i) + [b] * i)
+        out[i] = _blossom(c, [a] * (n - i) + [b] * i)
     return out
 
 
 def blossom(coeffs, us):
     """Polar form (§6.1) of a degree-n polynomial at the n arguments ``us``: de Casteljau with one parameter a level."""
-    pts = np.asarray(coeffs, dtype=float)
-    if len(us) != pts.shape[0] - 1:
-        raise DegreeError(f"blossom of degree {pts.shape[0] - 1} takes {pts.shape[0] - 1} arguments, got {len(us)}")
+    pts = as_coefficients(coeffs)
+    us = np.atleast_1d(as_params(us, "us")[0]).ravel()
+    if us.size != pts.shape[0] - 1:
+        raise DegreeError(f"us: blossom of degree {pts.shape[0] - 1} takes {pts.shape[0] - 1} arguments, "
+                          f"got {us.size}")
+    return _blossom(pts, us)
+
+
+def _blossom(pts, us):
     for u in us:
         pts = pts[:-1] + u * (pts[1:] - pts[:-1])
     return pts[0]
 
 
 def elevation_matrix(n, r=1):
-    """Matrix ``E`` with ``elevate(P, r) == E @ P``: shape ``(n+r+1, n+1)``, entries C(n,j)C(r,i-j)/C(n+r,i) (§2.4)."""
+    """Matrix ``E`` with ``elevate(P, r) == E @ P``: shape ``(n+r+1, n+1)``, entries C(n,j)C(r,i-j)/C(n+r,i) (§2.4).
+
+    The elevated degree ``n + r`` is at most ``MAX_DEGREE``.
+    """
+    n = as_degree(n, "n")
+    r = as_order(r, "r", maximum=MAX_DEGREE - n)
     e = np.zeros((n + r + 1, n + 1))
     for i in range(n + r + 1):
         for j in range(max(0, i - r), min(n, i) + 1):
@@ -181,20 +213,25 @@ def elevation_matrix(n, r=1):
 
 
 def elevate(coeffs, r=1):
-    """Degree elevation by ``r`` (§2.4): same polynomial, ``r`` more coefficients."""
-    c = np.asarray(coeffs, dtype=float)
-    if r < 0:
-        raise DegreeError(f"elevation amount must be >= 0, got {r}")
-    return elevation_matrix(c.shape[0] - 1, r) @ c
+    """Degree elevation by ``r`` (§2.4): same polynomial, ``r`` more coefficients (degree n + r <= MAX_DEGREE)."""
+    c = as_coefficients(coeffs)
+    n = c.shape[0] - 1
+    r = as_count(r, "r", 0, error=DegreeError)
+    if n + r > MAX_DEGREE:
+        raise DegreeError(f"r: elevating degree {n} by {r} exceeds MAX_DEGREE = {MAX_DEGREE}")
+    return elevation_matrix(n, r) @ c
 
 
 def product_matrix_entry(m, n, i, j):
     """``integral_0^1 B_i^m B_j^n dt = C(m,i) C(n,j) / (C(m+n, i+j) (m+n+1))``."""
+    m, n = as_degree(m, "m"), as_degree(n, "n")
+    i, j = as_count(i, "i", 0, m), as_count(j, "j", 0, n)
     return math.comb(m, i) * math.comb(n, j) / (math.comb(m + n, i + j) * (m + n + 1))
 
 
 def gram_matrix(m, n):
     """``G[i, j] = integral_0^1 B_i^m(t) B_j^n(t) dt``, shape ``(m+1, n+1)``."""
+    m, n = as_degree(m, "m"), as_degree(n, "n")
     return np.array([[product_matrix_entry(m, n, i, j) for j in range(n + 1)] for i in range(m + 1)])
 
 
@@ -204,11 +241,12 @@ def reduce_degree(coeffs, r=1):
     Minimizes ``integral |Q(t) - P(t)|^2 dt`` through the normal equations ``G_mm Q = G_mn P`` with
     Bernstein Gram matrices; exact when P was elevated from degree n-r. Returns ``(Q, l2_error)``.
     """
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
     n = c.shape[0] - 1
+    r = as_order(r, "r")
     m = n - r
-    if m < 0 or r < 0:
-        raise DegreeError(f"cannot reduce degree {n} by {r}")
+    if m < 0:
+        raise DegreeError(f"r: cannot reduce degree {n} by {r}")
     q = np.linalg.solve(gram_matrix(m, m), gram_matrix(m, n) @ c)
     diff = elevate(q, r) - c
     gnn = gram_matrix(n, n)
@@ -217,19 +255,22 @@ def reduce_degree(coeffs, r=1):
 
 
 def hodograph(coeffs, k=1):
-    """Coefficients of the k-th derivative (§2.7): ``n (P_(i+1) - P_i)`` applied k times, degree n-k."""
-    c = np.asarray(coeffs, dtype=float)
+    """Coefficients of the k-th derivative (§2.7): ``n (P_(i+1) - P_i)`` applied k times, degree n-k.
+
+    For ``k > n`` the derivative is the zero constant, one row of zeros (returned without work).
+    """
+    c = as_coefficients(coeffs)
+    k = as_order(k, "k")
+    if k > c.shape[0] - 1:
+        return np.zeros((1,) + c.shape[1:])
     for _ in range(k):
-        n = c.shape[0] - 1
-        if n == 0:
-            return np.zeros((1,) + c.shape[1:])
-        c = n * np.diff(c, axis=0)
+        c = (c.shape[0] - 1) * np.diff(c, axis=0)
     return c
 
 
 def power_to_bernstein(a):
     """Power coefficients ``sum a_i t^i`` to Bernstein coefficients (§3.3): ``p_k = sum_{i<=k} C(k,i)/C(n,i) a_i``."""
-    a = np.asarray(a, dtype=float)
+    a = as_coefficients(a, "a")
     n = a.shape[0] - 1
     m = np.array([[math.comb(k, i) / math.comb(n, i) if i <= k else 0.0 for i in range(n + 1)]
                   for k in range(n + 1)])
@@ -238,7 +279,7 @@ def power_to_bernstein(a):
 
 def bernstein_to_power(p):
     """Bernstein coefficients to power coefficients (§3.3): ``a_i = C(n,i) sum_{k<=i} (-1)^(i-k) C(i,k) p_k``."""
-    p = np.asarray(p, dtype=float)
+    p = as_coefficients(p, "p")
     n = p.shape[0] - 1
     m = np.array([[math.comb(n, i) * (-1) ** (i - k) * math.comb(i, k) if k <= i else 0.0 for k in range(n + 1)]
                   for i in range(n + 1)])
@@ -251,9 +292,15 @@ def multiply(a, b):
     ``c_k = sum_{i+j=k} C(m,i) C(n,j) / C(m+n,k) a_i b_j``. With curves (2-D arrays) the product is
     taken coordinate by coordinate, and a scalar polynomial times a curve scales it.
     """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
+    a = as_coefficients(a, "a")
+    b = as_coefficients(b, "b")
     m, n = a.shape[0] - 1, b.shape[0] - 1
+    if m + n > MAX_DEGREE:
+        raise DegreeError(f"b: the product of degrees {m} and {n} exceeds MAX_DEGREE = {MAX_DEGREE}")
+    try:
+        np.broadcast_shapes(a.shape[1:], b.shape[1:])
+    except ValueError:
+        raise GeometryError(f"b: shape {b.shape} does not match a's shape {a.shape}") from None
     sa = a * binomials(m).reshape((-1,) + (1,) * (a.ndim - 1))
     sb = b * binomials(n).reshape((-1,) + (1,) * (b.ndim - 1))
     shape = np.broadcast_shapes(a.shape[1:], b.shape[1:])
@@ -265,7 +312,7 @@ def multiply(a, b):
 
 def integral(coeffs):
     """Antiderivative (§2.16) with ``q(0) = 0``: ``q_i = sum_{j<i} p_j / (n+1)`` (2.19), degree n+1."""
-    p = np.asarray(coeffs, dtype=float)
+    p = as_coefficients(coeffs)
     n = p.shape[0] - 1
     q = np.zeros((n + 2,) + p.shape[1:])
     q[1:] = np.cumsum(p, axis=0) / (n + 1)
@@ -274,7 +321,7 @@ def integral(coeffs):
 
 def definite_integral(coeffs):
     """``integral_0^1 p(t) dt``: the average of the coefficients (2.20)."""
-    p = np.asarray(coeffs, dtype=float)
+    p = as_coefficients(coeffs)
     return p.sum(axis=0) / p.shape[0]
 
 
@@ -297,10 +344,10 @@ def forward_difference(coeffs, steps):
     ``Delta^n`` with an absolute error of about ``2^n eps``, which the n nested sums amplify by
     ``C(steps, n)``. After the start each value costs n additions.
     """
-    c = np.asarray(coeffs, dtype=float)
+    c = as_coefficients(coeffs)
     n = c.shape[0] - 1
-    if steps < 1:
-        raise GeometryError(f"forward differencing needs at least one step, got {steps}")
+    steps = as_count(steps, "steps", 1)
+    check_array_size((steps + 1,) + c.shape[1:], "forward_difference")
     a = bernstein_to_power(c)
     s2 = _stirling2(n)
     d = np.zeros_like(a)
@@ -318,12 +365,16 @@ def forward_difference(coeffs, steps):
 
 def homogeneous(points, weights=None):
     """Homogeneous coordinates ``(P_i w_i, w_i)``, shape ``(n+1, dim+1)``; weights default to 1."""
-    p = np.asarray(points, dtype=float)
-    w = np.ones(p.shape[0]) if weights is None else np.asarray(weights, dtype=float)
+    p = as_array(points, "points", ndim=2)
+    w = np.ones(p.shape[0]) if weights is None else as_weights(weights, p.shape[0])
     return np.hstack([p * w[:, None], w[:, None]])
 
 
 def project(h):
     """Cartesian points from homogeneous ones (divide by the last coordinate)."""
-    h = np.asarray(h, dtype=float)
+    h = as_array(h, "h")
+    if h.ndim < 1 or h.shape[-1] < 2:
+        raise GeometryError(f"h: homogeneous points need at least 2 coordinates, got shape {h.shape}")
+    if np.any(h[..., -1] == 0):
+        raise GeometryError("h: a homogeneous point has weight 0 (a point at infinity)")
     return h[..., :-1] / h[..., -1:]

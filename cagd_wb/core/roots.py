@@ -25,11 +25,16 @@ Public names: :func:`bernstein_roots`, :func:`hull_clip`, :func:`sign_changes`,
 import numpy as np
 
 from cagd_wb.core import bernstein as bn
-from cagd_wb.errors import ConvergenceError, DomainError, GeometryError
+from cagd_wb.core.validate import as_array, as_count, as_params, as_real, as_tolerance
+from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError, ToleranceError
 
 EPS = np.finfo(float).eps
 #: Default bound on de Casteljau subdivisions per call; beyond it a ConvergenceError names the bound.
 MAX_WORK = 20000
+#: Largest degree :func:`bernstein_roots` accepts. Each subdivision and each compensated evaluation costs
+#: O(n^2), and at this degree a polynomial with 40 clustered roots already takes seconds; above it a
+#: DegreeError says so (degree 2000 used to run for hours).
+ROOT_MAX_DEGREE = 256
 _SPLIT = 134217729.0  # 2**27 + 1, Dekker's splitting constant
 
 
@@ -60,8 +65,8 @@ def compensated_de_casteljau(coeffs, u):
     errors are carried along in a second array: the result equals the value computed in doubled
     precision, rounded once (about ``eps |p(u)| + (n eps)^2 sum |c_i| B_i(u)``).
     """
-    c = np.asarray(coeffs, dtype=float)
-    u = np.atleast_1d(np.asarray(u, dtype=float))
+    c = _scalar_coefficients(coeffs)
+    u = as_params(u, "u")[0].ravel()
     s, es = _two_sum(1.0, -u)
     b = np.broadcast_to(c[:, None], (c.size, u.size)).copy()
     e = np.zeros_like(b)
@@ -80,21 +85,24 @@ def condition_bound(coeffs, u):
     Times ``eps`` it bounds what rounding the coefficients does to the value; divided by ``|p'(r)|`` it
     is the conditioning of a simple root r (the quantity ch. 9 compares between bases).
     """
-    return bn.evaluate(np.abs(np.asarray(coeffs, dtype=float)), np.atleast_1d(u))
+    return bn.evaluate(np.abs(bn.as_coefficients(coeffs)), np.atleast_1d(as_params(u, "u")[0]))
 
 
 def sign_changes(coeffs):
     """Number of sign changes in the coefficient sequence, zeros skipped (variation diminishing, §9.2)."""
-    c = np.asarray(coeffs, dtype=float)
+    c = bn.as_coefficients(coeffs, min_rows=0, max_degree=None)  # O(n): any length, empty too
     s = np.sign(c[c != 0])
     return int(np.count_nonzero(s[1:] != s[:-1]))
 
 
 def from_roots(roots, interval=(0.0, 1.0)):
     """Bernstein coefficients on ``interval`` of ``prod (t - r_k)`` (§9.4), by products of degree-one factors."""
-    t0, t1 = map(float, interval)
+    t0, t1 = _interval(interval)
+    roots = as_params(roots, "roots")[0].ravel()
+    if roots.size > ROOT_MAX_DEGREE:
+        raise DegreeError(f"roots: {roots.size} roots give a degree above ROOT_MAX_DEGREE = {ROOT_MAX_DEGREE}")
     c = np.array([1.0])
-    for r in np.atleast_1d(np.asarray(roots, dtype=float)):
+    for r in roots:
         c = bn.multiply(c, np.array([t0 - r, t1 - r]))
     return c
 
@@ -119,7 +127,11 @@ def hull_clip(y, x=None):
     the crossings of the segments joining a point below to a point above, so no hull is built.
     This is the clip of Bézier clipping (§7.7.2) and the marching step of §9.1.
     """
-    y = np.atleast_2d(np.asarray(y, dtype=float))
+    y = np.atleast_2d(as_array(y, "y"))
+    if y.ndim != 2 or y.shape[1] < 2:
+        raise GeometryError(f"y: hull_clip needs rows of at least 2 ordinates, got shape {y.shape}")
+    if x is not None:
+        x = as_array(x, "x")
     m = y.shape[1]
     i, j = _pairs(m)
     if x is None:
@@ -158,14 +170,22 @@ def bernstein_roots(coeffs, interval=(0.0, 1.0), multiplicities=False, method="s
     ``"hull"`` (§9.1). More than ``max_work`` subdivisions raise :class:`ConvergenceError`.
 
     Raises :class:`GeometryError` for non-finite coefficients or an identically zero polynomial (every t
-    would be a root), :class:`DomainError` for an empty interval.
+    would be a root), :class:`DomainError` for an empty interval, :class:`DegreeError` above
+    ``ROOT_MAX_DEGREE`` (256), :class:`ToleranceError` for an ``rtol`` that is not a finite number in
+    ``[eps, 1)`` (below eps no coefficient could be that accurate).
     """
-    c = bn.as_coefficients(coeffs)
-    if c.ndim != 1:
-        raise GeometryError(f"bernstein_roots takes scalar coefficients of shape (n+1,), got {c.shape}")
-    t0, t1 = float(interval[0]), float(interval[1])
-    if not (np.isfinite(t0) and np.isfinite(t1)) or t1 <= t0:
-        raise DomainError(f"root interval must satisfy t0 < t1, got [{t0}, {t1}]")
+    c = _scalar_coefficients(coeffs)
+    if c.size - 1 > ROOT_MAX_DEGREE:
+        raise DegreeError(f"coeffs: degree {c.size - 1} is above ROOT_MAX_DEGREE = {ROOT_MAX_DEGREE} "
+                          "(the work grows as n^2 a subdivision)")
+    t0, t1 = _interval(interval)
+    if rtol is not None:
+        rtol = as_tolerance(rtol, "rtol", floor=EPS, why="the coefficients carry at least one rounding")
+        if rtol >= 1:
+            raise ToleranceError(f"rtol: a relative uncertainty must be < 1, got {rtol:g}")
+    max_work = as_count(max_work, "max_work", 1, error=ConvergenceError)
+    if method not in ("subdivide", "hull"):
+        raise GeometryError(f"method: unknown root method {method!r}; use 'subdivide' or 'hull'")
     scale = np.abs(c).max()
     if scale == 0:
         raise GeometryError("the polynomial is identically zero: every parameter is a root")
@@ -177,10 +197,8 @@ def bernstein_roots(coeffs, interval=(0.0, 1.0), multiplicities=False, method="s
         rtol = 4.0 * (n + 1) * EPS
     if method == "subdivide":
         found = _Solver(rtol, max_work).solve(c)
-    elif method == "hull":
-        found = _hull_marching(c, rtol, max_work)
     else:
-        raise GeometryError(f"unknown root method {method!r}; use 'subdivide' or 'hull'")
+        found = _hull_marching(c, rtol, max_work)
     found.sort()
     roots = np.array([r for r, _ in found], dtype=float)
     mults = np.array([m for _, m in found], dtype=int)
@@ -188,6 +206,26 @@ def bernstein_roots(coeffs, interval=(0.0, 1.0), multiplicities=False, method="s
     if t1 != 1.0 or t0 != 0.0:
         roots = np.clip(roots, t0, t1)
     return (roots, mults) if multiplicities else roots
+
+
+def _scalar_coefficients(coeffs):
+    c = bn.as_coefficients(coeffs)
+    if c.ndim != 1:
+        raise GeometryError(f"coeffs: scalar coefficients of shape (n+1,) expected, got {c.shape}")
+    return c
+
+
+def _interval(interval):
+    """A root interval ``(t0, t1)`` of finite numbers with t0 < t1."""
+    try:
+        t0, t1 = interval
+    except (TypeError, ValueError):
+        raise DomainError(f"interval: expected a pair (t0, t1), got {interval!r}") from None
+    t0 = as_real(t0, "interval", error=DomainError)
+    t1 = as_real(t1, "interval", error=DomainError)
+    if t1 <= t0:
+        raise DomainError(f"interval: root interval must satisfy t0 < t1, got [{t0}, {t1}]")
+    return t0, t1
 
 
 def _deflate_ends(c):
@@ -418,7 +456,11 @@ def illinois(c, u, v, max_iter=4400, evaluate=None):
     fails to halve in four steps. It runs first on plain de Casteljau values, then on compensated ones
     (so the last digits are those of the doubled-precision value), to adjacent doubles or an exact zero.
     """
-    cl = [float(x) for x in np.asarray(c, dtype=float)]
+    cl = [float(x) for x in _scalar_coefficients(c)]
+    max_iter = as_count(max_iter, "max_iter", 1, error=ConvergenceError)
+    u, v = as_params(u, "u")[0].ravel(), as_params(v, "v")[0].ravel()
+    if u.shape != v.shape:
+        raise GeometryError(f"v: {v.size} bracket ends for {u.size} starts")
     fine = _fine_evaluator(cl) if evaluate is None else evaluate
     plain = _plain_evaluator(cl)
     out = []
@@ -545,11 +587,11 @@ def _polish(c, r, steps=3):
 
 def real_roots_in(coeffs, interval=(0.0, 1.0)):
     """Convenience: roots of ``coeffs`` on ``interval``, or an empty array if the polynomial vanishes."""
-    c = np.asarray(coeffs, dtype=float)
+    c = _scalar_coefficients(coeffs)
     if not np.any(c):
         return np.array([])
     return bernstein_roots(c, interval)
 
 
 __all__ = ["bernstein_roots", "hull_clip", "sign_changes", "compensated_de_casteljau", "condition_bound",
-           "from_roots", "illinois", "real_roots_in", "MAX_WORK"]
+           "from_roots", "illinois", "real_roots_in", "MAX_WORK", "ROOT_MAX_DEGREE"]
