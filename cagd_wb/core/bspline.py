@@ -5,49 +5,86 @@ A B-spline of degree p with control points ``P_0..P_n`` has a full knot vector `
 polar value (blossom) ``f(t_(i+1), ..., t_(i+p))`` of every segment it influences (§6.1, §6.11).
 Evaluation uses the Cox-de Boor recurrence, vectorized over parameter arrays; rational B-splines work in
 homogeneous coordinates ``(w P, w)``. Objects are immutable values.
+
+Every public entry validates its arguments through :mod:`cagd_wb.core.validate`; curvature, normals and
+combs follow the rule of :func:`cagd_wb.core.bezier.frenet` (cusps included) and are scale invariant.
 """
+import math
+
 import numpy as np
 
-from cagd_wb.core.bezier import BezierCurve, check_domain, validate_points, validate_weights
+from cagd_wb.core.bezier import (MAX_CUSP_ORDER, MAX_SAMPLES, BezierCurve, check_domain, comb_from_frame, frenet,
+                                 normalized_points)
 from cagd_wb.core.rational import curve_derivatives, surface_derivatives
-from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError
+from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_order, as_points, as_real,
+                                   as_weights, check_array_size, check_budget)
+from cagd_wb.errors import DegreeError, DomainError, GeometryError, KnotVectorError
+
+EPS = np.finfo(float).eps
+#: Work bound of :meth:`BSplineCurve.elevate` in blossom steps (each a few Python operations): elevating a
+#: 10-point cubic by 30 costs about 3e6.
+MAX_ELEVATION_WORK = 2e7
+
+
+def validate_points(points, min_rows=1, name="points"):
+    """Control points ``(n+1, dim)`` (:func:`cagd_wb.core.validate.as_points`)."""
+    return as_points(points, name, min_rows=min_rows)
+
+
+def validate_weights(weights, count, name="weights"):
+    """Positive finite weights (:func:`cagd_wb.core.validate.as_weights`)."""
+    return as_weights(weights, count, name)
 
 
 # --- knot vectors ---------------------------------------------------------------------------------
-def validate_knots(knots, degree, count, what="knot vector"):
+def validate_knots(knots, degree, count, what="knots"):
     """Check a full knot vector for ``count`` control points of ``degree``; names the first fault."""
-    if int(degree) != degree or degree < 1:
-        raise DegreeError(f"degree must be an integer >= 1, got {degree}")
-    k = np.asarray(knots, dtype=float)
+    degree = as_degree(degree, "degree", minimum=1)
+    k = as_array(knots, what, finite=False)
     if k.ndim != 1:
-        raise KnotVectorError(f"{what} must be one-dimensional, got shape {k.shape}")
+        raise KnotVectorError(f"{what}: must be one-dimensional, got shape {k.shape}")
     if count < degree + 1:
         raise GeometryError(f"degree {degree} needs at least {degree + 1} control points, got {count}")
     if k.size != count + degree + 1:
-        raise KnotVectorError(f"{what} has {k.size} knots; {count} control points of degree {degree} "
+        raise KnotVectorError(f"{what}: has {k.size} knots; {count} control points of degree {degree} "
                               f"need {count + degree + 1}")
     if not np.all(np.isfinite(k)):
         raise KnotVectorError(f"{what}: knot {int(np.argwhere(~np.isfinite(k))[0][0])} is not finite")
     dec = np.flatnonzero(np.diff(k) < 0)
     if dec.size:
         i = int(dec[0]) + 1
-        raise KnotVectorError(f"{what} decreases at index {i} ({k[i]:g} < {k[i - 1]:g})")
+        raise KnotVectorError(f"{what}: decreases at index {i} ({k[i]:g} < {k[i - 1]:g})")
     if k[degree] >= k[count]:
-        raise KnotVectorError(f"{what} has an empty domain [t_{degree}, t_{count}]")
+        raise KnotVectorError(f"{what}: has an empty domain [t_{degree}, t_{count}]")
     # A knot of multiplicity > p+1 inside would break the curve into unrelated pieces.
     vals, mult = np.unique(k, return_counts=True)
     if np.any(mult > degree + 1):
         bad = vals[np.argmax(mult > degree + 1)]
-        raise KnotVectorError(f"knot {bad:g} has multiplicity {mult.max()} > degree + 1 = {degree + 1}")
+        raise KnotVectorError(f"{what}: knot {bad:g} has multiplicity {mult.max()} > degree + 1 = {degree + 1}")
     return k
 
 
 def clamped_knots(degree, count, interior=None, domain=(0.0, 1.0)):
     """Clamped knot vector (Bézier end conditions, §6.6) with uniform or given interior knots."""
-    a, b = domain
+    degree = as_degree(degree, "degree", minimum=1)
+    count = as_count(count, "count", degree + 1, error=GeometryError)
+    a, b = _domain(domain)
+    if interior is not None:
+        interior = as_array(interior, "interior", ndim=1)
     if interior is None:
         interior = np.linspace(a, b, count - degree + 1)[1:-1]
     return np.concatenate([np.full(degree + 1, a), np.asarray(interior, float), np.full(degree + 1, b)])
+
+
+def _domain(domain, name="domain"):
+    try:
+        a, b = domain
+    except (TypeError, ValueError):
+        raise DomainError(f"{name}: expected a pair (a, b), got {domain!r}") from None
+    a, b = as_real(a, name, error=DomainError), as_real(b, name, error=DomainError)
+    if b <= a:
+        raise DomainError(f"{name}: must satisfy a < b, got [{a}, {b}]")
+    return a, b
 
 
 def find_span(knots, degree, u):
@@ -92,9 +129,12 @@ def basis_funs(knots, degree, span, u):
 def ders_basis_funs(knots, degree, span, u, k):
     """Basis functions and their derivatives up to order k: shape ``(k+1, len(u), p+1)``.
 
-    The derivative of a B-spline basis function is a difference of lower-degree ones (§6.10).
+    The derivative of a B-spline basis function is a difference of lower-degree ones (§6.10); orders
+    above the degree are zero (the array is allocated, so k is bounded by the memory limit).
     """
+    k = as_order(k, "k")
     u = np.atleast_1d(np.asarray(u, dtype=float))
+    check_array_size((k + 1, u.size, degree + 1), "ders_basis_funs")
     span = np.atleast_1d(span)
     m, p = u.size, degree
     ndu = np.zeros((p + 1, p + 1, m))
@@ -146,7 +186,11 @@ def ders_basis_funs(knots, degree, span, u, k):
 
 def basis_matrix(knots, degree, count, u, k=0):
     """Dense matrix of the k-th derivatives of all ``count`` basis functions at ``u``: ``(len(u), count)``."""
+    k = as_order(k, "k")
     u = np.atleast_1d(np.asarray(u, dtype=float))
+    check_array_size((u.size, count), "basis_matrix")
+    if k > degree:
+        return np.zeros((u.size, count))
     span = find_span(knots, degree, u)
     vals = ders_basis_funs(knots, degree, span, u, k)[k] if k else basis_funs(knots, degree, span, u)
     out = np.zeros((u.size, count))
@@ -157,12 +201,15 @@ def basis_matrix(knots, degree, count, u, k=0):
 
 def knot_intervals(knots):
     """Knot-interval form (§6.13): the differences ``d_i = t_(i+1) - t_i``."""
-    return np.diff(np.asarray(knots, dtype=float))
+    return np.diff(as_array(knots, "knots", ndim=1))
 
 
 def knots_from_intervals(intervals, start=0.0):
     """The knot vector whose knot intervals are ``intervals`` (§6.13), starting at ``start``."""
-    return start + np.concatenate([[0.0], np.cumsum(intervals)])
+    d = as_array(intervals, "intervals", ndim=1)
+    if np.any(d < 0):
+        raise KnotVectorError(f"intervals: knot interval {int(np.argmax(d < 0))} is negative")
+    return as_real(start, "start") + np.concatenate([[0.0], np.cumsum(d)])
 
 
 def _insert_homogeneous(knots, degree, ctrl, u, r):
@@ -172,7 +219,7 @@ def _insert_homogeneous(knots, degree, ctrl, u, r):
     for _ in range(r):
         s = int(np.sum(k == u))
         if s >= p:
-            raise KnotVectorError(f"knot {u:g} already has multiplicity {s}; a B-spline of degree {p} "
+            raise KnotVectorError(f"r: knot {u:g} already has multiplicity {s}; a B-spline of degree {p} "
                                   f"allows at most {p}")
         i = int(np.searchsorted(k, u, side="right") - 1)
         # New points Q_j = (1-a_j) P_(j-1) + a_j P_j, a_j = (u - t_j)/(t_(j+p) - t_j), j = i-p+1..i-s;
@@ -226,11 +273,11 @@ class BSplineCurve:
     """
 
     def __init__(self, degree, knots, points, weights=None, periodic=False):
-        p = validate_points(points, min_rows=2)
-        self._degree = int(degree)
-        self._knots = validate_knots(knots, degree, p.shape[0])
+        p = as_points(points, "points", min_rows=2)
+        self._degree = as_degree(degree, "degree", minimum=1)
+        self._knots = validate_knots(knots, self._degree, p.shape[0])
         self._points = p
-        self._weights = None if weights is None else validate_weights(weights, p.shape[0])
+        self._weights = None if weights is None else as_weights(weights, p.shape[0], "weights")
         self._periodic = bool(periodic)
         if self._periodic:
             d = self._degree
@@ -267,11 +314,14 @@ class BSplineCurve:
 
         ``knots`` are the ``len(points)+1`` knots of one period (uniform when omitted).
         """
-        p = validate_points(points, min_rows=degree + 1)
+        degree = as_degree(degree, "degree", minimum=1)
+        p = as_points(points, "points", min_rows=degree + 1)
         m = p.shape[0]
-        period = np.arange(m + 1, dtype=float) / m if knots is None else np.asarray(knots, dtype=float)
+        period = np.arange(m + 1, dtype=float) / m if knots is None else as_array(knots, "knots", ndim=1)
         if period.size != m + 1:
-            raise KnotVectorError(f"a periodic B-spline with {m} points needs {m + 1} knots per period")
+            raise KnotVectorError(f"knots: a periodic B-spline with {m} points needs {m + 1} knots per period")
+        if weights is not None:
+            weights = as_weights(weights, m, "weights")
         length = period[-1] - period[0]
         full = np.concatenate([period[0] - length + period[m - degree:m] - period[0],
                                period, period[-1] + period[1:degree + 1] - period[0]])
@@ -288,9 +338,21 @@ class BSplineCurve:
         """Points at ``t`` (Cox-de Boor basis times control points): ``(len(t), dim)`` or ``(dim,)``."""
         return self._eval_ders(t, 0)[0]
 
+    def _order(self, k):
+        """Any order >= 0 for polynomial curves (above the degree: zero without work), at most
+        MAX_DEGREE for rational ones (the quotient rule costs O(k^2))."""
+        return as_order(k, "k", maximum=None if self._weights is None else MAX_DEGREE)
+
     def derivatives(self, t, k=1):
         """``[C, C', ..., C^(k)]`` at ``t``: shape ``(k+1, len(t), dim)``."""
-        return self._eval_ders(np.atleast_1d(t), k)
+        k = self._order(k)
+        t = np.atleast_1d(self._params(t))
+        check_array_size((k + 1, t.size, self.dim), "derivatives")
+        if self._weights is None and k > self._degree:
+            out = np.zeros((k + 1, t.size, self.dim))
+            out[:self._degree + 1] = self._eval_ders(t, self._degree)
+            return out
+        return self._eval_ders(t, k)
 
     def _pieces(self):
         """``(breaks, rows)``: the Bézier pieces' (homogeneous when rational) points, one row a span, cached."""
@@ -334,31 +396,87 @@ class BSplineCurve:
         return out[:, 0] if scalar else out
 
     def derivative(self, t, k=1):
-        """The k-th derivative at ``t`` (for rational curves by the quotient rule)."""
+        """The k-th derivative at ``t`` (for rational curves by the quotient rule; zero above the degree)."""
+        k = self._order(k)
+        if self._weights is None and k > self._degree:
+            u = self._params(t)
+            return np.zeros(np.shape(u) + (self.dim,))
         d = self._eval_ders(t, k)
         return d[k]
 
+    def _normalized(self):
+        """``(curve, e, f)``: this curve with points ``(P - P_0) / 2**e`` and knots ``/ 2**f`` (exact scalings
+        that leave the curvature times 2**e unchanged), cached."""
+        cache = getattr(self, "_norm_cache", None)
+        if cache is None:
+            q, e = normalized_points(self._points)
+            a, b = self.domain
+            f = int(np.frexp(max(abs(a), abs(b), b - a))[1])
+            c = BSplineCurve(self._degree, np.ldexp(self._knots, -f), q, self._weights, self._periodic)
+            cache = self._norm_cache = (c, e, f)
+        return cache
+
+    def frame(self, t):
+        """``(T, N, kappa)`` by the rule of :func:`cagd_wb.core.bezier.frenet` (cusps and zero legs included;
+        at the domain's end the limit from the left), invariant under scaling of the curve."""
+        u = np.atleast_1d(self._params(t))
+        c, e, f = self._normalized()
+        s = np.ldexp(u, -f)
+        p = self._degree
+        d = c._eval_ders(s, 2)[1:]
+        span = find_span(c.knots, p, s)
+        width = c.knots[span + 1] - c.knots[span]
+        wmin = 1.0 if self._weights is None else float(self._weights.min())
+
+        def vanish(k):
+            # Rounding of a k-th derivative: a few (p+1) eps of the largest the span's basis allows.
+            return np.array([8 * (p + 1) * EPS * math.perm(p, j) * 2.0 ** j / wmin / width ** j
+                             if j <= p else 0.0 * width for j in range(1, k + 1)])
+        side = np.where(u >= self.domain[1], -1, 1)
+        with np.errstate(over="ignore"):
+            v2 = vanish(2)
+        tan, nrm, kap = frenet(d, v2, side)
+        cusp = np.linalg.norm(d[0], axis=1) <= v2[0]
+        if cusp.any():
+            k = max(2, min(p, MAX_CUSP_ORDER))
+            dc = c.derivatives(s[cusp], k)[1:]
+            with np.errstate(over="ignore"):
+                vk = vanish(k)[:, cusp]
+            tan[cusp], nrm[cusp], kap[cusp] = frenet(dc, vk, side[cusp])
+        kap = np.ldexp(kap, -e)
+        if np.ndim(t) == 0:
+            return tan[0], nrm[0], kap[0]
+        return tan, nrm, kap
+
     def curvature(self, t):
-        """Curvature (signed for planar curves), as for Bézier curves (§2.9.3)."""
-        from cagd_wb.core.bezier import curvature_from_derivatives
-        d = self.derivatives(t, 2)
-        k = curvature_from_derivatives(d[1], d[2])
-        return k[0] if np.ndim(t) == 0 else k
+        """Curvature (signed for planar curves), as for Bézier curves (§2.9.3): scale invariant, and at
+        cusps the limit of :func:`cagd_wb.core.bezier.frenet` (never NaN)."""
+        return self.frame(t)[2]
+
+    def normal(self, t):
+        """Unit normals by the rule of :func:`cagd_wb.core.bezier.frenet` (planar: the tangent turned left)."""
+        return self.frame(t)[1]
 
     def curvature_comb(self, teeth=50, length=1.0, t=None):
-        """Curvature-comb samples (§2.11): ``(base_points, tips, curvature)``."""
-        from cagd_wb.core.bezier import comb_from_derivatives
+        """Curvature-comb samples (§2.11): ``(base_points, tips, curvature)`` (zero teeth at cusps)."""
         a, b = self.domain
-        t = np.linspace(a, b, teeth) if t is None else np.asarray(t, dtype=float)
-        d = self.derivatives(t, 2)
-        return comb_from_derivatives(d[0], d[1], d[2], length)
+        length = as_real(length, "length")
+        if t is None:
+            t = np.linspace(a, b, as_count(teeth, "teeth", 1, MAX_SAMPLES))
+        else:
+            t = np.atleast_1d(self._params(t))
+            as_count(t.size, "t (its length)", 0, MAX_SAMPLES)
+        tan, nrm, kap = self.frame(t)
+        return comb_from_frame(self.evaluate(t), nrm, kap, length)
 
     def blossom(self, args, span=None):
         """Polar value ``f(args)`` (§6.1, §6.11) of the segment on span ``span`` (the first span by default)."""
-        args = list(np.asarray(args, dtype=float))
+        args = list(np.atleast_1d(as_array(args, "args")).ravel())
         if len(args) != self._degree:
-            raise DegreeError(f"the blossom of degree {self._degree} takes {self._degree} arguments")
-        span = self._degree if span is None else int(span)
+            raise DegreeError(f"args: the blossom of degree {self._degree} takes {self._degree} arguments, "
+                              f"got {len(args)}")
+        n = self._points.shape[0] - 1
+        span = self._degree if span is None else as_count(span, "span", self._degree, n, error=KnotVectorError)
         ctrl = self._points if self._weights is None else self.homogeneous()
         v = _blossom_segment(self._knots, self._degree, ctrl, span, args)
         return v if self._weights is None else v[:-1] / v[-1]
@@ -367,15 +485,18 @@ class BSplineCurve:
     def insert_knot(self, u, r=1):
         """Insert knot ``u`` r times (Boehm, §6.7): the same curve, r more control points."""
         a, b = self.domain
-        u = float(check_domain(u, a, b, "knot"))
+        u = float(check_domain(as_real(u, "u", error=DomainError), a, b, "u"))
+        r = as_count(r, "r", 0, error=KnotVectorError)  # too many: the multiplicity check stops it
         k, h = _insert_homogeneous(self._knots, self._degree, self.homogeneous(), u, r)
         return self._from_h(self._degree, k, h)
 
     def refine(self, new_knots):
         """Knot refinement (§6.7): insert every knot of ``new_knots`` (a sorted list, repeats allowed)."""
         k, h = self._knots, self.homogeneous()
-        for u in np.sort(np.asarray(new_knots, dtype=float)):
-            check_domain(u, *self.domain, what="knot")
+        new = np.atleast_1d(as_array(new_knots, "new_knots")).ravel()
+        check_domain(new, *self.domain, what="new_knots")
+        check_array_size((new.size + h.shape[0], h.shape[1]), "refine")
+        for u in np.sort(new):
             k, h = _insert_homogeneous(k, self._degree, h, float(u), 1)
         return self._from_h(self._degree, k, h)
 
@@ -406,8 +527,17 @@ class BSplineCurve:
         """Degree elevation by r (§6.13.5) through blossoms: every distinct knot gains multiplicity r.
 
         The elevated blossom is the average of the original blossom over the ways of dropping r of its
-        p+r arguments; applied once per degree step.
+        p+r arguments; applied once per degree step. ``degree + r <= MAX_DEGREE`` and the estimated
+        blossom steps at most ``MAX_ELEVATION_WORK`` (a ResourceError names r otherwise).
         """
+        r = as_order(r, "r", maximum=MAX_DEGREE - self._degree)
+        distinct = np.unique(self._knots).size
+        count, work = self._points.shape[0], 0.0
+        for j in range(r):
+            p = self._degree + j
+            count += distinct
+            work += count * (p + 1) * p * p
+            check_budget(work, MAX_ELEVATION_WORK, f"r: elevating by {r}", unit="blossom steps")
         curve = self
         for _ in range(r):
             curve = curve._elevate_once()
@@ -461,13 +591,20 @@ class BSplineCurve:
     @classmethod
     def from_bezier(cls, curve):
         """A Bézier curve as a clamped B-spline on the same interval."""
+        if not isinstance(curve, BezierCurve):
+            raise GeometryError(f"curve: expected a BezierCurve, got {type(curve).__name__}")
         a, b = curve.interval
         k = np.concatenate([np.full(curve.degree + 1, a), np.full(curve.degree + 1, b)])
         return cls(curve.degree, k, curve.points, curve.weights)
 
     def transform(self, matrix, offset=None):
-        a = np.asarray(matrix, dtype=float)
-        b = np.zeros(a.shape[0]) if offset is None else np.asarray(offset, dtype=float)
+        """Affine image ``A P + b`` applied to the control points."""
+        a = as_points(matrix, "matrix")
+        if a.shape[1] != self.dim:
+            raise GeometryError(f"matrix: must have {self.dim} columns, got shape {a.shape}")
+        b = np.zeros(a.shape[0]) if offset is None else as_array(offset, "offset", ndim=1)
+        if b.shape != (a.shape[0],):
+            raise GeometryError(f"offset: must have shape ({a.shape[0]},), got {b.shape}")
         return BSplineCurve(self._degree, self._knots, self._points @ a.T + b, self._weights, self._periodic)
 
 
@@ -489,26 +626,18 @@ class BSplineSurface:
 
     def __init__(self, degree_u, degree_v, knots_u, knots_v, points, weights=None,
                  periodic_u=False, periodic_v=False):
-        p = np.asarray(points, dtype=float)
+        p = as_array(points, "points", finite=False)
         if p.ndim != 3 or min(p.shape) < 1:
-            raise GeometryError(f"surface control points must have shape (nu, nv, dim), got {p.shape}")
+            raise GeometryError(f"points: surface control points must have shape (nu, nv, dim), got {p.shape}")
         if not np.all(np.isfinite(p)):
             i, j = np.argwhere(~np.isfinite(p).all(axis=2))[0]
-            raise GeometryError(f"control point ({i}, {j}) is not finite")
-        self._pu, self._pv = int(degree_u), int(degree_v)
-        self._ku = validate_knots(knots_u, degree_u, p.shape[0], "u knot vector")
-        self._kv = validate_knots(knots_v, degree_v, p.shape[1], "v knot vector")
+            raise GeometryError(f"points: control point ({i}, {j}) is not finite (non-finite coordinate)")
+        self._pu = as_degree(degree_u, "degree_u", minimum=1)
+        self._pv = as_degree(degree_v, "degree_v", minimum=1)
+        self._ku = validate_knots(knots_u, self._pu, p.shape[0], "knots_u")
+        self._kv = validate_knots(knots_v, self._pv, p.shape[1], "knots_v")
         self._points = p
-        if weights is None:
-            self._weights = None
-        else:
-            w = np.asarray(weights, dtype=float)
-            if w.shape != p.shape[:2]:
-                raise GeometryError(f"weights must have shape {p.shape[:2]}, got {w.shape}")
-            if not np.all(np.isfinite(w)) or np.any(w <= 0):
-                i, j = np.argwhere(~(np.isfinite(w) & (w > 0)))[0]
-                raise GeometryError(f"weight ({i}, {j}) is {w[i, j]:g}; weights must be finite and > 0")
-            self._weights = w
+        self._weights = None if weights is None else as_weights(weights, p.shape[:2], "weights")
         self._periodic = (bool(periodic_u), bool(periodic_v))
         for a in (self._ku, self._kv, self._points) + (() if self._weights is None else (self._weights,)):
             a.flags.writeable = False
@@ -541,7 +670,7 @@ class BSplineSurface:
         u = np.atleast_1d(check_domain(u, a, b, "u"))
         v = np.atleast_1d(check_domain(v, c, d, "v"))
         if u.shape != v.shape:
-            raise GeometryError(f"u and v must have equal lengths, got {u.shape} and {v.shape}")
+            raise GeometryError(f"v: u and v must have equal lengths, got {u.shape} and {v.shape}")
         return u.ravel(), v.ravel()
 
     def _patches(self):
@@ -573,6 +702,8 @@ class BSplineSurface:
         """
         scalar = np.ndim(u) == 0 and np.ndim(v) == 0
         u, v = self._uv(u, v)
+        chunk = as_count(chunk, "chunk", 1)
+        check_array_size((u.size, self._ctrl().shape[2]), "evaluate")
         bu, bv, rows = self._patches()
         p, q = self._pu, self._pv
         d = self._ctrl().shape[2]
@@ -595,8 +726,9 @@ class BSplineSurface:
     def evaluate_grid(self, u, v):
         """Points on the grid ``u x v``: shape ``(len(u), len(v), dim)``, by two basis-matrix products."""
         (a, b), (c, d) = self.domain
-        u = np.atleast_1d(check_domain(u, a, b, "u"))
-        v = np.atleast_1d(check_domain(v, c, d, "v"))
+        u = np.atleast_1d(check_domain(u, a, b, "u")).ravel()
+        v = np.atleast_1d(check_domain(v, c, d, "v")).ravel()
+        check_array_size((u.size, v.size, self._ctrl().shape[2]), "evaluate_grid")
         bu = basis_matrix(self._ku, self._pu, self._points.shape[0], u)
         bv = basis_matrix(self._kv, self._pv, self._points.shape[1], v)
         ctrl = self._ctrl()
@@ -613,9 +745,12 @@ class BSplineSurface:
     def derivatives(self, u, v, order=1):
         """Partial derivatives ``D[k, l] = d^(k+l) S / du^k dv^l`` for ``k + l <= order``.
 
-        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero.
+        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero. ``order`` is at most
+        MAX_DEGREE, and the result must fit the memory limit.
         """
+        order = as_order(order, "order", maximum=MAX_DEGREE)
         u, v = self._uv(u, v)
+        check_array_size((order + 1, order + 1, u.size, self._ctrl().shape[2]), "derivatives")
         su = find_span(self._ku, self._pu, u)
         sv = find_span(self._kv, self._pv, v)
         du = ders_basis_funs(self._ku, self._pu, su, u, order)
@@ -632,20 +767,23 @@ class BSplineSurface:
         return out
 
     def normal(self, u, v):
-        """Unit normals ``S_u x S_v / |S_u x S_v|`` (§15.3), 3-D surfaces."""
+        """Unit normals ``S_u x S_v / |S_u x S_v|`` (§15.3), 3-D surfaces; see :func:`unit_normals`."""
+        if self.dim != 3:
+            raise GeometryError(f"points: normals need a 3-D surface, got dimension {self.dim}")
         d = self.derivatives(u, v, 1)
-        n = np.cross(d[1, 0], d[0, 1])
-        return n / np.linalg.norm(n, axis=1, keepdims=True)
+        return unit_normals(d[1, 0], d[0, 1])
 
     def insert_knot_u(self, u, r=1):
         """Insert a u knot r times (Boehm on every column)."""
-        u = float(check_domain(u, *self.domain[0], "u knot"))
+        u = float(check_domain(as_real(u, "u", error=DomainError), *self.domain[0], "u"))
+        r = as_count(r, "r", 0, error=KnotVectorError)
         k, h = _insert_homogeneous(self._ku, self._pu, self.homogeneous(), u, r)
         return self._from_h(k, self._kv, h)
 
     def insert_knot_v(self, v, r=1):
         """Insert a v knot r times (Boehm on every row)."""
-        v = float(check_domain(v, *self.domain[1], "v knot"))
+        v = float(check_domain(as_real(v, "v", error=DomainError), *self.domain[1], "v"))
+        r = as_count(r, "r", 0, error=KnotVectorError)
         k, h = _insert_homogeneous(self._kv, self._pv, np.swapaxes(self.homogeneous(), 0, 1), v, r)
         return self._from_h(self._ku, k, np.swapaxes(h, 0, 1))
 
@@ -676,3 +814,18 @@ class BSplineSurface:
                 patches.append(((float(u0), float(u1)), (float(v0), float(v1)),
                                 h[iu - self._pu: iu + 1, iv - self._pv: iv + 1].copy()))
         return patches
+
+
+def unit_normals(su, sv):
+    """``S_u x S_v`` normalized, row by row, scaled before the product (no overflow or underflow at 1e+-300).
+
+    Where the cross product vanishes (a degenerate corner or a collapsed edge) the normal is undefined and
+    the zero vector is returned, never NaN.
+    """
+    su, sv = np.atleast_2d(su), np.atleast_2d(sv)
+    a = np.ldexp(su, -np.frexp(np.abs(su).max(axis=1))[1][:, None])
+    b = np.ldexp(sv, -np.frexp(np.abs(sv).max(axis=1))[1][:, None])
+    n = np.cross(a, b)
+    n = np.ldexp(n, -np.frexp(np.abs(n).max(axis=1))[1][:, None])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.where(length > 0, n / np.where(length > 0, length, 1.0), 0.0)

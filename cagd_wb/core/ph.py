@@ -22,7 +22,32 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
-from cagd_wb.errors import GeometryError
+from cagd_wb.core.validate import as_params, as_points, as_real
+from cagd_wb.errors import DomainError, GeometryError
+
+
+def _point2(x, name):
+    """A finite point of the plane (extra coordinates are refused, not dropped)."""
+    p = as_points(np.atleast_2d(x) if np.ndim(x) == 1 else x, name)
+    if p.shape != (1, 2):
+        raise GeometryError(f"{name}: expected a point (x, y), got shape {np.shape(x)}")
+    return p[0]
+
+
+def _complex3(w, name="w"):
+    """Three finite complex numbers."""
+    if w is None or isinstance(w, (str, bytes)):
+        raise GeometryError(f"{name}: expected three complex numbers, got {w!r}")
+    try:
+        a = np.asarray(w)
+    except ValueError:
+        raise GeometryError(f"{name}: ragged input, expected three complex numbers") from None
+    if a.dtype.kind not in "biufc":
+        raise GeometryError(f"{name}: expected three complex numbers, got {a.dtype} data")
+    a = a.astype(complex).ravel()
+    if a.size != 3 or not np.all(np.isfinite(a)):
+        raise GeometryError(f"{name}: a PH quintic needs three finite complex preimage coefficients, got {w}")
+    return a
 
 
 class PHQuintic:
@@ -32,22 +57,21 @@ class PHQuintic:
     """
 
     def __init__(self, p0, w):
-        w = np.asarray(w, dtype=complex).ravel()
-        if w.size != 3 or not np.all(np.isfinite(w)):
-            raise GeometryError(f"a PH quintic needs three finite complex preimage coefficients, got {w}")
+        w = _complex3(w)
+        p0 = _point2(p0, "p0")
         self.w = w
         self.u, self.v = w.real.copy(), w.imag.copy()
         dx = bn.multiply(self.u, self.u) - bn.multiply(self.v, self.v)
         dy = 2.0 * bn.multiply(self.u, self.v)
         hod = np.stack([dx, dy], axis=1)  # degree 4
-        p0 = np.asarray(p0, dtype=float)[:2]
         self.curve = BezierCurve(p0 + bn.integral(hod))  # (2.19): P_i = P_0 + sum_{j<i} h_j / 5
         self.sigma = bn.multiply(self.u, self.u) + bn.multiply(self.v, self.v)
         if np.all(np.abs(self.sigma) == 0):
             raise GeometryError("the preimage is zero: the PH quintic is a point")
 
     def arc_length(self, t=1.0):
-        """Exact arc length from 0 to t: the integral of the polynomial sigma (2.19)."""
+        """Exact arc length from 0 to t: the integral of the polynomial sigma (2.19), t in [0, 1]."""
+        t = as_real(t, "t", 0.0, 1.0, error=DomainError)
         return float(bn.de_casteljau(bn.integral(self.sigma), t))
 
     def bending_energy(self):
@@ -67,7 +91,7 @@ class PHQuintic:
         are, and the result is a rational BSplineCurve of degree 9 with C0 knots; otherwise a BezierCurve.
         """
         from cagd_wb.core.bspline import BSplineCurve
-        d = float(distance)
+        d = as_real(distance, "distance")
         p = self.curve.points
         hod = bn.hodograph(p)  # degree 4, equals w^2
         num = bn.multiply(self.sigma, p) + d * bn.elevate(np.stack([hod[:, 1], -hod[:, 0]], axis=1), 5)
@@ -93,10 +117,10 @@ def ph_quintic_hermite(p0, p1, d0, d1):
     ``2 w1^2 + 3 (w0 + w2) w1 + 3 (w0^2 + w2^2) + w0 w2 - 15 (p1 - p0) = 0``; of the four solutions the
     one of least bending energy ``∫ kappa^2 ds`` is returned (the "good" interpolant, without loops).
     """
-    z0, z1 = complex(*np.asarray(p0, float)[:2]), complex(*np.asarray(p1, float)[:2])
-    e0, e1 = complex(*np.asarray(d0, float)[:2]), complex(*np.asarray(d1, float)[:2])
+    z0, z1 = complex(*_point2(p0, "p0")), complex(*_point2(p1, "p1"))
+    e0, e1 = complex(*_point2(d0, "d0")), complex(*_point2(d1, "d1"))
     if e0 == 0 or e1 == 0:
-        raise GeometryError("PH Hermite interpolation needs nonzero end derivatives")
+        raise GeometryError(f"{'d0' if e0 == 0 else 'd1'}: PH Hermite interpolation needs nonzero end derivatives")
     best = None
     w0 = cmath.sqrt(e0)
     for w2 in (cmath.sqrt(e1), -cmath.sqrt(e1)):
@@ -117,7 +141,7 @@ def parabola_offset(curve, distance):
     ``t(s) = t* + beta (s^2 - 1)/(2 s)``; :func:`parabola_parameter` maps t to s.
     """
     t_star, beta, a, b = _parabola_data(curve)
-    d = float(distance)
+    d = as_real(distance, "distance")
     s0, s1 = parabola_parameter(curve, 0.0), parabola_parameter(curve, 1.0)
     h = s1 - s0
     P = np.polynomial.polynomial
@@ -149,29 +173,34 @@ def parabola_offset(curve, distance):
 def parabola_parameter(curve, t):
     """The parameter s > 0 of :func:`parabola_offset` for the parabola's parameter t."""
     t_star, beta, _, _ = _parabola_data(curve)
-    x = (np.asarray(t, dtype=float) - t_star) / beta
+    t, scalar = as_params(t, "t")
+    t = t[0] if scalar else t
+    x = (t - t_star) / beta
     return x + np.sqrt(x * x + 1.0)
 
 
 def parabola_t(curve, s):
     """The parabola's parameter t for s: ``t = t* + beta (s^2 - 1)/(2 s)``."""
     t_star, beta, _, _ = _parabola_data(curve)
-    s = np.asarray(s, dtype=float)
+    s, scalar = as_params(s, "s")
+    if np.any(s <= 0):
+        raise DomainError(f"s: the parabola parameter s must be > 0, got {s[s <= 0].ravel()[0]:g}")
+    s = s[0] if scalar else s
     return t_star + beta * (s * s - 1.0) / (2.0 * s)
 
 
 def _parabola_data(curve):
     if not isinstance(curve, BezierCurve) or curve.degree != 2 or curve.is_rational:
-        raise GeometryError("parabola_offset needs a polynomial quadratic BezierCurve")
+        raise GeometryError("curve: parabola_offset needs a polynomial quadratic BezierCurve")
     pts = curve.points[:, :2]
     t0, t1 = curve.interval
     if (t0, t1) != (0.0, 1.0):
-        raise GeometryError("parabola_offset expects a quadratic on the interval [0, 1]")
+        raise GeometryError("curve: parabola_offset expects a quadratic on the interval [0, 1]")
     a = 2 * (pts[1] - pts[0])
     b = 2 * (pts[2] - 2 * pts[1] + pts[0])
     bb = float(np.dot(b, b))
     cross = float(a[0] * b[1] - a[1] * b[0])
     scale = max(1.0, float(np.abs(pts).max())) ** 2
     if bb <= 1e-24 * scale or abs(cross) <= 1e-14 * scale:
-        raise GeometryError("the quadratic is a straight line (collinear control points), not a parabola")
+        raise GeometryError("curve: the quadratic is a straight line (collinear control points), not a parabola")
     return -float(np.dot(a, b)) / bb, abs(cross) / bb, a, b
