@@ -21,9 +21,9 @@ from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as
 from cagd_wb.errors import DegreeError, DomainError, GeometryError, KnotVectorError
 
 EPS = np.finfo(float).eps
-#: Work bound of :meth:`BSplineCurve.elevate` in blossom steps (each a few Python operations): elevating a
-#: 10-point cubic by 30 costs about 3e6.
-MAX_ELEVATION_WORK = 2e7
+#: Work bound of :meth:`BSplineCurve.elevate` in blossom steps (about 7 microseconds each, measured): a
+#: 5-point cubic with one interior knot elevated by 10 costs 1.9e5 (1.8 s), by 14 about 8e5; by 15 it is refused.
+MAX_ELEVATION_WORK = 1e6
 
 
 def validate_points(points, min_rows=1, name="points"):

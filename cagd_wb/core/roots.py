@@ -174,10 +174,11 @@ def bernstein_roots(coeffs, interval=(0.0, 1.0), multiplicities=False, method="s
     ``ROOT_MAX_DEGREE`` (256), :class:`ToleranceError` for an ``rtol`` that is not a finite number in
     ``[eps, 1)`` (below eps no coefficient could be that accurate).
     """
-    c = _scalar_coefficients(coeffs)
-    if c.size - 1 > ROOT_MAX_DEGREE:
+    c = bn.as_coefficients(coeffs, max_degree=None)
+    if c.ndim == 1 and c.size - 1 > ROOT_MAX_DEGREE:
         raise DegreeError(f"coeffs: degree {c.size - 1} is above ROOT_MAX_DEGREE = {ROOT_MAX_DEGREE} "
                           "(the work grows as n^2 a subdivision)")
+    c = _scalar_coefficients(c)
     t0, t1 = _interval(interval)
     if rtol is not None:
         rtol = as_tolerance(rtol, "rtol", floor=EPS, why="the coefficients carry at least one rounding")
