@@ -7,7 +7,7 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import check_domain
-from cagd_wb.core.bspline import unit_normals
+from cagd_wb.core.bspline import MAX_RATIONAL_ORDER, unit_normals
 from cagd_wb.core.rational import surface_derivatives
 from cagd_wb.core.validate import MAX_DEGREE, as_array, as_order, as_real, as_weights, check_array_size
 from cagd_wb.errors import DegreeError, DomainError, GeometryError
@@ -57,15 +57,16 @@ class BezierSurface:
 
     def derivatives(self, s, t, order=1):
         """``D[k, l] = d^(k+l) S / ds^k dt^l`` for ``k + l <= order``: shape ``(order+1, order+1, N, dim)`` (§15.3)."""
-        order = as_order(order, "order", maximum=MAX_DEGREE)
+        order = as_order(order, "order", maximum=MAX_DEGREE if self._weights is None else MAX_RATIONAL_ORDER)
         s, t = self._st(s, t)
         m, n = self.degree
         ctrl = self._ctrl()
         check_array_size((order + 1, order + 1, s.size, ctrl.shape[2]), "derivatives")
         out = np.zeros((order + 1, order + 1, s.size, ctrl.shape[2]))
-        for k in range(order + 1):
+        rational = self._weights is not None
+        for k in range(order + 1 if rational else min(order, m) + 1):  # higher polynomial ones are 0
             bs = bn.basis_derivatives(m, s, k)
-            for l in range(order + 1 - k):
+            for l in range(order + 1 - k if rational else min(order - k, n) + 1):
                 out[k, l] = np.einsum("ki,kj,ijd->kd", bs, bn.basis_derivatives(n, t, l), ctrl)
         return surface_derivatives(out) if self._weights is not None else out
 

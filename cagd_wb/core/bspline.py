@@ -24,6 +24,8 @@ EPS = np.finfo(float).eps
 #: Work bound of :meth:`BSplineCurve.elevate` in blossom steps (about 7 microseconds each, measured): a
 #: 5-point cubic with one interior knot elevated by 10 costs 1.9e5 (1.8 s), by 14 about 8e5; by 15 it is refused.
 MAX_ELEVATION_WORK = 1e6
+#: Highest derivative order of a rational surface (the quotient rule of rational.py costs O(order^4)).
+MAX_RATIONAL_ORDER = 20
 
 
 def validate_points(points, min_rows=1, name="points"):
@@ -493,8 +495,7 @@ class BSplineCurve:
     def refine(self, new_knots):
         """Knot refinement (§6.7): insert every knot of ``new_knots`` (a sorted list, repeats allowed)."""
         k, h = self._knots, self.homogeneous()
-        new = np.atleast_1d(as_array(new_knots, "new_knots")).ravel()
-        check_domain(new, *self.domain, what="new_knots")
+        new = np.atleast_1d(check_domain(new_knots, *self.domain, what="new_knots")).ravel()
         check_array_size((new.size + h.shape[0], h.shape[1]), "refine")
         for u in np.sort(new):
             k, h = _insert_homogeneous(k, self._degree, h, float(u), 1)
@@ -746,22 +747,24 @@ class BSplineSurface:
         """Partial derivatives ``D[k, l] = d^(k+l) S / du^k dv^l`` for ``k + l <= order``.
 
         Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero. ``order`` is at most
-        MAX_DEGREE, and the result must fit the memory limit.
+        MAX_DEGREE (``MAX_RATIONAL_ORDER`` = 20 for rational surfaces, whose quotient rule costs O(order^4)),
+        and the result must fit the memory limit.
         """
-        order = as_order(order, "order", maximum=MAX_DEGREE)
+        order = as_order(order, "order", maximum=MAX_DEGREE if self._weights is None else MAX_RATIONAL_ORDER)
         u, v = self._uv(u, v)
         check_array_size((order + 1, order + 1, u.size, self._ctrl().shape[2]), "derivatives")
         su = find_span(self._ku, self._pu, u)
         sv = find_span(self._kv, self._pv, v)
-        du = ders_basis_funs(self._ku, self._pu, su, u, order)
-        dv = ders_basis_funs(self._kv, self._pv, sv, v, order)
+        du = ders_basis_funs(self._ku, self._pu, su, u, min(order, self._pu) if self._weights is None else order)
+        dv = ders_basis_funs(self._kv, self._pv, sv, v, min(order, self._pv) if self._weights is None else order)
         iu = su[:, None] - self._pu + np.arange(self._pu + 1)
         iv = sv[:, None] - self._pv + np.arange(self._pv + 1)
         local = self._ctrl()[iu[:, :, None], iv[:, None, :]]        # (N, p+1, q+1, dim)
         out = np.zeros((order + 1, order + 1, u.size, local.shape[3]))
-        for k in range(order + 1):
-            for l in range(order + 1 - k):
-                out[k, l] = np.einsum("ma,mb,mabd->md", du[k], dv[l], local)
+        rational = self._weights is not None
+        for k in range(order + 1 if rational else min(order, self._pu) + 1):
+            for l in range(order + 1 - k if rational else min(order - k, self._pv) + 1):
+                out[k, l] = np.einsum("ma,mb,mabd->md", du[k], dv[l], local)  # higher polynomial ones are 0
         if self._weights is not None:
             out = surface_derivatives(out)
         return out
