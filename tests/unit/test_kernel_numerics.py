@@ -220,3 +220,20 @@ def test_derivatives_of_the_hodograph_agree_with_bernstein():
     d = CUSP.derivatives(0.5, 3)[:, 0]
     assert np.array_equal(d[1], [0.0, 0.0]) and np.allclose(d[2], [0, 12]) and np.allclose(d[3], [48, 0])
     assert np.allclose(bn.hodograph(CUSP.points, 3)[0], [48, 0])
+
+
+@given(st.lists(st.tuples(st.integers(-10, 10), st.integers(-10, 10)), min_size=6, max_size=6),
+       st.integers(-1000, 1000))
+@examples(20)
+def test_bspline_curvature_scales_exactly_by_powers_of_two(pts, k):
+    # As for Bézier curves: the kernel's normalization is by powers of two, so 2**k scaling is bit-exact.
+    p = np.array(pts, dtype=float)
+    assume(np.ptp(p, axis=0).max() > 0)
+    knots = [0, 0, 0, 0, 0.3, 0.7, 1, 1, 1, 1]
+    c, sc = BSplineCurve(3, knots, p), BSplineCurve(3, knots, np.ldexp(p, k))
+    t = np.linspace(0.05, 0.95, 7)
+    ref, got = c.curvature(t), sc.curvature(t)
+    ok = np.isfinite(ref) & (np.abs(ref) * 2.0 ** -k > 1e-290) & (np.abs(ref) * 2.0 ** -k < 1e290)
+    assert not np.any(np.isnan(got))
+    assert np.array_equal(got[ok], np.ldexp(ref[ok], -k))
+    assert np.array_equal(got[ref == 0], ref[ref == 0])
