@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_order, as_params, as_real,
-                                   as_weights, check_array_size)
+                                   as_weights, check_array_size, check_budget)
 from cagd_wb.errors import DegreeError, GeometryError
 
 
@@ -35,8 +35,18 @@ def as_coefficients(coeffs, name="coeffs", min_rows=1, max_degree=MAX_DEGREE):
     return c
 
 
+#: Work bound of one evaluation call, in basis operations (len(t) times n^2): about a second of numpy.
+MAX_EVAL_WORK = 4e9
+#: Work bound of :func:`forward_difference` in Python-level steps (steps times n).
+MAX_STEP_WORK = 2e6
+
+
 def _params(t, name="t"):
     return as_params(t, name)
+
+
+def _check_work(count, n, what):
+    check_budget(float(count) * max(n, 1) ** 2, MAX_EVAL_WORK, what, unit="basis operations")
 
 
 def _check_result(rows, t, c, what):
@@ -53,6 +63,7 @@ def basis(n, t):
     n = as_degree(n, "n")
     t, _ = _params(t)
     check_array_size((t.size, n + 1), "basis")
+    _check_work(t.size, n, "basis")
     b = np.zeros((t.size, n + 1))
     b[:, 0] = 1.0
     s = 1.0 - t
@@ -91,6 +102,7 @@ def de_casteljau(coeffs, t):
     c = as_coefficients(coeffs)
     t, scalar = _params(t)
     _check_result(c.shape[0], t, c, "de_casteljau")
+    _check_work(t.size * max(1, int(np.prod(c.shape[1:]))), c.shape[0] - 1, "de_casteljau")
     pts = np.broadcast_to(c, (t.size,) + c.shape).copy()
     tt = t.reshape((-1,) + (1,) * c.ndim)
     for j in range(1, c.shape[0]):
@@ -226,13 +238,17 @@ def product_matrix_entry(m, n, i, j):
     """``integral_0^1 B_i^m B_j^n dt = C(m,i) C(n,j) / (C(m+n, i+j) (m+n+1))``."""
     m, n = as_degree(m, "m"), as_degree(n, "n")
     i, j = as_count(i, "i", 0, m), as_count(j, "j", 0, n)
+    return _product_entry(m, n, i, j)
+
+
+def _product_entry(m, n, i, j):
     return math.comb(m, i) * math.comb(n, j) / (math.comb(m + n, i + j) * (m + n + 1))
 
 
 def gram_matrix(m, n):
     """``G[i, j] = integral_0^1 B_i^m(t) B_j^n(t) dt``, shape ``(m+1, n+1)``."""
     m, n = as_degree(m, "m"), as_degree(n, "n")
-    return np.array([[product_matrix_entry(m, n, i, j) for j in range(n + 1)] for i in range(m + 1)])
+    return np.array([[_product_entry(m, n, i, j) for j in range(n + 1)] for i in range(m + 1)])
 
 
 def reduce_degree(coeffs, r=1):
@@ -348,6 +364,7 @@ def forward_difference(coeffs, steps):
     n = c.shape[0] - 1
     steps = as_count(steps, "steps", 1)
     check_array_size((steps + 1,) + c.shape[1:], "forward_difference")
+    check_budget(float(steps) * max(n, 1), MAX_STEP_WORK, "steps", unit="difference steps")
     a = bernstein_to_power(c)
     s2 = _stirling2(n)
     d = np.zeros_like(a)

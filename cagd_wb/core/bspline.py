@@ -26,6 +26,8 @@ EPS = np.finfo(float).eps
 MAX_ELEVATION_WORK = 1e6
 #: Highest derivative order of a rational surface (the quotient rule of rational.py costs O(order^4)).
 MAX_RATIONAL_ORDER = 20
+#: Work bound of :meth:`BSplineCurve.refine` in copied control points (10^4 knots into a short curve: 1e8).
+MAX_REFINE_WORK = 1e8
 
 
 def validate_points(points, min_rows=1, name="points"):
@@ -497,6 +499,8 @@ class BSplineCurve:
         k, h = self._knots, self.homogeneous()
         new = np.atleast_1d(check_domain(new_knots, *self.domain, what="new_knots")).ravel()
         check_array_size((new.size + h.shape[0], h.shape[1]), "refine")
+        # One Boehm insertion copies the knots and points: m insertions cost about m (n + m) copies.
+        check_budget(float(new.size) * (new.size + h.shape[0]), MAX_REFINE_WORK, "new_knots", unit="point copies")
         for u in np.sort(new):
             k, h = _insert_homogeneous(k, self._degree, h, float(u), 1)
         return self._from_h(self._degree, k, h)
