@@ -311,3 +311,47 @@ def test_polynomial_surface_derivatives_above_the_degree_are_zero():
     d = SURF.derivatives([0.3], [0.6], order=6)
     assert d.shape == (7, 7, 1, 3) and not np.any(d[2:]) and not np.any(d[:, 2:])
     assert np.allclose(d[1, 1], SURF.derivatives([0.3], [0.6], order=2)[1, 1])
+
+
+# --- property tests: whatever comes in, the answer is a result or a cagd_wb error naming the argument -------
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from strategies import examples  # noqa: E402
+from cagd_wb.errors import CagdError  # noqa: E402
+
+junk_scalar = st.one_of(st.none(), st.text(max_size=3), st.complex_numbers(allow_nan=True),
+                        st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5), st.booleans())
+junk = st.recursive(junk_scalar, lambda inner: st.lists(inner, max_size=4), max_leaves=12)
+
+
+@given(junk)
+@examples(60)
+def test_any_points_give_a_curve_or_a_named_error(points):
+    try:
+        c = BezierCurve(points)
+    except CagdError as e:
+        assert str(e).startswith("points:")
+    else:
+        assert c.points.ndim == 2 and np.all(np.isfinite(c.points))
+
+
+bad_orders = st.one_of(st.integers(max_value=-1), st.floats(allow_nan=True).filter(lambda x: not float(x).is_integer()
+                                                                                   if np.isfinite(x) else True),
+                       st.none(), st.text(max_size=2), st.booleans())
+
+
+@given(bad_orders)
+@examples(40)
+def test_bad_orders_are_degree_errors_naming_the_argument(k):
+    for call, name in ((lambda: CUBIC.derivative(0.5, k), "k"), (lambda: CUBIC.elevate(k), "r"),
+                       (lambda: SPLINE.derivatives(0.5, k), "k"), (lambda: bn.hodograph([0, 1], k), "k")):
+        with pytest.raises(DegreeError, match=f"^{name}: "):
+            call()
+
+
+@given(st.one_of(st.floats(max_value=0.0), st.just(float("nan")), st.just(float("inf")), st.none(), st.text(max_size=2)))
+@examples(30)
+def test_bad_tolerances_are_tolerance_errors(tol):
+    with pytest.raises(ToleranceError, match="^tol: "):
+        CUBIC.arc_length(tol=tol)
