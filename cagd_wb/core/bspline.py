@@ -433,9 +433,11 @@ class BSplineCurve:
         wmin = 1.0 if self._weights is None else float(self._weights.min())
 
         def vanish(k):
-            # Rounding of a k-th derivative: a few (p+1) eps of the largest the span's basis allows.
-            return np.array([8 * (p + 1) * EPS * math.perm(p, j) * 2.0 ** j / wmin / width ** j
-                             if j <= p else 0.0 * width for j in range(1, k + 1)])
+            # Rounding of a k-th derivative: a few (p+1) eps of the largest the span's basis allows. On a
+            # span so short that this overflows, only exact zeros count (never every row a cusp).
+            v = np.array([8 * (p + 1) * EPS * math.perm(p, j) * 2.0 ** j / wmin / width ** j
+                          if j <= p else 0.0 * width for j in range(1, k + 1)])
+            return np.where(np.isfinite(v), v, 0.0)
         side = np.where(u >= self.domain[1], -1, 1)
         with np.errstate(over="ignore"):
             v2 = vanish(2)
