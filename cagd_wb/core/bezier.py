@@ -14,8 +14,8 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.rational import curve_derivatives
-from cagd_wb.core.validate import (MAX_DEGREE, as_count, as_order, as_params, as_points, as_real, as_tolerance,
-                                   as_weights, check_array_size)
+from cagd_wb.core.validate import (MAX_DEGREE, as_count, as_interval, as_order, as_params, as_points, as_real,
+                                   as_tolerance, as_weights, check_array_size)
 from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError
 
 #: Relative slack on the parameter domain: parameters this close outside it are clamped, not refused.
@@ -55,14 +55,7 @@ def check_domain(t, lo, hi, what="t"):
 
 def _interval(interval, name="interval"):
     """A parameter interval ``(t0, t1)`` of finite numbers with t0 < t1."""
-    try:
-        t0, t1 = interval
-    except (TypeError, ValueError):
-        raise DomainError(f"{name}: expected a pair (t0, t1), got {interval!r}") from None
-    t0, t1 = as_real(t0, name, error=DomainError), as_real(t1, name, error=DomainError)
-    if t1 <= t0:
-        raise DomainError(f"{name}: parameter interval must satisfy t0 < t1, got [{t0}, {t1}]")
-    return t0, t1
+    return as_interval(interval, name)
 
 
 def _end(end):

@@ -16,8 +16,8 @@ import numpy as np
 from cagd_wb.core.bezier import (MAX_CUSP_ORDER, MAX_SAMPLES, BezierCurve, check_domain, comb_from_frame, frenet,
                                  normalized_points)
 from cagd_wb.core.rational import curve_derivatives, surface_derivatives
-from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_order, as_points, as_real,
-                                   as_weights, check_array_size, check_budget)
+from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_interval, as_order, as_points,
+                                   as_real, as_weights, check_array_size, check_budget)
 from cagd_wb.errors import DegreeError, DomainError, GeometryError, KnotVectorError
 
 EPS = np.finfo(float).eps
@@ -81,14 +81,7 @@ def clamped_knots(degree, count, interior=None, domain=(0.0, 1.0)):
 
 
 def _domain(domain, name="domain"):
-    try:
-        a, b = domain
-    except (TypeError, ValueError):
-        raise DomainError(f"{name}: expected a pair (a, b), got {domain!r}") from None
-    a, b = as_real(a, name, error=DomainError), as_real(b, name, error=DomainError)
-    if b <= a:
-        raise DomainError(f"{name}: must satisfy a < b, got [{a}, {b}]")
-    return a, b
+    return as_interval(domain, name)
 
 
 def find_span(knots, degree, u):

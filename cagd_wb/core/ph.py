@@ -16,7 +16,6 @@ degree 8 for the offset of a parabola; the construction here gives degree 6, and
 degree-8 form).
 """
 import cmath
-import math
 
 import numpy as np
 

@@ -25,7 +25,7 @@ Public names: :func:`bernstein_roots`, :func:`hull_clip`, :func:`sign_changes`,
 import numpy as np
 
 from cagd_wb.core import bernstein as bn
-from cagd_wb.core.validate import as_array, as_count, as_params, as_real, as_tolerance
+from cagd_wb.core.validate import as_array, as_count, as_interval, as_params, as_tolerance
 from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError, ToleranceError
 
 EPS = np.finfo(float).eps
@@ -218,15 +218,7 @@ def _scalar_coefficients(coeffs):
 
 def _interval(interval):
     """A root interval ``(t0, t1)`` of finite numbers with t0 < t1."""
-    try:
-        t0, t1 = interval
-    except (TypeError, ValueError):
-        raise DomainError(f"interval: expected a pair (t0, t1), got {interval!r}") from None
-    t0 = as_real(t0, "interval", error=DomainError)
-    t1 = as_real(t1, "interval", error=DomainError)
-    if t1 <= t0:
-        raise DomainError(f"interval: root interval must satisfy t0 < t1, got [{t0}, {t1}]")
-    return t0, t1
+    return as_interval(interval, "interval")
 
 
 def _deflate_ends(c):

@@ -7,7 +7,7 @@ same input gets the same answer everywhere.
 
 - :func:`as_array`, :func:`as_points`, :func:`as_weights`: real, finite float arrays of a given shape.
 - :func:`as_params`: finite parameters (scalar or array), with a scalar flag.
-- :func:`as_real`: one finite real number (bounds on it optional).
+- :func:`as_real`: one finite real number (bounds on it optional); :func:`as_interval`: a pair a < b.
 - :func:`as_order`, :func:`as_count`: non-negative / bounded integers (derivative orders, degrees,
   sample counts); floats that are whole numbers are accepted, ``1.5``, ``True`` and ``-1`` are not.
 - :func:`as_tolerance`: a finite tolerance ``> 0``, optionally above a certifiable floor.
@@ -138,6 +138,18 @@ def as_real(x, name, lo=None, hi=None, error=GeometryError):
     if hi is not None and v > hi:
         raise error(f"{name}: must be <= {hi:g}, got {v:g}")
     return v
+
+
+def as_interval(pair, name, error=DomainError):
+    """A parameter interval ``(a, b)`` of finite real numbers with ``a < b``."""
+    try:
+        a, b = pair
+    except (TypeError, ValueError):
+        raise error(f"{name}: expected a pair (a, b), got {pair!r}") from None
+    a, b = as_real(a, name, error=error), as_real(b, name, error=error)
+    if not a < b:
+        raise error(f"{name}: parameter interval must satisfy a < b, got [{a:g}, {b:g}]")
+    return a, b
 
 
 def as_count(n, name, minimum=0, maximum=None, error=GeometryError):
