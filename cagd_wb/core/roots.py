@@ -26,7 +26,7 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.validate import as_array, as_count, as_interval, as_params, as_tolerance
-from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError, ToleranceError
+from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError, ToleranceError
 
 EPS = np.finfo(float).eps
 #: Default bound on de Casteljau subdivisions per call; beyond it a ConvergenceError names the bound.
