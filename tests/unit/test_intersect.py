@@ -216,15 +216,18 @@ def test_overlap_ranges():
     _, right = a.subdivide(0.4)
     ov = overlaps(a, right)
     assert len(ov) == 1 and np.allclose(np.ravel(ov), [0.4, 1.0, 0.4, 1.0], atol=1e-9)
-    prm = intersect(a, right)
-    assert np.allclose(prm, [[0.4, 0.4], [1.0, 1.0]], atol=1e-9)
+    # The ends of a coincident range belong to the overlap, not to the isolated points (issue 15).
+    res = intersections(a, right)
+    assert res.params.shape == (0, 2) and len(res.overlaps) == 1
     # Reversed and partly shared: a[0.2, 0.7] reversed against a[0.5, 1]; shared piece s in [0.5, 0.7].
     mid = a.segment(0.2, 0.7).reverse()
     ov = overlaps(a, mid)
     assert len(ov) == 1
     (s0, s1), (t0, t1) = ov[0]
     assert abs(s0 - 0.2) < 1e-9 and abs(s1 - 0.7) < 1e-9 and t0 > t1
-    assert intersect(a, a).shape == (2, 2)
+    # The same curve twice is one overlap, not a list of points.
+    same = intersections(a, a)
+    assert same.params.shape == (0, 2) and np.allclose(np.ravel(same.overlaps), [0, 1, 0, 1], atol=1e-9)
 
 
 def test_line_intersection_seed_9_5():

@@ -31,6 +31,9 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
+from cagd_wb.core.intersect.contact import contact_order
+from cagd_wb.core.intersect.exact import polish, polish_on_end, residual_norm
+from cagd_wb.core.validate import as_count, as_points, as_tolerance
 from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
 
 __all__ = ["intersect", "intersections", "overlaps", "bernstein_roots", "intersect_line", "self_intersections",
@@ -56,12 +59,22 @@ class _Piece:
         self.h, self.a, self.b, self.index = h, a, b, index
 
 
+#: Largest degree a curve may have here: Bernstein coefficients of degree n lose about log2(C(n, n/2)) bits in
+#: clipping and implicitization; above 30 the fat lines are mostly rounding. Split such curves first.
+MAX_INTERSECT_DEGREE = 30
+
+
 def _as_curve(c, name):
-    """Bézier pieces ``[(homogeneous points (n+1, 3), t0, t1)]`` of a planar curve, validated."""
+    """Bézier pieces ``[(homogeneous points (n+1, 3), t0, t1, rational)]`` of a planar curve, validated: finite
+    control points, degree 1..MAX_INTERSECT_DEGREE, planar, not of zero length. Errors name the curve."""
     from cagd_wb.core.bspline import BSplineCurve  # local: bspline imports bezier
     if isinstance(c, BSplineCurve):
+        _check_degree(c.degree, name)
+        as_points(c.points, f"{name} control points")
         pieces = c.to_bezier()
     elif isinstance(c, BezierCurve):
+        _check_degree(c.degree, name)
+        as_points(c.points, f"{name} control points")
         pieces = [c]
     else:
         try:
@@ -71,7 +84,8 @@ def _as_curve(c, name):
                                 f"points, got {type(c).__name__}") from None
         if arr.ndim != 2 or arr.shape[0] < 2:
             raise DegreeError(f"{name} needs at least 2 control points (degree >= 1), got shape {arr.shape}")
-        pieces = [BezierCurve(arr)]
+        _check_degree(arr.shape[0] - 1, name)
+        pieces = [BezierCurve(as_points(arr, f"{name} control points"))]
     out = []
     for p in pieces:
         pts = p.points
@@ -85,8 +99,42 @@ def _as_curve(c, name):
         out.append((np.hstack([pts * w[:, None], w[:, None]]), p.interval[0], p.interval[1], p.weights is not None))
     allpts = np.vstack([h[:, :2] / h[:, 2:] for h, *_ in out])
     if np.ptp(allpts, axis=0).max() <= 1e-14 * max(1.0, np.abs(allpts).max()):
-        raise GeometryError(f"{name} is degenerate: all control points coincide")
+        raise GeometryError(f"{name} is degenerate: a zero-length curve (all control points coincide at "
+                            f"{allpts[0].tolist()})")
     return out
+
+
+def _check_degree(n, name):
+    if n < 1:
+        raise DegreeError(f"{name} needs degree >= 1, got {n}")
+    if n > MAX_INTERSECT_DEGREE:
+        raise DegreeError(f"{name} has degree {n}, above {MAX_INTERSECT_DEGREE}, the largest intersection accepts "
+                          "(Bernstein clipping loses its digits there); split or approximate the curve first")
+
+
+def exact_points(c):
+    """``[(parameter, (x, y))]``: the control points that the curve passes through, with their exact parameters.
+
+    A Bézier curve interpolates its end points (§2.2); a B-spline its control point ``P_i`` at a knot of
+    multiplicity >= p at ``t_(i+1) = ... = t_(i+p)`` (§6.3), which includes clamped ends. These points and
+    parameters are inputs, not results, so an intersection there can be reported without any rounding.
+    """
+    from cagd_wb.core.bspline import BSplineCurve
+    if isinstance(c, BSplineCurve):
+        if c.periodic:
+            return []
+        p, k, pts = c.degree, np.asarray(c.knots), np.asarray(c.points)[:, :2]
+        a, b = c.domain
+        out = []
+        for i in range(pts.shape[0]):
+            if i + p < k.size and k[i + 1] == k[i + p] and a <= k[i + 1] <= b:
+                out.append((float(k[i + 1]), pts[i]))
+        return out
+    if isinstance(c, BezierCurve):
+        a, b = c.interval
+        return [(float(a), c.points[0, :2]), (float(b), c.points[-1, :2])]
+    arr = np.asarray(c, dtype=float)
+    return [(0.0, arr[0, :2]), (1.0, arr[-1, :2])]
 
 
 def _normalizer(*curves):
@@ -797,17 +845,33 @@ def _project_param_range(h, p, lo, hi):
 
 # --- the public functions ---------------------------------------------------------------------------
 class Intersections:
-    """The full answer of :func:`intersections`: ``params (k, 2)``, ``points (k, 2)``, ``tangent (k,)`` and
-    ``overlaps`` (list of ``((s0, s1), (t0, t1))``), parameters in the input curves' own parametrization."""
+    """The full answer of :func:`intersections`, parameters in the input curves' own parametrization.
 
-    def __init__(self, params, points, tangent, overlaps):
-        self.params, self.points, self.tangent, self.overlaps = params, points, tangent, overlaps
+    - ``params (k, 2)``: ``(s, t)`` of each isolated common point, sorted by s; ``points (k, 2)`` on curve 1.
+    - ``contact (k,)``: the order of contact, 0 for a transversal crossing, k >= 1 where the curves touch with
+      k matching derivatives (an intersection of multiplicity k + 1, §7.1); ``tangent`` is ``contact >= 1``.
+    - ``exact (k,)``: True where the answer is an input, not a computation: a shared end or interpolated
+      control point (bit-equal), or an end of one curve that lies on the other (that parameter is the end's).
+    - ``accuracy (k,)``: the stated error bound of the parameters: 0 for exact ones, 4 ULP for crossings,
+      ``eps^(1/(k+1))`` (the conditioning limit of a contact of order k) for tangencies.
+    - ``overlaps``: ``[((s0, s1), (t0, t1))]`` where the curves coincide (t0 belongs to s0); their ends are not
+      repeated in ``params``.
+    """
+
+    def __init__(self, params, points, contact, overlaps, exact=None, accuracy=None):
+        self.params, self.points, self.overlaps = params, points, overlaps
+        self.contact = np.asarray(contact, dtype=int)
+        self.tangent = self.contact >= 1
+        k = self.params.shape[0]
+        self.exact = np.zeros(k, dtype=bool) if exact is None else np.asarray(exact, dtype=bool)
+        self.accuracy = np.zeros(k) if accuracy is None else np.asarray(accuracy, dtype=float)
 
     def __len__(self):
         return self.params.shape[0]
 
     def __repr__(self):
-        return f"Intersections({len(self)} points, {int(self.tangent.sum())} tangent, {len(self.overlaps)} overlaps)"
+        return (f"Intersections({len(self)} points, {int(self.tangent.sum())} tangent, {int(self.exact.sum())} "
+                f"exact, {len(self.overlaps)} overlaps)")
 
 
 def _box_meet(h1, h2, margin):
@@ -844,29 +908,35 @@ def _sub_ranges(ranges):
 
 
 def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
-    """All intersections of two planar curves, with tangency flags and coincident ranges (see module doc).
+    """All intersections of two planar curves, with contact orders, exact flags and coincident ranges.
 
     ``tol`` is the distance (relative to the size of the curves) under which points count as common.
+    Order of work: (1) bit-equal exact points (shared ends, interpolated control points) are answers as they
+    are; (2) coincident pieces (:func:`overlaps`); (3) the chosen method finds candidates on the similarity-
+    normalized pieces, which :func:`_finish` polishes and classifies; (4) crossings are polished again on the
+    original control points with the compensated residual (:func:`~cagd_wb.core.intersect.exact.polish`), and
+    a hit at an end of either piece whose end lies on the other curve gets the end's exact parameter.
     """
     if method not in METHODS:
         raise GeometryError(f"unknown intersection method {method!r}; use one of {', '.join(METHODS)}")
-    A = _as_curve(c1, "curve 1")
-    B = _as_curve(c2, "curve 2")
-    centre, r = _normalizer(A, B)
-    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A]
-    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B]
+    tol = as_tolerance(tol, "tol")
+    max_tasks = as_count(max_tasks, "max_tasks", minimum=1)
+    A0 = _as_curve(c1, "curve 1")
+    B0 = _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A0, B0)
+    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A0]
+    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B0]
     res_tol = max(tol, 1e-12)
-    rows, ovl = [], []
-    for hp, a0, a1 in A:
-        for hq, b0, b1 in B:
+    rows = _exact_rows(c1, c2)  # (s, t, contact, exact)
+    ovl = []
+    for (hp, a0, a1), (ho, _, _, _) in zip(A, A0):
+        for (hq, b0, b1), (hr, _, _, _) in zip(B, B0):
             if not _box_meet(hp, hq, 1e-9):
                 continue
             pieces_p = [(hp, 0.0, 1.0)]
             local_ovl = _piece_overlaps(hp, hq, tol)
             for (sa, sb), (ta, tb) in local_ovl:
-                ovl.append(((a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb), (b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb)))
-                rows.append((sa, ta, a0, a1, b0, b1, False))
-                rows.append((sb, tb, a0, a1, b0, b1, False))
+                ovl.append([_at(a0, a1, sa), _at(a0, a1, sb), _at(b0, b1, ta), _at(b0, b1, tb)])
             if local_ovl:
                 pieces_p = [(bn.segment(hp, u, v), u, v) for u, v in _sub_ranges([o[0] for o in local_ovl])]
             for hs, u0, u1 in pieces_p:
@@ -874,16 +944,132 @@ def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
                     continue
                 s, t = _pair_candidates(hs, hq, method, max_tasks)
                 s, t, tan = _finish(hs, hq, s, t, res_tol)
-                for si, ti, gi in zip(s, t, tan):
-                    rows.append((u0 + (u1 - u0) * si, ti, a0, a1, b0, b1, bool(gi)))
-    if rows:
-        arr = np.array([(a0 + (a1 - a0) * s, b0 + (b1 - b0) * t, g) for s, t, a0, a1, b0, b1, g in rows])
-    else:
-        arr = np.zeros((0, 3))
-    arr = _dedupe(arr, c1, c2, tol * r)
+                s = u0 + (u1 - u0) * s
+                for si, ti, ki, ex in zip(*_refine(ho, hr, hp, hq, s, t, tan)):
+                    rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
+    ovl = _join_ranges(ovl)
+    arr = np.array(rows, dtype=float).reshape(-1, 4)
+    arr = _drop_in_overlaps(arr, ovl, c1, c2)
+    arr = _dedupe(arr, c1, c2)
     params = arr[:, :2]
+    contact = arr[:, 2].astype(int)
+    exact = arr[:, 3].astype(bool)
     points = _evaluate(c1, params[:, 0]) if len(arr) else np.zeros((0, 2))
-    return Intersections(params, points, arr[:, 2].astype(bool), ovl)
+    accuracy = np.where(exact, 0.0, np.where(contact >= 1, EPS ** (1.0 / (contact + 1.0)),
+                                             4 * np.spacing(np.abs(params).max(axis=1, initial=0.0))))
+    return Intersections(params, points, contact, [((a, b), (c, d)) for a, b, c, d in ovl], exact, accuracy)
+
+
+def _at(a0, a1, u):
+    """The global parameter of the local ``u`` on a piece over ``[a0, a1]``; the ends map exactly."""
+    if u == 0.0:
+        return float(a0)
+    if u == 1.0:
+        return float(a1)
+    return float(a0 + (a1 - a0) * u)
+
+
+def _exact_rows(c1, c2):
+    """Rows ``(s, t, contact, True)`` for the bit-equal exact points of the two curves (see :func:`exact_points`).
+
+    Their contact order is measured where the curves leave the point; a shared end of two edges of a smooth
+    wire is a tangency (contact >= 1)."""
+    rows = []
+    for u, p in exact_points(c1):
+        for v, q in exact_points(c2):
+            if p[0] == q[0] and p[1] == q[1]:
+                rows.append((u, v, _contact_at(c1, c2, u, v), True))
+    return rows
+
+
+def _contact_at(c1, c2, u, v):
+    """Contact order of the curves at their common point ``c1(u) = c2(v)`` (global parameters)."""
+    A, B = _as_curve(c1, "curve 1"), _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A, B)
+
+    def piece(pieces, x):
+        for h, a, b, _ in pieces:
+            if a <= x <= b:
+                return _apply(h, centre, r), (0.0 if x == a else 1.0 if x == b else (x - a) / (b - a))
+        h, a, b, _ = pieces[-1]
+        return _apply(h, centre, r), 1.0
+    hp, s = piece(A, u)
+    hq, t = piece(B, v)
+    _, _, _, sin = _newton(hp[None], hq[None], np.array([s]), np.array([t]), steps=0)
+    return contact_order(hp, hq, s, t) if sin[0] <= 1e-4 else 0
+
+
+def _refine(ho, hr, hp, hq, s, t, tan):
+    """Final answers of one piece pair: ``(s, t, contact, exact)`` lists in the pieces' local parameters.
+
+    ``ho``, ``hr`` are the pieces' original homogeneous control points (unnormalized, so that no rounding of the
+    normalization enters), ``hp``, ``hq`` the normalized ones (for the contact order)."""
+    out_s, out_t, out_k, out_e = [], [], [], []
+    cross = ~tan
+    if cross.any():
+        s[cross], t[cross] = polish(ho, hr, s[cross], t[cross])
+    for i in range(s.size):
+        si, ti, ex = float(s[i]), float(t[i]), False
+        k = contact_order(hp, hq, si, ti) if tan[i] else 0
+        si, ti, ex = _snap_to_ends(ho, hr, si, ti)
+        out_s.append(si), out_t.append(ti), out_k.append(k), out_e.append(ex)
+    return out_s, out_t, out_k, out_e
+
+
+#: Parameter distance from a piece end within which a hit is tried on the end itself.
+SNAP_WIDTH = 1e-6
+
+
+def _snap_to_ends(ho, hr, s, t):
+    """``(s, t, exact)``: a hit next to an end of either piece moves onto the end when that end lies on the other
+    curve to rounding (the compensated distance at the end, with the other parameter re-solved, is at most a
+    few rounding units of the point's size and the parameter's ULP times the speed)."""
+    for which in (0, 1):
+        u = s if which == 0 else t
+        for end in (0.0, 1.0):
+            if u == end or abs(u - end) > SNAP_WIDTH:
+                continue
+            if which == 0:
+                v, dist = polish_on_end(ho, hr, end, t)
+            else:
+                v, dist = polish_on_end(hr, ho, end, s)
+            here = residual_norm(ho, hr, np.array([s]), np.array([t]))[0]
+            h_end, h_other = (ho, hr) if which == 0 else (hr, ho)
+            size = float(np.abs(h_end[:, :2] / h_end[:, 2:]).max() + np.abs(h_other[:, :2] / h_other[:, 2:]).max())
+            speed = float(np.abs(np.diff(h_other[:, :2] / h_other[:, 2:], axis=0)).max()) * h_other.shape[0]
+            if dist <= max(here, 4 * EPS * size + 2 * np.spacing(max(abs(v), 1e-300)) * speed):
+                if which == 0:
+                    s, t = end, v
+                else:
+                    s, t = v, end
+                return s, t, True
+    return s, t, False
+
+
+def _join_ranges(out):
+    """Overlap ranges ``[s0, s1, t0, t1]`` of consecutive B-spline pieces joined where they continue each other."""
+    out = sorted(out)
+    joined = []
+    for o in out:
+        if joined and abs(o[0] - joined[-1][1]) <= 1e-12 * max(1.0, abs(o[0])) and \
+                abs(o[2] - joined[-1][3]) <= 1e-9 * max(1.0, abs(o[2])):
+            joined[-1][1], joined[-1][3] = o[1], o[3]
+        else:
+            joined.append(list(o))
+    return joined
+
+
+def _drop_in_overlaps(arr, ovl, c1, c2):
+    """Rows that lie on a coincident range (its ends, the joints of pieces inside it) belong to the overlap."""
+    if not ovl or arr.shape[0] == 0:
+        return arr
+    w1, w2 = 1e-9 * _span(c1), 1e-9 * _span(c2)
+    keep = np.ones(arr.shape[0], dtype=bool)
+    for s0, s1, t0, t1 in ovl:
+        on_s = (arr[:, 0] >= min(s0, s1) - w1) & (arr[:, 0] <= max(s0, s1) + w1)
+        on_t = (arr[:, 1] >= min(t0, t1) - w2) & (arr[:, 1] <= max(t0, t1) + w2)
+        keep &= ~(on_s & on_t)
+    return arr[keep]
 
 
 def _evaluate(c, s):
@@ -894,24 +1080,26 @@ def _evaluate(c, s):
     return pts[:, :2]
 
 
-def _dedupe(arr, c1, c2, dist_tol):
-    """Merge rows found twice (at shared piece ends, split points), keeping tangency flags; sorted by s."""
+def _dedupe(arr, c1, c2):
+    """Merge rows ``(s, t, contact, exact)`` found twice (shared piece ends, split points, exact points found
+    again by the method): an exact row wins, the highest contact order stays; sorted by s."""
     if arr.shape[0] == 0:
         return arr
-    arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
-    keep = [0]
-    for i in range(1, arr.shape[0]):
-        j = keep[-1]
-        span1 = _span(c1)
-        span2 = _span(c2)
-        same = abs(arr[i, 0] - arr[j, 0]) <= 1e-9 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-9 * span2
-        if not same and (arr[i, 2] or arr[j, 2]):
-            same = abs(arr[i, 0] - arr[j, 0]) <= 1e-5 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-5 * span2
-        if same:
-            arr[j, 2] = max(arr[j, 2], arr[i, 2])
+    arr = arr[np.lexsort((-arr[:, 3], arr[:, 1], arr[:, 0]))]
+    span1, span2 = _span(c1), _span(c2)
+    keep = []
+    for i in range(arr.shape[0]):
+        for j in keep:
+            near = 1e-5 if (arr[i, 2] or arr[j, 2]) else 1e-9
+            if abs(arr[i, 0] - arr[j, 0]) <= near * span1 and abs(arr[i, 1] - arr[j, 1]) <= near * span2:
+                if arr[i, 3] and not arr[j, 3]:
+                    arr[j, :2], arr[j, 3] = arr[i, :2], 1.0
+                arr[j, 2] = max(arr[j, 2], arr[i, 2])
+                break
         else:
             keep.append(i)
-    return arr[keep]
+    out = arr[keep]
+    return out[np.lexsort((out[:, 1], out[:, 0]))]
 
 
 def _span(c):
@@ -936,6 +1124,7 @@ def intersect(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
 
 def overlaps(c1, c2, tol=1e-9):
     """Parameter ranges ``[((s0, s1), (t0, t1)), ...]`` where the curves coincide (t0 belongs to s0)."""
+    tol = as_tolerance(tol, "tol")
     A = _as_curve(c1, "curve 1")
     B = _as_curve(c2, "curve 2")
     centre, r = _normalizer(A, B)
@@ -947,16 +1136,7 @@ def overlaps(c1, c2, tol=1e-9):
                 continue
             for (sa, sb), (ta, tb) in _piece_overlaps(hp_n, hq_n, tol):
                 out.append([a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb, b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb])
-    # B-spline pieces: join ranges that continue each other.
-    out.sort()
-    joined = []
-    for o in out:
-        if joined and abs(o[0] - joined[-1][1]) <= 1e-12 * max(1.0, abs(o[0])) and \
-                abs(o[2] - joined[-1][3]) <= 1e-9 * max(1.0, abs(o[2])):
-            joined[-1][1], joined[-1][3] = o[1], o[3]
-        else:
-            joined.append(list(o))
-    return [((a, b), (c, d)) for a, b, c, d in joined]
+    return [((a, b), (c, d)) for a, b, c, d in _join_ranges(out)]
 
 
 def intersect_line(curve, line, multiplicities=False):
