@@ -335,11 +335,13 @@ def _at_most_one(cp, cq):
 
 
 def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True,
-                 perpendicular=True, exact=True, shortcut=True):
+                 perpendicular=True, exact=True, shortcut=True, regions=None):
     """Bézier clipping of the pairs ``(P[k], Q[k])`` (stacks of normalized homogeneous control points).
 
     Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
-    of the pairs that exceeded the work bound (only when ``raise_on_work`` is False).
+    of the pairs that exceeded the work bound (only when ``raise_on_work`` is False). With a list ``regions``,
+    stalled boxes are searched for tangencies (:func:`_contact_regions`) and each contact region found is
+    appended as ``(pair, s, t, rho_s, rho_t)`` and cut out of the pair's boxes.
     """
     K = P.shape[0]
     delta = 64 * EPS * max(1.0, float(np.abs(P[:, :, :2] / P[:, :, 2:]).max()),
@@ -392,6 +394,22 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             pid, cp, cq, s0, s1, t0, t1, kp, kq = (x[keep] for x in (pid, cp, cq, s0, s1, t0, t1, kp, kq))
         # §7.7.5: a clip that keeps more than 80 % of both curves means several intersections: split.
         split = (kp > 0.8) & (kq > 0.8)
+        if regions is not None and ((kp > 0.5) | (kq > 0.5)).any():
+            # A tangency: clipping stalls where the curves stay within rounding of each other (a width of about
+            # eps^(1/(k+1)) for contact order k), and halving there multiplies sub-pairs. Find the contact point
+            # on the tangency system, report it, and cut its contact region out of every live box of that pair.
+            cand = (np.maximum(kp, kq) > 0.5) & (s1 - s0 <= CONTACT_WIDTH) & (t1 - t0 <= CONTACT_WIDTH)
+            if cand.any():
+                idx = np.flatnonzero(cand)
+                found = _contact_regions(P, Q, pid[idx], s0[idx], s1[idx], t0[idx], t1[idx], delta, regions)
+                for k, sc, tc, rs, rt in found:
+                    regions.append((k, sc, tc, rs, rt))
+                    pid, s0, s1, t0, t1 = _cut_box(pid, s0, s1, t0, t1, k, sc - rs, sc + rs, tc - rt, tc + rt)
+                if found:
+                    cp, cq = _segment(P[pid], s0, s1), _segment(Q[pid], t0, t1)
+                    # Halving resumes next round on the cut boxes (their clip ratios are unknown).
+                    kp = kq = np.zeros(pid.size)
+                    split = np.zeros(pid.size, dtype=bool)
         if split.any():
             sp = split & ((s1 - s0) >= (t1 - t0))
             sq = split & ~sp
@@ -426,6 +444,153 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             hard[pid] = True
     cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
     return cat(out_p, int), cat(out_s), cat(out_t), hard
+
+
+# --- contact regions (tangencies) inside the clipping engine -----------------------------------------------
+#: Parameter width below which a stalled sub-pair is searched for a tangency.
+CONTACT_WIDTH = 0.125
+#: Distance (unit-box units) that the curves reach on both sides of a cut-out contact region: far above the
+#: fat lines' rounding margin, so that the boxes around the region separate in a few rounds of clipping.
+CONTACT_GAP = 1e-7
+
+
+def _tangent_points(P, Q, s, t, steps=80):
+    """Gauss-Newton on ``P(s) - Q(t) = 0, P'(s) x Q'(t) = 0`` (§7.3.1) for stacks of candidates at once.
+
+    Returns ``(s, t, residual, sin)``. Converges quadratically onto a contact of order 1 and linearly (to the
+    conditioning limit) onto higher ones."""
+    s, t = s.copy(), t.copy()
+    for _ in range(steps):
+        x, x1, x2 = _eval_d2(P, s)
+        y, y1, y2 = _eval_d2(Q, t)
+        f = np.stack([x[:, 0] - y[:, 0], x[:, 1] - y[:, 1], _cross(x1, y1)], axis=1)
+        J = np.stack([np.stack([x1[:, 0], -y1[:, 0]], axis=1), np.stack([x1[:, 1], -y1[:, 1]], axis=1),
+                      np.stack([_cross(x2, y1), _cross(x1, y2)], axis=1)], axis=1)
+        A = np.einsum("kij,kil->kjl", J, J)
+        g = np.einsum("kij,ki->kj", J, f)
+        det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
+        ok = np.abs(det) > 1e-300
+        det = np.where(ok, det, 1.0)
+        ds = (A[:, 1, 1] * g[:, 0] - A[:, 0, 1] * g[:, 1]) / det
+        dt = (A[:, 0, 0] * g[:, 1] - A[:, 1, 0] * g[:, 0]) / det
+        ns = np.clip(np.where(ok, s - ds, s), 0.0, 1.0)
+        nt = np.clip(np.where(ok, t - dt, t), 0.0, 1.0)
+        good = np.isfinite(ns) & np.isfinite(nt)
+        ns, nt = np.where(good, ns, s), np.where(good, nt, t)
+        if np.array_equal(ns, s) and np.array_equal(nt, t):
+            break
+        s, t = ns, nt
+    x, dx = _eval_d1(P, s)
+    y, dy = _eval_d1(Q, t)
+    res = np.hypot(*(x - y).T)
+    sin = np.abs(_cross(dx, dy)) / np.maximum(np.hypot(*dx.T) * np.hypot(*dy.T), 1e-300)
+    return s, t, res, sin
+
+
+#: Grid of parameter offsets on which the distance between the curves is sampled around a contact point.
+_OFFSETS = np.logspace(-10, 0, 201)
+
+
+def _gaps(A, B, u, v, sign_v):
+    """Distances (2, H) from ``A(u + h)`` and ``A(u - h)`` to the curve B, h on ``_OFFSETS`` (NaN off [0, 1]);
+    foot points by projection, starting from ``v`` moved along with A."""
+    hs = _OFFSETS
+    out = np.full((2, hs.size), np.nan)
+    Ak = np.broadcast_to(A, (hs.size,) + A.shape)
+    Bk = np.broadcast_to(B, (hs.size,) + B.shape)
+    _, dp0 = _eval_d1(A[None], np.array([u]))
+    _, dq0 = _eval_d1(B[None], np.array([v]))
+    ratio = np.hypot(*dp0[0]) / max(np.hypot(*dq0[0]), 1e-300)
+    for side, sg in enumerate((1.0, -1.0)):
+        uu = u + sg * hs
+        inside = (uu >= 0.0) & (uu <= 1.0)
+        if not inside.any():
+            continue
+        p, _ = _eval_d1(Ak, np.clip(uu, 0.0, 1.0))
+        vv = np.clip(v + sg * sign_v * hs * ratio, 0.0, 1.0)
+        for _ in range(10):
+            q, dq = _eval_d1(Bk, vv)
+            vv = np.clip(vv + np.einsum("kd,kd->k", p - q, dq) / np.maximum(np.einsum("kd,kd->k", dq, dq), 1e-300),
+                         0.0, 1.0)
+        q, _ = _eval_d1(Bk, vv)
+        out[side] = np.where(inside, np.hypot(*(p - q).T), np.nan)
+    return out
+
+
+def _first_above(d, gap, floor=0.0):
+    """Offset at which a sampled distance first reaches ``gap`` (0 where that side does not exist, the last
+    offset if never), or where it first falls back to half its running maximum above ``floor`` (a second
+    contact lies beyond: the region ends at the hump between them)."""
+    ok = np.isfinite(d)
+    if not ok.any():
+        return 0.0
+    top = 0.0
+    for j in np.flatnonzero(ok):
+        if d[j] >= gap:
+            return float(_OFFSETS[j])
+        if top > floor and d[j] < 0.5 * top:
+            return float(_OFFSETS[j - 1])
+        top = max(top, d[j])
+    return float(_OFFSETS[np.flatnonzero(ok)[-1]])
+
+
+def _contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
+    """Tangencies in the stalled boxes: ``[(pair, s, t, rho_s, rho_t)]``, one per contact region.
+
+    The tangency system (:func:`_tangent_points`) locates a point of the region; since a contact of order k is
+    only determined to eps^(1/(k+1)), the point is then centred in the parameter range where the curves stay
+    within ``100 delta`` of each other (on each curve separately: both ends of that range move by the same
+    amount when the distance grows like |u|^(k+1) on both sides), and the region cut out reaches to where
+    the curves are ``CONTACT_GAP`` apart, so that the rest separates by clipping in a few rounds. Points
+    inside a region already known are the same contact."""
+    sc, tc = 0.5 * (s0 + s1), 0.5 * (t0 + t1)
+    s, t, res, sin = _tangent_points(P[pid], Q[pid], sc, tc)
+    ws, wt = s1 - s0, t1 - t0
+    inside = (s >= s0 - ws) & (s <= s1 + ws) & (t >= t0 - wt) & (t <= t1 + wt)
+    ok = inside & (res <= 1e3 * delta) & (sin <= 1e-6)
+    regions = []
+    for i in np.flatnonzero(ok):
+        k = int(pid[i])
+        if any(r[0] == k and abs(r[1] - s[i]) <= r[3] and abs(r[2] - t[i]) <= r[4] for r in list(known) + regions):
+            continue
+        _, dx = _eval_d1(P[k][None], s[i:i + 1])
+        _, dy = _eval_d1(Q[k][None], t[i:i + 1])
+        sign = 1.0 if float(dx[0] @ dy[0]) >= 0 else -1.0
+        si, ti = float(s[i]), float(t[i])
+        dp = _gaps(P[k], Q[k], si, ti, sign)
+        dq = _gaps(Q[k], P[k], ti, si, sign)
+        near = 100 * delta
+        si = min(max(si + 0.5 * (_first_above(dp[0], near) - _first_above(dp[1], near)), 0.0), 1.0)
+        ti = min(max(ti + 0.5 * (_first_above(dq[0], near) - _first_above(dq[1], near)), 0.0), 1.0)
+        gap = max(CONTACT_GAP, 1e4 * delta)
+        rs = max(_first_above(dp[0], gap, near), _first_above(dp[1], gap, near))
+        rt = max(_first_above(dq[0], gap, near), _first_above(dq[1], gap, near))
+        regions.append((k, si, ti, rs, rt))
+    return regions
+
+
+def _cut_box(pid, s0, s1, t0, t1, k, a, b, c, d):
+    """Remove the rectangle ``[a, b] x [c, d]`` from every box of pair k: a box S x T meeting it becomes
+    ``(S minus [a, b]) x T`` and ``(S within [a, b]) x (T minus [c, d])`` (up to four boxes)."""
+    hit = (pid == k) & (s0 < b) & (s1 > a) & (t0 < d) & (t1 > c)
+    if not hit.any():
+        return pid, s0, s1, t0, t1
+    rows = [(pid[~hit], s0[~hit], s1[~hit], t0[~hit], t1[~hit])]
+    for i in np.flatnonzero(hit):
+        pieces = []
+        if s0[i] < a:
+            pieces.append((s0[i], min(s1[i], a), t0[i], t1[i]))
+        if s1[i] > b:
+            pieces.append((max(s0[i], b), s1[i], t0[i], t1[i]))
+        ma, mb = max(s0[i], a), min(s1[i], b)
+        if mb > ma:
+            if t0[i] < c:
+                pieces.append((ma, mb, t0[i], min(t1[i], c)))
+            if t1[i] > d:
+                pieces.append((ma, mb, max(t0[i], d), t1[i]))
+        for x in pieces:
+            rows.append((np.array([k]),) + tuple(np.array([v]) for v in x))
+    return tuple(np.concatenate([r[j] for r in rows]) for j in range(5))
 
 
 # --- Newton polishing and tangencies ---------------------------------------------------------------
@@ -475,11 +640,27 @@ def _tangent_point(P, Q, s, t, steps=30):
     return float(s[0]), float(t[0]), float(np.hypot(*(x - y)[0]))
 
 
-def _finish(P, Q, s, t, res_tol, merge_tol=1e-9):
+def _finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=()):
     """Polish candidates of one piece pair, drop the false ones, merge duplicates and tangency clusters.
 
-    Returns ``(s, t, tangent)`` arrays, sorted by s.
+    ``regions`` are contact regions ``(s, t, rho_s, rho_t)`` found by clipping: their centres are tangencies
+    as they are, and candidates polished into a region are that tangency again. Returns ``(s, t, tangent)``
+    arrays, sorted by s.
     """
+    s, t, tan = _finish_candidates(P, Q, s, t, res_tol, merge_tol)
+    if not regions:
+        return s, t, tan
+    keep = np.ones(s.size, dtype=bool)
+    for sr, tr, rs, rt in regions:
+        keep &= ~((np.abs(s - sr) <= rs) & (np.abs(t - tr) <= rt))
+    s = np.concatenate([s[keep], [r[0] for r in regions]])
+    t = np.concatenate([t[keep], [r[1] for r in regions]])
+    tan = np.concatenate([tan[keep], np.ones(len(regions), dtype=bool)])
+    order = np.lexsort((t, s))
+    return s[order], t[order], tan[order]
+
+
+def _finish_candidates(P, Q, s, t, res_tol, merge_tol):
     if s.size == 0:
         return np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
     Pk = np.broadcast_to(P, (s.size,) + P.shape)
@@ -881,17 +1062,20 @@ def _box_meet(h1, h2, margin):
 
 
 def _pair_candidates(P, Q, method, max_tasks):
-    if method == "clip":
-        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
-        return s, t
+    """``(s, t, regions)``: candidate parameters of one normalized piece pair, and (clipping only) the contact
+    regions found on the way, ``[(s, t, rho_s, rho_t)]``."""
+    if method == "clip" or method == "implicit":
+        if method == "implicit":
+            s, t, on_curve = _implicit(P, Q)
+            if not on_curve:
+                return s, t, []
+        # (implicit: not caught as an overlap, the same algebraic curve on disjoint pieces; clipping decides)
+        regions = []
+        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks, regions=regions)
+        return s, t, [r[1:] for r in regions]
     if method == "subdivision":
-        return _subdivision(P, Q, max_tasks=max_tasks)
-    if method == "interval":
-        return _interval(P, Q, max_tasks=max_tasks)
-    s, t, on_curve = _implicit(P, Q)
-    if on_curve:  # not caught as an overlap: the same algebraic curve, disjoint pieces; fall back to clipping
-        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
-    return s, t
+        return _subdivision(P, Q, max_tasks=max_tasks) + ([],)
+    return _interval(P, Q, max_tasks=max_tasks) + ([],)
 
 
 def _sub_ranges(ranges):
@@ -942,8 +1126,8 @@ def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
             for hs, u0, u1 in pieces_p:
                 if not _box_meet(hs, hq, 1e-9):
                     continue
-                s, t = _pair_candidates(hs, hq, method, max_tasks)
-                s, t, tan = _finish(hs, hq, s, t, res_tol)
+                s, t, regions = _pair_candidates(hs, hq, method, max_tasks)
+                s, t, tan = _finish(hs, hq, s, t, res_tol, regions=regions)
                 s = u0 + (u1 - u0) * s
                 for si, ti, ki, ex in zip(*_refine(ho, hr, hp, hq, s, t, tan)):
                     rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
