@@ -534,6 +534,24 @@ def _first_above(d, gap, floor=0.0):
     return float(_OFFSETS[np.flatnonzero(ok)[-1]])
 
 
+def _level_offset(d, level):
+    """Offset where the sampled distance first reaches ``level``, interpolated linearly in (log h, log d) between
+    the grid points around it (d grows like h^(k+1) there); 0 where the side does not exist."""
+    ok = np.isfinite(d)
+    if not ok.any():
+        return 0.0
+    k = np.flatnonzero(ok & (d >= level))
+    if k.size == 0:
+        return float(_OFFSETS[np.flatnonzero(ok)[-1]])
+    j = int(k[0])
+    if j == 0 or not ok[j - 1] or d[j - 1] <= 0:
+        return float(_OFFSETS[j])
+    la, lb = math.log(d[j - 1]), math.log(d[j])
+    ha, hb = math.log(_OFFSETS[j - 1]), math.log(_OFFSETS[j])
+    w = (math.log(level) - la) / (lb - la) if lb > la else 1.0
+    return float(math.exp(ha + w * (hb - ha)))
+
+
 def _contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
     """Tangencies in the stalled boxes: ``[(pair, s, t, rho_s, rho_t)]``, one per contact region.
 
@@ -560,8 +578,8 @@ def _contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
         dp = _gaps(P[k], Q[k], si, ti, sign)
         dq = _gaps(Q[k], P[k], ti, si, sign)
         near = 100 * delta
-        si = min(max(si + 0.5 * (_first_above(dp[0], near) - _first_above(dp[1], near)), 0.0), 1.0)
-        ti = min(max(ti + 0.5 * (_first_above(dq[0], near) - _first_above(dq[1], near)), 0.0), 1.0)
+        si = min(max(si + 0.5 * (_level_offset(dp[0], near) - _level_offset(dp[1], near)), 0.0), 1.0)
+        ti = min(max(ti + 0.5 * (_level_offset(dq[0], near) - _level_offset(dq[1], near)), 0.0), 1.0)
         gap = max(CONTACT_GAP, 1e4 * delta)
         rs = max(_first_above(dp[0], gap, near), _first_above(dp[1], gap, near))
         rt = max(_first_above(dq[0], gap, near), _first_above(dq[1], gap, near))
@@ -1211,7 +1229,7 @@ def _snap_to_ends(ho, hr, s, t):
     for which in (0, 1):
         u = s if which == 0 else t
         for end in (0.0, 1.0):
-            if u == end or abs(u - end) > SNAP_WIDTH:
+            if abs(u - end) > SNAP_WIDTH:
                 continue
             if which == 0:
                 v, dist = polish_on_end(ho, hr, end, t)

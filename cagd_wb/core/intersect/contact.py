@@ -23,7 +23,7 @@ from numpy.polynomial import polynomial as npoly
 #: Highest contact order told apart (higher orders are reported as MAX_ORDER).
 MAX_ORDER = 6
 #: Largest radius (unit-box units) of the root cluster that counts as one contact.
-CLUSTER_RADIUS = 2e-2
+CLUSTER_RADIUS = 5e-2
 
 
 def _de_casteljau(h, u):
