@@ -33,7 +33,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
 from cagd_wb.core.intersect.contact import contact_order
 from cagd_wb.core.intersect.exact import polish, polish_on_end, residual_norm
-from cagd_wb.core.validate import as_count, as_points, as_tolerance
+from cagd_wb.core.validate import as_array, as_count, as_points, as_tolerance, as_weights
 from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
 
 __all__ = ["intersect", "intersections", "overlaps", "bernstein_roots", "intersect_line", "self_intersections",
@@ -1347,7 +1347,7 @@ def intersect_line(curve, line, multiplicities=False):
     ``line`` is ``(a, b, c)`` or two points ``((x0, y0), (x1, y1))``. The roots of ``f_i = w_i (a x_i + b y_i + c)``
     (ch. 9) are the parameters; a curve lying on the line raises :class:`GeometryError`.
     """
-    arr = np.asarray(line, dtype=float)
+    arr = as_array(line, "line")
     if arr.shape == (2, 2):
         p0, p1 = arr
         d = p1 - p0
@@ -1385,6 +1385,8 @@ def self_intersections(curve, tol=1e-9, max_depth=30):
     one direction and cannot meet itself); every pair of pieces is intersected by Bézier clipping and the
     shared ends of neighbouring pieces are dropped.
     """
+    tol = as_tolerance(tol, "tol")
+    max_depth = as_count(max_depth, "max_depth", minimum=1, maximum=60)
     pieces = _as_curve(curve, "curve")
     centre, r = _normalizer(pieces)
     simple = []
@@ -1830,21 +1832,20 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     live sub-problem); pairs with a tangency, a coincident piece or a work overflow take the careful path of
     :func:`intersections`.
     """
-    P = np.asarray(P, dtype=float)
-    Q = np.asarray(Q, dtype=float)
+    P = as_array(P, "P")
+    Q = as_array(Q, "Q")
+    tol = as_tolerance(tol, "tol")
     if P.ndim != 3 or Q.ndim != 3 or P.shape[0] != Q.shape[0] or P.shape[2] != 2 or Q.shape[2] != 2:
         raise GeometryError(f"intersect_batch takes (N, n+1, 2) and (N, m+1, 2) arrays, got {P.shape}, {Q.shape}")
     if P.shape[1] < 2 or Q.shape[1] < 2:
         raise DegreeError("every curve needs degree >= 1")
-    if not (np.all(np.isfinite(P)) and np.all(np.isfinite(Q))):
-        raise GeometryError("control points contain a non-finite value")
+    _check_degree(P.shape[1] - 1, "P")
+    _check_degree(Q.shape[1] - 1, "Q")
     N = P.shape[0]
     if N == 0:
         return np.zeros(0, dtype=int), np.zeros((0, 2))
-    w1 = np.ones(P.shape[:2]) if wP is None else np.asarray(wP, dtype=float)
-    w2 = np.ones(Q.shape[:2]) if wQ is None else np.asarray(wQ, dtype=float)
-    if np.any(w1 <= 0) or np.any(w2 <= 0):
-        raise GeometryError("weights must be > 0")
+    w1 = np.ones(P.shape[:2]) if wP is None else as_weights(wP, P.shape[:2], "wP")
+    w2 = np.ones(Q.shape[:2]) if wQ is None else as_weights(wQ, Q.shape[:2], "wQ")
     # Per-pair similarity normalization (parameters unchanged), on stacks (2, n+1, N) whose last axis is
     # contiguous (reductions over the control points of (N, n+1, 2) arrays are many times slower).
     T1 = np.ascontiguousarray(P.transpose(2, 1, 0))
@@ -1853,9 +1854,11 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     lo, hi = np.minimum(lo1, lo2), np.maximum(hi1, hi2)
     centre = 0.5 * (lo + hi)
     rad = np.maximum(0.5 * (hi - lo).max(axis=0), 1e-300)
-    degenerate = ((hi1 - lo1).max(axis=0) <= 1e-14 * rad) | ((hi2 - lo2).max(axis=0) <= 1e-14 * rad)
-    if degenerate.any():
-        raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
+    for name, lo_, hi_ in (("P", lo1, hi1), ("Q", lo2, hi2)):
+        degenerate = (hi_ - lo_).max(axis=0) <= 1e-14 * rad
+        if degenerate.any():
+            raise GeometryError(f"{name}[{int(np.argmax(degenerate))}] is degenerate: a zero-length curve (all "
+                                "control points coincide)")
     C1 = (T1 - centre[:, None]) / rad
     C2 = (T2 - centre[:, None]) / rad
     if wP is None and wQ is None:
