@@ -17,7 +17,7 @@ import numpy as np
 
 from cagd_wb.core.intersect import METHODS, intersections
 from cagd_wb.errors import GeometryError, SelectionError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ.shapes import edge_nurbs
 
 #: Distance between edges' planes (relative to their size) under which they count as coplanar.
@@ -32,10 +32,13 @@ def _part():
 def source_edges(links):
     """``[(label, Part.Edge)]`` of a PropertyLinkSubList value: named edges, or every edge of an object."""
     from cagd_wb.occ import shapes
-    out = shapes.linked_edges(links)
+    try:
+        out = shapes.linked_edges(links)
+    except SelectionError as exc:  # name the property the user has to fix
+        raise SelectionError(f"Source: {exc}") from None
     if len(out) < 2:
-        raise SelectionError(f"intersection needs at least two edges; Source gives {len(out)}: link two edges or "
-                             "a sketch with several edges")
+        raise SelectionError(f"Source: intersection needs at least two edges, Source gives {len(out)}: link two "
+                             "edges or a sketch with several edges")
     return out
 
 
@@ -93,23 +96,29 @@ def intersect_edges(edges, method="clip", end_contacts=False, with_occ=True):
     """Intersections of every pair of ``edges = [(label, Part.Edge)]``.
 
     Returns a dict of lists: ``points`` (3-D), ``a``/``b`` (edge labels), ``s``/``t`` (edge parameters),
-    ``tangent``, ``overlaps`` (text), ``occ_count`` and ``occ_dev`` (mm, crossings only: OCC reports a tangency
-    as two nearby points).
+    ``tangent``, ``contact`` (order of contact, 0 for a crossing), ``shared`` (a vertex of both edges: exact, at
+    an end of each), ``overlaps`` (text), ``occ_count`` and ``occ_dev`` (mm, crossings only: OCC reports a
+    tangency as two nearby points), ``end_contacts_left_out`` (points where edges only meet at their ends,
+    left out because ``end_contacts`` is off).
     """
     curves = [edge_nurbs(e) for _, e in edges]
     origin, axes = common_plane(curves)
     flat = [to_plane(c, origin, axes) for c in curves]
     size = max(1.0, max(float(np.abs(c.points).max()) for c in curves))
-    res = {"points": [], "a": [], "b": [], "s": [], "t": [], "tangent": [], "overlaps": [], "occ_count": 0,
-           "occ_dev": 0.0}
+    res = {"points": [], "a": [], "b": [], "s": [], "t": [], "tangent": [], "contact": [], "shared": [],
+           "overlaps": [], "occ_count": 0, "occ_dev": 0.0, "end_contacts_left_out": 0}
     for i in range(len(edges)):
         for j in range(i + 1, len(edges)):
             hits = intersections(flat[i], flat[j], method=method)
             (na, ea), (nb, eb) = edges[i], edges[j]
             mine = []
-            for (s, t), tan in zip(hits.params, hits.tangent):
-                if not end_contacts and _is_end(s, flat[i]) and _is_end(t, flat[j]):
+            for (s, t), tan, k, ex in zip(hits.params, hits.tangent, hits.contact, hits.exact):
+                at_ends = _is_end(s, flat[i]) and _is_end(t, flat[j])
+                if not end_contacts and at_ends:
+                    res["end_contacts_left_out"] += 1
                     continue
+                res["contact"].append(int(k))
+                res["shared"].append(bool(ex and at_ends))
                 p3 = curves[i].evaluate(s).reshape(-1)[:3]
                 res["points"].append(p3)
                 res["a"].append(na)
@@ -152,8 +161,25 @@ def _occ_deviation(ref, mine, size):
     return dev
 
 
+def summary(res):
+    """One line for the panel and the Report view: counts of points, tangencies, shared vertices, overlaps."""
+    n = len(res["points"])
+    text = f"{n} intersection{'s' if n != 1 else ''}"
+    extra = []
+    if sum(res["tangent"]):
+        extra.append(f"{int(sum(res['tangent']))} tangent")
+    if sum(res["shared"]):
+        extra.append(f"{int(sum(res['shared']))} at shared vertices")
+    if res["overlaps"]:
+        extra.append(f"{len(res['overlaps'])} coincident range{'s' if len(res['overlaps']) != 1 else ''}")
+    if res.get("end_contacts_left_out"):
+        extra.append(f"{res['end_contacts_left_out']} end contacts left out (EndContacts is off)")
+    return text + (f" ({', '.join(extra)})" if extra else "")
+
+
 class IntersectProxy(ProxyBase):
     TYPE = "CAGD::Intersect"
+    SCHEMA_VERSION = 2
     ICON = "CAGD_Intersect"
     VIEW_PROVIDER = "cagd_wb.gui.vp_intersect:ViewProviderIntersect"
     PROPERTIES = [
@@ -172,7 +198,13 @@ class IntersectProxy(ProxyBase):
              1),
         Prop("App::PropertyBoolList", "Tangent", "Result",
              "True where the edges touch (parallel tangents, multiplicity >= 2; reported once)", [], 1),
+        Prop("App::PropertyIntegerList", "Contact", "Result",
+             "order of contact of each point: 0 a crossing, k >= 1 a tangency with k matching derivatives "
+             "(known to about eps^(1/(k+1)))", [], 1),
+        Prop("App::PropertyBoolList", "SharedVertex", "Result",
+             "True where the point is a vertex of both edges (exact, bit-equal ends)", [], 1),
         Prop("App::PropertyInteger", "Count", "Result", "number of intersection points", 0, 1),
+        Prop("App::PropertyString", "Status", "Result", "a one-line summary ('0 intersections', ...)", "", 1),
         Prop("App::PropertyInteger", "Tangencies", "Result", "number of tangent intersection points", 0, 1),
         Prop("App::PropertyStringList", "Overlaps", "Result", "parameter ranges where two edges coincide", [], 1),
         Prop("App::PropertyInteger", "CountOCC", "Result",
@@ -181,16 +213,24 @@ class IntersectProxy(ProxyBase):
              "largest distance (mm) between OCC's intersectCC points and ours, crossings only", 0.0, 1),
     ]
 
+    def migrate_2(self, obj):
+        """Schema 2 adds the results Contact, SharedVertex and Status (issue 15): filled by the next recompute."""
+        obj.touch()
+
     def build(self, obj):
         FreeCAD, Part = _part()
         res = intersect_edges(source_edges(obj.Source), str(obj.Method), bool(obj.EndContacts))
         vecs = [FreeCAD.Vector(*map(float, p)) for p in res["points"]]
+        status = summary(res)
         values = {"Points": vecs, "EdgeA": res["a"], "EdgeB": res["b"], "ParameterA": res["s"],
-                  "ParameterB": res["t"], "Tangent": res["tangent"], "Count": len(vecs),
+                  "ParameterB": res["t"], "Tangent": res["tangent"], "Contact": res["contact"],
+                  "SharedVertex": res["shared"], "Count": len(vecs), "Status": status,
                   "Tangencies": int(sum(res["tangent"])), "Overlaps": res["overlaps"],
                   "CountOCC": int(res["occ_count"]), "DeviationOCC": float(res["occ_dev"])}
         for name, value in values.items():
             self._set(obj, name, value)
+        if not vecs:
+            report("message", f"{obj.Label}: {status}")
         return Part.Compound([Part.Vertex(v) for v in vecs])
 
     @staticmethod

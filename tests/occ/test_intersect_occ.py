@@ -73,3 +73,39 @@ def test_edges_off_one_plane_are_refused():
     b = Part.ArcOfCircle(Part.Circle(V(5, 0, 1), V(1, 0, 0), 3), 0.0, 3.0).toShape()
     with _pytest.raises(GeometryError, match="do not lie in one plane"):
         intersect_edges([("a", a), ("b", b)])
+
+
+def _rectangle_edges():
+    from cagd_wb.occ.freecad import import_freecad
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    c = [V(0, 0, 0), V(30, 0, 0), V(30, 20, 0), V(0, 20, 0)]
+    return [(f"e{i}", Part.LineSegment(c[i], c[(i + 1) % 4]).toShape()) for i in range(4)]
+
+
+def test_end_contacts_only_when_asked():
+    """A closed profile whose edges only meet at their ends: no points unless EndContacts is on; then every
+    joint once, at the exact ends of both edges, marked as a shared vertex (issue 15)."""
+    from cagd_wb.features.intersect import intersect_edges, summary
+    edges = _rectangle_edges()
+    off = intersect_edges(edges, end_contacts=False, with_occ=False)
+    assert off["points"] == [] and off["end_contacts_left_out"] == 4
+    assert summary(off).startswith("0 intersections") and "EndContacts" in summary(off)
+    on = intersect_edges(edges, end_contacts=True, with_occ=False)
+    assert len(on["points"]) == 4 and all(on["shared"]) and on["contact"] == [0] * 4
+    for (_, ea), (_, eb), s, t, a, b in zip(edges, edges, on["s"], on["t"], on["a"], on["b"]):
+        ranges = {name: e.ParameterRange for name, e in edges}
+        assert s in ranges[a] and t in ranges[b]  # bit-equal edge ends
+
+
+def test_tangent_line_reports_contact_order_and_same_edge_is_an_overlap():
+    from cagd_wb.features.intersect import intersect_edges
+    from cagd_wb.occ.freecad import import_freecad
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    circle = Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), 10), 0.3, 2.8).toShape()
+    line = Part.LineSegment(V(-12, 10, 0), V(12, 10, 0)).toShape()  # touches the circle at its top
+    res = intersect_edges([("arc", circle), ("line", line)], with_occ=False)
+    assert res["tangent"] == [True] and res["contact"] == [1] and res["shared"] == [False]
+    same = intersect_edges([("arc", circle), ("again", circle)], with_occ=False)
+    assert same["points"] == [] and len(same["overlaps"]) == 1

@@ -1,5 +1,6 @@
-"""Task panel of ``CAGD::Intersect``: the method and end contacts; a table of every point with both
-parameters and its tangency flag; OCC's intersectCC count and deviation. Every change previews at once."""
+"""Task panel of ``CAGD::Intersect``: the method and end contacts; a summary line ("0 intersections", ...); a
+table of every point with both parameters, its kind (crossing, or tangent with its contact order) and a mark
+for shared vertices; OCC's intersectCC count and deviation. Every change previews at once."""
 from cagd_wb import compat
 from cagd_wb.gui.taskpanels import TransactionPanel
 
@@ -8,6 +9,28 @@ COLUMNS = ("Edge A", "Parameter A", "Edge B", "Parameter B", "Kind")
 
 def _tr(text):
     return compat.translate("CAGD", text)
+
+
+def kind_text(contact, shared):
+    """``crossing``, ``tangent, contact order k``, with ``, shared vertex`` where the point is a vertex of both
+    edges (exact)."""
+    text = _tr("crossing") if contact <= 0 else f"{_tr('tangent, contact order')} {contact}"
+    return text + (f", {_tr('shared vertex')}" if shared else "")
+
+
+def rows_of(o):
+    """Table rows ``(edge A, parameter A, edge B, parameter B, kind)`` of an intersection object (older
+    documents without Contact/SharedVertex show tangent as order 1 until they recompute)."""
+    n = len(o.EdgeA)
+    contact = list(getattr(o, "Contact", []) or [])
+    shared = list(getattr(o, "SharedVertex", []) or [])
+    if len(contact) != n:
+        contact = [1 if t else 0 for t in o.Tangent]
+    if len(shared) != n:
+        shared = [False] * n
+    kinds = [kind_text(k, sv) for k, sv in zip(contact, shared)]
+    return list(zip(o.EdgeA, [f"{s:.17g}" for s in o.ParameterA], o.EdgeB,
+                    [f"{t:.17g}" for t in o.ParameterB], kinds))
 
 
 class IntersectPanel(TransactionPanel):
@@ -49,10 +72,7 @@ class IntersectPanel(TransactionPanel):
         return form
 
     def rows(self):
-        o = self.obj
-        kinds = [_tr("tangent") if t else _tr("crossing") for t in o.Tangent]
-        return list(zip(o.EdgeA, [f"{s:.12g}" for s in o.ParameterA], o.EdgeB,
-                        [f"{t:.12g}" for t in o.ParameterB], kinds))
+        return rows_of(self.obj)
 
     def show_info(self):
         if not hasattr(self, "table"):
@@ -65,7 +85,8 @@ class IntersectPanel(TransactionPanel):
                 self.table.setItem(r, c, QtWidgets.QTableWidgetItem(str(text)))
         self.table.resizeColumnsToContents()
         o = self.obj
-        text = (f"{_tr('Points')}: {o.Count}    {_tr('Tangencies')}: {o.Tangencies}\n"
+        status = getattr(o, "Status", "") or f"{o.Count} {_tr('intersections')}"
+        text = (f"{status}\n{_tr('Points')}: {o.Count}    {_tr('Tangencies')}: {o.Tangencies}\n"
                 f"{_tr('OCC intersectCC points')}: {o.CountOCC} ({_tr('a tangency counts twice there')})    "
                 f"{_tr('largest distance to ours')}: {o.DeviationOCC:.3g} mm")
         if o.Overlaps:
