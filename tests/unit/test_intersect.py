@@ -266,3 +266,17 @@ def test_bad_input():
     with pytest.raises(ConvergenceError, match="work bound"):
         intersect(wavy1, wavy2, max_tasks=1)
     assert issubclass(ConvergenceError, CagdError)
+
+
+def test_monotone_splitting_gives_the_same_answers():
+    """The opt-in monotone split (§7.6) of the batch engine finds the same hits as plain clipping."""
+    rng = np.random.default_rng(21)
+    for n in (3, 6, 10):
+        pairs = [crossing_pair(rng, n) for _ in range(60)]
+        P = np.array([a.points for a, _ in pairs])
+        Q = np.array([b.points for _, b in pairs])
+        a_pid, a_prm = intersect_batch(P, Q, monotone=False)
+        b_pid, b_prm = intersect_batch(P, Q, monotone=True)
+        assert np.array_equal(a_pid, b_pid)
+        # Both polish every hit with Newton on the same whole curves: equal to a few rounding units.
+        assert np.abs(a_prm - b_prm).max(initial=0.0) <= 1e-13

@@ -1607,12 +1607,24 @@ def _poly_newton(A, B, s, t, steps):
 
 
 def _poly_cone(C):
+    """The tightest cone about the chord holding the hodograph vectors of each curve of the stack (2, n+1, J):
+    ``(centre angle, half-width)`` of the range of their directions (pi where it is not inside a half-plane
+    around the chord). Two pieces whose cones, as sets of lines (directions mod pi), are disjoint cannot have
+    parallel tangents and meet at most once (see :func:`_at_most_one`)."""
     d = C[:, 1:] - C[:, :-1]
     u = C[:, -1] - C[:, 0]
     ln = np.hypot(u[0], u[1])
     u = u / np.where(ln > 0, ln, 1.0)
-    ang = np.arctan2(np.abs(d[0] * u[1] - d[1] * u[0]), d[0] * u[0] + d[1] * u[1]).max(axis=0)
-    return u, np.where(ln > 0, ang, np.pi)
+    phi = np.arctan2(u[0] * d[1] - u[1] * d[0], d[0] * u[0] + d[1] * u[1])
+    lo, hi = phi.min(axis=0), phi.max(axis=0)
+    zero = (d[0] == 0) & (d[1] == 0)  # a repeated control point adds no direction
+    if zero.any():
+        lo = np.where(zero, np.inf, phi).min(axis=0)
+        hi = np.where(zero, -np.inf, phi).max(axis=0)
+    alpha = np.arctan2(u[1], u[0])
+    half = 0.5 * (hi - lo)
+    ok = (ln > 0) & (lo > -0.5 * np.pi) & (hi < 0.5 * np.pi)
+    return alpha + 0.5 * (lo + hi), np.where(ok, half, np.pi)
 
 
 def _poly_fat_lines(S, delta):
@@ -1687,7 +1699,7 @@ def _apply_clip(S, lo, hi, lo0, hi0, skip=None):
 
 #: Largest half-angle of a hodograph cone for the one-crossing test of the batch engine: uniqueness needs only
 #: < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
-CONE_LIMIT = 1.0
+CONE_LIMIT = 1.5
 
 
 def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4, simultaneous=None):
@@ -1751,11 +1763,10 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
             lo0, hi0 = np.concatenate([l0, m0]), np.concatenate([h0, g0])
             kept = np.concatenate([kp, np.where(weak, 1.0, hb - lb)])
         keep = None
-        u, ang = _poly_cone(S)
-        theta = np.arctan2(np.abs(u[0, :K] * u[1, K:] - u[1, :K] * u[0, K:]),
-                           np.abs(u[0, :K] * u[0, K:] + u[1, :K] * u[1, K:]))
+        centre, ang = _poly_cone(S)
+        gap = np.mod(centre[:K] - centre[K:] + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # angle between the lines
         ap, aq = ang[:K], ang[K:]
-        one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < theta - 1e-9)  # see _at_most_one
+        one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < np.abs(gap) - 1e-9)  # see _at_most_one
         if one.any():
             idx = np.flatnonzero(one)
             half = np.full(idx.size, 0.5)
@@ -1823,8 +1834,100 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     return cat(out_p, int), cat(out_s), cat(out_t), cat(out_c, bool), hard
 
 
+# --- monotone splitting (§7.6) for the batch engine ---------------------------------------------------------
+#: Degree from which the batch splits curves at their x and y extrema before clipping by default. Measured on the
+#: bench pairs (degrees 3-10) the split costs more than the clipping it saves (0.6-0.8x), so it is opt-in
+#: (``intersect_batch(..., monotone=True)``) until a profile says otherwise.
+MONOTONE_DEGREE = MAX_INTERSECT_DEGREE + 1
+
+
+_GRIDS = {}
+
+
+def _interior_roots(R, steps=4):
+    """Sign changes in (0, 1) of the Bernstein polynomials in the columns of R (d+1, J): ``(col, t)``.
+
+    The polynomials are sampled on 4d + 4 points by one matrix product (the Bernstein basis there, (2.1)), each
+    sign change between neighbours is placed by a few Illinois steps (regula falsi that keeps its bracket).
+    Two roots closer than the grid can be missed; that only leaves a piece that is not monotone, which the
+    clipping engine handles like any other: the split points serve speed, not correctness."""
+    d = R.shape[0] - 1
+    g = _GRIDS.get(d)
+    if g is None:
+        u = np.linspace(0.0, 1.0, 4 * d + 5)
+        basis = np.stack([math.comb(d, i) * u ** i * (1 - u) ** (d - i) for i in range(d + 1)], axis=1)
+        g = _GRIDS[d] = (u, basis)
+    u, basis = g
+    V = basis @ R  # (G, J)
+    neg = V < 0
+    k, c = np.nonzero(neg[1:] != neg[:-1])
+    if c.size == 0:
+        return c, np.zeros(0)
+    u0, u1, f0, f1 = u[k], u[k + 1], V[k, c], V[k + 1, c]
+    w = R[:, c]
+    for _ in range(steps):
+        den = f1 - f0
+        m = np.where(den != 0, u0 - f0 * (u1 - u0) / np.where(den != 0, den, 1.0), 0.5 * (u0 + u1))
+        m = np.minimum(np.maximum(m, u0), u1)
+        v = _bernstein_rows(w[None], m)[0]
+        right = (v < 0) == (f0 < 0)  # the root lies right of m
+        u0, f0, f1 = np.where(right, m, u0), np.where(right, v, f0), np.where(right, 0.5 * f1, f1)
+        u1, f1, f0 = np.where(right, u1, m), np.where(right, f1, v), np.where(right, f0, 0.5 * f0)
+    t = 0.5 * (u0 + u1)
+    inner = (t > 1e-9) & (t < 1 - 1e-9)
+    return c[inner], t[inner]
+
+
+def _monotone_pieces(C):
+    """Split every curve of the stack C (2, n+1, K) at the interior zeros of x' and y' (§7.6): pieces whose
+    hodographs lie in one quadrant. Returns ``(pieces (2, n+1, M), owner (M,), lo (M,), hi (M,))``, sorted by
+    owner then parameter."""
+    K = C.shape[2]
+    D = np.diff(C, axis=1)  # the hodograph's Bernstein coefficients, up to the factor n
+    c, t = _interior_roots(np.concatenate([D[0], D[1]], axis=1))  # x' and y' in one stack
+    col = np.concatenate([np.arange(K), c % K])
+    brk = np.concatenate([np.zeros(K), t])
+    order = np.lexsort((brk, col))
+    col, brk = col[order], brk[order]
+    nxt = np.concatenate([brk[1:], [1.0]])
+    last = np.concatenate([col[1:] != col[:-1], [True]])
+    hi = np.where(last, 1.0, nxt)
+    keep = hi - brk > 1e-12
+    col, lo, hi = col[keep], brk[keep], hi[keep]
+    return _poly_segment(C[:, :, col], lo, hi), col, lo, hi
+
+
+def _monotone_engine(E1, E2):
+    """:func:`_poly_engine` on the pairs of monotone pieces (:func:`_monotone_pieces`) whose control polygons'
+    boxes meet; parameters mapped back to the whole curves. Pieces of the two curves with hodographs in
+    quadrants that hold no common line meet at most once, which the engine's cone test sees at once, and the
+    others clip quickly: their fat lines are thin. Returns what :func:`_poly_engine` returns, per curve pair."""
+    K = E1.shape[2]
+    A, oa, la, ha = _monotone_pieces(E1)
+    B, ob, lb, hb = _monotone_pieces(E2)
+    ca, cb = np.bincount(oa, minlength=K), np.bincount(ob, minlength=K)
+    sb = np.concatenate([[0], np.cumsum(cb)[:-1]])
+    reps = cb[oa]                                  # each piece of A meets every piece of B of its pair
+    ia = np.repeat(np.arange(oa.size), reps)
+    first = np.repeat(np.cumsum(reps) - reps, reps)
+    ib = sb[oa[ia]] + (np.arange(ia.size) - first)
+    lo_a, hi_a = A.min(axis=1), A.max(axis=1)
+    lo_b, hi_b = B.min(axis=1), B.max(axis=1)
+    margin = 1e-12
+    meet = np.all((lo_a[:, ia] <= hi_b[:, ib] + margin) & (lo_b[:, ib] <= hi_a[:, ia] + margin), axis=0)
+    ia, ib = ia[meet], ib[meet]
+    pid, s, t, conv, hard_pieces = _poly_engine(A[:, :, ia], B[:, :, ib])
+    owner = oa[ia]
+    hard = np.zeros(K, dtype=bool)
+    hard[owner[hard_pieces]] = True
+    s = la[ia[pid]] + (ha[ia[pid]] - la[ia[pid]]) * s
+    t = lb[ib[pid]] + (hb[ib[pid]] - lb[ib[pid]]) * t
+    del ca
+    return owner[pid], s, t, conv, hard
+
+
 # --- batch form ------------------------------------------------------------------------------------
-def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
+def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9, monotone=None):
     """Intersections of many pairs at once: ``P`` (N, n+1, 2) and ``Q`` (N, m+1, 2) control points.
 
     Returns ``(pair, params)``: ``pair`` (K,) the index of the pair, ``params`` (K, 2) the ``(s, t)`` values on
@@ -1861,6 +1964,8 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
                                 "control points coincide)")
     C1 = (T1 - centre[:, None]) / rad
     C2 = (T2 - centre[:, None]) / rad
+    if monotone is None:
+        monotone = max(P.shape[1], Q.shape[1]) - 1 >= MONOTONE_DEGREE
     if wP is None and wQ is None:
         # Polynomial pairs: the engine with the pairs as the contiguous axis, the tight cubic fat lines and the
         # O(n) clip of §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish.
@@ -1870,7 +1975,10 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
             E1 = np.einsum("ij,djk->dik", bn.elevation_matrix(n, m - n), C1)
         elif m < n:
             E2 = np.einsum("ij,djk->dik", bn.elevation_matrix(m, n - m), C2)
-        pid, s, t, conv, hard = _poly_engine(E1, E2)
+        if monotone:
+            pid, s, t, conv, hard = _monotone_engine(E1, E2)
+        else:
+            pid, s, t, conv, hard = _poly_engine(E1, E2)
         if (~conv).any():
             k = np.flatnonzero(~conv)
             s[k], t[k], _, _, _ = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3)
