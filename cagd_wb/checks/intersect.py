@@ -7,8 +7,8 @@
   the common plane, parameters back on each edge) against OCC's ``intersectCC`` and the edges' ``valueAt``.
 - ``bench_intersect``: cubic, quintic and degree-10 pairs per second, our batch (:func:`intersect_batch`) against
   OCC's ``intersectCC`` and the PyPI ``bezier`` package's ``Curve.intersect`` (installed into a cache folder as a
-  peer, never a dependency), same pairs, same run; and the seed's Table 7.1 redone: the time of each of our four
-  methods relative to Bézier clipping on the same pairs.
+  peer, never a dependency), same pairs, same run; rational cubic pairs against OCC; and the seed's Table 7.1
+  redone: the time of each of our four methods relative to Bézier clipping on the same pairs.
 - ``demo_intersect(doc)``: the ``CAGD::Intersect`` feature on a sketch of two crossing curves and a tangent line.
 """
 import os
@@ -245,8 +245,23 @@ def bench_intersect(quick):
             rows.append({"benchmark": f"intersect degree {n}", "ours": count / t_ours, "peer": count / t_bez,
                          "peer_name": f"PyPI bezier {bez.__version__} Curve.intersect", "unit": "pairs/s",
                          "higher_is_better": True, "note": note})
+    rows.append(_bench_rational(rng, quick, repeats))
     rows += _table_7_1(rng, quick)
     return rows
+
+
+def _bench_rational(rng, quick, repeats):
+    """Rational cubic pairs (weights in [0.5, 2]): our batch (the homogeneous clip engine) against OCC."""
+    from cagd_wb.core.intersect import intersect_batch
+    count = 500 if quick else 2000
+    P, Q, wP, wQ = crossing_pairs(rng, count, 3, rational=True)
+    A = [occ_curve(p, w) for p, w in zip(P, wP)]
+    B = [occ_curve(q, w) for q, w in zip(Q, wQ)]
+    t_ours, t_occ = interleaved_medians([lambda: intersect_batch(P, Q, wP, wQ),
+                                         lambda: [a.intersectCC(b) for a, b in zip(A, B)]], repeats)
+    return {"benchmark": "intersect rational degree 3", "ours": count / t_ours, "peer": count / t_occ,
+            "peer_name": "OCC Geom2d intersectCC", "unit": "pairs/s", "higher_is_better": True,
+            "note": f"{count} random rational crossing pairs, batch; median of {repeats} interleaved runs"}
 
 
 def _table_7_1(rng, quick):

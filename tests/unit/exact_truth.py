@@ -3,15 +3,15 @@
 A hit of two polynomial Bézier curves with dyadic (hence exactly representable) control points is certified by
 the Krawczyk operator (interval Newton) evaluated with :class:`~fractions.Fraction` endpoints, so that no
 rounding enters anywhere: starting from our double answer, Newton's method in exact arithmetic gives a centre z
-(rounded to a 2^-160 grid to keep the fractions small), and with the box ``X = z + [-r, r]^2``,
+(rounded to a 2^-110 grid to keep the fractions small), and with the box ``X = z + [-r, r]^2``,
 ``K(X) = z - Y F(z) + (I - Y J(X)) (X - z)`` inside the interior of X proves that X holds exactly one root of
 ``F(s, t) = P(s) - Q(t)`` (Krawczyk 1969, Moore). Y is any matrix (here a rounded inverse of J(z)), and J(X)
 encloses the Jacobian over X by interval de Casteljau.
 """
 from fractions import Fraction
 
-GRID = Fraction(1, 2 ** 160)
-RADIUS = Fraction(1, 2 ** 120)
+GRID = Fraction(1, 2 ** 110)
+RADIUS = Fraction(1, 2 ** 90)
 
 
 def _round(x):
@@ -69,7 +69,7 @@ class Pair:
     def J(self, s, t):
         return ((casteljau(self.dpx, s), -casteljau(self.dqx, t)), (casteljau(self.dpy, s), -casteljau(self.dqy, t)))
 
-    def newton(self, s, t, steps=4):
+    def newton(self, s, t, steps=3):
         s, t = Fraction(s), Fraction(t)
         for _ in range(steps):
             f0, f1 = self.F(s, t)

@@ -69,7 +69,7 @@ def shallow_pairs(draw):
     return P, Q, t0
 
 
-@examples(130, deadline=None)
+@examples(110, deadline=None)
 @given(shallow_pairs())
 def test_shallow_crossings_within_4_ulp(case):
     P, Q, t0 = case

@@ -454,32 +454,43 @@ CONTACT_WIDTH = 0.125
 CONTACT_GAP = 1e-7
 
 
-def _tangent_points(P, Q, s, t, steps=80):
+def _tangent_points(P, Q, s, t, steps=80, screen=8):
     """Gauss-Newton on ``P(s) - Q(t) = 0, P'(s) x Q'(t) = 0`` (§7.3.1) for stacks of candidates at once.
 
     Returns ``(s, t, residual, sin)``. Converges quadratically onto a contact of order 1 and linearly (to the
-    conditioning limit) onto higher ones."""
+    conditioning limit) onto higher ones. Candidates stop when their step falls below 1e-13, and after
+    every ``screen`` steps those whose tangents are still far from parallel (sin > 1e-3) or whose points are still
+    apart (distance > 1e-6) stop too: no tangency is near them."""
     s, t = s.copy(), t.copy()
-    for _ in range(steps):
-        x, x1, x2 = _eval_d2(P, s)
-        y, y1, y2 = _eval_d2(Q, t)
-        f = np.stack([x[:, 0] - y[:, 0], x[:, 1] - y[:, 1], _cross(x1, y1)], axis=1)
-        J = np.stack([np.stack([x1[:, 0], -y1[:, 0]], axis=1), np.stack([x1[:, 1], -y1[:, 1]], axis=1),
-                      np.stack([_cross(x2, y1), _cross(x1, y2)], axis=1)], axis=1)
-        A = np.einsum("kij,kil->kjl", J, J)
-        g = np.einsum("kij,ki->kj", J, f)
-        det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
+    live = np.arange(s.size)
+    for it in range(steps):
+        if live.size == 0:
+            break
+        ls, lt = s[live], t[live]
+        x, x1, x2 = _eval_d2(P[live], ls)
+        y, y1, y2 = _eval_d2(Q[live], lt)
+        f0, f1, f2 = x[:, 0] - y[:, 0], x[:, 1] - y[:, 1], _cross(x1, y1)
+        j00, j01, j10, j11 = x1[:, 0], -y1[:, 0], x1[:, 1], -y1[:, 1]
+        j20, j21 = _cross(x2, y1), _cross(x1, y2)
+        a00 = j00 * j00 + j10 * j10 + j20 * j20
+        a01 = j00 * j01 + j10 * j11 + j20 * j21
+        a11 = j01 * j01 + j11 * j11 + j21 * j21
+        g0 = j00 * f0 + j10 * f1 + j20 * f2
+        g1 = j01 * f0 + j11 * f1 + j21 * f2
+        det = a00 * a11 - a01 * a01
         ok = np.abs(det) > 1e-300
         det = np.where(ok, det, 1.0)
-        ds = (A[:, 1, 1] * g[:, 0] - A[:, 0, 1] * g[:, 1]) / det
-        dt = (A[:, 0, 0] * g[:, 1] - A[:, 1, 0] * g[:, 0]) / det
-        ns = np.clip(np.where(ok, s - ds, s), 0.0, 1.0)
-        nt = np.clip(np.where(ok, t - dt, t), 0.0, 1.0)
+        ns = np.where(ok, ls - (a11 * g0 - a01 * g1) / det, ls)
+        nt = np.where(ok, lt - (a00 * g1 - a01 * g0) / det, lt)
         good = np.isfinite(ns) & np.isfinite(nt)
-        ns, nt = np.where(good, ns, s), np.where(good, nt, t)
-        if np.array_equal(ns, s) and np.array_equal(nt, t):
-            break
-        s, t = ns, nt
+        ns = np.minimum(np.maximum(np.where(good, ns, ls), 0.0), 1.0)
+        nt = np.minimum(np.maximum(np.where(good, nt, lt), 0.0), 1.0)
+        moving = np.abs(ns - ls) + np.abs(nt - lt) > 1e-13  # below any contact's conditioning limit
+        s[live], t[live] = ns, nt
+        if (it + 1) % screen == 0:
+            sin = np.abs(f2) / np.maximum(np.hypot(j00, j10) * np.hypot(j01, j11), 1e-300)
+            moving &= (sin <= 1e-3) & (np.hypot(f0, f1) <= 1e-6)
+        live = live[moving]
     x, dx = _eval_d1(P, s)
     y, dy = _eval_d1(Q, t)
     res = np.hypot(*(x - y).T)
@@ -1207,13 +1218,14 @@ def _refine(ho, hr, hp, hq, s, t, tan):
     ``ho``, ``hr`` are the pieces' original homogeneous control points (unnormalized, so that no rounding of the
     normalization enters), ``hp``, ``hq`` the normalized ones (for the contact order)."""
     out_s, out_t, out_k, out_e = [], [], [], []
-    cross = ~tan
+    order = np.array([contact_order(hp, hq, float(si), float(ti)) if g else 0 for si, ti, g in zip(s, t, tan)],
+                     dtype=int)
+    cross = order == 0  # a near-parallel candidate with one root in its disc is a (very shallow) crossing
     if cross.any():
         s[cross], t[cross] = polish(ho, hr, s[cross], t[cross])
     for i in range(s.size):
-        si, ti, ex = float(s[i]), float(t[i]), False
-        k = contact_order(hp, hq, si, ti) if tan[i] else 0
-        si, ti, ex = _snap_to_ends(ho, hr, si, ti)
+        k = int(order[i])
+        si, ti, ex = _snap_to_ends(ho, hr, float(s[i]), float(t[i]))
         out_s.append(si), out_t.append(ti), out_k.append(k), out_e.append(ex)
     return out_s, out_t, out_k, out_e
 
