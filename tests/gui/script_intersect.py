@@ -109,6 +109,12 @@ def main():
         checks.expect("the tangency lies on edges 2 and 3",
                       k >= 0 and whole.EdgeA[k].endswith("Edge2") and whole.EdgeB[k].endswith("Edge3"),
                       (list(whole.EdgeA), list(whole.EdgeB)))
+        checks.expect("the tangency has contact order 1", k >= 0 and list(whole.Contact)[k] == 1,
+                      list(whole.Contact))
+        checks.expect("status line", whole.Status.startswith("8 intersections (1 tangent"), whole.Status)
+        from cagd_wb.gui.taskpanels.intersect import rows_of
+        checks.expect("table shows the contact order", any("contact order 1" in r[4] for r in rows_of(whole)),
+                      [r[4] for r in rows_of(whole)])
         checks.expect("OCC reports more points (the tangency twice, or near it)", whole.CountOCC >= 8,
                       whole.CountOCC)
         checks.expect("OCC's crossings are ours", whole.DeviationOCC < 1e-9, whole.DeviationOCC)
@@ -140,7 +146,23 @@ def main():
         whole.EndContacts = True
         doc.recompute()
         checks.expect("end contacts add the joint", whole.Count == n + 1, (n, whole.Count))
+        checks.expect("the joint is a shared vertex", sum(whole.SharedVertex) == 1 and
+                      any("shared vertex" in r[4] for r in rows_of(whole)), list(whole.SharedVertex))
         whole.EndContacts = False
+        doc.recompute()
+    with checks.step("no intersection says so"):
+        lonely = doc.addObject("Sketcher::SketchObject", "Apart")
+        lonely.addGeometry(Part.LineSegment(V(0, 0, 0), V(10, 0, 0)), False)
+        lonely.addGeometry(Part.LineSegment(V(0, 5, 0), V(10, 5, 0)), False)
+        lonely.addGeometry(Part.LineSegment(V(10, 5, 0), V(20, 9, 0)), False)
+        doc.recompute()
+        apart = fi.make_intersect(doc, [(lonely, [])], name="ApartPoints")
+        doc.recompute()
+        checks.expect("0 intersections, end contact left out", apart.Count == 0 and
+                      apart.Status.startswith("0 intersections") and "EndContacts" in apart.Status, apart.Status)
+        checks.expect("0 intersections in the Report view", "0 intersections" in testing.report_text())
+        doc.removeObject(apart.Name)
+        doc.removeObject(lonely.Name)
         doc.recompute()
     with checks.step("bad input"):
         Gui.Selection.clearSelection()

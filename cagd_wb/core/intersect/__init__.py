@@ -1639,7 +1639,7 @@ def _poly_cone(C):
     return alpha + 0.5 * (lo + hi), np.where(ok, half, np.pi)
 
 
-def _poly_fat_lines(S, delta):
+def _poly_fat_lines(S, delta, tight=True):
     """The fat line (7.6) parallel to the chord of every curve of the stack ``S`` (2, n+1, J): unit normal
     ``(a, b)``, offset ``c`` (distance ``a x + b y + c``) and band ``[dmin, dmax]``.
 
@@ -1660,7 +1660,7 @@ def _poly_fat_lines(S, delta):
     c = -(a * x0 + b * y0)
     d = a * S[0] + b * S[1] + c
     n = S.shape[1] - 1
-    if n in (2, 3):
+    if tight and n in (2, 3):
         e = np.maximum(np.abs(d[0]), np.abs(d[-1])) + delta  # the end distances vanish up to rounding
         if n == 2:
             dmin = 0.5 * np.minimum(d[1], 0.0) - e
@@ -1682,10 +1682,19 @@ def _clip_to(T, L, delta):
     """``lo, hi, ok`` of every curve of the stack T inside the fat line of the matching curve of L: the
     distances of T's control points to L's chord are an explicit curve (7.10), clipped by one fan (§7.7.8)
     against both bounding lines; ``ok`` False where no part of T can lie in the fat line."""
-    a, b, c, dmin, dmax = _poly_fat_lines(L, delta)
-    d = a * T[0] + b * T[1] + c
-    J = d.shape[1]
-    rows = np.concatenate([d - dmax, dmin - d], axis=1)  # <= 0 inside
+    if T.shape[0] == 3:
+        # Homogeneous stacks (w x, w y, w) of rational curves: L's fat line from its Cartesian control points with
+        # the plain band (the tight cubic factors hold for polynomial distance curves only), and T's distances
+        # weighted, w_i (a x_i + b y_i + c - dmax) <= 0 inside, which has the sign of the rational distance
+        # curve (§7.7.6, weights > 0).
+        a, b, c, dmin, dmax = _poly_fat_lines(L[:2] / L[2:3], delta, tight=False)
+        d = a * T[0] + b * T[1] + c * T[2]
+        rows = np.concatenate([d - dmax * T[2], dmin * T[2] - d], axis=1)
+    else:
+        a, b, c, dmin, dmax = _poly_fat_lines(L, delta)
+        d = a * T[0] + b * T[1] + c
+        rows = np.concatenate([d - dmax, dmin - d], axis=1)  # <= 0 inside
+    J = T.shape[2]
     lo, hi = _fan_clip(rows)
     some = (rows <= 0).any(axis=0)
     lo = np.maximum(np.maximum(lo[:J], lo[J:]), 0.0)
@@ -1729,6 +1738,7 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     still needs polishing) and the pairs that exceeded ``max_tasks`` live sub-pairs or ``max_rounds``.
     """
     K = C1.shape[2]
+    rational = C1.shape[0] == 3
     if simultaneous is None:
         simultaneous = C1.shape[1] <= 4
     delta = 64 * EPS * max(1.0, float(np.abs(C1).max()), float(np.abs(C2).max()))
@@ -1775,10 +1785,13 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
             lo0, hi0 = np.concatenate([l0, m0]), np.concatenate([h0, g0])
             kept = np.concatenate([kp, np.where(weak, 1.0, hb - lb)])
         keep = None
-        centre, ang = _poly_cone(S)
-        gap = np.mod(centre[:K] - centre[K:] + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # angle between the lines
-        ap, aq = ang[:K], ang[K:]
-        one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < np.abs(gap) - 1e-9)  # see _at_most_one
+        if rational:  # (the hodograph of a rational curve is not its control point differences: no cone test)
+            one = np.zeros(K, dtype=bool)
+        else:
+            centre, ang = _poly_cone(S)
+            gap = np.mod(centre[:K] - centre[K:] + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # angle between the lines
+            ap, aq = ang[:K], ang[K:]
+            one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < np.abs(gap) - 1e-9)  # see _at_most_one
         if one.any():
             idx = np.flatnonzero(one)
             half = np.full(idx.size, 0.5)
@@ -2008,10 +2021,17 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9, monotone=None):
         Pn, Qn = C1.transpose(2, 1, 0), C2.transpose(2, 1, 0)
         HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
         HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
-        # Rational pairs: the seed's O(n) clip of §7.7.8 against each line of the parallel fat line (§7.7.6).
-        pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False,
-                                       exact=False)
-        s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
+        # Rational pairs: the same engine on homogeneous stacks (3, n+1, K) (weighted distances to the plain fat
+        # line, §7.7.6); every candidate box is polished by Newton on the rational curves.
+        H1 = np.ascontiguousarray(HP.transpose(2, 1, 0))
+        H2 = np.ascontiguousarray(HQ.transpose(2, 1, 0))
+        n, m = H1.shape[1] - 1, H2.shape[1] - 1
+        if n < m:
+            H1 = np.einsum("ij,djk->dik", bn.elevation_matrix(n, m - n), H1)
+        elif m < n:
+            H2 = np.einsum("ij,djk->dik", bn.elevation_matrix(m, n - m), H2)
+        pid, s, t, _, hard = _poly_engine(H1, H2)
+        s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=4)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
     hard[pid[sin <= TANGENT_TOL]] = True
