@@ -94,7 +94,8 @@ class Pair:
         if det == 0.0:
             return None
         # Y: the inverse of J(z) rounded to double (any Y is valid; a good one makes K(X) small).
-        Y = ((Fraction(float(d) / det), Fraction(-float(b) / det)), (Fraction(-float(c) / det), Fraction(float(a) / det)))
+        Y = ((Fraction(float(d) / det), Fraction(-float(b) / det)),
+             (Fraction(-float(c) / det), Fraction(float(a) / det)))
         JX = ((icasteljau(self.dpx, Xs), _isub((0, 0), icasteljau(self.dqx, Xt))),
               (icasteljau(self.dpy, Xs), _isub((0, 0), icasteljau(self.dqy, Xt))))
         f = self.F(zs, zt)

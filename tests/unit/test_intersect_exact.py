@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, strategies as st
+from hypothesis import HealthCheck, assume, given, strategies as st
 from numpy.polynomial import polynomial as npoly
 
 from exact_truth import Pair, casteljau, ulps
@@ -69,7 +69,8 @@ def shallow_pairs(draw):
     return P, Q, t0
 
 
-@examples(110, deadline=None)
+# Shallow crossings are filtered to angles >= 1e-4 rad and degenerate polygons dropped: allow the filtering.
+@examples(110, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(shallow_pairs())
 def test_shallow_crossings_within_4_ulp(case):
     P, Q, t0 = case
@@ -86,7 +87,7 @@ def test_shallow_crossings_within_4_ulp(case):
     assert certified_ulps(P, Q, res) <= ULP_LIMIT
 
 
-@examples(90, deadline=None)
+@examples(90, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(st.integers(1, 10), st.integers(1, 10), st.integers(0, 2 ** 32 - 1), st.sampled_from([0, 6, 20]))
 def test_random_dyadic_pairs_within_4_ulp(n, m, seed, shift):
     """Random crossing pairs (integer control points scaled by 2^-shift, so dyadic): every transversal hit is
@@ -108,7 +109,6 @@ def test_compensated_de_casteljau_is_twice_as_accurate():
     rng = np.random.default_rng(7)
     n = 10
     b = rng.normal(size=n + 1)
-    b -= casteljau([Fraction(x) for x in b], Fraction(1, 3)).__float__() * 0  # a generic polynomial
     ts = np.array([0.1, 1 / 3, 0.5, 0.77, 1 - 2 ** -30])
     val, err = compensated_de_casteljau(b[:, None], ts)
     for k, t in enumerate(ts):

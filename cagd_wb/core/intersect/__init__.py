@@ -23,6 +23,12 @@ parallel at the point, an intersection of multiplicity >= 2, §7.1) is reported 
 that share more than mn points share a component (Bezout, §7.1), so they are reported as parameter ranges and the
 rest of the curves is intersected normally. Curve-line intersection is §9.5 (:func:`intersect_line`),
 self-intersections :func:`self_intersections`. Every loop has a bound on work and raises ConvergenceError.
+
+Issue 15 (to the last bit): bit-equal exact points (:func:`exact_points`) are answers as they are; crossings are
+polished with the compensated residual (:mod:`cagd_wb.core.intersect.exact`, §13) to within a few ULP; hits at a
+piece end that lies on the other curve get the end's exact parameter; the clip engine cuts contact regions out
+around tangencies (:func:`_contact_regions`) instead of halving them to the work bound, and every tangency
+carries its order of contact (:mod:`cagd_wb.core.intersect.contact`) and an accuracy of ``eps^(1/(k+1))``.
 """
 import math
 
@@ -37,7 +43,7 @@ from cagd_wb.core.validate import as_array, as_count, as_points, as_tolerance, a
 from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
 
 __all__ = ["intersect", "intersections", "overlaps", "bernstein_roots", "intersect_line", "self_intersections",
-           "intersect_batch", "Intersections", "METHODS", "MAX_TASKS"]
+           "intersect_batch", "Intersections", "METHODS", "MAX_TASKS", "MAX_INTERSECT_DEGREE", "exact_points"]
 
 METHODS = ("clip", "subdivision", "interval", "implicit")
 #: Work bound: live sub-curve pairs per curve pair before a ConvergenceError (or, in batch, the careful path).

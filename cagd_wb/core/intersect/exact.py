@@ -14,7 +14,7 @@ of 1e-4 rad. With the compensated residual the noise is ``~ eps^2 * size * cond`
 within about one ULP of the exact root (:func:`polish`).
 
 Public names: :func:`two_sum`, :func:`two_product`, :func:`compensated_de_casteljau`, :func:`homogeneous_residual`,
-:func:`polish`, :func:`polish_on_end`.
+:func:`polish`, :func:`polish_on_end`, :func:`residual_norm`.
 """
 import numpy as np
 
