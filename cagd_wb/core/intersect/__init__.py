@@ -23,6 +23,12 @@ parallel at the point, an intersection of multiplicity >= 2, §7.1) is reported 
 that share more than mn points share a component (Bezout, §7.1), so they are reported as parameter ranges and the
 rest of the curves is intersected normally. Curve-line intersection is §9.5 (:func:`intersect_line`),
 self-intersections :func:`self_intersections`. Every loop has a bound on work and raises ConvergenceError.
+
+Issue 15 (to the last bit): bit-equal exact points (:func:`exact_points`) are answers as they are; crossings are
+polished with the compensated residual (:mod:`cagd_wb.core.intersect.exact`, §13) to within a few ULP; hits at a
+piece end that lies on the other curve get the end's exact parameter; the clip engine cuts contact regions out
+around tangencies (:func:`_contact_regions`) instead of halving them to the work bound, and every tangency
+carries its order of contact (:mod:`cagd_wb.core.intersect.contact`) and an accuracy of ``eps^(1/(k+1))``.
 """
 import math
 
@@ -31,10 +37,13 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
+from cagd_wb.core.intersect.contact import contact_order
+from cagd_wb.core.intersect.exact import polish, polish_on_end, residual_norm
+from cagd_wb.core.validate import as_array, as_count, as_points, as_tolerance, as_weights
 from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
 
 __all__ = ["intersect", "intersections", "overlaps", "bernstein_roots", "intersect_line", "self_intersections",
-           "intersect_batch", "Intersections", "METHODS", "MAX_TASKS"]
+           "intersect_batch", "Intersections", "METHODS", "MAX_TASKS", "MAX_INTERSECT_DEGREE", "exact_points"]
 
 METHODS = ("clip", "subdivision", "interval", "implicit")
 #: Work bound: live sub-curve pairs per curve pair before a ConvergenceError (or, in batch, the careful path).
@@ -56,12 +65,22 @@ class _Piece:
         self.h, self.a, self.b, self.index = h, a, b, index
 
 
+#: Largest degree a curve may have here: Bernstein coefficients of degree n lose about log2(C(n, n/2)) bits in
+#: clipping and implicitization; above 30 the fat lines are mostly rounding. Split such curves first.
+MAX_INTERSECT_DEGREE = 30
+
+
 def _as_curve(c, name):
-    """Bézier pieces ``[(homogeneous points (n+1, 3), t0, t1)]`` of a planar curve, validated."""
+    """Bézier pieces ``[(homogeneous points (n+1, 3), t0, t1, rational)]`` of a planar curve, validated: finite
+    control points, degree 1..MAX_INTERSECT_DEGREE, planar, not of zero length. Errors name the curve."""
     from cagd_wb.core.bspline import BSplineCurve  # local: bspline imports bezier
     if isinstance(c, BSplineCurve):
+        _check_degree(c.degree, name)
+        as_points(c.points, f"{name} control points")
         pieces = c.to_bezier()
     elif isinstance(c, BezierCurve):
+        _check_degree(c.degree, name)
+        as_points(c.points, f"{name} control points")
         pieces = [c]
     else:
         try:
@@ -71,7 +90,8 @@ def _as_curve(c, name):
                                 f"points, got {type(c).__name__}") from None
         if arr.ndim != 2 or arr.shape[0] < 2:
             raise DegreeError(f"{name} needs at least 2 control points (degree >= 1), got shape {arr.shape}")
-        pieces = [BezierCurve(arr)]
+        _check_degree(arr.shape[0] - 1, name)
+        pieces = [BezierCurve(as_points(arr, f"{name} control points"))]
     out = []
     for p in pieces:
         pts = p.points
@@ -85,8 +105,42 @@ def _as_curve(c, name):
         out.append((np.hstack([pts * w[:, None], w[:, None]]), p.interval[0], p.interval[1], p.weights is not None))
     allpts = np.vstack([h[:, :2] / h[:, 2:] for h, *_ in out])
     if np.ptp(allpts, axis=0).max() <= 1e-14 * max(1.0, np.abs(allpts).max()):
-        raise GeometryError(f"{name} is degenerate: all control points coincide")
+        raise GeometryError(f"{name} is degenerate: a zero-length curve (all control points coincide at "
+                            f"{allpts[0].tolist()})")
     return out
+
+
+def _check_degree(n, name):
+    if n < 1:
+        raise DegreeError(f"{name} needs degree >= 1, got {n}")
+    if n > MAX_INTERSECT_DEGREE:
+        raise DegreeError(f"{name} has degree {n}, above {MAX_INTERSECT_DEGREE}, the largest intersection accepts "
+                          "(Bernstein clipping loses its digits there); split or approximate the curve first")
+
+
+def exact_points(c):
+    """``[(parameter, (x, y))]``: the control points that the curve passes through, with their exact parameters.
+
+    A Bézier curve interpolates its end points (§2.2); a B-spline its control point ``P_i`` at a knot of
+    multiplicity >= p at ``t_(i+1) = ... = t_(i+p)`` (§6.3), which includes clamped ends. These points and
+    parameters are inputs, not results, so an intersection there can be reported without any rounding.
+    """
+    from cagd_wb.core.bspline import BSplineCurve
+    if isinstance(c, BSplineCurve):
+        if c.periodic:
+            return []
+        p, k, pts = c.degree, np.asarray(c.knots), np.asarray(c.points)[:, :2]
+        a, b = c.domain
+        out = []
+        for i in range(pts.shape[0]):
+            if i + p < k.size and k[i + 1] == k[i + p] and a <= k[i + 1] <= b:
+                out.append((float(k[i + 1]), pts[i]))
+        return out
+    if isinstance(c, BezierCurve):
+        a, b = c.interval
+        return [(float(a), c.points[0, :2]), (float(b), c.points[-1, :2])]
+    arr = np.asarray(c, dtype=float)
+    return [(0.0, arr[0, :2]), (1.0, arr[-1, :2])]
 
 
 def _normalizer(*curves):
@@ -287,11 +341,13 @@ def _at_most_one(cp, cq):
 
 
 def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True,
-                 perpendicular=True, exact=True, shortcut=True):
+                 perpendicular=True, exact=True, shortcut=True, regions=None):
     """Bézier clipping of the pairs ``(P[k], Q[k])`` (stacks of normalized homogeneous control points).
 
     Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
-    of the pairs that exceeded the work bound (only when ``raise_on_work`` is False).
+    of the pairs that exceeded the work bound (only when ``raise_on_work`` is False). With a list ``regions``,
+    stalled boxes are searched for tangencies (:func:`_contact_regions`) and each contact region found is
+    appended as ``(pair, s, t, rho_s, rho_t)`` and cut out of the pair's boxes.
     """
     K = P.shape[0]
     delta = 64 * EPS * max(1.0, float(np.abs(P[:, :, :2] / P[:, :, 2:]).max()),
@@ -344,6 +400,22 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             pid, cp, cq, s0, s1, t0, t1, kp, kq = (x[keep] for x in (pid, cp, cq, s0, s1, t0, t1, kp, kq))
         # §7.7.5: a clip that keeps more than 80 % of both curves means several intersections: split.
         split = (kp > 0.8) & (kq > 0.8)
+        if regions is not None and ((kp > 0.5) | (kq > 0.5)).any():
+            # A tangency: clipping stalls where the curves stay within rounding of each other (a width of about
+            # eps^(1/(k+1)) for contact order k), and halving there multiplies sub-pairs. Find the contact point
+            # on the tangency system, report it, and cut its contact region out of every live box of that pair.
+            cand = (np.maximum(kp, kq) > 0.5) & (s1 - s0 <= CONTACT_WIDTH) & (t1 - t0 <= CONTACT_WIDTH)
+            if cand.any():
+                idx = np.flatnonzero(cand)
+                found = _contact_regions(P, Q, pid[idx], s0[idx], s1[idx], t0[idx], t1[idx], delta, regions)
+                for k, sc, tc, rs, rt in found:
+                    regions.append((k, sc, tc, rs, rt))
+                    pid, s0, s1, t0, t1 = _cut_box(pid, s0, s1, t0, t1, k, sc - rs, sc + rs, tc - rt, tc + rt)
+                if found:
+                    cp, cq = _segment(P[pid], s0, s1), _segment(Q[pid], t0, t1)
+                    # Halving resumes next round on the cut boxes (their clip ratios are unknown).
+                    kp = kq = np.zeros(pid.size)
+                    split = np.zeros(pid.size, dtype=bool)
         if split.any():
             sp = split & ((s1 - s0) >= (t1 - t0))
             sq = split & ~sp
@@ -378,6 +450,182 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             hard[pid] = True
     cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
     return cat(out_p, int), cat(out_s), cat(out_t), hard
+
+
+# --- contact regions (tangencies) inside the clipping engine -----------------------------------------------
+#: Parameter width below which a stalled sub-pair is searched for a tangency.
+CONTACT_WIDTH = 0.125
+#: Distance (unit-box units) that the curves reach on both sides of a cut-out contact region: far above the
+#: fat lines' rounding margin, so that the boxes around the region separate in a few rounds of clipping.
+CONTACT_GAP = 1e-7
+
+
+def _tangent_points(P, Q, s, t, steps=80, screen=8):
+    """Gauss-Newton on ``P(s) - Q(t) = 0, P'(s) x Q'(t) = 0`` (§7.3.1) for stacks of candidates at once.
+
+    Returns ``(s, t, residual, sin)``. Converges quadratically onto a contact of order 1 and linearly (to the
+    conditioning limit) onto higher ones. Candidates stop when their step falls below 1e-13, and after
+    every ``screen`` steps those whose tangents are still far from parallel (sin > 1e-3) or whose points are still
+    apart (distance > 1e-6) stop too: no tangency is near them."""
+    s, t = s.copy(), t.copy()
+    live = np.arange(s.size)
+    for it in range(steps):
+        if live.size == 0:
+            break
+        ls, lt = s[live], t[live]
+        x, x1, x2 = _eval_d2(P[live], ls)
+        y, y1, y2 = _eval_d2(Q[live], lt)
+        f0, f1, f2 = x[:, 0] - y[:, 0], x[:, 1] - y[:, 1], _cross(x1, y1)
+        j00, j01, j10, j11 = x1[:, 0], -y1[:, 0], x1[:, 1], -y1[:, 1]
+        j20, j21 = _cross(x2, y1), _cross(x1, y2)
+        a00 = j00 * j00 + j10 * j10 + j20 * j20
+        a01 = j00 * j01 + j10 * j11 + j20 * j21
+        a11 = j01 * j01 + j11 * j11 + j21 * j21
+        g0 = j00 * f0 + j10 * f1 + j20 * f2
+        g1 = j01 * f0 + j11 * f1 + j21 * f2
+        det = a00 * a11 - a01 * a01
+        ok = np.abs(det) > 1e-300
+        det = np.where(ok, det, 1.0)
+        ns = np.where(ok, ls - (a11 * g0 - a01 * g1) / det, ls)
+        nt = np.where(ok, lt - (a00 * g1 - a01 * g0) / det, lt)
+        good = np.isfinite(ns) & np.isfinite(nt)
+        ns = np.minimum(np.maximum(np.where(good, ns, ls), 0.0), 1.0)
+        nt = np.minimum(np.maximum(np.where(good, nt, lt), 0.0), 1.0)
+        moving = np.abs(ns - ls) + np.abs(nt - lt) > 1e-13  # below any contact's conditioning limit
+        s[live], t[live] = ns, nt
+        if (it + 1) % screen == 0:
+            sin = np.abs(f2) / np.maximum(np.hypot(j00, j10) * np.hypot(j01, j11), 1e-300)
+            moving &= (sin <= 1e-3) & (np.hypot(f0, f1) <= 1e-6)
+        live = live[moving]
+    x, dx = _eval_d1(P, s)
+    y, dy = _eval_d1(Q, t)
+    res = np.hypot(*(x - y).T)
+    sin = np.abs(_cross(dx, dy)) / np.maximum(np.hypot(*dx.T) * np.hypot(*dy.T), 1e-300)
+    return s, t, res, sin
+
+
+#: Grid of parameter offsets on which the distance between the curves is sampled around a contact point.
+_OFFSETS = np.logspace(-10, 0, 201)
+
+
+def _gaps(A, B, u, v, sign_v):
+    """Distances (2, H) from ``A(u + h)`` and ``A(u - h)`` to the curve B, h on ``_OFFSETS`` (NaN off [0, 1]);
+    foot points by projection, starting from ``v`` moved along with A."""
+    hs = _OFFSETS
+    out = np.full((2, hs.size), np.nan)
+    Ak = np.broadcast_to(A, (hs.size,) + A.shape)
+    Bk = np.broadcast_to(B, (hs.size,) + B.shape)
+    _, dp0 = _eval_d1(A[None], np.array([u]))
+    _, dq0 = _eval_d1(B[None], np.array([v]))
+    ratio = np.hypot(*dp0[0]) / max(np.hypot(*dq0[0]), 1e-300)
+    for side, sg in enumerate((1.0, -1.0)):
+        uu = u + sg * hs
+        inside = (uu >= 0.0) & (uu <= 1.0)
+        if not inside.any():
+            continue
+        p, _ = _eval_d1(Ak, np.clip(uu, 0.0, 1.0))
+        vv = np.clip(v + sg * sign_v * hs * ratio, 0.0, 1.0)
+        for _ in range(10):
+            q, dq = _eval_d1(Bk, vv)
+            vv = np.clip(vv + np.einsum("kd,kd->k", p - q, dq) / np.maximum(np.einsum("kd,kd->k", dq, dq), 1e-300),
+                         0.0, 1.0)
+        q, _ = _eval_d1(Bk, vv)
+        out[side] = np.where(inside, np.hypot(*(p - q).T), np.nan)
+    return out
+
+
+def _first_above(d, gap, floor=0.0):
+    """Offset at which a sampled distance first reaches ``gap`` (0 where that side does not exist, the last
+    offset if never), or where it first falls back to half its running maximum above ``floor`` (a second
+    contact lies beyond: the region ends at the hump between them)."""
+    ok = np.isfinite(d)
+    if not ok.any():
+        return 0.0
+    top = 0.0
+    for j in np.flatnonzero(ok):
+        if d[j] >= gap:
+            return float(_OFFSETS[j])
+        if top > floor and d[j] < 0.5 * top:
+            return float(_OFFSETS[j - 1])
+        top = max(top, d[j])
+    return float(_OFFSETS[np.flatnonzero(ok)[-1]])
+
+
+def _level_offset(d, level):
+    """Offset where the sampled distance first reaches ``level``, interpolated linearly in (log h, log d) between
+    the grid points around it (d grows like h^(k+1) there); 0 where the side does not exist."""
+    ok = np.isfinite(d)
+    if not ok.any():
+        return 0.0
+    k = np.flatnonzero(ok & (d >= level))
+    if k.size == 0:
+        return float(_OFFSETS[np.flatnonzero(ok)[-1]])
+    j = int(k[0])
+    if j == 0 or not ok[j - 1] or d[j - 1] <= 0:
+        return float(_OFFSETS[j])
+    la, lb = math.log(d[j - 1]), math.log(d[j])
+    ha, hb = math.log(_OFFSETS[j - 1]), math.log(_OFFSETS[j])
+    w = (math.log(level) - la) / (lb - la) if lb > la else 1.0
+    return float(math.exp(ha + w * (hb - ha)))
+
+
+def _contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
+    """Tangencies in the stalled boxes: ``[(pair, s, t, rho_s, rho_t)]``, one per contact region.
+
+    The tangency system (:func:`_tangent_points`) locates a point of the region; since a contact of order k is
+    only determined to eps^(1/(k+1)), the point is then centred in the parameter range where the curves stay
+    within ``100 delta`` of each other (on each curve separately: both ends of that range move by the same
+    amount when the distance grows like |u|^(k+1) on both sides), and the region cut out reaches to where
+    the curves are ``CONTACT_GAP`` apart, so that the rest separates by clipping in a few rounds. Points
+    inside a region already known are the same contact."""
+    sc, tc = 0.5 * (s0 + s1), 0.5 * (t0 + t1)
+    s, t, res, sin = _tangent_points(P[pid], Q[pid], sc, tc)
+    ws, wt = s1 - s0, t1 - t0
+    inside = (s >= s0 - ws) & (s <= s1 + ws) & (t >= t0 - wt) & (t <= t1 + wt)
+    ok = inside & (res <= 1e3 * delta) & (sin <= 1e-6)
+    regions = []
+    for i in np.flatnonzero(ok):
+        k = int(pid[i])
+        if any(r[0] == k and abs(r[1] - s[i]) <= r[3] and abs(r[2] - t[i]) <= r[4] for r in list(known) + regions):
+            continue
+        _, dx = _eval_d1(P[k][None], s[i:i + 1])
+        _, dy = _eval_d1(Q[k][None], t[i:i + 1])
+        sign = 1.0 if float(dx[0] @ dy[0]) >= 0 else -1.0
+        si, ti = float(s[i]), float(t[i])
+        dp = _gaps(P[k], Q[k], si, ti, sign)
+        dq = _gaps(Q[k], P[k], ti, si, sign)
+        near = 100 * delta
+        si = min(max(si + 0.5 * (_level_offset(dp[0], near) - _level_offset(dp[1], near)), 0.0), 1.0)
+        ti = min(max(ti + 0.5 * (_level_offset(dq[0], near) - _level_offset(dq[1], near)), 0.0), 1.0)
+        gap = max(CONTACT_GAP, 1e4 * delta)
+        rs = max(_first_above(dp[0], gap, near), _first_above(dp[1], gap, near))
+        rt = max(_first_above(dq[0], gap, near), _first_above(dq[1], gap, near))
+        regions.append((k, si, ti, rs, rt))
+    return regions
+
+
+def _cut_box(pid, s0, s1, t0, t1, k, a, b, c, d):
+    """Remove the rectangle ``[a, b] x [c, d]`` from every box of pair k: a box S x T meeting it becomes
+    ``(S minus [a, b]) x T`` and ``(S within [a, b]) x (T minus [c, d])`` (up to four boxes)."""
+    hit = (pid == k) & (s0 < b) & (s1 > a) & (t0 < d) & (t1 > c)
+    if not hit.any():
+        return pid, s0, s1, t0, t1
+    rows = [(pid[~hit], s0[~hit], s1[~hit], t0[~hit], t1[~hit])]
+    for i in np.flatnonzero(hit):
+        pieces = []
+        if s0[i] < a:
+            pieces.append((s0[i], min(s1[i], a), t0[i], t1[i]))
+        if s1[i] > b:
+            pieces.append((max(s0[i], b), s1[i], t0[i], t1[i]))
+        ma, mb = max(s0[i], a), min(s1[i], b)
+        if mb > ma:
+            if t0[i] < c:
+                pieces.append((ma, mb, t0[i], min(t1[i], c)))
+            if t1[i] > d:
+                pieces.append((ma, mb, max(t0[i], d), t1[i]))
+        for x in pieces:
+            rows.append((np.array([k]),) + tuple(np.array([v]) for v in x))
+    return tuple(np.concatenate([r[j] for r in rows]) for j in range(5))
 
 
 # --- Newton polishing and tangencies ---------------------------------------------------------------
@@ -427,11 +675,27 @@ def _tangent_point(P, Q, s, t, steps=30):
     return float(s[0]), float(t[0]), float(np.hypot(*(x - y)[0]))
 
 
-def _finish(P, Q, s, t, res_tol, merge_tol=1e-9):
+def _finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=()):
     """Polish candidates of one piece pair, drop the false ones, merge duplicates and tangency clusters.
 
-    Returns ``(s, t, tangent)`` arrays, sorted by s.
+    ``regions`` are contact regions ``(s, t, rho_s, rho_t)`` found by clipping: their centres are tangencies
+    as they are, and candidates polished into a region are that tangency again. Returns ``(s, t, tangent)``
+    arrays, sorted by s.
     """
+    s, t, tan = _finish_candidates(P, Q, s, t, res_tol, merge_tol)
+    if not regions:
+        return s, t, tan
+    keep = np.ones(s.size, dtype=bool)
+    for sr, tr, rs, rt in regions:
+        keep &= ~((np.abs(s - sr) <= rs) & (np.abs(t - tr) <= rt))
+    s = np.concatenate([s[keep], [r[0] for r in regions]])
+    t = np.concatenate([t[keep], [r[1] for r in regions]])
+    tan = np.concatenate([tan[keep], np.ones(len(regions), dtype=bool)])
+    order = np.lexsort((t, s))
+    return s[order], t[order], tan[order]
+
+
+def _finish_candidates(P, Q, s, t, res_tol, merge_tol):
     if s.size == 0:
         return np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
     Pk = np.broadcast_to(P, (s.size,) + P.shape)
@@ -797,17 +1061,33 @@ def _project_param_range(h, p, lo, hi):
 
 # --- the public functions ---------------------------------------------------------------------------
 class Intersections:
-    """The full answer of :func:`intersections`: ``params (k, 2)``, ``points (k, 2)``, ``tangent (k,)`` and
-    ``overlaps`` (list of ``((s0, s1), (t0, t1))``), parameters in the input curves' own parametrization."""
+    """The full answer of :func:`intersections`, parameters in the input curves' own parametrization.
 
-    def __init__(self, params, points, tangent, overlaps):
-        self.params, self.points, self.tangent, self.overlaps = params, points, tangent, overlaps
+    - ``params (k, 2)``: ``(s, t)`` of each isolated common point, sorted by s; ``points (k, 2)`` on curve 1.
+    - ``contact (k,)``: the order of contact, 0 for a transversal crossing, k >= 1 where the curves touch with
+      k matching derivatives (an intersection of multiplicity k + 1, §7.1); ``tangent`` is ``contact >= 1``.
+    - ``exact (k,)``: True where the answer is an input, not a computation: a shared end or interpolated
+      control point (bit-equal), or an end of one curve that lies on the other (that parameter is the end's).
+    - ``accuracy (k,)``: the stated error bound of the parameters: 0 for exact ones, 4 ULP for crossings,
+      ``eps^(1/(k+1))`` (the conditioning limit of a contact of order k) for tangencies.
+    - ``overlaps``: ``[((s0, s1), (t0, t1))]`` where the curves coincide (t0 belongs to s0); their ends are not
+      repeated in ``params``.
+    """
+
+    def __init__(self, params, points, contact, overlaps, exact=None, accuracy=None):
+        self.params, self.points, self.overlaps = params, points, overlaps
+        self.contact = np.asarray(contact, dtype=int)
+        self.tangent = self.contact >= 1
+        k = self.params.shape[0]
+        self.exact = np.zeros(k, dtype=bool) if exact is None else np.asarray(exact, dtype=bool)
+        self.accuracy = np.zeros(k) if accuracy is None else np.asarray(accuracy, dtype=float)
 
     def __len__(self):
         return self.params.shape[0]
 
     def __repr__(self):
-        return f"Intersections({len(self)} points, {int(self.tangent.sum())} tangent, {len(self.overlaps)} overlaps)"
+        return (f"Intersections({len(self)} points, {int(self.tangent.sum())} tangent, {int(self.exact.sum())} "
+                f"exact, {len(self.overlaps)} overlaps)")
 
 
 def _box_meet(h1, h2, margin):
@@ -817,17 +1097,20 @@ def _box_meet(h1, h2, margin):
 
 
 def _pair_candidates(P, Q, method, max_tasks):
-    if method == "clip":
-        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
-        return s, t
+    """``(s, t, regions)``: candidate parameters of one normalized piece pair, and (clipping only) the contact
+    regions found on the way, ``[(s, t, rho_s, rho_t)]``."""
+    if method == "clip" or method == "implicit":
+        if method == "implicit":
+            s, t, on_curve = _implicit(P, Q)
+            if not on_curve:
+                return s, t, []
+        # (implicit: not caught as an overlap, the same algebraic curve on disjoint pieces; clipping decides)
+        regions = []
+        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks, regions=regions)
+        return s, t, [r[1:] for r in regions]
     if method == "subdivision":
-        return _subdivision(P, Q, max_tasks=max_tasks)
-    if method == "interval":
-        return _interval(P, Q, max_tasks=max_tasks)
-    s, t, on_curve = _implicit(P, Q)
-    if on_curve:  # not caught as an overlap: the same algebraic curve, disjoint pieces; fall back to clipping
-        _, s, t, _ = _clip_engine(P[None], Q[None], max_tasks=max_tasks)
-    return s, t
+        return _subdivision(P, Q, max_tasks=max_tasks) + ([],)
+    return _interval(P, Q, max_tasks=max_tasks) + ([],)
 
 
 def _sub_ranges(ranges):
@@ -844,46 +1127,169 @@ def _sub_ranges(ranges):
 
 
 def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
-    """All intersections of two planar curves, with tangency flags and coincident ranges (see module doc).
+    """All intersections of two planar curves, with contact orders, exact flags and coincident ranges.
 
     ``tol`` is the distance (relative to the size of the curves) under which points count as common.
+    Order of work: (1) bit-equal exact points (shared ends, interpolated control points) are answers as they
+    are; (2) coincident pieces (:func:`overlaps`); (3) the chosen method finds candidates on the similarity-
+    normalized pieces, which :func:`_finish` polishes and classifies; (4) crossings are polished again on the
+    original control points with the compensated residual (:func:`~cagd_wb.core.intersect.exact.polish`), and
+    a hit at an end of either piece whose end lies on the other curve gets the end's exact parameter.
     """
     if method not in METHODS:
         raise GeometryError(f"unknown intersection method {method!r}; use one of {', '.join(METHODS)}")
-    A = _as_curve(c1, "curve 1")
-    B = _as_curve(c2, "curve 2")
-    centre, r = _normalizer(A, B)
-    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A]
-    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B]
+    tol = as_tolerance(tol, "tol")
+    max_tasks = as_count(max_tasks, "max_tasks", minimum=1)
+    A0 = _as_curve(c1, "curve 1")
+    B0 = _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A0, B0)
+    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A0]
+    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B0]
     res_tol = max(tol, 1e-12)
-    rows, ovl = [], []
-    for hp, a0, a1 in A:
-        for hq, b0, b1 in B:
+    rows = _exact_rows(c1, c2)  # (s, t, contact, exact)
+    ovl = []
+    for (hp, a0, a1), (ho, _, _, _) in zip(A, A0):
+        for (hq, b0, b1), (hr, _, _, _) in zip(B, B0):
             if not _box_meet(hp, hq, 1e-9):
                 continue
             pieces_p = [(hp, 0.0, 1.0)]
             local_ovl = _piece_overlaps(hp, hq, tol)
             for (sa, sb), (ta, tb) in local_ovl:
-                ovl.append(((a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb), (b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb)))
-                rows.append((sa, ta, a0, a1, b0, b1, False))
-                rows.append((sb, tb, a0, a1, b0, b1, False))
+                ovl.append([_at(a0, a1, sa), _at(a0, a1, sb), _at(b0, b1, ta), _at(b0, b1, tb)])
             if local_ovl:
                 pieces_p = [(bn.segment(hp, u, v), u, v) for u, v in _sub_ranges([o[0] for o in local_ovl])]
             for hs, u0, u1 in pieces_p:
                 if not _box_meet(hs, hq, 1e-9):
                     continue
-                s, t = _pair_candidates(hs, hq, method, max_tasks)
-                s, t, tan = _finish(hs, hq, s, t, res_tol)
-                for si, ti, gi in zip(s, t, tan):
-                    rows.append((u0 + (u1 - u0) * si, ti, a0, a1, b0, b1, bool(gi)))
-    if rows:
-        arr = np.array([(a0 + (a1 - a0) * s, b0 + (b1 - b0) * t, g) for s, t, a0, a1, b0, b1, g in rows])
-    else:
-        arr = np.zeros((0, 3))
-    arr = _dedupe(arr, c1, c2, tol * r)
+                s, t, regions = _pair_candidates(hs, hq, method, max_tasks)
+                s, t, tan = _finish(hs, hq, s, t, res_tol, regions=regions)
+                s = u0 + (u1 - u0) * s
+                for si, ti, ki, ex in zip(*_refine(ho, hr, hp, hq, s, t, tan)):
+                    rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
+    ovl = _join_ranges(ovl)
+    arr = np.array(rows, dtype=float).reshape(-1, 4)
+    arr = _drop_in_overlaps(arr, ovl, c1, c2)
+    arr = _dedupe(arr, c1, c2)
     params = arr[:, :2]
+    contact = arr[:, 2].astype(int)
+    exact = arr[:, 3].astype(bool)
     points = _evaluate(c1, params[:, 0]) if len(arr) else np.zeros((0, 2))
-    return Intersections(params, points, arr[:, 2].astype(bool), ovl)
+    accuracy = np.where(exact, 0.0, np.where(contact >= 1, EPS ** (1.0 / (contact + 1.0)),
+                                             4 * np.spacing(np.abs(params).max(axis=1, initial=0.0))))
+    return Intersections(params, points, contact, [((a, b), (c, d)) for a, b, c, d in ovl], exact, accuracy)
+
+
+def _at(a0, a1, u):
+    """The global parameter of the local ``u`` on a piece over ``[a0, a1]``; the ends map exactly."""
+    if u == 0.0:
+        return float(a0)
+    if u == 1.0:
+        return float(a1)
+    return float(a0 + (a1 - a0) * u)
+
+
+def _exact_rows(c1, c2):
+    """Rows ``(s, t, contact, True)`` for the bit-equal exact points of the two curves (see :func:`exact_points`).
+
+    Their contact order is measured where the curves leave the point; a shared end of two edges of a smooth
+    wire is a tangency (contact >= 1)."""
+    rows = []
+    for u, p in exact_points(c1):
+        for v, q in exact_points(c2):
+            if p[0] == q[0] and p[1] == q[1]:
+                rows.append((u, v, _contact_at(c1, c2, u, v), True))
+    return rows
+
+
+def _contact_at(c1, c2, u, v):
+    """Contact order of the curves at their common point ``c1(u) = c2(v)`` (global parameters)."""
+    A, B = _as_curve(c1, "curve 1"), _as_curve(c2, "curve 2")
+    centre, r = _normalizer(A, B)
+
+    def piece(pieces, x):
+        for h, a, b, _ in pieces:
+            if a <= x <= b:
+                return _apply(h, centre, r), (0.0 if x == a else 1.0 if x == b else (x - a) / (b - a))
+        h, a, b, _ = pieces[-1]
+        return _apply(h, centre, r), 1.0
+    hp, s = piece(A, u)
+    hq, t = piece(B, v)
+    _, _, _, sin = _newton(hp[None], hq[None], np.array([s]), np.array([t]), steps=0)
+    return contact_order(hp, hq, s, t) if sin[0] <= 1e-4 else 0
+
+
+def _refine(ho, hr, hp, hq, s, t, tan):
+    """Final answers of one piece pair: ``(s, t, contact, exact)`` lists in the pieces' local parameters.
+
+    ``ho``, ``hr`` are the pieces' original homogeneous control points (unnormalized, so that no rounding of the
+    normalization enters), ``hp``, ``hq`` the normalized ones (for the contact order)."""
+    out_s, out_t, out_k, out_e = [], [], [], []
+    order = np.array([contact_order(hp, hq, float(si), float(ti)) if g else 0 for si, ti, g in zip(s, t, tan)],
+                     dtype=int)
+    cross = order == 0  # a near-parallel candidate with one root in its disc is a (very shallow) crossing
+    if cross.any():
+        s[cross], t[cross] = polish(ho, hr, s[cross], t[cross])
+    for i in range(s.size):
+        k = int(order[i])
+        si, ti, ex = _snap_to_ends(ho, hr, float(s[i]), float(t[i]))
+        out_s.append(si), out_t.append(ti), out_k.append(k), out_e.append(ex)
+    return out_s, out_t, out_k, out_e
+
+
+#: Parameter distance from a piece end within which a hit is tried on the end itself.
+SNAP_WIDTH = 1e-6
+
+
+def _snap_to_ends(ho, hr, s, t):
+    """``(s, t, exact)``: a hit next to an end of either piece moves onto the end when that end lies on the other
+    curve to rounding (the compensated distance at the end, with the other parameter re-solved, is at most a
+    few rounding units of the point's size and the parameter's ULP times the speed)."""
+    for which in (0, 1):
+        u = s if which == 0 else t
+        for end in (0.0, 1.0):
+            if abs(u - end) > SNAP_WIDTH:
+                continue
+            if which == 0:
+                v, dist = polish_on_end(ho, hr, end, t)
+            else:
+                v, dist = polish_on_end(hr, ho, end, s)
+            here = residual_norm(ho, hr, np.array([s]), np.array([t]))[0]
+            h_end, h_other = (ho, hr) if which == 0 else (hr, ho)
+            size = float(np.abs(h_end[:, :2] / h_end[:, 2:]).max() + np.abs(h_other[:, :2] / h_other[:, 2:]).max())
+            speed = float(np.abs(np.diff(h_other[:, :2] / h_other[:, 2:], axis=0)).max()) * h_other.shape[0]
+            if dist <= max(here, 4 * EPS * size + 2 * np.spacing(max(abs(v), 1e-300)) * speed):
+                if which == 0:
+                    s, t = end, v
+                else:
+                    s, t = v, end
+                return s, t, True
+    return s, t, False
+
+
+def _join_ranges(out):
+    """Overlap ranges ``[s0, s1, t0, t1]`` of consecutive B-spline pieces joined where they continue each other."""
+    out = sorted(out)
+    joined = []
+    for o in out:
+        if joined and abs(o[0] - joined[-1][1]) <= 1e-12 * max(1.0, abs(o[0])) and \
+                abs(o[2] - joined[-1][3]) <= 1e-9 * max(1.0, abs(o[2])):
+            joined[-1][1], joined[-1][3] = o[1], o[3]
+        else:
+            joined.append(list(o))
+    return joined
+
+
+def _drop_in_overlaps(arr, ovl, c1, c2):
+    """Rows that lie on a coincident range (its ends, the joints of pieces inside it) belong to the overlap."""
+    if not ovl or arr.shape[0] == 0:
+        return arr
+    w1, w2 = 1e-9 * _span(c1), 1e-9 * _span(c2)
+    keep = np.ones(arr.shape[0], dtype=bool)
+    for s0, s1, t0, t1 in ovl:
+        on_s = (arr[:, 0] >= min(s0, s1) - w1) & (arr[:, 0] <= max(s0, s1) + w1)
+        on_t = (arr[:, 1] >= min(t0, t1) - w2) & (arr[:, 1] <= max(t0, t1) + w2)
+        keep &= ~(on_s & on_t)
+    return arr[keep]
 
 
 def _evaluate(c, s):
@@ -894,24 +1300,26 @@ def _evaluate(c, s):
     return pts[:, :2]
 
 
-def _dedupe(arr, c1, c2, dist_tol):
-    """Merge rows found twice (at shared piece ends, split points), keeping tangency flags; sorted by s."""
+def _dedupe(arr, c1, c2):
+    """Merge rows ``(s, t, contact, exact)`` found twice (shared piece ends, split points, exact points found
+    again by the method): an exact row wins, the highest contact order stays; sorted by s."""
     if arr.shape[0] == 0:
         return arr
-    arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
-    keep = [0]
-    for i in range(1, arr.shape[0]):
-        j = keep[-1]
-        span1 = _span(c1)
-        span2 = _span(c2)
-        same = abs(arr[i, 0] - arr[j, 0]) <= 1e-9 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-9 * span2
-        if not same and (arr[i, 2] or arr[j, 2]):
-            same = abs(arr[i, 0] - arr[j, 0]) <= 1e-5 * span1 and abs(arr[i, 1] - arr[j, 1]) <= 1e-5 * span2
-        if same:
-            arr[j, 2] = max(arr[j, 2], arr[i, 2])
+    arr = arr[np.lexsort((-arr[:, 3], arr[:, 1], arr[:, 0]))]
+    span1, span2 = _span(c1), _span(c2)
+    keep = []
+    for i in range(arr.shape[0]):
+        for j in keep:
+            near = 1e-5 if (arr[i, 2] or arr[j, 2]) else 1e-9
+            if abs(arr[i, 0] - arr[j, 0]) <= near * span1 and abs(arr[i, 1] - arr[j, 1]) <= near * span2:
+                if arr[i, 3] and not arr[j, 3]:
+                    arr[j, :2], arr[j, 3] = arr[i, :2], 1.0
+                arr[j, 2] = max(arr[j, 2], arr[i, 2])
+                break
         else:
             keep.append(i)
-    return arr[keep]
+    out = arr[keep]
+    return out[np.lexsort((out[:, 1], out[:, 0]))]
 
 
 def _span(c):
@@ -936,6 +1344,7 @@ def intersect(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
 
 def overlaps(c1, c2, tol=1e-9):
     """Parameter ranges ``[((s0, s1), (t0, t1)), ...]`` where the curves coincide (t0 belongs to s0)."""
+    tol = as_tolerance(tol, "tol")
     A = _as_curve(c1, "curve 1")
     B = _as_curve(c2, "curve 2")
     centre, r = _normalizer(A, B)
@@ -947,16 +1356,7 @@ def overlaps(c1, c2, tol=1e-9):
                 continue
             for (sa, sb), (ta, tb) in _piece_overlaps(hp_n, hq_n, tol):
                 out.append([a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb, b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb])
-    # B-spline pieces: join ranges that continue each other.
-    out.sort()
-    joined = []
-    for o in out:
-        if joined and abs(o[0] - joined[-1][1]) <= 1e-12 * max(1.0, abs(o[0])) and \
-                abs(o[2] - joined[-1][3]) <= 1e-9 * max(1.0, abs(o[2])):
-            joined[-1][1], joined[-1][3] = o[1], o[3]
-        else:
-            joined.append(list(o))
-    return [((a, b), (c, d)) for a, b, c, d in joined]
+    return [((a, b), (c, d)) for a, b, c, d in _join_ranges(out)]
 
 
 def intersect_line(curve, line, multiplicities=False):
@@ -965,7 +1365,7 @@ def intersect_line(curve, line, multiplicities=False):
     ``line`` is ``(a, b, c)`` or two points ``((x0, y0), (x1, y1))``. The roots of ``f_i = w_i (a x_i + b y_i + c)``
     (ch. 9) are the parameters; a curve lying on the line raises :class:`GeometryError`.
     """
-    arr = np.asarray(line, dtype=float)
+    arr = as_array(line, "line")
     if arr.shape == (2, 2):
         p0, p1 = arr
         d = p1 - p0
@@ -1003,6 +1403,8 @@ def self_intersections(curve, tol=1e-9, max_depth=30):
     one direction and cannot meet itself); every pair of pieces is intersected by Bézier clipping and the
     shared ends of neighbouring pieces are dropped.
     """
+    tol = as_tolerance(tol, "tol")
+    max_depth = as_count(max_depth, "max_depth", minimum=1, maximum=60)
     pieces = _as_curve(curve, "curve")
     centre, r = _normalizer(pieces)
     simple = []
@@ -1223,15 +1625,27 @@ def _poly_newton(A, B, s, t, steps):
 
 
 def _poly_cone(C):
+    """The tightest cone about the chord holding the hodograph vectors of each curve of the stack (2, n+1, J):
+    ``(centre angle, half-width)`` of the range of their directions (pi where it is not inside a half-plane
+    around the chord). Two pieces whose cones, as sets of lines (directions mod pi), are disjoint cannot have
+    parallel tangents and meet at most once (see :func:`_at_most_one`)."""
     d = C[:, 1:] - C[:, :-1]
     u = C[:, -1] - C[:, 0]
     ln = np.hypot(u[0], u[1])
     u = u / np.where(ln > 0, ln, 1.0)
-    ang = np.arctan2(np.abs(d[0] * u[1] - d[1] * u[0]), d[0] * u[0] + d[1] * u[1]).max(axis=0)
-    return u, np.where(ln > 0, ang, np.pi)
+    phi = np.arctan2(u[0] * d[1] - u[1] * d[0], d[0] * u[0] + d[1] * u[1])
+    lo, hi = phi.min(axis=0), phi.max(axis=0)
+    zero = (d[0] == 0) & (d[1] == 0)  # a repeated control point adds no direction
+    if zero.any():
+        lo = np.where(zero, np.inf, phi).min(axis=0)
+        hi = np.where(zero, -np.inf, phi).max(axis=0)
+    alpha = np.arctan2(u[1], u[0])
+    half = 0.5 * (hi - lo)
+    ok = (ln > 0) & (lo > -0.5 * np.pi) & (hi < 0.5 * np.pi)
+    return alpha + 0.5 * (lo + hi), np.where(ok, half, np.pi)
 
 
-def _poly_fat_lines(S, delta):
+def _poly_fat_lines(S, delta, tight=True):
     """The fat line (7.6) parallel to the chord of every curve of the stack ``S`` (2, n+1, J): unit normal
     ``(a, b)``, offset ``c`` (distance ``a x + b y + c``) and band ``[dmin, dmax]``.
 
@@ -1252,7 +1666,7 @@ def _poly_fat_lines(S, delta):
     c = -(a * x0 + b * y0)
     d = a * S[0] + b * S[1] + c
     n = S.shape[1] - 1
-    if n in (2, 3):
+    if tight and n in (2, 3):
         e = np.maximum(np.abs(d[0]), np.abs(d[-1])) + delta  # the end distances vanish up to rounding
         if n == 2:
             dmin = 0.5 * np.minimum(d[1], 0.0) - e
@@ -1274,10 +1688,19 @@ def _clip_to(T, L, delta):
     """``lo, hi, ok`` of every curve of the stack T inside the fat line of the matching curve of L: the
     distances of T's control points to L's chord are an explicit curve (7.10), clipped by one fan (§7.7.8)
     against both bounding lines; ``ok`` False where no part of T can lie in the fat line."""
-    a, b, c, dmin, dmax = _poly_fat_lines(L, delta)
-    d = a * T[0] + b * T[1] + c
-    J = d.shape[1]
-    rows = np.concatenate([d - dmax, dmin - d], axis=1)  # <= 0 inside
+    if T.shape[0] == 3:
+        # Homogeneous stacks (w x, w y, w) of rational curves: L's fat line from its Cartesian control points with
+        # the plain band (the tight cubic factors hold for polynomial distance curves only), and T's distances
+        # weighted, w_i (a x_i + b y_i + c - dmax) <= 0 inside, which has the sign of the rational distance
+        # curve (§7.7.6, weights > 0).
+        a, b, c, dmin, dmax = _poly_fat_lines(L[:2] / L[2:3], delta, tight=False)
+        d = a * T[0] + b * T[1] + c * T[2]
+        rows = np.concatenate([d - dmax * T[2], dmin * T[2] - d], axis=1)
+    else:
+        a, b, c, dmin, dmax = _poly_fat_lines(L, delta)
+        d = a * T[0] + b * T[1] + c
+        rows = np.concatenate([d - dmax, dmin - d], axis=1)  # <= 0 inside
+    J = T.shape[2]
     lo, hi = _fan_clip(rows)
     some = (rows <= 0).any(axis=0)
     lo = np.maximum(np.maximum(lo[:J], lo[J:]), 0.0)
@@ -1303,7 +1726,7 @@ def _apply_clip(S, lo, hi, lo0, hi0, skip=None):
 
 #: Largest half-angle of a hodograph cone for the one-crossing test of the batch engine: uniqueness needs only
 #: < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
-CONE_LIMIT = 1.0
+CONE_LIMIT = 1.5
 
 
 def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_steps=4, simultaneous=None):
@@ -1321,6 +1744,7 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     still needs polishing) and the pairs that exceeded ``max_tasks`` live sub-pairs or ``max_rounds``.
     """
     K = C1.shape[2]
+    rational = C1.shape[0] == 3
     if simultaneous is None:
         simultaneous = C1.shape[1] <= 4
     delta = 64 * EPS * max(1.0, float(np.abs(C1).max()), float(np.abs(C2).max()))
@@ -1367,11 +1791,13 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
             lo0, hi0 = np.concatenate([l0, m0]), np.concatenate([h0, g0])
             kept = np.concatenate([kp, np.where(weak, 1.0, hb - lb)])
         keep = None
-        u, ang = _poly_cone(S)
-        theta = np.arctan2(np.abs(u[0, :K] * u[1, K:] - u[1, :K] * u[0, K:]),
-                           np.abs(u[0, :K] * u[0, K:] + u[1, :K] * u[1, K:]))
-        ap, aq = ang[:K], ang[K:]
-        one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < theta - 1e-9)  # see _at_most_one
+        if rational:  # (the hodograph of a rational curve is not its control point differences: no cone test)
+            one = np.zeros(K, dtype=bool)
+        else:
+            centre, ang = _poly_cone(S)
+            gap = np.mod(centre[:K] - centre[K:] + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # angle between the lines
+            ap, aq = ang[:K], ang[K:]
+            one = (ap < CONE_LIMIT) & (aq < CONE_LIMIT) & (ap + aq < np.abs(gap) - 1e-9)  # see _at_most_one
         if one.any():
             idx = np.flatnonzero(one)
             half = np.full(idx.size, 0.5)
@@ -1439,8 +1865,100 @@ def _poly_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     return cat(out_p, int), cat(out_s), cat(out_t), cat(out_c, bool), hard
 
 
+# --- monotone splitting (§7.6) for the batch engine ---------------------------------------------------------
+#: Degree from which the batch splits curves at their x and y extrema before clipping by default. Measured on the
+#: bench pairs (degrees 3-10) the split costs more than the clipping it saves (0.6-0.8x), so it is opt-in
+#: (``intersect_batch(..., monotone=True)``) until a profile says otherwise.
+MONOTONE_DEGREE = MAX_INTERSECT_DEGREE + 1
+
+
+_GRIDS = {}
+
+
+def _interior_roots(R, steps=4):
+    """Sign changes in (0, 1) of the Bernstein polynomials in the columns of R (d+1, J): ``(col, t)``.
+
+    The polynomials are sampled on 4d + 4 points by one matrix product (the Bernstein basis there, (2.1)), each
+    sign change between neighbours is placed by a few Illinois steps (regula falsi that keeps its bracket).
+    Two roots closer than the grid can be missed; that only leaves a piece that is not monotone, which the
+    clipping engine handles like any other: the split points serve speed, not correctness."""
+    d = R.shape[0] - 1
+    g = _GRIDS.get(d)
+    if g is None:
+        u = np.linspace(0.0, 1.0, 4 * d + 5)
+        basis = np.stack([math.comb(d, i) * u ** i * (1 - u) ** (d - i) for i in range(d + 1)], axis=1)
+        g = _GRIDS[d] = (u, basis)
+    u, basis = g
+    V = basis @ R  # (G, J)
+    neg = V < 0
+    k, c = np.nonzero(neg[1:] != neg[:-1])
+    if c.size == 0:
+        return c, np.zeros(0)
+    u0, u1, f0, f1 = u[k], u[k + 1], V[k, c], V[k + 1, c]
+    w = R[:, c]
+    for _ in range(steps):
+        den = f1 - f0
+        m = np.where(den != 0, u0 - f0 * (u1 - u0) / np.where(den != 0, den, 1.0), 0.5 * (u0 + u1))
+        m = np.minimum(np.maximum(m, u0), u1)
+        v = _bernstein_rows(w[None], m)[0]
+        right = (v < 0) == (f0 < 0)  # the root lies right of m
+        u0, f0, f1 = np.where(right, m, u0), np.where(right, v, f0), np.where(right, 0.5 * f1, f1)
+        u1, f1, f0 = np.where(right, u1, m), np.where(right, f1, v), np.where(right, f0, 0.5 * f0)
+    t = 0.5 * (u0 + u1)
+    inner = (t > 1e-9) & (t < 1 - 1e-9)
+    return c[inner], t[inner]
+
+
+def _monotone_pieces(C):
+    """Split every curve of the stack C (2, n+1, K) at the interior zeros of x' and y' (§7.6): pieces whose
+    hodographs lie in one quadrant. Returns ``(pieces (2, n+1, M), owner (M,), lo (M,), hi (M,))``, sorted by
+    owner then parameter."""
+    K = C.shape[2]
+    D = np.diff(C, axis=1)  # the hodograph's Bernstein coefficients, up to the factor n
+    c, t = _interior_roots(np.concatenate([D[0], D[1]], axis=1))  # x' and y' in one stack
+    col = np.concatenate([np.arange(K), c % K])
+    brk = np.concatenate([np.zeros(K), t])
+    order = np.lexsort((brk, col))
+    col, brk = col[order], brk[order]
+    nxt = np.concatenate([brk[1:], [1.0]])
+    last = np.concatenate([col[1:] != col[:-1], [True]])
+    hi = np.where(last, 1.0, nxt)
+    keep = hi - brk > 1e-12
+    col, lo, hi = col[keep], brk[keep], hi[keep]
+    return _poly_segment(C[:, :, col], lo, hi), col, lo, hi
+
+
+def _monotone_engine(E1, E2):
+    """:func:`_poly_engine` on the pairs of monotone pieces (:func:`_monotone_pieces`) whose control polygons'
+    boxes meet; parameters mapped back to the whole curves. Pieces of the two curves with hodographs in
+    quadrants that hold no common line meet at most once, which the engine's cone test sees at once, and the
+    others clip quickly: their fat lines are thin. Returns what :func:`_poly_engine` returns, per curve pair."""
+    K = E1.shape[2]
+    A, oa, la, ha = _monotone_pieces(E1)
+    B, ob, lb, hb = _monotone_pieces(E2)
+    ca, cb = np.bincount(oa, minlength=K), np.bincount(ob, minlength=K)
+    sb = np.concatenate([[0], np.cumsum(cb)[:-1]])
+    reps = cb[oa]                                  # each piece of A meets every piece of B of its pair
+    ia = np.repeat(np.arange(oa.size), reps)
+    first = np.repeat(np.cumsum(reps) - reps, reps)
+    ib = sb[oa[ia]] + (np.arange(ia.size) - first)
+    lo_a, hi_a = A.min(axis=1), A.max(axis=1)
+    lo_b, hi_b = B.min(axis=1), B.max(axis=1)
+    margin = 1e-12
+    meet = np.all((lo_a[:, ia] <= hi_b[:, ib] + margin) & (lo_b[:, ib] <= hi_a[:, ia] + margin), axis=0)
+    ia, ib = ia[meet], ib[meet]
+    pid, s, t, conv, hard_pieces = _poly_engine(A[:, :, ia], B[:, :, ib])
+    owner = oa[ia]
+    hard = np.zeros(K, dtype=bool)
+    hard[owner[hard_pieces]] = True
+    s = la[ia[pid]] + (ha[ia[pid]] - la[ia[pid]]) * s
+    t = lb[ib[pid]] + (hb[ib[pid]] - lb[ib[pid]]) * t
+    del ca
+    return owner[pid], s, t, conv, hard
+
+
 # --- batch form ------------------------------------------------------------------------------------
-def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
+def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9, monotone=None):
     """Intersections of many pairs at once: ``P`` (N, n+1, 2) and ``Q`` (N, m+1, 2) control points.
 
     Returns ``(pair, params)``: ``pair`` (K,) the index of the pair, ``params`` (K, 2) the ``(s, t)`` values on
@@ -1448,21 +1966,20 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     live sub-problem); pairs with a tangency, a coincident piece or a work overflow take the careful path of
     :func:`intersections`.
     """
-    P = np.asarray(P, dtype=float)
-    Q = np.asarray(Q, dtype=float)
+    P = as_array(P, "P")
+    Q = as_array(Q, "Q")
+    tol = as_tolerance(tol, "tol")
     if P.ndim != 3 or Q.ndim != 3 or P.shape[0] != Q.shape[0] or P.shape[2] != 2 or Q.shape[2] != 2:
         raise GeometryError(f"intersect_batch takes (N, n+1, 2) and (N, m+1, 2) arrays, got {P.shape}, {Q.shape}")
     if P.shape[1] < 2 or Q.shape[1] < 2:
         raise DegreeError("every curve needs degree >= 1")
-    if not (np.all(np.isfinite(P)) and np.all(np.isfinite(Q))):
-        raise GeometryError("control points contain a non-finite value")
+    _check_degree(P.shape[1] - 1, "P")
+    _check_degree(Q.shape[1] - 1, "Q")
     N = P.shape[0]
     if N == 0:
         return np.zeros(0, dtype=int), np.zeros((0, 2))
-    w1 = np.ones(P.shape[:2]) if wP is None else np.asarray(wP, dtype=float)
-    w2 = np.ones(Q.shape[:2]) if wQ is None else np.asarray(wQ, dtype=float)
-    if np.any(w1 <= 0) or np.any(w2 <= 0):
-        raise GeometryError("weights must be > 0")
+    w1 = np.ones(P.shape[:2]) if wP is None else as_weights(wP, P.shape[:2], "wP")
+    w2 = np.ones(Q.shape[:2]) if wQ is None else as_weights(wQ, Q.shape[:2], "wQ")
     # Per-pair similarity normalization (parameters unchanged), on stacks (2, n+1, N) whose last axis is
     # contiguous (reductions over the control points of (N, n+1, 2) arrays are many times slower).
     T1 = np.ascontiguousarray(P.transpose(2, 1, 0))
@@ -1471,11 +1988,15 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
     lo, hi = np.minimum(lo1, lo2), np.maximum(hi1, hi2)
     centre = 0.5 * (lo + hi)
     rad = np.maximum(0.5 * (hi - lo).max(axis=0), 1e-300)
-    degenerate = ((hi1 - lo1).max(axis=0) <= 1e-14 * rad) | ((hi2 - lo2).max(axis=0) <= 1e-14 * rad)
-    if degenerate.any():
-        raise GeometryError(f"pair {int(np.argmax(degenerate))} has a degenerate curve (all control points equal)")
+    for name, lo_, hi_ in (("P", lo1, hi1), ("Q", lo2, hi2)):
+        degenerate = (hi_ - lo_).max(axis=0) <= 1e-14 * rad
+        if degenerate.any():
+            raise GeometryError(f"{name}[{int(np.argmax(degenerate))}] is degenerate: a zero-length curve (all "
+                                "control points coincide)")
     C1 = (T1 - centre[:, None]) / rad
     C2 = (T2 - centre[:, None]) / rad
+    if monotone is None:
+        monotone = max(P.shape[1], Q.shape[1]) - 1 >= MONOTONE_DEGREE
     if wP is None and wQ is None:
         # Polynomial pairs: the engine with the pairs as the contiguous axis, the tight cubic fat lines and the
         # O(n) clip of §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish.
@@ -1485,7 +2006,10 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
             E1 = np.einsum("ij,djk->dik", bn.elevation_matrix(n, m - n), C1)
         elif m < n:
             E2 = np.einsum("ij,djk->dik", bn.elevation_matrix(m, n - m), C2)
-        pid, s, t, conv, hard = _poly_engine(E1, E2)
+        if monotone:
+            pid, s, t, conv, hard = _monotone_engine(E1, E2)
+        else:
+            pid, s, t, conv, hard = _poly_engine(E1, E2)
         if (~conv).any():
             k = np.flatnonzero(~conv)
             s[k], t[k], _, _, _ = _poly_newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3)
@@ -1503,10 +2027,17 @@ def intersect_batch(P, Q, wP=None, wQ=None, tol=1e-9):
         Pn, Qn = C1.transpose(2, 1, 0), C2.transpose(2, 1, 0)
         HP = np.concatenate([Pn * w1[..., None], w1[..., None]], axis=2)
         HQ = np.concatenate([Qn * w2[..., None], w2[..., None]], axis=2)
-        # Rational pairs: the seed's O(n) clip of §7.7.8 against each line of the parallel fat line (§7.7.6).
-        pid, s, t, hard = _clip_engine(HP, HQ, raise_on_work=False, max_tasks=64, perpendicular=False,
-                                       exact=False)
-        s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=3)
+        # Rational pairs: the same engine on homogeneous stacks (3, n+1, K) (weighted distances to the plain fat
+        # line, §7.7.6); every candidate box is polished by Newton on the rational curves.
+        H1 = np.ascontiguousarray(HP.transpose(2, 1, 0))
+        H2 = np.ascontiguousarray(HQ.transpose(2, 1, 0))
+        n, m = H1.shape[1] - 1, H2.shape[1] - 1
+        if n < m:
+            H1 = np.einsum("ij,djk->dik", bn.elevation_matrix(n, m - n), H1)
+        elif m < n:
+            H2 = np.einsum("ij,djk->dik", bn.elevation_matrix(m, n - m), H2)
+        pid, s, t, _, hard = _poly_engine(H1, H2)
+        s, t, res, sin = _newton(HP[pid], HQ[pid], s, t, steps=4)
     good = res <= max(tol, 1e-12)
     pid, s, t, sin = pid[good], s[good], t[good], sin[good]
     hard[pid[sin <= TANGENT_TOL]] = True
