@@ -2,7 +2,7 @@
 PY ?= /usr/bin/python3
 DEMO_OUT ?= demo
 
-.PHONY: setup demo test test-core test-freecad1 fuzz verify bench install uninstall
+.PHONY: setup demo test test-core test-freecad1 fuzz screenshots verify bench install uninstall
 
 setup:
 	bash .ci/install-deps
@@ -22,6 +22,11 @@ test-core: setup
 # restore checks 0.20 <-> 1.0.
 test-freecad1:
 	bash tests/freecad1/run.sh
+
+# The GUI tests again, writing their screenshots into docs/images (a plain test run writes them to a
+# temporary folder and leaves the checkout clean).
+screenshots: setup
+	CAGD_SCREENSHOTS=$(CURDIR)/docs/images $(PY) -m pytest tests/gui -q -p no:cacheprovider
 
 # Random exploration: the property tests with fresh seeds and FUZZ_EXAMPLES examples each (GUI tests left out).
 # Hypothesis prints each failing example with a @reproduce_failure blob; each one becomes a fixed regression test.

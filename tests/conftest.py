@@ -8,6 +8,7 @@ A test that needs FreeCAD fails (it is not skipped) when FreeCAD is missing, unl
 """
 import os
 import sys
+import tempfile
 
 import pytest
 
@@ -38,6 +39,10 @@ except ImportError:  # hypothesis is installed by `make test`; without it the pr
 
 
 def pytest_configure(config):
+    # GUI tests render screenshots; a test run leaves the checkout clean, so they go to a temporary folder
+    # unless CAGD_SCREENSHOTS says otherwise (`make screenshots` points it at docs/images).
+    if not os.environ.get("CAGD_SCREENSHOTS"):
+        os.environ["CAGD_SCREENSHOTS"] = tempfile.mkdtemp(prefix="cagd-screenshots-")
     config.addinivalue_line("markers", "freecad: needs FreeCAD's Part (OCC) in this process")
     config.addinivalue_line("markers", "gui: runs the real FreeCAD GUI under Xvfb")
 
@@ -64,3 +69,9 @@ if _fc.lib_folder():
         _fc.import_freecad()
     except ImportError:
         pass
+
+
+def pytest_terminal_summary(terminalreporter):
+    folder = os.environ.get("CAGD_SCREENSHOTS", "")
+    if folder and os.path.isdir(folder) and os.listdir(folder):
+        terminalreporter.write_line(f"screenshots of this run: {folder}")
