@@ -1,0 +1,105 @@
+"""Bench entries for interactive work: each feature's recompute, timed through FreeCAD's own ``recompute``.
+
+A user drags a vertex or edits a property and waits for the 3D view: that wait is one ``doc.recompute()`` of
+the touched feature. Every row builds its document once (App side, in this process, as ``freecadcmd`` would),
+touches the feature, and times the recompute (median of repeats). The peer of each row is the interactive
+target of 0.3 s; the ratio is ``0.3 s / ours`` (above 1 meets it).
+
+Inputs are the README tour's and the heavy ones a user meets: a planar B-spline edge of 200 poles.
+"""
+import numpy as np
+
+from cagd_wb.checks._timing import median_time
+from cagd_wb.occ.freecad import import_freecad
+
+TARGET = 0.3  # seconds: the wait a user accepts after an edit
+
+
+def _edge_feature(doc, name, poles, rng=None, offset=(0.0, 0.0)):
+    """A Part::Feature holding a planar cubic B-spline edge through ``poles`` random-walk points."""
+    FreeCAD, Part = import_freecad()
+    rng = rng or np.random.default_rng(1)
+    x = np.linspace(0.0, 100.0, poles)
+    y = np.cumsum(rng.normal(0.0, 1.0, poles)) + offset[1]
+    geom = Part.BSplineCurve()
+    geom.buildFromPoles([FreeCAD.Vector(float(a) + offset[0], float(b), 0.0) for a, b in zip(x, y)], False, 3)
+    obj = doc.addObject("Part::Feature", name)
+    obj.Shape = geom.toShape()
+    return obj
+
+
+def _time_recompute(doc, feature, touch, repeats):
+    """Median seconds of ``doc.recompute()`` after ``touch()`` changed an input of ``feature``."""
+    def run():
+        touch()
+        doc.recompute()
+        if "Invalid" in feature.State:
+            raise RuntimeError(f"{feature.Label} failed to recompute: {feature.State}")
+    run()
+    return median_time(run, repeats=repeats, min_time=0.0)
+
+
+def _row(name, seconds):
+    return {"benchmark": f"recompute: {name}", "ours": seconds, "peer": TARGET, "peer_name": "target 0.3 s",
+            "unit": "s", "higher_is_better": False}
+
+
+def _jiggle(obj):
+    """A touch that changes the source edge's placement a little and back, alternately."""
+    FreeCAD, _ = import_freecad()
+    state = {"up": False}
+
+    def touch():
+        state["up"] = not state["up"]
+        obj.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 1e-3 if state["up"] else 0.0, 0), FreeCAD.Rotation())
+    return touch
+
+
+def bench_recompute(quick):
+    """Recompute times of the curve, comb, band and band-check features on a 200-pole planar edge and of a
+    quad map, against the interactive target."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.features import curves, interval, quadmap
+    repeats = 3 if quick else 5
+    rows = []
+    doc = FreeCAD.newDocument("CagdBenchRecompute")
+    try:
+        edge = _edge_feature(doc, "Edge200", 200)
+        doc.recompute()
+        comb = curves.make_comb(doc, (edge, "Edge1"))
+        doc.recompute()
+        rows.append(_row("curvature comb (default density) on a 200-pole edge",
+                         _time_recompute(doc, comb, _jiggle(edge), repeats)))
+        band = interval.make_band(doc, (edge, "Edge1"), tolerance=0.5)
+        doc.recompute()
+        rows.append(_row("tolerance band (tol 0.5) around a 200-pole edge",
+                         _time_recompute(doc, band, _jiggle(edge), repeats)))
+        probe = _edge_feature(doc, "Probe200", 200, np.random.default_rng(1), offset=(0.0, 0.2))
+        doc.recompute()
+        check = interval.make_check(doc, band, (probe, "Edge1"))
+        doc.recompute()
+        rows.append(_row("band check (default samples) of a 200-pole edge",
+                         _time_recompute(doc, check, _jiggle(probe), repeats)))
+        quad = quadmap.make_quad(doc, corners=[[0, 0], [4, 0], [0, 3], [5, 4]])
+        doc.recompute()
+        weights = {"up": False}
+
+        def touch_quad():
+            weights["up"] = not weights["up"]
+            quad.Corners = [FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(4, 0, 0), FreeCAD.Vector(0, 3, 0),
+                            FreeCAD.Vector(5.0 + (0.01 if weights["up"] else 0.0), 4, 0)]
+        rows.append(_row("birational quad (corner moved)", _time_recompute(doc, quad, touch_quad, repeats)))
+        points = curves.make_bspline(doc, points=np.random.default_rng(2).uniform(0, 100, (200, 3)))
+        doc.recompute()
+        state = {"up": False}
+
+        def touch_points():
+            state["up"] = not state["up"]
+            pts = list(points.Points)
+            pts[100] = FreeCAD.Vector(pts[100].x, pts[100].y + (0.5 if state["up"] else -0.5), pts[100].z)
+            points.Points = pts
+        rows.append(_row("B-spline curve of 200 poles (one pole moved)",
+                         _time_recompute(doc, points, touch_points, repeats)))
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    return rows
