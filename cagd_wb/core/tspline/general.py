@@ -49,7 +49,7 @@ class Rule1:
         """Vertical features ``(S, T0, T1)`` (for rays along rows) and horizontal ``(T, S0, S1)``."""
         vert, horiz = [], []
         for g, (S, T) in self.coords.items():
-            vert.append((S, T, T))
+            vert.append((S, T, T))  # a vertex counts as a zero-length perpendicular edge
             horiz.append((T, S, S))
         for v, blk in self.block.items():
             for (i, j), g in blk.items():
@@ -73,17 +73,24 @@ class Rule1:
             dk = d[k]
             if dk in (2, 3):  # run every edge east or north
                 u, w, bu, bw, dk = w, u, bw, bu, dk - 2
+            (su, tu), (sw, tw) = self.mesh.st[u], self.mesh.st[w]
             if dk == 0:
-                for j in {j for _, j in bu} & {j for _, j in bw}:
-                    a = self.coords[bu[max(i for i, jj in bu if jj == j), j]]
-                    b = self.coords[bw[min(i for i, jj in bw if jj == j), j]]
-                    horiz.append((a[1], a[0], b[0]))
+                for j in self._offsets(bu, bw, 1):
+                    a = max((i for i, jj in bu if jj == j), default=0)
+                    b = min((i for i, jj in bw if jj == j), default=0)
+                    horiz.append(((float(tu), j), (float(su), a), (float(sw), b)))
             else:
-                for i in {i for i, _ in bu} & {i for i, _ in bw}:
-                    a = self.coords[bu[i, max(j for ii, j in bu if ii == i)]]
-                    b = self.coords[bw[i, min(j for ii, j in bw if ii == i)]]
-                    vert.append((a[0], a[1], b[1]))
+                for i in self._offsets(bu, bw, 0):
+                    a = max((j for ii, j in bu if ii == i), default=0)
+                    b = min((j for ii, j in bw if ii == i), default=0)
+                    vert.append(((float(su), i), (float(tu), a), (float(tw), b)))
         self.vert, self.horiz = vert, horiz
+
+    @staticmethod
+    def _offsets(bu, bw, axis):
+        """Offsets of the zero-interval lines that run along a mesh edge between the grip blocks bu and bw:
+        those present at both ends (a line of one block only ends there, a zero-width T-junction)."""
+        return {x[axis] for x in bu} & {x[axis] for x in bw}
 
     def inside(self, s, t):
         b, tol = self.boxes, self.tol
@@ -100,7 +107,8 @@ class Rule1:
             if len(out) == self.h:
                 break
             probe = cur[0] + sign * self.eps
-            if not (self.inside(probe, line[0]) if axis == 0 else self.inside(line[0], probe)):
+            side = line[0] + np.sign(line[1]) * self.eps  # a zero-interval line lies on its offset's side
+            if not (self.inside(probe, side) if axis == 0 else self.inside(side, probe)):
                 break
             out.append(x[0])
             cur = x

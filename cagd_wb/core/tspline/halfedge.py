@@ -209,7 +209,12 @@ class HalfEdgeMesh:
                     raise self._err("e", L[k][5], f"knot intervals around vertex {w} do not add up: the sums on "
                                                   f"opposite sides of a face differ (the first rule of §15.7.1)")
         lo = np.min(np.array(list(out.values())), axis=0)
-        return {v: p - lo for v, p in out.items()}
+        out = {v: p - lo for v, p in out.items()}
+        # sums of knot intervals along different paths differ by rounding (1e-16): one value per knot line
+        arr = np.array(list(out.values()))
+        for axis in (0, 1):
+            arr[:, axis] = snap(arr[:, axis], 1e-9 * scale)
+        return {v: arr[k] for k, v in enumerate(out)}
 
     def _boxes(self):
         t = self.tsm
@@ -271,3 +276,35 @@ class HalfEdgeMesh:
                 raise self._err("grip", g, f"grip {g} of vertex {owner[g]} is neither its prime grip ('gvp') nor "
                                            f"in its compound grip ('cg'): the grip map does not cover the grips")
         return out
+
+
+def snap(x, tol):
+    """Values within ``tol`` of their sorted neighbour replaced by the first of their run (one knot line)."""
+    order = np.argsort(x, kind="stable")
+    xs = x[order]
+    out = xs.copy()
+    for k in range(1, xs.size):
+        if xs[k] - out[k - 1] <= tol:
+            out[k] = out[k - 1]
+    res = np.empty_like(x)
+    res[order] = out
+    return res
+
+
+def facing_t_junctions(mesh):
+    """``[(face, v, w)]``: T-junctions v, w on opposite sides of one face at the same knot line, not joined
+    by an edge. Sederberg's second rule (§15.7.1) asks for that edge; Rhino files may omit it, and then the
+    blending functions need not sum to 1 (the surface stays (15.7), rational)."""
+    t = mesh.tsm
+    out = []
+    for fi, loop in mesh.loops.items():
+        if fi in mesh.star_faces:
+            continue
+        sides = [(t.links[k][3], mesh.direction[k]) for k in loop if t.links[k][6] == 1]
+        for a, (v, dv) in enumerate(sides):
+            for w, dw in sides[a + 1:]:
+                if (dv - dw) % 4 == 2:
+                    axis = 0 if dv in (0, 2) else 1  # a side running in s holds T-junctions at fixed s
+                    if abs(mesh.st[v][axis] - mesh.st[w][axis]) <= 1e-12 * (1 + abs(mesh.st[v][axis])):
+                        out.append((fi, v, w))
+    return out
