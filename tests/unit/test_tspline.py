@@ -338,7 +338,7 @@ def test_tsm_round_trip_and_star_points(tmp_path):
     rng = np.random.default_rng(13)
     for _ in range(4):
         ts = random_tspline(rng, 5, 6, 5)
-        path = tmp_path / "mesh.tsm"
+        path = tmp_path / "mesh.ctsm"
         ts.save(path)
         back = TSpline.load(path)
         assert back.count == ts.count and back.domain() == ts.domain()

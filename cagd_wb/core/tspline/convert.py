@@ -10,6 +10,7 @@ import numpy as np
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline.blend import refine_1d
+from cagd_wb.core.tspline.positive import positive_weights
 from cagd_wb.errors import DegreeError, GeometryError
 from cagd_wb.core.tspline.tmesh import DOWN, LEFT, RIGHT, UP
 
@@ -71,11 +72,9 @@ def to_bspline(ts):
     h = np.zeros((nu * nv, 4))
     np.add.at(h, I, V[:, None] * hp[J])
     h = h.reshape(nu, nv, 4)
+    p, q = ts.degree
+    ku, kv, h = positive_weights(p, q, ku, kv, h, "to_bspline")  # item 3 of issue 13: exact knot insertion
     w = h[..., 3]
-    if np.any(w <= 0):
-        i, j = np.argwhere(w <= 0)[0]
-        raise GeometryError(f"B-spline control point ({i}, {j}) gets weight {w[i, j]:g}: no blending function "
-                            f"covers its support, the T-spline does not reach there")
     rational = not np.allclose(w, 1.0, rtol=0, atol=1e-13)
     pts = h[..., :3] / w[..., None]
     p, q = ts.degree
@@ -105,20 +104,34 @@ def from_bspline(surface):
 
 
 def to_bezier_patches(ts):
-    """``[(BezierSurface, (s0, s1), (t0, t1))]``, one rational or polynomial patch per element."""
+    """``[(BezierSurface, (s0, s1), (t0, t1))]``, one rational or polynomial patch per element; an element
+    with a Bézier weight <= 0 (while the denominator is positive) is split by knot insertion first."""
     ext = ts.extraction
     nets = ts.nets
     na, nb = ext.shape
+    p, q = ts.degree
     out = []
     for a in range(na):
         for b in range(nb):
             h = nets[a * nb + b]
-            w = h[..., 3]
-            pts = h[..., :3] / w[..., None]
-            rational = not np.allclose(w, 1.0, rtol=0, atol=1e-13)
-            out.append((BezierSurface(pts, w if rational else None), (float(ext.su[a]), float(ext.su[a + 1])),
-                        (float(ext.tu[b]), float(ext.tu[b + 1]))))
+            s0, s1 = float(ext.su[a]), float(ext.su[a + 1])
+            t0, t1 = float(ext.tu[b]), float(ext.tu[b + 1])
+            if np.all(h[..., 3] > 0):
+                out.append(_bezier(h, (s0, s1), (t0, t1)))
+                continue
+            ku = np.r_[[s0] * (p + 1), [s1] * (p + 1)]
+            kv = np.r_[[t0] * (q + 1), [t1] * (q + 1)]
+            ku, kv, H = positive_weights(p, q, ku, kv, h, f"element [{s0:g}, {s1:g}] x [{t0:g}, {t1:g}]")
+            srf = BSplineSurface(p, q, ku, kv, H[..., :3] / H[..., 3:], H[..., 3])
+            out.extend(_bezier(hp, su, tv) for su, tv, hp in srf.to_bezier())
     return out
+
+
+def _bezier(h, s, t):
+    w = h[..., 3]
+    pts = h[..., :3] / w[..., None]
+    rational = not np.allclose(w, 1.0, rtol=0, atol=1e-13)
+    return BezierSurface(pts, w if rational else None), s, t
 
 
 def _dense_m(ts):

@@ -425,13 +425,19 @@ class GeneralTSpline(TSpline):
 
     # --- i/o ------------------------------------------------------------------------------------
     def save(self, path):
-        """Write TS0200: the file's records in their order, the ``0g`` grips from this T-spline's points."""
-        if not str(path).lower().endswith(".tsm"):
+        """Write TS0200 (``.tsm``: the file's records in their order, the ``0g`` grips from this T-spline's
+        points, every other record byte for byte) or cagd-tmesh v2 (``.json``)."""
+        low = str(path).lower()
+        if low.endswith(".json"):
+            import json
+            with open(path, "w") as fh:
+                json.dump(self.to_dict(), fh)
+            return
+        if not low.endswith(".tsm"):
             from cagd_wb.errors import CagdError
-            raise CagdError(f"a T-spline read from TS0200 saves as .tsm, not {path!r}")
-        pts = [tuple(p) + (w,) for p, w in zip(self._points.tolist(), self._weights.tolist())]
+            raise CagdError(f"a T-spline read from TS0200 saves as .tsm or .json, not {path!r}")
         with open(path, "wb") as fh:
-            fh.write(tsmio.render(self.tsm, pts))
+            fh.write(self.to_tsm_bytes())
 
     def to_tsm_bytes(self):
         pts = [tuple(p) + (w,) for p, w in zip(self._points.tolist(), self._weights.tolist())]
@@ -449,7 +455,8 @@ class GeneralTSpline(TSpline):
         return GeneralTSpline(self.tsm, pts, w)
 
     def to_dict(self):
-        return {"format": "cagd-tsm", "version": 1, "tsm": self.to_tsm_bytes().decode("latin-1")}
+        """cagd-tmesh version 2: the TS0200 text (bytes as Latin-1, so comments in any encoding survive)."""
+        return {"format": "cagd-tmesh", "version": 2, "tsm": self.to_tsm_bytes().decode("latin-1")}
 
     def __repr__(self):
         return (f"GeneralTSpline({self.tsm.name!r}, degree={self.degree}, control points={self.count}, "
@@ -494,6 +501,8 @@ def load(path):
             data = fh.read(tsmio.MAX_FILE_BYTES + 1)
     except OSError as exc:
         raise FormatError(f"cannot read {path}: {exc.strerror}") from None
+    if len(data) > tsmio.MAX_FILE_BYTES:
+        raise FormatError(f"{path}: larger than the limit of {tsmio.MAX_FILE_BYTES} bytes for a .tsm")
     return from_bytes(data, str(path))
 
 

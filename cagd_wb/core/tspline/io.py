@@ -1,4 +1,10 @@
-"""T-spline files: "cagd-tmesh" v1 JSON, Rhino ``.tsm`` (read) and Bézier extraction (write).
+"""T-spline files: "cagd-tmesh" JSON (v1 index space, v2 a TS0200 model), Rhino/Fusion ``.tsm`` (TS0200,
+read and written by :mod:`.tsm` and :mod:`.general`), this workbench's own face-loop subset ``.ctsm``, and
+Bézier extraction (write).
+
+cagd-tmesh v2 (``docs/formats.md``) holds a T-spline on a general domain as the TS0200 text::
+
+    {"format": "cagd-tmesh", "version": 2, "tsm": "<the #TS0200 records, bytes as Latin-1>"}
 
 cagd-tmesh v1 (``docs/formats.md``)::
 
@@ -13,9 +19,13 @@ import os
 
 import numpy as np
 
-from cagd_wb.errors import CagdError, GeometryError, TopologyError
+from cagd_wb.core.validate import as_degree
+from cagd_wb.errors import CagdError, FormatError, GeometryError, TopologyError
 
 FORMAT, VERSION = "cagd-tmesh", 1
+VERSIONS = (1, 2)
+MAX_JSON_BYTES = 256 * 1024 ** 2
+MAX_INDEX = 2 ** 31  # an index line number above this is refused (int64 overflow, and no such mesh fits)
 
 
 def to_dict(ts):
@@ -32,14 +42,26 @@ def from_dict(d):
         raise GeometryError(f"a cagd-tmesh document must be a JSON object, got {type(d).__name__}")
     if d.get("format") != FORMAT:
         raise GeometryError(f"format is {d.get('format')!r}, expected {FORMAT!r}")
-    if d.get("version") != VERSION:
-        raise GeometryError(f"cagd-tmesh version {d.get('version')!r} is not supported (this reader knows {VERSION})")
+    if d.get("version") not in VERSIONS:
+        raise GeometryError(f"cagd-tmesh version {d.get('version')!r} is not supported (this reader knows "
+                            f"{', '.join(map(str, VERSIONS))})")
+    if d["version"] == 2:
+        from cagd_wb.core.tspline import general
+        text = d.get("tsm")
+        if not isinstance(text, str):
+            raise GeometryError("cagd-tmesh version 2 needs the key 'tsm' holding the TS0200 text")
+        try:
+            data = text.encode("latin-1")
+        except UnicodeEncodeError:
+            raise GeometryError("cagd-tmesh version 2: 'tsm' must hold the file's bytes as Latin-1") from None
+        return general.from_bytes(data, "<cagd-tmesh v2>")
     for key in ("degree", "knots_s", "knots_t", "vertices"):
         if key not in d:
             raise GeometryError(f"cagd-tmesh document lacks the key {key!r}")
     deg = d["degree"]
     if not (isinstance(deg, (list, tuple)) and len(deg) == 2):
         raise GeometryError(f"degree must be [p, q], got {deg!r}")
+    deg = [as_degree(x, f"degree[{k}]", minimum=1) for k, x in enumerate(deg)]
     verts = d["vertices"]
     rows = []
     for k, v in enumerate(verts):
@@ -50,17 +72,30 @@ def from_dict(d):
         arr = np.asarray(rows, dtype=float).reshape(-1, 6)
     except (TypeError, ValueError) as exc:
         raise GeometryError(f"vertices hold a non-number: {exc}") from None
+    if not np.all(np.isfinite(arr[:, :2])):
+        k = int(np.argwhere(~np.isfinite(arr[:, :2]).all(axis=1))[0][0])
+        raise TopologyError(f"vertex {k} has a non-finite index {verts[k][:2]!r}")
+    big = np.abs(arr[:, :2]) > MAX_INDEX
+    if big.any():
+        k = int(np.argwhere(big.any(axis=1))[0][0])
+        raise TopologyError(f"vertex {k} has index {verts[k][:2]!r} beyond {MAX_INDEX} (no T-mesh has that many "
+                            f"index lines)")
+    if np.any(arr[:, :2] != np.round(arr[:, :2])):
+        k = int(np.argwhere((arr[:, :2] != np.round(arr[:, :2])).any(axis=1))[0][0])
+        raise TopologyError(f"vertex {k} has a non-integer index {verts[k][:2]!r}")
     edges = d.get("edges", [])
     try:
         e = np.asarray(edges, dtype=float).reshape(-1, 2)
     except (TypeError, ValueError):
         raise TopologyError("edges must be a list of [a, b] vertex pairs") from None
-    if np.any(e != np.round(e)):
+    if not np.all(np.isfinite(e)) or np.any(e != np.round(e)) or np.any(np.abs(e) > MAX_INDEX):
         raise TopologyError("edges must hold integer vertex numbers")
     return TSpline(deg, d["knots_s"], d["knots_t"], arr[:, :2], arr[:, 2:5], arr[:, 5], e.astype(np.int64))
 
 
 def save(ts, path):
+    """Write by suffix: ``.json`` cagd-tmesh, ``.tsm`` TS0200 (T-splines read from TS0200), ``.ctsm`` this
+    workbench's face-loop subset, ``.iga`` / ``.bext`` Bézier extraction."""
     ext = os.path.splitext(str(path))[1].lower()
     if ext == ".json":
         with open(path, "w") as fh:
@@ -68,29 +103,62 @@ def save(ts, path):
     elif ext == ".iga":
         with open(path, "w") as fh:
             fh.write(iga_text(ts))
-    elif ext == ".tsm":
+    elif ext == ".ctsm":
         with open(path, "w") as fh:
             fh.write(write_tsm(ts))
+    elif ext == ".tsm":
+        raise CagdError(f"cannot save {path}: this T-spline was not read from TS0200, and TS0200 is written only "
+                        f"for those; use .json (cagd-tmesh) or .ctsm (the workbench's face-loop format)")
     elif ext == ".bext" or str(path).lower().endswith(".bext.json"):
         with open(path, "w") as fh:
             json.dump(bext_dict(ts), fh)
     else:
-        raise CagdError(f"cannot save a T-spline as {ext!r}: use .json (cagd-tmesh), .iga or .bext")
+        raise CagdError(f"cannot save a T-spline as {ext!r}: use .json (cagd-tmesh), .ctsm, .iga or .bext")
+
+
+def _read_bytes(path, limit):
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise FormatError(f"cannot read {path}: {exc.strerror}") from None
+    if len(data) > limit:
+        raise FormatError(f"{path}: larger than the limit of {limit} bytes")
+    return data
 
 
 def load(path):
+    """A T-spline from ``.json`` (cagd-tmesh v1/v2), ``.tsm`` (TS0200) or ``.ctsm`` (face-loop subset)."""
+    from cagd_wb.core.tspline import general, tsm
     ext = os.path.splitext(str(path))[1].lower()
-    if ext == ".json":
-        with open(path) as fh:
-            try:
-                d = json.load(fh)
-            except json.JSONDecodeError as exc:
-                raise GeometryError(f"{path} is not valid JSON: {exc}") from None
-        return from_dict(d)
     if ext == ".tsm":
-        with open(path) as fh:
-            return read_tsm(fh.read(), str(path))
-    raise CagdError(f"cannot load a T-spline from {ext!r}: use .json or .tsm")
+        return general.from_bytes(_read_bytes(path, tsm.MAX_FILE_BYTES), str(path))
+    if ext == ".json":
+        data = _read_bytes(path, MAX_JSON_BYTES)
+        if tsm.looks_binary(data):
+            raise FormatError(f"{path} line 1: a binary file, not JSON")
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise FormatError(f"{path}: byte {exc.start} is not UTF-8 (JSON files are UTF-8)") from None
+        try:
+            d = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise FormatError(f"{path} line {exc.lineno}: not valid JSON: {exc.msg}") from None
+        except RecursionError:
+            raise FormatError(f"{path}: JSON nested too deeply (a cagd-tmesh document is 3 levels deep)") from None
+        return from_dict(d)
+    if ext == ".ctsm":
+        data = _read_bytes(path, tsm.MAX_FILE_BYTES)
+        if tsm.looks_binary(data):
+            raise FormatError(f"{path} line 1: a binary file, not the .ctsm text format")
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            line = data[:exc.start].count(b"\n") + 1
+            raise FormatError(f"{path} line {line}: byte {data[exc.start]:#04x} is not UTF-8") from None
+        return read_tsm(text, str(path))
+    raise CagdError(f"cannot load a T-spline from {ext!r}: use .json, .tsm or .ctsm")
 
 
 def _elements(ts):
@@ -147,7 +215,7 @@ def read_bext(d):
     return out
 
 
-# --- .tsm (T-mesh as faces with knot intervals) ------------------------------------------------------
+# --- .ctsm (this workbench's own T-mesh as faces with knot intervals; not Rhino's .tsm) ---------------
 # The subset read here (docs/formats.md): ``v x y z [w]`` control points (numbered from 1), ``f a b c ...``
 # faces as counter-clockwise vertex loops in which a vertex that is not a corner of that face (a T-junction
 # on its side) carries the flag ``t`` (``7t``), ``ki a b d`` the knot interval d of edge a-b (default 1),
@@ -180,7 +248,9 @@ def read_tsm(text, name="<tsm>"):
                     raise ValueError(f"knot interval {d:g} is negative")
                 intervals[frozenset((a, b))] = d
             elif key == "deg":
-                degree = (int(args[0]), int(args[1]))
+                if len(args) != 2:
+                    raise ValueError("deg needs two degrees p q")
+                degree = (as_degree(int(args[0]), "deg p", 1), as_degree(int(args[1]), "deg q", 1))
             elif key == "star":
                 stars.append(int(args[0]))
             else:

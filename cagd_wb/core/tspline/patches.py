@@ -21,6 +21,8 @@ become separate faces when that saves control points.
 """
 import numpy as np
 
+from cagd_wb.core.tspline.positive import positive_weights
+
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline.blend import bezier_coefficients
 from cagd_wb.errors import GeometryError
@@ -151,10 +153,10 @@ def to_bspline_patches(ts, check=True):
             if dev > 1e-11 * max(1.0, float(np.abs(X).max())):
                 raise GeometryError(f"patch [{ext.su[a0]:g}, {ext.su[a1]:g}] x [{ext.tu[b0]:g}, {ext.tu[b1]:g}] "
                                     f"does not reproduce its Bézier nets (deviation {dev:.3g})")
+        if np.any(C[..., -1] <= 0):  # item 3 of issue 13: exact knot insertion until every weight is > 0
+            ku, kv, C = positive_weights(p, q, ku, kv, C, f"patch [{ext.su[a0]:g}, {ext.su[a1]:g}] x "
+                                                         f"[{ext.tu[b0]:g}, {ext.tu[b1]:g}]")
         w = C[..., -1]
-        if np.any(w <= 0):
-            raise GeometryError(f"patch [{ext.su[a0]:g}, {ext.su[a1]:g}] x [{ext.tu[b0]:g}, {ext.tu[b1]:g}] gets "
-                                f"a weight {w.min():g} <= 0")
         rational = not np.allclose(w, 1.0, rtol=0, atol=1e-13)
         srf = BSplineSurface(p, q, ku, kv, C[..., :-1] / w[..., None], w if rational else None)
         out.append((srf, (float(ext.su[a0]), float(ext.su[a1])), (float(ext.tu[b0]), float(ext.tu[b1]))))
