@@ -252,11 +252,12 @@ def fmt(x):
 
 def render(tsm, points=None):
     """Bytes of ``tsm`` with its records in the file's order; ``points`` ``[(x, y, z, w)]`` replaces the
-    ``0g`` data (same count). Records not interpreted here are written back byte for byte, comments kept."""
+    ``0g`` data (same count; a grip whose values did not change keeps its original text). Records not
+    interpreted here are written back byte for byte, comments kept."""
     out = []
     k = 0
     for rec in tsm.records:
-        if rec.key == "0g" and rec.fields and points is not None:
+        if rec.key == "0g" and rec.fields and points is not None and tuple(points[k]) != tsm.points[k]:
             _, comment = split_comment(rec.raw)
             line = ("0g " + " ".join(fmt(x) for x in points[k])).encode("ascii")
             out.append(line + ((b" " + comment) if comment else b""))

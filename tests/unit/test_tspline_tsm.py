@@ -1,0 +1,169 @@
+"""TS0200 (.tsm) reading, general T-mesh domains, conversion and writing on the three Rhino sample files."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cagd_wb.core.tspline import TSpline, general, halfedge, tsm
+from cagd_wb.errors import DomainError
+
+DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "tsm"
+EPS = np.finfo(float).eps
+# counted from the files (shared/data/tsm/README.md): grips, faces without the deleted slots
+SAMPLES = {"simple": (23, 3), "mouse": (73, 12), "face": (282, 135)}
+
+
+def sample(name):
+    path = DATA / f"{name}.tsm"
+    if not path.exists():
+        pytest.skip(f"sample data {path} not present (CI lays shared/ beside the clone)")
+    return path
+
+
+def inner_points(ts, n, seed):
+    """n parameters inside the faces, with their face numbers."""
+    rng = np.random.default_rng(seed)
+    F = ts.faces()
+    k = rng.integers(0, len(F), n)
+    a, b = rng.random(n), rng.random(n)
+    return F[k, 0] + a * (F[k, 1] - F[k, 0]), F[k, 2] + b * (F[k, 3] - F[k, 2])
+
+
+@pytest.fixture(scope="module", params=sorted(SAMPLES))
+def loaded(request):
+    return request.param, TSpline.load(sample(request.param))
+
+
+def test_counts_and_names(loaded):
+    name, ts = loaded
+    grips, faces = SAMPLES[name]
+    assert isinstance(ts, TSpline) and isinstance(ts, general.GeneralTSpline)
+    assert ts.control_points.shape == (grips, 3) and ts.weights.shape == (grips,)
+    F = ts.faces()
+    assert F.shape == (faces, 4) and np.all(F[:, 1] > F[:, 0]) and np.all(F[:, 3] > F[:, 2])
+    assert ts.degree == (3, 3) and ts.units == (0.001, "millimeters") and not ts.star_points
+
+
+def test_evaluation_matches_blending_sum_and_stays_in_hull(loaded):
+    _, ts = loaded
+    s, t = inner_points(ts, 400, 1)
+    P = ts.evaluate(s, t)
+    D = ts.evaluate_direct(s, t)
+    scale = np.abs(ts.control_points).max()
+    # Bézier extraction vs (15.7) summed directly: each is a sum of at most 16 (extraction) or 4 x 4 x n
+    # products of O(1) factors; 64 roundings of the largest coordinate bound both.
+    assert np.abs(P - D).max() <= 64 * EPS * scale
+    lo, hi = ts.control_points.min(axis=0), ts.control_points.max(axis=0)
+    # positive weights and blending functions: (15.7) is a convex combination of the control points
+    assert np.all(P >= lo - 64 * EPS * scale) and np.all(P <= hi + 64 * EPS * scale)
+
+
+def test_outside_the_faces_is_a_domain_error(loaded):
+    name, ts = loaded
+    (s0, s1), (t0, t1) = ts.domain()
+    with pytest.raises(DomainError, match="no face"):
+        ts.evaluate([s1 + 1.0], [t0])
+    holes = {"mouse": (2.0, 0.5), "face": (3.5, 3.0)}  # the notch of the U; inside one eye hole
+    if name in holes:
+        F = ts.faces()
+        s, t = holes[name]
+        u = (F[:, 1] - F[:, 0]).min() if name == "face" else 1.0  # face.tsm's knot interval
+        with pytest.raises(DomainError, match="no face"):
+            ts.evaluate([s * u], [t * u])
+
+
+def test_partition_of_unity(loaded):
+    name, ts = loaded
+    facing = halfedge.facing_t_junctions(ts.mesh)
+    if name == "simple":
+        # every Bernstein coefficient of sum B_i is a sum of <= 16 products of blossoms: 64 roundings
+        assert not facing and ts.partition_of_unity() <= 64 * EPS
+        s, t = inner_points(ts, 200, 2)
+        assert np.abs(ts.blending_sum(s, t) - 1).max() <= 64 * EPS
+    else:
+        # these Rhino meshes leave T-junctions facing each other across one face unjoined (Sederberg's second
+        # rule, §15.7.1): there the blends need not sum to 1, and (15.7) divides by their weighted sum
+        assert facing
+        assert ts.partition_of_unity() > 0
+
+
+def test_bspline_patches_tile_the_domain_exactly(loaded):
+    _, ts = loaded
+    patches = ts.to_bspline_patches()
+    boxes = np.array([(s[0], s[1], t[0], t[1]) for _, s, t in patches])
+    F = ts.faces()
+    assert boxes.shape == F.shape
+    assert np.array_equal(boxes[np.lexsort(boxes.T)], F[np.lexsort(F.T)])
+    scale = np.abs(ts.control_points).max()
+    rng = np.random.default_rng(3)
+    for srf, (s0, s1), (t0, t1) in patches:
+        s, t = rng.uniform(s0, s1, 12), rng.uniform(t0, t1, 12)
+        # issue 13: exact to 1e-12 (relative to the model's size)
+        assert np.abs(srf.evaluate(s, t) - ts.evaluate(s, t)).max() <= 1e-12 * scale
+        assert srf.weights is None or np.all(np.asarray(srf.weights) > 0)
+
+
+def test_bezier_patches_have_positive_weights(loaded):
+    _, ts = loaded
+    patches = ts.to_bezier_patches()
+    scale = np.abs(ts.control_points).max()
+    for bz, (s0, s1), (t0, t1) in patches[::7]:
+        u, v = np.array([0.0, 0.3, 1.0]), np.array([0.0, 0.6, 1.0])
+        ref = ts.evaluate(s0 + u * (s1 - s0), t0 + v * (t1 - t0))
+        assert np.abs(bz.evaluate(u, v) - ref).max() <= 1e-12 * scale
+        assert bz.weights is None or np.all(np.asarray(bz.weights) > 0)
+
+
+def test_round_trip_is_byte_exact_and_keeps_the_surface(loaded, tmp_path):
+    name, ts = loaded
+    raw = sample(name).read_bytes()
+    out = tmp_path / f"{name}.tsm"
+    ts.save(out)
+    assert out.read_bytes() == raw  # every record, comment, CRLF and extension record written back unchanged
+    moved = ts.with_point(0, ts.control_points[0] + [1.0, 2.0, 3.0], weight=2.0)
+    moved.save(out)
+    back = TSpline.load(out)
+    assert np.array_equal(back.control_points, moved.control_points)
+    assert np.array_equal(back.weights, moved.weights)
+    assert np.array_equal(back.faces(), moved.faces())
+    s, t = inner_points(ts, 100, 4)
+    assert np.abs(back.evaluate(s, t) - moved.evaluate(s, t)).max() <= 1e-12 * np.abs(ts.control_points).max()
+    kept = [r.raw for r in tsm.parse(out.read_bytes()).records if r.key != "0g"]
+    assert kept == [r.raw for r in ts.tsm.records if r.key != "0g"]
+
+
+def test_cagd_tmesh_version_2_holds_the_model(loaded, tmp_path):
+    name, ts = loaded
+    path = tmp_path / f"{name}.json"
+    ts.save(path)
+    d = json.loads(path.read_text())
+    assert d["format"] == "cagd-tmesh" and d["version"] == 2
+    back = TSpline.load(path)
+    s, t = inner_points(ts, 50, 5)
+    assert np.array_equal(back.evaluate(s, t), ts.evaluate(s, t))
+
+
+def test_mouse_keeps_crlf_and_gbk_comments():
+    raw = sample("mouse").read_bytes()
+    f = tsm.parse(raw, "mouse.tsm")
+    assert f.crlf and any(b"#" in r.raw and max(r.raw) > 127 for r in f.records)
+    assert tsm.render(f) == raw
+
+
+def test_face_has_deleted_slots_and_holes():
+    f = tsm.parse(sample("face").read_bytes(), "face.tsm")
+    assert sum(x is None for x in f.faces) == 11 and sum(x is not None for x in f.faces) == 135
+    mesh = halfedge.HalfEdgeMesh(f)
+    loops = {}
+    for k, rec in enumerate(f.links):
+        if rec is not None and rec[4] == -1:
+            loops[k] = rec[1]
+    seen, count = set(), 0
+    for k in loops:
+        if k not in seen:
+            count += 1
+            while k not in seen:
+                seen.add(k)
+                k = loops[k]
+    assert count == 3 and len(mesh.face_boxes) == 135  # the outline and two holes
