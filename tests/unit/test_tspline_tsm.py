@@ -11,7 +11,7 @@ from cagd_wb.errors import DomainError
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "tsm"
 EPS = np.finfo(float).eps
 # counted from the files (shared/data/tsm/README.md): grips, faces without the deleted slots
-SAMPLES = {"simple": (23, 3), "mouse": (73, 12), "face": (282, 135)}
+SAMPLES = {"simple": (23, 3, 1), "mouse": (73, 12, 4), "face": (282, 135, 16)}  # grips, faces, T-junctions
 
 
 def sample(name):
@@ -37,12 +37,14 @@ def loaded(request):
 
 def test_counts_and_names(loaded):
     name, ts = loaded
-    grips, faces = SAMPLES[name]
+    grips, faces, tjunctions = SAMPLES[name]
+    assert len(ts.t_junctions()) == tjunctions
     assert isinstance(ts, TSpline) and isinstance(ts, general.GeneralTSpline)
     assert ts.control_points.shape == (grips, 3) and ts.weights.shape == (grips,)
     F = ts.faces()
     assert F.shape == (faces, 4) and np.all(F[:, 1] > F[:, 0]) and np.all(F[:, 3] > F[:, 2])
     assert ts.degree == (3, 3) and ts.units == (0.001, "millimeters") and not ts.star_points
+    assert ts.edges.shape[1] == 2 and ts.edges.max() < grips and ts.anchors.min() >= 0
 
 
 def test_evaluation_matches_blending_sum_and_stays_in_hull(loaded):

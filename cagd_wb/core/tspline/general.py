@@ -48,6 +48,7 @@ class Rule1:
     def _edges(self):
         """Vertical features ``(S, T0, T1)`` (for rays along rows) and horizontal ``(T, S0, S1)``."""
         vert, horiz = [], []
+        pairs = []  # grip pairs joined by an edge of the extended mesh (the control net)
         for g, (S, T) in self.coords.items():
             vert.append((S, T, T))  # a vertex counts as a zero-length perpendicular edge
             horiz.append((T, S, S))
@@ -56,8 +57,10 @@ class Rule1:
                 S, T = self.coords[g]
                 if (i + 1, j) in blk:
                     horiz.append((T, S, self.coords[blk[(i + 1, j)]][0]))
+                    pairs.append((g, blk[(i + 1, j)]))
                 if (i, j + 1) in blk:
                     vert.append((S, T, self.coords[blk[(i, j + 1)]][1]))
+                    pairs.append((g, blk[(i, j + 1)]))
         t = self.mesh.tsm
         L, d = t.links, self.mesh.direction
         for e, rec in enumerate(t.edges):
@@ -79,12 +82,17 @@ class Rule1:
                     a = max((i for i, jj in bu if jj == j), default=0)
                     b = min((i for i, jj in bw if jj == j), default=0)
                     horiz.append(((float(tu), j), (float(su), a), (float(sw), b)))
+                    if (a, j) in bu and (b, j) in bw:
+                        pairs.append((bu[a, j], bw[b, j]))
             else:
                 for i in self._offsets(bu, bw, 0):
                     a = max((j for ii, j in bu if ii == i), default=0)
                     b = min((j for ii, j in bw if ii == i), default=0)
                     vert.append(((float(su), i), (float(tu), a), (float(tw), b)))
+                    if (i, a) in bu and (i, b) in bw:
+                        pairs.append((bu[i, a], bw[i, b]))
         self.vert, self.horiz = vert, horiz
+        self.pairs = np.array(sorted(set(pairs)), dtype=np.int64).reshape(-1, 2)
 
     @staticmethod
     def _offsets(bu, bw, axis):
@@ -185,6 +193,41 @@ class GeneralTSpline(TSpline):
     def _face_vertices(self, f):
         t = self.tsm
         return {t.links[k][3] for k in self.mesh.loops[f]}
+
+    @property
+    def edges(self):
+        """The control net: ``(E, 2)`` grip pairs joined by an edge of the extended T-mesh."""
+        return self.rule1.pairs.copy()
+
+    @property
+    def anchors(self):
+        """Index anchors ``(n, 2)``: rank of each grip's extended coordinate ``(knot, offset)`` among all of
+        them, per direction (an index space holding every zero-interval line); -1 for unused grips."""
+        out = np.full((self.count, 2), -1, dtype=np.int64)
+        for axis in (0, 1):
+            keys = sorted({c[axis] for c in self.rule1.coords.values()})
+            rank = {k: r for r, k in enumerate(keys)}
+            for g, c in self.rule1.coords.items():
+                out[g, axis] = rank[c[axis]]
+        return out
+
+    def t_junctions(self):
+        """Grip numbers of the T-junctions (prime grips of vertices on a straight side of a face)."""
+        return self.mesh.t_junctions()
+
+    def classify(self, tol=1e-12):
+        """``standard`` (all weights 1 and sum B_i = 1), ``semi-standard`` (sum w_i B_i = 1), else
+        ``non-standard`` (§15.7.6), from the Bernstein coefficients of the denominator on every element."""
+        w = self.nets[..., 3]
+        if np.abs(w - 1).max() > tol:
+            return "non-standard"
+        return "standard" if np.all(self._weights[self.used] == 1) else "semi-standard"
+
+    def is_analysis_suitable(self):
+        """False when T-junctions face each other across a face unjoined (then extensions meet); True is not
+        claimed for TS0200 models (their zero-interval corner blocks are not checked)."""
+        from cagd_wb.core.tspline.halfedge import facing_t_junctions
+        return False if facing_t_junctions(self.mesh) else None
 
     def faces(self):
         """Face rectangles ``(F, 4)`` of ``[s0, s1, t0, t1]`` (knot coordinates)."""

@@ -145,7 +145,8 @@ class HalfEdgeMesh:
             if d[k0] is None:
                 if any(x is not None for x in d):
                     raise TopologyError(f"{t.name}: the faces form more than one connected piece (face {fi} is not "
-                                        f"reached from face {min(self.loops)}); read each piece as its own file")
+                                        f"reached from face {min(self.loops)}); read each piece as its own file"
+                                        + self._star_note())
                 d[k0] = 0
                 todo.append(fi)
             while todo:
@@ -172,8 +173,15 @@ class HalfEdgeMesh:
                             todo.append(fo)
                     elif d[o] != want:
                         raise self._err("l", o, f"runs in direction {'ENWS'[d[o]]} but its opposite link {k} runs "
-                                                f"{'ENWS'[d[k]]}: the faces do not lie flat in one parameter plane")
+                                                f"{'ENWS'[d[k]]}: the faces do not lie flat in one parameter plane"
+                                                + self._star_note())
         return d
+
+    def _star_note(self):
+        if not self.stars:
+            return ""
+        return (" (around star point(s) " + ", ".join(f"vertex {v} of valence {n}" for v, n in
+                                                    sorted(self.stars.items())) + ", whose faces are left out)")
 
     def _set(self, d, k, cur):
         if d[k] is not None and d[k] != cur:
@@ -230,6 +238,15 @@ class HalfEdgeMesh:
             boxes.append((s0, s1, t0, t1))
             ids.append(fi)
         return np.array(boxes, dtype=float), ids
+
+    def t_junctions(self):
+        """Prime grip numbers of the T-junctions: inner vertices that lie on a straight side of a face."""
+        t = self.tsm
+        boundary = {rec[3] for rec in t.links if rec is not None and rec[4] == -1}
+        verts = {t.links[k][3] for fi, loop in self.loops.items() if fi not in self.star_faces
+                 for k in loop if t.links[k][6] == 1} - boundary
+        return np.array(sorted(g for g, (v, prime) in enumerate(t.grip_map) if prime and v in verts),
+                        dtype=np.int64)
 
     # --- grips ---------------------------------------------------------------------------------
     def grips(self):
