@@ -11,6 +11,12 @@ message names the vertex or face.
 The proxy keeps a cache (rebuildable, never saved): the last T-spline by topology, so that moving control
 points reuses the extraction and the refinement matrix (only a re-multiplication).
 
+A T-spline imported from a Rhino / Fusion ``.tsm`` (TS0200, any union of faces: concave corners, holes) keeps
+the file's records in ``TsmData`` (bytes as Latin-1, so comments in any encoding survive) and its grips in
+``Points`` / ``Weights``; its shape is one exact B-spline face a T-mesh face, sewn (a solid when closed), scaled
+to millimetres by the file's ``units`` line (``UnitScale``). Faces around star points are left out, and the
+Report view says which (``LeftOut``).
+
 Use the ``make_*`` / edit functions here: they are what the GUI commands echo, so they replay as macros.
 """
 import json
@@ -31,7 +37,7 @@ def _vectors(points):
 
 class TSplineProxy(ProxyBase):
     TYPE = TYPE
-    SCHEMA_VERSION = 2  # 2: FaceCount, FacePoleCount, ExtendedPoleCount (added on restore)
+    SCHEMA_VERSION = 3  # 2: FaceCount, FacePoleCount, ExtendedPoleCount; 3: TsmData, UnitScale, LeftOut
     ICON = "CAGD_TSpline"
     VIEW_PROVIDER = "cagd_wb.gui.vp_tspline:ViewProviderTSpline"
     PROPERTIES = [
@@ -53,6 +59,11 @@ class TSplineProxy(ProxyBase):
              "control points of the B-spline faces together", 0, 1),
         Prop("App::PropertyInteger", "ExtendedPoleCount", "Analysis",
              "control points of the single B-spline with every knot line extended", 0, 1),
+        Prop("App::PropertyString", "TsmData", "TS0200",
+             "records of an imported .tsm (bytes as Latin-1); empty for index-space T-splines", "", 2),
+        Prop("App::PropertyFloat", "UnitScale", "TS0200", "millimetres per model unit (the file's units line)",
+             1.0, 1),
+        Prop("App::PropertyStringList", "LeftOut", "TS0200", "faces left out (around star points)", [], 1),
     ]
 
     def __init__(self, obj):
@@ -69,6 +80,8 @@ class TSplineProxy(ProxyBase):
         pts = np.array([[v.x, v.y, v.z] for v in obj.Points], dtype=float).reshape(-1, 3)
         n = pts.shape[0]
         weights = np.array(obj.Weights, dtype=float) if len(obj.Weights) else np.ones(n)
+        if getattr(obj, "TsmData", ""):
+            return self._general(obj, pts, weights)
         anchors = np.array(obj.Anchors, dtype=np.int64)
         edges = np.array(obj.Edges, dtype=np.int64)
         if anchors.size != 2 * n:
@@ -97,9 +110,26 @@ class TSplineProxy(ProxyBase):
         self._cache = (key, ts)
         return ts
 
+    def _general(self, obj, pts, weights):
+        from cagd_wb.core.tspline import general
+        key = ("tsm", obj.TsmData)
+        cache = getattr(self, "_cache", None)
+        if cache is None or cache[0] != key:
+            cache = (key, general.from_bytes(obj.TsmData.encode("latin-1"), obj.Label))
+            self._cache = cache
+        base = cache[1]
+        if base.control_points.shape != pts.shape:
+            raise GeometryError(f"Points holds {pts.shape[0]} control points; the T-mesh in TsmData has "
+                                f"{base.count} grips")
+        if np.array_equal(base.control_points, pts) and np.array_equal(base.weights, weights):
+            return base
+        return base.with_points(pts, weights)
+
     def build(self, obj):
         from cagd_wb.core.tspline.patches import pole_counts
         ts = self.tspline(obj)
+        if getattr(obj, "TsmData", ""):
+            return self._build_general(obj, ts)
         shell = tspline_shell(ts)
         counts = pole_counts(ts)
         info = {"Classification": ts.classify(), "ControlPointCount": ts.count,
@@ -110,6 +140,42 @@ class TSplineProxy(ProxyBase):
             if hasattr(obj, name) and getattr(obj, name) != value:
                 setattr(obj, name, value)
         return shell
+
+
+    def _build_general(self, obj, ts):
+        patches = ts.to_bspline_patches()
+        shape = sewn_shape([srf for srf, _, _ in patches], getattr(obj, "UnitScale", 1.0) or 1.0)
+        info = {"Classification": ts.classify(), "ControlPointCount": ts.count,
+                "TJunctionCount": int(ts.t_junctions().size), "AnalysisSuitable": bool(ts.is_analysis_suitable()),
+                "FaceCount": len(patches),
+                "FacePoleCount": int(sum(s.points.shape[0] * s.points.shape[1] for s, _, _ in patches)),
+                "ExtendedPoleCount": 0, "LeftOut": ts.left_out}
+        for name, value in info.items():
+            if hasattr(obj, name) and getattr(obj, name) != value:
+                setattr(obj, name, value)
+        from cagd_wb.features.base import report
+        for line in ts.left_out:
+            report("warning", f"{obj.Label}: {line}")
+        return shape
+
+
+def sewn_shape(surfaces, scale=1.0):
+    """Part faces of kernel B-spline surfaces, sewn into a shell (a solid when the shell is closed), scaled."""
+    import Part
+    from cagd_wb.occ import to_part
+    faces = [to_part(srf).toShape() for srf in surfaces]
+    shape = Part.Shell(faces)
+    if len(faces) > 1:
+        shape.sewShape()
+        shells = shape.Shells if shape.ShapeType != "Shell" else [shape]
+        if len(shells) == 1:
+            shape = shells[0]
+    if shape.ShapeType == "Shell" and shape.isClosed():
+        shape = Part.Solid(shape)
+    if scale != 1.0:
+        shape = shape.copy()
+        shape.scale(scale)
+    return shape
 
 
 def tspline_shell(ts):
@@ -127,6 +193,12 @@ def tspline_shell(ts):
 
 def set_tspline(obj, ts):
     """Write the T-spline ``ts`` into ``obj``'s properties (the cagd-tmesh document, property by property)."""
+    from cagd_wb.core.tspline.general import GeneralTSpline
+    if isinstance(ts, GeneralTSpline):
+        set_general(obj, ts)
+        return
+    if getattr(obj, "TsmData", ""):
+        obj.TsmData = ""
     obj.Degree = [int(d) for d in ts.degree]
     obj.KnotsS = [float(x) for x in ts.knots_s]
     obj.KnotsT = [float(x) for x in ts.knots_t]
@@ -140,6 +212,22 @@ def set_tspline(obj, ts):
         proxy._cache = (key, ts)
 
 
+def set_general(obj, ts):
+    """Write a T-spline read from TS0200 into ``obj``: the records, the grips, the net for drawing."""
+    from cagd_wb.core.tspline import tsm
+    obj.TsmData = tsm.render(ts.tsm).decode("latin-1")
+    obj.UnitScale = float(ts.units[0]) / 0.001
+    obj.Degree = [int(d) for d in ts.degree]
+    obj.KnotsS, obj.KnotsT = [], []
+    obj.Anchors = [int(x) for x in ts.anchors.ravel()]
+    obj.Edges = [int(x) for x in ts.edges.ravel()]
+    obj.Points = _vectors(ts.control_points)
+    obj.Weights = [float(w) for w in ts.weights]
+    proxy = getattr(obj, "Proxy", None)
+    if isinstance(proxy, TSplineProxy):
+        proxy._cache = (("tsm", obj.TsmData), ts)
+
+
 def tspline_of(obj):
     return obj.Proxy.tspline(obj)
 
@@ -150,6 +238,7 @@ def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
     from cagd_wb.core.tspline.samples import default_patch
     if tspline is None and face is not None:
         tspline = tspline_from_face(*face)
+        face[0].Visibility = False  # the T-spline replaces the face: no two surfaces on top of each other
     if tspline is None and path is not None:
         tspline = TSpline.load(path)
     if tspline is None:
@@ -209,9 +298,14 @@ def move_point(obj, k, point=None, weight=None):
 
 
 def export_json(obj, path):
-    """Write ``obj``'s T-mesh as cagd-tmesh v1 JSON."""
+    """Write ``obj``'s T-mesh as cagd-tmesh JSON (v1 index space, v2 for a model read from TS0200)."""
     with open(path, "w") as fh:
         json.dump(tspline_of(obj).to_dict(), fh)
+
+
+def export_tsm(obj, path):
+    """Write ``obj``'s T-spline (imported from TS0200) back as a ``.tsm`` with its current grips."""
+    tspline_of(obj).save(path)
 
 
 def make_bspline_faces(doc, source, name="TSplineFaces"):

@@ -5,7 +5,8 @@
   in the 3D view, insert control points on edges, export .json).
 - ``CAGD_TSplineToBSpline``: the selected T-spline as a Part shell of B-spline faces (exact, §15.7.6), a plain
   Part feature ready for STEP/IGES/BREP export.
-- ``CAGD_TSplineImport``: a T-spline from a cagd-tmesh ``.json`` or a Rhino ``.tsm`` file.
+- ``CAGD_TSplineImport``: a T-spline from a cagd-tmesh ``.json``, a Rhino / Fusion ``.tsm`` (TS0200) or the
+  workbench's own ``.ctsm``; a missing or bad file gives a message naming the file, line and record.
 
 Editing an existing T-spline (double-click, or "Edit control net" in its context menu) opens the same panel;
 inserting control points and exporting .json are in that panel and in the context menu, as they change or
@@ -107,10 +108,10 @@ class TSplineToBSplineCommand(BaseCommand):
 class TSplineImportCommand(BaseCommand):
     NAME = "CAGD_TSplineImport"
     ICON = "CAGD_TSplineImport"
-    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineImport", "Import T-spline (.json, .tsm)")
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineImport", "Import T-spline (.tsm, .json)")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineImport",
-                                "Read a T-mesh: cagd-tmesh .json (docs/formats.md) or Rhino T-Splines .tsm\n"
-                                "(without star points).")
+                                "Read a T-spline: Rhino / Fusion T-Splines .tsm (TS0200, any domain: holes,\n"
+                                "concave corners), cagd-tmesh .json or .ctsm (docs/formats.md).")
     test_path = None  # set by prepare_test: the GUI test must not wait on a file dialog
 
     def run(self, doc):
@@ -121,9 +122,10 @@ class TSplineImportCommand(BaseCommand):
             _, _, QtWidgets = compat.qt()
             import FreeCADGui as Gui
             path, _ = QtWidgets.QFileDialog.getOpenFileName(Gui.getMainWindow(), "Import T-spline", "",
-                                                            "T-meshes (*.json *.tsm)")
+                                                            "T-splines (*.tsm *.json *.ctsm)")
             if not path:
                 return
+        check_file(path)
         name = os.path.splitext(os.path.basename(path))[0] or "TSpline"
         create(doc, "Import T-spline",
                f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, path={path!r}, name={name!r})")
@@ -134,6 +136,16 @@ class TSplineImportCommand(BaseCommand):
         path = os.path.join(tempfile.mkdtemp(prefix="cagd_tsp_"), "imported.json")
         default_patch(20.0, 5).insert([(0.5, 0.25)]).save(path)
         cls.test_path = path
+
+
+def check_file(path):
+    """Read ``path`` once before anything is echoed, so that a missing or bad file is a message (FormatError
+    names the file, line and record), never a traceback in the Python console."""
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.errors import FormatError
+    if not os.path.isfile(path):
+        raise FormatError(f"cannot read {path}: no such file")
+    TSpline.load(path)
 
 
 COMMANDS = [TSplineCommand, TSplineToBSplineCommand, TSplineImportCommand]

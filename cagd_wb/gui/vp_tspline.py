@@ -2,7 +2,8 @@
 
 The overlay (``ShowNet``) draws the control net: edges between control points (``SoIndexedLineSet``),
 control points as markers and T-junctions as larger purple markers (as in the seed's Fig. 15.10.b), all in
-screen pixels. While the task panel edits the net, a Coin ``SoDragPointDragger`` sits on the chosen control
+screen pixels; the T-junctions are drawn on top (``SoAnnotation``), so they show at any zoom and through
+the surface. While the task panel edits the net, a Coin ``SoDragPointDragger`` sits on the chosen control
 point: dragging it moves the point live (the feature only re-multiplies the Bézier nets, §15.7).
 """
 from cagd_wb import compat
@@ -58,12 +59,12 @@ class ViewProviderTSpline(ViewProviderBase):
         pcolor.rgb = POINT_RGB
         self.markers = coin.SoMarkerSet()
         self.markers.markerIndex = compat.marker_index("CIRCLE_FILLED", vobj.ControlPointSize)
-        self.tj_sep = coin.SoSeparator()
+        self.tj_sep = coin.SoAnnotation()  # drawn after the surface without depth test: always visible
         self.tj_coords = coin.SoCoordinate3()
         tcolor = coin.SoBaseColor()
         tcolor.rgb = TJUNCTION_RGB
         self.tj_markers = coin.SoMarkerSet()
-        self.tj_markers.markerIndex = compat.marker_index("DIAMOND_FILLED", min(15, vobj.ControlPointSize + 4))
+        self.tj_markers.markerIndex = compat.marker_index("DIAMOND_FILLED", 15)
         for node in (self.tj_coords, tcolor, self.tj_markers):
             self.tj_sep.addChild(node)
         for node in (pick, self.coords, style, color, self.lines, pcolor, self.markers, self.tj_sep):

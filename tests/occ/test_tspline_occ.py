@@ -69,3 +69,46 @@ def test_patch_shell_exports_to_step_iges_brep_and_reads_back(tmp_path):
             # BREP keeps every bit; STEP writes reals with ~15 digits, IGES (as FreeCAD writes it) with ~10
             tol = {"brep": 1e-12, "step": 1e-11, "iges": 1e-9}[ext]
             assert np.abs(occ - ts.evaluate(s, t)).max() <= tol * size, ext
+
+
+# --- the Rhino TS0200 samples: T-spline vs its B-spline patches vs OCC, sewn, STEP round trip -----------------
+import pytest  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+TSM = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "tsm"
+
+
+@pytest.mark.parametrize("name", ["simple", "mouse", "face"])
+def test_tsm_sample_patches_in_occ_and_step(name, tmp_path):
+    path = TSM / f"{name}.tsm"
+    if not path.exists():
+        pytest.skip(f"sample data {path} not present")
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.features.tspline import sewn_shape
+    ts = TSpline.load(path)
+    patches = ts.to_bspline_patches()
+    scale = float(np.abs(ts.control_points).max())
+    rng = np.random.default_rng(7)
+    dev = 0.0
+    for srf, (s0, s1), (t0, t1) in patches:
+        geom = to_part(srf)
+        s, t = rng.uniform(s0, s1, 6), rng.uniform(t0, t1, 6)
+        occ = np.array([[*geom.value(float(a), float(b))] for a, b in zip(s, t)])
+        dev = max(dev, float(np.abs(occ - ts.evaluate(s, t)).max()))
+    assert dev <= 1e-12 * scale  # issue 13: exact to 1e-12
+    shape = sewn_shape([srf for srf, _, _ in patches])
+    assert len(shape.Faces) == len(ts.faces()) and shape.isValid()
+    # sewn: every inner edge is shared by two faces (T-junction sides split), so the free edges are exactly
+    # the boundary links of the T-mesh (face -1)
+    free = [e for e in shape.Edges if len(shape.ancestorsOfType(e, Part.Face)) == 1]
+    boundary = sum(1 for rec in ts.tsm.links if rec is not None and rec[4] == -1)
+    assert len(free) == boundary
+    step = str(tmp_path / f"{name}.step")
+    shape.exportStep(step)
+    back = Part.read(step)
+    assert len(back.Faces) == len(shape.Faces)
+    assert abs(back.Area - shape.Area) <= 1e-6 * shape.Area  # STEP writes the poles in text (15 digits)
+    pts = np.array([[*v.Point] for v in shape.Vertexes])
+    bpts = np.array([[*v.Point] for v in back.Vertexes])
+    assert pts.shape == bpts.shape
+    assert np.abs(np.sort(pts, axis=0) - np.sort(bpts, axis=0)).max() <= 1e-7 * scale
