@@ -2,6 +2,8 @@
 
 - ``verify_tspline``: random refined (rational) T-splines; ``evaluate`` and ``derivatives`` against OCC's
   ``value``/``getDN`` on ``to_part(ts.to_bspline())`` at random parameters, relative to the surface size.
+- per Rhino sample ``.tsm`` in ``<repo>/../shared/data/tsm`` (when present): the T-spline's ``evaluate``
+  against its exact B-spline patches (kernel) and against the Part faces of the sewn shell (OCC).
 - ``bench_tspline``: points + first derivatives on a 1000 x 1000 grid and scattered points vs OCC's
   per-point loop from Python; one insertion into 10x10, 100x100, 300x300 meshes vs OCC's ``insertUKnot``;
   rebuilding the FreeCAD shape (the sewn shell of B-spline patches) after moving one control point of a
@@ -48,6 +50,44 @@ def verify_tspline(rng):
              else "tspline.to_bspline vs evaluate", "cases": cases, "max_dev": dev, "tol": tol[name]}
             for name, dev in worst.items()]
     rows.append(_verify_patch_shell(rng))
+    rows.extend(verify_tsm_samples(rng))
+    return rows
+
+
+def tsm_samples():
+    """Paths of the Rhino TS0200 sample files beside the checkout (``<repo>/../shared/data/tsm``)."""
+    from pathlib import Path
+    import cagd_wb
+    folder = Path(cagd_wb.__file__).resolve().parents[1] / ".." / "shared" / "data" / "tsm"
+    return sorted(folder.glob("*.tsm")) if folder.is_dir() else []
+
+
+def verify_tsm_samples(rng):
+    """Rows per sample: T-spline vs its B-spline patches, and vs the Part faces of the sewn shell."""
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.features.tspline import sewn_shape
+    rows = []
+    for path in tsm_samples():
+        ts = TSpline.load(path)
+        size = max(1.0, float(np.abs(ts.control_points).max()))
+        patches = ts.to_bspline_patches()
+        kernel = occ = 0.0
+        shape = sewn_shape([srf for srf, _, _ in patches])
+        for srf, (s0, s1), (t0, t1) in patches:
+            s, t = rng.uniform(s0, s1, 40), rng.uniform(t0, t1, 40)
+            ref = ts.evaluate(s, t)
+            kernel = max(kernel, float(np.abs(srf.evaluate(s, t) - ref).max() / size))
+        for face in shape.Faces:
+            surf = face.Surface
+            u0, u1, v0, v1 = surf.bounds()
+            s, t = rng.uniform(u0, u1, 40), rng.uniform(v0, v1, 40)
+            got = np.array([[*surf.value(float(a), float(b))] for a, b in zip(s, t)])
+            occ = max(occ, float(np.abs(got - ts.evaluate(s, t)).max() / size))
+        label = f"tspline.{path.name} ({ts.count} grips, {len(patches)} faces)"
+        rows.append({"capability": f"{label}: B-spline patches vs evaluate", "cases": len(patches),
+                     "max_dev": kernel, "tol": TOL})
+        rows.append({"capability": f"{label}: sewn Part faces vs evaluate", "cases": len(shape.Faces),
+                     "max_dev": occ, "tol": TOL})
     return rows
 
 
