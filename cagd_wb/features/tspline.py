@@ -178,17 +178,10 @@ def sewn_shape(surfaces, scale=1.0):
     return shape
 
 
-def tspline_shell(ts):
-    """The exact Part shell of a kernel T-spline: one B-spline face per patch of
-    :func:`cagd_wb.core.tspline.patches.to_bspline_patches`, sewn along the shared edges."""
-    import Part
-    from cagd_wb.core.tspline.patches import to_bspline_patches
-    from cagd_wb.occ import to_part
-    faces = [to_part(srf).toShape() for srf, _, _ in to_bspline_patches(ts)]
-    shell = Part.Shell(faces)
-    if len(faces) > 1:
-        shell.sewShape()
-    return shell
+def tspline_shell(ts, scale=1.0):
+    """The exact Part shape of a kernel T-spline: one B-spline face per patch of ``ts.to_bspline_patches()``
+    (:mod:`cagd_wb.core.tspline.patches` for index-space T-splines), sewn along the shared edges."""
+    return sewn_shape([srf for srf, _, _ in ts.to_bspline_patches()], scale)
 
 
 def set_tspline(obj, ts):
@@ -310,7 +303,7 @@ def export_tsm(obj, path):
 
 def make_bspline_faces(doc, source, name="TSplineFaces"):
     """A plain Part feature holding the T-spline's exact B-spline shell (a copy, for export)."""
-    shell = tspline_shell(tspline_of(source))
+    shell = tspline_shell(tspline_of(source), getattr(source, "UnitScale", 1.0) or 1.0)
     feat = doc.addObject("Part::Feature", name)
     feat.Shape = shell
     feat.Label = f"{source.Label} B-spline faces"

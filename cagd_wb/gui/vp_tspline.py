@@ -174,6 +174,9 @@ class ViewProviderTSpline(ViewProviderBase):
         edit.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object, 0))
         export = menu.addAction(compat.translate("CAGD", "Export T-mesh (.json)…"))
         export.triggered.connect(lambda: self.export_dialog(vobj.Object))
+        if getattr(vobj.Object, "TsmData", ""):
+            tsm = menu.addAction(compat.translate("CAGD", "Export T-Splines (.tsm)…"))
+            tsm.triggered.connect(lambda: self.export_tsm_dialog(vobj.Object))
 
     def export_dialog(self, obj):
         import FreeCADGui as Gui
@@ -183,6 +186,15 @@ class ViewProviderTSpline(ViewProviderBase):
                                                         "cagd-tmesh (*.json)")
         if path:
             export_json(obj, path)
+
+    def export_tsm_dialog(self, obj):
+        import FreeCADGui as Gui
+        from cagd_wb.features.tspline import export_tsm
+        _, _, QtWidgets = compat.qt()
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(Gui.getMainWindow(), "Export T-Splines", obj.Label + ".tsm",
+                                                        "T-Splines TS0200 (*.tsm)")
+        if path:
+            export_tsm(obj, path)
 
     def unsetEdit(self, vobj, mode=0):
         self.hide_dragger()

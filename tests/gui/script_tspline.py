@@ -5,9 +5,12 @@
 3. drag a control point with the 3D dragger (its motion callback), the table follows
 4. refine: insert a control point on an edge; the surface does not move; T-junctions drawn
 5. bad input: a broken T-mesh keeps the last good shape and the message reaches the Report view
-6. CAGD_TSpline from a selected B-spline face, CAGD_TSplineToBSpline, CAGD_TSplineImport, demo_tspline
-7. save, reopen: every T-mesh property equal, recompute valid, the same surface
-8. screenshot docs/images/tspline.png
+6. CAGD_TSpline from a selected B-spline face (the face is hidden), CAGD_TSplineToBSpline, CAGD_TSplineImport,
+   demo_tspline
+7. the Rhino samples (../shared/data/tsm): CAGD_TSplineImport, CAGD_TSplineToBSpline, STEP export and re-read
+   compared, File -> Import registered, a missing file is a message; screenshot tspline_face.png
+8. save, reopen: every T-mesh property equal, recompute valid, the same surface
+9. screenshot docs/images/tspline.png
 """
 import os
 import tempfile
@@ -147,6 +150,7 @@ def main():
             dst = made_ts[0].Shape.Faces[0].Surface
             dev = max((src.value(u, v) - dst.value(u, v)).Length for u in (0.1, 0.5, 0.9) for v in (0.2, 0.7))
             checks.expect("T-spline equals its source face", dev < 1e-9, dev)
+        checks.expect("source face hidden under its T-spline", face is not None and not face.Visibility)
         before = {o.Name for o in doc.Objects}
         demo_tspline(doc)
         made = commands.new_objects(doc, before)
@@ -182,7 +186,88 @@ def main():
         checks.expect("same surface", again is not None and np.abs(surface_points(again) - pts_before).max() < 1e-12)
         checks.expect("net rebuilt on restore", again is not None and
                       again.ViewObject.Proxy.coords.point.getNum() == len(again.Points))
+    with checks.step("Rhino samples: import, convert, STEP"):
+        rhino_samples(checks, np)
     return checks.results()
+
+
+def rhino_samples(checks, np):
+    """Import the three TS0200 samples into their own document, convert, export STEP, re-read, compare."""
+    import Part
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.gui import commands
+    from cagd_wb.gui.cmd_tspline import TSplineImportCommand, TSplineToBSplineCommand
+    folder = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data", "tsm")
+    checks.expect("sample folder present", os.path.isdir(folder), folder)
+    if not os.path.isdir(folder):
+        return
+    doc = FreeCAD.newDocument("RhinoSamples")
+    checks.expect("File > Import knows .tsm", "cagd_wb.features.import_tsm" in FreeCAD.getImportType("tsm"),
+                  FreeCAD.getImportType("tsm"))
+    tmp = tempfile.mkdtemp(prefix="cagd_tsm_")
+    for name, grips, faces in (("simple", 23, 3), ("mouse", 73, 12), ("face", 282, 135)):
+        path = os.path.join(folder, name + ".tsm")
+        before = {o.Name for o in doc.Objects}
+        TSplineImportCommand.test_path = path
+        Gui.runCommand(TSplineImportCommand.NAME)
+        testing.settle()
+        made = commands.new_objects(doc, before)
+        checks.expect(f"{name}: one T-spline imported", len(made) == 1 and not commands.failed_objects(made),
+                      [(o.Name, o.getStatusString()) for o in made])
+        if len(made) != 1:
+            continue
+        obj = made[0]
+        checks.expect(f"{name}: {grips} grips, {faces} B-spline faces", len(obj.Points) == grips and
+                      obj.FaceCount == faces and len(obj.Shape.Faces) == faces, (len(obj.Points), obj.FaceCount))
+        checks.expect(f"{name}: net drawn", obj.ViewObject.Proxy.coords.point.getNum() == grips)
+        ts = TSpline.load(path)
+        checks.expect(f"{name}: T-junctions marked", obj.ViewObject.Proxy.tj_markers.numPoints.getValue() ==
+                      len(ts.t_junctions()), obj.ViewObject.Proxy.tj_markers.numPoints.getValue())
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, obj.Name)
+        before = {o.Name for o in doc.Objects}
+        Gui.runCommand(TSplineToBSplineCommand.NAME)
+        testing.settle()
+        conv = commands.new_objects(doc, before)
+        checks.expect(f"{name}: converted", len(conv) == 1 and len(conv[0].Shape.Faces) == faces,
+                      [o.Name for o in conv])
+        if len(conv) != 1:
+            continue
+        shape = conv[0].Shape
+        step = os.path.join(tmp, name + ".step")
+        shape.exportStep(step)
+        back = Part.read(step)
+        checks.expect(f"{name}: STEP re-read has the faces", len(back.Faces) == faces, len(back.Faces))
+        checks.expect(f"{name}: STEP area equal (1e-6)", abs(back.Area - shape.Area) <= 1e-6 * shape.Area,
+                      (back.Area, shape.Area))
+        dev = 0.0
+        rng = np.random.default_rng(0)
+        for f in back.Faces[:20]:
+            u0, u1, v0, v1 = f.Surface.bounds()
+            for u, v in zip(rng.uniform(u0, u1, 4), rng.uniform(v0, v1, 4)):
+                p = f.Surface.value(float(u), float(v))
+                dev = max(dev, float(np.abs(ts.evaluate([u], [v])[0] - np.array([p.x, p.y, p.z])).max()))
+        checks.expect(f"{name}: STEP faces equal the T-spline (1e-6 of its size)",
+                      dev <= 1e-6 * float(np.abs(ts.control_points).max()), dev)
+        conv[0].ViewObject.Visibility = False
+    msg = "no such file"  # a message, not a traceback: no provoke()
+    before = {o.Name for o in doc.Objects}
+    TSplineImportCommand.test_path = os.path.join(tmp, "missing.tsm")
+    Gui.runCommand(TSplineImportCommand.NAME)
+    testing.settle()
+    checks.expect("missing file: nothing created", not commands.new_objects(doc, before))
+    checks.expect("missing file: message in the Report view", msg in testing.report_text())
+    view = Gui.activeDocument().activeView()
+    for o in doc.Objects:
+        o.ViewObject.Visibility = o.Name.startswith("face") and getattr(getattr(o, "Proxy", None), "TYPE", "") == \
+            "CAGD::TSpline"
+    view.viewIsometric()
+    view.fitAll()
+    testing.settle()
+    os.makedirs(OUT, exist_ok=True)
+    path = os.path.join(OUT, "tspline_face.png")
+    view.saveImage(path, 1000, 700, "White")
+    checks.expect("tspline_face.png written", os.path.getsize(path) > 5000)
 
 
 launch.run_in_gui(main)

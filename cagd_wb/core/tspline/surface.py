@@ -236,6 +236,11 @@ class TSpline:
         from cagd_wb.core.tspline import convert
         return convert.to_bezier_patches(self)
 
+    def to_bspline_patches(self, check=True):
+        """``[(BSplineSurface, (s0, s1), (t0, t1))]``: exact B-spline patches tiling the domain."""
+        from cagd_wb.core.tspline import patches
+        return patches.to_bspline_patches(self, check)
+
     def classify(self):
         from cagd_wb.core.tspline import convert
         return convert.classify(self)
