@@ -257,6 +257,7 @@ def rhino_samples(checks, np):
     testing.settle()
     checks.expect("missing file: nothing created", not commands.new_objects(doc, before))
     checks.expect("missing file: message in the Report view", msg in testing.report_text())
+    Gui.Selection.clearSelection()  # the selection colour would hide the surface colour in the picture
     view = Gui.activeDocument().activeView()
     for o in doc.Objects:
         o.ViewObject.Visibility = o.Name.startswith("face") and getattr(getattr(o, "Proxy", None), "TYPE", "") == \
