@@ -80,8 +80,8 @@ def test_bad_knot_interval(simple_lines, tmp_path, value):
 
 
 def test_intervals_that_do_not_add_up(simple_lines, tmp_path):
-    lines, _ = edit(simple_lines, b"e 9 1", b"e 9 0.75")
-    with pytest.raises(FormatError, match=r"\('e' record\): knot intervals around vertex \d+ do not add up"):
+    lines, _ = edit(simple_lines, b"e 9 1", b"e 9 0.75")  # the top edge of face 2 no longer matches its bottom
+    with pytest.raises(FormatError, match=r"line \d+ \('f' record\): the knot intervals of face 2 do not close"):
         TSpline.load(write(tmp_path, lines))
 
 

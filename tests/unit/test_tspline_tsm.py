@@ -169,3 +169,60 @@ def test_face_has_deleted_slots_and_holes():
                 seen.add(k)
                 k = loops[k]
     assert count == 3 and len(mesh.face_boxes) == 135  # the outline and two holes
+
+
+def star_mesh():
+    """A 6 x 6 grid cut along a half-line from its centre and a strip of quads sewn in: the centre becomes a
+    star point of valence 5 and the strip's first inner vertex one of valence 3."""
+    ids = {}
+
+    def vid(key):
+        return ids.setdefault(key, len(ids))
+
+    quads = []
+    for j in range(6):
+        for i in range(6):
+            a, b, c, d = (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)
+            if j == 3 and i >= 3:  # faces above the cut use the cut's upper copies
+                a = (i, 3, "up") if i >= 4 else a
+                b = (i + 1, 3, "up")
+            quads.append(tuple(vid(x) for x in (a, b, c, d)))
+    quads.append((vid((3, 3)), vid((4, 3)), vid(("m", 4)), vid((4, 3, "up"))))
+    for i in (4, 5):
+        quads.append((vid((i, 3)), vid((i + 1, 3)), vid(("m", i + 1)), vid(("m", i))))
+        quads.append((vid(("m", i)), vid(("m", i + 1)), vid((i + 1, 3, "up")), vid((i, 3, "up"))))
+    pts = np.zeros((len(ids), 3))
+    for key, k in ids.items():
+        pts[k] = (key[1], 3.0, 1.0) if key[0] == "m" else (key[0], key[1] + 0.2 * (len(key) == 3), 0.0)
+    return tsm.from_quads(pts, quads), ids[(3, 3)], ids[("m", 4)], len(quads)
+
+
+def test_star_points_leave_their_faces_out_and_name_them():
+    data, centre, m4, nfaces = star_mesh()
+    ts = general.from_bytes(data, "star.tsm")
+    assert ts.star_points == {centre: 5, m4: 3}
+    assert any(f"vertex {centre} (valence 5)" in m for m in ts.left_out)
+    assert any(f"vertex {m4} (valence 3)" in m for m in ts.left_out)
+    assert len(ts.faces()) + len(ts.left_out) == nfaces and len(ts.faces()) > nfaces // 2
+    s, t = inner_points(ts, 200, 6)
+    # extraction vs the direct sum (15.7): as in test_evaluation_matches_blending_sum_and_stays_in_hull
+    assert np.abs(ts.evaluate(s, t) - ts.evaluate_direct(s, t)).max() <= 64 * EPS * 6
+    patches = ts.to_bspline_patches()
+    assert len(patches) == len(ts.faces())
+    for srf, (s0, s1), (t0, t1) in patches:
+        u, v = np.array([s0, s1]), np.array([t0, t1])
+        assert np.abs(srf.evaluate(u, v) - ts.evaluate(u, v)).max() <= 1e-12 * 6
+
+
+def test_quad_mesh_without_bezier_ends_has_a_positive_denominator():
+    n = 5
+    pts = [(i, j, np.sin(i * j)) for j in range(n + 1) for i in range(n + 1)]
+    quads = [(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i)
+             for j in range(n) for i in range(n)]
+    ts = general.from_bytes(tsm.from_quads(pts, quads), "grid.tsm")
+    assert len(ts.faces()) == n * n and not ts.star_points and not ts.left_out
+    # phantom knots continue the last interval at the boundary: a uniform cubic B-spline inside
+    assert np.array_equal(ts.local_knots(0)[0], [-2.0, -1.0, 0.0, 1.0, 2.0])
+    assert min(float(c.sum(axis=0).min()) for *_, c in ts.elements) > 0
+    s, t = inner_points(ts, 100, 7)
+    assert np.all(np.isfinite(ts.evaluate(s, t)))

@@ -34,6 +34,8 @@ class Rule1:
         iv = [e[1] for e in mesh.tsm.edges if e is not None and e[1] > 0]
         self.eps = min(min(iv) * 1e-3, ext * 1e-9) if iv else ext * 1e-9
         self.tol = ext * 1e-12
+        self.clamped = mesh.tsm.bezier_ends
+        self.unit = float(np.median(iv)) if iv else 1.0
         self.coords = {}  # grip -> (S, T)
         self.block = {}  # vertex -> {(i, j): grip}
         for g, x in enumerate(grips):
@@ -121,7 +123,13 @@ class Rule1:
             out.append(x[0])
             cur = x
         last = out[-1] if out else pos[0]
-        return out + [last] * (self.h - len(out))
+        if self.clamped or len(out) == self.h:
+            return out + [last] * (self.h - len(out))
+        # no Bézier end conditions: continue with phantom knots at the last interval (uniform extension),
+        # so that the denominator of (15.7) stays positive up to the boundary
+        prev = out[-2] if len(out) > 1 else pos[0]
+        step = abs(last - prev) or self.unit
+        return out + [last + sign * step * (k + 1) for k in range(self.h - len(out))]
 
     def vectors(self):
         """Local knot vectors ``{grip: (s_vector, t_vector)}`` of length p + 2 each (15.10), (15.11)."""
@@ -184,15 +192,10 @@ class GeneralTSpline(TSpline):
 
     @property
     def left_out(self):
-        """Messages for the faces left out (around star points); empty when the whole model converts."""
-        return [f"face {f} touches star point(s) "
-                + ", ".join(f"vertex {v} (valence {n})" for v, n in sorted(self.mesh.stars.items())
-                            if v in self._face_vertices(f)) + ": left out (no Catmull-Clark limit here)"
-                for f in self.mesh.star_faces]
-
-    def _face_vertices(self, f):
-        t = self.tsm
-        return {t.links[k][3] for k in self.mesh.loops[f]}
+        """One message a face left out of the domain (around star points), naming vertex and valence; empty
+        when the whole model converts."""
+        return [f"face {f} left out: {why} (no Catmull-Clark limit here)"
+                for f, why in sorted(self.mesh.left_out.items())]
 
     @property
     def edges(self):

@@ -6,6 +6,9 @@ Rule 1 (seed §15.7.1) on a domain that is any union of rectangles.
 - **Layout**: directions are quarter turns counter-clockwise from +s (0 E, 1 N, 2 W, 3 S); a face loop turns
   left at each corner, the opposite link runs the other way; vertex coordinates are sums of knot intervals
   along the links (the knot intervals of opposite sides of every face then agree, §15.7.1's first rule).
+  Faces are laid out breadth first; faces around star points are left out, and so is (with star points) a
+  face that cannot lie flat beside the others (the turn or shift a star point leaves around it) or would
+  overlap one: ``left_out`` says why, naming the star vertices and valences.
 - **Grips**: a vertex holds its prime grip and, with Bézier end conditions, a block of further grips
   (``cg``: ``dims[k]`` extra knot lines at zero distance in local direction k), each at an *extended
   coordinate* ``((s, i), (t, j))``: knot value and the position among the zero-interval lines at that value.
@@ -130,105 +133,164 @@ class HalfEdgeMesh:
 
     # --- layout --------------------------------------------------------------------------------
     def _directions(self):
-        """Direction (0..3) of every link, by walking face loops (left turn at each corner) and crossing to
-        the opposite link (reverse direction). Faces around a star point take no part."""
+        """Direction (0..3) of every link: a face loop turns left at each corner and an opposite link runs the
+        other way. Faces are accepted one by one (breadth first) when every accepted neighbour implies the same
+        orientation. Faces around a star point take no part; with star points, a face that cannot lie flat
+        beside the accepted ones (the turn the star point leaves around it) is left out too, with the reason in
+        ``left_out``; without star points that is an error naming the link."""
         t = self.tsm
         L = t.links
         d = [None] * len(L)
         skip = {fi for fi, loop in self.loops.items() if any(L[k][3] in self.stars for k in loop)}
         self.star_faces = sorted(skip)
-        todo = []
-        for fi in sorted(self.loops):
-            if fi in skip:
+        self.left_out = {f: self._around_star(f) for f in skip}
+        accepted = set()
+        pos, rects = {}, {}  # vertex -> (s, t); face -> [s0, s1, t0, t1]
+        self._scale = sum(e[1] for e in t.edges if e is not None) or 1.0
+        order = sorted(f for f in self.loops if f not in skip)
+        queue = []
+        for seed in order:
+            if seed in accepted or seed in self.left_out:
                 continue
-            k0 = self.loops[fi][0]
-            if d[k0] is None:
-                if any(x is not None for x in d):
-                    raise TopologyError(f"{t.name}: the faces form more than one connected piece (face {fi} is not "
-                                        f"reached from face {min(self.loops)}); read each piece as its own file"
-                                        + self._star_note())
-                d[k0] = 0
-                todo.append(fi)
-            while todo:
-                f = todo.pop()
+            if accepted:
+                if not self.stars:
+                    raise TopologyError(f"{t.name}: the faces form more than one connected piece (face {seed} is "
+                                        f"not reached from face {min(accepted)}); read each piece as its own file")
+                self.left_out[seed] = "not connected to the faces laid out (beyond a star point)"
+                continue
+            queue.append(seed)
+            while queue:
+                f = queue.pop(0)
+                if f in accepted or f in self.left_out:
+                    continue
+                x = self._orientation(f, d, accepted)
+                if x is None:
+                    continue
                 loop = self.loops[f]
-                start = next(i for i, k in enumerate(loop) if d[k] is not None)
-                cur = d[loop[start]]
-                for step in range(1, len(loop) + 1):
-                    k = loop[(start + step) % len(loop)]
-                    if L[k][6] == 0:
-                        cur = (cur + 1) % 4
-                    if step == len(loop):
-                        if cur != d[k]:
-                            raise self._err("f", f, "its loop does not close after four left turns")
-                        break
-                    self._set(d, k, cur)
+                turn, dirs = 0, []
+                for i, k in enumerate(loop):
+                    if i and L[k][6] == 0:
+                        turn += 1
+                    dirs.append((x + turn) % 4)
+                if not self._place(f, dirs, pos, rects):
+                    continue
+                for k, dk in zip(loop, dirs):
+                    d[k] = dk
+                accepted.add(f)
                 for k in loop:
-                    o = L[k][2]
-                    want = (d[k] + 2) % 4
-                    if d[o] is None:
-                        d[o] = want
-                        fo = L[o][4]
-                        if fo != -1 and fo not in skip:
-                            todo.append(fo)
-                    elif d[o] != want:
-                        raise self._err("l", o, f"runs in direction {'ENWS'[d[o]]} but its opposite link {k} runs "
-                                                f"{'ENWS'[d[k]]}: the faces do not lie flat in one parameter plane"
-                                                + self._star_note())
+                    fo = L[L[k][2]][4]
+                    if fo != -1 and fo not in accepted and fo not in self.left_out:
+                        queue.append(fo)
+        for k, rec in enumerate(L):  # boundary links, and links of faces left out, next to accepted faces
+            if rec is not None and d[k] is None and d[rec[2]] is not None:
+                d[k] = (d[rec[2]] + 2) % 4
+        self.accepted = accepted
+        self._positions = pos
         return d
+
+    def _place(self, f, dirs, pos, rects):
+        """Lay face f out from a vertex already placed (or the origin): True when its vertices agree with
+        the placed ones and its rectangle overlaps no accepted face; else f is left out (with star points)
+        or an error names the record."""
+        t = self.tsm
+        L = t.links
+        loop = self.loops[f]
+        tol = 1e-9 * self._scale
+        start = next((i for i, k in enumerate(loop) if L[k][3] in pos), None)
+        here = {}
+        p = np.zeros(2) if start is None else pos[L[loop[start]][3]]
+        i0 = 0 if start is None else start
+        for step in range(len(loop)):
+            i = (i0 + step) % len(loop)
+            k = loop[i]
+            v = L[k][3]
+            if v in pos and np.abs(pos[v] - p).max() > tol or v in here and np.abs(here[v] - p).max() > tol:
+                return self._refuse(f, self._err("e", L[loop[i - 1]][5],
+                                                 f"knot intervals around vertex {v} do not add up: the sums on "
+                                                 f"opposite sides of a face differ (the first rule of §15.7.1)"),
+                                    f"its knot intervals around vertex {v} disagree with the faces laid out")
+            here[v] = p
+            p = p + DIRS[dirs[i]] * t.edges[L[k][5]][1]
+        if np.abs(p - here[L[loop[i0]][3]]).max() > tol:
+            return self._refuse(f, self._err("f", f, f"the knot intervals of face {f} do not close its loop: the "
+                                                      f"sums on opposite sides differ (the first rule of §15.7.1)"),
+                                "its loop does not close")
+        box = np.array(list(here.values()))
+        r = np.array([box[:, 0].min(), box[:, 0].max(), box[:, 1].min(), box[:, 1].max()])
+        if rects:
+            ids = list(rects)
+            R = np.array([rects[g] for g in ids])
+            over = ((np.minimum(R[:, 1], r[1]) - np.maximum(R[:, 0], r[0]) > tol)
+                    & (np.minimum(R[:, 3], r[3]) - np.maximum(R[:, 2], r[2]) > tol))
+            if over.any():
+                g = ids[int(np.argmax(over))]
+                return self._refuse(f, self._err("f", f, f"face {f} overlaps face {g} in the parameter plane"),
+                                    f"it would overlap face {g} in the parameter plane")
+        pos.update(here)
+        rects[f] = r
+        return True
+
+    def _refuse(self, f, error, why):
+        if not self.stars:
+            raise error
+        self.left_out[f] = why + self._star_note()
+        return False
+
+    def _orientation(self, f, d, accepted):
+        """Direction of face f's first link implied by its accepted neighbours (0 for the first face); None
+        when they disagree and f is left out."""
+        L = self.tsm.links
+        loop = self.loops[f]
+        implied = {}
+        turn = 0
+        for i, k in enumerate(loop):
+            if i and L[k][6] == 0:
+                turn += 1
+            o = L[k][2]
+            if L[o][4] in accepted:
+                implied.setdefault((d[o] + 2 - turn) % 4, (k, o))
+        if not implied:
+            return 0
+        if len(implied) == 1:
+            return next(iter(implied))
+        (x, (k, o)), (y, (k2, o2)) = list(implied.items())[:2]
+        if not self.stars:
+            raise self._err("l", k2, f"and link {k} of face {f} imply different directions for the face (its "
+                                     f"neighbours across links {o} and {o2} disagree): the faces do not lie flat in "
+                                     f"one parameter plane")
+        self.left_out[f] = "cannot lie flat beside its neighbours" + self._star_note()
+        return None
+
+    def _around_star(self, f):
+        t = self.tsm
+        vs = sorted({t.links[k][3] for k in self.loops[f]} & set(self.stars))
+        return "touches star point " + ", ".join(f"vertex {v} (valence {self.stars[v]})" for v in vs)
 
     def _star_note(self):
         if not self.stars:
             return ""
         return (" (around star point(s) " + ", ".join(f"vertex {v} of valence {n}" for v, n in
-                                                    sorted(self.stars.items())) + ", whose faces are left out)")
-
-    def _set(self, d, k, cur):
-        if d[k] is not None and d[k] != cur:
-            raise self._err("l", k, f"is reached running {'ENWS'[d[k]]} and {'ENWS'[cur]}")
-        d[k] = cur
+                                                    sorted(self.stars.items())) + ")")
 
     def _layout(self):
-        """Knot coordinates ``{vertex: (s, t)}`` from the knot intervals, first vertex at the origin, then
-        shifted so that the domain starts at (0, 0)."""
-        t = self.tsm
-        L, d = t.links, self.direction
-        out = {}
-        adj = {}
-        for k, rec in enumerate(L):
-            if rec is None or d[k] is None:
-                continue
-            adj.setdefault(rec[3], []).append(k)
-        if not adj:
-            raise TopologyError(f"{t.name}: no face can be laid out")
-        v0 = min(adj)
-        out[v0] = np.zeros(2)
-        todo = [v0]
-        scale = sum(e[1] for e in t.edges if e is not None) or 1.0
-        while todo:
-            v = todo.pop()
-            for k in adj[v]:
-                w = L[L[k][1]][3]
-                p = out[v] + DIRS[d[k]] * t.edges[L[k][5]][1]
-                if w not in out:
-                    out[w] = p
-                    todo.append(w)
-                elif np.abs(out[w] - p).max() > 1e-9 * scale:
-                    raise self._err("e", L[k][5], f"knot intervals around vertex {w} do not add up: the sums on "
-                                                  f"opposite sides of a face differ (the first rule of §15.7.1)")
-        lo = np.min(np.array(list(out.values())), axis=0)
-        out = {v: p - lo for v, p in out.items()}
-        # sums of knot intervals along different paths differ by rounding (1e-16): one value per knot line
-        arr = np.array(list(out.values()))
+        """Knot coordinates ``{vertex: (s, t)}`` of the laid-out faces' vertices (sums of knot intervals from
+        the first face's first vertex), shifted so that the domain starts at (0, 0), each knot line snapped to
+        one value (interval sums along different paths differ by rounding, 1e-16)."""
+        out = self._positions
+        if not out:
+            raise TopologyError(f"{self.tsm.name}: no face can be laid out" + self._star_note())
+        keys = list(out)
+        arr = np.array([out[v] for v in keys], dtype=float)
+        arr -= arr.min(axis=0)
         for axis in (0, 1):
-            arr[:, axis] = snap(arr[:, axis], 1e-9 * scale)
-        return {v: arr[k] for k, v in enumerate(out)}
+            arr[:, axis] = snap(arr[:, axis], 1e-9 * self._scale)
+        return {v: arr[k] for k, v in enumerate(keys)}
 
     def _boxes(self):
         t = self.tsm
         boxes, ids = [], []
         for fi, loop in sorted(self.loops.items()):
-            if fi in self.star_faces:
+            if fi in self.left_out:
                 continue
             pts = np.array([self.st[t.links[k][3]] for k in loop])
             s0, t0 = pts.min(axis=0)
@@ -243,7 +305,7 @@ class HalfEdgeMesh:
         """Prime grip numbers of the T-junctions: inner vertices that lie on a straight side of a face."""
         t = self.tsm
         boundary = {rec[3] for rec in t.links if rec is not None and rec[4] == -1}
-        verts = {t.links[k][3] for fi, loop in self.loops.items() if fi not in self.star_faces
+        verts = {t.links[k][3] for fi, loop in self.loops.items() if fi not in self.left_out
                  for k in loop if t.links[k][6] == 1} - boundary
         return np.array(sorted(g for g, (v, prime) in enumerate(t.grip_map) if prime and v in verts),
                         dtype=np.int64)
@@ -315,7 +377,7 @@ def facing_t_junctions(mesh):
     t = mesh.tsm
     out = []
     for fi, loop in mesh.loops.items():
-        if fi in mesh.star_faces:
+        if fi in mesh.left_out:
             continue
         sides = [(t.links[k][3], mesh.direction[k]) for k in loop if t.links[k][6] == 1]
         for a, (v, dv) in enumerate(sides):

@@ -267,3 +267,55 @@ def render(tsm, points=None):
             k += 1
     eol = b"\r\n" if getattr(tsm, "crlf", False) else b"\n"
     return eol.join(out) + eol
+
+
+def from_quads(points, quads, intervals=None, degree=3, weights=None):
+    """TS0200 bytes of a quad mesh without Bézier end conditions (one grip a vertex, no compound grips).
+
+    ``points`` ``(n, 3)``; ``quads`` ``(F, 4)`` vertex numbers, counter-clockwise in the parameter plane;
+    ``intervals`` ``{(a, b): d}`` knot intervals of edges (either orientation; default 1). Faces are quads
+    whose corners are their four vertices (no T-junctions). For tests and for writing simple meshes.
+    """
+    pts = [tuple(float(x) for x in p) for p in points]
+    w = [1.0] * len(pts) if weights is None else [float(x) for x in weights]
+    intervals = intervals or {}
+    links, edge_of, first = [], {}, {}
+    for f, quad in enumerate(quads):
+        base = len(links)
+        for k in range(4):
+            a, b = int(quad[k]), int(quad[(k + 1) % 4])
+            links.append([base + (k - 1) % 4, base + (k + 1) % 4, None, a, f, None, 0])
+            first.setdefault(a, base + k)
+            edge_of.setdefault(frozenset((a, b)), []).append(base + k)
+    boundary = {}
+    for key, ls in edge_of.items():
+        if len(ls) == 1:
+            k = ls[0]
+            a, b = links[k][3], links[links[k][1]][3]
+            links.append([None, None, k, b, -1, None, 0])
+            links[k][2] = len(links) - 1
+            boundary[b] = len(links) - 1  # the boundary link starting at b (it runs b -> a)
+        else:
+            links[ls[0]][2], links[ls[1]][2] = ls[1], ls[0]
+    for k, rec in enumerate(links):
+        if rec[4] == -1:
+            end = links[rec[2]][3]  # a boundary link b -> a ends at a
+            rec[1] = boundary[end]
+            links[boundary[end]][0] = k
+    edges = []
+    for k, rec in enumerate(links):
+        if rec[5] is None:
+            a, b = rec[3], links[rec[2]][3]
+            d = intervals.get((a, b), intervals.get((b, a), 1.0))
+            rec[5] = links[rec[2]][5] = len(edges)
+            edges.append((k, d))
+    out = ["#TS0200", "", f"degree {degree}", "cap-type 1", "star-smoothness 0", "units 0.001 millimeters",
+           "force-bezier-end-conditions 0"]
+    out += [f"f {4 * f} 0" for f in range(len(quads))]
+    out += [f"e {k} {fmt(d)}" for k, d in edges]
+    out += [f"v {first[v]} EAST" for v in range(len(pts))]
+    out += ["l " + " ".join(str(x) for x in rec) for rec in links]
+    out += ["0m odd-grip-map"] + [f"0m gvp {v}" for v in range(len(pts))]
+    out += ["0g " + " ".join(fmt(x) for x in p + (wv,)) for p, wv in zip(pts, w)]
+    out += ["", "tol 1.0000000000000001e-05"]
+    return ("\n".join(out) + "\n").encode("ascii")
