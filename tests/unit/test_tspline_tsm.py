@@ -226,3 +226,20 @@ def test_quad_mesh_without_bezier_ends_has_a_positive_denominator():
     assert min(float(c.sum(axis=0).min()) for *_, c in ts.elements) > 0
     s, t = inner_points(ts, 100, 7)
     assert np.all(np.isfinite(ts.evaluate(s, t)))
+
+
+def test_derivatives_match_the_bspline_patches(loaded):
+    _, ts = loaded
+    patches = ts.to_bspline_patches()
+    rng = np.random.default_rng(8)
+    worst, size = 0.0, 1.0
+    for srf, (s0, s1), (t0, t1) in patches[::5]:
+        s, t = rng.uniform(s0, s1, 10), rng.uniform(t0, t1, 10)
+        S, Ss, St, Sss, Sst, Stt = ts.derivatives(s, t, order=2)
+        D = srf.derivatives(s, t, order=2)
+        ref = (D[0, 0], D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2])
+        size = max(size, max(float(np.abs(r).max()) for r in ref))
+        worst = max(worst, max(float(np.abs(a - b).max()) for a, b in zip((S, Ss, St, Sss, Sst, Stt), ref)))
+    # the same rational Bézier pieces differentiated two ways (quotient rule, <= 2nd order): a few hundred
+    # roundings of the largest derivative at most; 1e-12 relative is the exactness bound
+    assert worst <= 1e-12 * size
