@@ -6,6 +6,8 @@ extended mesh of :mod:`.halfedge`. Evaluation goes through Bézier extraction (�
 the knot lines of the blending functions over it into elements, and on each element the Bernstein
 coefficients of every ``B_i`` (blossoms, :func:`.blend.bezier_coefficients`) give one rational Bézier net.
 """
+import bisect
+
 import numpy as np
 
 from cagd_wb.core.bspline import BSplineSurface
@@ -106,22 +108,43 @@ class Rule1:
         b, tol = self.boxes, self.tol
         return bool(np.any((b[:, 0] - tol <= s) & (s <= b[:, 1] + tol) & (b[:, 2] - tol <= t) & (t <= b[:, 3] + tol)))
 
-    def _ray(self, feats, pos, line, sign, axis):
+    @staticmethod
+    def _index(feats):
+        """Features ``(x, y0, y1)`` by line: sorted distinct x, and per x the sorted y0 with the running
+        maximum of y1 (so "some feature at x contains y" is one bisection)."""
+        by = {}
+        for x, y0, y1 in feats:
+            by.setdefault(x, []).append((y0, y1))
+        xs = sorted(by)
+        spans = []
+        for x in xs:
+            seg = sorted(by[x])
+            top, run = None, []
+            for _, y1 in seg:
+                top = y1 if top is None or y1 > top else top
+                run.append(top)
+            spans.append(([y0 for y0, _ in seg], run))
+        return xs, spans
+
+    def _ray(self, index, pos, line, sign, axis):
         """The ``h`` knot values met from ``pos`` (extended coordinate along the ray) in direction ``sign``
-        on ``line``, stopping at the domain boundary and padding with the last value (clamped end)."""
-        hits = sorted({f[0] for f in feats if f[1] <= line <= f[2] and (f[0] > pos if sign > 0 else f[0] < pos)},
-                      reverse=sign < 0)
+        on ``line``, stopping at the domain boundary and padding there (clamped ends: the boundary value;
+        without Bézier end conditions: phantom knots at the last interval)."""
+        xs, spans = index
+        k = bisect.bisect_right(xs, pos) if sign > 0 else bisect.bisect_left(xs, pos) - 1
         out = []
         cur = pos
-        for x in hits:
-            if len(out) == self.h:
-                break
-            probe = cur[0] + sign * self.eps
-            side = line[0] + np.sign(line[1]) * self.eps  # a zero-interval line lies on its offset's side
-            if not (self.inside(probe, side) if axis == 0 else self.inside(side, probe)):
-                break
-            out.append(x[0])
-            cur = x
+        side = line[0] + np.sign(line[1]) * self.eps  # a zero-interval line lies on its offset's side
+        while 0 <= k < len(xs) and len(out) < self.h:
+            y0s, top = spans[k]
+            m = bisect.bisect_right(y0s, line) - 1
+            if m >= 0 and top[m] >= line:  # a perpendicular edge (or a grip) at xs[k] meets the ray
+                probe = cur[0] + sign * self.eps
+                if not (self.inside(probe, side) if axis == 0 else self.inside(side, probe)):
+                    break
+                out.append(xs[k][0])
+                cur = xs[k]
+            k += 1 if sign > 0 else -1
         last = out[-1] if out else pos[0]
         if self.clamped or len(out) == self.h:
             return out + [last] * (self.h - len(out))
@@ -134,11 +157,12 @@ class Rule1:
     def vectors(self):
         """Local knot vectors ``{grip: (s_vector, t_vector)}`` of length p + 2 each (15.10), (15.11)."""
         out = {}
+        vert, horiz = self._index(self.vert), self._index(self.horiz)
         for g, (S, T) in self.coords.items():
-            east = self._ray(self.vert, S, T, +1, 0)
-            west = self._ray(self.vert, S, T, -1, 0)
-            north = self._ray(self.horiz, T, S, +1, 1)
-            south = self._ray(self.horiz, T, S, -1, 1)
+            east = self._ray(vert, S, T, +1, 0)
+            west = self._ray(vert, S, T, -1, 0)
+            north = self._ray(horiz, T, S, +1, 1)
+            south = self._ray(horiz, T, S, -1, 1)
             out[g] = (np.array(west[::-1] + [S[0]] + east), np.array(south[::-1] + [T[0]] + north))
         return out
 
@@ -401,12 +425,16 @@ class GeneralTSpline(TSpline):
         su, tu = self._face_lines(box)
         hp = self.homogeneous()
         p, q = self.degree
-        for _ in range(MAX_SPLITS):
-            nets = np.empty((su.size - 1, tu.size - 1, p + 1, q + 1, 4))
-            for a in range(su.size - 1):
-                for b in range(tu.size - 1):
-                    fn, c = self._element(su[a], su[a + 1], tu[b], tu[b + 1])
-                    nets[a, b] = np.einsum("mij,mk->ijk", c, hp[fn])
+        first = [k for k, e in enumerate(self.elements) if e[0] == f]  # elements are made face by face, s-major
+        for attempt in range(MAX_SPLITS):
+            if attempt == 0:
+                nets = self.nets[first].reshape(su.size - 1, tu.size - 1, p + 1, q + 1, 4)
+            else:
+                nets = np.empty((su.size - 1, tu.size - 1, p + 1, q + 1, 4))
+                for a in range(su.size - 1):
+                    for b in range(tu.size - 1):
+                        fn, c = self._element(su[a], su[a + 1], tu[b], tu[b + 1])
+                        nets[a, b] = np.einsum("mij,mk->ijk", c, hp[fn])
             w = nets[..., 3]
             bad = np.argwhere((w <= 0).any(axis=(2, 3)))
             if bad.size == 0:
