@@ -269,6 +269,18 @@ def rhino_samples(checks, np):
     path = os.path.join(OUT, "tspline_face.png")
     view.saveImage(path, 1000, 700, "White")
     checks.expect("tspline_face.png written", os.path.getsize(path) > 5000)
+    stored = {o.Name: (o.TsmData, [tuple(v) for v in o.Points], o.Shape.Area) for o in doc.Objects
+              if getattr(getattr(o, "Proxy", None), "TYPE", "") == "CAGD::TSpline"}
+    fcstd = os.path.join(tmp, "rhino.FCStd")
+    doc.saveAs(fcstd)
+    FreeCAD.closeDocument(doc.Name)
+    doc = FreeCAD.openDocument(fcstd)
+    doc.recompute()
+    for name, (data, pts, area) in stored.items():
+        o = doc.getObject(name)
+        checks.expect(f"reopened {name}: records, grips and shape kept", o is not None and o.TsmData == data and
+                      [tuple(v) for v in o.Points] == pts and abs(o.Shape.Area - area) <= 1e-9 * area and
+                      "Invalid" not in o.State, None if o is None else o.State)
 
 
 launch.run_in_gui(main)

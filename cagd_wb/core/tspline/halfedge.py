@@ -310,6 +310,25 @@ class HalfEdgeMesh:
         return np.array(sorted(g for g, (v, prime) in enumerate(t.grip_map) if prime and v in verts),
                         dtype=np.int64)
 
+    def _rotation(self, v):
+        """Quarter turns from vertex v's own frame (its ``v`` record: a link and its local direction) to the
+        parameter plane. When that link is in a face left out, turn around v (``opposite(prev(l))`` is the
+        next link counter-clockwise, 1 quarter turn at a face corner, 2 on a straight side) to a laid-out one."""
+        t = self.tsm
+        L = t.links
+        link, local = t.vertices[v]
+        k = link
+        for _ in range(16):
+            if self.direction[k] is not None:
+                return (self.direction[k] - local) % 4
+            if L[k][4] == -1:
+                return None
+            local += 1 if L[k][6] == 0 else 2
+            k = L[L[k][0]][2]
+            if k == link:
+                return None
+        return None
+
     # --- grips ---------------------------------------------------------------------------------
     def grips(self):
         """Extended coordinates of every grip: ``(n, 4)`` int-valued offsets and values: rows
@@ -331,8 +350,9 @@ class HalfEdgeMesh:
                 continue
             if val != 4:
                 raise t.error(rec, f"vertex {v} has valence {val} but is not a star point")
-            link, local = t.vertices[v]
-            rot = (self.direction[link] - local) % 4
+            rot = self._rotation(v)
+            if rot is None:
+                continue
             k = 0
             for w in range(4):
                 da, db = DIRS[(1 + w + rot) % 4], DIRS[(2 + w + rot) % 4]
