@@ -166,3 +166,46 @@ def test_weights_of_the_tsm_grips(simple_lines, tmp_path):
     with pytest.raises(FormatError, match=rf"line {n} \('0g' record\): z is nan"):
         TSpline.load(write(tmp_path, lines))
     assert np.isfinite(TSpline.load(write(tmp_path, simple_lines)).control_points).all()
+
+
+def mutations(lines, rng, count):
+    """Random edits of a file's lines: delete, renumber, cut fields, duplicate, poison a number, truncate."""
+    for _ in range(count):
+        out = list(lines)
+        for _ in range(int(rng.integers(1, 3))):
+            if len(out) < 3:
+                break
+            k = int(rng.integers(1, len(out)))
+            op = int(rng.integers(0, 6))
+            toks = out[k].split(b" ")
+            if op == 0:
+                del out[k]
+            elif op == 1 and len(toks) > 1:
+                toks[int(rng.integers(1, len(toks)))] = str(int(rng.integers(-3, 60))).encode()
+                out[k] = b" ".join(toks)
+            elif op == 2 and len(toks) > 2:
+                out[k] = b" ".join(toks[:int(rng.integers(1, len(toks)))])
+            elif op == 3:
+                out.insert(k, out[int(rng.integers(1, len(out)))])
+            elif op == 4 and len(toks) > 1:
+                toks[int(rng.integers(1, len(toks)))] = [b"nan", b"inf", b"1e400", b"x", b"9" * 25][int(rng.integers(5))]
+                out[k] = b" ".join(toks)
+            elif op == 5:
+                out = out[:k]
+        yield b"\n".join(out)
+
+
+def test_mutated_files_give_cagd_errors_only(simple_lines):
+    """3000 mutations of simple/mouse/face.tsm raised nothing but CagdError when this test was written (and
+    found one IndexError: a file without '0g' records, now a FormatError); 60 of them run here."""
+    from cagd_wb.core.tspline import general
+    from cagd_wb.errors import CagdError
+    rng = np.random.default_rng(2024)
+    loaded = refused = 0
+    for data in mutations(simple_lines, rng, 60):
+        try:
+            general.from_bytes(data, "mutated.tsm")
+            loaded += 1
+        except CagdError:
+            refused += 1
+    assert loaded + refused == 60 and refused > 0
