@@ -50,7 +50,7 @@ def test_truncated_between_records(simple_lines, tmp_path):
     with pytest.raises(FormatError, match=r"grip map .* 23 grips but there are 3 '0g' records .*truncated"):
         TSpline.load(write(tmp_path, simple_lines[:k + 3]))
     k = next(i for i, x in enumerate(simple_lines) if x.startswith(b"l "))
-    with pytest.raises(FormatError, match=r"line \d+ \('[lfev]' record\)"):
+    with pytest.raises(FormatError, match=rf"no '0g' records .* ends at line {k + 5} \('l' record\): truncated"):
         TSpline.load(write(tmp_path, simple_lines[:k + 5]))
 
 

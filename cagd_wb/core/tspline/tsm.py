@@ -237,7 +237,8 @@ def _check_counts(tsm):
         raise FormatError(f"{tsm.name}: no 'f' records (truncated file?)")
     n = len(tsm.points)
     if not any(p is not None for p in tsm.points):
-        raise FormatError(f"{tsm.name}: no '0g' records (grips): truncated file?")
+        raise FormatError(f"{tsm.name}: no '0g' records (grips); the file ends at line {tsm.records[-1].line} "
+                          f"({tsm.records[-1].key!r} record): truncated?")
     if len(tsm.grip_map) != n:
         last = tsm.records[-1] if tsm.records else None
         raise FormatError(f"{tsm.name}: the grip map ('0m gv'/'gvp') lists {len(tsm.grip_map)} grips but there are "
