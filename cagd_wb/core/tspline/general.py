@@ -7,6 +7,7 @@ the knot lines of the blending functions over it into elements, and on each elem
 coefficients of every ``B_i`` (blossoms, :func:`.blend.bezier_coefficients`) give one rational Bézier net.
 """
 import bisect
+from math import comb
 
 import numpy as np
 
@@ -19,10 +20,6 @@ from cagd_wb.core.tspline.surface import TSpline
 from cagd_wb.errors import ConvergenceError, DomainError, FormatError, GeometryError
 
 MAX_SPLITS = 40  # knot insertions per face to make the weights positive (each halves an element)
-
-
-def _lex_key(v):
-    return (float(v[0]), int(v[1]))
 
 
 class Rule1:
@@ -543,6 +540,26 @@ class GeneralTSpline(TSpline):
     def to_bspline(self):
         self._unsupported("to_bspline (one surface)")
 
+    def is_linearly_independent(self):
+        self._unsupported("is_linearly_independent")
+
+    knots_s = property(lambda self: self._unsupported("knots_s (index-space knot columns)"))
+    knots_t = property(lambda self: self._unsupported("knots_t (index-space knot rows)"))
+    index_vectors = property(lambda self: self._unsupported("index_vectors"))
+    extraction = property(lambda self: self._unsupported("extraction (use elements)"))
+
+    def evaluate_grid(self, s, t, order=0):
+        """On the grid ``s x t`` (every point in a face, else :class:`DomainError`): points
+        ``(len(s), len(t), 3)``; with ``order=1`` also S_s and S_t."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        S, T = np.meshgrid(s, t, indexing="ij")
+        shape = S.shape + (3,)
+        if order == 0:
+            return self.evaluate(S.ravel(), T.ravel()).reshape(shape)
+        P, Ps, Pt = self.derivatives(S.ravel(), T.ravel())
+        return P.reshape(shape), Ps.reshape(shape), Pt.reshape(shape)
+
     def insert(self, points):
         self._unsupported("insert (local refinement)")
 
@@ -555,7 +572,6 @@ def _bernstein_ders(n, u, order):
         m = n - d
         if m < 0:
             break
-        from math import comb
         k = np.arange(m + 1)
         base = np.array([comb(m, i) for i in range(m + 1)], dtype=float) * u[:, None] ** k * (1 - u[:, None]) ** (m - k)
         # d-th derivative: n!/(n-d)! sum_j (-1)^(d-j) C(d, j) B_(i-j)^(n-d)
