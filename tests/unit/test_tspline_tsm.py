@@ -243,3 +243,30 @@ def test_derivatives_match_the_bspline_patches(loaded):
     # the same rational Bézier pieces differentiated two ways (quotient rule, <= 2nd order): a few hundred
     # roundings of the largest derivative at most; 1e-12 relative is the issue's exactness bound
     assert worst <= 1e-12 * size
+
+
+@pytest.mark.parametrize("seed", [0, 2, 5, 6])
+def test_index_space_tsplines_save_as_ts0200(seed, tmp_path):
+    from cagd_wb.core.tspline.samples import default_patch, random_tspline
+    rng = np.random.default_rng(seed)
+    ts = default_patch() if seed == 0 else random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)),
+                                                          int(rng.integers(0, 6)), rational=bool(seed % 2))
+    path = tmp_path / "index.tsm"
+    ts.save(path)
+    back = TSpline.load(path)
+    assert isinstance(back, general.GeneralTSpline) and back.count == ts.count
+    (s0, s1), (t0, t1) = ts.domain()
+    assert back.domain() == ((s0, s1), (t0, t1))
+    s, t = rng.uniform(s0, s1, 200), rng.uniform(t0, t1, 200)
+    # the same rational pieces by two extractions: a few dozen roundings of the coordinates (issue: 1e-12)
+    assert np.abs(back.evaluate(s, t) - ts.evaluate(s, t)).max() <= 1e-12 * np.abs(ts.control_points).max()
+    assert len(back.t_junctions()) == len(ts.mesh.t_junctions())
+
+
+def test_index_space_tsplines_that_have_no_ts0200_form_say_why(tmp_path):
+    from cagd_wb.core.tspline.samples import random_tspline
+    from cagd_wb.errors import CagdError
+    rng = np.random.default_rng(1)  # refinement puts a control point on a clamp line, beside no boundary vertex
+    ts = random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)), int(rng.integers(0, 6)))
+    with pytest.raises(CagdError, match=r"anchor \(\d+, \d+\) is missing"):
+        ts.save(tmp_path / "x.tsm")

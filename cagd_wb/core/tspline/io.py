@@ -94,8 +94,8 @@ def from_dict(d):
 
 
 def save(ts, path):
-    """Write by suffix: ``.json`` cagd-tmesh, ``.tsm`` TS0200 (T-splines read from TS0200), ``.ctsm`` this
-    workbench's face-loop subset, ``.iga`` / ``.bext`` Bézier extraction."""
+    """Write by suffix: ``.json`` cagd-tmesh, ``.tsm`` TS0200 (clamped bicubic T-splines, :mod:`.to_tsm`),
+    ``.ctsm`` this workbench's face-loop subset, ``.iga`` / ``.bext`` Bézier extraction."""
     ext = os.path.splitext(str(path))[1].lower()
     if ext == ".json":
         with open(path, "w") as fh:
@@ -107,8 +107,10 @@ def save(ts, path):
         with open(path, "w") as fh:
             fh.write(write_tsm(ts))
     elif ext == ".tsm":
-        raise CagdError(f"cannot save {path}: this T-spline was not read from TS0200, and TS0200 is written only "
-                        f"for those; use .json (cagd-tmesh) or .ctsm (the workbench's face-loop format)")
+        from cagd_wb.core.tspline.to_tsm import tsm_bytes
+        data, _ = tsm_bytes(ts)  # clamped bicubic index-space T-splines (CagdError says why otherwise)
+        with open(path, "wb") as fh:
+            fh.write(data)
     elif ext == ".bext" or str(path).lower().endswith(".bext.json"):
         with open(path, "w") as fh:
             json.dump(bext_dict(ts), fh)
