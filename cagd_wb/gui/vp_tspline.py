@@ -174,9 +174,8 @@ class ViewProviderTSpline(ViewProviderBase):
         edit.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object, 0))
         export = menu.addAction(compat.translate("CAGD", "Export T-mesh (.json)…"))
         export.triggered.connect(lambda: self.export_dialog(vobj.Object))
-        if getattr(vobj.Object, "TsmData", ""):
-            tsm = menu.addAction(compat.translate("CAGD", "Export T-Splines (.tsm)…"))
-            tsm.triggered.connect(lambda: self.export_tsm_dialog(vobj.Object))
+        tsm = menu.addAction(compat.translate("CAGD", "Export T-Splines (.tsm)…"))
+        tsm.triggered.connect(lambda: self.export_tsm_dialog(vobj.Object))
 
     def export_dialog(self, obj):
         import FreeCADGui as Gui
@@ -194,7 +193,12 @@ class ViewProviderTSpline(ViewProviderBase):
         path, _ = QtWidgets.QFileDialog.getSaveFileName(Gui.getMainWindow(), "Export T-Splines", obj.Label + ".tsm",
                                                         "T-Splines TS0200 (*.tsm)")
         if path:
-            export_tsm(obj, path)
+            from cagd_wb.errors import CagdError
+            from cagd_wb.features.base import message_of, report
+            try:
+                export_tsm(obj, path)
+            except CagdError as exc:  # e.g. an unclamped mesh: a message, not a traceback
+                report("error", f"{obj.Label}: {message_of(exc)}")
 
     def unsetEdit(self, vobj, mode=0):
         self.hide_dragger()
