@@ -92,8 +92,43 @@ class Rule1:
                     vert.append(((float(su), i), (float(tu), a), (float(tw), b)))
                     if (i, a) in bu and (i, b) in bw:
                         pairs.append((bu[i, a], bw[i, b]))
+        self.joined = self._rule2(vert, horiz, pairs)
         self.vert, self.horiz = vert, horiz
         self.pairs = np.array(sorted(set(pairs)), dtype=np.int64).reshape(-1, 2)
+
+    def _rule2(self, vert, horiz, pairs):
+        """Join T-junctions that face each other across one face (Sederberg's second rule, §15.7.1, asks for
+        that edge; TS0200 files leave it implied). In a face with crossing pairs the pair along t is joined
+        first; a pair crossing an edge already added then faces that edge, not its partner, and stays apart.
+        Returns the joined vertex pairs."""
+        from cagd_wb.core.tspline.halfedge import facing_t_junctions
+        st = self.mesh.st
+        prime = {}
+        for v, blk in self.block.items():
+            if (0, 0) in blk:
+                prime[v] = blk[(0, 0)]
+        found = facing_t_junctions(self.mesh)
+        along_t = [(f, v, w) for f, v, w in found if st[v][0] == st[w][0]]
+        along_s = [(f, v, w) for f, v, w in found if st[v][0] != st[w][0]]
+        added, joined = [], []
+        for f, v, w in along_t + along_s:
+            (sv, tv), (sw, tw) = st[v], st[w]
+            vertical = sv == sw
+            lo, hi = sorted((tv, tw)) if vertical else sorted((sv, sw))
+            fixed = sv if vertical else tv
+            crosses = any(g == f and vert_g != vertical and a < fixed < b and lo < x < hi
+                          for g, vert_g, x, a, b in added)
+            if crosses:
+                continue
+            added.append((f, vertical, fixed, lo, hi))
+            if vertical:
+                vert.append(((float(sv), 0), (float(lo), 0), (float(hi), 0)))
+            else:
+                horiz.append(((float(tv), 0), (float(lo), 0), (float(hi), 0)))
+            if v in prime and w in prime:
+                pairs.append(tuple(sorted((prime[v], prime[w]))))
+            joined.append((v, w))
+        return joined
 
     @staticmethod
     def _offsets(bu, bw, axis):

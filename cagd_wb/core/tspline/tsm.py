@@ -272,22 +272,27 @@ def render(tsm, points=None):
     return eol.join(out) + eol
 
 
-def from_quads(points, quads, intervals=None, degree=3, weights=None):
+def from_quads(points, quads, intervals=None, degree=3, weights=None, corners=None):
     """TS0200 bytes of a quad mesh without Bézier end conditions (one grip a vertex, no compound grips).
 
-    ``points`` ``(n, 3)``; ``quads`` ``(F, 4)`` vertex numbers, counter-clockwise in the parameter plane;
-    ``intervals`` ``{(a, b): d}`` knot intervals of edges (either orientation; default 1). Faces are quads
-    whose corners are their four vertices (no T-junctions). For tests and for writing simple meshes.
+    ``points`` ``(n, 3)``; ``quads`` vertex loops, counter-clockwise in the parameter plane (four vertices,
+    or more with ``corners[f]`` naming the four corners of face f: the others are T-junctions on its sides);
+    ``intervals`` ``{(a, b): d}`` knot intervals of edges (either orientation; default 1). For tests and for
+    writing simple meshes.
     """
     pts = [tuple(float(x) for x in p) for p in points]
     w = [1.0] * len(pts) if weights is None else [float(x) for x in weights]
     intervals = intervals or {}
     links, edge_of, first = [], {}, {}
+    starts = []
     for f, quad in enumerate(quads):
         base = len(links)
-        for k in range(4):
-            a, b = int(quad[k]), int(quad[(k + 1) % 4])
-            links.append([base + (k - 1) % 4, base + (k + 1) % 4, None, a, f, None, 0])
+        starts.append(base)
+        m = len(quad)
+        corner = set(quad) if corners is None or f not in corners else set(corners[f])
+        for k in range(m):
+            a, b = int(quad[k]), int(quad[(k + 1) % m])
+            links.append([base + (k - 1) % m, base + (k + 1) % m, None, a, f, None, 0 if a in corner else 1])
             first.setdefault(a, base + k)
             edge_of.setdefault(frozenset((a, b)), []).append(base + k)
     boundary = {}
@@ -314,7 +319,7 @@ def from_quads(points, quads, intervals=None, degree=3, weights=None):
             edges.append((k, d))
     out = ["#TS0200", "", f"degree {degree}", "cap-type 1", "star-smoothness 0", "units 0.001 millimeters",
            "force-bezier-end-conditions 0"]
-    out += [f"f {4 * f} 0" for f in range(len(quads))]
+    out += [f"f {starts[f]} 0" for f in range(len(quads))]
     out += [f"e {k} {fmt(d)}" for k, d in edges]
     out += [f"v {first[v]} EAST" for v in range(len(pts))]
     out += ["l " + " ".join(str(x) for x in rec) for rec in links]
