@@ -270,3 +270,67 @@ def test_index_space_tsplines_that_have_no_ts0200_form_say_why(tmp_path):
     ts = random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)), int(rng.integers(0, 6)))
     with pytest.raises(CagdError, match=r"anchor \(\d+, \d+\) is missing"):
         ts.save(tmp_path / "x.tsm")
+
+
+def grid_loops(n, hole=lambda i, j: False, merged=()):
+    """Loops of an n x n grid of unit faces without the cells ``hole(i, j)``, each 2 x 2 block of ``merged``
+    (lower-left cell) one face with a T-junction at the middle of each side; corners of those faces."""
+    ids, loops, corners = {}, [], {}
+
+    def vid(i, j):
+        return ids.setdefault((i, j), len(ids))
+
+    def in_block(i, j):
+        return any(a <= i < a + 2 and b <= j < b + 2 for a, b in merged)
+
+    for j in range(n):
+        for i in range(n):
+            if not hole(i, j) and not in_block(i, j):
+                loops.append([vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)])
+    for a, b in merged:
+        corners[len(loops)] = [vid(a, b), vid(a + 2, b), vid(a + 2, b + 2), vid(a, b + 2)]
+        loops.append([vid(a, b), vid(a + 1, b), vid(a + 2, b), vid(a + 2, b + 1), vid(a + 2, b + 2),
+                      vid(a + 1, b + 2), vid(a, b + 2), vid(a, b + 1)])
+    pts = np.array([(i, j, np.sin(i) * np.cos(j)) for (i, j) in sorted(ids, key=ids.get)])
+    return pts, loops, corners
+
+
+def test_bezier_end_conditions_give_a_clamped_bspline():
+    pts, loops, _ = grid_loops(6)
+    ts = general.from_bytes(tsm.from_quads(pts, loops, bezier_ends=True), "grid.tsm")
+    assert ts.count == 9 * 9 and len(ts.faces()) == 36
+    assert ts.partition_of_unity() <= 64 * EPS  # as in test_partition_of_unity
+    assert np.array_equal(ts.local_knots(0)[0], [0.0, 0.0, 0.0, 0.0, 1.0])  # clamped: Bézier end conditions
+
+
+def test_rule_2_joins_t_junctions_facing_across_a_face():
+    """A merged 2 x 2 face leaves two pairs of T-junctions facing each other: the reader joins the pair
+    along t (the pair along s then faces that edge), and the blending functions sum to 1 exactly; without
+    the edge they would sum to 1 + 4/9 at the centre, the peak of the missing uniform bicubic B-spline."""
+    pts, loops, corners = grid_loops(8, merged=[(3, 3)])
+    ts = general.from_bytes(tsm.from_quads(pts, loops, corners=corners, bezier_ends=True), "merged.tsm")
+    assert len(halfedge.facing_t_junctions(ts.mesh)) == 2 and len(ts.rule1.joined) == 1
+    (v, w), = ts.rule1.joined
+    assert ts.mesh.st[v][0] == ts.mesh.st[w][0]  # joined along t
+    assert ts.partition_of_unity() <= 64 * EPS
+    pts, loops, corners = grid_loops(8, merged=[(1, 1), (5, 5)])
+    ts = general.from_bytes(tsm.from_quads(pts, loops, corners=corners, bezier_ends=True), "merged2.tsm")
+    assert len(ts.rule1.joined) == 2 and ts.partition_of_unity() <= 64 * EPS
+
+
+def test_concave_corners_convert_exactly(tmp_path):
+    """An L-shaped domain: Rhino's concave-corner block (3 x 3 grips less the outside one) is read, the faces
+    convert exactly and the file round trips; its zero-interval lines end at the corner, so the blends there
+    need not sum to 1 (measured 1 + 1/9: (15.7) stays rational)."""
+    pts, loops, _ = grid_loops(6, hole=lambda i, j: i >= 3 and j >= 3)
+    data = tsm.from_quads(pts, loops, bezier_ends=True)
+    ts = general.from_bytes(data, "L.tsm")
+    assert len(ts.faces()) == 27 and ts.count == 80
+    scale = np.abs(ts.control_points).max()
+    for srf, (s0, s1), (t0, t1) in ts.to_bspline_patches():
+        u, v = np.array([s0, 0.5 * (s0 + s1), s1]), np.array([t1, t0, 0.5 * (t0 + t1)])
+        assert np.abs(srf.evaluate(u, v) - ts.evaluate(u, v)).max() <= 1e-12 * scale
+    with pytest.raises(DomainError, match="no face"):
+        ts.evaluate([4.5], [4.5])
+    ts.save(tmp_path / "L.tsm")
+    assert (tmp_path / "L.tsm").read_bytes() == data

@@ -272,12 +272,15 @@ def render(tsm, points=None):
     return eol.join(out) + eol
 
 
-def from_quads(points, quads, intervals=None, degree=3, weights=None, corners=None):
+def from_quads(points, quads, intervals=None, degree=3, weights=None, corners=None, bezier_ends=False):
     """TS0200 bytes of a quad mesh without Bézier end conditions (one grip a vertex, no compound grips).
 
     ``points`` ``(n, 3)``; ``quads`` vertex loops, counter-clockwise in the parameter plane (four vertices,
     or more with ``corners[f]`` naming the four corners of face f: the others are T-junctions on its sides);
-    ``intervals`` ``{(a, b): d}`` knot intervals of edges (either orientation; default 1). For tests and for
+    ``intervals`` ``{(a, b): d}`` knot intervals of edges (either orientation; default 1). With
+    ``bezier_ends`` (cubic) every boundary vertex gets the compound grips of Bézier end conditions as Rhino
+    writes them: one zero-interval line inward along each boundary edge (a 2 x 2 block at a convex corner,
+    3 x 3 less the outside cell at a concave one), the extra grips at the vertex's point. For tests and for
     writing simple meshes.
     """
     pts = [tuple(float(x) for x in p) for p in points]
@@ -318,12 +321,66 @@ def from_quads(points, quads, intervals=None, degree=3, weights=None, corners=No
             rec[5] = links[rec[2]][5] = len(edges)
             edges.append((k, d))
     out = ["#TS0200", "", f"degree {degree}", "cap-type 1", "star-smoothness 0", "units 0.001 millimeters",
-           "force-bezier-end-conditions 0"]
+           f"force-bezier-end-conditions {int(bool(bezier_ends))}"]
     out += [f"f {starts[f]} 0" for f in range(len(quads))]
     out += [f"e {k} {fmt(d)}" for k, d in edges]
-    out += [f"v {first[v]} EAST" for v in range(len(pts))]
+    names = ("EAST", "NORTH", "WEST", "SOUTH")
+    directions = _link_directions(out, links, edges, pts) if bezier_ends else None
+    out += [f"v {first[v]} {names[directions[first[v]]] if directions else 'EAST'}" for v in range(len(pts))]
     out += ["l " + " ".join(str(x) for x in rec) for rec in links]
-    out += ["0m odd-grip-map"] + [f"0m gvp {v}" for v in range(len(pts))]
+    gmap, cgs, extra = [f"0m gvp {v}" for v in range(len(pts))], [], []
+    if bezier_ends:
+        for v, dims, cells in _end_blocks(links, directions, len(pts)):
+            gl = []
+            for missing in cells:
+                if missing:
+                    gl.append(-1)
+                    continue
+                gl.append(len(pts) + len(extra))
+                extra.append(v)
+                gmap.append(f"0m gv {v}")
+            cgs.append(f"0m cg {v} 4 " + " ".join(map(str, dims)) + " " + " ".join(map(str, gl)))
+    out += ["0m odd-grip-map"] + gmap + cgs
     out += ["0g " + " ".join(fmt(x) for x in p + (wv,)) for p, wv in zip(pts, w)]
+    out += ["0g " + " ".join(fmt(x) for x in pts[v] + (1.0,)) for v in extra]
     out += ["", "tol 1.0000000000000001e-05"]
     return ("\n".join(out) + "\n").encode("ascii")
+
+
+def _link_directions(head, links, edges, pts):
+    """Direction of every link in the plane (laid out by :mod:`.halfedge` from the records so far)."""
+    from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
+    del edges  # the 'f' and 'e' records are in ``head`` already
+    text = list(head)
+    text += [f"v {next(k for k, r in enumerate(links) if r[3] == v)} EAST" for v in range(len(pts))]
+    text += ["l " + " ".join(str(x) for x in rec) for rec in links]
+    text += ["0m odd-grip-map"] + [f"0m gvp {v}" for v in range(len(pts))]
+    text += ["0g 0 0 0 1"] * len(pts)
+    return HalfEdgeMesh(parse(("\n".join(text) + "\n").encode("ascii"), "<from_quads>")).direction
+
+
+def _end_blocks(links, d, n):
+    """``(vertex, dims, missing-cell flags in cg order)`` of the boundary vertices (local frame = plane)."""
+    inward, faces = {}, {}
+    for k, rec in enumerate(links):
+        if rec[4] == -1:
+            o = rec[2]
+            for v in (links[o][3], links[links[o][1]][3]):
+                inward.setdefault(v, set()).add((d[o] + 1) % 4)  # the face lies left of its links
+        else:
+            faces.setdefault(rec[3], set()).add(rec[4])
+    unit = ((1, 0), (0, 1), (-1, 0), (0, -1))
+    for v in sorted(inward):
+        concave = len(faces.get(v, ())) == 3
+        dims = [1, 1, 1, 1] if concave else [int((1 + w) % 4 in inward[v]) for w in range(4)]
+        outside = None
+        if concave:  # the outside quadrant: between the two directions that are not inward
+            a, b = (x for x in range(4) if x not in inward[v])
+            outside = (unit[a][0] + unit[b][0], unit[a][1] + unit[b][1])
+        cells = []
+        for w in range(4):
+            du, dv = unit[(1 + w) % 4], unit[(2 + w) % 4]
+            for a in range(1, dims[w] + 1):
+                for b in range(dims[(w + 1) % 4] + 1):
+                    cells.append(outside is not None and (a * du[0] + b * dv[0], a * du[1] + b * dv[1]) == outside)
+        yield v, dims, cells
