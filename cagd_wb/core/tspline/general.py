@@ -550,15 +550,37 @@ class GeneralTSpline(TSpline):
         return tsmio.render(self.tsm, pts)
 
     def with_points(self, points, weights=None):
-        return GeneralTSpline(self.tsm, points, self._weights if weights is None else weights)
+        """The same T-mesh with other grips: topology, Rule 1 and the element coefficients are shared, only
+        the Bézier nets are recomputed (moving a grip in the GUI costs one multiplication)."""
+        pts = np.array(points, dtype=float)
+        w = np.array(self._weights if weights is None else weights, dtype=float)
+        if pts.shape != self._points.shape or w.shape != self._weights.shape:
+            raise GeometryError(f"points must be {self._points.shape} and weights {self._weights.shape}, got "
+                                f"{pts.shape} and {w.shape}")
+        bad = self.used & ~(np.isfinite(w) & (w > 0))
+        if bad.any():
+            k = int(np.argwhere(bad)[0][0])
+            raise GeometryError(f"weight of grip {k} is {w[k]:g}; weights must be finite and > 0")
+        if not np.all(np.isfinite(pts)):
+            raise GeometryError(f"control point {int(np.argwhere(~np.isfinite(pts).all(1))[0][0])} is not finite")
+        new = object.__new__(GeneralTSpline)
+        new.__dict__.update(self.__dict__)
+        pts.flags.writeable = False
+        w.flags.writeable = False
+        new._points, new._weights = pts, w
+        new._cache = {k: v for k, v in self._cache.items() if k in ("funcs", "elements", "boxes")}
+        return new
 
     def with_point(self, k, point=None, weight=None):
+        k = int(k)
+        if not 0 <= k < self.count:
+            raise GeometryError(f"grip {k} does not exist (0..{self.count - 1})")
         pts, w = self._points.copy(), self._weights.copy()
         if point is not None:
-            pts[int(k)] = point
+            pts[k] = point
         if weight is not None:
-            w[int(k)] = weight
-        return GeneralTSpline(self.tsm, pts, w)
+            w[k] = weight
+        return self.with_points(pts, w)
 
     def to_dict(self):
         """cagd-tmesh version 2: the TS0200 text (bytes as Latin-1, so comments in any encoding survive)."""
