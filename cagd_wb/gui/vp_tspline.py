@@ -2,7 +2,8 @@
 
 The overlay (``ShowNet``) draws the control net: edges between control points (``SoIndexedLineSet``),
 control points as markers and T-junctions as larger purple markers (as in the seed's Fig. 15.10.b), all in
-screen pixels. While the task panel edits the net, a Coin ``SoDragPointDragger`` sits on the chosen control
+screen pixels; the T-junctions are drawn on top (``SoAnnotation``), so they show at any zoom and through
+the surface. While the task panel edits the net, a Coin ``SoDragPointDragger`` sits on the chosen control
 point: dragging it moves the point live (the feature only re-multiplies the Bézier nets, §15.7).
 """
 from cagd_wb import compat
@@ -58,12 +59,12 @@ class ViewProviderTSpline(ViewProviderBase):
         pcolor.rgb = POINT_RGB
         self.markers = coin.SoMarkerSet()
         self.markers.markerIndex = compat.marker_index("CIRCLE_FILLED", vobj.ControlPointSize)
-        self.tj_sep = coin.SoSeparator()
+        self.tj_sep = coin.SoAnnotation()  # drawn after the surface without depth test: always visible
         self.tj_coords = coin.SoCoordinate3()
         tcolor = coin.SoBaseColor()
         tcolor.rgb = TJUNCTION_RGB
         self.tj_markers = coin.SoMarkerSet()
-        self.tj_markers.markerIndex = compat.marker_index("DIAMOND_FILLED", min(15, vobj.ControlPointSize + 4))
+        self.tj_markers.markerIndex = compat.marker_index("DIAMOND_FILLED", 15)
         for node in (self.tj_coords, tcolor, self.tj_markers):
             self.tj_sep.addChild(node)
         for node in (pick, self.coords, style, color, self.lines, pcolor, self.markers, self.tj_sep):
@@ -173,6 +174,8 @@ class ViewProviderTSpline(ViewProviderBase):
         edit.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object, 0))
         export = menu.addAction(compat.translate("CAGD", "Export T-mesh (.json)…"))
         export.triggered.connect(lambda: self.export_dialog(vobj.Object))
+        tsm = menu.addAction(compat.translate("CAGD", "Export T-Splines (.tsm)…"))
+        tsm.triggered.connect(lambda: self.export_tsm_dialog(vobj.Object))
 
     def export_dialog(self, obj):
         import FreeCADGui as Gui
@@ -182,6 +185,20 @@ class ViewProviderTSpline(ViewProviderBase):
                                                         "cagd-tmesh (*.json)")
         if path:
             export_json(obj, path)
+
+    def export_tsm_dialog(self, obj):
+        import FreeCADGui as Gui
+        from cagd_wb.features.tspline import export_tsm
+        _, _, QtWidgets = compat.qt()
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(Gui.getMainWindow(), "Export T-Splines", obj.Label + ".tsm",
+                                                        "T-Splines TS0200 (*.tsm)")
+        if path:
+            from cagd_wb.errors import CagdError
+            from cagd_wb.features.base import message_of, report
+            try:
+                export_tsm(obj, path)
+            except CagdError as exc:  # e.g. an unclamped mesh: a message, not a traceback
+                report("error", f"{obj.Label}: {message_of(exc)}")
 
     def unsetEdit(self, vobj, mode=0):
         self.hide_dragger()
