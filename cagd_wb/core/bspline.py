@@ -471,6 +471,15 @@ class BSplineCurve:
         return BSplineCurve(self._degree, self._knots, self._points @ a.T + b, self._weights, self._periodic)
 
 
+    def remove_knot(self, u, num=1, tol=None):
+        """This curve with the interior knot ``u`` removed ``num`` times, within ``tol`` (§11.1 example 4).
+
+        ``tol=None``: only exact removals (to rounding). Raises :class:`KnotVectorError` when fewer copies can
+        go; :func:`cagd_wb.core.knot_removal.remove_knot` returns the partial result and the proven bound.
+        """
+        from cagd_wb.core import knot_removal  # knot_removal builds on this module
+        return knot_removal.require_removed(knot_removal.remove_knot(self, u, num, tol), num, u, tol)
+
 def _bernstein(n, x):
     """Bernstein basis of degree n at x, closed form for the common low degrees (hot path of evaluation)."""
     if n == 3:
@@ -676,3 +685,14 @@ class BSplineSurface:
                 patches.append(((float(u0), float(u1)), (float(v0), float(v1)),
                                 h[iu - self._pu: iu + 1, iv - self._pv: iv + 1].copy()))
         return patches
+
+
+    def remove_knot_u(self, u, num=1, tol=None):
+        """This surface with the interior u knot ``u`` removed ``num`` times within ``tol`` (§11.1 example 4)."""
+        from cagd_wb.core import knot_removal  # knot_removal builds on this module
+        return knot_removal.require_removed(knot_removal.remove_knot_u(self, u, num, tol), num, u, tol)
+
+    def remove_knot_v(self, v, num=1, tol=None):
+        """This surface with the interior v knot ``v`` removed ``num`` times within ``tol`` (§11.1 example 4)."""
+        from cagd_wb.core import knot_removal  # knot_removal builds on this module
+        return knot_removal.require_removed(knot_removal.remove_knot_v(self, v, num, tol), num, v, tol, "v")
