@@ -23,7 +23,7 @@ ends over all points is a proof that every point lies within ``bound`` of the cu
 """
 import numpy as np
 
-from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
+from cagd_wb.core.bspline import BSplineCurve, basis_funs, basis_matrix, ders_basis_funs, find_span
 from cagd_wb.core.interval import Interval
 from cagd_wb.core.validate import as_count, as_degree, as_points, as_real, as_tolerance
 from cagd_wb.errors import ConvergenceError, GeometryError
@@ -229,10 +229,10 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
     move = np.ones(t.size, dtype=bool)
     if fixed_ends:
         move[[0, -1]] = False
-    dist = np.linalg.norm(curve.evaluate(t) - q, axis=1)
+    dist = np.linalg.norm(_values(curve, t) - q, axis=1)
     parity = np.arange(t.size) % 2
     for _ in range(iterations):
-        d = curve.derivatives(t, 2)
+        d = _values(curve, t, 2)
         r = d[0] - q
         f = np.einsum("md,md->m", r, d[1])
         g = np.einsum("md,md->m", d[1], d[1]) + np.einsum("md,md->m", r, d[2])
@@ -240,7 +240,7 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
         step = np.zeros_like(t)
         step[ok] = f[ok] / g[ok]
         cand = np.clip(t - step, a, b)
-        cd = np.linalg.norm(curve.evaluate(cand) - q, axis=1)
+        cd = np.linalg.norm(_values(curve, cand) - q, axis=1)
         moved = False
         # The points keep their order along the curve: a foot may not pass its neighbours' (a projection onto
         # another turn of the curve would fold the parametrization). Even and odd indices move in turn.
@@ -253,6 +253,16 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
         if not moved:
             break
     return t, dist
+
+
+def _values(curve, t, k=0):
+    """``C(t)`` (k = 0) or ``[C, C', ..., C^(k)]`` of a polynomial B-spline by its basis (no Bézier cache)."""
+    p, knots, ctrl = curve.degree, curve.knots, curve.points
+    span = find_span(knots, p, t)
+    idx = span[:, None] - p + np.arange(p + 1)[None, :]
+    if k == 0:
+        return np.einsum("mj,mjd->md", basis_funs(knots, p, span, t), ctrl[idx])
+    return np.einsum("kmj,mjd->kmd", ders_basis_funs(knots, p, span, t, k), ctrl[idx])
 
 
 def distance_bound(curve, points, params):
