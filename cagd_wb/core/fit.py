@@ -307,7 +307,9 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
        error-weighted median parameter of that span's points, until every point is within ``tol``.
     2. Redistribution: the refined fit's p-th derivative jumps estimate ``|C^(p+1)|``; knots that
        equidistribute ``|C^(p+1)|^(1/(p+1))`` make the local errors ``h^(p+1) |C^(p+1)|`` equal (de Boor's
-       optimal-knot argument). The fewest such knots that still reach ``tol`` are found by bisection.
+       optimal-knot argument). The fewest such knots that still reach ``tol`` are found by bisection
+       (trying uniform knots too, which suit evenly curved data).
+    3. Pruning: each interior knot in turn is dropped when the refit is still proven within ``tol``.
 
     ``bound`` is the maximum of :func:`distance_bound`: every point lies within ``bound <= tol`` of the curve,
     proven. Raises :class:`ConvergenceError` when ``max_poles`` (default: the number of points) control
@@ -327,6 +329,7 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
     best = _refine(q, tol, p, parametrization, limit, corrections)
     if best[0].points.shape[0] > p + 2:
         best = _redistribute(q, tol, p, best, corrections, parameters(q, parametrization))
+        best = _prune(q, tol, p, best, corrections)
     curve, bound, t = best
     return (curve, bound, t) if feet else (curve, bound)
 
@@ -394,6 +397,24 @@ def _redistribute(q, tol, p, best, corrections, u0):
             hi = n - 1
         else:
             lo = n + 1
+    return best
+
+
+def _prune(q, tol, p, best, corrections):
+    """Stage 3 of :func:`approximate`: drop interior knots one at a time while the refit stays proven."""
+    curve, _, t = best
+    knots = curve.knots
+    i = p + 1
+    while i < knots.size - p - 1:
+        trial = np.delete(knots, i)
+        done = None
+        if schoenberg_whitney(trial, p, t):
+            c, t2, dist = _fit_round(q, t, trial, p, corrections)
+            done = _certified(c, q, t2, dist, tol)
+        if done:
+            best, knots, t = done, trial, done[2]
+        else:
+            i += 1
     return best
 
 

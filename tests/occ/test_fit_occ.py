@@ -77,3 +77,15 @@ def test_end_tangents_like_occ():
     d_occ = np.array([[v.x, v.y, v.z] for v in (occ.getD1(0.0)[1], occ.getD1(1.0)[1])])
     d_ours = ours.derivative(np.array([0.0, 1.0]))
     assert np.allclose(d_ours, d_occ, rtol=0, atol=1e-9 * length)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_smooth_curves_no_more_poles_than_occ(seed):
+    """The verify entry's random harmonics (cagd_wb.checks.toolkit) with a random tol in [1e-5, 1e-2]."""
+    from cagd_wb.checks.toolkit import _smooth_points
+    rng = np.random.default_rng(seed)
+    q = _smooth_points(rng)
+    tol = float(10 ** rng.uniform(-5, -2))
+    ours, bound = fit.approximate(q, tol)
+    assert bound <= tol
+    assert ours.points.shape[0] <= occ_approximate(q, tol).NbPoles
