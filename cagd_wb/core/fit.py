@@ -230,7 +230,6 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
     if fixed_ends:
         move[[0, -1]] = False
     dist = np.linalg.norm(_values(curve, t) - q, axis=1)
-    parity = np.arange(t.size) % 2
     for _ in range(iterations):
         d = _values(curve, t, 2)
         r = d[0] - q
@@ -241,17 +240,21 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
         step[ok] = f[ok] / g[ok]
         cand = np.clip(t - step, a, b)
         cd = np.linalg.norm(_values(curve, cand) - q, axis=1)
-        moved = False
+        better = ok & (cd < dist)
         # The points keep their order along the curve: a foot may not pass its neighbours' (a projection onto
-        # another turn of the curve would fold the parametrization). Even and odd indices move in turn.
-        for half in (0, 1):
-            lo = np.concatenate([[a], t[:-1]])
-            hi = np.concatenate([t[1:], [b]])
-            better = ok & (parity == half) & (cd < dist) & (cand >= lo) & (cand <= hi)
-            t[better], dist[better] = cand[better], cd[better]
-            moved = moved or bool(better.any())
-        if not moved:
+        # another turn of the curve would fold the parametrization). Moves that break the order go back.
+        new = np.where(better, cand, t)
+        for _ in range(t.size):
+            bad = np.flatnonzero(np.diff(new) < 0)
+            if not bad.size:
+                break
+            back = np.zeros(t.size, dtype=bool)
+            back[bad], back[bad + 1] = True, True
+            better &= ~back
+            new = np.where(better, cand, t)
+        if not better.any():
             break
+        t, dist = new, np.where(better, cd, dist)
     return t, dist
 
 
