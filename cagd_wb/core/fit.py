@@ -421,18 +421,46 @@ def _prune(q, tol, p, best, corrections):
     return best
 
 
-def _fit_round(q, u, knots, p, corrections):
+def _fit_round(q, u, knots, p, corrections, weight=1e-3):
+    """Least squares at ``u``, then ``corrections`` rounds of projection and a squared-distance refit.
+
+    The refits minimize ``sum |S_k (C(t_k) - Q_k)|^2`` with ``S_k = I - (1 - sqrt(weight)) T_k T_k^T`` (T_k the
+    unit tangent at the foot): the normal part of each residual counts fully, the tangential one with
+    ``weight``. Plain least squares (weight 1) moves the feet and the curve in slow alternation; a small
+    weight lets the curve slide along itself (the squared-distance minimization of Wang, Pottmann and Liu).
+    The round keeps the curve with the smallest largest distance.
+    """
     ctrl = least_squares(q, u, knots, p)
     curve = BSplineCurve(p, knots, ctrl)
     t, dist = project(curve, q, u)
+    best = (curve, t, dist)
     for _ in range(corrections):
-        ctrl = least_squares(q, t, knots, p)
-        trial = BSplineCurve(p, knots, ctrl)
-        t2, d2 = project(trial, q, t)
-        if d2.max() >= dist.max():
-            break
-        curve, t, dist = trial, t2, d2
-    return curve, t, dist
+        trial = BSplineCurve(p, knots, _squared_distance_fit(q, t, knots, p, curve, weight))
+        t, dist = project(trial, q, t)
+        curve = trial
+        if dist.max() < best[2].max():
+            best = (curve, t, dist)
+    return best
+
+
+def _squared_distance_fit(q, t, knots, p, curve, weight):
+    """Control points minimizing ``sum |S_k (C(t_k) - Q_k)|^2`` (see :func:`_fit_round`), ends fixed."""
+    m, d = q.shape
+    count = knots.size - p - 1
+    n = basis_matrix(knots, p, count, t)
+    tan = _values(curve, t, 1)[1]
+    norm = np.linalg.norm(tan, axis=1, keepdims=True)
+    tan = np.divide(tan, norm, out=np.zeros_like(tan), where=norm > 0)
+    s = np.eye(d)[None] - (1.0 - np.sqrt(weight)) * tan[:, :, None] * tan[:, None, :]
+    a = np.einsum("kab,kj->kajb", s, n).reshape(m * d, count * d)
+    rhs = np.einsum("kab,kb->ka", s, q).reshape(-1)
+    free = np.ones(count * d, dtype=bool)
+    free[:d] = free[-d:] = False
+    ends = np.concatenate([q[0], q[-1]])
+    x = np.linalg.lstsq(a[:, free], rhs - a[:, ~free] @ ends, rcond=None)[0]
+    out = np.empty(count * d)
+    out[free], out[~free] = x, ends
+    return out.reshape(count, d)
 
 
 def _new_knots(knots, p, t, dist, tol, room):
