@@ -238,3 +238,25 @@ def test_bad_tangents():
         fit.interpolate(spiral(10), 3, tangents=np.ones((3, 3)))
     with pytest.raises(GeometryError, match="tangents: have 2 coordinates"):
         fit.interpolate(spiral(10), 3, tangents=np.ones((2, 2)))
+
+
+@pytest.mark.parametrize("p", [1, 2, 4, 5])
+def test_approximate_other_degrees_planar(p):
+    q = spiral(120)[:, :2]
+    c, bound = fit.approximate(q, 1e-3, p)
+    assert c.degree == p and bound <= 1e-3 and c.points.shape[0] < 120
+
+
+def test_approximate_a_line_needs_no_knots():
+    t = np.linspace(0, 1, 50)
+    c, bound = fit.approximate(np.c_[t, 2 * t + 1], 1e-6)
+    assert c.points.shape[0] == 4 and bound <= 1e-6
+
+
+def test_approximate_few_points_and_noise():
+    q = spiral(6)
+    c, bound = fit.approximate(q, 1e-9)
+    assert bound <= 1e-9 and c.points.shape[0] <= 6
+    noisy = spiral(150) + 1e-3 * np.random.default_rng(1).normal(size=(150, 3))
+    c, bound = fit.approximate(noisy, 5e-3)
+    assert bound <= 5e-3 and c.points.shape[0] < 20
