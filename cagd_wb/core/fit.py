@@ -451,13 +451,18 @@ def _squared_distance_fit(q, t, knots, p, curve, weight):
     tan = _values(curve, t, 1)[1]
     norm = np.linalg.norm(tan, axis=1, keepdims=True)
     tan = np.divide(tan, norm, out=np.zeros_like(tan), where=norm > 0)
-    s = np.eye(d)[None] - (1.0 - np.sqrt(weight)) * tan[:, :, None] * tan[:, None, :]
-    a = np.einsum("kab,kj->kajb", s, n).reshape(m * d, count * d)
-    rhs = np.einsum("kab,kb->ka", s, q).reshape(-1)
+    # Normal equations sum_k (N_k N_k^T) (x) M_k, M_k = S_k^T S_k = I - (1 - weight) T_k T_k^T: assembled
+    # from the dense basis matrix (m x count), cheaper than a least-squares solve of the (m d) x (count d)
+    # system; the conditioning grows by 1/weight = 1e3 in the tangent directions, harmless here.
+    mk = np.eye(d)[None] - (1.0 - weight) * tan[:, :, None] * tan[:, None, :]
+    nm = (n[:, :, None, None] * mk[:, None, :, :]).reshape(m, count * d * d)
+    lhs = (n.T @ nm).reshape(count, count, d, d).transpose(0, 2, 1, 3).reshape(count * d, count * d)
+    rhs = (n.T @ np.einsum("kab,kb->ka", mk, q)).reshape(-1)
     free = np.ones(count * d, dtype=bool)
     free[:d] = free[-d:] = False
     ends = np.concatenate([q[0], q[-1]])
-    x = np.linalg.lstsq(a[:, free], rhs - a[:, ~free] @ ends, rcond=None)[0]
+    sub = lhs[np.ix_(free, free)]
+    x = np.linalg.solve(sub, rhs[free] - lhs[np.ix_(free, ~free)] @ ends)
     out = np.empty(count * d)
     out[free], out[~free] = x, ends
     return out.reshape(count, d)
