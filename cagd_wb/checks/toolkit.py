@@ -3,7 +3,7 @@ import time
 
 import numpy as np
 
-from cagd_wb.core import areas, fit, knot_removal
+from cagd_wb.core import areas, fit
 from cagd_wb.core.bezier import BezierCurve, circular_arc
 from cagd_wb.core.bspline import BSplineCurve, clamped_knots
 from cagd_wb.core.ffd import Lattice

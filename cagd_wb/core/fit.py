@@ -25,8 +25,8 @@ import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve, basis_funs, basis_matrix, ders_basis_funs, find_span
 from cagd_wb.core.interval import Interval
-from cagd_wb.core.validate import as_count, as_degree, as_points, as_real, as_tolerance
-from cagd_wb.errors import ConvergenceError, GeometryError
+from cagd_wb.core.validate import as_count, as_degree, as_params, as_points, as_real, as_tolerance
+from cagd_wb.errors import ConvergenceError, DomainError, GeometryError
 
 PARAMETRIZATIONS = ("uniform", "chord", "centripetal")
 
@@ -169,9 +169,12 @@ def least_squares(points, params, knots, degree, fairing=0.0, fix_ends=True):
     interpolates them). Without fairing the problem is solved by orthogonal factorization (``lstsq``), which
     keeps the conditioning of (11.1) instead of squaring it as the normal equations (11.3) do.
     """
-    q = np.asarray(points, dtype=float)
+    q = as_points(points, "points", min_rows=2)
     k = np.asarray(knots, dtype=float)
     count = k.size - degree - 1
+    params, _ = as_params(params, "params")
+    if params.shape != (q.shape[0],):
+        raise GeometryError(f"params: expected {q.shape[0]} parameters (one a point), got shape {params.shape}")
     a = basis_matrix(k, degree, count, params)
     rhs = q.copy()
     cols = np.arange(count)
@@ -275,10 +278,15 @@ def distance_bound(curve, points, params):
     ``C(t_k)`` of this curve (its float knots, points and ``t_k`` taken as exact); the upper end of the
     enclosure of ``|Q_k - C(t_k)|`` bounds the distance to that point of the curve, hence to the curve.
     """
-    if curve.is_rational:
-        raise GeometryError("curve: distance_bound certifies polynomial B-splines")
-    q = np.asarray(points, dtype=float)
-    t = np.asarray(params, dtype=float)
+    if not isinstance(curve, BSplineCurve) or curve.is_rational:
+        raise GeometryError("curve: distance_bound certifies polynomial BSplineCurves")
+    q = as_points(points, "points", dim=curve.dim)
+    t, _ = as_params(params, "params")
+    if t.shape != (q.shape[0],):
+        raise GeometryError(f"params: expected {q.shape[0]} parameters (one a point), got shape {t.shape}")
+    a, b = curve.domain
+    if np.any((t < a) | (t > b)):
+        raise DomainError(f"params: {t[(t < a) | (t > b)][0]:.17g} is outside the domain [{a:g}, {b:g}]")
     p, k, ctrl = curve.degree, curve.knots, curve.points
     span = find_span(k, p, t)
     local = ctrl[span[:, None] - p + np.arange(p + 1)[None, :]]        # (m, p+1, dim)

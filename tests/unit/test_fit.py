@@ -8,7 +8,7 @@ from hypothesis.extra import numpy as hnp
 
 from cagd_wb.core import fit
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError, ToleranceError
+from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError, ToleranceError
 from strategies import examples
 
 EPS = np.finfo(float).eps
@@ -260,3 +260,16 @@ def test_approximate_few_points_and_noise():
     noisy = spiral(150) + 1e-3 * np.random.default_rng(1).normal(size=(150, 3))
     c, bound = fit.approximate(noisy, 5e-3)
     assert bound <= 5e-3 and c.points.shape[0] < 20
+
+
+def test_distance_bound_and_least_squares_validate():
+    q = spiral(10)
+    c = fit.interpolate(q)
+    with pytest.raises(GeometryError, match="params: expected 10 parameters"):
+        fit.distance_bound(c, q, np.linspace(0, 1, 9))
+    with pytest.raises(DomainError, match="params: 1.5 is outside the domain"):
+        fit.distance_bound(c, q, np.r_[np.linspace(0, 1, 9), 1.5])
+    with pytest.raises(GeometryError, match="points: points must have 3 coordinates"):
+        fit.distance_bound(c, q[:, :2], np.linspace(0, 1, 10))
+    with pytest.raises(GeometryError, match="params: expected 10"):
+        fit.least_squares(q, np.linspace(0, 1, 4), c.knots, 3)
