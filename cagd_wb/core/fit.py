@@ -313,7 +313,8 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
     Least squares (11.1)-(11.3), the ends interpolated, in two stages.
 
     1. Refinement: the knot vector starts as one Bézier span; each round refits, corrects the parameters by
-       projection (``corrections`` Newton passes with refits), and inserts one knot in each span whose worst
+       projection and refits by squared-distance minimization (``corrections`` times, :func:`_fit_round`
+       says how), and inserts one knot in each span whose worst
        point is farther than ``tol`` (and at least half as far as the worst point overall), at the
        error-weighted median parameter of that span's points, until every point is within ``tol``.
     2. Redistribution: the refined fit's p-th derivative jumps estimate ``|C^(p+1)|``; knots that
