@@ -26,7 +26,7 @@ import numpy as np
 from cagd_wb.core.bspline import BSplineCurve, basis_funs, basis_matrix, ders_basis_funs, find_span
 from cagd_wb.core.interval import Interval
 from cagd_wb.core.validate import as_count, as_degree, as_params, as_points, as_real, as_tolerance
-from cagd_wb.errors import ConvergenceError, DomainError, GeometryError
+from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError
 
 PARAMETRIZATIONS = ("uniform", "chord", "centripetal")
 
@@ -162,7 +162,7 @@ def fairing_matrix(knots, degree, count, order=2):
     return d.T @ (d * w[:, None])
 
 
-def least_squares(points, params, knots, degree, fairing=0.0, fix_ends=True):
+def least_squares(points, params, knots, degree, fairing=0.0, fix_ends=True, order=2):
     """The control points minimizing (11.1) (plus ``fairing * integral |C''|^2``, (11.6)) on ``knots``.
 
     With ``fix_ends`` the first and last control points are the first and last points (the clamped curve
@@ -183,7 +183,7 @@ def least_squares(points, params, knots, degree, fairing=0.0, fix_ends=True):
         cols = cols[1:-1]
     sub = a[:, cols]
     if fairing > 0:
-        m = fairing_matrix(k, degree, count)
+        m = fairing_matrix(k, degree, count, order)
         lhs = sub.T @ sub + fairing * m[np.ix_(cols, cols)]
         r = sub.T @ rhs
         if fix_ends:
@@ -504,8 +504,11 @@ def _new_knots(knots, p, t, dist, tol, room):
 
 
 # --- fairing (§11.4) ------------------------------------------------------------------------------
-def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None, interior=None):
-    """Faired fit (11.7): minimize (11.1) + ``weight * integral |C''|^2`` with the ends and end tangents fixed.
+def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None, interior=None, order=2):
+    """Faired fit (11.7): minimize (11.1) + ``weight * integral |C^(order)|^2`` with the ends and end tangents fixed.
+
+    ``order=2`` is the bending energy of (11.6); ``order=3`` penalizes the variation of curvature (for an
+    arc-length-like parametrization ``C''' ~ (kappa' N + ...)``), which spreads curvature changes evenly.
 
     ``tol=None`` keeps the curve interpolating every point (the constraints of §11.4.1, Lagrange
     multipliers), so the energy only decides the free control points. With ``tol`` the weight is halved
@@ -518,6 +521,7 @@ def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None
     check_parametrization(parametrization)
     q = check_fit_points(points, p)
     c = as_real(weight, "weight", lo=0.0)
+    order = as_count(order, "order", minimum=1, maximum=p, error=DegreeError)
     u = parameters(q, parametrization)
     m = q.shape[0]
     if knots is None:
@@ -529,14 +533,14 @@ def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None
     if tol is None:
         ref = interpolate(q, p, parametrization)
         d0 = ref.derivative(np.array([0.0, 1.0]))
-        curve = BSplineCurve(p, knots, _fair_constrained(q, u, knots, p, c, d0, q, u))
+        curve = BSplineCurve(p, knots, _fair_constrained(q, u, knots, p, c, d0, q, u, order=order))
         return curve, float(distance_bound(curve, q, u).max())
     tol = as_tolerance(tol, "tol")
     ref = BSplineCurve(p, knots, least_squares(q, u, knots, p))
     d0 = ref.derivative(np.array([0.0, 1.0]))
     w = c
     for _ in range(60):
-        ctrl = _fair_constrained(q, u, knots, p, w, d0, q[[0, -1]], u[[0, -1]], lsq=True)
+        ctrl = _fair_constrained(q, u, knots, p, w, d0, q[[0, -1]], u[[0, -1]], lsq=True, order=order)
         curve = BSplineCurve(p, knots, ctrl)
         t, _ = project(curve, q, u)
         bound = float(distance_bound(curve, q, t).max())
@@ -547,10 +551,10 @@ def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None
                            f"from the points even without fairing")
 
 
-def _fair_constrained(q, u, knots, p, c, end_ders, cq, cu, lsq=False):
+def _fair_constrained(q, u, knots, p, c, end_ders, cq, cu, lsq=False, order=2):
     """Solve the KKT system of §11.4.1: energy (+ LSQ) with point constraints ``C(cu) = cq`` and end derivatives."""
     count = knots.size - p - 1
-    h = c * fairing_matrix(knots, p, count)
+    h = c * fairing_matrix(knots, p, count, order)
     rhs = np.zeros((count, q.shape[1]))
     if lsq:
         a = basis_matrix(knots, p, count, u)
@@ -558,6 +562,12 @@ def _fair_constrained(q, u, knots, p, c, end_ders, cq, cu, lsq=False):
         rhs = a.T @ q
     cons = np.vstack([basis_matrix(knots, p, count, cu), basis_matrix(knots, p, count, [0.0, 1.0], k=1)])
     crhs = np.vstack([cq, end_ders])
+    # Equilibrate: the energy grows like h^(1 - 2 order) and derivative rows like 1/h; scaling the objective and
+    # each constraint row leaves the minimizer alone but keeps lstsq's rank cut from dropping constraints.
+    s = max(1.0, float(np.abs(h).max()))
+    h, rhs = h / s, rhs / s
+    rows = np.abs(cons).max(axis=1, keepdims=True)
+    cons, crhs = cons / rows, crhs / rows
     kkt = np.block([[2 * h, cons.T], [cons, np.zeros((cons.shape[0], cons.shape[0]))]])
     sol = np.linalg.lstsq(kkt, np.vstack([2 * rhs, crhs]), rcond=None)[0]
     return sol[:count]

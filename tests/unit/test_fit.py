@@ -273,3 +273,14 @@ def test_distance_bound_and_least_squares_validate():
         fit.distance_bound(c, q[:, :2], np.linspace(0, 1, 10))
     with pytest.raises(GeometryError, match="params: expected 10"):
         fit.least_squares(q, np.linspace(0, 1, 4), c.knots, 3)
+
+
+def test_fair_curvature_variation_order_3():
+    q = spiral(15) + 0.02 * np.sin(np.arange(15) * 2.1)[:, None]
+    c0, _ = fit.fair(q, 0.0, order=3)
+    c1, b1 = fit.fair(q, 1.0, order=3)
+    m = fit.fairing_matrix(c1.knots, 3, c1.points.shape[0], order=3)
+    assert b1 <= 1e-7
+    assert np.trace(c1.points.T @ m @ c1.points) <= np.trace(c0.points.T @ m @ c0.points) * (1 + 1e-9)
+    with pytest.raises(DegreeError, match="order: must be <= 3"):
+        fit.fair(q, 1.0, order=4)
