@@ -135,7 +135,8 @@ def bench_areas(quick):
     semi = BezierCurve([[0, 0], [0, 1], [1, 1], [1, 0]], [1, 1 / 3, 1 / 3, 1])
     rows = []
     for tol in ((1e-6,) if quick else (1e-3, 1e-6)):
-        res = {name: (val, bnd, sec) for name, val, bnd, sec in areas.compare_methods(semi, tol, repeats=1 if quick else 3)}
+        rows_m = areas.compare_methods(semi, tol, repeats=1 if quick else 3)
+        res = {name: (val, bnd, sec) for name, val, bnd, sec in rows_m}
         for name in ("hybrid degree 8", "hybrid degree 6"):
             rows.append({"benchmark": f"semicircle area, tol {tol:g}: {name} (proven)", "ours": res[name][2],
                          "peer": res["simpson"][2], "peer_name": "Simpson (no bound)", "unit": "s",

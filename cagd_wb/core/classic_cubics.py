@@ -83,7 +83,10 @@ class TimmerCurve(_Cubic):
 
     @classmethod
     def from_bezier(cls, curve):
-        """The Timmer points of a polynomial cubic Bézier curve: ``Q_1 = (P_0 + 3 P_1)/4``, ``Q_2 = (P_3 + 3 P_2)/4``."""
+        """The Timmer points of a polynomial cubic Bézier curve.
+
+        ``Q_1 = (P_0 + 3 P_1)/4`` and ``Q_2 = (P_3 + 3 P_2)/4`` (the seed's example in §5.1).
+        """
         if not isinstance(curve, BezierCurve) or curve.degree != 3 or curve.is_rational:
             raise GeometryError("curve: expected a polynomial cubic BezierCurve")
         p = curve.points

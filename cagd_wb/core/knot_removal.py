@@ -179,12 +179,18 @@ def _surface_remove(surface, u, num, tol, axis):
 
 
 def remove_knot_u(surface, u, num=1, tol=None):
-    """Remove the interior u knot ``u`` up to ``num`` times from a :class:`BSplineSurface`: ``(surface, removed, bound)``."""
+    """Remove the interior u knot ``u`` up to ``num`` times from a :class:`BSplineSurface`.
+
+    Returns ``(surface, removed, bound)`` as :func:`remove_knot` does.
+    """
     return _surface_remove(surface, u, num, tol, 0)
 
 
 def remove_knot_v(surface, v, num=1, tol=None):
-    """Remove the interior v knot ``v`` up to ``num`` times from a :class:`BSplineSurface`: ``(surface, removed, bound)``."""
+    """Remove the interior v knot ``v`` up to ``num`` times from a :class:`BSplineSurface`.
+
+    Returns ``(surface, removed, bound)`` as :func:`remove_knot` does.
+    """
     return _surface_remove(surface, v, num, tol, 1)
 
 

@@ -42,7 +42,8 @@ def test_lagrange_basis_10_2_and_same_curve():
 
 def test_seed_002_uniform_lagrange_basis():
     c = ip.lagrange_power_coefficients([0, 1, 2, 3])
-    expect = np.array([[1, -11 / 6, 1, -1 / 6], [0, 3, -5 / 2, 1 / 2], [0, -3 / 2, 2, -1 / 2], [0, 1 / 3, -1 / 2, 1 / 6]])
+    expect = np.array([[1, -11 / 6, 1, -1 / 6], [0, 3, -5 / 2, 1 / 2],
+                       [0, -3 / 2, 2, -1 / 2], [0, 1 / 3, -1 / 2, 1 / 6]])
     assert np.allclose(c, expect, rtol=0, atol=16 * EPS * 6)
     # A partition of unity: the columns sum to 1 + 0 t + 0 t^2 + 0 t^3 (affine invariance).
     assert np.allclose(c.sum(axis=0), [1, 0, 0, 0], rtol=0, atol=16 * EPS * 6)
