@@ -25,7 +25,8 @@ import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve, basis_funs, basis_matrix, ders_basis_funs, find_span
 from cagd_wb.core.interval import Interval
-from cagd_wb.core.validate import as_count, as_degree, as_params, as_points, as_real, as_tolerance
+from cagd_wb.core.validate import (as_count, as_degree, as_params, as_points, as_real, as_tolerance,
+                                   check_array_size)
 from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError
 
 PARAMETRIZATIONS = ("uniform", "chord", "centripetal")
@@ -124,13 +125,43 @@ def interpolate(points, degree=3, parametrization="chord", tangents=None):
     if count < p + 1:
         raise GeometryError(f"points: degree {p} needs {p + 1} conditions, {m} points and "
                             f"{where.size} tangents give {count}")
+    check_array_size((count, count), "points: the interpolation system")  # dense collocation matrix
     multiset = np.sort(np.concatenate([u, u[where]]))
     knots = averaged_knots(multiset, p, count)
     a = np.vstack([basis_matrix(knots, p, count, u), basis_matrix(knots, p, count, u[where], k=1)])
     rhs = np.vstack([q, deriv])
-    ctrl = _solve(a, rhs, "points")
-    ctrl = ctrl + _solve(a, rhs - a @ ctrl, "points")  # one refinement step: residual to rounding
+    # Without derivative rows the collocation matrix is totally positive and banded: Gauss elimination without
+    # pivoting is stable for it (de Boor), O(m p^2) instead of a dense O(m^3) solve.
+    solve = _solve if where.size else _banded_solve
+    ctrl = solve(a, rhs, "points")
+    ctrl = ctrl + solve(a, rhs - a @ ctrl, "points")  # one refinement step: residual to rounding
     return BSplineCurve(p, knots, ctrl)
+
+
+def _banded_solve(a, b, name):
+    """``a x = b`` for a banded ``a`` by Gauss elimination without pivoting (dense fallback on a zero pivot)."""
+    nz = np.argwhere(a != 0)
+    lower = int(max(0, (nz[:, 0] - nz[:, 1]).max()))
+    upper = int(max(0, (nz[:, 1] - nz[:, 0]).max())) + lower  # elimination fills up to lower + upper
+    m = a.shape[0]
+    u = a.copy()
+    y = np.array(b, dtype=float)
+    for i in range(m):
+        piv = u[i, i]
+        if piv == 0:
+            return _solve(a, b, name)
+        lo, hi, right = i + 1, min(m, i + lower + 1), min(m, i + upper + 1)
+        if lo < hi:
+            f = u[lo:hi, i] / piv
+            u[lo:hi, i:right] -= f[:, None] * u[i, i:right]
+            y[lo:hi] -= f[:, None] * y[i]
+    x = np.empty_like(y)
+    for i in range(m - 1, -1, -1):
+        right = min(m, i + upper + 1)
+        x[i] = (y[i] - u[i, i + 1:right] @ x[i + 1:right]) / u[i, i]
+    if not np.all(np.isfinite(x)):
+        return _solve(a, b, name)
+    return x
 
 
 def _solve(a, b, name):
