@@ -31,11 +31,14 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.bspline import BSplineCurve, BSplineSurface
-from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_degree, as_points, as_weights, check_array_size)
+from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_degree, as_points, as_weights, check_array_size,
+                                   check_budget)
 from cagd_wb.errors import DegreeError, DomainError, GeometryError
 
 #: Local coordinates this far outside [0, 1] (relative) still count as inside (rounding of (14.1)).
 INSIDE_SLACK = 1e-12
+#: Work limit of one exact deformation (coefficient products), a few seconds of numpy.
+WORK_LIMIT = 2e10
 
 
 class Lattice:
@@ -225,6 +228,10 @@ class Lattice:
             if (n - 1) * total > MAX_DEGREE:
                 raise DegreeError(f"degrees: the deformed degree {(n - 1) * total} exceeds {MAX_DEGREE}")
         check_array_size([(n - 1) * total + 1 for n in sizes] + [h.shape[-1]], "deformed control net")
+        # Each lattice point costs D products of polynomials of up to prod(result sizes) coefficients.
+        result = float(np.prod([(n - 1) * total + 1 for n in sizes]))
+        check_budget(float(np.prod([d + 1 for d in self._degrees])) * self.dim * result ** 2,
+                     WORK_LIMIT, "lattice: the exact deformation", unit="operations")
         factors = []
         for a, L in enumerate(self._degrees):
             if const[a]:

@@ -130,3 +130,11 @@ def test_shape_outside_the_lattice_is_refused():
         lat.deform_curve(BezierCurve([[0.5, 0.5], [1.5, 0.5], [0.2, 0.1]]))
     with pytest.raises(GeometryError, match="points: points must have 2 coordinates"):
         lat.deform([[0, 0, 0]])
+
+
+def test_huge_deformation_is_refused_before_work():
+    from cagd_wb.errors import ResourceError
+    lat = Lattice([0, 0, 0], np.eye(3), (40, 40, 40))
+    c = BezierCurve([[0.1, 0.2, 0.3], [0.5, 0.9, 0.2], [0.8, 0.4, 0.7], [0.2, 0.2, 0.2]])
+    with pytest.raises(ResourceError, match="lattice: the exact deformation"):
+        lat.deform_curve(c)
