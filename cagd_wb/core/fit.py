@@ -206,6 +206,7 @@ def least_squares(points, params, knots, degree, fairing=0.0, fix_ends=True, ord
     params, _ = as_params(params, "params")
     if params.shape != (q.shape[0],):
         raise GeometryError(f"params: expected {q.shape[0]} parameters (one a point), got shape {params.shape}")
+    check_array_size((q.shape[0], count), "points: the least-squares matrix")
     a = basis_matrix(k, degree, count, params)
     rhs = q.copy()
     cols = np.arange(count)
@@ -487,6 +488,7 @@ def _squared_distance_fit(q, t, knots, p, curve, weight):
     """Control points minimizing ``sum |S_k (C(t_k) - Q_k)|^2`` (see :func:`_fit_round`), ends fixed."""
     m, d = q.shape
     count = knots.size - p - 1
+    check_array_size((m, count * d * d), "points: the squared-distance system")
     n = basis_matrix(knots, p, count, t)
     tan = _values(curve, t, 1)[1]
     norm = np.linalg.norm(tan, axis=1, keepdims=True)
