@@ -115,7 +115,9 @@ def remove_knot(curve, u, num=1, tol=None):
         if w is not None and np.any(w <= 0):
             break
         pts = q[:, :-1] if w is None else q[:, :-1] / w[:, None]
-        step = res * _euclidean_factor(w if w is None else np.minimum(w.min(), curve.weights.min()), pts)
+        # (5.30) divides by the weight function of the curve before this step (h's last column), which is
+        # at least its smallest weight; the new weights enter through max|P'| only, min taken too for safety.
+        step = res * _euclidean_factor(w if w is None else min(float(w.min()), float(h[:, -1].min())), pts)
         if total + step > tol:
             break
         total += step
@@ -158,14 +160,15 @@ def _surface_remove(surface, u, num, tol, axis):
     if axis == 1:
         h = np.swapaxes(h, 0, 1)
     total, removed, out = 0.0, 0, surface
-    wmin = None if surface.weights is None else float(surface.weights.min())
+    wmin = None if surface.weights is None else float(surface.weights.min())  # None: polynomial
     for _ in range(num):
         kr, q, res = _remove_once(k, p, h, u)
         w = q[..., -1]
         if surface.is_rational and np.any(w <= 0):
             break
         pts = q[..., :-1] if not surface.is_rational else q[..., :-1] / w[..., None]
-        factor = 1.0 if wmin is None else (1.0 + float(np.abs(pts).max())) / min(wmin, float(w.min()))
+        factor = 1.0 if wmin is None else \
+            (1.0 + float(np.abs(pts).max())) / min(float(h[..., -1].min()), float(w.min()))
         if total + res * factor > tol:
             break
         total += res * factor
