@@ -676,3 +676,13 @@ class BSplineSurface:
                 patches.append(((float(u0), float(u1)), (float(v0), float(v1)),
                                 h[iu - self._pu: iu + 1, iv - self._pv: iv + 1].copy()))
         return patches
+
+    def curvatures(self, u, v):
+        """``(K, H, k1, k2)``: Gaussian, mean and principal (``k1 >= k2``) curvatures at ``(u[i], v[i])`` (§15.9).
+
+        Delegates to :func:`cagd_wb.core.surface_curvature.surface_curvatures`; 3-D surfaces only.
+        """
+        from cagd_wb.core import surface_curvature  # surface_curvature needs nothing from here; no cycle
+        if self.dim != 3:
+            raise GeometryError(f"curvatures: the surface must be 3-D, it has dimension {self.dim}")
+        return surface_curvature.surface_curvatures(self, u, v)
