@@ -1,0 +1,251 @@
+"""Certified tessellation of polynomial surfaces (seed §15.4.2): triangles within a proven chordal distance.
+
+Over a parameter rectangle of sides ``ds x dt`` split into two triangles, the piecewise linear interpolant L
+of a surface r satisfies (§15.4.2, Filip et al. 1986)
+
+    ``max |r - L| <= (M1 ds^2 + 2 M2 ds dt + M3 dt^2) / 8``,
+
+with ``M1, M2, M3`` bounds of ``|r_ss|, |r_st|, |r_tt|`` there; for a Bézier net they are the second
+differences of (15.6). :func:`tessellate` applies it per *cell*: every Bézier patch of the surface (one a
+knot-span pair) is split into ``cells x cells`` sub-patches by de Casteljau, (15.6) bounds each one's second
+derivatives, and the seed's Case 1-3 step sizes give each cell its sampling numbers. A cell row takes the
+largest u-count of its cells, a cell column the largest v-count (more samples only lower the bound), so
+the parameter lines run straight through the whole domain: no T-junctions, no cracks, and dense sampling
+only where the control net bends. The bound returned is the largest cell bound at the counts used, plus
+the rounding of evaluating the vertices; it is ``<= tol``.
+
+For triangular patches (:class:`TriangularBezier`) the same bound holds on the uniform barycentric grid of
+step h: each grid triangle is half of an ``h x h`` square in ``(u, v)``, and ``M_uu, M_uv, M_vv`` come
+from the net's second differences along ``e0 - e2`` and ``e1 - e2``.
+
+Rational surfaces are refused: bounding their second derivatives takes more than the net (§15.4, Remark 2).
+"""
+import math
+
+import numpy as np
+
+from cagd_wb.core import bernstein as bn
+from cagd_wb.core.bezier_surface import BezierSurface
+from cagd_wb.core.bspline import BSplineSurface
+from cagd_wb.core.triangular import TriangularBezier, triangle_indices
+from cagd_wb.core.validate import as_count, as_tolerance, check_array_size
+from cagd_wb.errors import GeometryError
+
+EPS = np.finfo(float).eps
+
+
+def second_difference_bounds(net):
+    """``(M1, M2, M3)`` of (15.6) for a polynomial Bézier net ``(m+1, n+1, dim)`` on ``[0, 1]^2``."""
+    m, n = net.shape[0] - 1, net.shape[1] - 1
+    m1 = m2 = m3 = 0.0
+    if m >= 2:
+        m1 = m * (m - 1) * np.linalg.norm(net[2:] - 2 * net[1:-1] + net[:-2], axis=-1).max()
+    if m >= 1 and n >= 1:
+        m2 = m * n * np.linalg.norm(net[1:, 1:] - net[1:, :-1] - net[:-1, 1:] + net[:-1, :-1], axis=-1).max()
+    if n >= 2:
+        m3 = n * (n - 1) * np.linalg.norm(net[:, 2:] - 2 * net[:, 1:-1] + net[:, :-2], axis=-1).max()
+    return float(m1), float(m2), float(m3)
+
+
+def chordal_bound(m1, m2, m3, ds, dt):
+    """The §15.4.2 bound ``(M1 ds^2 + 2 M2 ds dt + M3 dt^2) / 8`` (arrays broadcast)."""
+    return (m1 * ds * ds + 2.0 * m2 * ds * dt + m3 * dt * dt) / 8.0
+
+
+def sampling_numbers(m1, m2, m3, tol):
+    """``(n_s, n_t)``: the seed's Case 1-3 step sizes (§15.4.2) rounded up to whole counts.
+
+    Case 1 as printed divides by M2; solving ``2 M2 dt + M3 dt^2 = 8 tol`` gives the division by M3 used here.
+    """
+    if m1 > 0 and m3 > 0:
+        k = math.sqrt(m3 / m1)
+        dt = math.sqrt(8 * tol / (m1 * k * k + 2 * m2 * k + m3))
+        ds = k * dt
+    elif m3 > 0:
+        ds, dt = 1.0, (math.sqrt(m2 * m2 + 8 * m3 * tol) - m2) / m3
+    elif m1 > 0:
+        dt, ds = 1.0, (math.sqrt(m2 * m2 + 8 * m1 * tol) - m2) / m1
+    elif m2 > 0:
+        ds = dt = math.sqrt(4 * tol / m2)
+    else:
+        ds = dt = 1.0
+    ns, nt = max(1, math.ceil(1.0 / min(ds, 1.0))), max(1, math.ceil(1.0 / min(dt, 1.0)))
+    # 1/ds rounded: make sure the counts really meet the bound.
+    while chordal_bound(m1, m2, m3, 1.0 / ns, 1.0 / nt) > tol:
+        ns, nt = ns + 1, nt + 1
+    return ns, nt
+
+
+def _rounding_allowance(points, p, q):
+    """What evaluating a vertex and splitting the nets may add: convex combinations of ~(p+q+2)^2 terms."""
+    return 64.0 * (p + q + 2) ** 2 * EPS * float(np.abs(points).max())
+
+
+def _cell_nets(net, cells):
+    """The ``cells x cells`` sub-nets of a Bézier net (de Casteljau in s, then in t)."""
+    cuts = np.arange(1, cells) / cells
+    out = []
+    for piece in bn.subdivide_many(net, cuts):
+        row = bn.subdivide_many(np.swapaxes(piece, 0, 1), cuts)
+        out.append([np.swapaxes(r, 0, 1) for r in row])
+    return out
+
+
+def _as_bspline(surface):
+    if isinstance(surface, BezierSurface):
+        m, n = surface.degree
+        ku = np.r_[np.zeros(m + 1), np.ones(m + 1)]
+        kv = np.r_[np.zeros(n + 1), np.ones(n + 1)]
+        return BSplineSurface(m, n, ku, kv, surface.points, surface.weights)
+    return surface
+
+
+def tessellate(surface, tol, cells=4, return_params=False):
+    """``(vertices, triangles, bound)``: triangles within ``bound <= tol`` of a polynomial surface (§15.4.2).
+
+    ``surface``: :class:`BSplineSurface`, :class:`BezierSurface` or :class:`TriangularBezier` (polynomial,
+    3-D). ``cells``: sub-patches per knot span and direction that carry their own curvature bound.
+    ``bound`` bounds ``|S(s, t) - L(s, t)|`` over every triangle, L the linear interpolant of its vertices
+    at their parameters (so it also bounds the distance from each triangle to the surface).
+    With ``return_params`` also the vertices' parameters: ``(V, 2)`` (u, v), or ``(V, 3)`` barycentric.
+    """
+    if isinstance(surface, TriangularBezier):
+        return _tessellate_triangle(surface, tol, return_params)
+    surf = _as_bspline(surface)
+    if not isinstance(surf, BSplineSurface):
+        raise GeometryError(f"surface: tessellate takes a BSplineSurface, BezierSurface or TriangularBezier, "
+                            f"got {type(surface).__name__}")
+    if surf.is_rational:
+        raise GeometryError("surface: rational surfaces have no control-net bound on their second derivatives "
+                            "(§15.4 Remark 2); tessellate takes polynomial ones")
+    if surf.dim != 3:
+        raise GeometryError(f"surface: must be 3-D, got dimension {surf.dim}")
+    cells = as_count(cells, "cells", 1, 64)
+    p, q = surf.degree_u, surf.degree_v
+    allowance = _rounding_allowance(surf.points, p, q)
+    tol = as_tolerance(tol, "tol", floor=2 * allowance,
+                       why="the rounding of evaluating the surface's vertices")
+    target = tol - allowance
+    patches = surf.to_bezier()
+    bu = np.unique([pt[0][0] for pt in patches] + [pt[0][1] for pt in patches])
+    bv = np.unique([pt[1][0] for pt in patches] + [pt[1][1] for pt in patches])
+    nsu, nsv = (bu.size - 1) * cells, (bv.size - 1) * cells
+    m = np.zeros((nsu, nsv, 3))
+    for (u0, _), (v0, _), h in patches:
+        i0 = int(np.searchsorted(bu, u0)) * cells
+        j0 = int(np.searchsorted(bv, v0)) * cells
+        for a, row in enumerate(_cell_nets(h[..., :-1], cells)):
+            for b, net in enumerate(row):
+                m[i0 + a, j0 + b] = second_difference_bounds(net)
+    counts = np.array([[sampling_numbers(*m[i, j], target) for j in range(nsv)] for i in range(nsu)])
+    ns = counts[:, :, 0].max(axis=1)
+    nt = counts[:, :, 1].max(axis=0)
+    cell_bound = chordal_bound(m[..., 0], m[..., 1], m[..., 2], 1.0 / ns[:, None], 1.0 / nt[None, :])
+    total = (int(ns.sum()) + 1) * (int(nt.sum()) + 1)
+    check_array_size((2 * total, 3), "tessellate: the triangles (raise tol)", itemsize=8)
+    u = _breaks(bu, cells, ns)
+    v = _breaks(bv, cells, nt)
+    verts = surf.evaluate_grid(u, v).reshape(-1, 3)
+    tris = grid_triangles(u.size, v.size)
+    # (1 + 64 eps): the bound's own arithmetic rounds too.
+    bound = float(cell_bound.max()) * (1 + 64 * EPS) + allowance
+    if return_params:
+        uu, vv = np.meshgrid(u, v, indexing="ij")
+        return verts, tris, bound, np.stack([uu.ravel(), vv.ravel()], axis=1)
+    return verts, tris, bound
+
+
+def _breaks(knots, cells, counts):
+    """Parameter lines: each span cut into ``cells`` equal cells, cell c into ``counts[c]`` equal steps."""
+    edges = np.concatenate([np.linspace(a, b, cells + 1)[:-1] for a, b in zip(knots[:-1], knots[1:])] + [knots[-1:]])
+    parts = [np.linspace(edges[c], edges[c + 1], int(counts[c]) + 1)[:-1] for c in range(edges.size - 1)]
+    return np.concatenate(parts + [edges[-1:]])
+
+
+def grid_triangles(nu, nv):
+    """Two triangles a grid cell, split along the diagonal from (i+1, j) to (i, j+1) as in §15.4.2."""
+    i, j = np.meshgrid(np.arange(nu - 1), np.arange(nv - 1), indexing="ij")
+    a = (i * nv + j).ravel()
+    b, c, d = a + nv, a + nv + 1, a + 1
+    return np.concatenate([np.stack([a, b, d], 1), np.stack([c, d, b], 1)])
+
+
+def triangle_second_bounds(patch):
+    """``(M_uu, M_uv, M_vv)`` over the whole triangle from the net's second differences (u along e0 - e2)."""
+    n = patch.degree
+    if n < 2:
+        return 0.0, 0.0, 0.0
+    p = patch.points
+    idx = patch.index
+    rows = triangle_indices(n - 2)
+    duu = [p[idx(i + 2, j)] - 2 * p[idx(i + 1, j)] + p[idx(i, j)] for i, j, _ in rows]
+    duv = [p[idx(i + 1, j + 1)] - p[idx(i + 1, j)] - p[idx(i, j + 1)] + p[idx(i, j)] for i, j, _ in rows]
+    dvv = [p[idx(i, j + 2)] - 2 * p[idx(i, j + 1)] + p[idx(i, j)] for i, j, _ in rows]
+    f = n * (n - 1)
+    return tuple(f * float(np.linalg.norm(np.array(d), axis=1).max()) for d in (duu, duv, dvv))
+
+
+def _tessellate_triangle(patch, tol, return_params):
+    if patch.is_rational:
+        raise GeometryError("surface: rational surfaces have no control-net bound on their second derivatives "
+                            "(§15.4 Remark 2); tessellate takes polynomial ones")
+    if patch.dim != 3:
+        raise GeometryError(f"surface: must be 3-D, got dimension {patch.dim}")
+    n = patch.degree
+    allowance = _rounding_allowance(patch.points, n, n)
+    tol = as_tolerance(tol, "tol", floor=2 * allowance, why="the rounding of evaluating the patch's vertices")
+    m1, m2, m3 = triangle_second_bounds(patch)
+    k = 1
+    # One step h for both directions (the barycentric grid): the smallest k with bound(1/k) <= target.
+    s = m1 + 2 * m2 + m3
+    if s > 0:
+        k = max(1, math.ceil(math.sqrt(s / (8 * (tol - allowance)))))
+        while chordal_bound(m1, m2, m3, 1.0 / k, 1.0 / k) > tol - allowance:
+            k += 1
+    check_array_size((k * k, 3), "tessellate: the triangles (raise tol)", itemsize=8)
+    ij = np.array([(i, j) for i in range(k + 1) for j in range(k + 1 - i)])
+    bary = np.column_stack([ij[:, 0] / k, ij[:, 1] / k, (k - ij[:, 0] - ij[:, 1]) / k])
+    bary[:, 2] = np.clip(1.0 - bary[:, 0] - bary[:, 1], 0.0, None)
+    verts = patch.evaluate(bary)
+    row = {(int(a), int(b)): r for r, (a, b) in enumerate(ij)}
+    tris = []
+    for i in range(k):
+        for j in range(k - i):
+            tris.append([row[i, j], row[i + 1, j], row[i, j + 1]])
+            if i + j + 1 < k:
+                tris.append([row[i + 1, j + 1], row[i, j + 1], row[i + 1, j]])
+    bound = chordal_bound(m1, m2, m3, 1.0 / k, 1.0 / k) * (1 + 64 * EPS) + allowance
+    tris = np.array(tris, dtype=np.int64)
+    if return_params:
+        return verts, tris, float(bound), bary
+    return verts, tris, float(bound)
+
+
+def nearest_distances(surface, points, uv0, iterations=12):
+    """Distances from ``points`` ``(N, 3)`` to a parametric surface, by Gauss-Newton from the guesses ``uv0``.
+
+    A measuring tool (for meshes made elsewhere, such as OCC's): each point descends to the nearest foot
+    point near its guess, parameters clamped to the domain. The result is the distance to that foot point,
+    so it is at least the true distance to the surface and equal to it when the guess lies in the right
+    basin (as the barycentric interpolation of a triangle's vertex parameters does for fine meshes).
+    """
+    surf = _as_bspline(surface)
+    x = np.asarray(points, dtype=float)
+    uv = np.array(uv0, dtype=float, copy=True)
+    iterations = as_count(iterations, "iterations", 0, 100)
+    (a, b), (c, d) = surf.domain
+    uv[:, 0] = np.clip(uv[:, 0], a, b)
+    uv[:, 1] = np.clip(uv[:, 1], c, d)
+    for _ in range(iterations):
+        der = surf.derivatives(uv[:, 0], uv[:, 1], 1)
+        r = x - der[0, 0]
+        su, sv = der[1, 0], der[0, 1]
+        g11, g12, g22 = (np.einsum("ij,ij->i", p, q) for p, q in ((su, su), (su, sv), (sv, sv)))
+        r1, r2 = np.einsum("ij,ij->i", su, r), np.einsum("ij,ij->i", sv, r)
+        det = g11 * g22 - g12 * g12
+        ok = det > 0
+        du = np.where(ok, (g22 * r1 - g12 * r2) / np.where(ok, det, 1.0), 0.0)
+        dv = np.where(ok, (g11 * r2 - g12 * r1) / np.where(ok, det, 1.0), 0.0)
+        uv[:, 0] = np.clip(uv[:, 0] + du, a, b)
+        uv[:, 1] = np.clip(uv[:, 1] + dv, c, d)
+    return np.linalg.norm(x - surf.evaluate(uv[:, 0], uv[:, 1]), axis=1)
