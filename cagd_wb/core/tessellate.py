@@ -7,11 +7,11 @@ of a surface r satisfies (§15.4.2, Filip et al. 1986)
 
 with ``M1, M2, M3`` bounds of ``|r_ss|, |r_st|, |r_tt|`` there; for a Bézier net they are the second
 differences of (15.6). :func:`tessellate` applies it per *cell*: every Bézier patch of the surface (one a
-knot-span pair) is split into ``cells x cells`` sub-patches by de Casteljau, (15.6) bounds each one's second
-derivatives, and the seed's Case 1-3 step sizes give each cell its sampling numbers. A cell row takes the
-largest u-count of its cells, a cell column the largest v-count (more samples only lower the bound), so
-the parameter lines run straight through the whole domain: no T-junctions, no cracks, and dense sampling
-only where the control net bends. The bound returned is the largest cell bound at the counts used, plus
+knot-span pair) is split into ``cells x cells`` sub-patches by de Casteljau and (15.6) bounds each one's
+second derivatives. Every cell row gets one u-count and every cell column one v-count
+(:func:`allocate_counts`: the fewest lines, greedily, that bring every cell under ``tol``), so the parameter
+lines run straight through the whole domain: no T-junctions, no cracks, and dense sampling only where the
+control net bends. (:func:`sampling_numbers` is the seed's single-patch rule, Case 1-3.) The bound returned is the largest cell bound at the counts used, plus
 the rounding of evaluating the vertices; it is ``<= tol``.
 
 For triangular patches (:class:`TriangularBezier`) the same bound holds on the uniform barycentric grid of
@@ -76,6 +76,40 @@ def sampling_numbers(m1, m2, m3, tol):
     return ns, nt
 
 
+def allocate_counts(m, target):
+    """Sampling counts per cell row ``ns`` and cell column ``nt`` with every cell's bound ``<= target``.
+
+    ``m[i, j] = (M1, M2, M3)`` of cell (i, j) in its own parameters. The counts start at what the pure
+    second derivatives alone demand (``ns >= sqrt(M1 / (8 target))`` along the row, likewise nt), then the
+    worst cell gets one more line in the direction that lowers its bound most per triangle added (a row of
+    cells costs ``sum(nt)`` more quads, a column ``sum(ns)``) until no cell exceeds the target. The loop
+    ends: every step raises a count, and a cell is satisfied once both its counts reach its own
+    ``ceil(sqrt((M1 + 2 M2 + M3) / (8 target)))``; the array budget caps the counts before that. Rows and
+    columns stay straight through the domain, so the mesh has no cracks.
+    """
+    m1, m2, m3 = m[..., 0], m[..., 1], m[..., 2]
+    ns = np.maximum(1, np.ceil(np.sqrt(m1.max(axis=1) / (8 * target)))).astype(np.int64)
+    nt = np.maximum(1, np.ceil(np.sqrt(m3.max(axis=0) / (8 * target)))).astype(np.int64)
+    # Refuse before working: 2 sum(ns) sum(nt) triangles at least, and ns_i nt_j >= M2 / (4 target).
+    least = max(2.0 * ns.sum() * nt.sum(), 2.0 * float(m2.max()) / (4 * target))
+    check_array_size((int(min(least, 2 ** 62)), 3), "tessellate: the triangles (raise tol)", itemsize=8)
+    while True:
+        bound = chordal_bound(m1, m2, m3, 1.0 / ns[:, None], 1.0 / nt[None, :])
+        i, j = np.unravel_index(np.argmax(bound), bound.shape)
+        if bound[i, j] <= target:
+            return ns, nt
+        # One more line (or 1/16 more where counts are large: the loop stays short, the mesh near-minimal).
+        add_s, add_t = max(1, int(ns[i]) // 16), max(1, int(nt[j]) // 16)
+        b_row = chordal_bound(m1[i, j], m2[i, j], m3[i, j], 1.0 / (ns[i] + add_s), 1.0 / nt[j])
+        b_col = chordal_bound(m1[i, j], m2[i, j], m3[i, j], 1.0 / ns[i], 1.0 / (nt[j] + add_t))
+        if (bound[i, j] - b_row) / (add_s * nt.sum()) >= (bound[i, j] - b_col) / (add_t * ns.sum()):
+            ns[i] += add_s
+        else:
+            nt[j] += add_t
+        check_array_size((2 * int(ns.sum()) * int(nt.sum()), 3), "tessellate: the triangles (raise tol)",
+                         itemsize=8)
+
+
 def _rounding_allowance(points, p, q):
     """What evaluating a vertex and splitting the nets may add: convex combinations of ~(p+q+2)^2 terms."""
     return 64.0 * (p + q + 2) ** 2 * EPS * float(np.abs(points).max())
@@ -100,7 +134,7 @@ def _as_bspline(surface):
     return surface
 
 
-def tessellate(surface, tol, cells=4, return_params=False):
+def tessellate(surface, tol, cells=8, return_params=False):
     """``(vertices, triangles, bound)``: triangles within ``bound <= tol`` of a polynomial surface (§15.4.2).
 
     ``surface``: :class:`BSplineSurface`, :class:`BezierSurface` or :class:`TriangularBezier` (polynomial,
@@ -125,7 +159,7 @@ def tessellate(surface, tol, cells=4, return_params=False):
     allowance = _rounding_allowance(surf.points, p, q)
     tol = as_tolerance(tol, "tol", floor=2 * allowance,
                        why="the rounding of evaluating the surface's vertices")
-    target = tol - allowance
+    target = (tol - allowance) / (1 + 64 * EPS)   # so that the bound below, rounded up, stays <= tol
     patches = surf.to_bezier()
     bu = np.unique([pt[0][0] for pt in patches] + [pt[0][1] for pt in patches])
     bv = np.unique([pt[1][0] for pt in patches] + [pt[1][1] for pt in patches])
@@ -137,9 +171,7 @@ def tessellate(surface, tol, cells=4, return_params=False):
         for a, row in enumerate(_cell_nets(h[..., :-1], cells)):
             for b, net in enumerate(row):
                 m[i0 + a, j0 + b] = second_difference_bounds(net)
-    counts = np.array([[sampling_numbers(*m[i, j], target) for j in range(nsv)] for i in range(nsu)])
-    ns = counts[:, :, 0].max(axis=1)
-    nt = counts[:, :, 1].max(axis=0)
+    ns, nt = allocate_counts(m, target)
     cell_bound = chordal_bound(m[..., 0], m[..., 1], m[..., 2], 1.0 / ns[:, None], 1.0 / nt[None, :])
     total = (int(ns.sum()) + 1) * (int(nt.sum()) + 1)
     check_array_size((2 * total, 3), "tessellate: the triangles (raise tol)", itemsize=8)
@@ -195,12 +227,13 @@ def _tessellate_triangle(patch, tol, return_params):
     allowance = _rounding_allowance(patch.points, n, n)
     tol = as_tolerance(tol, "tol", floor=2 * allowance, why="the rounding of evaluating the patch's vertices")
     m1, m2, m3 = triangle_second_bounds(patch)
+    target = (tol - allowance) / (1 + 64 * EPS)
     k = 1
     # One step h for both directions (the barycentric grid): the smallest k with bound(1/k) <= target.
     s = m1 + 2 * m2 + m3
     if s > 0:
-        k = max(1, math.ceil(math.sqrt(s / (8 * (tol - allowance)))))
-        while chordal_bound(m1, m2, m3, 1.0 / k, 1.0 / k) > tol - allowance:
+        k = max(1, math.ceil(math.sqrt(s / (8 * target))))
+        while chordal_bound(m1, m2, m3, 1.0 / k, 1.0 / k) > target:
             k += 1
     check_array_size((k * k, 3), "tessellate: the triangles (raise tol)", itemsize=8)
     ij = np.array([(i, j) for i in range(k + 1) for j in range(k + 1 - i)])

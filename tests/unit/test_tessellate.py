@@ -103,7 +103,8 @@ def test_sampling_adapts_to_curvature():
     g = np.meshgrid(np.linspace(0, 1, nu), np.linspace(0, 1, nv), indexing="ij")
     z = np.where(g[0] > 0.5, (g[0] - 0.5) ** 2 * 8, 0.0)
     surf = BSplineSurface(3, 3, clamped_knots(3, nu), clamped_knots(3, nv), np.stack([g[0], g[1], z], 2))
-    verts, tris, bound, uv = tessellate(surf, 1e-3, return_params=True)
+    # cells=2: each knot span in two cells, whose boundaries are lines whatever the curvature.
+    verts, tris, bound, uv = tessellate(surf, 1e-3, cells=2, return_params=True)
     u = np.unique(uv[:, 0])
     assert np.sum(u > 0.6) > 3 * np.sum(u < 0.3)
 
