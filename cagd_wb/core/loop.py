@@ -19,7 +19,8 @@ Limit positions and normals come from the left eigenvectors of these masks (the 
 with ``chi = 1 / (n + 3/(8 beta))``, a crease vertex to ``2/3 x + 1/6 (y_a + y_b)``, a corner stays. The
 tangents of a smooth vertex are ``sum cos(2 pi i/n) y_i`` and ``sum sin(2 pi i/n) y_i`` (eigenvalue
 ``3/8 + cos(2 pi/n)/4``); on a crease or boundary each sector bounded by crease edges has its own
-eigenvector tangents (derived in :func:`_sector_tangents`). A dart's limit is the unit left eigenvector of its one-ring matrix, computed numerically.
+eigenvector tangents (derived in :func:`_sector_tangents`). A dart's limit is the unit left eigenvector of
+its one-ring matrix, computed numerically.
 """
 import math
 
@@ -273,8 +274,9 @@ def limit_normals(vertices, faces, beta="loop", creases=None):
     """Unit normals of the limit surface at each control vertex's limit point, ``(nv, 3)``.
 
     Smooth vertices: ``t1 x t2`` of the eigenvector tangents. Crease and boundary vertices: each sector
-    between crease edges gives its one-sided eigenvector tangents (:func:`_sector_tangents`); the result is the normalized sum of the sectors'
-    unit normals (the limit surface has a crease there, so this is the bisector of its one-sided normals).
+    between crease edges gives its one-sided eigenvector tangents (:func:`_sector_tangents`); the result is
+    the normalized sum of the sectors' unit normals (the limit surface has a crease there, so this is the
+    bisector of its one-sided normals).
     Darts take the smooth formula; corners the normalized sum of their sectors' normals from the same
     sector tangents. At darts and corners these are not eigenvectors of the masks: a good normal, not the
     exact limit one.

@@ -11,8 +11,8 @@ knot-span pair) is split into ``cells x cells`` sub-patches by de Casteljau and 
 second derivatives. Every cell row gets one u-count and every cell column one v-count
 (:func:`allocate_counts`: the fewest lines, greedily, that bring every cell under ``tol``), so the parameter
 lines run straight through the whole domain: no T-junctions, no cracks, and dense sampling only where the
-control net bends. (:func:`sampling_numbers` is the seed's single-patch rule, Case 1-3.) The bound returned is the largest cell bound at the counts used, plus
-the rounding of evaluating the vertices; it is ``<= tol``.
+control net bends. (:func:`sampling_numbers` is the seed's single-patch rule, Case 1-3.) The bound returned
+is the largest cell bound at the counts used plus the rounding of evaluating the vertices; it is ``<= tol``.
 
 For triangular patches (:class:`TriangularBezier`) the same bound holds on the uniform barycentric grid of
 step h: each grid triangle is half of an ``h x h`` square in ``(u, v)``, and ``M_uu, M_uv, M_vv`` come

@@ -1,14 +1,12 @@
 """Triangular Bézier patches: de Casteljau vs the Bernstein sum (15.58), derivatives, subdivision,
 elevation, conversion to a tensor-product patch, corner curvature, bad input."""
-import math
-
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from strategies import examples
-from cagd_wb.core.triangular import TriangularBezier, triangle_indices, check_barycentric
+from cagd_wb.core.triangular import TriangularBezier, triangle_indices
 from cagd_wb.errors import DomainError, GeometryError, DegreeError
 
 EPS = np.finfo(float).eps
