@@ -221,3 +221,25 @@ def test_bad_input():
     s = BSplineSurface(1, 1, [0, 0, 1, 1], [0, 0, 1, 1], np.zeros((2, 2, 2)))
     with pytest.raises(GeometryError, match="curvatures: the surface must be 3-D"):
         s.curvatures(0.5, 0.5)
+
+
+def test_tspline_curvatures_equal_the_bspline_they_refine():
+    """surface_curvatures takes T-splines too (their derivatives come as a tuple); local refinement keeps
+    the surface, so its curvatures equal those of the B-spline it started from."""
+    from cagd_wb.core.tspline.samples import edge_point, random_bspline
+    from cagd_wb.core.tspline.surface import TSpline
+    rng = np.random.default_rng(8)
+    bs = random_bspline(rng, 6, 6, rational=True)
+    ts = TSpline.from_bspline(bs)
+    for _ in range(3):
+        ts = ts.insert([edge_point(rng, ts)])
+    (s0, s1), (t0, t1) = ts.domain()
+    (a, b), (c, d) = bs.domain
+    x, y = rng.uniform(0.05, 0.95, 20), rng.uniform(0.05, 0.95, 20)
+    got = sc.surface_curvatures(ts, s0 + x * (s1 - s0), t0 + y * (t1 - t0))
+    want = bs.curvatures(a + x * (b - a), c + y * (d - c))
+    scale = np.maximum(np.abs(want[2]), np.abs(want[3]))
+    # Two evaluation paths (T-spline extraction vs B-spline basis) of a rational surface with weights in
+    # [0.5, 2]: ~1e3 roundings through the quotient rule and the shape operator, relative to max|k|.
+    for g, w, power in zip(got, want, (2, 1, 1, 1)):
+        assert np.all(np.abs(g - w) <= 1e3 * EPS * scale ** power)
