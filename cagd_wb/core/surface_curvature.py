@@ -12,11 +12,12 @@ signs of H, k1 and k2 match ``Part.Surface.curvature``. ``k1 >= k2`` always.
 
 Corner formulas: (15.54)-(15.55) for tensor-product rational Bézier patches, (15.59)-(15.60) for
 triangular ones, both at the corner ``(u, v) = (0, 0)`` from control-net quantities only.
+Remark 2 (any point by subdivision): :func:`curvatures_by_subdivision`.
 Implicit surfaces: (15.61), (15.62) from the gradient and Hessian of ``f``.
 """
 import numpy as np
 
-from cagd_wb.core.validate import as_array, as_points, as_weights, as_degree
+from cagd_wb.core.validate import as_array, as_degree, as_points, as_real, as_weights
 from cagd_wb.errors import GeometryError
 
 
@@ -239,3 +240,28 @@ def implicit_curvatures(gradient, hessian):
            - fz ** 2 * fxy ** 2 + 2 * fx * fy * fxz * fyz + 2 * fy * fz * fxy * fxz
            + 2 * fx * fz * fxy * fyz) / lam ** 4
     return k_g, k_m
+
+
+def curvatures_by_subdivision(patch, u, v):
+    """``(K, H)`` at ``(u, v)`` of a (rational) :class:`BezierSurface` by Remark 2 of §15.9.1.
+
+    The patch is split at (u, v) by de Casteljau; the piece with (u, v) at a corner is reoriented so that
+    corner is its ``P00`` and (15.54)-(15.55) are applied. Reversing one parameter direction reverses the
+    normal, so H changes sign once for each direction reversed. Curvature does not change under the affine
+    reparametrizations involved. Scalars ``u``, ``v`` in [0, 1].
+    """
+    u = as_real(u, "u", 0.0, 1.0)
+    v = as_real(v, "v", 0.0, 1.0)
+    piece, flips = patch, 0
+    left, right = piece.subdivide_s(u) if 0.0 < u < 1.0 else (piece, piece)
+    piece = right if u < 1.0 else left
+    low, high = piece.subdivide_t(v) if 0.0 < v < 1.0 else (piece, piece)
+    piece = high if v < 1.0 else low
+    pts = piece.points
+    w = piece.weights
+    if u == 1.0:
+        pts, w, flips = pts[::-1], (None if w is None else w[::-1]), flips + 1
+    if v == 1.0:
+        pts, w, flips = pts[:, ::-1], (None if w is None else w[:, ::-1]), flips + 1
+    k_g, k_m = corner_curvatures(pts, w)
+    return k_g, (-k_m if flips % 2 else k_m)
