@@ -104,6 +104,27 @@ class _Topology:
             hit = _rows_in(self.edges, creases)
             crease = crease | hit
         self.crease = crease
+        # Face corners grouped by vertex (for fans): corner c = (face c // 3, position c % 3).
+        flat = faces.ravel()
+        order = np.argsort(flat, kind="stable")
+        self._corner_order = order
+        self._corner_start = np.searchsorted(flat[order], np.arange(nv + 1))
+        self._edge_index = None
+
+    def corners(self, vtx):
+        """``(faces, positions)`` of the corners at vertex ``vtx``."""
+        c = self._corner_order[self._corner_start[vtx]: self._corner_start[vtx + 1]]
+        return c // 3, c % 3
+
+    def corners_first(self, vertices):
+        """Flat corner index (3 face + position) of the first corner at each of ``vertices``."""
+        return self._corner_order[self._corner_start[vertices]]
+
+    def edge_index(self, a, b):
+        """Row of edge {a, b} in :attr:`edges`."""
+        if self._edge_index is None:
+            self._edge_index = {tuple(e): k for k, e in enumerate(self.edges.tolist())}
+        return self._edge_index[(min(a, b), max(a, b))]
 
     def opposite_sum(self, points):
         out = np.zeros((self.edges.shape[0], points.shape[1]))
@@ -203,9 +224,8 @@ def _fan(topo, vtx):
 
     Needs consistently oriented faces; a fan that does not close or open cleanly raises TopologyError.
     """
-    corners = np.argwhere(topo.faces == vtx)
     succ = {}
-    for fi, r in corners:
+    for fi, r in zip(*topo.corners(vtx)):
         a, b = int(topo.faces[fi, (r + 1) % 3]), int(topo.faces[fi, (r + 2) % 3])
         if a in succ:
             raise TopologyError(f"faces: edge ({vtx}, {a}) is used in the same direction by two faces; "
@@ -229,14 +249,11 @@ def _fan(topo, vtx):
 def _dart_limit(topo, vtx, ring, v, beta):
     """Limit of a dart (one crease edge): unit left eigenvector of its one-ring subdivision matrix."""
     n = len(ring)
-    is_crease = {int(e) for e in np.flatnonzero(topo.crease)}
-    index = {tuple(e): k for k, e in enumerate(topo.edges.tolist())}
     s = np.zeros((n + 1, n + 1))
     bt = float(beta_of(n, beta))
     s[0, 0], s[0, 1:] = 1.0 - n * bt, bt
     for i, y in enumerate(ring):
-        e = index[tuple(sorted((vtx, y)))]
-        if e in is_crease:
+        if topo.crease[topo.edge_index(vtx, y)]:
             s[i + 1, 0], s[i + 1, i + 1] = 0.5, 0.5
         else:
             s[i + 1, 0], s[i + 1, i + 1] = 0.375, 0.375
@@ -270,6 +287,53 @@ def _sector_tangents(x, ys):
     return along, across
 
 
+def _smooth_normals(topo, v, ref, out):
+    """Normals ``t1 x t2`` of every smooth interior vertex at once (rings walked in lockstep); their indices.
+
+    A vertex qualifies when it has no crease edge and as many corners as neighbours (a closed fan); its
+    ring is followed from neighbour to neighbour through the faces' orientation, and the normal turned to
+    the side of ``ref`` (the sum of the adjacent faces' normals), as on the per-vertex path. Vertices whose walk does
+    not close (inconsistent orientation, non-manifold fans) are left to the per-vertex path.
+    """
+    f, nv = topo.faces, topo.nv
+    val, _, ccount, _ = topo.vertex_data(np.zeros((nv, 1)))
+    corners = np.bincount(f.ravel(), minlength=nv)
+    cand = np.flatnonzero((ccount == 0) & (corners == val) & (val >= 3))
+    if cand.size == 0:
+        return cand
+    at, nxt, prv = f.ravel(), np.roll(f, -1, axis=1).ravel(), np.roll(f, -2, axis=1).ravel()
+    keys = at * nv + nxt
+    order = np.argsort(keys, kind="stable")
+    keys, succ = keys[order], prv[order]
+    first = nxt[topo.corners_first(cand)]
+    width = int(val[cand].max())
+    ring = np.empty((cand.size, width), dtype=np.int64)
+    ring[:, 0] = cur = first
+    ok = np.ones(cand.size, dtype=bool)
+    for k in range(1, width + 1):
+        pos = np.clip(np.searchsorted(keys, cand * nv + cur), 0, keys.size - 1)
+        ok &= keys[pos] == cand * nv + cur
+        cur = succ[pos]
+        closes = k == val[cand]
+        ok &= np.where(closes, cur == first, True)
+        if k < width:
+            ring[:, k] = cur
+    n = val[cand][:, None]
+    i = np.arange(width)[None, :]
+    live = i < n
+    ang = 2.0 * np.pi * i / n
+    y = v[np.where(live, ring, 0)]
+    t1 = np.einsum("ik,ikd->id", np.where(live, np.cos(ang), 0.0), y)
+    t2 = np.einsum("ik,ikd->id", np.where(live, np.sin(ang), 0.0), y)
+    nrm = np.cross(t1, t2)
+    length = np.linalg.norm(nrm, axis=1)
+    ok &= length > 0
+    cand, nrm, length = cand[ok], nrm[ok], length[ok]
+    sign = np.where(np.einsum("ij,ij->i", nrm, ref[cand]) < 0, -1.0, 1.0)   # as the faces are oriented
+    out[cand] = sign[:, None] * nrm / length[:, None]
+    return cand
+
+
 def limit_normals(vertices, faces, beta="loop", creases=None):
     """Unit normals of the limit surface at each control vertex's limit point, ``(nv, 3)``.
 
@@ -292,7 +356,8 @@ def limit_normals(vertices, faces, beta="loop", creases=None):
     for k in range(3):
         np.add.at(ref, f[:, k], fn)
     out = np.full_like(v, np.nan)
-    for i in np.unique(f):
+    done = _smooth_normals(topo, v, ref, out)
+    for i in np.setdiff1d(np.unique(f), done):
         ring, closed = _fan(topo, int(i))
         x = v[i]
         marks = [r for r, y in enumerate(ring) if tuple(sorted((int(i), y))) in crease_edges]

@@ -202,6 +202,27 @@ def grid_triangles(nu, nv):
     return np.concatenate([np.stack([a, b, d], 1), np.stack([c, d, b], 1)])
 
 
+def triangle_grid(k):
+    """Triangles of the barycentric grid of step 1/k, vertices ordered ``(i, j)`` for i, then j <= k - i.
+
+    Upright ``(i, j), (i+1, j), (i, j+1)`` and, where it fits, inverted ``(i+1, j+1), (i, j+1), (i+1, j)``,
+    both counter-clockwise in (u, v) = (i/k, j/k).
+    """
+    start = np.concatenate([[0], np.cumsum(k + 1 - np.arange(k + 1))])      # row of (i, 0)
+
+    def row(a, b):
+        return start[a] + b
+
+    width = k - np.arange(k)                                                   # upright triangles in row i
+    ii = np.repeat(np.arange(k), width)
+    jj = np.arange(ii.size) - np.repeat(np.concatenate([[0], np.cumsum(width)[:-1]]), width)
+    up = np.stack([row(ii, jj), row(ii + 1, jj), row(ii, jj + 1)], axis=1)
+    inv = ii + jj + 1 < k
+    a, b = ii[inv], jj[inv]
+    down = np.stack([row(a + 1, b + 1), row(a, b + 1), row(a + 1, b)], axis=1)
+    return np.concatenate([up, down]).astype(np.int64)
+
+
 def triangle_second_bounds(patch):
     """``(M_uu, M_uv, M_vv)`` over the whole triangle from the net's second differences (u along e0 - e2)."""
     n = patch.degree
@@ -240,15 +261,8 @@ def _tessellate_triangle(patch, tol, return_params):
     bary = np.column_stack([ij[:, 0] / k, ij[:, 1] / k, (k - ij[:, 0] - ij[:, 1]) / k])
     bary[:, 2] = np.clip(1.0 - bary[:, 0] - bary[:, 1], 0.0, None)
     verts = patch.evaluate(bary)
-    row = {(int(a), int(b)): r for r, (a, b) in enumerate(ij)}
-    tris = []
-    for i in range(k):
-        for j in range(k - i):
-            tris.append([row[i, j], row[i + 1, j], row[i, j + 1]])
-            if i + j + 1 < k:
-                tris.append([row[i + 1, j + 1], row[i, j + 1], row[i + 1, j]])
+    tris = triangle_grid(k)
     bound = chordal_bound(m1, m2, m3, 1.0 / k, 1.0 / k) * (1 + 64 * EPS) + allowance
-    tris = np.array(tris, dtype=np.int64)
     if return_params:
         return verts, tris, float(bound), bary
     return verts, tris, float(bound)

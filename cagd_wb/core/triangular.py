@@ -20,7 +20,7 @@ import numpy as np
 from cagd_wb.core import surface_curvature
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.rational import surface_derivatives
-from cagd_wb.core.validate import MAX_DEGREE, as_array, as_order, as_points, as_weights, check_array_size
+from cagd_wb.core.validate import MAX_DEGREE, as_array, as_order, as_points, as_weights
 from cagd_wb.errors import DomainError, GeometryError
 
 # Barycentric rows are accepted when they sum to 1 within this many ulps (1 - u - v rounds once or twice).
@@ -128,14 +128,21 @@ class TriangularBezier:
         if len(args) != self._n:
             raise GeometryError(f"args: the blossom of a degree-{self._n} patch takes {self._n} arguments, "
                                 f"got {len(args)}")
-        m = max([np.atleast_2d(a).shape[0] for a in args] + [1])
-        check_array_size((self._n + 1, self._n + 1, m, self._ctrl().shape[1]), "blossom")
-        c = self._dense()
-        for a in args:
-            a = np.atleast_2d(np.asarray(a, dtype=float))
-            # b'_ij = a0 b_(i+1)j + a1 b_i(j+1) + a2 b_ij; entries with i + j > level are never read.
-            c = (a[:, 0, None] * c[1:, :-1] + a[:, 1, None] * c[:-1, 1:] + a[:, 2, None] * c[:-1, :-1])
-        return np.broadcast_to(c[0, 0], (m, c.shape[-1])).copy()
+        args = [np.atleast_2d(np.asarray(a, dtype=float)) for a in args]
+        m = max([a.shape[0] for a in args] + [1])
+        width = self._ctrl().shape[1]
+        # The dense levels hold (n+1)^2 points per parameter: work in chunks of about 32 MiB.
+        chunk = max(1, (1 << 22) // ((self._n + 1) ** 2 * width))
+        out = np.empty((m, width))
+        base = self._dense()
+        for lo in range(0, m, chunk):
+            c = base
+            for a in args:
+                a = a if a.shape[0] == 1 else a[lo:lo + chunk]
+                # b'_ij = a0 b_(i+1)j + a1 b_i(j+1) + a2 b_ij; entries with i + j > level are never read.
+                c = (a[:, 0, None] * c[1:, :-1] + a[:, 1, None] * c[:-1, 1:] + a[:, 2, None] * c[:-1, :-1])
+            out[lo:lo + chunk] = c[0, 0]
+        return out
 
     # --- evaluation ----------------------------------------------------------------------------
     def evaluate(self, bary, extrapolate=False):
