@@ -18,7 +18,10 @@ For triangular patches (:class:`TriangularBezier`) the same bound holds on the u
 step h: each grid triangle is half of an ``h x h`` square in ``(u, v)``, and ``M_uu, M_uv, M_vv`` come
 from the net's second differences along ``e0 - e2`` and ``e1 - e2``.
 
-Rational surfaces are refused: bounding their second derivatives takes more than the net (§15.4, Remark 2).
+Rational tensor-product surfaces (§15.4 Remark 2 calls their second-derivative bounds "very difficult") get
+effective M's from their homogeneous cell nets (:func:`rational_bounds`): the interpolation errors of the
+polynomials ``w (r - c)`` and ``w``, plus a term from the weight variation across a triangle, over the
+smallest weight. Rational triangular patches are refused.
 """
 import math
 
@@ -110,9 +113,43 @@ def allocate_counts(m, target):
                          itemsize=8)
 
 
-def _rounding_allowance(points, p, q):
-    """What evaluating a vertex and splitting the nets may add: convex combinations of ~(p+q+2)^2 terms."""
-    return 64.0 * (p + q + 2) ** 2 * EPS * float(np.abs(points).max())
+def _rounding_allowance(points, p, q, weights=None):
+    """What evaluating a vertex and splitting the nets may add: convex combinations of ~(p+q+2)^2 terms
+    (homogeneous ones for rational surfaces, whose projection scales the error by max w / min w)."""
+    rho = 1.0 if weights is None else float(weights.max() / weights.min())
+    return 64.0 * (p + q + 2) ** 2 * EPS * float(np.abs(points).max()) * rho
+
+
+def rational_bounds(hnet):
+    """Effective ``(M1, M2, M3)`` of a rational cell from its homogeneous net ``(m+1, n+1, 4)``.
+
+    With ``r = R/w`` and T the linear interpolant of a triangle's vertices r_k at barycentric weights l_k,
+    for any centre c:
+    ``w (r - T) = e[R - c w] - (T - c) e[w] + sum_k l_k (w_k - wbar)(r_k - T)``, where ``e[f]`` is the
+    linear-interpolation error of the polynomial f (bounded by (15.6) and §15.4.2) and ``wbar`` the
+    mid-range of the w_k. With ``rho >= |P_ij - c|`` (the cell lies in the hull of its points),
+    ``W_s = m max|w_(i+1)j - w_ij|`` (a bound of |w_s|), ``G_s = (m max|Q_(i+1)j - Q_ij| + rho W_s) / w_min``
+    (a bound of |r_s|, Q = w (P - c)), likewise in t, and ``w >= w_min``:
+    ``|r - T| <= (M1' ds^2 + 2 M2' ds dt + M3' dt^2) / 8`` with
+    ``M1' = (M1[Q] + rho M1[w] + 4 W_s G_s) / w_min``, ``M2' = (M2[Q] + rho M2[w] + 2 (W_s G_t + W_t G_s)) / w_min``,
+    ``M3' = (M3[Q] + rho M3[w] + 4 W_t G_t) / w_min``.
+    """
+    w = hnet[..., 3]
+    pts = hnet[..., :3] / w[..., None]
+    c = 0.5 * (pts.reshape(-1, 3).max(axis=0) + pts.reshape(-1, 3).min(axis=0))
+    rho = float(np.linalg.norm(pts - c, axis=-1).max())
+    q = w[..., None] * (pts - c)
+    m, n = w.shape[0] - 1, w.shape[1] - 1
+    w_min = float(w.min())
+    mq = second_difference_bounds(q)
+    mw = second_difference_bounds(w[..., None])
+    ws = m * float(np.abs(np.diff(w, axis=0)).max()) if m else 0.0
+    wt = n * float(np.abs(np.diff(w, axis=1)).max()) if n else 0.0
+    gs = (m * float(np.linalg.norm(np.diff(q, axis=0), axis=-1).max()) + rho * ws) / w_min if m else 0.0
+    gt = (n * float(np.linalg.norm(np.diff(q, axis=1), axis=-1).max()) + rho * wt) / w_min if n else 0.0
+    return ((mq[0] + rho * mw[0] + 4 * ws * gs) / w_min,
+            (mq[1] + rho * mw[1] + 2 * (ws * gt + wt * gs)) / w_min,
+            (mq[2] + rho * mw[2] + 4 * wt * gt) / w_min)
 
 
 def _cell_nets(net, cells):
@@ -137,8 +174,8 @@ def _as_bspline(surface):
 def tessellate(surface, tol, cells=8, return_params=False):
     """``(vertices, triangles, bound)``: triangles within ``bound <= tol`` of a polynomial surface (§15.4.2).
 
-    ``surface``: :class:`BSplineSurface`, :class:`BezierSurface` or :class:`TriangularBezier` (polynomial,
-    3-D). ``cells``: sub-patches per knot span and direction that carry their own curvature bound.
+    ``surface``: :class:`BSplineSurface` or :class:`BezierSurface` (polynomial or rational) or a polynomial
+    :class:`TriangularBezier`, 3-D. ``cells``: sub-patches per knot span and direction that carry their own curvature bound.
     ``bound`` bounds ``|S(s, t) - L(s, t)|`` over every triangle, L the linear interpolant of its vertices
     at their parameters (so it also bounds the distance from each triangle to the surface).
     With ``return_params`` also the vertices' parameters: ``(V, 2)`` (u, v), or ``(V, 3)`` barycentric.
@@ -149,14 +186,11 @@ def tessellate(surface, tol, cells=8, return_params=False):
     if not isinstance(surf, BSplineSurface):
         raise GeometryError(f"surface: tessellate takes a BSplineSurface, BezierSurface or TriangularBezier, "
                             f"got {type(surface).__name__}")
-    if surf.is_rational:
-        raise GeometryError("surface: rational surfaces have no control-net bound on their second derivatives "
-                            "(§15.4 Remark 2); tessellate takes polynomial ones")
     if surf.dim != 3:
         raise GeometryError(f"surface: must be 3-D, got dimension {surf.dim}")
     cells = as_count(cells, "cells", 1, 64)
     p, q = surf.degree_u, surf.degree_v
-    allowance = _rounding_allowance(surf.points, p, q)
+    allowance = _rounding_allowance(surf.points, p, q, surf.weights)
     tol = as_tolerance(tol, "tol", floor=2 * allowance,
                        why="the rounding of evaluating the surface's vertices")
     target = (tol - allowance) / (1 + 64 * EPS)   # so that the bound below, rounded up, stays <= tol
@@ -168,9 +202,10 @@ def tessellate(surface, tol, cells=8, return_params=False):
     for (u0, _), (v0, _), h in patches:
         i0 = int(np.searchsorted(bu, u0)) * cells
         j0 = int(np.searchsorted(bv, v0)) * cells
-        for a, row in enumerate(_cell_nets(h[..., :-1], cells)):
+        nets = _cell_nets(h if surf.is_rational else h[..., :-1], cells)
+        for a, row in enumerate(nets):
             for b, net in enumerate(row):
-                m[i0 + a, j0 + b] = second_difference_bounds(net)
+                m[i0 + a, j0 + b] = rational_bounds(net) if surf.is_rational else second_difference_bounds(net)
     ns, nt = allocate_counts(m, target)
     cell_bound = chordal_bound(m[..., 0], m[..., 1], m[..., 2], 1.0 / ns[:, None], 1.0 / nt[None, :])
     total = (int(ns.sum()) + 1) * (int(nt.sum()) + 1)

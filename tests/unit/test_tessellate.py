@@ -1,4 +1,5 @@
-"""Certified tessellation (§15.4.2): the returned bound holds on 10^6 sampled points, adapts to curvature."""
+"""Certified tessellation (§15.4.2): the returned bound holds on 10^6 sampled points (polynomial and rational
+surfaces, triangular patches) and adapts to curvature."""
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
@@ -53,13 +54,27 @@ def test_bound_holds_on_a_million_points(tol):
     assert d.max() <= bound + own_rounding(verts)
 
 
+@pytest.mark.parametrize("weights", [(0.7, 1.5), (0.3, 3.0)])
+def test_rational_bound_holds_on_a_million_points(weights):
+    surf = bumpy_surface()
+    w = np.random.default_rng(9).uniform(*weights, surf.points.shape[:2])
+    rational = BSplineSurface(3, 3, surf.knots_u, surf.knots_v, surf.points, w)
+    verts, tris, bound, uv = tessellate(rational, 1e-3, return_params=True)
+    assert bound <= 1e-3
+    d = sampled_distances(rational, verts, tris, uv, 10 ** 6)
+    # The evaluation's rounding, scaled by the weight ratio, is in the bound's allowance already.
+    assert d.max() <= bound + own_rounding(verts)
+
+
 @examples(12)
 @given(st.integers(2, 4), st.integers(2, 4), st.data())
 def test_bound_holds_on_random_bsplines(p, q, data):
     nu, nv = data.draw(st.integers(p + 1, p + 3)), data.draw(st.integers(q + 1, q + 3))
     ku, kv = data.draw(knot_vectors(p, nu)), data.draw(knot_vectors(q, nv))
     pts = data.draw(hnp.arrays(np.float64, (nu, nv, 3), elements=st.floats(-2, 2)))
-    surf = BSplineSurface(p, q, ku, kv, pts)
+    rational = data.draw(st.booleans())
+    w = data.draw(hnp.arrays(np.float64, (nu, nv), elements=st.floats(0.3, 3.0))) if rational else None
+    surf = BSplineSurface(p, q, ku, kv, pts, w)
     tol = data.draw(st.sampled_from([0.5, 0.05]))
     verts, tris, bound, uv = tessellate(surf, tol, cells=2, return_params=True)
     assert bound <= tol
@@ -131,10 +146,6 @@ def test_bad_input():
         tessellate(surf, 1e-16)
     with pytest.raises(ResourceError, match="tessellate: the triangles"):
         tessellate(surf, 1e-11)
-    w = np.ones(surf.points.shape[:2])
-    rational = BSplineSurface(3, 3, surf.knots_u, surf.knots_v, surf.points, w * 2)
-    with pytest.raises(GeometryError, match="surface: rational surfaces"):
-        tessellate(rational, 1e-3)
     with pytest.raises(GeometryError, match="surface: tessellate takes"):
         tessellate("sphere", 1e-3)
     with pytest.raises(GeometryError, match="cells"):
