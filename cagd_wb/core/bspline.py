@@ -682,7 +682,9 @@ class BSplineSurface:
 
         Delegates to :func:`cagd_wb.core.surface_curvature.surface_curvatures`; 3-D surfaces only.
         """
-        from cagd_wb.core import surface_curvature  # surface_curvature needs nothing from here; no cycle
+        # Imported here to keep this edit to bspline.py in one place (its imports are being edited in
+        # parallel); surface_curvature does not import bspline, so there is no cycle either way.
+        from cagd_wb.core import surface_curvature
         if self.dim != 3:
             raise GeometryError(f"curvatures: the surface must be 3-D, it has dimension {self.dim}")
         return surface_curvature.surface_curvatures(self, u, v)

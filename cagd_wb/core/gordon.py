@@ -21,7 +21,7 @@ knots and summed.
 import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve, BSplineSurface, basis_matrix
-from cagd_wb.core.validate import as_tolerance, as_count
+from cagd_wb.core.validate import as_degree, as_tolerance
 from cagd_wb.errors import GeometryError
 
 EPS = np.finfo(float).eps
@@ -222,7 +222,7 @@ def gordon(u_curves, v_curves, tol=None, degree=3, return_info=False):
     """
     cu = _check_curves(u_curves, "u_curves")
     cv = _check_curves(v_curves, "v_curves")
-    degree = as_count(degree, "degree", 1, 9)
+    degree = as_degree(degree, "degree", minimum=1, maximum=9)
     pts = np.vstack([c.points for c in cu + cv])
     diag = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0)))
     if diag == 0:

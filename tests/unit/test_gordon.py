@@ -7,7 +7,7 @@ from hypothesis.extra import numpy as hnp
 from strategies import examples
 from cagd_wb.core.bspline import BSplineCurve, BSplineSurface, basis_matrix, clamped_knots
 from cagd_wb.core.gordon import gordon, interpolate
-from cagd_wb.errors import GeometryError, ToleranceError
+from cagd_wb.errors import DegreeError, GeometryError, ToleranceError
 
 REL = 1e-10
 
@@ -134,5 +134,5 @@ def test_bad_networks():
         gordon([BSplineCurve(uc[0].degree, uc[0].knots, uc[0].points, np.full(len(uc[0].points), 2.0))] + uc[1:], vc)
     with pytest.raises(ToleranceError, match="tol"):
         gordon(uc, vc, tol=-1)
-    with pytest.raises(GeometryError, match="degree"):
+    with pytest.raises(DegreeError, match="degree: must be >= 1"):
         gordon(uc, vc, degree=0)
