@@ -178,3 +178,42 @@ def test_bad_input():
         loop.subdivide(v, [[0, 1, 2]], 1, creases=[[0, 9]])
     with pytest.raises(TopologyError, match=r"faces: edge \(0, 1\) is used in the same direction"):
         loop.limit_normals(v, [[0, 1, 2], [0, 1, 3]])
+
+
+CUBE_V = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
+
+
+def cube_faces():
+    """The cube's squares split along diagonals chosen for vertex valences 3 to 6, oriented outward."""
+    tris = np.array([[0, 1, 3], [0, 3, 2], [0, 1, 5], [0, 5, 4], [0, 2, 6], [0, 6, 4],
+                     [4, 5, 7], [4, 7, 6], [3, 7, 6], [3, 6, 2], [3, 7, 5], [3, 5, 1]])
+    a, b, c = CUBE_V[tris[:, 0]], CUBE_V[tris[:, 1]], CUBE_V[tris[:, 2]]
+    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), (a + b + c) / 3 - 0.5) < 0
+    tris[inward] = tris[inward][:, ::-1]
+    return tris
+
+
+CUBE_F = cube_faces()
+
+
+@pytest.mark.parametrize("beta", loop.BETAS)
+def test_mixed_valences_limit_invariance_and_vectorized_normals(beta):
+    val = np.bincount(np.unique(np.sort(np.concatenate([CUBE_F[:, [0, 1]], CUBE_F[:, [1, 2]],
+                                                         CUBE_F[:, [2, 0]]]), axis=1), axis=0).ravel())
+    assert set(val.tolist()) >= {3, 4, 5, 6}
+    rng = np.random.default_rng(6)
+    v = CUBE_V + 0.05 * rng.normal(size=CUBE_V.shape)
+    a, b = limit_invariance(v, CUBE_F, beta)
+    assert np.allclose(a, b, rtol=0, atol=64 * EPS)
+    n0 = loop.limit_normals(v, CUBE_F, beta)
+    n1 = loop.limit_normals(*loop.subdivide(v, CUBE_F, 1, beta))[:8]
+    assert np.allclose(n0, n1, rtol=0, atol=256 * EPS)
+    # The lockstep ring walk equals the per-vertex fan for every vertex (all smooth here).
+    topo = loop._Topology(8, CUBE_F, np.zeros((0, 2), dtype=np.int64))
+    for i in range(8):
+        ring, closed = loop._fan(topo, i)
+        ang = 2 * np.pi * np.arange(len(ring)) / len(ring)
+        nrm = np.cross(np.cos(ang) @ v[ring], np.sin(ang) @ v[ring])
+        assert closed and np.allclose(n0[i], nrm / np.linalg.norm(nrm), rtol=0, atol=16 * EPS)
+    # Outward: the cube's faces are oriented outward.
+    assert np.all(np.einsum("ij,ij->i", n0, v - v.mean(axis=0)) > 0)
