@@ -10,6 +10,8 @@ from cagd_wb.core.triangular import TriangularBezier, triangle_indices
 from cagd_wb.errors import DomainError, GeometryError, DegreeError
 
 EPS = np.finfo(float).eps
+# Underflow: each rounding errs by at most EPS |x| + ETA (the smallest subnormal), for subnormal inputs too.
+ETA = np.finfo(float).smallest_subnormal
 
 
 @st.composite
@@ -47,7 +49,7 @@ def test_de_casteljau_equals_bernstein_sum(patch, b):
     # each ~ (2n + N) roundings of the scale.
     n = patch.degree
     count = patch.points.shape[0]
-    assert np.all(np.abs(a - c) <= 4 * (2 * n + count) * EPS * error_scale(patch))
+    assert np.all(np.abs(a - c) <= 4 * (2 * n + count) * (EPS * error_scale(patch) + ETA))
 
 
 @examples(40)
@@ -65,7 +67,7 @@ def test_derivatives_are_the_seed_formula(patch, b):
         pu += n * basis[:, r:r + 1] * (patch.points[patch.index(i + 1, j)] - pk)
         pv += n * basis[:, r:r + 1] * (patch.points[patch.index(i, j + 1)] - pk)
     # Differences of points (2 roundings) then a sum like the evaluation: n (2n + N) roundings of 2 |P|.
-    tol = 8 * n * (2 * n + patch.points.shape[0]) * EPS * np.abs(patch.points).max()
+    tol = 8 * n * (2 * n + patch.points.shape[0]) * (EPS * np.abs(patch.points).max() + ETA)
     assert np.all(np.abs(d[1, 0] - pu) <= tol)
     assert np.all(np.abs(d[0, 1] - pv) <= tol)
 
@@ -89,7 +91,7 @@ def test_rational_derivative_by_quotient_rule_along_a_line(patch, b):
     w = np.ones(h.shape[0]) if patch.weights is None else patch.weights
     rho = w.max() / w.min()
     # Each side: ~(2n + N) roundings of n |P| rho^2 (the quotient rule divides twice by w).
-    tol = 16 * n * (2 * n + h.shape[0]) * EPS * np.abs(patch.points).max() * rho ** 2
+    tol = 16 * n * (2 * n + h.shape[0]) * (EPS * np.abs(patch.points).max() + ETA) * rho ** 2
     assert np.all(np.abs(got - want) <= tol)
 
 
@@ -110,7 +112,7 @@ def test_subdivision_reproduces_the_patch(patch, data):
         # n blossom levels for the sub-net, n more to evaluate, the same on the other side, each a convex
         # combination; rational nets through the weight ratio (error_scale), squared by the re-projection.
         n = patch.degree
-        tol = 64 * n * EPS * error_scale(patch) * (1 if patch.weights is None else
+        tol = 64 * n * (EPS * error_scale(patch) + ETA) * (1 if patch.weights is None else
                                                   patch.weights.max() / patch.weights.min())
         assert np.all(np.abs(a - b) <= tol)
 
@@ -135,7 +137,7 @@ def test_elevation_keeps_the_surface(patch, r, b):
     up = patch.elevate(r)
     assert up.degree == patch.degree + r
     n = up.degree
-    tol = 8 * (2 * n + up.points.shape[0]) * EPS * error_scale(patch) * (
+    tol = 8 * (2 * n + up.points.shape[0]) * (EPS * error_scale(patch) + ETA) * (
         1 if patch.weights is None else patch.weights.max() / patch.weights.min())
     assert np.all(np.abs(up.evaluate(b) - patch.evaluate(b)) <= tol)
 
@@ -150,7 +152,7 @@ def test_to_tensor_is_the_same_surface(patch, data):
     bary = patch.tensor_to_barycentric(s, t)
     n = patch.degree
     # The bi-blossom sums at most n+1 convex terms per point; evaluation (n+1)^2 terms; Bernstein on the other.
-    tol = 8 * ((n + 1) ** 2 + 2 * n + patch.points.shape[0]) * EPS * error_scale(patch) * (
+    tol = 8 * ((n + 1) ** 2 + 2 * n + patch.points.shape[0]) * (EPS * error_scale(patch) + ETA) * (
         1 if patch.weights is None else patch.weights.max() / patch.weights.min())
     assert np.all(np.abs(tensor.evaluate(s, t) - patch.evaluate(np.clip(bary, 0, None))) <= tol)
 
