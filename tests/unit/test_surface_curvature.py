@@ -11,6 +11,7 @@ from cagd_wb.core import surface_curvature as sc
 from cagd_wb.errors import GeometryError, DegreeError
 
 EPS = np.finfo(float).eps
+ETA = np.finfo(float).smallest_subnormal
 
 
 def torus_derivatives(u, v, big=3.0, small=1.0):
@@ -74,9 +75,12 @@ def test_umbilic_keeps_digits():
     assert np.allclose(K, 1 / r ** 2, rtol=64 * EPS, atol=0)
 
 
-def term_scale(ru, rv, ruu, ruv, rvv):
-    """Size of the terms that cancel in L, M, N / (EG - F^2): sum |second partials| / min |first partial|^2."""
-    second = sum(np.linalg.norm(x, axis=1) for x in (ruu, ruv, ruv, rvv))
+def term_scale(ru, rv, ruu, ruv, rvv, floor=0.0):
+    """Size of the terms that cancel in L, M, N / (EG - F^2): sum |second partials| / min |first partial|^2.
+
+    ``floor``: what the second partials' own rounding is relative to, when they nearly vanish (a flat
+    rational patch): their homogeneous terms, ~ degree^2 max|P| (weights near 1)."""
+    second = sum(np.linalg.norm(x, axis=1) for x in (ruu, ruv, ruv, rvv)) + floor
     first = np.minimum(np.linalg.norm(ru, axis=1), np.linalg.norm(rv, axis=1))
     return second / first ** 2
 
@@ -99,7 +103,7 @@ def test_corner_formula_matches_derivatives(n, m, data):
     # Two ways through a few dozen roundings each, relative to the size of the terms that cancel
     # (term_scale >= max|k|); the first fundamental form's condition (angle between a and b >= ~37 deg
     # here) stays below 4, which the factor 1e3 covers.
-    scale = term_scale(d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])[0]
+    scale = term_scale(d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2], (n + m) ** 2 * np.abs(patch.points).max())[0]
     assert abs(K - Kd[0]) <= 1e3 * EPS * scale ** 2
     assert abs(H - Hd[0]) <= 1e3 * EPS * scale
 
@@ -153,7 +157,7 @@ def test_triangular_corner_formula_matches_derivatives(n, data):
     K, H = sc.triangular_corner_curvatures(pts, n, w)
     d = triangle_derivatives_at_corner(pts, w, n)
     Kd, Hd, k1, k2 = sc.curvatures_from_derivatives(*d)
-    scale = term_scale(*d)[0]
+    scale = term_scale(*d, floor=(2 * n) ** 2 * np.abs(pts).max())[0]
     # As in the tensor-product case: a few dozen roundings each way, relative to term_scale.
     assert abs(K - Kd[0]) <= 1e3 * EPS * scale ** 2
     assert abs(H - Hd[0]) <= 1e3 * EPS * scale
@@ -189,10 +193,15 @@ def test_bspline_curvatures_method_agrees_with_module():
     s = BSplineSurface(3, 3, clamped_knots(3, 5), clamped_knots(3, 6), pts)
     u, v = rng.uniform(0, 1, 30), rng.uniform(0, 1, 30)
     got = s.curvatures(u, v)
-    d = s.derivatives(u, v, 2)
-    want = sc.curvatures_from_derivatives(d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])
+    want = sc.curvatures_from_derivatives(*sc.bspline_second_derivatives(s, u, v))
     for a, b in zip(got, want):
         assert np.array_equal(a, b)
+    # And against the Cox-de Boor derivatives: a few hundred roundings relative to max|k| (~20 here).
+    d = s.derivatives(u, v, 2)
+    slow = sc.curvatures_from_derivatives(d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])
+    scale = np.maximum(np.abs(slow[2]), np.abs(slow[3]))
+    for a, b, power in zip(got, slow, (2, 1, 1, 1)):
+        assert np.all(np.abs(a - b) <= 1e3 * EPS * scale ** power)
     k, h, k1, k2 = got
     assert np.all(k1 >= k2)
 
@@ -243,3 +252,29 @@ def test_tspline_curvatures_equal_the_bspline_they_refine():
     # [0.5, 2]: ~1e3 roundings through the quotient rule and the shape operator, relative to max|k|.
     for g, w, power in zip(got, want, (2, 1, 1, 1)):
         assert np.all(np.abs(g - w) <= 1e3 * EPS * scale ** power)
+
+
+@examples(30)
+@given(st.integers(1, 4), st.integers(1, 4), st.booleans(), st.data())
+def test_fast_bspline_derivatives_equal_cox_de_boor(p, q, rational, data):
+    from strategies import knot_vectors
+    nu, nv = data.draw(st.integers(p + 1, p + 4)), data.draw(st.integers(q + 1, q + 4))
+    ku, kv = data.draw(knot_vectors(p, nu)), data.draw(knot_vectors(q, nv))
+    pts = data.draw(hnp.arrays(np.float64, (nu, nv, 3), elements=st.floats(-2, 2)))
+    w = data.draw(hnp.arrays(np.float64, (nu, nv), elements=st.floats(0.5, 2))) if rational else None
+    surf = BSplineSurface(p, q, ku, kv, pts, w)
+    u = np.array(data.draw(st.lists(st.floats(0, 1), min_size=5, max_size=5)))
+    v = np.array(data.draw(st.lists(st.floats(0, 1), min_size=5, max_size=5)))
+    fast = sc.bspline_second_derivatives(surf, u, v)
+    d = surf.derivatives(u, v, 2)
+    ref = (d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])
+    # Two exact-arithmetic-equal evaluations: Bézier extraction (knot insertion) + Bernstein vs Cox-de Boor.
+    # A derivative of order (k, l) rounds like |P| (p/h_u)^k (q/h_v)^l, h the shortest nonempty spans (its
+    # basis functions carry those factors and cancel), or like the derivative itself if larger; ~1e3
+    # roundings through extraction, bases and, when rational, the quotient rule with weights in [0.5, 2].
+    hu, hv = (np.min(np.diff(np.unique(k))) for k in (ku, kv))
+    for a, b, (k, l) in zip(fast, ref, [(1, 0), (0, 1), (2, 0), (1, 1), (0, 2)]):
+        factor = (p / hu) ** k * (q / hv) ** l
+        size = max(np.abs(b).max(), np.abs(pts).max() * factor)
+        # ETA: each rounding also errs by up to the smallest subnormal (subnormal nets underflow).
+        assert np.all(np.abs(a - b) <= 1e3 * (EPS * size + ETA * factor) * (16 if rational else 1))
