@@ -31,6 +31,8 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.triangular import TriangularBezier, triangle_indices
+from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.tspline.convert import to_bspline
 from cagd_wb.core.validate import as_count, as_tolerance, check_array_size
 from cagd_wb.errors import GeometryError
 
@@ -163,6 +165,9 @@ def _cell_nets(net, cells):
 
 
 def _as_bspline(surface):
+    if isinstance(surface, TSpline):
+        # One exact B-spline with all knot lines extended, on the same parameters (tspline.convert).
+        return to_bspline(surface)
     if isinstance(surface, BezierSurface):
         m, n = surface.degree
         ku = np.r_[np.zeros(m + 1), np.ones(m + 1)]
@@ -172,10 +177,11 @@ def _as_bspline(surface):
 
 
 def tessellate(surface, tol, cells=8, return_params=False):
-    """``(vertices, triangles, bound)``: triangles within ``bound <= tol`` of a polynomial surface (§15.4.2).
+    """``(vertices, triangles, bound)``: triangles within ``bound <= tol`` of a surface (§15.4.2).
 
-    ``surface``: :class:`BSplineSurface` or :class:`BezierSurface` (polynomial or rational) or a polynomial
-    :class:`TriangularBezier`, 3-D. ``cells``: sub-patches per knot span and direction that carry their own curvature bound.
+    ``surface``: :class:`BSplineSurface`, :class:`BezierSurface` or :class:`TSpline` (polynomial or
+    rational; a T-spline through its exact B-spline form) or a polynomial :class:`TriangularBezier`, 3-D.
+    ``cells``: sub-patches per knot span and direction that carry their own curvature bound.
     ``bound`` bounds ``|S(s, t) - L(s, t)|`` over every triangle, L the linear interpolant of its vertices
     at their parameters (so it also bounds the distance from each triangle to the surface).
     With ``return_params`` also the vertices' parameters: ``(V, 2)`` (u, v), or ``(V, 3)`` barycentric.
@@ -184,8 +190,8 @@ def tessellate(surface, tol, cells=8, return_params=False):
         return _tessellate_triangle(surface, tol, return_params)
     surf = _as_bspline(surface)
     if not isinstance(surf, BSplineSurface):
-        raise GeometryError(f"surface: tessellate takes a BSplineSurface, BezierSurface or TriangularBezier, "
-                            f"got {type(surface).__name__}")
+        raise GeometryError("surface: tessellate takes a BSplineSurface, BezierSurface, TSpline or "
+                            f"TriangularBezier, got {type(surface).__name__}")
     if surf.dim != 3:
         raise GeometryError(f"surface: must be 3-D, got dimension {surf.dim}")
     cells = as_count(cells, "cells", 1, 64)

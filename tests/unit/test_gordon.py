@@ -121,8 +121,8 @@ def test_bad_networks():
     uc, vc = iso_network(surf, np.array([0, 0.5, 1.0]), np.array([0, 0.4, 1.0]))
     off = list(vc)
     off[1] = BSplineCurve(vc[1].degree, vc[1].knots, vc[1].points + [0, 0, 0.01])
-    with pytest.raises(GeometryError,
-                       match=r"u_curves\[0\] and v_curves\[1\] do not intersect: their closest points are 0.0099\d apart"):
+    with pytest.raises(GeometryError, match=r"u_curves\[0\] and v_curves\[1\] do not intersect: "
+                                            r"their closest points are 0.0099\d apart"):
         gordon(uc, off)
     with pytest.raises(GeometryError, match="v_curves: the curves must be given in the order"):
         gordon(uc, vc[::-1])

@@ -152,3 +152,24 @@ def test_bad_input():
         tessellate(surf, 1e-3, cells=0)
     with pytest.raises(GeometryError, match="surface: rational surfaces"):
         tessellate(TriangularBezier(np.eye(3), [1, 2, 1]), 1e-3)
+
+
+def test_tspline_bound_holds():
+    """A locally refined rational T-spline, tessellated through its exact B-spline form, checked against
+    the T-spline's own evaluation (extraction), 2 10^5 points."""
+    from cagd_wb.core.tspline.samples import edge_point, random_bspline
+    from cagd_wb.core.tspline.surface import TSpline
+    rng = np.random.default_rng(4)
+    ts = TSpline.from_bspline(random_bspline(rng, 6, 6, rational=True))
+    for _ in range(3):
+        ts = ts.insert([edge_point(rng, ts)])
+    verts, tris, bound, uv = tessellate(ts, 1e-2, return_params=True)
+    assert bound <= 1e-2
+    t = rng.integers(0, tris.shape[0], 200000)
+    lam = rng.dirichlet([1.0, 1.0, 1.0], 200000)
+    par = np.einsum("mk,mkd->md", lam, uv[tris[t]])
+    (s0, s1), (t0, t1) = ts.domain()
+    on = ts.evaluate(np.clip(par[:, 0], s0, s1), np.clip(par[:, 1], t0, t1))
+    lin = np.einsum("mk,mkd->md", lam, verts[tris[t]])
+    # The T-spline's evaluation differs from the B-spline's by rounding (~1e3 eps |P|, weights in [0.5, 2]).
+    assert np.linalg.norm(on - lin, axis=1).max() <= bound + 1e3 * EPS * np.abs(verts).max()
