@@ -795,6 +795,16 @@ class BSplineSurface:
         from cagd_wb.core import knot_removal  # knot_removal builds on this module
         return knot_removal.require_removed(knot_removal.remove_knot_v(self, v, num, tol), num, v, tol, "v")
 
+    def curvatures(self, u, v):
+        """``(K, H, k1, k2)``: Gaussian, mean and principal (``k1 >= k2``) curvatures at ``(u[i], v[i])`` (§15.9).
+
+        Delegates to :func:`cagd_wb.core.surface_curvature.surface_curvatures`; 3-D surfaces only.
+        """
+        from cagd_wb.core import surface_curvature  # surface_curvature builds on this module
+        if self.dim != 3:
+            raise GeometryError(f"curvatures: the surface must be 3-D, it has dimension {self.dim}")
+        return surface_curvature.surface_curvatures(self, u, v)
+
 
 def unit_normals(su, sv):
     """``S_u x S_v`` normalized, row by row, scaled before the product (no overflow or underflow at 1e+-300).
