@@ -205,3 +205,34 @@ def demo_points(doc, name="FitPoints", count=40, noise=0.0, seed=1):
     cloud = doc.addObject("Points::Feature", name)
     cloud.Points = Points.Points([FreeCAD.Vector(*map(float, p)) for p in pts])
     return cloud
+
+
+def default_tolerance(sources):
+    """A tolerance for new fits: 1e-3 of the points' extent, rounded to one digit."""
+    pts = toolkit.source_points(_links(sources))
+    size = max(float(np.linalg.norm(np.ptp(pts, axis=0))), 1e-3)
+    return float(f"{size * 1e-3:.1g}")
+
+
+def demo_vertices(doc, prefix="FitVertex", count=7):
+    """``count`` Part::Vertex objects along an arc-like wave: ``[(obj, "Vertex1"), ...]``."""
+    t = np.linspace(0.0, 1.0, int(count))
+    out = []
+    for i, (x, y) in enumerate(zip(80 * t, 30 * np.sin(np.pi * t) + 6 * np.sin(7 * t))):
+        v = doc.addObject("Part::Vertex", f"{prefix}{i}")
+        v.X, v.Y, v.Z = float(x), float(y), 0.0
+        out.append((v, "Vertex1"))
+    return out
+
+
+def demo_point_sketch(doc, name="FitSketch", count=14):
+    """A sketch holding ``count`` points (``Part.Point`` geometries) along a bumpy profile."""
+    import FreeCAD
+    import Part
+    import Sketcher  # noqa: F401  (registers Sketcher::SketchObject)
+    sk = doc.addObject("Sketcher::SketchObject", name)
+    t = np.linspace(0.0, 1.0, int(count))
+    y = 20 * np.sin(2 * np.pi * t) + 4 * np.cos(11 * t)
+    for x, yy in zip(90 * t, y):
+        sk.addGeometry(Part.Point(FreeCAD.Vector(float(x), float(yy), 0.0)))
+    return sk
