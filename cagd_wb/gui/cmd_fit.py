@@ -116,7 +116,8 @@ class FairCommand(_FitCommand):
                                 "within the tolerance; the curvature combs before and after are shown.")
 
     def arguments(self, doc, sources):
-        return ", weight=1e-4, tolerance=0.0"
+        # a tolerance of 2 % of the points' extent: the energy can smooth the points' wiggles
+        return f", weight=1e-2, tolerance={float(f'{20 * _tolerance(sources):.2g}')!r}"
 
     @classmethod
     def prepare_test(cls, doc):
