@@ -19,11 +19,13 @@ draws the deviation whiskers between them. The geometry comes from :mod:`cagd_wb
 import numpy as np
 
 from cagd_wb.errors import DegreeError, ToleranceError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ import toolkit
 
 PARAMETRIZATIONS = ["chord", "centripetal", "uniform"]
 VP = "cagd_wb.gui.vp_fit:ViewProviderFit"
+#: LengthRatio above this: the Report view warns that the curve oscillates between the points
+OSCILLATION = 2.0
 
 
 def _set(obj, name, value):
@@ -52,6 +54,9 @@ class FitProxy(ProxyBase):
         Prop("App::PropertyFloat", "OccDistance", "Result",
              "largest point distance of OCC's curve, measured by OCC's projection (an estimate, no proof)", 0.0, 1),
         Prop("App::PropertyInteger", "PointCount", "Result", "number of points fitted", 0, 1),
+        Prop("App::PropertyFloat", "LengthRatio", "Result",
+             "curve length over the points' polyline length: far above 1, the curve oscillates between the "
+             "points (the bound holds at the points only); raise Tolerance or lower Degree", 0.0, 1),
         Prop("App::PropertyVectorList", "Points", "Result", "the fitted points (drawing)", [], 2),
         Prop("App::PropertyVectorList", "Feet", "Result", "the curve point of each point (drawing)", [], 2),
     ]
@@ -77,7 +82,13 @@ class FitProxy(ProxyBase):
         obj.Points = toolkit.vectors(res.points)
         obj.Feet = toolkit.vectors(res.feet)
         self.extra(obj, res)
-        return toolkit.curve_edge(res.curve)
+        edge = toolkit.curve_edge(res.curve)
+        ratio = toolkit.length_ratio(edge, res.points)
+        if ratio > OSCILLATION and obj.LengthRatio <= OSCILLATION:
+            report("warning", f"{obj.Label}: the curve is {ratio:.3g} times as long as the points' polyline: it "
+                              "oscillates between the points; raise Tolerance (the points may be noisier than it)")
+        _set(obj, "LengthRatio", ratio)
+        return edge
 
     def extra(self, obj, res):
         """Results beyond the shared ones (fairing's combs)."""

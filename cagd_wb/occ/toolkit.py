@@ -200,6 +200,14 @@ def curve_edge(curve):
     return to_part(curve, three_d=True).toShape()
 
 
+def length_ratio(edge, points):
+    """The edge's length over the length of the polyline through the points (about 1 for a good fit; far
+    above 1 when the curve oscillates between the points, which no point-distance bound can see)."""
+    q = np.asarray(points, dtype=float)
+    poly = float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum())
+    return float(edge.Length) / poly if poly > 0 else 1.0
+
+
 def comb_segments(curve, teeth=80, scale=None):
     """``(base, tips, scale)`` of the curvature comb of a kernel curve (§2.11), tooth = ``-scale kappa N``.
 

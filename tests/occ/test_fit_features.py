@@ -55,6 +55,9 @@ def test_approximate_of_a_cloud_is_the_kernels_fit_with_a_proven_bound(doc):
     edge = obj.Shape.Edges[0]
     worst = max(edge.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in q)
     assert worst <= obj.Bound + 1e-9 * np.abs(q).max()
+    # No oscillation between the points: the curve is about as long as their polyline (noise 0.05 shortens
+    # the curve against the jittered polyline, a good fit stays within a few per cent).
+    assert 0.9 < obj.LengthRatio < 1.05
     # The whiskers: feet on the curve, one a point.
     feet = xyz(obj.Feet)
     assert feet.shape == q.shape and np.all(np.linalg.norm(feet - q, axis=1) <= obj.Bound)
@@ -109,6 +112,17 @@ def test_fair_of_sketch_points_interpolates_or_bends_less_within_tol(doc):
     assert bending(curve) < bending(res.before)
     base_tips = xyz(obj.CombBefore)
     assert not np.array_equal(base_tips, xyz(obj.CombAfter))
+
+
+def test_length_ratio_sees_oscillation_between_points():
+    q = np.c_[np.linspace(0, 10, 11), np.zeros(11), np.zeros(11)]
+    straight = Part.LineSegment(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(10, 0, 0)).toShape()
+    assert toolkit.length_ratio(straight, q) == 1.0
+    # a sine through every point (sin(pi k) = 0) that swings 5 between them: far longer than the polyline
+    t = np.linspace(0, 10, 401)
+    wave = Part.BSplineCurve()
+    wave.interpolate([FreeCAD.Vector(x, 5 * np.sin(np.pi * x), 0) for x in t])
+    assert toolkit.length_ratio(wave.toShape(), q) > fit.OSCILLATION
 
 
 def test_sources_mix_vertices_of_one_object_in_pick_order(doc):
