@@ -230,7 +230,6 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
     if fixed_ends:
         move[[0, -1]] = False
     dist = np.linalg.norm(_values(curve, t) - q, axis=1)
-    parity = np.arange(t.size) % 2
     for _ in range(iterations):
         d = _values(curve, t, 2)
         r = d[0] - q
@@ -241,17 +240,21 @@ def project(curve, points, params, iterations=4, fixed_ends=True):
         step[ok] = f[ok] / g[ok]
         cand = np.clip(t - step, a, b)
         cd = np.linalg.norm(_values(curve, cand) - q, axis=1)
-        moved = False
+        better = ok & (cd < dist)
         # The points keep their order along the curve: a foot may not pass its neighbours' (a projection onto
-        # another turn of the curve would fold the parametrization). Even and odd indices move in turn.
-        for half in (0, 1):
-            lo = np.concatenate([[a], t[:-1]])
-            hi = np.concatenate([t[1:], [b]])
-            better = ok & (parity == half) & (cd < dist) & (cand >= lo) & (cand <= hi)
-            t[better], dist[better] = cand[better], cd[better]
-            moved = moved or bool(better.any())
-        if not moved:
+        # another turn of the curve would fold the parametrization). Moves that break the order go back.
+        new = np.where(better, cand, t)
+        for _ in range(t.size):
+            bad = np.flatnonzero(np.diff(new) < 0)
+            if not bad.size:
+                break
+            back = np.zeros(t.size, dtype=bool)
+            back[bad], back[bad + 1] = True, True
+            better &= ~back
+            new = np.where(better, cand, t)
+        if not better.any():
             break
+        t, dist = new, np.where(better, cd, dist)
     return t, dist
 
 
@@ -307,7 +310,9 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
        error-weighted median parameter of that span's points, until every point is within ``tol``.
     2. Redistribution: the refined fit's p-th derivative jumps estimate ``|C^(p+1)|``; knots that
        equidistribute ``|C^(p+1)|^(1/(p+1))`` make the local errors ``h^(p+1) |C^(p+1)|`` equal (de Boor's
-       optimal-knot argument). The fewest such knots that still reach ``tol`` are found by bisection.
+       optimal-knot argument). The fewest such knots that still reach ``tol`` are found by bisection
+       (trying uniform knots too, which suit evenly curved data).
+    3. Pruning: each interior knot in turn is dropped when the refit is still proven within ``tol``.
 
     ``bound`` is the maximum of :func:`distance_bound`: every point lies within ``bound <= tol`` of the curve,
     proven. Raises :class:`ConvergenceError` when ``max_poles`` (default: the number of points) control
@@ -327,6 +332,7 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
     best = _refine(q, tol, p, parametrization, limit, corrections)
     if best[0].points.shape[0] > p + 2:
         best = _redistribute(q, tol, p, best, corrections, parameters(q, parametrization))
+        best = _prune(q, tol, p, best, corrections)
     curve, bound, t = best
     return (curve, bound, t) if feet else (curve, bound)
 
@@ -397,18 +403,64 @@ def _redistribute(q, tol, p, best, corrections, u0):
     return best
 
 
-def _fit_round(q, u, knots, p, corrections):
+def _prune(q, tol, p, best, corrections):
+    """Stage 3 of :func:`approximate`: drop interior knots one at a time while the refit stays proven."""
+    curve, _, t = best
+    knots = curve.knots
+    i = p + 1
+    while i < knots.size - p - 1:
+        trial = np.delete(knots, i)
+        done = None
+        if schoenberg_whitney(trial, p, t):
+            c, t2, dist = _fit_round(q, t, trial, p, corrections)
+            done = _certified(c, q, t2, dist, tol)
+        if done:
+            best, knots, t = done, trial, done[2]
+        else:
+            i += 1
+    return best
+
+
+def _fit_round(q, u, knots, p, corrections, weight=1e-3):
+    """Least squares at ``u``, then ``corrections`` rounds of projection and a squared-distance refit.
+
+    The refits minimize ``sum |S_k (C(t_k) - Q_k)|^2`` with ``S_k = I - (1 - sqrt(weight)) T_k T_k^T`` (T_k the
+    unit tangent at the foot): the normal part of each residual counts fully, the tangential one with
+    ``weight``. Plain least squares (weight 1) moves the feet and the curve in slow alternation; a small
+    weight lets the curve slide along itself (the squared-distance minimization of Wang, Pottmann and Liu).
+    The round keeps the curve with the smallest largest distance.
+    """
     ctrl = least_squares(q, u, knots, p)
     curve = BSplineCurve(p, knots, ctrl)
     t, dist = project(curve, q, u)
+    best = (curve, t, dist)
     for _ in range(corrections):
-        ctrl = least_squares(q, t, knots, p)
-        trial = BSplineCurve(p, knots, ctrl)
-        t2, d2 = project(trial, q, t)
-        if d2.max() >= dist.max():
-            break
-        curve, t, dist = trial, t2, d2
-    return curve, t, dist
+        trial = BSplineCurve(p, knots, _squared_distance_fit(q, t, knots, p, curve, weight))
+        t, dist = project(trial, q, t)
+        curve = trial
+        if dist.max() < best[2].max():
+            best = (curve, t, dist)
+    return best
+
+
+def _squared_distance_fit(q, t, knots, p, curve, weight):
+    """Control points minimizing ``sum |S_k (C(t_k) - Q_k)|^2`` (see :func:`_fit_round`), ends fixed."""
+    m, d = q.shape
+    count = knots.size - p - 1
+    n = basis_matrix(knots, p, count, t)
+    tan = _values(curve, t, 1)[1]
+    norm = np.linalg.norm(tan, axis=1, keepdims=True)
+    tan = np.divide(tan, norm, out=np.zeros_like(tan), where=norm > 0)
+    s = np.eye(d)[None] - (1.0 - np.sqrt(weight)) * tan[:, :, None] * tan[:, None, :]
+    a = np.einsum("kab,kj->kajb", s, n).reshape(m * d, count * d)
+    rhs = np.einsum("kab,kb->ka", s, q).reshape(-1)
+    free = np.ones(count * d, dtype=bool)
+    free[:d] = free[-d:] = False
+    ends = np.concatenate([q[0], q[-1]])
+    x = np.linalg.lstsq(a[:, free], rhs - a[:, ~free] @ ends, rcond=None)[0]
+    out = np.empty(count * d)
+    out[free], out[~free] = x, ends
+    return out.reshape(count, d)
 
 
 def _new_knots(knots, p, t, dist, tol, room):
