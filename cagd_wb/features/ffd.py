@@ -63,6 +63,8 @@ class FFDProxy(ProxyBase):
         return toolkit.make_lattice(origin, size, degs, pts or None)
 
     def changed(self, obj, prop):
+        if "LatticePoints" not in obj.PropertiesList:  # still being created
+            return
         if prop in ("DegreeU", "DegreeV", "DegreeW") and obj.LatticePoints:
             want = (int(obj.DegreeU) + 1) * (int(obj.DegreeV) + 1) * (int(obj.DegreeW) + 1)
             if len(obj.LatticePoints) != want:

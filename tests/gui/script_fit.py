@@ -151,12 +151,15 @@ def main():
             area = d.Shape.Area
             vp._finished(None, vp.dragger)  # what Coin calls when the drag ends
             testing.settle()
-            checks.expect("drop moves the point", abs(d.LatticePoints[4].z - (p.z + 6.0)) < 1e-9,
+            # Coin's dragger holds single floats: the drop is the target to float32 rounding (2^-24 relative,
+            # coordinates <= 60 here)
+            f32 = 60 * 2.0 ** -24
+            checks.expect("drop moves the point", abs(d.LatticePoints[4].z - (p.z + 6.0)) <= f32,
                           d.LatticePoints[4])
             checks.expect("drop deforms the shape", abs(d.Shape.Area - area) > 1e-3, (area, d.Shape.Area))
         accept(doc, panel, undo)
         checks.expect("dragger removed", vp.dragger is None)
-        checks.expect("edits kept after OK", abs(d.LatticePoints[4].y - (p.y + 8.0)) < 1e-9)
+        checks.expect("edits kept after OK", abs(d.LatticePoints[4].y - (p.y + 8.0)) <= f32)
     with checks.step("CAGD_Areas"):
         made, undo, panel = run(doc, AreasCommand)
         r = objs["areas"] = made[0] if made else None
