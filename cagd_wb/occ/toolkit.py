@@ -20,7 +20,7 @@ import numpy as np
 
 from cagd_wb.core import areas as core_areas
 from cagd_wb.core import fit as core_fit
-from cagd_wb.core.bezier import BezierCurve, comb_from_derivatives
+from cagd_wb.core.bezier import comb_from_derivatives
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.ffd import Lattice
 from cagd_wb.errors import CagdError, GeometryError, SelectionError
@@ -556,4 +556,4 @@ def centroid_marker(report, size):
 
 
 __all__ = ["source_points", "fit_points", "FitResult", "comb_segments", "lattice_box", "make_lattice",
-           "deform_shape", "region_face", "region_report", "RegionReport", "BezierCurve"]
+           "deform_shape", "region_face", "region_report", "RegionReport"]
