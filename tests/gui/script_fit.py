@@ -160,6 +160,23 @@ def main():
         accept(doc, panel, undo)
         checks.expect("dragger removed", vp.dragger is None)
         checks.expect("edits kept after OK", abs(d.LatticePoints[4].y - (p.y + 8.0)) <= f32)
+    with checks.step("CAGD_FFD: Cancel"):
+        FFDCommand.prepare_test(doc)
+        snap = testing.snapshot(doc)
+        src = doc.Objects[-1]
+        made, undo, panel = run(doc, FFDCommand, select=False)
+        checks.expect("panel open", panel is not None and len(made) == 1)
+        checks.expect("source hidden while editing", not src.ViewObject.Visibility)
+        if panel is not None:
+            panel.table.item(3, 3).setText("-40")
+            testing.settle()
+            panel.reject()
+        testing.settle()
+        checks.expect("document as it was", not testing.diff(snap, testing.snapshot(doc)),
+                      testing.diff(snap, testing.snapshot(doc))[:3])
+        checks.expect("no undo step", doc.UndoCount == undo, doc.UndoCount - undo)
+        checks.expect("source visible again", src.ViewObject.Visibility)
+        doc.removeObject(src.Name)
     with checks.step("CAGD_Areas"):
         made, undo, panel = run(doc, AreasCommand)
         r = objs["areas"] = made[0] if made else None
@@ -199,6 +216,7 @@ def main():
     with checks.step("screenshots"):
         a, i, f, d, r = (objs[k] for k in ("approx", "interp", "fair", "ffd", "areas"))
         a.ViewObject.WhiskerScale = 0.0
+        a.ViewObject.PointMarkerSize = 5  # 150 points: small markers leave the curve visible
         cloud = a.Sources[0][0]
         checks.expect("fit_whiskers.png", shot(doc, "fit_whiskers.png", [a]))
         checks.expect("fit_fair.png", shot(doc, "fit_fair.png", [f]))

@@ -125,6 +125,15 @@ class FFDPanel(TransactionPanel):
         return (f"{o.DeformedFaces} {_tr('faces')}, {o.DeformedEdges} {_tr('free edges')} "
                 f"{_tr('deformed exactly')}; {_tr('face degrees')} {o.Degrees or '-'}")
 
+    def reject(self):
+        """Cancel; a lattice created by the command also gives its source back its visibility (a view property,
+        which the document's transaction does not restore)."""
+        source = self.obj.Source if self.creating and self.alive() else None
+        done = super().reject()
+        if source is not None and getattr(source, "ViewObject", None) is not None:
+            source.ViewObject.Visibility = True
+        return done
+
     def close(self):
         if self.alive():
             vp = self.view_provider()
