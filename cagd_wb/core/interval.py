@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from cagd_wb.core.validate import as_array, as_real
 from cagd_wb.errors import CertificationError, DegreeError, DomainError, GeometryError
 
 _NEG = -np.inf
@@ -45,10 +46,92 @@ def _up(x):
 
 
 def _as_float(x, name="value"):
-    a = np.asarray(x, dtype=float)
+    """A real float array (NaN refused; infinities allowed as interval bounds), via the shared validation."""
+    a = as_array(x, name, finite=False)
     if np.isnan(a).any():
         raise GeometryError(f"{name} contains NaN")
     return a
+
+
+def _first(mask):
+    """Index of the first True of a boolean array (``()`` for a 0-d array), for messages."""
+    mask = np.asarray(mask)
+    if mask.ndim == 0:
+        return ()
+    i = np.unravel_index(int(np.argmax(mask)), mask.shape)
+    return i[0] if len(i) == 1 else i
+
+
+#: Largest finite double.
+_MAX = np.finfo(float).max
+
+
+def _lib_lo(v):
+    """A lower bound of the exact value of a libm result ``v`` (<= 1 ulp off): 4 ulps and the smallest normal
+    below it; an overflow (``+inf``) stands for a value above the largest double, which is its lower bound."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        w = v - 4.0 * np.abs(np.spacing(v)) - _TINY
+    return np.where(np.isfinite(v), w, np.where(v > 0, _MAX, _NEG))
+
+
+def _lib_hi(v):
+    """An upper bound of the exact value of a libm result ``v`` (see :func:`_lib_lo`)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        w = v + 4.0 * np.abs(np.spacing(v)) + _TINY
+    return np.where(np.isfinite(v), w, np.where(v < 0, -_MAX, _POS))
+
+
+def _mul(a, b, c, d):
+    """``[a, b] * [c, d]`` (12.3), rounded outward, with the 1788 rule ``0 * inf = 0``.
+
+    Rounding to nearest is monotone, so the rounded extreme products, one ulp outward, enclose the exact
+    ones (an overflow to inf steps back to the largest double, which is still below the exact value).
+    ``0 * inf`` (NaN in IEEE 754) comes from a zero end point times an infinite one: the set's product there
+    is 0, added as a candidate. A factor equal to [0, 0] gives exactly [0, 0].
+    """
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        p1, p2, p3, p4 = a * c, a * d, b * c, b * d
+    lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
+    hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+    nan = np.isnan(p1) | np.isnan(p2) | np.isnan(p3) | np.isnan(p4)
+    if np.any(nan):
+        lo = np.where(nan, np.fmin(lo, 0.0), lo)
+        hi = np.where(nan, np.fmax(hi, 0.0), hi)
+    lo, hi = _down(lo), _up(hi)
+    zero = ((a == 0) & (b == 0)) | ((c == 0) & (d == 0))
+    if np.any(zero):
+        lo, hi = np.where(zero, 0.0, lo), np.where(zero, 0.0, hi)
+    return Interval._raw(lo, hi)
+
+
+def _div(a, b, c, d):
+    """``[a, b] / [c, d]`` for a divisor without 0, rounded outward. ``inf / inf`` (NaN) is never an extreme:
+    the quotients with a finite end point of the other factor reach 0 and inf there, so it is skipped."""
+    with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
+        q1, q2, q3, q4 = a / c, a / d, b / c, b / d
+    lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
+    hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
+    return Interval._raw(_down(lo), _up(hi))
+
+
+def _power_enclosure(x, k):
+    """``[x]^k`` for float end points x (array) and an integer k >= 1, by squaring in interval arithmetic."""
+    base = Interval._raw(x, x)
+    out = None
+    while k:
+        if k & 1:
+            out = base if out is None else out * base
+        k >>= 1
+        if k:
+            base = base * base
+    return out
+
+
+def _exponent(k):
+    """A real exponent (int or float); an Interval, NaN, inf or a non-number is refused."""
+    if isinstance(k, Interval):
+        raise DomainError("exponent: an interval exponent is not supported; give a real number")
+    return as_real(k, "exponent", error=DomainError)
 
 
 class Interval:
@@ -65,7 +148,13 @@ class Interval:
     def __init__(self, lo, hi=None):
         lo = _as_float(lo, "interval lower bound")
         hi = lo if hi is None else _as_float(hi, "interval upper bound")
-        lo, hi = np.broadcast_arrays(lo, hi)
+        try:
+            lo, hi = np.broadcast_arrays(lo, hi)
+        except ValueError:
+            raise GeometryError(f"interval bounds: shapes {lo.shape} and {hi.shape} do not broadcast") from None
+        if np.any(lo == _POS) or np.any(hi == _NEG):
+            raise GeometryError("interval bounds: a lower bound of +inf or an upper bound of -inf is not an interval "
+                                "(IEEE 1788 intervals are sets of real numbers; use a finite bound)")
         if np.any(lo > hi):
             i = np.unravel_index(int(np.argmax(lo > hi)), lo.shape) if lo.ndim else ()
             raise GeometryError(f"interval lower bound exceeds upper bound at index {i}: "
@@ -125,8 +214,14 @@ class Interval:
 
     # --- centered form (12.21) -----------------------------------------------------------------
     def mid(self):
-        """The center of (12.21) (nearest float; not an enclosure)."""
-        return 0.5 * self.lo + 0.5 * self.hi
+        """The center of (12.21) (nearest float; not an enclosure). IEEE 1788 ``mid``: 0 for the entire line,
+        the largest finite double (with the sign) for a half-line."""
+        with np.errstate(invalid="ignore"):
+            m = 0.5 * self.lo + 0.5 * self.hi
+        lo_inf, hi_inf = np.isinf(self.lo), np.isinf(self.hi)
+        if np.any(lo_inf | hi_inf):
+            m = np.where(lo_inf & hi_inf, 0.0, np.where(lo_inf, -_MAX, np.where(hi_inf, _MAX, m)))
+        return m
 
     def rad(self):
         """The error ``e`` of (12.21), rounded up: ``[lo, hi] subset of mid + rad [i]``."""
@@ -165,7 +260,7 @@ class Interval:
         """``[lo - amount, hi + amount]`` rounded outward (amount >= 0)."""
         return Interval._raw(_down(self.lo - amount), _up(self.hi + amount))
 
-    # --- arithmetic (12.3) with outward rounding (13.5) ------------------------------------------
+    # --- arithmetic (12.3) with outward rounding (13.5), IEEE 1788 set-based ------------------------
     def __neg__(self):
         return Interval._raw(-self.hi, -self.lo)
 
@@ -173,72 +268,108 @@ class Interval:
         return self
 
     def __add__(self, other):
-        if isinstance(other, Interval):
-            return Interval._raw(_down(self.lo + other.lo), _up(self.hi + other.hi))
-        o = np.asarray(other, dtype=float)
-        return Interval._raw(_down(self.lo + o), _up(self.hi + o))
+        o = _iv(other, "operand")
+        return Interval._raw(_down(self.lo + o.lo), _up(self.hi + o.hi))
 
     __radd__ = __add__
 
     def __sub__(self, other):
-        if isinstance(other, Interval):
-            return Interval._raw(_down(self.lo - other.hi), _up(self.hi - other.lo))
-        o = np.asarray(other, dtype=float)
-        return Interval._raw(_down(self.lo - o), _up(self.hi - o))
+        o = _iv(other, "operand")
+        # lo - hi never meets inf - inf: a lower bound is < +inf and an upper bound > -inf (1788 intervals).
+        return Interval._raw(_down(self.lo - o.hi), _up(self.hi - o.lo))
 
     def __rsub__(self, other):
-        o = np.asarray(other, dtype=float)
-        return Interval._raw(_down(o - self.hi), _up(o - self.lo))
+        return _iv(other, "operand") - self
 
     def __mul__(self, other):
-        if isinstance(other, Interval):
-            a, b, c, d = self.lo * other.lo, self.lo * other.hi, self.hi * other.lo, self.hi * other.hi
-            lo = np.minimum(np.minimum(a, b), np.minimum(c, d))
-            hi = np.maximum(np.maximum(a, b), np.maximum(c, d))
-            return Interval._raw(_down(lo), _up(hi))
-        o = np.asarray(other, dtype=float)
-        a, b = self.lo * o, self.hi * o
-        return Interval._raw(_down(np.minimum(a, b)), _up(np.maximum(a, b)))
+        o = _iv(other, "operand")
+        return _mul(self.lo, self.hi, o.lo, o.hi)
 
     __rmul__ = __mul__
 
     def reciprocal(self):
-        """``1 / [a, b] = [1/b, 1/a]`` (12.3); an interval containing 0 cannot be certified."""
-        if np.any(self.contains_zero()):
-            raise CertificationError("interval division by an interval that contains 0")
-        return Interval._raw(_down(1.0 / self.hi), _up(1.0 / self.lo))
+        """``1 / [a, b]`` (12.3), IEEE 1788 set-based: ``[1/b, 1/a]`` when 0 is not in [a, b]; ``[1/b, +inf]`` for
+        ``a = 0 < b``, ``[-inf, 1/a]`` for ``a < 0 = b``, the entire line when ``a < 0 < b``. ``1/[0, 0]`` is the
+        empty set, which is refused with :class:`DomainError`."""
+        a, b = self.lo, self.hi
+        zero = (a == 0) & (b == 0)
+        if np.any(zero):
+            raise DomainError(f"division by the interval [0, 0] at index {_first(zero)}: the result is the empty "
+                              "set (IEEE 1788)")
+        with np.errstate(divide="ignore", over="ignore"):
+            lo = np.where(b == 0, _NEG, np.where((a < 0) & (b > 0), _NEG, _down(1.0 / b)))
+            hi = np.where(a == 0, _POS, np.where((a < 0) & (b > 0), _POS, _up(1.0 / a)))
+        return Interval._raw(lo, hi)
 
     def __truediv__(self, other):
-        other = _iv(other)
-        if np.any(other.contains_zero()):
-            raise CertificationError("interval division by an interval that contains 0")
-        a, b, c, d = (self.lo / other.lo, self.lo / other.hi, self.hi / other.lo, self.hi / other.hi)
-        lo = np.minimum(np.minimum(a, b), np.minimum(c, d))
-        hi = np.maximum(np.maximum(a, b), np.maximum(c, d))
-        return Interval._raw(_down(lo), _up(hi))
+        o = _iv(other, "divisor")
+        c, d = o.lo, o.hi
+        has_zero = (c <= 0) & (d >= 0)
+        if not np.any(has_zero):
+            return _div(self.lo, self.hi, c, d)
+        # Divisors holding 0: a [1/d, 1/c] with the 1788 reciprocal (half-lines or the entire line);
+        # 0 * inf counts as 0, so [0, 0] / [c, d] = [0, 0] for any divisor other than [0, 0].
+        safe_c, safe_d = np.where(has_zero, 1.0, c), np.where(has_zero, 1.0, d)
+        direct = _div(self.lo, self.hi, safe_c, safe_d)
+        zero_part = self * o.reciprocal() if np.all(has_zero) else \
+            self * Interval._raw(np.where(has_zero, c, 1.0), np.where(has_zero, d, 1.0)).reciprocal()
+        return Interval._raw(np.where(has_zero, zero_part.lo, direct.lo), np.where(has_zero, zero_part.hi, direct.hi))
 
     def __rtruediv__(self, other):
-        return _iv(other) / self
+        return _iv(other, "operand") / self
 
     def __pow__(self, k):
-        k = int(k)
-        if k < 0:
-            return (self ** (-k)).reciprocal()
+        """``x ** k``: IEEE 1788 ``pown`` for integer k, ``pow`` for real k (domain ``x >= 0``, and ``x > 0``
+        when k < 0), rounded outward.
+
+        Integer powers are monotone on ``|x|`` (even k) or on x (odd k), so the result is the power of the end
+        points, each enclosed by exponentiation by squaring in interval arithmetic (no libm). ``pown(x, 0) = 1``;
+        negative k is ``1 / pown(x, -k)`` with the 1788 reciprocal. A real power restricts x to its domain
+        (the 1788 rule) and raises :class:`DomainError` when nothing is left (the result would be empty).
+        """
+        y = _exponent(k)
+        if float(y).is_integer() and abs(y) < 2.0 ** 63:
+            return self._pown(int(y))
+        return self._powr(float(y))
+
+    def _pown(self, k):
         if k == 0:
             return Interval._raw(np.ones_like(self.lo), np.ones_like(self.hi))
+        if k < 0:
+            return self._pown(-k).reciprocal()
         if k % 2 == 0:
-            base = Interval._raw(self.mig(), self.mag())  # |x| >= 0: the product of lower bounds is the lower bound
+            a, b = self.mig(), self.mag()          # x^k = |x|^k, increasing in |x|
         else:
-            base = self
-        out = base
-        for _ in range(k - 1):
-            out = out * base
-        return out
+            a, b = self.lo, self.hi                # increasing in x
+        lo = _power_enclosure(a, k).lo
+        hi = _power_enclosure(b, k).hi
+        return Interval._raw(np.maximum(lo, 0.0) if k % 2 == 0 else lo, hi)
+
+    def _powr(self, y):
+        a, b = self.lo, self.hi
+        empty = (b < 0) | ((b <= 0) & (y < 0))
+        if np.any(empty):
+            i = _first(empty)
+            raise DomainError(f"x ** {y:g}: the interval [{float(a[i]):g}, {float(b[i]):g}] lies outside the domain "
+                              f"x {'>' if y < 0 else '>='} 0 of a real power (IEEE 1788 pow); the result is empty")
+        a = np.maximum(a, 0.0)                     # the 1788 domain restriction
+        with np.errstate(divide="ignore", over="ignore", under="ignore"):
+            pa, pb = np.power(a, y), np.power(b, y)
+        if y > 0:
+            lo, hi = np.where(a == 0, 0.0, _lib_lo(pa)), _lib_hi(pb)
+        else:
+            lo, hi = _lib_lo(pb), np.where(a == 0, _POS, _lib_hi(pa))
+        return Interval._raw(np.maximum(lo, 0.0), hi)
 
     def sqrt(self):
+        """``sqrt`` on the 1788 domain ``x >= 0`` (the negative part of the interval is dropped); an interval
+        entirely below 0 raises :class:`DomainError` (the result would be empty)."""
         if np.any(self.hi < 0):
-            raise CertificationError("square root of a negative interval")
-        return Interval._raw(_down(np.sqrt(np.maximum(self.lo, 0.0))), _up(np.sqrt(self.hi)))
+            i = _first(self.hi < 0)
+            raise DomainError(f"sqrt: the interval [{float(self.lo[i]):g}, {float(self.hi[i]):g}] lies below 0, "
+                              "outside the domain of the square root (IEEE 1788: the result is empty)")
+        # IEEE 754 sqrt is correctly rounded: one ulp outward encloses the exact root.
+        return Interval._raw(np.maximum(_down(np.sqrt(np.maximum(self.lo, 0.0))), 0.0), _up(np.sqrt(self.hi)))
 
     def abs(self):
         return Interval._raw(self.mig(), self.mag())
@@ -247,7 +378,8 @@ class Interval:
         """Rigorous sum along ``axis``: the float sum widened by the bound ``2 gamma_n sum |x|``.
 
         Any summation order has error <= gamma_(n-1) sum |x_i| with gamma_n = n u / (1 - n u), u = 2^-53
-        (Higham, Accuracy and Stability, (4.4)); doubling covers the rounding of the bound itself.
+        (Higham, Accuracy and Stability, (4.4)); doubling covers the rounding of the bound itself. An
+        overflow of the float sum (inf - inf in the bound) gives the half-line it cannot exclude.
         """
         n = self.lo.shape[axis]
         if n == 0:
@@ -255,23 +387,38 @@ class Interval:
             return Interval._raw(np.zeros(shape), np.zeros(shape))
         u = 2.0 ** -53
         g = 2.0 * n * u / (1.0 - n * u)
-        slo, shi = self.lo.sum(axis=axis), self.hi.sum(axis=axis)
-        elo = g * np.abs(self.lo).sum(axis=axis) + n * _TINY
-        ehi = g * np.abs(self.hi).sum(axis=axis) + n * _TINY
-        return Interval._raw(_down(slo - elo), _up(shi + ehi))
+        with np.errstate(invalid="ignore", over="ignore"):
+            slo, shi = self.lo.sum(axis=axis), self.hi.sum(axis=axis)
+            elo = g * np.abs(self.lo).sum(axis=axis) + n * _TINY
+            ehi = g * np.abs(self.hi).sum(axis=axis) + n * _TINY
+            lo, hi = _down(slo - elo), _up(shi + ehi)
+        return Interval._raw(np.where(np.isnan(lo), _NEG, lo), np.where(np.isnan(hi), _POS, hi))
 
     # --- elementary functions (library accuracy <= 1 ulp; widened by 4) ---------------------------
     @staticmethod
     def _lib_lo(v):
-        return v - 4.0 * np.abs(np.spacing(v)) - _TINY
+        return _lib_lo(v)
 
     @staticmethod
     def _lib_hi(v):
-        return v + 4.0 * np.abs(np.spacing(v)) + _TINY
+        return _lib_hi(v)
 
     def exp(self):
-        lo = np.maximum(Interval._lib_lo(np.exp(self.lo)), 0.0)
-        return Interval._raw(lo, Interval._lib_hi(np.exp(self.hi)))
+        """``exp``, rounded outward; an overflow gives ``+inf`` as the upper bound (never NaN)."""
+        with np.errstate(over="ignore", under="ignore"):
+            ea, eb = np.exp(self.lo), np.exp(self.hi)
+        return Interval._raw(np.maximum(_lib_lo(ea), 0.0), _lib_hi(eb))
+
+    def log(self):
+        """Natural logarithm on the 1788 domain ``x > 0``; an interval with no positive point raises
+        :class:`DomainError` (the result would be empty), ``log(0) = -inf`` as a lower bound."""
+        if np.any(self.hi <= 0):
+            i = _first(self.hi <= 0)
+            raise DomainError(f"log: the interval [{float(self.lo[i]):g}, {float(self.hi[i]):g}] has no point > 0, "
+                              "outside the domain of the logarithm (IEEE 1788: the result is empty)")
+        with np.errstate(divide="ignore"):
+            la, lb = np.log(np.maximum(self.lo, 0.0)), np.log(self.hi)
+        return Interval._raw(_lib_lo(la), _lib_hi(lb))
 
     def cos(self):
         """Interval cosine: the end values, and +-1 where the interval (possibly) holds a multiple of pi.
@@ -279,7 +426,8 @@ class Interval:
         Whether ``[a, b]`` holds ``k pi`` is decided with a fuzz larger than the rounding of ``x / pi``,
         so the answer errs only towards including the extremum (a wider, still valid, enclosure).
         """
-        a, b = self.lo, self.hi
+        finite = np.isfinite(self.lo) & np.isfinite(self.hi)
+        a, b = np.where(finite, self.lo, 0.0), np.where(finite, self.hi, 0.0)
         ca, cb = np.cos(a), np.cos(b)
         lo = Interval._lib_lo(np.minimum(ca, cb))
         hi = Interval._lib_hi(np.maximum(ca, cb))
@@ -289,7 +437,8 @@ class Interval:
         has_k = kb >= ka
         even = has_k & ((kb - ka >= 1) | (np.mod(ka, 2) == 0))   # some even multiple: cos = 1
         odd = has_k & ((kb - ka >= 1) | (np.mod(ka, 2) == 1))    # some odd multiple: cos = -1
-        wide = (b - a) >= 2 * math.pi
+        # Unbounded, at least a period wide, or so large that k pi is no longer resolved: [-1, 1].
+        wide = ~finite | ((b - a) >= 2 * math.pi) | (np.maximum(np.abs(a), np.abs(b)) > 2.0 ** 50)
         hi = np.where(even | wide, 1.0, np.minimum(hi, 1.0))
         lo = np.where(odd | wide, -1.0, np.maximum(lo, -1.0))
         return Interval._raw(lo, hi)
@@ -301,11 +450,14 @@ class Interval:
         return shifted.cos()
 
 
-def _iv(x):
-    """Coerce to an Interval (numbers become degenerate intervals)."""
+def _iv(x, name="value"):
+    """Coerce to an Interval (finite numbers become degenerate intervals; inf is not a real number)."""
     if isinstance(x, Interval):
         return x
-    a = _as_float(x)
+    a = _as_float(x, name)
+    if not np.all(np.isfinite(a)):
+        raise GeometryError(f"{name}: {a[~np.isfinite(a)].ravel()[0]} is not a real number; for an unbounded "
+                            "interval give Interval(lo, hi) with an infinite bound")
     return Interval._raw(a, a.copy())
 
 

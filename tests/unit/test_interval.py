@@ -11,7 +11,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, bernstein_derivative_bounds, hermite_interval,
                                    hermite_quartic, interval_basis, iv_e, iv_pi, lagrange_interval,
                                    linear_interval)
-from cagd_wb.errors import CertificationError, GeometryError
+from cagd_wb.errors import CertificationError, DomainError, GeometryError
 
 fl = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 small = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
@@ -43,11 +43,11 @@ def test_operations_enclose_exact_results(a, b, c, d, s, r):
     assert _in(u * v, x * y)
     assert _in(u * 3.7, x * Fraction(3.7))
     assert _in(1.3 - u, Fraction(1.3) - x)
-    if c > 0 or d < 0:
-        assert _in(u / v, x / y)
-    else:
-        with pytest.raises(CertificationError):
+    if c == d == 0:
+        with pytest.raises(DomainError, match="divi"):   # [0, 0] divisor: the empty set (IEEE 1788)
             u / v
+    elif y != 0:
+        assert _in(u / v, x / y)   # divisors holding 0 give 1788 half-lines or the entire line
 
 
 def test_rounding_is_outward():
@@ -313,3 +313,127 @@ def test_envelope_closed_and_on_region():
         assert np.linalg.norm(gap, axis=2).min(axis=1).max() < 2e-3
     with pytest.raises(GeometryError):
         IntervalBezier(np.zeros((3, 3)), np.ones((3, 3))).envelope()
+
+
+# --- IEEE 1788 rigour: every operation encloses the exact result (mpmath at 80 digits as ground truth) ------
+from strategies import examples  # noqa: E402
+
+#: Any double, huge, tiny (subnormal) and infinite included: end points of 1788 intervals.
+anyf = st.floats(allow_nan=False, allow_infinity=True, width=64)
+
+
+@st.composite
+def intervals(draw):
+    a, b = sorted([draw(anyf), draw(anyf)])
+    if a == math.inf:          # [+inf, +inf] and [-inf, -inf] are not intervals (sets of reals)
+        a = b = 1e308
+    if b == -math.inf:
+        a = b = -1e308
+    return a, b
+
+
+def _points_of(a, b, s):
+    """Exact (Fraction) members of [a, b]: the finite end points and one interior point."""
+    lo = Fraction(a) if math.isfinite(a) else (Fraction(min(b, 0.0)) - Fraction(10) ** 300 if math.isfinite(b)
+                                               else Fraction(-3))
+    hi = Fraction(b) if math.isfinite(b) else (Fraction(max(a, 0.0)) + Fraction(10) ** 300 if math.isfinite(a)
+                                               else Fraction(7))
+    return [lo, hi, lo + (hi - lo) * Fraction(s)]
+
+
+def _encl(iv, x):
+    """``x`` (Fraction or mpmath number) lies in the Interval ``iv`` (0-d)."""
+    lo, hi = float(iv.lo), float(iv.hi)
+    assert not (math.isnan(lo) or math.isnan(hi))
+    if isinstance(x, Fraction):
+        return (lo == -math.inf or Fraction(lo) <= x) and (hi == math.inf or x <= Fraction(hi))
+    return (lo == -math.inf or mpmath.mpf(lo) <= x) and (hi == math.inf or x <= mpmath.mpf(hi))
+
+
+@examples(200)
+@given(intervals(), intervals(), st.floats(0, 1), st.floats(0, 1))
+def test_arithmetic_encloses_exact_results_with_infinities_zeros_and_extremes(p, q, s, r):
+    u, v = Interval(*p), Interval(*q)
+    for op in (u + v, u - v, u * v):
+        assert not (np.isnan(op.lo) or np.isnan(op.hi))
+    for x in _points_of(*p, s):
+        for y in _points_of(*q, r):
+            assert _encl(u + v, x + y) and _encl(u - v, x - y) and _encl(u * v, x * y)
+            if q == (0.0, 0.0):
+                continue
+            if y != 0:
+                assert _encl(u / v, x / y)
+
+
+@examples(200)
+@given(intervals(), st.floats(0, 1), st.one_of(st.integers(-12, 12), st.floats(-6, 6, allow_nan=False)))
+def test_powers_enclose_exact_results(p, s, k):
+    mpmath.mp.dps = 80
+    u = Interval(*p)
+    real = not float(k).is_integer()
+    if real and p[1] < 0 or (real and k < 0 and p[1] <= 0) or (k < 0 and p == (0.0, 0.0)):
+        with pytest.raises(DomainError, match="empty"):
+            u ** k
+        return
+    res = u ** k
+    assert not (np.isnan(res.lo) or np.isnan(res.hi))
+    for x in _points_of(*p, s):
+        if real and x < 0 or (k < 0 and x == 0):
+            continue   # outside the domain: 1788 drops it
+        exact = mpmath.power(mpmath.mpf(x.numerator) / x.denominator, k if not real else mpmath.mpf(k))
+        assert _encl(res, exact), (p, k, float(x), res)
+
+
+@examples(200)
+@given(intervals(), st.floats(0, 1))
+def test_exp_log_sqrt_enclose_exact_results(p, s):
+    mpmath.mp.dps = 80
+    u = Interval(*p)
+    e = u.exp()
+    assert not (np.isnan(e.lo) or np.isnan(e.hi)) and e.lo >= 0
+    for x in _points_of(*p, s):
+        xm = mpmath.mpf(x.numerator) / x.denominator
+        assert _encl(e, mpmath.exp(xm))
+    if p[1] < 0:
+        with pytest.raises(DomainError, match="sqrt"):
+            u.sqrt()
+    else:
+        r = u.sqrt()
+        for x in _points_of(*p, s):
+            if x >= 0:
+                assert _encl(r, mpmath.sqrt(mpmath.mpf(x.numerator) / x.denominator))
+    if p[1] <= 0:
+        with pytest.raises(DomainError, match="log"):
+            u.log()
+    else:
+        g = u.log()
+        for x in _points_of(*p, s):
+            if x > 0:
+                assert _encl(g, mpmath.log(mpmath.mpf(x.numerator) / x.denominator))
+
+
+def test_1788_special_cases():
+    inf = math.inf
+    z = Interval(-inf, inf) * Interval(0.0, 0.0)
+    assert (float(z.lo), float(z.hi)) == (0.0, 0.0)
+    d = Interval(1.0, inf) - Interval(1.0, inf)
+    assert (float(d.lo), float(d.hi)) == (-inf, inf)
+    assert float((Interval(1.0, 2.0) / Interval(-1.0, 1.0)).lo) == -inf
+    half = Interval(1.0, 2.0) / Interval(0.0, 4.0)
+    assert float(half.hi) == inf and 0 < float(half.lo) <= 0.25
+    big = Interval(1.0, 1000.0).exp()
+    assert float(big.hi) == inf and float(big.lo) <= math.e
+    assert Interval(-inf, inf).mid() == 0.0 and Interval(3.0, inf).mid() == np.finfo(float).max
+    c = Interval(0.0, inf).cos()
+    assert (float(c.lo), float(c.hi)) == (-1.0, 1.0)
+
+
+def test_real_powers_from_the_issue():
+    # sqrt(2) and 4^1.5 = 8: the old code truncated the exponent to an integer ([1, 1] and [1, 4]).
+    r = Interval(1.0, 2.0) ** 0.5
+    assert r.lo <= 1.0 and Fraction(float(r.hi)) ** 2 >= 2 and float(r.hi) < 1.4142136
+    q = Interval(1.0, 4.0) ** 1.5
+    assert q.lo <= 1.0 and 8.0 <= q.hi < 8.0 + 1e-13
+    # The 1788 domain restriction: the negative part of [-1, 4] is dropped for a real power.
+    h = Interval(-1.0, 4.0) ** 0.5
+    assert h.lo == 0.0 and 2.0 <= h.hi < 2.0 + 1e-14
