@@ -64,13 +64,26 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
                                    _iv_evaluate, _iv_hodograph, _max_basis, _up, eval_rounding, interval_basis,
                                    interval_const, stack)
-from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
+from cagd_wb.core.validate import as_count, as_degree, as_real, as_tolerance
+from cagd_wb.errors import (CertificationError, DegreeError, DomainError, GeometryError, ResourceError,
+                            ToleranceError)
 
 #: Relative widening of every box (see the module docstring).
 PAD = 2.0 ** -42
 #: Smallest tol accepted, relative to the curve's coordinate size.
 MIN_REL_TOL = 2.0 ** -36
 _MIN_CELLS = 16
+#: Default most pieces of a band (the work bound of :func:`approximate`).
+MAX_PIECES = 20000
+#: Highest interval degree N accepted (the Hermite remainder's N! and C(N, N/2) stay exact doubles).
+_MAX_BAND_DEGREE = 20
+
+
+def _norm_rows(w):
+    """Euclidean norms of the rows of ``w`` without overflow of the squares (scaled by the row maximum)."""
+    m = np.abs(w).max(axis=1)
+    r = m * np.sqrt(np.sum((w / np.where(m > 0, m, 1.0)[:, None]) ** 2, axis=1))
+    return np.where(np.isfinite(m), r, np.inf)
 
 
 # --- providers: rigorous derivative enclosures ---------------------------------------------------------
@@ -189,42 +202,81 @@ def _evaluator_slack(T0, T1, h, rational):
     """Rounding error of a foreign floating-point evaluator on this span, which the band also covers.
 
     OpenCASCADE evaluates B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
-    rounding error is about ``eps sum_j |a_j|`` (a_j the span's power coefficients; we measured 0.33-0.46
-    times that for degrees 5-25), and it rounds the local parameter, moving the point by up to
-    ``eps |t| / (T1 - T0) |P'|``. Four times the sum of both.
+    rounding error at u is about ``eps sum_j |a_j| u^j`` (a_j the span's power coefficients; we measured
+    0.33-0.46 times ``eps sum |a_j|`` for degrees 5-25), divided by the weight ``w(u)`` for a rational span,
+    and it rounds the local parameter, moving the point by up to ``eps |t| / (T1 - T0) |P'|``. Four times the
+    sum of both, with the maximum over u taken on 65 samples of the span. Dividing by ``w(u)`` and not by the
+    smallest control weight keeps the floor scale-invariant: weights (1, 1e-300, 1) draw an ordinary curve.
     """
     from cagd_wb.core import bernstein as bn
     eps = 2.0 ** -52
-    a = np.abs(bn.bernstein_to_power(h)).sum(axis=0)              # (d+1,)
     n = h.shape[0] - 1
+    u = np.linspace(0.0, 1.0, 65)
+    a = np.abs(bn.bernstein_to_power(h))                          # (n+1, d+1)
+    horner_num = np.abs(np.vander(u, n + 1, increasing=True)) @ a  # (65, d+1): sum_j |a_j| u^j
+    v = bn.evaluate(h, u) if n else np.repeat(h, u.size, axis=0)
+    dv = bn.evaluate(bn.hodograph(h), u) if n else np.zeros_like(v)
     if rational:
-        w = h[:, -1]
-        pts = h[:, :-1] / w[:, None]
-        num = a[:-1].max() + np.abs(pts).max() * a[-1]
-        horner = num / w.min()
-        dp = n * (np.abs(np.diff(h[:, :-1], axis=0)).max()
-                  + np.abs(pts).max() * np.abs(np.diff(w)).max()) / w.min() if n else 0.0
+        w = v[:, -1]
+        pts = v[:, :-1] / w[:, None]
+        big = np.abs(pts).max()
+        horner = float(((horner_num[:, :-1].max(axis=1) + big * horner_num[:, -1]) / w).max())
+        speed = np.abs(dv[:, :-1] - dv[:, -1:] * pts).max(axis=1) / w
     else:
-        horner = a[:-1].max()
-        dp = n * np.abs(np.diff(h[:, :-1], axis=0)).max() if n else 0.0
-    par = (abs(T0) + abs(T1)) / (T1 - T0) + 1.0
-    return float(4.0 * eps * (horner + par * dp))
+        horner = float(horner_num[:, :-1].max())
+        speed = np.abs(dv[:, :-1]).max(axis=1)
+    # The local parameter u = (t - T0)/(T1 - T0) errs by about eps ((|t| + |T0|)/(T1 - T0) + u).
+    par = (np.abs(T0 + u * (T1 - T0)) + abs(T0)) / (T1 - T0) + u
+    dp = float((par * speed).max()) * 1.5
+    return float(4.0 * eps * (horner + dp))
+
+
+def _pow2_unit(values):
+    """The power of two nearest above ``max |values|`` (1 for zeros): dividing by it is exact (barring
+    underflow far below the curve's size), so the whole computation runs at size ~1 whatever the scale."""
+    m = float(np.abs(values).max()) if np.size(values) else 0.0
+    if not (m > 0 and math.isfinite(m)):
+        return 1.0
+    return math.ldexp(1.0, math.frexp(m)[1])
+
+
+def _scaled_homogeneous(points, weights):
+    """``(H, unit)``: homogeneous control points of the curve shrunk by ``unit`` (a power of two), as an
+    Interval enclosing ``(w P / unit, w)`` with the weights normalized to max 1 (the curve does not change).
+    Without this a curve of size 1e300, or with weights of 1e200, overflows ``w P`` and its hodographs."""
+    pts = np.asarray(points, dtype=float)
+    unit = _pow2_unit(pts)
+    p = pts / unit
+    if weights is None:
+        h = np.hstack([p, np.ones((p.shape[0], 1))])
+        return Interval._raw(h, h.copy()), unit
+    w = np.asarray(weights, dtype=float)
+    w = w / _pow2_unit(w)
+    with np.errstate(under="ignore"):
+        pw = p * w[:, None]
+    lo = np.hstack([np.where(pw == 0, pw, np.nextafter(pw, -np.inf)), w[:, None]])
+    hi = np.hstack([np.where(pw == 0, pw, np.nextafter(pw, np.inf)), w[:, None]])
+    return Interval._raw(lo, hi), unit
 
 
 def _bezier_provider(curve, N):
-    h = curve.homogeneous()
-    H = Interval._raw(h.copy(), h.copy())
+    H, unit = _scaled_homogeneous(curve.points, curve.weights)
     T0, T1 = curve.interval
-    return _Spans([(T0, T1, H)], curve.is_rational, [T0, T1])
+    prov = _Spans([(T0, T1, H)], curve.is_rational, [T0, T1])
+    prov.unit = unit
+    return prov
 
 
-def _bspline_spans(curve):
+def _bspline_spans(curve, H=None):
     """Interval Bézier extraction of a B-spline: control point i of span j is the blossom
-    ``P(k_j^(p-i), k_(j+1)^i)`` (§6.1), by de Boor's recursion in interval arithmetic."""
+    ``P(k_j^(p-i), k_(j+1)^i)`` (§6.1), by de Boor's recursion in interval arithmetic.
+    ``H``: the (scaled) homogeneous control points as an Interval (default: the curve's own)."""
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
-    h = curve.homogeneous()
-    count = h.shape[0]
+    if H is None:
+        h = curve.homogeneous()
+        H = Interval._raw(h, h.copy())
+    count = H.shape[0]
     spans = []
     for j in range(p, count):
         a, b = k[j], k[j + 1]
@@ -233,7 +285,7 @@ def _bspline_spans(curve):
         rows = []
         for i in range(p + 1):
             args = [a] * (p - i) + [b] * i
-            d = [Interval._raw(h[j - p + r].copy(), h[j - p + r].copy()) for r in range(p + 1)]
+            d = [H[j - p + r] for r in range(p + 1)]
             for lev in range(1, p + 1):
                 u = args[lev - 1]
                 for r in range(p, lev - 1, -1):
@@ -246,7 +298,8 @@ def _bspline_spans(curve):
 
 
 def _bspline_provider(curve, N):
-    spans = _bspline_spans(curve)
+    H, unit = _scaled_homogeneous(curve.points, curve.weights)
+    spans = _bspline_spans(curve, H)
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
     a, b = curve.domain
@@ -255,7 +308,9 @@ def _bspline_provider(curve, N):
         mult = int(np.sum(k == u))
         if p - mult < N - 1:
             breaks.append(float(u))
-    return _Spans(spans, curve.is_rational, np.unique(breaks))
+    prov = _Spans(spans, curve.is_rational, np.unique(breaks))
+    prov.unit = unit
+    return prov
 
 
 class Arc:
@@ -305,7 +360,11 @@ class _ArcProvider:
         self.dim = arc.dim
         self.domain = arc.domain
         self.breaks = np.array(arc.domain)
-        self.size = float(np.abs(arc.center).max() + max(arc.radius, arc.minor_radius)
+        self.unit = _pow2_unit(np.concatenate([arc.center, [max(arc.radius, arc.minor_radius)
+                                               * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max())]]))
+        # Work at size ~1 (exact power-of-two scaling): no overflow for radii of 1e300.
+        self._c, self._ra, self._rb = arc.center / self.unit, arc.radius / self.unit, arc.minor_radius / self.unit
+        self.size = float(np.abs(self._c).max() + max(self._ra, self._rb)
                           * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max()))
         tmax = max(abs(arc.domain[0]), abs(arc.domain[1]), 1.0)
         self.slack = float(16 * 2.0 ** -52 * self.size * (1.0 + tmax))
@@ -315,8 +374,8 @@ class _ArcProvider:
         # d^k/dt^k (cos, sin) cycles through (cos, sin), (-sin, cos), (-cos, -sin), (sin, -cos).
         cx, sy = [(c, s), (-s, c), (-c, -s), (s, -c)][k % 4]
         a = self.arc
-        v = (cx.reshape(-1, 1) * a.radius) * a.xaxis[None, :] + (sy.reshape(-1, 1) * a.minor_radius) * a.yaxis[None, :]
-        return v + a.center[None, :] if k == 0 else v
+        v = (cx.reshape(-1, 1) * self._ra) * a.xaxis[None, :] + (sy.reshape(-1, 1) * self._rb) * a.yaxis[None, :]
+        return v + self._c[None, :] if k == 0 else v
 
     def cell_bounds(self, ta, tb, k):
         return self._bounds(Interval._raw(np.asarray(ta, float), np.asarray(tb, float)), k)
@@ -331,8 +390,9 @@ class _LineProvider:
     """``P(t) = origin + t direction`` (OpenCASCADE's Geom_Line parametrization)."""
 
     def __init__(self, origin, direction, domain):
-        self.o = np.asarray(origin, float)
-        self.d = np.asarray(direction, float)
+        o, d = np.asarray(origin, float), np.asarray(direction, float)
+        self.unit = _pow2_unit(np.concatenate([o, d * max(abs(float(domain[0])), abs(float(domain[1])), 1.0)]))
+        self.o, self.d = o / self.unit, d / self.unit
         self.dim = self.o.size
         self.domain = (float(domain[0]), float(domain[1]))
         self.breaks = np.array(self.domain)
@@ -392,9 +452,19 @@ class _DuckProvider:
         lo, hi = obj.derivative_bounds(self.domain[0], self.domain[1], 0)
         with np.errstate(invalid="ignore"):
             mag = np.nanmax(np.abs(np.concatenate([np.atleast_1d(lo), np.atleast_1d(hi)])))
-        self.size = float(mag) if np.isfinite(mag) else 1.0
+        # Bounds are divided by a power of two (rounded outward, for underflow) so the band works at size ~1.
+        self.unit = _pow2_unit([mag]) if np.isfinite(mag) else 1.0
+        self.size = float(mag) / self.unit if np.isfinite(mag) else 1.0
 
     def _many(self, a, b, k):
+        lo, hi = self._many_raw(a, b, k)
+        if self.unit != 1.0:
+            with np.errstate(invalid="ignore", under="ignore"):
+                lo, hi = lo / self.unit, hi / self.unit
+            lo, hi = np.nextafter(lo, -np.inf), np.nextafter(hi, np.inf)
+        return lo, hi
+
+    def _many_raw(self, a, b, k):
         many = getattr(self.obj, "derivative_bounds_many", None)
         if many is not None:
             try:
@@ -715,49 +785,112 @@ def _hermite_pieces(Ld, Rd, bound, hh, N):
     return lo, hi
 
 
-def _greedy(t, rlo, rhi, target, N, extra=0.0):
-    """Longest feasible runs of cells from the left: node indices into t (``extra``: width added per coordinate)."""
+def _greedy(t, rlo, rhi, target, N, extra=0.0, limit=None):
+    """Longest feasible runs of cells from the left: node indices into t (``extra``: width added per coordinate).
+
+    A cell that fails alone is a one-cell bad piece; runs of them are taken in one step (vectorized), so a
+    coarse grid costs no Python loop per cell. With ``limit``, gives up (returns ``(None, bad)``) as soon as
+    more than ``limit`` feasible pieces are found."""
     kappa = 1.0 / (math.comb(N, N // 2) * math.factorial(N)) * _max_basis(N)[N // 2]
     M = len(t) - 1
     idx = [0]
-    i = 0
     bad = []
-    while i < M:
-        window = min(M - i, 256)
-        while True:
-            hi_acc = np.maximum.accumulate(rhi[i:i + window], axis=0)
-            lo_acc = np.minimum.accumulate(rlo[i:i + window], axis=0)
-            h = t[i + 1:i + window + 1] - t[i]
-            with np.errstate(invalid="ignore", over="ignore"):
+    good = 0
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        w1 = (rhi - rlo) * (np.diff(t)[:, None] ** N) * kappa + extra
+        d1 = _norm_rows(w1)
+        alone = np.isfinite(d1) & (d1 <= target)
+        # next_ok[i]: the first cell >= i that passes alone (M when none).
+        pos = np.where(alone, np.arange(M), M)
+        next_ok = np.minimum.accumulate(pos[::-1])[::-1] if M else pos
+        i = 0
+        while i < M:
+            if not alone[i]:
+                j = int(next_ok[i])
+                bad.extend(range(i, j))
+                idx.extend(range(i + 1, j + 1))
+                i = j
+                continue
+            window = min(M - i, 16)
+            while True:
+                hi_acc = np.maximum.accumulate(rhi[i:i + window], axis=0)
+                lo_acc = np.minimum.accumulate(rlo[i:i + window], axis=0)
+                h = t[i + 1:i + window + 1] - t[i]
                 w = (hi_acc - lo_acc) * (h[:, None] ** N) * kappa + extra
-                diag = np.sqrt(np.sum(w * w, axis=1))
-            ok = np.isfinite(diag) & (diag <= target)
-            first_bad = np.argmin(ok) if not ok.all() else window
-            if first_bad < window or i + window >= M:
-                break
-            window = min(M - i, window * 4)
-        j = i + max(int(first_bad), 1)
-        if first_bad == 0:
-            bad.append(i)
-        idx.append(j)
-        i = j
+                diag = _norm_rows(w)
+                ok = np.isfinite(diag) & (diag <= target)
+                first_bad = np.argmin(ok) if not ok.all() else window
+                if first_bad < window or i + window >= M:
+                    break
+                window = min(M - i, window * 4)
+            j = i + max(int(first_bad), 1)
+            idx.append(j)
+            i = j
+            good += 1
+            if limit is not None and good > limit:
+                return None, bad
     return np.array(idx), bad
 
 
-
 def _tol_floor(prov):
-    """``(size, evaluator slack, smallest certifiable tol)`` of a provider (see the module docstring)."""
+    """``(size, evaluator slack, smallest certifiable tol)`` of a provider, in the curve's own units.
+
+    Providers work at size ~1 (``prov.unit``, a power of two, is the scale they divided out), so the floor is
+    ``unit`` times a relative floor: scale-invariant."""
+    unit = float(getattr(prov, "unit", 1.0))
     size = max(float(getattr(prov, "size", 1.0)), 1e-300)
     slack = float(getattr(prov, "slack", 0.0))
-    return size, slack, max(MIN_REL_TOL * size, 64.0 * slack)
+    return size * unit, slack * unit, max(MIN_REL_TOL * size, 64.0 * slack) * unit
+
+
+def _check_degree(degree):
+    N = as_degree(degree, "degree", minimum=2, maximum=_MAX_BAND_DEGREE)
+    if N % 2:
+        raise DegreeError(f"degree: the interval degree must be even and >= 2 (Hermite order N/2 - 1), got {N}")
+    return N
 
 
 def certifiable_tol(curve, degree=4):
     """The smallest ``tol`` that :func:`approximate` accepts for ``curve``: below it the boxes would be
     dominated by rounding (of our arithmetic, or of a power-basis evaluator such as OpenCASCADE's)."""
-    return _tol_floor(provider_for(curve, int(degree)))[2]
+    return _tol_floor(provider_for(curve, _check_degree(degree)))[2]
 
-def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=200000):
+
+def _check_domain(domain, a, b):
+    try:
+        da, db = domain
+    except (TypeError, ValueError):
+        raise DomainError(f"domain: expected a pair (t0, t1), got {domain!r}") from None
+    da, db = as_real(da, "domain[0]", error=DomainError), as_real(db, "domain[1]", error=DomainError)
+    if not (a <= da < db <= b):
+        raise DomainError(f"domain: [{da}, {db}] is not inside the curve's [{a}, {b}]")
+    return da, db
+
+
+def _too_many(tol, max_pieces, what):
+    return ResourceError(f"max_pieces: tol {tol:g} would need more than about {max_pieces} pieces on this curve "
+                         f"({what}); raise tol or max_pieces")
+
+
+def _refine_cells(prov, t, rlo, rhi, refine, N):
+    """Split every cell marked in ``refine`` into four (vectorized); bounds recomputed on the new cells only."""
+    k = np.where(refine, 4, 1)
+    first = np.repeat(np.cumsum(k) - k, k)
+    j = np.arange(int(k.sum())) - first                       # index inside the cell: 0..k-1
+    kk = np.repeat(k, k)
+    ta, tb = np.repeat(t[:-1], k), np.repeat(t[1:], k)
+    right = np.where(j + 1 == kk, tb, ta + (tb - ta) * ((j + 1) / kk))
+    t_new = np.concatenate([t[:1], right])
+    fresh = np.repeat(refine, k)
+    nlo, nhi = np.repeat(rlo, k, axis=0), np.repeat(rhi, k, axis=0)
+    if fresh.any():
+        sel = np.flatnonzero(fresh)
+        Rn = prov.cell_bounds(t_new[sel], t_new[sel + 1], N)
+        nlo[sel], nhi[sel] = Rn.lo, Rn.hi
+    return t_new, nlo, nhi
+
+
+def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=MAX_PIECES):
     """Certified interval spline (§12.4) around ``curve``, every box diagonal <= ``tol``.
 
     ``curve``: a core :class:`~cagd_wb.core.bezier.BezierCurve` (polynomial or rational),
@@ -767,33 +900,39 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     ``domain``: a sub-range of the curve's parameters. ``allow_gaps``: instead of raising
     :class:`~cagd_wb.errors.CertificationError` where the derivative bound cannot be certified, leave those
     ranges out and list them in ``band.gaps``.
+
+    Work is bounded by ``max_pieces``: the cell grid never exceeds ``16 max_pieces`` cells, nor the greedy
+    pass ``4 max_pieces`` pieces, nor the band ``max_pieces`` pieces; beyond that a :class:`ResourceError`
+    names ``max_pieces`` (a 1e6-radian arc at tol 1e-3 needs about 1.5e6 pieces). The computation runs on
+    the curve divided by a power of two (exact), so it behaves the same at size 1e-300 and 1e300.
     """
-    try:
-        tol = float(tol)
-    except (TypeError, ValueError):
-        raise ToleranceError(f"tol must be a finite positive number, got {tol!r}") from None
-    if not (np.isfinite(tol) and tol > 0):
-        raise ToleranceError(f"tol must be a finite positive number, got {tol!r}")
-    N = int(degree)
-    if N < 2 or N % 2:
-        raise GeometryError(f"the interval degree must be even and >= 2 (Hermite order N/2 - 1), got {degree}")
+    tol = as_tolerance(tol, "tol")
+    N = _check_degree(degree)
+    max_pieces = as_count(max_pieces, "max_pieces", minimum=1, error=ResourceError)
+    if not isinstance(allow_gaps, (bool, np.bool_)):
+        raise GeometryError(f"allow_gaps: expected True or False, got {allow_gaps!r}")
     prov = provider_for(curve, N)
     a, b = prov.domain
     if domain is not None:
-        da, db = float(domain[0]), float(domain[1])
-        if not (a <= da < db <= b):
-            raise DomainError(f"domain [{da}, {db}] is not inside the curve's [{a}, {b}]")
-        a, b = da, db
-    size, slack, floor = _tol_floor(prov)
+        a, b = _check_domain(domain, a, b)
+    size, slack_u, floor = _tol_floor(prov)
     if tol < floor:
-        raise ToleranceError(f"tol {tol:g} is below what double precision can certify for this curve (size "
-                             f"{size:g}, evaluator rounding {slack:.2g}): use tol >= {floor:.3g}")
+        raise ToleranceError(f"tol: {tol:g} is below what double precision can certify for this curve (size "
+                             f"{size:g}, evaluator rounding {slack_u:.2g}): use tol >= {floor:.3g}")
+    unit = float(getattr(prov, "unit", 1.0))
+    tol_s = tol / unit                       # a power of two: exact
+    slack = float(getattr(prov, "slack", 0.0))
+    psize = float(getattr(prov, "size", 1.0))
+    cell_budget = _MIN_CELLS * max_pieces
     breaks = np.asarray(prov.breaks, dtype=float)
     breaks = np.unique(np.concatenate([[a, b], breaks[(breaks > a) & (breaks < b)]]))
-    target = 0.97 * tol
-    extra = 2.0 * max(slack, PAD * size) * (1 + 1e-6)
+    if breaks.size - 1 > max_pieces:
+        raise _too_many(tol, max_pieces, f"{breaks.size - 1} parameter ranges between breakpoints")
+    target = 0.97 * tol_s
+    extra = 2.0 * max(slack, PAD * psize) * (1 + 1e-6)
     node_runs = []    # (t array of nodes) per certified run
     gaps = []
+    cells_used = 0
     for ra, rb in zip(breaks[:-1], breaks[1:]):
         t = np.linspace(ra, rb, 17)
         t[-1] = rb
@@ -804,43 +943,19 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         rlo, rhi = R.lo.copy(), R.hi.copy()
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
         for _ in range(40):
-            idx, bad = _greedy(t, rlo, rhi, target, N, extra)
+            idx, bad = _greedy(t, rlo, rhi, target, N, extra, limit=4 * max_pieces)
+            if idx is None:
+                raise _too_many(tol, max_pieces, f"more than {4 * max_pieces} pieces on a grid of {len(t) - 1} cells")
             counts = np.diff(idx)
-            refine = np.zeros(len(t) - 1, dtype=bool)
-            for p_i, c in enumerate(counts):
-                if c < _MIN_CELLS:
-                    refine[idx[p_i]:idx[p_i + 1]] = True
+            refine = np.repeat(counts < _MIN_CELLS, counts)
             refine &= np.diff(t) > min_cell
             if not refine.any():
                 break
-            if len(t) > 4 * max_pieces * _MIN_CELLS:
-                raise CertificationError(f"more than {max_pieces} pieces would be needed for tol {tol:g}")
-            new_t = [t[:1]]
-            sub_a, sub_b = [], []
-            for c in range(len(t) - 1):
-                if refine[c]:
-                    pts = np.linspace(t[c], t[c + 1], 5)[1:]
-                    pts[-1] = t[c + 1]
-                    new_t.append(pts)
-                else:
-                    new_t.append(t[c + 1:c + 2])
-            t_new = np.concatenate(new_t)
-            # Recompute enclosures on the new cells only.
-            old_map = {}
-            for c in range(len(t) - 1):
-                if not refine[c]:
-                    old_map[(t[c], t[c + 1])] = (rlo[c], rhi[c])
-            cells = list(zip(t_new[:-1], t_new[1:]))
-            need = [i for i, cl in enumerate(cells) if cl not in old_map]
-            nlo = np.empty((len(cells), prov.dim))
-            nhi = np.empty((len(cells), prov.dim))
-            for i, cl in enumerate(cells):
-                if cl in old_map:
-                    nlo[i], nhi[i] = old_map[cl]
-            if need:
-                Rn = prov.cell_bounds(t_new[:-1][need], t_new[1:][need], N)
-                nlo[need], nhi[need] = Rn.lo, Rn.hi
-            t, rlo, rhi = t_new, nlo, nhi
+            grown = cells_used + len(t) - 1 + 3 * int(refine.sum())
+            if grown > cell_budget:
+                raise _too_many(tol, max_pieces, f"the cell grid would pass {cell_budget} cells")
+            t, rlo, rhi = _refine_cells(prov, t, rlo, rhi, refine, N)
+        cells_used += len(t) - 1
         idx, bad = _greedy(t, rlo, rhi, target, N, extra)
         if bad:
             # Cells that cannot meet tol at the finest resolution: no certified bound there.
@@ -875,8 +990,10 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         splits = [(idx[i], idx[i + 1]) for i in range(len(idx) - 1)]
         pieces = [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0)) for i0, i1 in splits]
         for _ in range(60):
+            if len(ranges) + len(pieces) > max_pieces:
+                raise _too_many(tol, max_pieces, f"{len(ranges) + len(pieces)} pieces")
             lo, hi, diag = _build(prov, pieces, N, slack)
-            over = diag > tol
+            over = diag > tol_s
             if not over.any():
                 break
             newp = []
@@ -900,7 +1017,13 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         diags.append(diag)
     lo = np.concatenate([np.moveaxis(x, 0, 1) for x in los])
     hi = np.concatenate([np.moveaxis(x, 0, 1) for x in his])
-    return IntervalSpline(ranges, lo, hi, tol, np.concatenate(diags), gaps)
+    diag = np.concatenate(diags)
+    if unit != 1.0:   # back to the curve's units: multiplying by a power of two is exact
+        with np.errstate(over="ignore"):
+            lo, hi, diag = lo * unit, hi * unit, diag * unit
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+            raise ResourceError("the band's boxes overflow double precision (the curve reaches the largest double)")
+    return IntervalSpline(ranges, lo, hi, tol, diag, gaps)
 
 
 def _merge(ranges):

@@ -9,7 +9,7 @@ from cagd_wb.core.bezier import BezierCurve, circular_arc
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.interval import Interval, approximate
 from cagd_wb.core.interval_approx import Arc, CallableCurve, IntervalSpline
-from cagd_wb.errors import CertificationError, GeometryError, ToleranceError
+from cagd_wb.errors import CertificationError, DegreeError, GeometryError, ToleranceError
 from strategies import examples
 
 
@@ -166,7 +166,7 @@ def test_bad_input():
             approximate(c, tol)
     with pytest.raises(ToleranceError):
         approximate(c, 1e-16)
-    with pytest.raises(GeometryError):
+    with pytest.raises(DegreeError, match="degree"):
         approximate(c, 1e-3, degree=3)
     with pytest.raises(GeometryError):
         approximate(object(), 1e-3)
