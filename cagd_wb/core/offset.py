@@ -40,13 +40,23 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
-from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
+from cagd_wb.core.validate import as_array, as_count, as_degree, as_real, as_tolerance
+from cagd_wb.errors import CertificationError, DomainError, GeometryError, ResourceError, ToleranceError
 
 EPS = np.finfo(float).eps
 #: Offset smoothness (C^k) that interval bands may assume between :attr:`OffsetCurve.breakpoints`.
 _BAND_SMOOTHNESS = 5
 #: Highest derivative order of :meth:`OffsetCurve.derivative_bounds`.
 _MAX_BOUND_ORDER = 8
+#: Smallest tolerance relative to the offset's coordinate size ``max |P| + |d|`` (about 65536 ulps): below it
+#: the rounding of the exact offset (8.2) and of its interval enclosure dominates, and neither the fit nor the
+#: certificate converges (the same floor as :data:`cagd_wb.core.interval_approx.MIN_REL_TOL`).
+MIN_REL_TOL = 2.0 ** -36
+#: Most B-spline spans of one cusp-free run of an approximation (the dense least-squares fit and the
+#: certificate are bounded by it); beyond it a ResourceError names the tolerance.
+MAX_SPANS = 1000
+#: Highest degree of an offset approximation.
+MAX_FIT_DEGREE = 15
 
 
 # --- root finding -----------------------------------------------------------------------------------
@@ -404,9 +414,7 @@ class OffsetCurve:
 
     def __init__(self, base, distance):
         base2, z = _planar(base)
-        d = float(distance)
-        if not math.isfinite(d):
-            raise GeometryError(f"offset distance must be finite, got {distance}")
+        d = as_real(distance, "distance")
         self._base, self._base2, self._z, self._d = base, base2, z, d
         self._pieces = [_Piece(b) for b in _bezier_pieces(base2)]
         for p in self._pieces:
@@ -580,10 +588,8 @@ class OffsetCurve:
         ``max_t |A(t) - O(t)|`` over the whole domain, and is at most ``tol``. The B-spline has the base's
         parameter domain; it is C0 at cusps (whose points it interpolates) and smooth elsewhere.
         """
-        tol = _check_tol(tol)
-        degree = int(degree)
-        if degree < 2:
-            raise GeometryError(f"the approximation degree must be >= 2, got {degree}")
+        tol = as_tolerance(tol, "tol", floor=self.certifiable_tol(), why=self._floor_reason())
+        degree = as_degree(degree, "degree", minimum=2, maximum=MAX_FIT_DEGREE)
         if self._d == 0.0:
             return _as_bspline(self._base), 0.0
         key = (tol, degree)
@@ -591,9 +597,28 @@ class OffsetCurve:
             self._approx[key] = _approximate(self, tol, degree)
         return self._approx[key]
 
+    def certifiable_tol(self):
+        """The smallest tolerance :meth:`approximate` and :meth:`trimmed` accept: ``2^-36 (max |P| + |d|)``
+        (:data:`MIN_REL_TOL`); scale-invariant, and large for a distance far beyond the curve's size."""
+        return MIN_REL_TOL * self._size()
+
+    def _size(self):
+        return float(np.abs(self._base2.points).max()) + abs(self._d)
+
+    def _floor_reason(self):
+        return f"offset coordinates of size {self._size():.3g}"
+
     def certify(self, spline, tol=None, max_boxes=400000):
-        """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain)."""
-        return _certify(self, _as_2d(spline), tol, max_boxes)
+        """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain).
+
+        ``spline``: a polynomial BSplineCurve or BezierCurve in the offset's plane (2-D, or 3-D with every
+        control point at the base's z); a curve leaving that plane raises :class:`GeometryError`.
+        """
+        sp = _spline_in_plane(spline, self._z, "spline")
+        if tol is not None:
+            tol = as_tolerance(tol, "tol")
+        max_boxes = as_count(max_boxes, "max_boxes", minimum=1, error=ResourceError)
+        return _certify(self, sp, tol, max_boxes)
 
     def trimmed(self, tol):
         """The offset with local loops and global self-intersections removed: a list of BSplineCurve.
@@ -601,9 +626,11 @@ class OffsetCurve:
         Each piece is within ``tol`` of the exact offset; closed base curves give closed results where the
         pieces meet across the seam.
         """
-        tol = _check_tol(tol)
+        tol = as_tolerance(tol, "tol", floor=2.0 * self.certifiable_tol(), why=self._floor_reason())
         if self._d == 0.0:
             return [_as_bspline(self._base)]
+        if _is_closed(_as_bspline(self._base2)) and erased_by_offset([self._base2], self._d) is not None:
+            return []   # an inward offset beyond the inradius: nothing is left (see erased_by_offset)
         spline, _ = self.approximate(0.5 * tol)
         return _trim_chain([_as_2d(spline)], [self._base2], abs(self._d), tol, self._z,
                            closed=_is_closed(spline))
@@ -697,13 +724,27 @@ class OffsetCurve:
 
 
 def _check_tol(tol):
-    try:
-        t = float(tol)
-    except (TypeError, ValueError):
-        raise ToleranceError(f"tolerance must be a positive number, got {tol!r}") from None
-    if not math.isfinite(t) or t <= 0:
-        raise ToleranceError(f"tolerance must be a finite number > 0, got {tol}")
-    return t
+    return as_tolerance(tol, "tol")
+
+
+def _spline_in_plane(spline, z, name):
+    """``spline`` as a 2-D polynomial B-spline; a 3-D one must lie in the plane of the offset (z = const)."""
+    if isinstance(spline, BezierCurve):
+        spline = BSplineCurve.from_bezier(spline)
+    if not isinstance(spline, BSplineCurve):
+        raise GeometryError(f"{name}: expected a BSplineCurve or BezierCurve, got {type(spline).__name__}")
+    pts = spline.points
+    if pts.shape[1] == 3:
+        ref = 0.0 if z is None else z
+        dev = np.abs(pts[:, 2] - ref)
+        if dev.max() > 1e-12 * max(1.0, np.abs(pts).max()):
+            i = int(np.argmax(dev))
+            raise GeometryError(f"{name}: not in the offset's plane z = {ref:.17g}: control point {i} has "
+                                f"z = {pts[i, 2]:.17g} (offsets are planar; a certificate of the xy part alone "
+                                "would hide the z error)")
+    elif pts.shape[1] != 2:
+        raise GeometryError(f"{name}: offsets are planar, got a curve of dimension {pts.shape[1]}")
+    return _as_2d(spline)
 
 
 def _dedupe(ts, domain):
@@ -856,9 +897,13 @@ def _fit_run(run, tol, target=0.6):
         if err <= target * tol:
             break
         grow = (err / (0.5 * tol)) ** (1.0 / (p + 1))
+        if not n * grow <= MAX_SPANS:   # the error model err ~ n^-(p+1) predicts too many spans (or NaN)
+            raise ResourceError(f"tol: {tol:g} would need about {n * grow:.3g} spans on one run of the offset "
+                                f"(more than MAX_SPANS = {MAX_SPANS}); raise tol")
         n = max(n + 1, int(math.ceil(n * min(grow, 4.0))))
-        if n > 20000:
-            raise CertificationError(f"the offset could not be approximated within {tol:g} with 20000 spans")
+        if n > MAX_SPANS:
+            raise ResourceError(f"tol: {tol:g} would need about {n} spans on one run of the offset (more than "
+                                f"MAX_SPANS = {MAX_SPANS}); raise tol")
     # Shrink while the sampled error stays below tol.
     while n > 1:
         s2, e2, _ = attempt(n - 1)
@@ -873,6 +918,8 @@ def _fit_run(run, tol, target=0.6):
         if bound <= tol:
             return spline, bound, err
         n = n + max(1, n // 8)
+        if n > MAX_SPANS:
+            break
     raise CertificationError(f"could not certify an approximation within {tol:g}")
 
 
@@ -1145,13 +1192,25 @@ def _bez_point_ders(h, u):
     return p, (d[:-1] - d[-1] * p) / v[-1]
 
 
-def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), out=None):
+#: Most subdivision steps for one pair of spans in :func:`self_intersections` (coincident spans, as the
+#: opposite sides of a 30 x 20 rectangle offset by 10, would otherwise subdivide along their whole overlap).
+MAX_PAIR_NODES = 4096
+#: More candidate crossings than this for one pair of spans means the spans overlap (run along each other).
+_OVERLAP_CANDIDATES = 64
+
+
+def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), out=None, budget=None):
     """Intersections of two Bézier spans (homogeneous control points on [0, 1]) by subdivision (§7.5).
 
     Boxes that still overlap when small (or nearly flat) are handed to Newton's method on
-    ``c1(s) - c2(t) = 0``; results are local parameters ``(s, t)``.
+    ``c1(s) - c2(t) = 0``; results are local parameters ``(s, t)``. At most :data:`MAX_PAIR_NODES`
+    subdivision steps (``budget``, a one-element list, counts them down).
     """
     out = [] if out is None else out
+    budget = [MAX_PAIR_NODES] if budget is None else budget
+    budget[0] -= 1
+    if budget[0] < 0:
+        return out
     lo1, hi1 = _hull_box(h1)
     lo2, hi2 = _hull_box(h2)
     slack = 1e-12 * scale
@@ -1164,13 +1223,13 @@ def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), o
     if size1 >= size2:
         l, r = bn.subdivide(h1, 0.5)
         m = 0.5 * sum(box1)
-        _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out)
-        _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out)
+        _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out, budget)
+        _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out, budget)
     else:
         l, r = bn.subdivide(h2, 0.5)
         m = 0.5 * sum(box2)
-        _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out)
-        _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out)
+        _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out, budget)
+        _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out, budget)
     return out
 
 
@@ -1225,6 +1284,10 @@ def self_intersections(elements, closed=False):
             e2, a2, b2, h2 = spans[j]
             adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
             cands = _intersect_spans(h1, h2, scale)
+            if len(cands) > _OVERLAP_CANDIDATES:
+                # The spans run along each other: their crossings are the ends of the overlap.
+                cands = sorted(cands)
+                cands = [cands[0], cands[-1]]
             for s, t, _, _ in cands:
                 res = _newton_pair(h1, h2, s, t, scale)
                 if res is None:
@@ -1248,7 +1311,11 @@ def distance_to_curve(curve, point):
     Foot points solve ``(P(u) - Q) . P'(u) = 0``; for a rational piece the numerator
     ``(H - Q w) . (H'w - Hw')`` (degree 3n-1) is used. Roots come from the Bernstein root finder.
     """
-    q = np.asarray(point, dtype=float)[:2]
+    q = as_array(point, "point", ndim=1)
+    if q.size not in (2, 3):
+        raise GeometryError(f"point: expected 2 or 3 coordinates, got {q.size}")
+    q = q[:2]
+    curve = _planar(curve)[0]
     best = np.inf
     for bez in _bezier_pieces(curve):
         piece = _Piece(bez) if not isinstance(bez, _Piece) else bez
@@ -1262,6 +1329,97 @@ def distance_to_curve(curve, point):
         pts = bn.project(bn.evaluate(h, us))
         best = min(best, float(np.linalg.norm(pts - q, axis=1).min()))
     return best
+
+
+# --- loops erased by an inward offset -------------------------------------------------------------
+def _polyline(curves, per_span=64):
+    """Points along a chain of planar curves (``per_span`` chords a Bézier span), and the largest distance
+    of a chord's midpoint parameter from its chord (the polyline's deviation, estimated at the midpoints)."""
+    pts, dev = [], 0.0
+    for c in curves:
+        for bez in _bezier_pieces(c):
+            a, b = bez.interval
+            u = np.linspace(a, b, 2 * per_span + 1)
+            v = bez.evaluate(u)[:, :2]
+            ends, mids = v[::2], v[1::2]
+            dev = max(dev, float(np.linalg.norm(mids - 0.5 * (ends[1:] + ends[:-1]), axis=1).max()))
+            pts.append(ends if not pts else ends[1:])
+    return np.vstack(pts), dev
+
+
+def _polyline_distance(q, poly):
+    """Distance from points q (G, 2) to a closed polyline (S+1, 2 with last = first), and inside flags."""
+    a, b = poly[:-1], poly[1:]
+    ab = b - a
+    L2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    out = np.empty(len(q))
+    inside = np.zeros(len(q), dtype=bool)
+    for s in range(0, len(q), 512):
+        qq = q[s:s + 512, None, :]
+        t = np.clip(np.einsum("gij,ij->gi", qq - a[None], ab) / L2, 0.0, 1.0)
+        foot = a[None] + t[..., None] * ab[None]
+        out[s:s + 512] = np.sqrt(np.min(np.sum((qq - foot) ** 2, axis=2), axis=1))
+        # Even-odd rule: crossings of the ray to +x.
+        y0, y1 = a[None, :, 1], b[None, :, 1]
+        cross = (y0 > qq[..., 1]) != (y1 > qq[..., 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = a[None, :, 0] + (qq[..., 1] - y0) * ab[None, :, 0] / (y1 - y0)
+        inside[s:s + 512] = (np.sum(cross & (xc > qq[..., 0]), axis=1) % 2) == 1
+    return out, inside
+
+
+def loop_inradius(curves):
+    """``(radius, centre, orientation)`` of a closed chain of planar curves: the radius of the largest circle
+    inside the loop (its inradius: an inward offset by at least this much leaves nothing), the circle's
+    centre, and +1 for a counter-clockwise loop, -1 for a clockwise one.
+
+    Searched on a polyline of 64 chords a span (a 48 x 48 grid, then a pattern search); the radius is
+    within the polyline's deviation (returned by the chords' midpoints, added) of the true inradius.
+    Bounded work: ``O(grid x chords)`` and 200 search steps.
+    """
+    flat = [_planar(c)[0] for c in curves]
+    spans = sum(len(_bezier_pieces(c)) for c in flat)
+    poly, dev = _polyline(flat, per_span=max(4, min(64, 4096 // max(spans, 1))))
+    poly = np.vstack([poly, poly[:1]])
+    area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    g = np.linspace(0.0, 1.0, 50)[1:-1]
+    gx, gy = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]))
+    q = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    dist, inside = _polyline_distance(q, poly)
+    if not inside.any():
+        return 0.0, 0.5 * (lo + hi), (1 if area >= 0 else -1)
+    best = q[np.argmax(np.where(inside, dist, -1.0))]
+    r = float(np.max(np.where(inside, dist, -1.0)))
+    step = float(np.max(hi - lo)) / 49
+    dirs = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)
+    for _ in range(200):
+        cand = best + step * dirs
+        d2, in2 = _polyline_distance(cand, poly)
+        d2 = np.where(in2, d2, -1.0)
+        k = int(np.argmax(d2))
+        if d2[k] > r:
+            best, r = cand[k], float(d2[k])
+        else:
+            step *= 0.5
+            if step < 1e-12 * max(1.0, float(np.abs(poly).max())):
+                break
+    return r + dev, best, (1 if area >= 0 else -1)
+
+
+def erased_by_offset(curves, distance):
+    """The inradius when an offset by ``distance`` erases a closed chain of planar curves, else None.
+
+    An inward offset (``distance < 0`` for a counter-clockwise loop, > 0 for a clockwise one: positive is the
+    right of travel) by at least the inradius leaves nothing but, at equality, a degenerate medial segment.
+    """
+    d = as_real(distance, "distance")
+    r, _, orient = loop_inradius(curves)
+    inward = d * orient < 0
+    scale = max(1.0, max(float(np.abs(_planar(c)[0].points).max()) for c in curves))
+    if inward and abs(d) >= r - 1e-9 * scale:
+        return r
+    return None
 
 
 def subcurve(curve, s, e):
@@ -1355,6 +1513,8 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
     Returns the list of trimmed B-spline pieces (offset pieces and joins) in chain order.
     """
     tol = _check_tol(tol)
+    if isinstance(curves, (BezierCurve, BSplineCurve)):
+        curves = [curves]
     if join not in JOINS:
         raise GeometryError(f"unknown join {join!r}; use one of {', '.join(JOINS)}")
     if not curves:
@@ -1362,7 +1522,7 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
     flat = [_planar(c) for c in curves]
     z = flat[0][1]
     bases = [f[0] for f in flat]
-    d = float(distance)
+    d = as_real(distance, "distance")
     scale = max(1.0, max(np.abs(b.points).max() for b in bases))
     ends = [(b.evaluate(_domain(b)[0]), b.evaluate(_domain(b)[1])) for b in bases]
     for i in range(len(bases) - 1):
@@ -1373,6 +1533,8 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
         closed = bool(np.linalg.norm(ends[-1][1] - ends[0][0]) <= 1e-7 * scale)
     if d == 0.0:
         return [_lift_bspline(_as_bspline(b), z) for b in bases]
+    if closed and erased_by_offset(bases, d) is not None:
+        return []   # an inward offset beyond the inradius: nothing is left
     offs = [_as_2d(OffsetCurve(b, d).approximate(0.5 * tol)[0]) for b in bases]
     elements = []
     count = len(bases)

@@ -10,9 +10,9 @@ Offsets are planar: the edges must lie in a plane z = const (the XY plane of a s
 import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.offset import JOINS, OffsetCurve, offset_wire
+from cagd_wb.core.offset import JOINS, OffsetCurve, erased_by_offset, offset_wire
 from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, report
 
 
 def _part():
@@ -35,6 +35,35 @@ def _reverse(c):
     return BSplineCurve(c.degree, (a + b) - c.knots[::-1], c.points[::-1], w)
 
 
+def edge_curve(edge):
+    """The kernel B-spline of one edge, exact. Periodic curves (a Part circle or ellipse, a Sketcher circle,
+    through their NURBS form) are first made non-periodic by OCC (``setNotPeriodic``): the shared converter
+    reads OCC's periodic pole layout as a different curve (a circle of radius 5 came out with points at
+    radius 10), which then showed a false corner at every knot. A full period stays one smooth curve."""
+    FreeCAD, Part = _part()
+    from cagd_wb.occ import from_part, shapes
+    geom = edge.Curve
+    periodic = isinstance(geom, Part.BSplineCurve) and geom.isPeriodic()
+    if not periodic and not isinstance(geom, (Part.BSplineCurve, Part.BezierCurve)):
+        try:
+            conv = edge.toNurbs().Edges[0]
+        except Exception as exc:  # OCC refuses some curves (offsets of offsets, ...): name the source edge
+            raise GeometryError(f"Source: this edge's curve ({type(geom).__name__}) has no exact NURBS form: "
+                                f"{exc}") from None
+        geom, rng = conv.Curve, tuple(conv.ParameterRange)
+        periodic = isinstance(geom, Part.BSplineCurve) and geom.isPeriodic()
+    else:
+        rng = tuple(edge.ParameterRange)
+    if not periodic:
+        return shapes.edge_nurbs(edge)
+    g = geom.copy()
+    g.setNotPeriodic()
+    if abs(rng[0] - g.FirstParameter) > 1e-12 or abs(rng[1] - g.LastParameter) > 1e-12:
+        g.segment(rng[0], rng[1])
+    c = from_part(g)
+    return c if isinstance(c, BSplineCurve) else BSplineCurve.from_bezier(c)
+
+
 def core_chain(edges):
     """Kernel B-splines of the edges, ordered and oriented into one chain (end of each = start of the next)."""
     FreeCAD, Part = _part()
@@ -45,7 +74,7 @@ def core_chain(edges):
     chain, prev_end = [], None
     for e in groups[0]:
         # Exact (rational where needed): Curve.toBSpline(first, last) approximates arcs (~4e-8 mm off).
-        c = shapes.edge_nurbs(e)
+        c = edge_curve(e)
         if prev_end is not None:
             start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
             if np.linalg.norm(end - prev_end) < np.linalg.norm(start - prev_end):
@@ -59,6 +88,13 @@ def core_chain(edges):
         prev_end = c.evaluate(c.domain[1])
         chain.append(c)
     return chain
+
+
+def is_closed_chain(chain):
+    """Does the chain end where it starts (a closed loop: a circle, a rectangle sketch)?"""
+    start, end = chain[0].evaluate(chain[0].domain[0]), chain[-1].evaluate(chain[-1].domain[1])
+    scale = max(1.0, max(float(np.abs(c.points).max()) for c in chain))
+    return bool(np.linalg.norm(start - end) <= 1e-7 * scale)
 
 
 def occ_deviation(curve, distance, samples=64):
@@ -94,6 +130,8 @@ class OffsetProxy(ProxyBase):
         Prop("App::PropertyFloat", "DeviationOCC", "Result",
              "largest distance between the exact offset and Part.OffsetCurve (sampled)", 0.0, 1),
         Prop("App::PropertyInteger", "Poles", "Result", "control points of the result", 0, 1),
+        Prop("App::PropertyString", "Status", "Result",
+             "what the last recompute found (for example that an inward offset erases the whole loop)", "", 1),
     ]
 
     def build(self, obj):
@@ -102,8 +140,19 @@ class OffsetProxy(ProxyBase):
         d, tol = float(obj.Distance), float(obj.Tolerance)
         if not np.isfinite(tol) or tol <= 0:
             raise ToleranceError(f"Tolerance must be > 0, got {tol}")
+        if not np.isfinite(d):
+            raise GeometryError(f"Distance must be a finite number, got {d}")
         chain = core_chain(source_edges(obj.Source))
         z = float(chain[0].points[0, 2]) if chain[0].points.shape[1] == 3 else 0.0
+        erased = erased_by_offset(chain, d) if d != 0.0 and obj.Trim and is_closed_chain(chain) else None
+        if erased is not None:
+            # Nothing is left: an empty shape, and the reason in Status and the Report view.
+            msg = f"offset {d:g} erases the whole loop (inradius {erased:.6g}); the result is empty"
+            for name, value in (("CuspPoints", []), ("ErrorBound", 0.0), ("DeviationOCC", 0.0), ("Poles", 0),
+                                ("Status", msg)):
+                self._set(obj, name, value)
+            report("warning", f"{obj.Label}: {msg}")
+            return Part.Compound([])
         cusps, bound, dev = [], 0.0, 0.0
         if d != 0.0:
             for c in chain:
@@ -131,6 +180,7 @@ class OffsetProxy(ProxyBase):
         self._set(obj, "ErrorBound", float(bound))
         self._set(obj, "DeviationOCC", float(dev))
         self._set(obj, "Poles", int(sum(p.points.shape[0] for p in pieces)))
+        self._set(obj, "Status", f"{len(pieces)} piece{'s' if len(pieces) != 1 else ''}")
         edges = [to_edge(p) for p in pieces]
         try:
             return Part.Wire(Part.sortEdges(edges)[0]) if len(Part.sortEdges(edges)) == 1 else Part.Compound(edges)
