@@ -619,8 +619,8 @@ class IntervalBezier:
     """
 
     def __init__(self, lo, hi=None):
-        lo = np.asarray(lo, dtype=float)
-        hi = lo if hi is None else np.asarray(hi, dtype=float)
+        lo = as_array(lo, "lo", finite=False)
+        hi = lo if hi is None else as_array(hi, "hi", finite=False)
         for name, a in (("lo", lo), ("hi", hi)):
             if a.ndim != 2 or a.shape[0] < 1 or a.shape[1] < 1:
                 raise GeometryError(f"interval control points ({name}) must have shape (n+1, dim), got {a.shape}")

@@ -8,7 +8,7 @@ from hypothesis import given, strategies as st
 from cagd_wb.core.bezier import BezierCurve, circular_arc
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.interval import Interval, approximate
-from cagd_wb.core.interval_approx import Arc, CallableCurve, IntervalSpline
+from cagd_wb.core.interval_approx import Arc, CallableCurve, IntervalSpline, certifiable_tol
 from cagd_wb.errors import CertificationError, DegreeError, GeometryError, ToleranceError
 from strategies import examples
 
@@ -271,3 +271,48 @@ def test_certifiable_tol_is_the_floor_approximate_accepts():
     assert band.max_width() <= floor * 1.0001
     with pytest.raises(ToleranceError, match="use tol >="):
         approximate(curve, floor * 0.999)
+
+
+# --- scale invariance and bounded work (issue 11) ---------------------------------------------------------
+@pytest.mark.parametrize("scale", [2.0 ** -990, 1e-300, 1e-150, 1e150, 1e300])
+def test_bands_are_scale_invariant(scale):
+    """The band of ``scale * P`` at ``scale * tol`` is the band of P scaled: the same pieces, the same floor
+    (the curve is divided by a power of two, an exact operation, before any arithmetic)."""
+    rng = np.random.default_rng(7)
+    pts = rng.normal(size=(6, 2))
+    unit, big = BezierCurve(pts), BezierCurve(pts * scale)
+    ref = approximate(unit, 1e-4)
+    band = approximate(big, 1e-4 * scale)
+    assert len(band) == len(ref)
+    # The floors agree to the rounding of ``pts * scale`` (one rounding each: 2 ulps of the ratio).
+    assert certifiable_tol(big) / scale == pytest.approx(certifiable_tol(unit), rel=4 * 2.0 ** -52)
+    t = _samples(band, 400, rng)
+    assert band.encloses(big.evaluate(t), t).all()
+    assert band.max_width() <= 1e-4 * scale
+
+
+def test_curve_of_magnitude_1e300_finishes():
+    c = BezierCurve(np.array([[0, 0], [1, 2], [3, 1.0]]) * 1e300)
+    band = approximate(c, 1e297)
+    t = np.linspace(0, 1, 501)
+    assert band.encloses(c.evaluate(t), t).all() and band.max_width() <= 1e297
+
+
+@pytest.mark.parametrize("w1", [1e-300, 1e-100, 1e-10, 1.0, 2.0])
+def test_rational_floor_follows_the_curve_not_the_smallest_weight(w1):
+    """Weights (1, w1, 1) with a tiny w1 draw (nearly) the chord P0 P2; the floor once divided by min w and
+    asked for tol >= 1.6e+288. The floor stays that of an ordinary unit-size curve: the power-basis rounding
+    over w(u), whose minimum on [0, 1] is >= 1/2 here."""
+    c = BezierCurve([[0, 0], [1, 2], [3, 1.0]], [1.0, w1, 1.0])
+    poly = certifiable_tol(BezierCurve([[0, 0], [1, 2], [3, 1.0]]))
+    assert certifiable_tol(c) <= 4 * poly
+    band = approximate(c, 1e-6)
+    t = np.linspace(0, 1, 801)
+    assert band.encloses(c.evaluate(t), t).all()
+
+
+def test_uniform_weight_scale_does_not_change_the_floor():
+    pts = [[0, 0], [1, 2], [3, 1.0]]
+    base = certifiable_tol(BezierCurve(pts, [1.0, 2.0, 1.0]))
+    for s in (1e-300, 1e300):
+        assert certifiable_tol(BezierCurve(pts, np.array([1.0, 2.0, 1.0]) * s)) == pytest.approx(base, rel=1e-12)

@@ -10,7 +10,7 @@ from hypothesis.extra import numpy as hnp
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve, offset_wire, self_intersections, subcurve
-from cagd_wb.errors import CagdError, GeometryError, ToleranceError
+from cagd_wb.errors import CagdError, DegreeError, GeometryError, ToleranceError
 from strategies import examples
 
 BENCH = np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])
@@ -231,7 +231,7 @@ def test_bad_input():
     for tol in (0, -1e-3, float("nan"), "x"):
         with pytest.raises(ToleranceError):
             OffsetCurve(base, 0.1).approximate(tol)
-    with pytest.raises(GeometryError, match="degree"):
+    with pytest.raises(DegreeError, match="degree"):
         OffsetCurve(base, 0.1).approximate(1e-3, degree=1)
     corner = BSplineCurve(2, [0, 0, 0, .5, .5, 1, 1, 1], [[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]])
     with pytest.raises(GeometryError, match="corner at t = 0.5"):

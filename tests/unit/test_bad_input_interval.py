@@ -1,0 +1,135 @@
+"""Bad input to the interval kernel (interval.py, interval_approx.py): the exact exception class, and a message
+that names the argument. Each example of issue 11 that concerns intervals has a test here."""
+import math
+
+import numpy as np
+import pytest
+
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.interval import Interval, IntervalBezier, approximate
+from cagd_wb.core.interval_approx import Arc, certifiable_tol
+from cagd_wb.errors import DegreeError, DomainError, GeometryError, ResourceError, ToleranceError
+
+CURVE = BezierCurve([[0, 0], [1, 2], [3, 1.0]])
+
+
+@pytest.mark.parametrize("bad, match", [
+    ("x", "interval lower bound"), (None, "interval lower bound"), (1 + 2j, "interval lower bound"),
+    ([1.0, [2.0]], "interval lower bound"), (np.nan, "NaN"), (np.inf, "interval bounds"),
+])
+def test_interval_bounds(bad, match):
+    with pytest.raises(GeometryError, match=match):
+        Interval(bad)
+
+
+def test_interval_order_and_shapes():
+    with pytest.raises(GeometryError, match="lower bound exceeds upper bound"):
+        Interval(2.0, 1.0)
+    with pytest.raises(GeometryError, match="interval bounds"):
+        Interval(1.0, -np.inf)
+    with pytest.raises(GeometryError, match="interval bounds"):
+        Interval(np.zeros(3), np.ones(2))
+
+
+@pytest.mark.parametrize("bad", [np.inf, np.nan, None, "1"])
+def test_operands_must_be_real_numbers(bad):
+    with pytest.raises(GeometryError, match="operand"):
+        Interval(1.0, 2.0) + bad
+    with pytest.raises(GeometryError, match="operand"):
+        Interval(1.0, 2.0) * bad
+    with pytest.raises(GeometryError, match="divisor"):
+        Interval(1.0, 2.0) / bad
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, "2", None, True, 1 + 1j])
+def test_exponent(bad):
+    with pytest.raises(DomainError, match="exponent"):
+        Interval(1.0, 2.0) ** bad
+
+
+def test_exponent_interval_is_refused():
+    with pytest.raises(DomainError, match="exponent"):
+        Interval(1.0, 2.0) ** Interval(2.0)
+
+
+def test_empty_results_name_the_operation():
+    # IEEE 1788 would return the empty set: refused with the domain named.
+    with pytest.raises(DomainError, match=r"x \*\* 0.5"):
+        Interval(-2.0, -1.0) ** 0.5
+    with pytest.raises(DomainError, match=r"x \*\* -1.5"):
+        Interval(0.0, 0.0) ** -1.5
+    with pytest.raises(DomainError, match="sqrt"):
+        Interval(-2.0, -1.0).sqrt()
+    with pytest.raises(DomainError, match="log"):
+        Interval(-2.0, 0.0).log()
+    with pytest.raises(DomainError, match="division"):
+        Interval(1.0, 2.0) / Interval(0.0, 0.0)
+    with pytest.raises(DomainError, match="division"):
+        Interval(0.0, 0.0).reciprocal()
+
+
+@pytest.mark.parametrize("bad, match", [
+    ([[0, 0], [1]], "lo"), (None, "lo"), ("ab", "lo"), ([[0, 1j], [1, 1]], "lo"),
+])
+def test_interval_bezier_control_boxes(bad, match):
+    with pytest.raises(GeometryError, match=match):
+        IntervalBezier(bad)
+
+
+@pytest.mark.parametrize("tol", [np.nan, -1.0, 0.0, np.inf, None, "x", 1j, True])
+def test_approximate_tol(tol):
+    with pytest.raises(ToleranceError, match="tol"):
+        approximate(CURVE, tol)
+
+
+def test_approximate_tol_below_the_floor_gives_the_floor():
+    floor = certifiable_tol(CURVE)
+    with pytest.raises(ToleranceError, match=r"tol: .* use tol >= "):
+        approximate(CURVE, 0.5 * floor)
+
+
+@pytest.mark.parametrize("degree", [3, 2.5, -2, 0, True, None, "4", 1000])
+def test_approximate_degree(degree):
+    with pytest.raises(DegreeError, match="degree"):
+        approximate(CURVE, 1e-3, degree=degree)
+    with pytest.raises(DegreeError, match="degree"):
+        certifiable_tol(CURVE, degree=degree)
+
+
+@pytest.mark.parametrize("domain", [(0.8, 0.2), (-1.0, 0.5), ("a", 1.0), (0.0, np.nan), 5, (0.1, 0.2, 0.3)])
+def test_approximate_domain(domain):
+    with pytest.raises(DomainError, match="domain"):
+        approximate(CURVE, 1e-3, domain=domain)
+
+
+@pytest.mark.parametrize("count", [0, -3, 1.5, None, np.nan])
+def test_approximate_max_pieces(count):
+    with pytest.raises(ResourceError, match="max_pieces"):
+        approximate(CURVE, 1e-3, max_pieces=count)
+
+
+def test_approximate_allow_gaps_must_be_a_bool():
+    with pytest.raises(GeometryError, match="allow_gaps"):
+        approximate(CURVE, 1e-3, allow_gaps="yes")
+
+
+def test_million_radian_arc_is_refused_by_the_work_bound():
+    # About 1.5e6 pieces are needed (pieces of ~0.66 rad at tol 1e-3 on a unit circle): above max_pieces.
+    with pytest.raises(ResourceError, match="max_pieces"):
+        approximate(Arc([0.0, 0.0], 1.0, 0.0, 1e6), 1e-3)
+
+
+def test_arc_arguments():
+    with pytest.raises(GeometryError, match="arc center"):
+        Arc([0.0, np.nan], 1.0, 0.0, 1.0)
+    with pytest.raises(GeometryError, match="radii"):
+        Arc([0.0, 0.0], -1.0, 0.0, 1.0)
+    with pytest.raises(DomainError, match="angles"):
+        Arc([0.0, 0.0], 1.0, 1.0, 0.0)
+
+
+def test_subdivide_parameter():
+    ib = IntervalBezier(CURVE.points, CURVE.points)
+    for t in (math.nan, 0.0, 1.0):
+        with pytest.raises(DomainError, match="subdivide"):
+            ib.subdivide(t)
