@@ -717,8 +717,13 @@ class OffsetCurve:
         """``[(T0, T1, single-span interval provider)]`` for the base's Bézier spans (cached: a value)."""
         if getattr(self, "_spanprov", None) is None:
             from cagd_wb.core.interval_approx import _Spans, provider_for
+            from cagd_wb.core.interval import Interval
             whole = provider_for(self._base2)
-            self._spanprov = [(T0, T1, _Spans([(T0, T1, H)], whole.rational, [T0, T1]))
+            # The provider works on the curve divided by ``unit`` (a power of two): undo it exactly here.
+            u = float(getattr(whole, "unit", 1.0))
+            scale = np.concatenate([np.full(whole.dim, u), [1.0]])
+            self._spanprov = [(T0, T1, _Spans([(T0, T1, Interval._raw(H.lo * scale, H.hi * scale))],
+                                              whole.rational, [T0, T1]))
                               for T0, T1, H in whole.spans]
         return self._spanprov
 
@@ -1368,58 +1373,86 @@ def _polyline_distance(q, poly):
     return out, inside
 
 
-def loop_inradius(curves):
+_DIRS = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)
+
+
+def _pattern_search(best, r, step, stop, value, steps):
+    """Maximize ``value`` (points (8, 2) -> values (8,)) from ``best`` by the 8-direction pattern search."""
+    for _ in range(steps):
+        cand = best + step * _DIRS
+        v = value(cand)
+        k = int(np.argmax(v))
+        if v[k] > r:
+            best, r = cand[k], float(v[k])
+        else:
+            step *= 0.5
+            if step < stop:
+                break
+    return best, r
+
+
+def loop_inradius(curves, refine=False):
     """``(radius, centre, orientation)`` of a closed chain of planar curves: the radius of the largest circle
     inside the loop (its inradius: an inward offset by at least this much leaves nothing), the circle's
     centre, and +1 for a counter-clockwise loop, -1 for a clockwise one.
 
-    Searched on a polyline of 64 chords a span (a 48 x 48 grid, then a pattern search); the radius is
-    within the polyline's deviation (returned by the chords' midpoints, added) of the true inradius.
-    Bounded work: ``O(grid x chords)`` and 200 search steps.
+    The centre is searched on a polyline of up to 64 chords a span (a 48 x 48 grid, then a pattern search);
+    the radius is the exact distance from that centre to the curves (:func:`distance_to_curve`), so it is a
+    lower bound of the inradius, within about the polyline's chord deviation of it. ``refine``: continue the
+    pattern search on the exact distance (40 steps more). Bounded work: ``O(grid x chords)`` and at most
+    240 polyline steps.
     """
     flat = [_planar(c)[0] for c in curves]
     spans = sum(len(_bezier_pieces(c)) for c in flat)
     poly, dev = _polyline(flat, per_span=max(4, min(64, 4096 // max(spans, 1))))
     poly = np.vstack([poly, poly[:1]])
     area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
+    orient = 1 if area >= 0 else -1
     lo, hi = poly.min(axis=0), poly.max(axis=0)
     g = np.linspace(0.0, 1.0, 50)[1:-1]
     gx, gy = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]))
     q = np.stack([gx.ravel(), gy.ravel()], axis=1)
     dist, inside = _polyline_distance(q, poly)
     if not inside.any():
-        return 0.0, 0.5 * (lo + hi), (1 if area >= 0 else -1)
-    best = q[np.argmax(np.where(inside, dist, -1.0))]
-    r = float(np.max(np.where(inside, dist, -1.0)))
-    step = float(np.max(hi - lo)) / 49
-    dirs = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)
-    for _ in range(200):
-        cand = best + step * dirs
-        d2, in2 = _polyline_distance(cand, poly)
-        d2 = np.where(in2, d2, -1.0)
-        k = int(np.argmax(d2))
-        if d2[k] > r:
-            best, r = cand[k], float(d2[k])
-        else:
-            step *= 0.5
-            if step < 1e-12 * max(1.0, float(np.abs(poly).max())):
-                break
-    return r + dev, best, (1 if area >= 0 else -1)
+        return 0.0, 0.5 * (lo + hi), orient
+    k = int(np.argmax(np.where(inside, dist, -1.0)))
+    scale = max(1.0, float(np.abs(poly).max()))
+
+    def on_polyline(c):
+        d2, in2 = _polyline_distance(c, poly)
+        return np.where(in2, d2, -1.0)
+
+    best, _ = _pattern_search(q[k], float(dist[k]), float(np.max(hi - lo)) / 49, 1e-12 * scale, on_polyline, 200)
+
+    def exact(c):
+        _, in2 = _polyline_distance(c, poly)
+        return np.array([min(distance_to_curve(b, p) for b in flat) if ok else -1.0 for p, ok in zip(c, in2)])
+
+    r = float(exact(best[None])[0])
+    if refine:
+        best, r = _pattern_search(best, r, max(4.0 * dev, 1e-9 * scale), 1e-12 * scale, exact, 40)
+    return r, best, orient
 
 
 def erased_by_offset(curves, distance):
     """The inradius when an offset by ``distance`` erases a closed chain of planar curves, else None.
 
     An inward offset (``distance < 0`` for a counter-clockwise loop, > 0 for a clockwise one: positive is the
-    right of travel) by at least the inradius leaves nothing but, at equality, a degenerate medial segment.
+    right of travel) by at least the inradius leaves nothing but, at equality, a degenerate medial point or
+    segment. Decided on the exact distance from the best centre found (:func:`loop_inradius`, refined when
+    the distance is near it), to ``1e-9`` of the profile's size.
     """
     d = as_real(distance, "distance")
     r, _, orient = loop_inradius(curves)
-    inward = d * orient < 0
+    if d * orient >= 0:
+        return None
     scale = max(1.0, max(float(np.abs(_planar(c)[0].points).max()) for c in curves))
-    if inward and abs(d) >= r - 1e-9 * scale:
-        return r
-    return None
+    eps = 1e-9 * scale
+    if abs(d) < r - eps and abs(d) < 0.99 * r:
+        return None
+    if abs(d) < r - eps or abs(d) < 1.01 * r:
+        r = loop_inradius(curves, refine=True)[0]
+    return r if abs(d) >= r - eps else None
 
 
 def subcurve(curve, s, e):
