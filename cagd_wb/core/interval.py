@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.validate import as_array, as_real
+from cagd_wb.core.validate import MAX_DEGREE, as_array, as_degree, as_order, as_params, as_real
 from cagd_wb.errors import CertificationError, DegreeError, DomainError, GeometryError
 
 _NEG = -np.inf
@@ -491,7 +491,8 @@ def interval_basis(n, t):
 
     Triangular recurrence ``B_k^n = (1-t) B_k^(n-1) + t B_(k-1)^(n-1)`` in interval arithmetic.
     """
-    t = _iv(t)
+    n = as_degree(n, "n")
+    t = _iv(t, "t")
     t = t.reshape(-1, 1) if t.ndim <= 1 else t
     s = 1.0 - t
     m = t.shape[0]
@@ -703,14 +704,12 @@ class IntervalBezier:
         """``[P](t)`` as an :class:`Interval` of shape (N, dim) for a scalar, array or Interval t."""
         if isinstance(t, Interval):
             return _iv_evaluate(self._c, t.reshape(-1))
-        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
-        if not np.all(np.isfinite(t)):
-            raise DomainError("parameter is not finite")
-        return _iv_evaluate(self._c, t)
+        t, _ = as_params(t, "t")
+        return _iv_evaluate(self._c, t.ravel())
 
     def evaluate(self, t, chunk=200000):
         """``(lo, hi)``, each (N, dim): the box ``[P](t)`` at every t (any real t; (12.27) outside [0, 1])."""
-        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        t = as_params(t, "t")[0].ravel()
         lo = np.empty((t.size, self.dim))
         hi = np.empty((t.size, self.dim))
         for s in range(0, t.size, chunk):
@@ -720,8 +719,8 @@ class IntervalBezier:
 
     def contains(self, points, t):
         """For each (point, parameter) pair: does the point lie in the box ``[P](t)``? Bool array (N,)."""
-        p = np.atleast_2d(np.asarray(points, dtype=float))
-        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        p = np.atleast_2d(as_array(points, "points"))
+        t = as_params(t, "t")[0].ravel()
         if p.shape != (t.size, self.dim):
             raise GeometryError(f"points must have shape ({t.size}, {self.dim}), got {p.shape}")
         lo, hi = self.evaluate(t)
@@ -755,16 +754,16 @@ class IntervalBezier:
 
         No ballooning for t in (0, 1) (§12.2.3); outside [0, 1] the pieces are valid but inflate.
         """
-        t = float(t)
-        if not np.isfinite(t) or t in (0.0, 1.0):
-            raise DomainError(f"cannot subdivide at t = {t}")
+        t = as_real(t, "t", error=DomainError)
+        if t in (0.0, 1.0):
+            raise DomainError(f"t: cannot subdivide at t = {t}")
         ctrl = self._c.reshape(1, *self._c.shape)
         left, right = _iv_de_casteljau_split(ctrl, np.array([t]))
         return IntervalBezier.from_interval(left[0]), IntervalBezier.from_interval(right[0])
 
     def segment(self, a, b):
         """The piece over [a, b] (0 <= a < b <= 1) reparametrized to [0, 1], enclosing every curve of the set."""
-        a, b = float(a), float(b)
+        a, b = as_real(a, "a", error=DomainError), as_real(b, "b", error=DomainError)
         if not 0.0 <= a < b <= 1.0:
             raise DomainError(f"segment needs 0 <= a < b <= 1, got [{a}, {b}]")
         cur = self
@@ -777,8 +776,7 @@ class IntervalBezier:
 
     def elevate(self, r=1):
         """Degree elevation by r (§2.4 on intervals): the same set of curves, r more boxes."""
-        if r < 0:
-            raise DegreeError(f"elevation amount must be >= 0, got {r}")
+        r = as_order(r, "r", maximum=MAX_DEGREE)
         c = self._c
         for _ in range(r):
             c = _iv_elevate(c)
@@ -1033,8 +1031,10 @@ def lagrange_interval(nodes, values, bound, a=None, b=None):
     Bernstein form (a product of linear interval polynomials). Returns an IntervalBezier on [0, 1]
     (``u = (t - a)/(b - a)``).
     """
-    x = np.asarray(nodes, dtype=float)
-    f = np.asarray(values, dtype=float)
+    x = as_array(nodes, "nodes", ndim=1)
+    f = as_array(values, "values")
+    if f.shape[:1] != x.shape:
+        raise GeometryError(f"values: expected {x.size} rows (one a node), got shape {f.shape}")
     scalar = f.ndim == 1
     f = f.reshape(len(x), -1)
     n = len(x) - 1

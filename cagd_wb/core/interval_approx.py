@@ -64,7 +64,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
                                    _iv_evaluate, _iv_hodograph, _max_basis, _up, eval_rounding, interval_basis,
                                    interval_const, stack)
-from cagd_wb.core.validate import as_count, as_degree, as_real, as_tolerance
+from cagd_wb.core.validate import as_array, as_count, as_degree, as_params, as_real, as_tolerance
 from cagd_wb.errors import (CertificationError, DegreeError, DomainError, GeometryError, ResourceError,
                             ToleranceError)
 
@@ -321,14 +321,14 @@ class Arc:
     """
 
     def __init__(self, center, radius, start, end, xaxis=None, yaxis=None, minor_radius=None):
-        c = np.asarray(center, dtype=float)
+        c = as_array(center, "center", finite=False)
         if c.ndim != 1 or c.size not in (2, 3) or not np.all(np.isfinite(c)):
-            raise GeometryError(f"arc center must be a finite 2-D or 3-D point, got {center!r}")
-        r = float(radius)
-        rb = r if minor_radius is None else float(minor_radius)
+            raise GeometryError(f"center: an arc center must be a finite 2-D or 3-D point, got {center!r}")
+        r = as_real(radius, "radius")
+        rb = r if minor_radius is None else as_real(minor_radius, "minor_radius")
         if not (np.isfinite(r) and r > 0 and np.isfinite(rb) and rb > 0):
-            raise GeometryError(f"arc radii must be finite and > 0, got {radius}, {minor_radius}")
-        s, e = float(start), float(end)
+            raise GeometryError(f"radius: arc radii must be finite and > 0, got {radius}, {minor_radius}")
+        s, e = as_real(start, "start", error=DomainError), as_real(end, "end", error=DomainError)
         if not (np.isfinite(s) and np.isfinite(e) and e > s):
             raise DomainError(f"arc angles must satisfy start < end, got [{start}, {end}]")
         eye = np.eye(c.size)
@@ -565,9 +565,14 @@ class IntervalSpline:
         ``[-radius, radius]`` (12.13), (12.23): the zone holds every point within ``radius`` (per coordinate)
         of the curve point of the same parameter. ``max_width`` grows by ``2 |radius|``.
         """
-        r = np.broadcast_to(np.asarray(radius, dtype=float), (self.dim,))
+        try:
+            r = np.broadcast_to(as_array(radius, "radius", finite=False), (self.dim,))
+        except ValueError:
+            raise ToleranceError(f"radius: expected a number or {self.dim} numbers, got {radius!r}") from None
+        except GeometryError as exc:
+            raise ToleranceError(str(exc)) from None
         if not np.all(np.isfinite(r)) or np.any(r < 0):
-            raise ToleranceError(f"the zone radius must be finite and >= 0, got {radius!r}")
+            raise ToleranceError(f"radius: the zone radius must be finite and >= 0, got {radius!r}")
         lo = np.nextafter(self._lo - r, -np.inf)
         hi = np.nextafter(self._hi + r, np.inf)
         diag = _up(self._diag + _up(2.0 * np.sqrt(np.sum(r * r)) * (1 + 2.0 ** -48)))
@@ -583,11 +588,9 @@ class IntervalSpline:
         return self._diag.copy()
 
     def _locate(self, t):
-        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        t = as_params(t, "t")[0].ravel()
         a, b = self.domain
         slack = 1e-12 * max(1.0, abs(a), abs(b))
-        if not np.all(np.isfinite(t)):
-            raise DomainError("parameter is not finite")
         if np.any(t < a - slack) or np.any(t > b + slack):
             bad = t[(t < a - slack) | (t > b + slack)][0]
             raise DomainError(f"parameter {bad:.17g} is outside the band's domain [{a:g}, {b:g}]")
@@ -626,7 +629,7 @@ class IntervalSpline:
 
         False inside a gap (a range that could not be certified has no box).
         """
-        p = np.atleast_2d(np.asarray(points, dtype=float))
+        p = np.atleast_2d(as_array(points, "points"))
         lo, hi = self.evaluate(t)
         if p.shape != lo.shape:
             raise GeometryError(f"points must have shape {lo.shape}, got {p.shape}")
@@ -634,8 +637,10 @@ class IntervalSpline:
 
     def excess(self, points, t):
         """How far each point lies outside its box (0 inside): the distance to the box."""
-        p = np.atleast_2d(np.asarray(points, dtype=float))
+        p = np.atleast_2d(as_array(points, "points"))
         lo, hi = self.evaluate(t)
+        if p.shape != lo.shape:
+            raise GeometryError(f"points must have shape {lo.shape}, got {p.shape}")
         d = np.maximum(np.maximum(lo - p, p - hi), 0.0)
         return np.linalg.norm(d, axis=1)
 
@@ -706,7 +711,9 @@ class IntervalSpline:
         0 undecided at this resolution; distance is an upper bound of the distance to the region (0 inside),
         from ``samples`` boxes a piece sharpened by 128 more around the nearest one.
         """
-        p = np.atleast_2d(np.asarray(points, dtype=float))
+        p = np.atleast_2d(as_array(points, "points"))
+        samples = as_count(samples, "samples", minimum=1, maximum=4096)
+        depth = as_count(depth, "depth", minimum=0, maximum=40)
         if p.shape[1] != self.dim:
             raise GeometryError(f"points must have {self.dim} coordinates, got {p.shape[1]}")
         lo, hi = self._box_samples(samples)

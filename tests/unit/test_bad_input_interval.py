@@ -120,16 +120,50 @@ def test_million_radian_arc_is_refused_by_the_work_bound():
 
 
 def test_arc_arguments():
-    with pytest.raises(GeometryError, match="arc center"):
-        Arc([0.0, np.nan], 1.0, 0.0, 1.0)
-    with pytest.raises(GeometryError, match="radii"):
-        Arc([0.0, 0.0], -1.0, 0.0, 1.0)
+    for c in ([0.0, np.nan], None, [[0.0, 1.0]], "c"):
+        with pytest.raises(GeometryError, match="center"):
+            Arc(c, 1.0, 0.0, 1.0)
+    for r in (-1.0, np.nan, None):
+        with pytest.raises(GeometryError, match="radius"):
+            Arc([0.0, 0.0], r, 0.0, 1.0)
     with pytest.raises(DomainError, match="angles"):
         Arc([0.0, 0.0], 1.0, 1.0, 0.0)
+    with pytest.raises(DomainError, match="end"):
+        Arc([0.0, 0.0], 1.0, 0.0, np.inf)
+
+
+def test_band_queries():
+    band = approximate(CURVE, 1e-3)
+    with pytest.raises(DomainError, match="t"):
+        band.evaluate([0.5, np.nan])
+    with pytest.raises(DomainError, match="outside the band"):
+        band.evaluate(1.5)
+    with pytest.raises(GeometryError, match="points"):
+        band.encloses([[0.0, 0.0], [1.0]], [0.0, 1.0])
+    with pytest.raises(GeometryError, match="points"):
+        band.excess([[0.0, 0.0, 0.0]], [0.0])
+    with pytest.raises(GeometryError, match="samples"):
+        band.classify_points([[0.0, 0.0]], samples=0)
+    for r in (-1.0, np.nan, [1.0, 2.0, 3.0], None):
+        with pytest.raises(ToleranceError, match="radius"):
+            band.widen(r)
+
+
+def test_interval_curve_queries():
+    ib = IntervalBezier(CURVE.points, CURVE.points)
+    with pytest.raises(DomainError, match="t"):
+        ib.evaluate([np.inf])
+    with pytest.raises(GeometryError, match="points"):
+        ib.contains([[0.0]], [0.5])
+    for r in (-1, 1.5, None):
+        with pytest.raises(DegreeError, match="r"):
+            ib.elevate(r)
+    with pytest.raises(DomainError, match="segment"):
+        ib.segment(0.7, 0.2)
 
 
 def test_subdivide_parameter():
     ib = IntervalBezier(CURVE.points, CURVE.points)
     for t in (math.nan, 0.0, 1.0):
-        with pytest.raises(DomainError, match="subdivide"):
+        with pytest.raises(DomainError, match="t"):
             ib.subdivide(t)
