@@ -86,21 +86,18 @@ def _mul(a, b, c, d):
 
     Rounding to nearest is monotone, so the rounded extreme products, one ulp outward, enclose the exact
     ones (an overflow to inf steps back to the largest double, which is still below the exact value).
-    ``0 * inf`` (NaN in IEEE 754) comes from a zero end point times an infinite one: the set's product there
-    is 0, added as a candidate. A factor equal to [0, 0] gives exactly [0, 0].
+    ``0 * inf`` (NaN in IEEE 754) needs no candidate of its own: ``fmin``/``fmax`` skip it, and the zero end
+    point meets the other factor's other end point in a product that is 0 or covers 0 (an infinite one,
+    with the opposite sign). Only when all four products are NaN, one factor is [0, 0]: the result is [0, 0].
     """
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
         p1, p2, p3, p4 = a * c, a * d, b * c, b * d
     lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
     hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
-    nan = np.isnan(p1) | np.isnan(p2) | np.isnan(p3) | np.isnan(p4)
-    if np.any(nan):
-        lo = np.where(nan, np.fmin(lo, 0.0), lo)
-        hi = np.where(nan, np.fmax(hi, 0.0), hi)
+    nan = np.isnan(lo)
     lo, hi = _down(lo), _up(hi)
-    zero = ((a == 0) & (b == 0)) | ((c == 0) & (d == 0))
-    if np.any(zero):
-        lo, hi = np.where(zero, 0.0, lo), np.where(zero, 0.0, hi)
+    if nan.any():
+        lo, hi = np.where(nan, 0.0, lo), np.where(nan, 0.0, hi)
     return Interval._raw(lo, hi)
 
 
@@ -454,7 +451,10 @@ def _iv(x, name="value"):
     """Coerce to an Interval (finite numbers become degenerate intervals; inf is not a real number)."""
     if isinstance(x, Interval):
         return x
-    a = _as_float(x, name)
+    if type(x) is float or (type(x) is np.ndarray and x.dtype == np.float64):
+        a = np.asarray(x)   # the common case, without the general validation's conversions
+    else:
+        a = _as_float(x, name)
     if not np.all(np.isfinite(a)):
         raise GeometryError(f"{name}: {a[~np.isfinite(a)].ravel()[0]} is not a real number; for an unbounded "
                             "interval give Interval(lo, hi) with an infinite bound")
