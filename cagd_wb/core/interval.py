@@ -338,8 +338,8 @@ class Interval:
             a, b = self.mig(), self.mag()          # x^k = |x|^k, increasing in |x|
         else:
             a, b = self.lo, self.hi                # increasing in x
-        lo = _power_enclosure(a, k).lo
-        hi = _power_enclosure(b, k).hi
+        lo = np.where(a == 0, 0.0, _power_enclosure(a, k).lo)     # 0^k = 0 exactly
+        hi = np.where(b == 0, 0.0, _power_enclosure(b, k).hi)
         return Interval._raw(np.maximum(lo, 0.0) if k % 2 == 0 else lo, hi)
 
     def _powr(self, y):
