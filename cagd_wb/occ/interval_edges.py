@@ -29,15 +29,25 @@ def _v(p):
     return np.array([p.x, p.y, p.z], dtype=float)
 
 
+def _geometry(obj, name="edge"):
+    """``(geometry, (t0, t1))`` of a Part.Edge or a Part curve; anything else is refused by name."""
+    _, Part = import_freecad()
+    if isinstance(obj, Part.Edge):
+        try:
+            return obj.Curve, tuple(obj.ParameterRange)
+        except Exception as exc:  # a null or degenerated edge has no curve
+            raise GeometryError(f"{name}: this edge has no curve ({exc})") from None
+    if not hasattr(obj, "FirstParameter") or not type(obj).__module__.startswith("Part"):
+        raise GeometryError(f"{name}: expected a Part.Edge or a Part curve, got {type(obj).__name__}")
+    return obj, (obj.FirstParameter, obj.LastParameter)
+
+
 def edge_curve(obj):
     """``(core_curve, (t0, t1))`` for a Part.Edge or a Part curve (its full parameter range)."""
     from cagd_wb.core.interval_approx import Arc
     from cagd_wb.occ import from_part
     _, Part = import_freecad()
-    if isinstance(obj, Part.Edge):
-        geom, rng = obj.Curve, tuple(obj.ParameterRange)
-    else:
-        geom, rng = obj, (obj.FirstParameter, obj.LastParameter)
+    geom, rng = _geometry(obj)
     if isinstance(geom, (Part.BezierCurve, Part.BSplineCurve, Part.Geom2d.BezierCurve2d, Part.Geom2d.BSplineCurve2d)):
         return from_part(geom), rng
     if isinstance(geom, Part.Circle):
@@ -61,10 +71,7 @@ def offset_curve(obj):
     from cagd_wb.core.offset import OffsetCurve
     from cagd_wb.occ import from_part
     _, Part = import_freecad()
-    if isinstance(obj, Part.Edge):
-        geom, rng = obj.Curve, tuple(obj.ParameterRange)
-    else:
-        geom, rng = obj, (obj.FirstParameter, obj.LastParameter)
+    geom, rng = _geometry(obj)
     if not isinstance(geom, Part.OffsetCurve):
         return None
     basis = geom.BasisCurve

@@ -79,3 +79,28 @@ def test_edge_curve_and_unsupported():
     off = Part.OffsetCurve(Part.Circle(V(0, 0, 0), V(0, 0, 1), 2.0), 0.5, V(0, 0, 1))
     with pytest.raises(GeometryError):
         approximate(off.toShape(0, 1), 1e-3)
+
+
+@pytest.mark.parametrize("bad", [None, "edge", 3.0, np.zeros(3)])
+def test_edge_entries_name_the_edge(bad):
+    from cagd_wb.occ.interval_edges import edge_provider, offset_curve
+    with pytest.raises(GeometryError, match="edge"):
+        edge_curve(bad)
+    with pytest.raises(GeometryError, match="edge"):
+        offset_curve(bad)
+    with pytest.raises(GeometryError, match="edge"):
+        edge_provider(bad)
+
+
+def test_circle_edges_of_huge_and_tiny_radius_give_scaled_bands():
+    """The band of a circle edge scales with it (the provider divides by a power of two): same piece count."""
+    FreeCAD, Part = import_freecad()
+    counts = []
+    for r in (1.0, 1e150, 1e-150):
+        edge = Part.makeCircle(r)
+        band = approximate(edge, 1e-4 * r)
+        t = np.linspace(*edge.ParameterRange, 101)
+        pts = np.array([[v.x, v.y, v.z] for v in (edge.valueAt(float(x)) for x in t)])
+        assert band.encloses(pts, t).all()
+        counts.append(len(band))
+    assert counts[0] == counts[1] == counts[2]
