@@ -1359,17 +1359,18 @@ def _polyline_distance(q, poly):
     L2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
     out = np.empty(len(q))
     inside = np.zeros(len(q), dtype=bool)
-    for s in range(0, len(q), 512):
-        qq = q[s:s + 512, None, :]
+    step = max(1, 2 ** 18 // max(len(a), 1))     # (step, chords) temporaries of at most 2 MiB each
+    for s in range(0, len(q), step):
+        qq = q[s:s + step, None, :]
         t = np.clip(np.einsum("gij,ij->gi", qq - a[None], ab) / L2, 0.0, 1.0)
         foot = a[None] + t[..., None] * ab[None]
-        out[s:s + 512] = np.sqrt(np.min(np.sum((qq - foot) ** 2, axis=2), axis=1))
+        out[s:s + step] = np.sqrt(np.min(np.sum((qq - foot) ** 2, axis=2), axis=1))
         # Even-odd rule: crossings of the ray to +x.
         y0, y1 = a[None, :, 1], b[None, :, 1]
         cross = (y0 > qq[..., 1]) != (y1 > qq[..., 1])
         with np.errstate(divide="ignore", invalid="ignore"):
             xc = a[None, :, 0] + (qq[..., 1] - y0) * ab[None, :, 0] / (y1 - y0)
-        inside[s:s + 512] = (np.sum(cross & (xc > qq[..., 0]), axis=1) % 2) == 1
+        inside[s:s + step] = (np.sum(cross & (xc > qq[..., 0]), axis=1) % 2) == 1
     return out, inside
 
 
@@ -1391,6 +1392,20 @@ def _pattern_search(best, r, step, stop, value, steps):
     return best, r
 
 
+def _loop_polyline(curves):
+    """``(2-D curves, closed polyline, its chord deviation, orientation)`` of a closed chain."""
+    if isinstance(curves, (BezierCurve, BSplineCurve)):
+        curves = [curves]
+    flat = [_planar(c)[0] for c in curves]
+    if not flat:
+        raise GeometryError("curves: a loop needs at least one curve")
+    spans = sum(len(_bezier_pieces(c)) for c in flat)
+    poly, dev = _polyline(flat, per_span=max(4, min(64, 4096 // max(spans, 1))))
+    poly = np.vstack([poly, poly[:1]])
+    area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
+    return flat, poly, dev, (1 if area >= 0 else -1)
+
+
 def loop_inradius(curves, refine=False):
     """``(radius, centre, orientation)`` of a closed chain of planar curves: the radius of the largest circle
     inside the loop (its inradius: an inward offset by at least this much leaves nothing), the circle's
@@ -1402,12 +1417,7 @@ def loop_inradius(curves, refine=False):
     pattern search on the exact distance (40 steps more). Bounded work: ``O(grid x chords)`` and at most
     240 polyline steps.
     """
-    flat = [_planar(c)[0] for c in curves]
-    spans = sum(len(_bezier_pieces(c)) for c in flat)
-    poly, dev = _polyline(flat, per_span=max(4, min(64, 4096 // max(spans, 1))))
-    poly = np.vstack([poly, poly[:1]])
-    area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
-    orient = 1 if area >= 0 else -1
+    flat, poly, dev, orient = _loop_polyline(curves)
     lo, hi = poly.min(axis=0), poly.max(axis=0)
     g = np.linspace(0.0, 1.0, 50)[1:-1]
     gx, gy = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]))
@@ -1443,9 +1453,9 @@ def erased_by_offset(curves, distance):
     the distance is near it), to ``1e-9`` of the profile's size.
     """
     d = as_real(distance, "distance")
+    if d * _loop_polyline(curves)[3] >= 0:
+        return None        # outward: nothing to erase (and no inradius search)
     r, _, orient = loop_inradius(curves)
-    if d * orient >= 0:
-        return None
     scale = max(1.0, max(float(np.abs(_planar(c)[0].points).max()) for c in curves))
     eps = 1e-9 * scale
     if abs(d) < r - eps and abs(d) < 0.99 * r:
