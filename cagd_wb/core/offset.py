@@ -39,9 +39,10 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
-from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
+from cagd_wb.core.bspline import BSplineCurve, basis_funs, find_span
 from cagd_wb.core.validate import as_array, as_count, as_degree, as_real, as_tolerance
-from cagd_wb.errors import CertificationError, DomainError, GeometryError, ResourceError, ToleranceError
+from cagd_wb.errors import (CertificationError, ConvergenceError, DomainError, GeometryError, ResourceError,
+                            ToleranceError)
 
 EPS = np.finfo(float).eps
 #: Offset smoothness (C^k) that interval bands may assume between :attr:`OffsetCurve.breakpoints`.
@@ -54,7 +55,7 @@ _MAX_BOUND_ORDER = 8
 MIN_REL_TOL = 2.0 ** -36
 #: Most B-spline spans of one cusp-free run of an approximation (the dense least-squares fit and the
 #: certificate are bounded by it); beyond it a ResourceError names the tolerance.
-MAX_SPANS = 1000
+MAX_SPANS = 20000
 #: Highest degree of an offset approximation.
 MAX_FIT_DEGREE = 15
 
@@ -839,11 +840,15 @@ class _Run:
         self.oc, self.lo, self.hi, self.degree = oc, lo, hi, degree
         self.forced = [(t, m) for t, m in forced if lo < t < hi]
         self.cuts = [lo] + [t for t, _ in self.forced] + [hi]
-        self.tm, self.rho = _density(oc, lo, hi, degree)
+        # At least 8 density samples between forced knots: with 400 samples over a base of 200 spans, a span
+        # held fewer than two samples, got weight 0 and one span whatever n was (the fit stalled at 1e-3).
+        self.tm, self.rho = _density(oc, lo, hi, degree, samples=max(400, 8 * len(self.cuts)))
+        mean = float(np.mean(self.rho)) if self.rho.size else 1.0
         self.weights = []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
             sel = (self.tm >= a) & (self.tm <= b)
-            self.weights.append(max(_trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else 0.0, 1e-300))
+            w = _trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else mean * (b - a)
+            self.weights.append(max(w, 1e-300))
 
     def knots(self, n):
         """Interior knots (with multiplicity) for about n spans."""
@@ -870,19 +875,92 @@ class _Run:
         ts = (breaks[:-1, None] + np.diff(breaks)[:, None] * g[None, :]).ravel()
         target = self.oc.derivatives(ts, 0)[0][:, :2]
         ends = self.oc.derivatives(np.array([self.lo, self.hi]), 0)[0][:, :2]
-        bm = basis_matrix(knots, p, count, ts)
-        rhs = target - bm[:, :1] * ends[0] - bm[:, -1:] * ends[1]
-        inner = bm[:, 1:-1]
-        if inner.shape[1]:
-            sol, *_ = np.linalg.lstsq(inner, rhs, rcond=None)
+        span = find_span(knots, p, ts)
+        cols = span[:, None] - p + np.arange(p + 1)[None, :]
+        vals = basis_funs(knots, p, span, ts)
+        # The end poles interpolate the offset: their columns move to the right-hand side.
+        rhs = target - np.where(cols[:, :1] == 0, vals[:, :1], 0.0) * ends[0] \
+            - np.where(cols[:, -1:] == count - 1, vals[:, -1:], 0.0) * ends[1]
+        if count > 2:
+            sol = _banded_lstsq(cols - 1, vals, rhs, count - 2)
             poles = np.vstack([ends[0], sol, ends[1]])
         else:
             poles = ends
         spline = BSplineCurve(p, knots, poles)
         check = (breaks[:-1, None] + np.diff(breaks)[:, None] * np.linspace(0, 1, 4 * p + 6)[None, 1:]).ravel()
-        vals = basis_matrix(knots, p, count, check) @ poles
+        cspan = find_span(knots, p, check)
+        cb = basis_funs(knots, p, cspan, check)
+        vals = np.einsum("ma,mad->md", cb, poles[cspan[:, None] - p + np.arange(p + 1)[None, :]])
         err = np.linalg.norm(vals - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
         return spline, float(err), spans
+
+
+def _banded_lstsq(cols, vals, rhs, n):
+    """Least squares ``min |B x - rhs|`` for a B-spline collocation matrix given by its nonzeros (row m has
+    ``vals[m, a]`` in column ``cols[m, a]``, consecutive columns; columns outside ``[0, n)`` are fixed and
+    ignored). The normal equations are banded (half-bandwidth p): assembled in band storage, solved by a
+    banded Cholesky factorization, then one step of iterative refinement on the true residual (which
+    recovers the accuracy that forming ``B^T B`` loses: the B-spline basis is well conditioned, so one
+    step suffices). Memory and work are linear in the number of spans, where a dense ``lstsq`` was
+    quadratic in memory and cubic in time."""
+    p = cols.shape[1] - 1
+    ok = (cols >= 0) & (cols < n)
+    v = np.where(ok, vals, 0.0)
+    c = np.clip(cols, 0, n - 1)
+    band = np.zeros((n, p + 1))            # band[i, j] = (B^T B)[i, i - j]
+    for a in range(p + 1):
+        for b in range(a + 1):
+            np.add.at(band[:, a - b], c[:, a], v[:, a] * v[:, b])
+    L = _band_cholesky(band)
+
+    def bt(r):
+        out = np.zeros((n, r.shape[1]))
+        for a in range(p + 1):
+            np.add.at(out, c[:, a], v[:, a, None] * r)
+        return out
+
+    x = _band_solve(L, bt(rhs))
+    resid = rhs - np.einsum("ma,mad->md", v, x[c])
+    return x + _band_solve(L, bt(resid))
+
+
+def _band_cholesky(band):
+    """Cholesky factor ``L`` of a symmetric positive definite band matrix, in the same band storage."""
+    n, w = band.shape
+    p = w - 1
+    A = band.tolist()
+    L = [[0.0] * w for _ in range(n)]
+    for i in range(n):
+        Li = L[i]
+        for j in range(max(0, i - p), i + 1):
+            acc = A[i][i - j]
+            Lj = L[j]
+            for k in range(max(0, i - p), j):
+                acc -= Li[i - k] * Lj[j - k]
+            if i == j:
+                if not acc > 0:
+                    raise ConvergenceError(f"the least-squares fit is singular at pole {i + 1} (a span without "
+                                           "samples)")
+                Li[0] = math.sqrt(acc)
+            else:
+                Li[i - j] = acc / Lj[0]
+    return np.array(L)
+
+
+def _band_solve(L, b):
+    """Solve ``L L^T x = b`` (L from :func:`_band_cholesky`; b of shape (n, d))."""
+    n, w = L.shape
+    p = w - 1
+    y = np.array(b, dtype=float)
+    for i in range(n):
+        for k in range(max(0, i - p), i):
+            y[i] -= L[i, i - k] * y[k]
+        y[i] /= L[i, 0]
+    for i in range(n - 1, -1, -1):
+        for k in range(i + 1, min(n, i + p + 1)):
+            y[i] -= L[k, k - i] * y[k]
+        y[i] /= L[i, 0]
+    return y
 
 
 def _fit_run(run, tol, target=0.6):
@@ -1392,7 +1470,7 @@ def _pattern_search(best, r, step, stop, value, steps):
     return best, r
 
 
-def _loop_polyline(curves):
+def _loop_polyline(curves, chords=1024):
     """``(2-D curves, closed polyline, its chord deviation, orientation)`` of a closed chain."""
     if isinstance(curves, (BezierCurve, BSplineCurve)):
         curves = [curves]
@@ -1400,7 +1478,7 @@ def _loop_polyline(curves):
     if not flat:
         raise GeometryError("curves: a loop needs at least one curve")
     spans = sum(len(_bezier_pieces(c)) for c in flat)
-    poly, dev = _polyline(flat, per_span=max(4, min(64, 4096 // max(spans, 1))))
+    poly, dev = _polyline(flat, per_span=max(2, min(64, chords // max(spans, 1))))
     poly = np.vstack([poly, poly[:1]])
     area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
     return flat, poly, dev, (1 if area >= 0 else -1)
@@ -1411,15 +1489,15 @@ def loop_inradius(curves, refine=False):
     inside the loop (its inradius: an inward offset by at least this much leaves nothing), the circle's
     centre, and +1 for a counter-clockwise loop, -1 for a clockwise one.
 
-    The centre is searched on a polyline of up to 64 chords a span (a 48 x 48 grid, then a pattern search);
-    the radius is the exact distance from that centre to the curves (:func:`distance_to_curve`), so it is a
-    lower bound of the inradius, within about the polyline's chord deviation of it. ``refine``: continue the
-    pattern search on the exact distance (40 steps more). Bounded work: ``O(grid x chords)`` and at most
-    240 polyline steps.
+    The centre is searched on a polyline of about 1024 chords (at most 64 a span; a 32 x 32 grid, then a
+    pattern search); the radius is the exact distance from that centre to the curves
+    (:func:`distance_to_curve`), so it is a lower bound of the inradius, within about the polyline's chord
+    deviation of it. ``refine``: search on a polyline of 8192 chords instead. Bounded work:
+    ``O((grid + 1600) x chords)`` and one exact distance.
     """
-    flat, poly, dev, orient = _loop_polyline(curves)
+    flat, poly, dev, orient = _loop_polyline(curves, 8192 if refine else 1024)
     lo, hi = poly.min(axis=0), poly.max(axis=0)
-    g = np.linspace(0.0, 1.0, 50)[1:-1]
+    g = np.linspace(0.0, 1.0, 34)[1:-1]
     gx, gy = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]))
     q = np.stack([gx.ravel(), gy.ravel()], axis=1)
     dist, inside = _polyline_distance(q, poly)
@@ -1432,16 +1510,9 @@ def loop_inradius(curves, refine=False):
         d2, in2 = _polyline_distance(c, poly)
         return np.where(in2, d2, -1.0)
 
-    best, _ = _pattern_search(q[k], float(dist[k]), float(np.max(hi - lo)) / 49, 1e-12 * scale, on_polyline, 200)
-
-    def exact(c):
-        _, in2 = _polyline_distance(c, poly)
-        return np.array([min(distance_to_curve(b, p) for b in flat) if ok else -1.0 for p, ok in zip(c, in2)])
-
-    r = float(exact(best[None])[0])
-    if refine:
-        best, r = _pattern_search(best, r, max(4.0 * dev, 1e-9 * scale), 1e-12 * scale, exact, 40)
-    return r, best, orient
+    best, _ = _pattern_search(q[k], float(dist[k]), float(np.max(hi - lo)) / 33, 1e-12 * scale, on_polyline, 200)
+    r = min(distance_to_curve(b, best) for b in flat)
+    return float(r), best, orient
 
 
 def erased_by_offset(curves, distance):
@@ -1449,8 +1520,8 @@ def erased_by_offset(curves, distance):
 
     An inward offset (``distance < 0`` for a counter-clockwise loop, > 0 for a clockwise one: positive is the
     right of travel) by at least the inradius leaves nothing but, at equality, a degenerate medial point or
-    segment. Decided on the exact distance from the best centre found (:func:`loop_inradius`, refined when
-    the distance is near it), to ``1e-9`` of the profile's size.
+    segment. Decided on the exact distance from the best centre found (:func:`loop_inradius`, on a finer
+    polyline when the distance is within 1 % of it), to ``1e-9`` of the profile's size.
     """
     d = as_real(distance, "distance")
     if d * _loop_polyline(curves)[3] >= 0:
