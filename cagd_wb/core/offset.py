@@ -40,7 +40,7 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve, basis_funs, find_span
-from cagd_wb.core.validate import as_array, as_count, as_degree, as_real, as_tolerance
+from cagd_wb.core.validate import as_array, as_count, as_degree, as_order, as_params, as_real, as_tolerance
 from cagd_wb.errors import (CertificationError, ConvergenceError, DomainError, GeometryError, ResourceError,
                             ToleranceError)
 
@@ -454,8 +454,8 @@ class OffsetCurve:
         ``O' = P' (1 + d kappa)`` and ``O'' = P'' (1 + d kappa) + d kappa' P'`` with
         ``kappa = c/s^3``, ``c = x'y'' - y'x''``, ``kappa' = (c' s^2 - 3 c (P'.P''))/s^5``, ``c' = x'y''' - y'x'''``.
         """
-        if k > 2:
-            raise GeometryError(f"offset derivatives are implemented up to order 2, got k = {k}")
+        k = as_order(k, "k", maximum=2)
+        t = as_params(t, "t")[0]
         dd = self._base_ders(t, max(k, 1) + (1 if k >= 1 else 0))
         p, p1 = dd[0], dd[1]
         s2 = np.sum(p1 * p1, axis=1)
@@ -496,14 +496,14 @@ class OffsetCurve:
 
     def curvature(self, t):
         """Signed curvature of the offset, ``kappa / (1 + d kappa)`` (infinite at a cusp)."""
-        kb = self._base2.curvature(np.atleast_1d(t))
+        kb = self._base2.curvature(as_params(t, "t")[0])
         with np.errstate(divide="ignore", invalid="ignore"):
             k = kb / (1.0 + self._d * kb)
         return k[0] if np.ndim(t) == 0 else k
 
     def speed_factor(self, t):
         """``1 + d kappa(t)``: positive where the offset runs along the base, negative between cusps."""
-        kb = self._base2.curvature(np.atleast_1d(t))
+        kb = self._base2.curvature(as_params(t, "t")[0])
         v = 1.0 + self._d * kb
         return v[0] if np.ndim(t) == 0 else v
 
@@ -681,11 +681,9 @@ class OffsetCurve:
         split there and the parts hulled; a point at a knot gets the hull of both one-sided limits. Where
         the enclosure of ``P'.P'`` reaches 0 (the normal may not exist) the bounds are infinite.
         """
-        k = int(k)
-        if k < 0 or k > _MAX_BOUND_ORDER:
-            raise GeometryError(f"offset derivative bounds are available for orders 0..{_MAX_BOUND_ORDER}, got {k}")
-        a = np.atleast_1d(np.asarray(a, dtype=float)).ravel()
-        b = np.atleast_1d(np.asarray(b, dtype=float)).ravel()
+        k = as_order(k, "k", maximum=_MAX_BOUND_ORDER)
+        a = np.atleast_1d(as_array(a, "a", finite=False)).ravel()
+        b = np.atleast_1d(as_array(b, "b", finite=False)).ravel()
         if a.shape != b.shape:
             raise GeometryError(f"derivative_bounds_many needs equal-length a and b, got {a.size} and {b.size}")
         if np.any(~np.isfinite(a) | ~np.isfinite(b)) or np.any(a > b):
@@ -1538,6 +1536,11 @@ def erased_by_offset(curves, distance):
 
 def subcurve(curve, s, e):
     """The part of a B-spline between parameters s < e, as a clamped B-spline on [s, e] (knot insertion)."""
+    if not isinstance(curve, BSplineCurve):
+        raise GeometryError(f"curve: expected a BSplineCurve, got {type(curve).__name__}")
+    s, e = as_real(s, "s", error=DomainError), as_real(e, "e", error=DomainError)
+    if not curve.domain[0] <= s < e <= curve.domain[1]:
+        raise DomainError(f"s, e: need {curve.domain[0]:g} <= s < e <= {curve.domain[1]:g}, got [{s:g}, {e:g}]")
     p = curve.degree
     a, b = curve.domain
     c = curve

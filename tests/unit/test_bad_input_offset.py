@@ -7,7 +7,7 @@ from cagd_wb.core import offset as offset_mod
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve, erased_by_offset, loop_inradius, offset_wire
-from cagd_wb.errors import DegreeError, GeometryError, ResourceError, ToleranceError
+from cagd_wb.errors import DegreeError, DomainError, GeometryError, ResourceError, ToleranceError
 
 BASE = BezierCurve([[0, 0], [1, 2], [3, 1.0]])
 
@@ -151,3 +151,40 @@ def test_closed_chain_of_arcs_erased_by_an_inward_offset():
     assert erased_by_offset(arcs, -5.0) is not None
     assert erased_by_offset(arcs, -4.9) is None and erased_by_offset(arcs, 5.0) is None
     assert offset_wire(arcs, -6.0, 1e-3) == []
+
+
+@pytest.mark.parametrize("t, error", [(np.nan, DomainError), ([0.2, np.inf], DomainError), (None, GeometryError),
+                                      ("t", GeometryError), (1j, GeometryError)])
+def test_evaluation_parameters(t, error):
+    oc = OffsetCurve(BASE, 0.3)
+    with pytest.raises(error, match="t"):
+        oc.evaluate(t)
+    with pytest.raises(error, match="t"):
+        oc.speed_factor(t)
+
+
+@pytest.mark.parametrize("k", [-1, 1.5, 3, None])
+def test_derivative_orders(k):
+    oc = OffsetCurve(BASE, 0.3)
+    with pytest.raises(DegreeError, match="k"):
+        oc.derivative(0.5, k)
+    with pytest.raises(DegreeError, match="k"):
+        oc.derivative_bounds(0.1, 0.2, k if k != 3 else 9)
+
+
+def test_derivative_bound_cells():
+    with pytest.raises(GeometryError, match="a"):
+        OffsetCurve(BASE, 0.3).derivative_bounds_many([[0.1], [0.2, 0.3]], [0.2, 0.4], 1)
+
+
+@pytest.mark.parametrize("s, e", [(0.4, 0.2), (-0.1, 0.5), (np.nan, 0.5)])
+def test_subcurve_range(s, e):
+    from cagd_wb.core.offset import subcurve
+    with pytest.raises(DomainError, match="s"):
+        subcurve(BSplineCurve.from_bezier(BASE), s, e)
+
+
+def test_subcurve_needs_a_bspline():
+    from cagd_wb.core.offset import subcurve
+    with pytest.raises(GeometryError, match="curve"):
+        subcurve(BASE, 0.2, 0.4)

@@ -9,7 +9,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.interval import approximate
 from cagd_wb.core.offset import OffsetCurve
-from cagd_wb.errors import CertificationError, DomainError, GeometryError
+from cagd_wb.errors import CertificationError, DegreeError, DomainError, GeometryError
 
 CUBIC = np.array([[0, 0], [1, 2], [3, 2], [4, 0.0]])
 BASES = {
@@ -162,7 +162,7 @@ def test_zero_distance_is_the_base_and_three_d_keeps_z():
 
 def test_bad_requests_raise():
     oc = OffsetCurve(BASES["bezier"], 0.2)
-    with pytest.raises(GeometryError, match="orders"):
+    with pytest.raises(DegreeError, match="k"):
         oc.derivative_bounds(0.1, 0.2, 9)
     with pytest.raises(GeometryError, match="a <= b"):
         oc.derivative_bounds(0.3, 0.2, 1)
