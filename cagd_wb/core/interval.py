@@ -28,7 +28,8 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.validate import MAX_DEGREE, as_array, as_degree, as_order, as_params, as_real
+from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_order, as_params, as_points,
+                                   as_real)
 from cagd_wb.errors import CertificationError, DegreeError, DomainError, GeometryError
 
 _NEG = -np.inf
@@ -255,6 +256,9 @@ class Interval:
 
     def widen(self, amount):
         """``[lo - amount, hi + amount]`` rounded outward (amount >= 0)."""
+        amount = _as_float(amount, "amount")
+        if np.any(amount < 0):
+            raise GeometryError(f"amount: must be >= 0, got {amount.ravel()[np.argmax(amount.ravel() < 0)]}")
         return Interval._raw(_down(self.lo - amount), _up(self.hi + amount))
 
     # --- arithmetic (12.3) with outward rounding (13.5), IEEE 1788 set-based ------------------------
@@ -463,6 +467,11 @@ def _iv(x, name="value"):
 
 def interval_const(num, den=1):
     """An enclosure of the rational ``num / den`` (exact integers): ``[down(q), up(q)]`` unless exact."""
+    if isinstance(num, bool) or isinstance(den, bool) or not (isinstance(num, (int, np.integer))
+                                                             and isinstance(den, (int, np.integer))):
+        raise GeometryError(f"num, den: expected integers, got {num!r} and {den!r}")
+    if den == 0:
+        raise DomainError("den: the denominator of a rational constant must not be 0")
     q = num / den
     if float(q) * den == num and abs(num) < 2 ** 53 and abs(den) < 2 ** 53:
         return Interval._raw(np.asarray(q, dtype=float), np.asarray(q, dtype=float))
@@ -805,11 +814,15 @@ class IntervalBezier:
         curve touching the boundary). ``slack`` >= 0 widens the band for the test (touching counts inside).
         """
         from cagd_wb.core.bezier import BezierCurve
+        max_depth = as_count(max_depth, "max_depth", minimum=0, maximum=60)
+        max_nodes = as_count(max_nodes, "max_nodes", minimum=1, maximum=10 ** 7)
+        slack = as_real(slack, "slack", lo=0.0)
         if isinstance(curve, BezierCurve):
             h = curve.homogeneous()
             rational = curve.is_rational
         else:
-            h = np.hstack([np.asarray(curve, dtype=float), np.ones((len(curve), 1))])
+            pts = as_points(curve, "curve")
+            h = np.hstack([pts, np.ones((len(pts), 1))])
             rational = False
         if h.shape[1] - 1 != self.dim:
             raise GeometryError(f"curve has dimension {h.shape[1] - 1}, the interval curve {self.dim}")
@@ -953,7 +966,10 @@ def bernstein_derivative_bounds(coeffs, r):
     ``coeffs``: Bernstein coefficients (n+1,) or (n+1, dim), floats or an Interval. Returns an Interval of
     shape () or (dim,). Zero when r > n.
     """
-    c = _iv(coeffs) if not isinstance(coeffs, Interval) else coeffs
+    c = _iv(coeffs, "coeffs") if not isinstance(coeffs, Interval) else coeffs
+    r = as_order(r, "r", maximum=MAX_DEGREE)
+    if c.ndim == 0:
+        raise GeometryError("coeffs: expected at least one Bernstein coefficient (an array), got a number")
     n = c.shape[0] - 1
     if r > n:
         z = np.zeros(c.shape[1:])

@@ -167,3 +167,33 @@ def test_subdivide_parameter():
     for t in (math.nan, 0.0, 1.0):
         with pytest.raises(DomainError, match="t"):
             ib.subdivide(t)
+
+
+def test_small_helpers():
+    from cagd_wb.core.interval import bernstein_derivative_bounds, interval_const
+    with pytest.raises(DomainError, match="den"):
+        interval_const(1, 0)
+    with pytest.raises(GeometryError, match="num"):
+        interval_const(0.5, 3)
+    with pytest.raises(GeometryError, match="amount"):
+        Interval(1.0, 2.0).widen(-1.0)
+    with pytest.raises(GeometryError, match="amount"):
+        Interval(1.0, 2.0).widen(np.nan)
+    for r in (-1, 0.5, None):
+        with pytest.raises(DegreeError, match="r"):
+            bernstein_derivative_bounds([0.0, 1.0, 3.0], r)
+    with pytest.raises(GeometryError, match="coeffs"):
+        bernstein_derivative_bounds([0.0, np.inf], 1)
+
+
+def test_contains_curve_arguments():
+    ib = IntervalBezier(CURVE.points - 0.1, CURVE.points + 0.1)
+    with pytest.raises(GeometryError, match="max_depth"):
+        ib.contains_curve(CURVE, max_depth=-1)
+    with pytest.raises(GeometryError, match="max_nodes"):
+        ib.contains_curve(CURVE, max_nodes=0)
+    with pytest.raises(GeometryError, match="slack"):
+        ib.contains_curve(CURVE, slack=np.nan)
+    with pytest.raises(GeometryError, match="curve"):
+        ib.contains_curve([[0.0, 0.0], [1.0]])
+    assert ib.contains_curve(CURVE)[0] is True
