@@ -58,6 +58,8 @@ MIN_REL_TOL = 2.0 ** -36
 MAX_SPANS = 20000
 #: Highest degree of an offset approximation.
 MAX_FIT_DEGREE = 15
+#: Largest offset coordinate size ``max |P| + |d|`` that :meth:`OffsetCurve.approximate` accepts (2^500).
+_MAX_FIT_SIZE = 2.0 ** 500
 
 
 # --- root finding -----------------------------------------------------------------------------------
@@ -163,8 +165,17 @@ class _Piece:
         return self.a + (self.b - self.a) * np.asarray(u, dtype=float)
 
     def cusp_polynomial(self, d):
-        """``d^2 K^2 - (D.D)^3`` in Bernstein form (see the module docstring)."""
-        return _sub(d * d * mul(self.K, self.K), mul(mul(self.S2, self.S2), self.S2))
+        """``d^2 K^2 - (D.D)^3`` in Bernstein form (see the module docstring), divided by ``2^(2e)`` with
+        ``2^e`` about the larger of ``|d K|`` and ``|D|^3``: the roots are the same, and a distance of 1e300
+        (``d^2`` overflows) or a curve of size 1e-200 (``(D.D)^3`` underflows) stays in range."""
+        kmax = float(np.abs(self.K).max())
+        smax = float(np.abs(self.S2).max())
+        lk = math.log2(abs(d)) + math.log2(kmax) if kmax > 0 else -math.inf
+        ls = 1.5 * math.log2(smax) if smax > 0 else -math.inf
+        e = int(round(max(lk, ls))) if math.isfinite(max(lk, ls)) else 0
+        a = self.K * math.ldexp(d, -e)
+        b = self.S2 * 2.0 ** (-2.0 * e / 3.0)
+        return _sub(mul(a, a), mul(mul(b, b), b))
 
 
 def _check_hodograph(piece):
@@ -591,6 +602,11 @@ class OffsetCurve:
         """
         tol = as_tolerance(tol, "tol", floor=self.certifiable_tol(), why=self._floor_reason())
         degree = as_degree(degree, "degree", minimum=2, maximum=MAX_FIT_DEGREE)
+        if self._size() > _MAX_FIT_SIZE:
+            # The fit's finite differences and squared distances would overflow double precision.
+            raise GeometryError(f"distance: offset coordinates of size {self._size():.3g} (distance {self._d:g}) "
+                                f"are beyond what approximate() handles (at most {_MAX_FIT_SIZE:.3g}); scale the "
+                                "curve and the distance down")
         if self._d == 0.0:
             return _as_bspline(self._base), 0.0
         key = (tol, degree)

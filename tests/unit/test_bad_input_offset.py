@@ -188,3 +188,12 @@ def test_subcurve_needs_a_bspline():
     from cagd_wb.core.offset import subcurve
     with pytest.raises(GeometryError, match="curve"):
         subcurve(BASE, 0.2, 0.4)
+
+
+def test_astronomic_distances():
+    # d^2 K^2 overflowed in the cusp polynomial (a GeometryError about "coefficients"); it is scaled now.
+    oc = OffsetCurve(BASE, 1e300)
+    assert oc.cusps().size == 0          # the parabola's curvature never falls to 1e-300
+    assert np.all(np.isfinite(oc.evaluate(np.linspace(0, 1, 5))))
+    with pytest.raises(GeometryError, match="distance"):
+        oc.approximate(1e300)
