@@ -962,19 +962,27 @@ def _band_cholesky(band):
 
 
 def _band_solve(L, b):
-    """Solve ``L L^T x = b`` (L from :func:`_band_cholesky`; b of shape (n, d))."""
+    """Solve ``L L^T x = b`` (L from :func:`_band_cholesky`; b of shape (n, d)), column by column on Python
+    floats (a loop over rows with tiny numpy rows cost 70 ms for 1500 rows, this costs a few)."""
     n, w = L.shape
     p = w - 1
-    y = np.array(b, dtype=float)
-    for i in range(n):
-        for k in range(max(0, i - p), i):
-            y[i] -= L[i, i - k] * y[k]
-        y[i] /= L[i, 0]
-    for i in range(n - 1, -1, -1):
-        for k in range(i + 1, min(n, i + p + 1)):
-            y[i] -= L[k, k - i] * y[k]
-        y[i] /= L[i, 0]
-    return y
+    rows = L.tolist()
+    out = np.empty((n, b.shape[1]))
+    for col in range(b.shape[1]):
+        y = b[:, col].tolist()
+        for i in range(n):
+            acc = y[i]
+            Li = rows[i]
+            for k in range(max(0, i - p), i):
+                acc -= Li[i - k] * y[k]
+            y[i] = acc / Li[0]
+        for i in range(n - 1, -1, -1):
+            acc = y[i]
+            for k in range(i + 1, min(n, i + p + 1)):
+                acc -= rows[k][k - i] * y[k]
+            y[i] = acc / rows[i][0]
+        out[:, col] = y
+    return out
 
 
 def _fit_run(run, tol, target=0.6):
@@ -989,10 +997,12 @@ def _fit_run(run, tol, target=0.6):
         return cache[k]
 
     # Grow geometrically by the error model err ~ n^-(p+1).
+    failed = 0
     for _ in range(60):
         spline, err, spans = attempt(n)
         if err <= target * tol:
             break
+        failed = n
         grow = (err / (0.5 * tol)) ** (1.0 / (p + 1))
         if not n * grow <= MAX_SPANS:   # the error model err ~ n^-(p+1) predicts too many spans (or NaN)
             raise ResourceError(f"tol: {tol:g} would need about {n * grow:.3g} spans on one run of the offset "
@@ -1001,13 +1011,15 @@ def _fit_run(run, tol, target=0.6):
         if n > MAX_SPANS:
             raise ResourceError(f"tol: {tol:g} would need about {n} spans on one run of the offset (more than "
                                 f"MAX_SPANS = {MAX_SPANS}); raise tol")
-    # Shrink while the sampled error stays below tol.
-    while n > 1:
-        s2, e2, _ = attempt(n - 1)
-        if e2 <= target * tol:
-            n -= 1
+    # Shrink while the sampled error stays below tol: bisection between the last count that failed and n
+    # (about log2(n) fits; stepping down one span at a time took 85 fits on a 200-pole base).
+    lo_n = max(failed, 0)
+    while n - lo_n > 1:
+        mid = (lo_n + n) // 2
+        if attempt(mid)[1] <= target * tol:
+            n = mid
         else:
-            break
+            lo_n = mid
     # Certify; add spans until the proven bound is within tol.
     for _ in range(40):
         spline, err, spans = attempt(n)
@@ -1381,6 +1393,12 @@ def self_intersections(elements, closed=False):
             e2, a2, b2, h2 = spans[j]
             adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
             cands = _intersect_spans(h1, h2, scale)
+            if adjacent:
+                # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
+                # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
+                at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
+                    (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
+                cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
             if len(cands) > _OVERLAP_CANDIDATES:
                 # The spans run along each other: their crossings are the ends of the overlap.
                 cands = sorted(cands)
@@ -1411,21 +1429,47 @@ def distance_to_curve(curve, point):
     q = as_array(point, "point", ndim=1)
     if q.size not in (2, 3):
         raise GeometryError(f"point: expected 2 or 3 coordinates, got {q.size}")
-    q = q[:2]
+    return float(distances_to_curve(curve, q[None, :2])[0])
+
+
+def distances_to_curve(curve, points):
+    """:func:`distance_to_curve` for many points (M, 2) at once: ``(M,)`` exact distances.
+
+    The Bézier pieces are extracted once; a piece is solved for a point only when the distance to its
+    control points' bounding box (a lower bound: the convex hull property, weights > 0) is within the best
+    distance found so far from samples of the curve (an upper bound), so a point usually solves one or two
+    pieces of a long B-spline instead of all of them.
+    """
+    q = as_array(points, "points", ndim=2)
+    if q.shape[1] not in (2, 3):
+        raise GeometryError(f"points: expected 2 or 3 coordinates a point, got {q.shape[1]}")
+    q = q[:, :2]
     curve = _planar(curve)[0]
-    best = np.inf
-    for bez in _bezier_pieces(curve):
-        piece = _Piece(bez) if not isinstance(bez, _Piece) else bez
-        h = piece.h
-        rel = [h[:, 0] - q[0] * h[:, 2], h[:, 1] - q[1] * h[:, 2]]
-        if piece.rational:
-            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
-        else:
-            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
-        us = np.concatenate([[0.0, 1.0], _roots01(f) if np.abs(f).max() > 0 else []])
-        pts = bn.project(bn.evaluate(h, us))
-        best = min(best, float(np.linalg.norm(pts - q, axis=1).min()))
+    pieces = [_Piece(b) for b in _bezier_pieces(curve)]
+    pts = [bn.project(p.h) for p in pieces]
+    lo = np.array([p.min(axis=0) for p in pts])
+    hi = np.array([p.max(axis=0) for p in pts])
+    us = np.linspace(0.0, 1.0, 9)
+    samples = np.concatenate([bn.project(bn.evaluate(p.h, us)) for p in pieces])
+    best = np.empty(len(q))
+    for s0 in range(0, len(q), 256):
+        qq = q[s0:s0 + 256]
+        best[s0:s0 + 256] = np.sqrt(((qq[:, None, :] - samples[None]) ** 2).sum(axis=2).min(axis=1))
+    gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
+    lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
+    for m in range(len(q)):
+        for k in np.flatnonzero(lower[m] <= best[m]):
+            best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
     return best
+
+
+def _piece_distance(piece, q):
+    h = piece.h
+    rel = [h[:, 0] - q[0] * h[:, 2], h[:, 1] - q[1] * h[:, 2]]
+    f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
+    us = np.concatenate([[0.0, 1.0], _roots01(f) if np.abs(f).max() > 0 else []])
+    pts = bn.project(bn.evaluate(h, us))
+    return float(np.linalg.norm(pts - q, axis=1).min())
 
 
 # --- loops erased by an inward offset -------------------------------------------------------------
@@ -1590,10 +1634,13 @@ def _trim_chain(elements, bases, radius, tol, z, closed=False):
         for lo, hi in zip(ts[:-1], ts[1:]):
             if hi - lo <= 1e-12 * max(1.0, b - a):
                 continue
-            probe = el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))
-            dist = [min(distance_to_curve(bc, pt) for bc in bases) for pt in probe]
-            keep = sum(dd >= radius - tol for dd in dist) >= 2
-            pieces.append([e, lo, hi, keep])
+            pieces.append([e, lo, hi, el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))])
+    # Three probes a piece, all pieces against every base in one batch (bounded by the pieces' boxes).
+    if pieces:
+        probes = np.vstack([pc[3] for pc in pieces])[:, :2]
+        dist = np.min([distances_to_curve(bc, probes) for bc in bases], axis=0).reshape(len(pieces), 3)
+        for pc, dd in zip(pieces, dist):
+            pc[3] = int(np.sum(dd >= radius - tol)) >= 2
     # Merge neighbouring kept pieces of one element.
     merged = []
     for pc in pieces:
