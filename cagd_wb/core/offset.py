@@ -39,14 +39,27 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
-from cagd_wb.core.bspline import BSplineCurve, basis_matrix, find_span
-from cagd_wb.errors import CertificationError, DomainError, GeometryError, ToleranceError
+from cagd_wb.core.bspline import BSplineCurve, basis_funs, find_span
+from cagd_wb.core.validate import as_array, as_count, as_degree, as_order, as_params, as_real, as_tolerance
+from cagd_wb.errors import (CertificationError, ConvergenceError, DomainError, GeometryError, ResourceError,
+                            ToleranceError)
 
 EPS = np.finfo(float).eps
 #: Offset smoothness (C^k) that interval bands may assume between :attr:`OffsetCurve.breakpoints`.
 _BAND_SMOOTHNESS = 5
 #: Highest derivative order of :meth:`OffsetCurve.derivative_bounds`.
 _MAX_BOUND_ORDER = 8
+#: Smallest tolerance relative to the offset's coordinate size ``max |P| + |d|`` (about 65536 ulps): below it
+#: the rounding of the exact offset (8.2) and of its interval enclosure dominates, and neither the fit nor the
+#: certificate converges (the same floor as :data:`cagd_wb.core.interval_approx.MIN_REL_TOL`).
+MIN_REL_TOL = 2.0 ** -36
+#: Most B-spline spans of one cusp-free run of an approximation (the dense least-squares fit and the
+#: certificate are bounded by it); beyond it a ResourceError names the tolerance.
+MAX_SPANS = 20000
+#: Highest degree of an offset approximation.
+MAX_FIT_DEGREE = 15
+#: Largest offset coordinate size ``max |P| + |d|`` that :meth:`OffsetCurve.approximate` accepts (2^500).
+_MAX_FIT_SIZE = 2.0 ** 500
 
 
 # --- root finding -----------------------------------------------------------------------------------
@@ -152,8 +165,17 @@ class _Piece:
         return self.a + (self.b - self.a) * np.asarray(u, dtype=float)
 
     def cusp_polynomial(self, d):
-        """``d^2 K^2 - (D.D)^3`` in Bernstein form (see the module docstring)."""
-        return _sub(d * d * mul(self.K, self.K), mul(mul(self.S2, self.S2), self.S2))
+        """``d^2 K^2 - (D.D)^3`` in Bernstein form (see the module docstring), divided by ``2^(2e)`` with
+        ``2^e`` about the larger of ``|d K|`` and ``|D|^3``: the roots are the same, and a distance of 1e300
+        (``d^2`` overflows) or a curve of size 1e-200 (``(D.D)^3`` underflows) stays in range."""
+        kmax = float(np.abs(self.K).max())
+        smax = float(np.abs(self.S2).max())
+        lk = math.log2(abs(d)) + math.log2(kmax) if kmax > 0 else -math.inf
+        ls = 1.5 * math.log2(smax) if smax > 0 else -math.inf
+        e = int(round(max(lk, ls))) if math.isfinite(max(lk, ls)) else 0
+        a = self.K * math.ldexp(d, -e)
+        b = self.S2 * 2.0 ** (-2.0 * e / 3.0)
+        return _sub(mul(a, a), mul(mul(b, b), b))
 
 
 def _check_hodograph(piece):
@@ -404,9 +426,7 @@ class OffsetCurve:
 
     def __init__(self, base, distance):
         base2, z = _planar(base)
-        d = float(distance)
-        if not math.isfinite(d):
-            raise GeometryError(f"offset distance must be finite, got {distance}")
+        d = as_real(distance, "distance")
         self._base, self._base2, self._z, self._d = base, base2, z, d
         self._pieces = [_Piece(b) for b in _bezier_pieces(base2)]
         for p in self._pieces:
@@ -445,8 +465,8 @@ class OffsetCurve:
         ``O' = P' (1 + d kappa)`` and ``O'' = P'' (1 + d kappa) + d kappa' P'`` with
         ``kappa = c/s^3``, ``c = x'y'' - y'x''``, ``kappa' = (c' s^2 - 3 c (P'.P''))/s^5``, ``c' = x'y''' - y'x'''``.
         """
-        if k > 2:
-            raise GeometryError(f"offset derivatives are implemented up to order 2, got k = {k}")
+        k = as_order(k, "k", maximum=2)
+        t = as_params(t, "t")[0]
         dd = self._base_ders(t, max(k, 1) + (1 if k >= 1 else 0))
         p, p1 = dd[0], dd[1]
         s2 = np.sum(p1 * p1, axis=1)
@@ -487,14 +507,14 @@ class OffsetCurve:
 
     def curvature(self, t):
         """Signed curvature of the offset, ``kappa / (1 + d kappa)`` (infinite at a cusp)."""
-        kb = self._base2.curvature(np.atleast_1d(t))
+        kb = self._base2.curvature(as_params(t, "t")[0])
         with np.errstate(divide="ignore", invalid="ignore"):
             k = kb / (1.0 + self._d * kb)
         return k[0] if np.ndim(t) == 0 else k
 
     def speed_factor(self, t):
         """``1 + d kappa(t)``: positive where the offset runs along the base, negative between cusps."""
-        kb = self._base2.curvature(np.atleast_1d(t))
+        kb = self._base2.curvature(as_params(t, "t")[0])
         v = 1.0 + self._d * kb
         return v[0] if np.ndim(t) == 0 else v
 
@@ -580,10 +600,13 @@ class OffsetCurve:
         ``max_t |A(t) - O(t)|`` over the whole domain, and is at most ``tol``. The B-spline has the base's
         parameter domain; it is C0 at cusps (whose points it interpolates) and smooth elsewhere.
         """
-        tol = _check_tol(tol)
-        degree = int(degree)
-        if degree < 2:
-            raise GeometryError(f"the approximation degree must be >= 2, got {degree}")
+        tol = as_tolerance(tol, "tol", floor=self.certifiable_tol(), why=self._floor_reason())
+        degree = as_degree(degree, "degree", minimum=2, maximum=MAX_FIT_DEGREE)
+        if self._size() > _MAX_FIT_SIZE:
+            # The fit's finite differences and squared distances would overflow double precision.
+            raise GeometryError(f"distance: offset coordinates of size {self._size():.3g} (distance {self._d:g}) "
+                                f"are beyond what approximate() handles (at most {_MAX_FIT_SIZE:.3g}); scale the "
+                                "curve and the distance down")
         if self._d == 0.0:
             return _as_bspline(self._base), 0.0
         key = (tol, degree)
@@ -591,9 +614,28 @@ class OffsetCurve:
             self._approx[key] = _approximate(self, tol, degree)
         return self._approx[key]
 
+    def certifiable_tol(self):
+        """The smallest tolerance :meth:`approximate` and :meth:`trimmed` accept: ``2^-36 (max |P| + |d|)``
+        (:data:`MIN_REL_TOL`); scale-invariant, and large for a distance far beyond the curve's size."""
+        return MIN_REL_TOL * self._size()
+
+    def _size(self):
+        return float(np.abs(self._base2.points).max()) + abs(self._d)
+
+    def _floor_reason(self):
+        return f"offset coordinates of size {self._size():.3g}"
+
     def certify(self, spline, tol=None, max_boxes=400000):
-        """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain)."""
-        return _certify(self, _as_2d(spline), tol, max_boxes)
+        """A proven upper bound of ``max_t |spline(t) - O(t)|`` (spline on the base's domain).
+
+        ``spline``: a polynomial BSplineCurve or BezierCurve in the offset's plane (2-D, or 3-D with every
+        control point at the base's z); a curve leaving that plane raises :class:`GeometryError`.
+        """
+        sp = _spline_in_plane(spline, self._z, "spline")
+        if tol is not None:
+            tol = as_tolerance(tol, "tol")
+        max_boxes = as_count(max_boxes, "max_boxes", minimum=1, error=ResourceError)
+        return _certify(self, sp, tol, max_boxes)
 
     def trimmed(self, tol):
         """The offset with local loops and global self-intersections removed: a list of BSplineCurve.
@@ -601,9 +643,11 @@ class OffsetCurve:
         Each piece is within ``tol`` of the exact offset; closed base curves give closed results where the
         pieces meet across the seam.
         """
-        tol = _check_tol(tol)
+        tol = as_tolerance(tol, "tol", floor=2.0 * self.certifiable_tol(), why=self._floor_reason())
         if self._d == 0.0:
             return [_as_bspline(self._base)]
+        if _is_closed(_as_bspline(self._base2)) and erased_by_offset([self._base2], self._d) is not None:
+            return []   # an inward offset beyond the inradius: nothing is left (see erased_by_offset)
         spline, _ = self.approximate(0.5 * tol)
         return _trim_chain([_as_2d(spline)], [self._base2], abs(self._d), tol, self._z,
                            closed=_is_closed(spline))
@@ -653,11 +697,9 @@ class OffsetCurve:
         split there and the parts hulled; a point at a knot gets the hull of both one-sided limits. Where
         the enclosure of ``P'.P'`` reaches 0 (the normal may not exist) the bounds are infinite.
         """
-        k = int(k)
-        if k < 0 or k > _MAX_BOUND_ORDER:
-            raise GeometryError(f"offset derivative bounds are available for orders 0..{_MAX_BOUND_ORDER}, got {k}")
-        a = np.atleast_1d(np.asarray(a, dtype=float)).ravel()
-        b = np.atleast_1d(np.asarray(b, dtype=float)).ravel()
+        k = as_order(k, "k", maximum=_MAX_BOUND_ORDER)
+        a = np.atleast_1d(as_array(a, "a", finite=False)).ravel()
+        b = np.atleast_1d(as_array(b, "b", finite=False)).ravel()
         if a.shape != b.shape:
             raise GeometryError(f"derivative_bounds_many needs equal-length a and b, got {a.size} and {b.size}")
         if np.any(~np.isfinite(a) | ~np.isfinite(b)) or np.any(a > b):
@@ -690,20 +732,39 @@ class OffsetCurve:
         """``[(T0, T1, single-span interval provider)]`` for the base's Bézier spans (cached: a value)."""
         if getattr(self, "_spanprov", None) is None:
             from cagd_wb.core.interval_approx import _Spans, provider_for
+            from cagd_wb.core.interval import Interval
             whole = provider_for(self._base2)
-            self._spanprov = [(T0, T1, _Spans([(T0, T1, H)], whole.rational, [T0, T1]))
+            # The provider works on the curve divided by ``unit`` (a power of two): undo it exactly here.
+            u = float(getattr(whole, "unit", 1.0))
+            scale = np.concatenate([np.full(whole.dim, u), [1.0]])
+            self._spanprov = [(T0, T1, _Spans([(T0, T1, Interval._raw(H.lo * scale, H.hi * scale))],
+                                              whole.rational, [T0, T1]))
                               for T0, T1, H in whole.spans]
         return self._spanprov
 
 
 def _check_tol(tol):
-    try:
-        t = float(tol)
-    except (TypeError, ValueError):
-        raise ToleranceError(f"tolerance must be a positive number, got {tol!r}") from None
-    if not math.isfinite(t) or t <= 0:
-        raise ToleranceError(f"tolerance must be a finite number > 0, got {tol}")
-    return t
+    return as_tolerance(tol, "tol")
+
+
+def _spline_in_plane(spline, z, name):
+    """``spline`` as a 2-D polynomial B-spline; a 3-D one must lie in the plane of the offset (z = const)."""
+    if isinstance(spline, BezierCurve):
+        spline = BSplineCurve.from_bezier(spline)
+    if not isinstance(spline, BSplineCurve):
+        raise GeometryError(f"{name}: expected a BSplineCurve or BezierCurve, got {type(spline).__name__}")
+    pts = spline.points
+    if pts.shape[1] == 3:
+        ref = 0.0 if z is None else z
+        dev = np.abs(pts[:, 2] - ref)
+        if dev.max() > 1e-12 * max(1.0, np.abs(pts).max()):
+            i = int(np.argmax(dev))
+            raise GeometryError(f"{name}: not in the offset's plane z = {ref:.17g}: control point {i} has "
+                                f"z = {pts[i, 2]:.17g} (offsets are planar; a certificate of the xy part alone "
+                                "would hide the z error)")
+    elif pts.shape[1] != 2:
+        raise GeometryError(f"{name}: offsets are planar, got a curve of dimension {pts.shape[1]}")
+    return _as_2d(spline)
 
 
 def _dedupe(ts, domain):
@@ -793,11 +854,15 @@ class _Run:
         self.oc, self.lo, self.hi, self.degree = oc, lo, hi, degree
         self.forced = [(t, m) for t, m in forced if lo < t < hi]
         self.cuts = [lo] + [t for t, _ in self.forced] + [hi]
-        self.tm, self.rho = _density(oc, lo, hi, degree)
+        # At least 8 density samples between forced knots: with 400 samples over a base of 200 spans, a span
+        # held fewer than two samples, got weight 0 and one span whatever n was (the fit stalled at 1e-3).
+        self.tm, self.rho = _density(oc, lo, hi, degree, samples=max(400, 8 * len(self.cuts)))
+        mean = float(np.mean(self.rho)) if self.rho.size else 1.0
         self.weights = []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
             sel = (self.tm >= a) & (self.tm <= b)
-            self.weights.append(max(_trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else 0.0, 1e-300))
+            w = _trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else mean * (b - a)
+            self.weights.append(max(w, 1e-300))
 
     def knots(self, n):
         """Interior knots (with multiplicity) for about n spans."""
@@ -824,19 +889,100 @@ class _Run:
         ts = (breaks[:-1, None] + np.diff(breaks)[:, None] * g[None, :]).ravel()
         target = self.oc.derivatives(ts, 0)[0][:, :2]
         ends = self.oc.derivatives(np.array([self.lo, self.hi]), 0)[0][:, :2]
-        bm = basis_matrix(knots, p, count, ts)
-        rhs = target - bm[:, :1] * ends[0] - bm[:, -1:] * ends[1]
-        inner = bm[:, 1:-1]
-        if inner.shape[1]:
-            sol, *_ = np.linalg.lstsq(inner, rhs, rcond=None)
+        span = find_span(knots, p, ts)
+        cols = span[:, None] - p + np.arange(p + 1)[None, :]
+        vals = basis_funs(knots, p, span, ts)
+        # The end poles interpolate the offset: their columns move to the right-hand side.
+        rhs = target - np.where(cols[:, :1] == 0, vals[:, :1], 0.0) * ends[0] \
+            - np.where(cols[:, -1:] == count - 1, vals[:, -1:], 0.0) * ends[1]
+        if count > 2:
+            sol = _banded_lstsq(cols - 1, vals, rhs, count - 2)
             poles = np.vstack([ends[0], sol, ends[1]])
         else:
             poles = ends
         spline = BSplineCurve(p, knots, poles)
         check = (breaks[:-1, None] + np.diff(breaks)[:, None] * np.linspace(0, 1, 4 * p + 6)[None, 1:]).ravel()
-        vals = basis_matrix(knots, p, count, check) @ poles
+        cspan = find_span(knots, p, check)
+        cb = basis_funs(knots, p, cspan, check)
+        vals = np.einsum("ma,mad->md", cb, poles[cspan[:, None] - p + np.arange(p + 1)[None, :]])
         err = np.linalg.norm(vals - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
         return spline, float(err), spans
+
+
+def _banded_lstsq(cols, vals, rhs, n):
+    """Least squares ``min |B x - rhs|`` for a B-spline collocation matrix given by its nonzeros (row m has
+    ``vals[m, a]`` in column ``cols[m, a]``, consecutive columns; columns outside ``[0, n)`` are fixed and
+    ignored). The normal equations are banded (half-bandwidth p): assembled in band storage, solved by a
+    banded Cholesky factorization, then one step of iterative refinement on the true residual (which
+    recovers the accuracy that forming ``B^T B`` loses: the B-spline basis is well conditioned, so one
+    step suffices). Memory and work are linear in the number of spans, where a dense ``lstsq`` was
+    quadratic in memory and cubic in time."""
+    p = cols.shape[1] - 1
+    ok = (cols >= 0) & (cols < n)
+    v = np.where(ok, vals, 0.0)
+    c = np.clip(cols, 0, n - 1)
+    band = np.zeros((n, p + 1))            # band[i, j] = (B^T B)[i, i - j]
+    for a in range(p + 1):
+        for b in range(a + 1):
+            np.add.at(band[:, a - b], c[:, a], v[:, a] * v[:, b])
+    L = _band_cholesky(band)
+
+    def bt(r):
+        out = np.zeros((n, r.shape[1]))
+        for a in range(p + 1):
+            np.add.at(out, c[:, a], v[:, a, None] * r)
+        return out
+
+    x = _band_solve(L, bt(rhs))
+    resid = rhs - np.einsum("ma,mad->md", v, x[c])
+    return x + _band_solve(L, bt(resid))
+
+
+def _band_cholesky(band):
+    """Cholesky factor ``L`` of a symmetric positive definite band matrix, in the same band storage."""
+    n, w = band.shape
+    p = w - 1
+    A = band.tolist()
+    L = [[0.0] * w for _ in range(n)]
+    for i in range(n):
+        Li = L[i]
+        for j in range(max(0, i - p), i + 1):
+            acc = A[i][i - j]
+            Lj = L[j]
+            for k in range(max(0, i - p), j):
+                acc -= Li[i - k] * Lj[j - k]
+            if i == j:
+                if not acc > 0:
+                    raise ConvergenceError(f"the least-squares fit is singular at pole {i + 1} (a span without "
+                                           "samples)")
+                Li[0] = math.sqrt(acc)
+            else:
+                Li[i - j] = acc / Lj[0]
+    return np.array(L)
+
+
+def _band_solve(L, b):
+    """Solve ``L L^T x = b`` (L from :func:`_band_cholesky`; b of shape (n, d)), column by column on Python
+    floats (a loop over rows with tiny numpy rows cost 70 ms for 1500 rows, this costs a few)."""
+    n, w = L.shape
+    p = w - 1
+    rows = L.tolist()
+    out = np.empty((n, b.shape[1]))
+    for col in range(b.shape[1]):
+        y = b[:, col].tolist()
+        for i in range(n):
+            acc = y[i]
+            Li = rows[i]
+            for k in range(max(0, i - p), i):
+                acc -= Li[i - k] * y[k]
+            y[i] = acc / Li[0]
+        for i in range(n - 1, -1, -1):
+            acc = y[i]
+            for k in range(i + 1, min(n, i + p + 1)):
+                acc -= rows[k][k - i] * y[k]
+            y[i] = acc / rows[i][0]
+        out[:, col] = y
+    return out
 
 
 def _fit_run(run, tol, target=0.6):
@@ -851,21 +997,29 @@ def _fit_run(run, tol, target=0.6):
         return cache[k]
 
     # Grow geometrically by the error model err ~ n^-(p+1).
+    failed = 0
     for _ in range(60):
         spline, err, spans = attempt(n)
         if err <= target * tol:
             break
+        failed = n
         grow = (err / (0.5 * tol)) ** (1.0 / (p + 1))
+        if not n * grow <= MAX_SPANS:   # the error model err ~ n^-(p+1) predicts too many spans (or NaN)
+            raise ResourceError(f"tol: {tol:g} would need about {n * grow:.3g} spans on one run of the offset "
+                                f"(more than MAX_SPANS = {MAX_SPANS}); raise tol")
         n = max(n + 1, int(math.ceil(n * min(grow, 4.0))))
-        if n > 20000:
-            raise CertificationError(f"the offset could not be approximated within {tol:g} with 20000 spans")
-    # Shrink while the sampled error stays below tol.
-    while n > 1:
-        s2, e2, _ = attempt(n - 1)
-        if e2 <= target * tol:
-            n -= 1
+        if n > MAX_SPANS:
+            raise ResourceError(f"tol: {tol:g} would need about {n} spans on one run of the offset (more than "
+                                f"MAX_SPANS = {MAX_SPANS}); raise tol")
+    # Shrink while the sampled error stays below tol: bisection between the last count that failed and n
+    # (about log2(n) fits; stepping down one span at a time took 85 fits on a 200-pole base).
+    lo_n = max(failed, 0)
+    while n - lo_n > 1:
+        mid = (lo_n + n) // 2
+        if attempt(mid)[1] <= target * tol:
+            n = mid
         else:
-            break
+            lo_n = mid
     # Certify; add spans until the proven bound is within tol.
     for _ in range(40):
         spline, err, spans = attempt(n)
@@ -873,6 +1027,8 @@ def _fit_run(run, tol, target=0.6):
         if bound <= tol:
             return spline, bound, err
         n = n + max(1, n // 8)
+        if n > MAX_SPANS:
+            break
     raise CertificationError(f"could not certify an approximation within {tol:g}")
 
 
@@ -1145,13 +1301,25 @@ def _bez_point_ders(h, u):
     return p, (d[:-1] - d[-1] * p) / v[-1]
 
 
-def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), out=None):
+#: Most subdivision steps for one pair of spans in :func:`self_intersections` (coincident spans, as the
+#: opposite sides of a 30 x 20 rectangle offset by 10, would otherwise subdivide along their whole overlap).
+MAX_PAIR_NODES = 4096
+#: More candidate crossings than this for one pair of spans means the spans overlap (run along each other).
+_OVERLAP_CANDIDATES = 64
+
+
+def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), out=None, budget=None):
     """Intersections of two Bézier spans (homogeneous control points on [0, 1]) by subdivision (§7.5).
 
     Boxes that still overlap when small (or nearly flat) are handed to Newton's method on
-    ``c1(s) - c2(t) = 0``; results are local parameters ``(s, t)``.
+    ``c1(s) - c2(t) = 0``; results are local parameters ``(s, t)``. At most :data:`MAX_PAIR_NODES`
+    subdivision steps (``budget``, a one-element list, counts them down).
     """
     out = [] if out is None else out
+    budget = [MAX_PAIR_NODES] if budget is None else budget
+    budget[0] -= 1
+    if budget[0] < 0:
+        return out
     lo1, hi1 = _hull_box(h1)
     lo2, hi2 = _hull_box(h2)
     slack = 1e-12 * scale
@@ -1164,13 +1332,13 @@ def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), o
     if size1 >= size2:
         l, r = bn.subdivide(h1, 0.5)
         m = 0.5 * sum(box1)
-        _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out)
-        _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out)
+        _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out, budget)
+        _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out, budget)
     else:
         l, r = bn.subdivide(h2, 0.5)
         m = 0.5 * sum(box2)
-        _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out)
-        _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out)
+        _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out, budget)
+        _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out, budget)
     return out
 
 
@@ -1225,6 +1393,16 @@ def self_intersections(elements, closed=False):
             e2, a2, b2, h2 = spans[j]
             adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
             cands = _intersect_spans(h1, h2, scale)
+            if adjacent:
+                # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
+                # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
+                at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
+                    (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
+                cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
+            if len(cands) > _OVERLAP_CANDIDATES:
+                # The spans run along each other: their crossings are the ends of the overlap.
+                cands = sorted(cands)
+                cands = [cands[0], cands[-1]]
             for s, t, _, _ in cands:
                 res = _newton_pair(h1, h2, s, t, scale)
                 if res is None:
@@ -1248,24 +1426,181 @@ def distance_to_curve(curve, point):
     Foot points solve ``(P(u) - Q) . P'(u) = 0``; for a rational piece the numerator
     ``(H - Q w) . (H'w - Hw')`` (degree 3n-1) is used. Roots come from the Bernstein root finder.
     """
-    q = np.asarray(point, dtype=float)[:2]
-    best = np.inf
-    for bez in _bezier_pieces(curve):
-        piece = _Piece(bez) if not isinstance(bez, _Piece) else bez
-        h = piece.h
-        rel = [h[:, 0] - q[0] * h[:, 2], h[:, 1] - q[1] * h[:, 2]]
-        if piece.rational:
-            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
-        else:
-            f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
-        us = np.concatenate([[0.0, 1.0], _roots01(f) if np.abs(f).max() > 0 else []])
-        pts = bn.project(bn.evaluate(h, us))
-        best = min(best, float(np.linalg.norm(pts - q, axis=1).min()))
+    q = as_array(point, "point", ndim=1)
+    if q.size not in (2, 3):
+        raise GeometryError(f"point: expected 2 or 3 coordinates, got {q.size}")
+    return float(distances_to_curve(curve, q[None, :2])[0])
+
+
+def distances_to_curve(curve, points):
+    """:func:`distance_to_curve` for many points (M, 2) at once: ``(M,)`` exact distances.
+
+    The Bézier pieces are extracted once; a piece is solved for a point only when the distance to its
+    control points' bounding box (a lower bound: the convex hull property, weights > 0) is within the best
+    distance found so far from samples of the curve (an upper bound), so a point usually solves one or two
+    pieces of a long B-spline instead of all of them.
+    """
+    q = as_array(points, "points", ndim=2)
+    if q.shape[1] not in (2, 3):
+        raise GeometryError(f"points: expected 2 or 3 coordinates a point, got {q.shape[1]}")
+    q = q[:, :2]
+    curve = _planar(curve)[0]
+    pieces = [_Piece(b) for b in _bezier_pieces(curve)]
+    pts = [bn.project(p.h) for p in pieces]
+    lo = np.array([p.min(axis=0) for p in pts])
+    hi = np.array([p.max(axis=0) for p in pts])
+    us = np.linspace(0.0, 1.0, 9)
+    samples = np.concatenate([bn.project(bn.evaluate(p.h, us)) for p in pieces])
+    best = np.empty(len(q))
+    for s0 in range(0, len(q), 256):
+        qq = q[s0:s0 + 256]
+        best[s0:s0 + 256] = np.sqrt(((qq[:, None, :] - samples[None]) ** 2).sum(axis=2).min(axis=1))
+    gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
+    lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
+    for m in range(len(q)):
+        for k in np.flatnonzero(lower[m] <= best[m]):
+            best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
     return best
+
+
+def _piece_distance(piece, q):
+    h = piece.h
+    rel = [h[:, 0] - q[0] * h[:, 2], h[:, 1] - q[1] * h[:, 2]]
+    f = _add(mul(rel[0], piece.D[0]), mul(rel[1], piece.D[1]))
+    us = np.concatenate([[0.0, 1.0], _roots01(f) if np.abs(f).max() > 0 else []])
+    pts = bn.project(bn.evaluate(h, us))
+    return float(np.linalg.norm(pts - q, axis=1).min())
+
+
+# --- loops erased by an inward offset -------------------------------------------------------------
+def _polyline(curves, per_span=64):
+    """Points along a chain of planar curves (``per_span`` chords a Bézier span), and the largest distance
+    of a chord's midpoint parameter from its chord (the polyline's deviation, estimated at the midpoints)."""
+    pts, dev = [], 0.0
+    for c in curves:
+        for bez in _bezier_pieces(c):
+            a, b = bez.interval
+            u = np.linspace(a, b, 2 * per_span + 1)
+            v = bez.evaluate(u)[:, :2]
+            ends, mids = v[::2], v[1::2]
+            dev = max(dev, float(np.linalg.norm(mids - 0.5 * (ends[1:] + ends[:-1]), axis=1).max()))
+            pts.append(ends if not pts else ends[1:])
+    return np.vstack(pts), dev
+
+
+def _polyline_distance(q, poly):
+    """Distance from points q (G, 2) to a closed polyline (S+1, 2 with last = first), and inside flags."""
+    a, b = poly[:-1], poly[1:]
+    ab = b - a
+    L2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    out = np.empty(len(q))
+    inside = np.zeros(len(q), dtype=bool)
+    step = max(1, 2 ** 18 // max(len(a), 1))     # (step, chords) temporaries of at most 2 MiB each
+    for s in range(0, len(q), step):
+        qq = q[s:s + step, None, :]
+        t = np.clip(np.einsum("gij,ij->gi", qq - a[None], ab) / L2, 0.0, 1.0)
+        foot = a[None] + t[..., None] * ab[None]
+        out[s:s + step] = np.sqrt(np.min(np.sum((qq - foot) ** 2, axis=2), axis=1))
+        # Even-odd rule: crossings of the ray to +x.
+        y0, y1 = a[None, :, 1], b[None, :, 1]
+        cross = (y0 > qq[..., 1]) != (y1 > qq[..., 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = a[None, :, 0] + (qq[..., 1] - y0) * ab[None, :, 0] / (y1 - y0)
+        inside[s:s + step] = (np.sum(cross & (xc > qq[..., 0]), axis=1) % 2) == 1
+    return out, inside
+
+
+_DIRS = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)
+
+
+def _pattern_search(best, r, step, stop, value, steps):
+    """Maximize ``value`` (points (8, 2) -> values (8,)) from ``best`` by the 8-direction pattern search."""
+    for _ in range(steps):
+        cand = best + step * _DIRS
+        v = value(cand)
+        k = int(np.argmax(v))
+        if v[k] > r:
+            best, r = cand[k], float(v[k])
+        else:
+            step *= 0.5
+            if step < stop:
+                break
+    return best, r
+
+
+def _loop_polyline(curves, chords=1024):
+    """``(2-D curves, closed polyline, its chord deviation, orientation)`` of a closed chain."""
+    if isinstance(curves, (BezierCurve, BSplineCurve)):
+        curves = [curves]
+    flat = [_planar(c)[0] for c in curves]
+    if not flat:
+        raise GeometryError("curves: a loop needs at least one curve")
+    spans = sum(len(_bezier_pieces(c)) for c in flat)
+    poly, dev = _polyline(flat, per_span=max(2, min(64, chords // max(spans, 1))))
+    poly = np.vstack([poly, poly[:1]])
+    area = 0.5 * float(np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1]))
+    return flat, poly, dev, (1 if area >= 0 else -1)
+
+
+def loop_inradius(curves, refine=False):
+    """``(radius, centre, orientation)`` of a closed chain of planar curves: the radius of the largest circle
+    inside the loop (its inradius: an inward offset by at least this much leaves nothing), the circle's
+    centre, and +1 for a counter-clockwise loop, -1 for a clockwise one.
+
+    The centre is searched on a polyline of about 1024 chords (at most 64 a span; a 32 x 32 grid, then a
+    pattern search); the radius is the exact distance from that centre to the curves
+    (:func:`distance_to_curve`), so it is a lower bound of the inradius, within about the polyline's chord
+    deviation of it. ``refine``: search on a polyline of 8192 chords instead. Bounded work:
+    ``O((grid + 1600) x chords)`` and one exact distance.
+    """
+    flat, poly, dev, orient = _loop_polyline(curves, 8192 if refine else 1024)
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    g = np.linspace(0.0, 1.0, 34)[1:-1]
+    gx, gy = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]))
+    q = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    dist, inside = _polyline_distance(q, poly)
+    if not inside.any():
+        return 0.0, 0.5 * (lo + hi), orient
+    k = int(np.argmax(np.where(inside, dist, -1.0)))
+    scale = max(1.0, float(np.abs(poly).max()))
+
+    def on_polyline(c):
+        d2, in2 = _polyline_distance(c, poly)
+        return np.where(in2, d2, -1.0)
+
+    best, _ = _pattern_search(q[k], float(dist[k]), float(np.max(hi - lo)) / 33, 1e-12 * scale, on_polyline, 200)
+    r = min(distance_to_curve(b, best) for b in flat)
+    return float(r), best, orient
+
+
+def erased_by_offset(curves, distance):
+    """The inradius when an offset by ``distance`` erases a closed chain of planar curves, else None.
+
+    An inward offset (``distance < 0`` for a counter-clockwise loop, > 0 for a clockwise one: positive is the
+    right of travel) by at least the inradius leaves nothing but, at equality, a degenerate medial point or
+    segment. Decided on the exact distance from the best centre found (:func:`loop_inradius`, on a finer
+    polyline when the distance is within 1 % of it), to ``1e-9`` of the profile's size.
+    """
+    d = as_real(distance, "distance")
+    if d * _loop_polyline(curves)[3] >= 0:
+        return None        # outward: nothing to erase (and no inradius search)
+    r, _, orient = loop_inradius(curves)
+    scale = max(1.0, max(float(np.abs(_planar(c)[0].points).max()) for c in curves))
+    eps = 1e-9 * scale
+    if abs(d) < r - eps and abs(d) < 0.99 * r:
+        return None
+    if abs(d) < r - eps or abs(d) < 1.01 * r:
+        r = loop_inradius(curves, refine=True)[0]
+    return r if abs(d) >= r - eps else None
 
 
 def subcurve(curve, s, e):
     """The part of a B-spline between parameters s < e, as a clamped B-spline on [s, e] (knot insertion)."""
+    if not isinstance(curve, BSplineCurve):
+        raise GeometryError(f"curve: expected a BSplineCurve, got {type(curve).__name__}")
+    s, e = as_real(s, "s", error=DomainError), as_real(e, "e", error=DomainError)
+    if not curve.domain[0] <= s < e <= curve.domain[1]:
+        raise DomainError(f"s, e: need {curve.domain[0]:g} <= s < e <= {curve.domain[1]:g}, got [{s:g}, {e:g}]")
     p = curve.degree
     a, b = curve.domain
     c = curve
@@ -1299,10 +1634,13 @@ def _trim_chain(elements, bases, radius, tol, z, closed=False):
         for lo, hi in zip(ts[:-1], ts[1:]):
             if hi - lo <= 1e-12 * max(1.0, b - a):
                 continue
-            probe = el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))
-            dist = [min(distance_to_curve(bc, pt) for bc in bases) for pt in probe]
-            keep = sum(dd >= radius - tol for dd in dist) >= 2
-            pieces.append([e, lo, hi, keep])
+            pieces.append([e, lo, hi, el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))])
+    # Three probes a piece, all pieces against every base in one batch (bounded by the pieces' boxes).
+    if pieces:
+        probes = np.vstack([pc[3] for pc in pieces])[:, :2]
+        dist = np.min([distances_to_curve(bc, probes) for bc in bases], axis=0).reshape(len(pieces), 3)
+        for pc, dd in zip(pieces, dist):
+            pc[3] = int(np.sum(dd >= radius - tol)) >= 2
     # Merge neighbouring kept pieces of one element.
     merged = []
     for pc in pieces:
@@ -1355,6 +1693,8 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
     Returns the list of trimmed B-spline pieces (offset pieces and joins) in chain order.
     """
     tol = _check_tol(tol)
+    if isinstance(curves, (BezierCurve, BSplineCurve)):
+        curves = [curves]
     if join not in JOINS:
         raise GeometryError(f"unknown join {join!r}; use one of {', '.join(JOINS)}")
     if not curves:
@@ -1362,7 +1702,7 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
     flat = [_planar(c) for c in curves]
     z = flat[0][1]
     bases = [f[0] for f in flat]
-    d = float(distance)
+    d = as_real(distance, "distance")
     scale = max(1.0, max(np.abs(b.points).max() for b in bases))
     ends = [(b.evaluate(_domain(b)[0]), b.evaluate(_domain(b)[1])) for b in bases]
     for i in range(len(bases) - 1):
@@ -1373,6 +1713,8 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
         closed = bool(np.linalg.norm(ends[-1][1] - ends[0][0]) <= 1e-7 * scale)
     if d == 0.0:
         return [_lift_bspline(_as_bspline(b), z) for b in bases]
+    if closed and erased_by_offset(bases, d) is not None:
+        return []   # an inward offset beyond the inradius: nothing is left
     offs = [_as_2d(OffsetCurve(b, d).approximate(0.5 * tol)[0]) for b in bases]
     elements = []
     count = len(bases)
