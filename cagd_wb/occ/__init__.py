@@ -60,6 +60,23 @@ def _mults(flat):
     return [float(v) for v in vals], [int(c) for c in counts]
 
 
+def _periodic_mults(flat, p, count):
+    """OCC's knots and multiplicities of one period ``[flat[p], flat[count + p]]`` of a periodic knot vector.
+
+    Multiplicities are counted over the whole vector (a knot at the period's start has copies before index
+    p); OCC wants the first and last equal and the multiplicities before the last to add up to the poles.
+    """
+    k = np.asarray(flat, dtype=float)
+    lo, hi = k[p], k[count + p]
+    vals, counts = np.unique(k, return_counts=True)
+    keep = (vals >= lo) & (vals <= hi)
+    knots, mults = vals[keep], counts[keep]
+    if mults[0] != mults[-1] or int(mults[:-1].sum()) != count:
+        raise GeometryError(f"knots: not a periodic knot vector for {count} poles of degree {p} "
+                            f"(multiplicities {mults.tolist()} over one period)")
+    return [float(v) for v in knots], [int(c) for c in mults]
+
+
 def to_part(obj, three_d=False):
     """A Part geometry equal to the core object ``obj`` (2-D curves become Geom2d unless ``three_d``)."""
     _, Part = import_freecad()
@@ -84,7 +101,7 @@ def to_part(obj, three_d=False):
         if obj.periodic:
             count = obj.points.shape[0] - p
             pts, w = pts[:count], (None if w is None else w[:count])
-            knots, mults = _mults(k[p: count + p + 1])
+            knots, mults = _periodic_mults(k, p, count)
         else:
             knots, mults = _mults(k)
         args = [[_vec(q) for q in pts], mults, knots, obj.periodic, p]
@@ -110,16 +127,16 @@ def to_part(obj, three_d=False):
         pts, w = obj.points, obj.weights
         ku, kv = obj.knots_u, obj.knots_v
         pu, pv = obj.degree_u, obj.degree_v
+        uk, um = _mults(ku)
+        vk, vm = _mults(kv)
         if obj.periodic_u:
             cu = pts.shape[0] - pu
             pts, w = pts[:cu], (None if w is None else w[:cu])
-            ku = ku[pu: cu + pu + 1]
+            uk, um = _periodic_mults(ku, pu, cu)
         if obj.periodic_v:
             cv = pts.shape[1] - pv
             pts, w = pts[:, :cv], (None if w is None else w[:, :cv])
-            kv = kv[pv: cv + pv + 1]
-        uk, um = _mults(ku)
-        vk, vm = _mults(kv)
+            vk, vm = _periodic_mults(kv, pv, cv)
         poles = [[_vec(q) for q in row] for row in pts]
         weights = None if w is None else [[float(x) for x in row] for row in w]
         geom = Part.BSplineSurface()
@@ -161,10 +178,10 @@ def from_part(geom):
         flat = _flat_knots(geom)
         periodic = bool(geom.isPeriodic())
         if periodic:
+            n = pts.shape[0]
             pts = np.vstack([pts, pts[:p]])
             w = None if w is None else np.concatenate([w, w[:p]])
-            if flat.size != pts.shape[0] + p + 1:
-                flat = _periodic_flat(geom, p, pts.shape[0])
+            flat = _periodic_flat(flat, n, p, geom.LastParameter - geom.FirstParameter)
         return BSplineCurve(p, flat, pts, w, periodic=periodic)
     if isinstance(geom, Part.BezierSurface):
         poles = geom.getPoles()
@@ -178,10 +195,13 @@ def from_part(geom):
         ku = np.array(geom.UKnotSequence, dtype=float)
         kv = np.array(geom.VKnotSequence, dtype=float)
         per_u, per_v = bool(geom.isUPeriodic()), bool(geom.isVPeriodic())
+        u0, u1, v0, v1 = geom.bounds()
         if per_u:
+            ku = _periodic_flat(ku, pts.shape[0], pu, u1 - u0)
             pts = np.concatenate([pts, pts[:pu]], axis=0)
             w = None if w is None else np.concatenate([w, w[:pu]], axis=0)
         if per_v:
+            kv = _periodic_flat(kv, pts.shape[1], pv, v1 - v0)
             pts = np.concatenate([pts, pts[:, :pv]], axis=1)
             w = None if w is None else np.concatenate([w, w[:, :pv]], axis=1)
         return BSplineSurface(pu, pv, ku, kv, pts, w, per_u, per_v)
@@ -193,15 +213,18 @@ def _weights(raw):
     return None if np.all(w == 1.0) else w
 
 
-def _periodic_flat(geom, p, count):
-    """Flat knots of a periodic curve from its knots of one period, extended periodically on both sides."""
-    knots = np.array(geom.getKnots(), dtype=float)
-    mults = np.array(geom.getMultiplicities())
-    one = np.repeat(knots[:-1], mults[:-1])  # the period without its last knot
-    period = knots[-1] - knots[0]
-    ext = np.concatenate([one - period, one, one + period, one + 2 * period])
-    start = int(np.searchsorted(ext, knots[0], side="left")) - p
-    return ext[start: start + count + p + 1]
+def _periodic_flat(flat, n, p, period):
+    """The full knot vector of a periodic B-spline with ``n`` poles a period, as the core holds it (``n + p``
+    poles, the first ``p`` repeated: ``n + 2p + 1`` knots), from OCC's ``KnotSequence``.
+
+    OCC's sequence is aligned with its poles (pole i's basis function starts at entry i) and is periodic:
+    entry ``j + n`` is entry ``j`` plus the period. With knots of multiplicity above 1 it is shorter than the
+    core needs, so it is continued by that rule (and cut where it is longer).
+    """
+    out = [float(x) for x in flat]
+    while len(out) < n + 2 * p + 1:
+        out.append(out[len(out) - n] + period)
+    return np.array(out[:n + 2 * p + 1])
 
 
 def to_edge(curve):
