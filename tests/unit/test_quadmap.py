@@ -196,51 +196,161 @@ def test_isoparameter_lines_are_pencils(q, u):
         assert sv[2] <= 1e-9 * sv[0]
 
 
+# ---------------------------------------------------------------- rounding bounds of forward and inverse
+U = EPS / 2  # unit roundoff
+
+
+def gamma(n):
+    """Higham's gamma_n = n u / (1 - n u): the relative error of n roundings."""
+    return n * U / (1 - n * U)
+
+
+def _bernstein_w(quad, s, t):
+    b = np.stack([(1 - s) * (1 - t), s * (1 - t), (1 - s) * t, s * t], axis=1)
+    return b * quad.weights
+
+
+def local_corners(quad):
+    """The corners the module computes with: (Q - centre) / unit, bit for bit (unit is a power of two)."""
+    return (quad.corners - quad.centre) / quad.unit
+
+
+def forward_condition(quad, s, t):
+    """C_f = sum |B_i w_i| (|Q^_i| + |x|) / |W| per coordinate, in local units: the condition number of the
+    rational map (21.2) at (s, t) with respect to relative perturbations of its terms."""
+    ql = local_corners(quad)
+    bw = _bernstein_w(quad, s, t)
+    x = (quad.forward(s, t) - quad.centre) / quad.unit
+    ab = np.abs(bw)
+    return (ab @ np.abs(ql) + ab.sum(axis=1)[:, None] * np.abs(x)) / np.abs(bw.sum(axis=1))[:, None]
+
+
+def turn_conditions(ql):
+    """kappa_i = (|d1x d2y| + |d1y d2x|) / |T_i| for the four turns of local corners ql: the relative error of a
+    computed turn is at most gamma_3 kappa_i (two differences, two products, one subtraction on exact corners)."""
+    q00, q10, q01, q11 = ql
+    out = []
+    for a, b, c in ((q01, q00, q10), (q00, q10, q11), (q11, q01, q00), (q10, q11, q01)):
+        d1, d2 = b - a, c - a
+        out.append((abs(d1[0] * d2[1]) + abs(d1[1] * d2[0])) / abs(d1[0] * d2[1] - d1[1] * d2[0]))
+    return np.array(out)
+
+
+def weight_error(quad, free):
+    """Relative error of the solved weight: six operations (solve_weight's (w_a / w_o) w_b (T_c / T_d)
+    (T_e / T_f)) and the four computed turns."""
+    eps_w = np.zeros(4)
+    if free is not None:
+        eps_w[free] = gamma(6) + gamma(3) * turn_conditions(local_corners(quad)).sum()
+    return eps_w
+
+
+def inverse_error(quad, p, st_exact, eps_w):
+    """First-order bound on |inverse(p) - (s, t)| for the exact pre-image (s, t) of p under the exactly
+    birational weights.
+
+    s = N / D with N = a L0(P), D = a L0(P) - b L1(P) on local coordinates P^ = (p - c) / h. With
+    Lambda = |l_x P^_x| + |l_y P^_y| + |e_x a_y| + |e_y a_x| (the magnitudes summed in the line function
+    |A B P|), the line's coefficients take 3 roundings (differences, c1's products and subtraction), N's and
+    D's coefficients one more (a * l), D's subtraction one, the evaluation dx m0 + dy m1 + m2 three and the
+    centring of p one: |dN| <= (gamma_8 + e_a) |a| Lambda0, |dD| <= (gamma_9 + e_a) |a| Lambda0 + (gamma_9 +
+    e_b) |b| Lambda1, where e_a, e_b are the relative errors of a = -w T (the weight's, the turn's gamma_3
+    kappa, one product). Then |ds| <= (|dN| + |s| |dD|) / |D| + u |s| (the division).
+    """
+    ql = local_corners(quad)
+    pl = (p - quad.centre) / quad.unit
+    w = quad.weights
+    tr = qm.turns(ql)
+    kap = turn_conditions(ql)
+    eq_s, eq_t = quad.inversion_equations
+    # (a, b) = (weight index, turn index) pairs of (21.8)-(21.11); edges (A, B) of L0, L1 (or M0, M1)
+    pairs = {"21.8": ((2, 3), (3, 2)), "21.9": ((0, 1), (1, 0)), "21.10": ((1, 3), (3, 1)), "21.11": ((0, 2), (2, 0))}
+    sign = {"21.8": -1, "21.9": -1, "21.10": 1, "21.11": 1}
+    edges = {"s": ((0, 2), (1, 3)), "t": ((0, 1), (2, 3))}
+    out = []
+    for eq, which, col in ((eq_s, "s", 0), (eq_t, "t", 1)):
+        (wa, ta), (wb, tb) = pairs[eq]
+        a, b = sign[eq] * w[wa] * tr[ta], sign[eq] * w[wb] * tr[tb]
+        e_a = eps_w[wa] + gamma(3) * kap[ta] + U
+        e_b = eps_w[wb] + gamma(3) * kap[tb] + U
+        lam, val = [], []
+        for i, j in edges[which]:
+            e = ql[j] - ql[i]
+            a0 = ql[i]
+            lam.append(np.abs(e[1] * pl[:, 0]) + np.abs(e[0] * pl[:, 1]) + abs(e[0] * a0[1]) + abs(e[1] * a0[0]))
+            val.append(e[0] * (pl[:, 1] - a0[1]) - e[1] * (pl[:, 0] - a0[0]))
+        d = a * val[0] - b * val[1]
+        dn = (gamma(8) + e_a) * abs(a) * lam[0]
+        dd = (gamma(9) + e_a) * abs(a) * lam[0] + (gamma(9) + e_b) * abs(b) * lam[1]
+        sx = np.abs(st_exact[:, col])
+        out.append((dn + sx * dd) / np.abs(d) + U * sx)
+    return np.stack(out, axis=1)
+
+
+def round_trip_bounds(quad, st_, free):
+    """Bounds (first order in u) on |forward(inverse(p)) - p| and on |inverse(p) - (s, t)| for p = forward(s, t).
+
+    - forward: b_i takes 3 roundings, times w_i 1, times Q^_i 1, the sum of four 3: |dH| <= gamma_8 sum |B w Q^|;
+      W: gamma_7 sum |B w|; the division 1: |dx| <= gamma_9 C_f (forward_condition); c + h x: u |P|.
+    - the solved weight's relative error eps_w moves the forward map off the exactly birational one by
+      eps_w C_f.
+    - the inverse's error (inverse_error) moves the image by the Jacobian (the map's condition at that point);
+      going the other way, the rounding of p moves (s, t) by the inverse Jacobian.
+    """
+    eps_w = weight_error(quad, free)
+    p = quad.forward(*st_.T)
+    back_st = quad.inverse(p)
+    e_w = eps_w.max()
+    fwd_p = quad.unit * (gamma(9) + e_w) * forward_condition(quad, *st_.T) + U * np.abs(p)
+    fwd_back = quad.unit * (gamma(9) + e_w) * forward_condition(quad, *back_st.T) + U * np.abs(p)
+    d_st = inverse_error(quad, p, st_, eps_w)
+    jac = np.abs(quad.jacobian(*st_.T))
+    tol_back = fwd_back + jac[:, :, 0] * d_st[:, :1] + jac[:, :, 1] * d_st[:, 1:]
+    jinv = np.abs(np.linalg.inv(quad.jacobian(*st_.T)))
+    tol_st = d_st + np.einsum("nij,nj->ni", jinv, fwd_p)
+    return p, back_st, tol_back, tol_st
+
+
 @given(quads(kinds=("convex", "twisted", "concave")))
 def test_round_trip_inverse_forward(q):
+    """forward(inverse(p)) = p and inverse(forward(s, t)) = (s, t) within the counted rounding bounds of
+    round_trip_bounds, which hold for every input (to first order in u), not a flat count of ulps.
+
+    Regression: a flat 6 ulps of max|P| on convex quads failed on fresh clones (1.78e-15 > 1.59e-15, and
+    2.28e-15 > 2.13e-15 under the fuzz profile on corners (-0.5, -1), (0.5, -1.751), (-0.5, 1),
+    (-0.1, -0.0499)): the error of (s, t) is carried by the Jacobian, which a multiple of |P| does not bound.
+    """
     quad = BirationalQuad(q)
-    rng = np.random.default_rng(0)
-    st_ = rng.uniform(0, 1, (300, 2))
+    st_ = np.random.default_rng(0).uniform(0, 1, (300, 2))
     p = quad.forward(*st_.T)
-    ok = np.all(np.isfinite(p), axis=1)
-    p, st_ = p[ok], st_[ok]
-    back = quad.forward(*quad.inverse(p).T)
-    size = np.max(np.ptp(q, axis=0))
-    scale = np.max(np.abs(p))
-    # a few ulps of the point plus a few ulps of (s, t) carried by the map's derivative, which grows near
-    # the blow-up point (inside the square for a concave quad); for convex quads this is a few ulps of |P|
-    # forward's rounding bound: sum |B_i w_i| (|Q_i - c| + |P - c|) / |W| (cancellation in H, W near blow-up)
-    c = quad.corners.mean(axis=0)
-    s_, t_ = st_.T
-    b = np.abs(np.stack([(1 - s_) * (1 - t_), s_ * (1 - t_), (1 - s_) * t_, s_ * t_], axis=1) * quad.weights)
-    qc = np.max(np.abs(quad.corners - c), axis=1)
-    fwd = (b @ qc + b.sum(axis=1) * np.max(np.abs(p - c), axis=1)) / np.abs(b @ np.sign(quad.weights))
-    jn = np.max(np.abs(quad.jacobian(*st_.T)), axis=(1, 2))
-    # Counted roundings, first order: forward's H = sum (b_i w_i) Q_i takes 3 for each b_i, 1 for w_i, 1 for
-    # Q_i and 3 for the sum (8), W takes 7, the division 1: 16 on the forward terms; the inverse's (s, t)
-    # carry about 8, through the Jacobian. (A single 6 undercounted: hypothesis found 9.8 on a twisted
-    # quad with a weight of 0.005.)
-    tol = EPS * (16 * (fwd + np.max(np.abs(c))) + 8 * jn * (1 + np.max(np.abs(st_), axis=1)))
-    assert np.all(np.max(np.abs(back - p), axis=1) <= tol)
-    if quad.kind == "convex":
-        assert np.max(np.abs(back - p)) <= 6 * EPS * scale
-    # inverse(forward) recovers (s, t) up to the rounding of the point, propagated by the map
-    if quad.kind == "convex":
-        size = np.max(np.ptp(q, axis=0))
-        assert np.max(np.abs(quad.inverse(p) - st_)) <= 200 * EPS * (1 + scale / size)
+    ok = np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(quad.jacobian(*st_.T)), axis=(1, 2))
+    p, back_st, tol_back, tol_st = round_trip_bounds(quad, st_[ok], qm.default_free_corner(q))
+    back = quad.forward(*back_st.T)
+    assert np.all(np.abs(back - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_[ok]) <= tol_st)
+
+
+FUZZ_ROUND_TRIP = [
+    # found by the fuzz profile (2000 examples) against the flat 6-ulp bound: a convex quad with a long
+    # edge Q10 Q11 and a short one, where the Jacobian carries (s, t)'s rounding further than 6 ulps of |P|
+    [(-0.5, -1.0), (0.5, -1.7509765625000013), (-0.5, 1.0), (-0.10003471374511663, -0.049874114990232976)],
+]
+
+
+@pytest.mark.parametrize("q", FUZZ_ROUND_TRIP)
+def test_round_trip_fuzz_regressions(q):
+    test_round_trip_inverse_forward.hypothesis.inner_test(np.array(q))
 
 
 @given(quads(near_parallelogram=True))
 def test_round_trip_near_parallelograms(q):
+    """Nearly parallel edges put the axis points near infinity; the inverse never forms them, so the same
+    counted bounds hold (they stay within about 80 ulps of (s, t) here)."""
     quad = BirationalQuad(q)
     st_ = np.random.default_rng(1).uniform(0, 1, (300, 2))
-    p = quad.forward(*st_.T)
-    back = quad.forward(*quad.inverse(p).T)
-    assert np.max(np.abs(back - p)) <= 6 * EPS * np.max(np.abs(p))
-    # centred at the origin with unit size, (s, t) itself comes back within a few ulps
-    local = BirationalQuad((q - q.mean(axis=0)) / np.max(np.ptp(q, axis=0)))
-    p = local.forward(*st_.T)
-    assert np.max(np.abs(local.inverse(p) - st_)) <= 16 * EPS
+    p, back_st, tol_back, tol_st = round_trip_bounds(quad, st_, qm.default_free_corner(q))
+    assert np.all(np.abs(quad.forward(*back_st.T) - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_) <= tol_st)
 
 
 @given(quads(kinds=("convex",)))
