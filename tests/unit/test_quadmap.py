@@ -379,6 +379,117 @@ def test_jacobian_against_differences(q):
     assert np.allclose(jac[good, :, 1], fd_t[good], atol=1e-6 * scale)
 
 
+# ---------------------------------------------------------------- scale and position (issue 11)
+SCALE_EXPONENTS = st.integers(-664, 664)  # 2**-664 ~ 1e-200, 2**664 ~ 1e200
+
+
+@given(quads(kinds=("convex", "twisted", "concave")), SCALE_EXPONENTS)
+def test_power_of_two_scale_is_exact(q, k):
+    """Scaling the corners by 2**k is exact, and so is everything the map computes from its local frame:
+    the same kind, bit-identical weights and inverse, and a forward map scaled by exactly 2**k."""
+    a = 2.0 ** k
+    quad, big = BirationalQuad(q), BirationalQuad(a * q)
+    assert big.kind == quad.kind and np.array_equal(big.weights, quad.weights)
+    st_ = np.random.default_rng(7).uniform(0, 1, (50, 2))
+    p = quad.forward(*st_.T)
+    assert np.array_equal(big.forward(*st_.T), a * p)
+    assert np.array_equal(big.inverse(a * p), quad.inverse(p))
+    assert np.array_equal(big.jacobian(*st_.T), a * quad.jacobian(*st_.T))
+    for x, y in zip(big.axis_points(), quad.axis_points()):  # homogeneous: (a x, a y, w), normalised twice
+        z = np.array([a * y[0], a * y[1], y[2]])
+        z = z / np.max(np.abs(z))
+        assert np.allclose(x, z / np.linalg.norm(z), rtol=0, atol=8 * EPS)
+
+
+@given(quads(kinds=("convex", "twisted", "concave")), st.integers(-2 ** 20, 2 ** 20), st.integers(-2 ** 20, 2 ** 20),
+       st.integers(0, 18))
+def test_exact_translation_changes_nothing_but_the_sum(q, cx, cy, e):
+    """Corners on a grid of 2**-12 moved by a multiple of 2**e (up to 2**38 ~ 3e11): the sums are exact (checked),
+    so the local frame is bit-identical (same weights, same inverse of grid points); forward adds the centre
+    back with one rounding (c + h x), against two for forward(Q) + c: |difference| <= 3 u |P|."""
+    q = np.round(q * 2.0 ** 12) / 2.0 ** 12
+    try:
+        quad = BirationalQuad(q)
+    except GeometryError:
+        assume(False)
+    c = np.array([cx, cy], float) * 2.0 ** e
+    assume(np.array_equal((q + c) - c, q))
+    moved = BirationalQuad(q + c)
+    assert moved.kind == quad.kind and np.array_equal(moved.weights, quad.weights)
+    st_ = np.random.default_rng(8).uniform(0, 1, (50, 2))
+    p = quad.forward(*st_.T)
+    pm = moved.forward(*st_.T)
+    assert np.all(np.abs(pm - (p + c)) <= 3 * U * np.abs(pm))
+    g = np.round(p * 2.0 ** 12) / 2.0 ** 12  # grid points near the quad: g + c is exact
+    assert np.array_equal(moved.inverse(g + c), quad.inverse(g))
+
+
+def solved_weight_move(quad, delta):
+    """Bound on |d ln w| of the solved weight for corner moves |dQ| <= delta: each turn T = d1 x d2 moves by at
+    most 2 delta (|d1|_1 + |d2|_1), and ln w is a signed sum of the four ln |T_i| (21.6). In local units."""
+    q00, q10, q01, q11 = local_corners(quad)
+    dl = delta / quad.unit
+    dlog = 0.0
+    for a, b, c in ((q01, q00, q10), (q00, q10, q11), (q11, q01, q00), (q10, q11, q01)):
+        d1, d2 = b - a, c - a
+        dlog += 2 * dl * (np.abs(d1).sum() + np.abs(d2).sum()) / abs(d1[0] * d2[1] - d1[1] * d2[0])
+    return dlog
+
+
+def corner_perturbation_bound(quad, st_, delta, free):
+    """First-order bound on |map_{Q+dQ}(s, t) - map_Q(s, t)| for corner moves |dQ| <= delta (per coordinate),
+    with the free weight re-solved by (21.6): the corners move P by sum |B_i w_i| delta / |W|, the solved
+    weight (solved_weight_move) by |B_k w_k| |Q_k - P| d(ln w_k) / |W|."""
+    q = local_corners(quad)  # in local units: no product of tiny or huge lengths
+    dlog = solved_weight_move(quad, delta)
+    bw = _bernstein_w(quad, *st_.T)
+    p = (quad.forward(*st_.T) - quad.centre) / quad.unit
+    w_sum = np.abs(bw.sum(axis=1))[:, None]
+    move = np.abs(bw).sum(axis=1)[:, None] * (delta / quad.unit)
+    move = move + np.abs(bw[:, free])[:, None] * np.abs(q[free] - p) * dlog
+    return quad.unit * move / w_sum
+
+
+def forward_rounding(quad, st_, free):
+    """The forward map's own rounding (round_trip_bounds): unit (gamma_9 + eps_w) C_f + u |P|."""
+    e_w = weight_error(quad, free).max()
+    return quad.unit * (gamma(9) + e_w) * forward_condition(quad, *st_.T) + U * np.abs(quad.forward(*st_.T))
+
+
+@pytest.mark.parametrize("a, c", [(1e-200, 0.0), (1e-100, 0.0), (1e100, 0.0), (1e200, 0.0), (1.0, 1e12),
+                                  (3.7e-150, 2e-147), (1e150, -1e152), (1e-300, 0.0), (1e300, 0.0)])
+def test_issue_scales_and_translations(a, c):
+    """The issue's examples: corners x1e-200 were "collinear", x1e+-100 "coefficient vanishes", x1e200 an
+    OverflowError, +1e12 "Q00 and Q01 coincide". Now map(a Q + c) = a map(Q) + c to rounding: the corners
+    of a Q + c are rounded (delta = 2 u max|a Q + c| per coordinate), which moves the map by at most
+    corner_perturbation_bound; both maps round (forward_rounding); a P + c rounds twice more."""
+    q = np.array(SEED_QUAD, float)
+    quad = BirationalQuad(q)
+    qa = a * q + c
+    moved = BirationalQuad(qa)
+    assert moved.kind == quad.kind and moved.inversion_equations == quad.inversion_equations
+    free = qm.default_free_corner(q)
+    st_ = np.random.default_rng(9).uniform(0, 1, (200, 2))
+    want = a * quad.forward(*st_.T) + c
+    delta = 2 * U * np.max(np.abs(qa))
+    tol = (corner_perturbation_bound(moved, st_, delta, free) + forward_rounding(moved, st_, free)
+           + a * forward_rounding(quad, st_, free) + 2 * U * np.abs(want))
+    assert np.all(np.abs(moved.forward(*st_.T) - want) <= tol)
+    # the solved weight (21.6): moved by the corners' rounding, plus both solutions' own rounding
+    assert abs(moved.weights[free] / quad.weights[free] - 1) <= (solved_weight_move(moved, delta)
+                                                                 + weight_error(moved, free)[free]
+                                                                 + weight_error(quad, free)[free])
+    # the inverse of the moved quad meets its own counted bounds (nothing there depends on a or c)
+    p, back_st, tol_back, tol_st = round_trip_bounds(moved, st_, free)
+    assert np.all(np.abs(moved.forward(*back_st.T) - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_) <= tol_st)
+    # and degeneracy is relative to the quad's size: a sliver 1e-9 thick (far above 64 ulps of size**2) is a
+    # quad at every scale, while three corners collinear to rounding are collinear at every scale
+    sliver = np.array([(0, 0), (1, 0), (0, 1e-9), (1, 2e-9)])
+    assert BirationalQuad(a * sliver).kind == "convex"
+    assert BirationalQuad(a * np.array([(0, 0), (4, 0), (0, 4), (2, 2)])).kind == "collinear3"
+
+
 # ---------------------------------------------------------------- special cases (Fig. 21.3, 21.4)
 def test_concave_corner_gets_negative_weight():
     q = np.array([(0, 0), (4, 0), (0, 4), (1, 1)], float)
