@@ -37,8 +37,8 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.validate import MAX_BYTES, as_array, as_count, as_real, as_tolerance, check_budget
-from cagd_wb.errors import DomainError, GeometryError, TopologyError
+from cagd_wb.core.validate import MAX_BYTES, as_array, as_count, as_points, as_real, as_tolerance, check_budget
+from cagd_wb.errors import DomainError, GeometryError, ResourceError, ToleranceError, TopologyError
 
 #: Corner names in the order of the public arrays.
 CORNERS = ("00", "10", "01", "11")
@@ -53,6 +53,13 @@ SINGULAR_ULPS = 16.0
 
 #: Most points one isoparameter line is sampled at (:meth:`BirationalQuad.s_isoline`).
 MAX_ISOLINE_POINTS = 10 ** 6
+#: Most Newton steps of the comparison peer :func:`bilinear_inverse_newton`.
+MAX_NEWTON_ITERATIONS = 100
+#: Most quads of a :class:`QuadMesh`: mesh_weights grows it one quad at a time (quadratic in Python) and
+#: the inverse locates points quad by quad; 1000 quads take a few seconds. Vertices: at most 4 per quad.
+MAX_MESH_QUADS = 1000
+#: Longest side of a warped raster (pixels); the memory estimate :func:`warp_bytes` is checked as well.
+MAX_RASTER_SIDE = 16384
 
 _EPS = np.finfo(float).eps
 
@@ -390,9 +397,12 @@ class BirationalQuad:
             if a.size and not np.all(np.isfinite(a)):
                 raise DomainError(f"{name}: parameter {a[~np.isfinite(a)].ravel()[0]} is not finite")
         try:
-            s, t = np.broadcast_arrays(s, t)
+            shape = np.broadcast_shapes(s.shape, t.shape)
         except ValueError:
             raise DomainError(f"s, t: shapes {s.shape} and {t.shape} do not broadcast") from None
+        # forward and jacobian hold about 16 floats a parameter pair at their peak
+        check_budget(8 * 16 * int(np.prod(shape)), MAX_BYTES, f"s, t: {int(np.prod(shape))} parameter pairs")
+        s, t = np.broadcast_arrays(s, t)
         return s.ravel(), t.ravel()
 
     def _local_homogeneous(self, s, t):
@@ -440,6 +450,8 @@ class BirationalQuad:
             raise GeometryError(f"{name}: must have shape (N, 2) (or (N, 3) with z ignored), got {p.shape}")
         if p.shape[1] == 3:
             p = p[:, :2]
+        # the inverse holds about 12 floats a point at its peak
+        check_budget(8 * 12 * p.shape[0], MAX_BYTES, f"{name}: {p.shape[0]} points")
         return p
 
     def inverse(self, points, return_singular=False):
@@ -557,9 +569,9 @@ class BirationalQuad:
 # ====================================================================== inverse bilinear (comparison peers)
 def bilinear_forward(corners, s, t):
     """The plain bilinear map (21.1), shape ``(N, 2)``."""
-    q = np.asarray(corners, dtype=float)
-    s, t = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(t, dtype=float))
-    s, t = s.ravel()[:, None], t.ravel()[:, None]
+    q = validate_corners(corners)
+    s, t = BirationalQuad._params(s, t)
+    s, t = s[:, None], t[:, None]
     return q[0] * ((1 - s) * (1 - t)) + q[1] * (s * (1 - t)) + q[2] * ((1 - s) * t) + q[3] * (s * t)
 
 
@@ -567,8 +579,8 @@ def bilinear_inverse_roots(corners, points):
     """Both pre-images of each point under the plain bilinear map (21.1), closed form (the square root of
     [Wol90]): returns ``(N, 2, 2)`` with ``[:, k] = (s, t)`` of root ``k`` (NaN where there is none; the
     linear case of a trapezoid gives one root twice). This is the comparison peer of the bench."""
-    q = np.asarray(corners, dtype=float)
-    p = np.asarray(points, dtype=float)
+    q = validate_corners(corners)
+    p = BirationalQuad._points(points)
     e = q[1] - q[0]
     f = q[2] - q[0]
     g = q[0] - q[1] - q[2] + q[3]
@@ -600,8 +612,9 @@ def bilinear_inverse_roots(corners, points):
 def bilinear_inverse_newton(corners, points, iterations=8):
     """Newton's method on (21.1) from the centre of the square, a fixed number of vectorised steps;
     the second comparison peer."""
-    q = np.asarray(corners, dtype=float)
-    p = np.asarray(points, dtype=float)
+    q = validate_corners(corners)
+    p = BirationalQuad._points(points)
+    iterations = as_count(iterations, "iterations", 0, MAX_NEWTON_ITERATIONS)
     e = q[1] - q[0]
     f = q[2] - q[0]
     g = q[0] - q[1] - q[2] + q[3]
@@ -630,9 +643,9 @@ class QuadMesh:
 
     def __init__(self, vertices, quads, weights=None):
         v, f = _validate_mesh(vertices, quads)
-        w = mesh_weights(v, f) if weights is None else np.array(weights, dtype=float)
+        w = mesh_weights(v, f) if weights is None else as_array(weights, "weights").copy()
         if w.shape != (v.shape[0],):
-            raise GeometryError(f"mesh weights must have shape ({v.shape[0]},), got {w.shape}")
+            raise GeometryError(f"weights: must have shape ({v.shape[0]},), one per vertex, got {w.shape}")
         self._v, self._f, self._w = v, f, w
         for a in (v, f, w):
             a.setflags(write=False)
@@ -659,10 +672,18 @@ class QuadMesh:
 
     def forward(self, quad, s, t):
         """Points of quad(s) ``quad`` (scalar or ``(N,)``) at ``(s, t)``, shape ``(N, 2)``."""
-        s, t, quad = np.broadcast_arrays(np.asarray(s, float), np.asarray(t, float), np.asarray(quad))
-        s, t, quad = s.ravel(), t.ravel(), quad.ravel().astype(int)
-        if np.any((quad < 0) | (quad >= len(self._maps))):
-            raise DomainError(f"quad index outside 0..{len(self._maps) - 1}")
+        s, t = BirationalQuad._params(s, t)
+        k = as_array(quad, "quad")
+        if k.size and not np.all(k == np.round(k)):
+            raise DomainError(f"quad: index {k[k != np.round(k)].ravel()[0]} is not an integer")
+        try:
+            s, t, k = np.broadcast_arrays(s, t, k.ravel())
+        except ValueError:
+            raise DomainError(f"quad: {k.size} indices for {s.size} parameters") from None
+        if np.any((k < 0) | (k >= len(self._maps))):
+            bad = k[(k < 0) | (k >= len(self._maps))][0]
+            raise DomainError(f"quad: index {bad:g} is outside 0..{len(self._maps) - 1}")
+        quad = k.astype(np.int64)
         out = np.full((s.shape[0], 2), np.nan)
         for k in np.unique(quad):
             sel = quad == k
@@ -671,8 +692,12 @@ class QuadMesh:
 
     def inverse(self, points, tol=1e-12):
         """Point location plus the rational inverse: ``(quad, st)`` with ``quad`` ``(N,)`` (-1 outside the
-        mesh) and ``st`` ``(N, 2)`` (NaN outside). A point on a shared edge goes to the lowest quad index."""
-        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        mesh) and ``st`` ``(N, 2)`` (NaN outside). A point on a shared edge goes to the lowest quad index.
+        ``tol`` (a fraction of the unit square, in (0, 0.5)) widens the square to accept points on its edges."""
+        tol = as_tolerance(tol, "tol")
+        if tol >= 0.5:
+            raise ToleranceError(f"tol: {tol:g} is a fraction of the unit square and must be < 0.5")
+        p = BirationalQuad._points(points)
         quad = np.full(p.shape[0], -1)
         st = np.full((p.shape[0], 2), np.nan)
         size = float(np.max(np.ptp(self._v, axis=0)))
@@ -690,30 +715,47 @@ class QuadMesh:
 
 
 def _validate_mesh(vertices, quads):
-    v = np.asarray(vertices, dtype=float)
-    if v.ndim != 2 or v.shape[1] != 2:
-        raise GeometryError(f"mesh vertices must have shape (V, 2), got {v.shape}")
-    if not np.all(np.isfinite(v)):
-        raise GeometryError(f"mesh vertex {int(np.argwhere(~np.isfinite(v))[0][0])} is not finite")
-    f = np.asarray(quads)
+    v = as_points(vertices, "vertices", min_rows=4, dim=2)
+    if v.shape[0] > 4 * MAX_MESH_QUADS:
+        raise ResourceError(f"vertices: {v.shape[0]} vertices, above the limit of {4 * MAX_MESH_QUADS}")
+    try:
+        f = as_array(quads, "quads")
+    except GeometryError as exc:
+        f = _big_indices(quads, exc)
     if f.ndim != 2 or f.shape[1] != 4 or f.shape[0] == 0:
-        raise TopologyError(f"quads must have shape (F, 4) with F >= 1, got {f.shape}")
-    if not np.issubdtype(f.dtype, np.integer):
-        if not np.all(f == np.round(f)):
-            raise TopologyError("quad vertex indices must be integers")
-    f = f.astype(np.int64)
+        raise TopologyError(f"quads: must have shape (F, 4) with F >= 1, got {f.shape}")
+    if f.shape[0] > MAX_MESH_QUADS:
+        raise ResourceError(f"quads: {f.shape[0]} quads, above the limit of {MAX_MESH_QUADS}")
+    if not np.all(f == np.round(f)):
+        raise TopologyError(f"quads: vertex index {f[f != np.round(f)][0]} is not an integer")
     if f.min() < 0 or f.max() >= v.shape[0]:
-        raise TopologyError(f"a quad refers to a vertex outside 0..{v.shape[0] - 1}")
+        bad = f[(f < 0) | (f >= v.shape[0])][0]
+        raise TopologyError(f"quads: a quad refers to vertex {bad:.0f}, outside 0..{v.shape[0] - 1}")
+    f = f.astype(np.int64)
     for k, quad in enumerate(f):
         if len(set(quad.tolist())) != 4:
             raise TopologyError(f"quad {k} repeats a vertex: {quad.tolist()}")
         try:
-            validate_corners(v[quad])
+            validate_corners(v[quad], "corners")
             if classify(v[quad]) == "collinear3":
                 raise GeometryError("three of its corners are collinear")
         except GeometryError as exc:
-            raise GeometryError(f"quad {k}: {exc}") from None
+            raise GeometryError(f"quads: quad {k}: {exc}") from None
     return v, f
+
+
+def _big_indices(quads, exc):
+    """Index lists that numpy holds as Python objects (integers beyond int64, such as 10**30) as floats, so
+    that the range check can name them; anything else keeps the validation error."""
+    if isinstance(quads, (str, bytes)) or quads is None:
+        raise TopologyError(str(exc)) from None
+    try:
+        f = np.array(quads, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise TopologyError(str(exc)) from None
+    if not np.all(np.isfinite(f)):
+        raise TopologyError(str(exc)) from None
+    return f
 
 
 def mesh_weights(vertices, quads):
@@ -759,13 +801,14 @@ def mesh_weights(vertices, quads):
             try:
                 wq = solve_weight(corners, wq, free)
             except GeometryError as exc:
-                raise TopologyError(f"quad {k}: {exc}") from None
+                raise TopologyError(f"quads: quad {k}: {exc}") from None
             w[quad] = wq
         else:
-            tr = turns(v[quad])
-            lhs, rhs = wq[0] * wq[3] * tr[2] * tr[1], wq[2] * wq[1] * tr[0] * tr[3]
+            tr = local_turns(v[quad])[0]
+            wn = _pow2_weights(wq)[0]
+            lhs, rhs = wn[0] * wn[3] * tr[2] * tr[1], wn[2] * wn[1] * tr[0] * tr[3]
             if abs(lhs - rhs) > 1e3 * _EPS * max(abs(lhs), abs(rhs)):
-                raise TopologyError(f"quad {k} closes a cycle: its four vertex weights are fixed by its "
+                raise TopologyError(f"quads: quad {k} closes a cycle: its four vertex weights are fixed by its "
                                     f"neighbours and violate (21.6) ({lhs:.6g} vs {rhs:.6g}); no C0 vertex "
                                     f"weights exist for this growth order")
         done[k] = True
@@ -776,11 +819,12 @@ def mesh_weights(vertices, quads):
 def sample_texture(texture, u, v):
     """Bilinear samples of ``texture`` ``(H, W, C)`` at texture coordinates ``u`` (left to right) and ``v``
     (bottom to top) in [0, 1]; outside [0, 1] or NaN gives zeros (transparent). Returns ``(N, C)`` floats."""
-    tex = np.asarray(texture, dtype=float)
-    if tex.ndim != 3:
-        raise GeometryError(f"texture must have shape (H, W, C), got {tex.shape}")
+    tex = _texture(texture)
     h, w = tex.shape[:2]
-    u, v = np.asarray(u, dtype=float).ravel(), np.asarray(v, dtype=float).ravel()
+    u, v = as_array(u, "u", finite=False).ravel(), as_array(v, "v", finite=False).ravel()
+    if u.shape != v.shape:
+        raise DomainError(f"u, v: {u.size} and {v.size} values; give one v per u")
+    check_budget(8 * (10 + 5 * tex.shape[2]) * u.size, MAX_BYTES, f"u, v: {u.size} samples")
     ok = (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)  # False for NaN
     x = np.where(ok, u, 0.0) * (w - 1)
     y = (1.0 - np.where(ok, v, 0.0)) * (h - 1)  # row 0 is the top of the image
@@ -794,10 +838,42 @@ def sample_texture(texture, u, v):
     return out
 
 
+def _texture(texture):
+    tex = as_array(texture, "texture")
+    if tex.ndim != 3 or min(tex.shape) < 1:
+        raise GeometryError(f"texture: must have shape (H, W, C), got {tex.shape}")
+    check_budget(tex.nbytes, MAX_BYTES, "texture")
+    return tex
+
+
+def _raster(bbox, shape, channels=4):
+    """Validated ``((x0, y0, x1, y1), (H, W))``; refuses a raster whose warp would need more than MAX_BYTES."""
+    b = as_array(bbox, "bbox")
+    if b.shape != (4,):
+        raise GeometryError(f"bbox: must be (xmin, ymin, xmax, ymax), got shape {b.shape}")
+    if not (b[2] > b[0] and b[3] > b[1]):
+        raise GeometryError(f"bbox: needs xmin < xmax and ymin < ymax, got {b.tolist()}")
+    if isinstance(shape, (str, bytes)) or np.ndim(shape) != 1 or len(shape) != 2:
+        raise GeometryError(f"shape: must be (H, W), got {shape!r}")
+    h, w = as_count(shape[0], "shape[0] (H)", 1), as_count(shape[1], "shape[1] (W)", 1)
+    if max(h, w) > MAX_RASTER_SIDE:
+        raise ResourceError(f"shape: {h} x {w} pixels; each side must be <= {MAX_RASTER_SIDE}")
+    check_budget(warp_bytes((h, w), channels), MAX_BYTES, f"shape: a warp of {h} x {w} pixels")
+    return tuple(float(x) for x in b), (h, w)
+
+
+def warp_bytes(shape, channels=4):
+    """Memory a warp of ``shape = (H, W)`` pixels and ``channels`` channels needs at its peak, in bytes:
+    pixel centres (2 floats a pixel), the grids they are made of (2), (s, t) (2), the inverse's temporaries
+    (about 8), and the sampler's indices, fractions and four weighted taps (about 8 + 5 C)."""
+    h, w = (int(x) for x in shape)
+    return h * w * 8 * (22 + 5 * int(channels))
+
+
 def pixel_centres(bbox, shape):
     """World coordinates ``(H*W, 2)`` of the pixel centres of a raster ``shape = (H, W)`` covering
     ``bbox = (xmin, ymin, xmax, ymax)``, row 0 at the top."""
-    (x0, y0, x1, y1), (h, w) = bbox, shape
+    (x0, y0, x1, y1), (h, w) = _raster(bbox, shape)
     xs = x0 + (np.arange(w) + 0.5) * (x1 - x0) / w
     ys = y1 - (np.arange(h) + 0.5) * (y1 - y0) / h
     gx, gy = np.meshgrid(xs, ys)
@@ -808,7 +884,10 @@ def warp_image(quad, texture, bbox, shape):
     """Inverse-mapping image warp: every output pixel centre P goes to ``(s, t) = quad.inverse(P)`` by the
     rational linear inverse (21.8)-(21.11) and samples ``texture`` at ``(u, v) = (s, t)``; pixels outside the
     square's image (or on the singular line) stay transparent. Returns ``(H, W, C)`` floats."""
-    tex = np.asarray(texture, dtype=float)
+    if not isinstance(quad, BirationalQuad):
+        raise GeometryError(f"quad: expected a BirationalQuad, got {type(quad).__name__}")
+    tex = _texture(texture)
+    bbox, shape = _raster(bbox, shape, tex.shape[2])
     st = quad.inverse(pixel_centres(bbox, shape))
     return sample_texture(tex, st[:, 0], st[:, 1]).reshape(shape[0], shape[1], tex.shape[2])
 
@@ -816,10 +895,13 @@ def warp_image(quad, texture, bbox, shape):
 def warp_image_mesh(mesh, texture, bbox, shape, quad_uv):
     """The same warp for a :class:`QuadMesh`: point location plus the rational inverse per pixel; quad ``k``
     shows the texture rectangle ``quad_uv[k] = ((u0, v0), (u1, v1))``, ``u = u0 + s (u1 - u0)``."""
-    tex = np.asarray(texture, dtype=float)
-    uv = np.asarray(quad_uv, dtype=float)
+    if not isinstance(mesh, QuadMesh):
+        raise GeometryError(f"mesh: expected a QuadMesh, got {type(mesh).__name__}")
+    tex = _texture(texture)
+    bbox, shape = _raster(bbox, shape, tex.shape[2])
+    uv = as_array(quad_uv, "quad_uv")
     if uv.shape != (len(mesh.maps), 2, 2):
-        raise GeometryError(f"quad_uv must have shape ({len(mesh.maps)}, 2, 2), got {uv.shape}")
+        raise GeometryError(f"quad_uv: must have shape ({len(mesh.maps)}, 2, 2), got {uv.shape}")
     k, st = mesh.inverse(pixel_centres(bbox, shape))
     inside = k >= 0
     u = np.full(k.shape, np.nan)
