@@ -20,12 +20,32 @@ import zlib
 import numpy as np
 
 from cagd_wb.core import quadmap as qm
-from cagd_wb.errors import CagdError, GeometryError
+from cagd_wb.core.validate import MAX_BYTES, as_count, as_real, check_budget
+from cagd_wb.errors import CagdError, FormatError, GeometryError, ResourceError
 from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ import shapes
 
 VP_MODULE = "cagd_wb.gui.vp_quadmap"
 CORNER_CHOICES = ["auto", "Q00", "Q10", "Q01", "Q11"]
+
+#: Hard limits of the count properties, enforced in ``execute`` (the task panels' spin boxes use the same).
+MAX_ISOLINES = 500          # isoparameter lines per family (4 points each, and Coin nodes in the view)
+MAX_SAMPLES = 10000         # samples per edge of QuadMapPoints
+MAX_MAP_POINTS = 1_000_000  # all mapped points of one QuadMapPoints (edges x Samples), checked before sampling
+MIN_RESOLUTION, MAX_RESOLUTION = 16, 2048  # pixels along the warped image's longer side (peak ~1.4 GB at 2048)
+#: Largest PNG texture read (pixels); checked from its header before anything is decompressed (the PNG filters
+#: run per byte in Python: a megapixel takes a few seconds).
+MAX_TEXTURE_PIXELS = 1024 * 1024
+
+
+def renamed(exc, names):
+    """The same error class with the kernel's argument name replaced by the property the user must fix:
+    ``names`` maps a message prefix (``"corners"``) to a property (``"Corners"``)."""
+    text = str(exc)
+    for arg, prop in names.items():
+        if text.startswith(arg + ":"):
+            return type(exc)(prop + ":" + text[len(arg) + 1:])
+    return exc
 
 
 def _vectors(points):
@@ -35,29 +55,47 @@ def _vectors(points):
 
 # --- planes: the quad may lie in any plane ---------------------------------------------------------
 class PlaneFrame:
-    """An orthonormal frame of the plane through ``points`` (3-D): ``to_local`` / ``to_world``."""
+    """An orthonormal frame of the plane through ``points`` (3-D): ``to_local`` / ``to_world``.
 
-    def __init__(self, points, tol=1e-9):
+    The normal is ``normal`` when given (a face's own plane), else the direction of least spread of the points
+    (the last right singular vector of the centred points), which does not depend on the order of the points
+    nor on the plane's orientation. Its sign is fixed (z > 0, else y > 0, else x > 0) so that a plane parallel
+    to XY keeps world x and y as local coordinates. ``name`` is the property that the messages name."""
+
+    def __init__(self, points, tol=1e-9, normal=None, name="Corners"):
         p = np.asarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 3 or len(p) < 3 or not np.all(np.isfinite(p)):
+            raise GeometryError(f"{name}: needs at least 3 finite 3-D points, got {p.tolist()}")
         self.origin = p.mean(axis=0)
-        n = np.zeros(3)
-        for a, b in zip(p, np.roll(p, -1, axis=0)):  # Newell's normal of the polygon
-            n += np.cross(a - self.origin, b - self.origin)
-        size = float(np.max(np.ptp(p, axis=0))) or 1.0
-        if np.linalg.norm(n) <= 1e-14 * size * size:
-            n = np.array([0.0, 0.0, 1.0])
-        n /= np.linalg.norm(n)
+        d = p - self.origin
+        size = float(np.max(np.ptp(p, axis=0)))
+        if not size > 0:
+            raise GeometryError(f"{name}: all points coincide at {p[0].tolist()}")
+        if normal is None:
+            _, sv, vt = np.linalg.svd(d / size)
+            if sv[1] <= 1e-12 * sv[0]:
+                raise GeometryError(f"{name}: the points are collinear; they span no plane")
+            n = vt[2]
+        else:
+            n = np.asarray(normal, dtype=float)
+        n = n / np.linalg.norm(n)
+        for k in (2, 1, 0):  # a sign that does not depend on the points' order
+            if abs(n[k]) > 1e-12:
+                n = n if n[k] > 0 else -n
+                break
         if abs(n[2]) >= 1 - 1e-15:
-            n = np.array([0.0, 0.0, 1.0 if n[2] > 0 else -1.0])
+            n = np.array([0.0, 0.0, 1.0])
             e1 = np.array([1.0, 0.0, 0.0])
         else:
             e1 = np.cross([0.0, 0.0, 1.0], n)
             e1 /= np.linalg.norm(e1)
         self.normal, self.e1, self.e2 = n, e1, np.cross(n, e1)
-        off = np.abs((p - self.origin) @ n)
+        off = np.abs(d @ n)
         if off.max() > tol * size:
-            raise GeometryError(f"the corners are not in one plane: corner {int(np.argmax(off))} is "
-                                f"{off.max():.3g} mm off it")
+            k = int(np.argmax(off))
+            corner = f"Q{qm.CORNERS[k]}" if len(p) == 4 else str(k)
+            raise GeometryError(f"{name}: the corners are not in one plane: corner {corner} is {off.max():.3g} mm "
+                                f"off their mean plane (tolerance {tol * size:.3g} mm)")
         self.z = 0.0
 
     def to_local(self, points):
@@ -69,13 +107,28 @@ class PlaneFrame:
         return self.origin + q[:, :1] * self.e1 + q[:, 1:2] * self.e2
 
 
-def face_corners(face):
+def face_corners(face, name="Source"):
     """The four corners of a quad face in the order Q00, Q10, Q01, Q11 (outer wire Q00 -> Q10 -> Q11 -> Q01)."""
     verts = [v.Point for v in face.OuterWire.OrderedVertexes]
     if len(verts) != 4:
-        raise GeometryError(f"the face has {len(verts)} vertices; a quad face has 4")
+        raise GeometryError(f"{name}: the face has {len(verts)} vertices; a quad face has 4")
     p = np.array([[v.x, v.y, v.z] for v in verts])
     return p[[0, 1, 3, 2]]
+
+
+def face_normal(face, name="Source"):
+    """The normal of a planar face's own plane (any orientation); refuses a curved face."""
+    import Part
+    surface = face.Surface
+    if isinstance(surface, Part.Plane):
+        a = surface.Axis
+        return np.array([a.x, a.y, a.z])
+    if hasattr(face, "findPlane"):
+        plane = face.findPlane()
+        if plane is not None:
+            a = plane.Axis
+            return np.array([a.x, a.y, a.z])
+    raise GeometryError(f"{name}: the face is not planar ({type(surface).__name__}); a quad map needs a plane")
 
 
 # --- the birational quad ---------------------------------------------------------------------------
@@ -103,43 +156,70 @@ class BirationalQuadProxy(ProxyBase):
         Prop("App::PropertyVectorList", "PencilT", "Display", "segment end points of the t-pencil", None, 2),
     ]
 
-    def corners3(self, obj):
-        """``(4, 3)`` world corners from Source (vertices or a face) or the stored Corners."""
+    def corners3(self, obj, with_normal=False):
+        """``(4, 3)`` world corners from Source (vertices or a face) or the stored Corners; with
+        ``with_normal``, also the face's own normal (None for vertices and stored corners)."""
+        normal = None
         if obj.Source:
             links = [(o, s) for o, subs in obj.Source for s in (subs or [""])]
             if len(links) == 1 and (links[0][1].startswith("Face") or not links[0][1]):
                 o, s = links[0]
+                if not s and (o is None or not getattr(o, "Shape", None) or not o.Shape.Faces):
+                    raise GeometryError("Source: link one quad face or four vertices (Q00, Q10, Q01, Q11)")
                 face = shapes.sub_shape(o, s) if s else o.Shape.Faces[0]
                 pts = face_corners(face)
+                normal = face_normal(face)
             else:
                 pts = shapes.linked_points(links)
+                if pts.shape != (4, 3):
+                    raise GeometryError(f"Source: a quad needs 4 vertices (Q00, Q10, Q01, Q11), got {len(pts)}")
             stored = shapes.points_of_vectors(obj.Corners)
             if stored.shape != pts.shape or not np.array_equal(stored, pts):
                 obj.Corners = _vectors(pts)
         else:
             pts = shapes.points_of_vectors(obj.Corners)
-        if pts.shape != (4, 3):
-            raise GeometryError(f"a quad needs 4 corners, got {len(pts)}")
-        return pts
+            if pts.shape != (4, 3):
+                raise GeometryError(f"Corners: a quad needs 4 corners (Q00, Q10, Q01, Q11), got {len(pts)}")
+            if not np.all(np.isfinite(pts)):
+                raise GeometryError(f"Corners: corner {int(np.argwhere(~np.isfinite(pts))[0][0])} is not finite")
+        return (pts, normal) if with_normal else pts
+
+    def frame(self, obj):
+        """``(world corners (4, 3), PlaneFrame)``: a face's own plane, else the plane of the corners."""
+        pts, normal = self.corners3(obj, with_normal=True)
+        return pts, PlaneFrame(pts, normal=normal, name="Source" if obj.Source else "Corners")
+
+    def chosen_weights(self, obj, free):
+        """The three chosen weights (the solved one, index ``free``, is ignored): finite, named on error."""
+        chosen = [float(x) for x in (list(obj.ChosenWeights) or [1.0] * 4)]
+        if len(chosen) != 4:
+            raise GeometryError(f"ChosenWeights: needs 4 values (w00, w10, w01, w11), got {len(chosen)}")
+        for i, w in enumerate(chosen):
+            if i != free and not np.isfinite(w):
+                raise GeometryError(f"ChosenWeights: w{qm.CORNERS[i]} is {w}; weights must be finite")
+        return chosen
 
     def quad(self, obj):
         """``(BirationalQuad in local plane coordinates, PlaneFrame)``."""
-        pts = self.corners3(obj)
-        frame = PlaneFrame(pts)
-        chosen = list(obj.ChosenWeights) or [1.0] * 4
-        if len(chosen) != 4:
-            raise GeometryError(f"ChosenWeights needs 4 values (w00, w10, w01, w11), got {len(chosen)}")
-        free = None if obj.FreeCorner == "auto" else obj.FreeCorner[1:]
+        pts, frame = self.frame(obj)
         local = frame.to_local(pts)
-        if free is None:
-            free = qm.default_free_corner(local)
-        return qm.BirationalQuad(local, chosen, solve=free), frame
+        where = "Source" if obj.Source else "Corners"
+        try:
+            free = qm.default_free_corner(local) if obj.FreeCorner == "auto" else qm.CORNERS.index(obj.FreeCorner[1:])
+        except CagdError as exc:
+            raise renamed(exc, {"corners": where}) from None
+        chosen = self.chosen_weights(obj, free)
+        try:
+            return qm.BirationalQuad(local, chosen, solve=free), frame
+        except CagdError as exc:
+            raise renamed(exc, {"corners": where, "weights": "ChosenWeights", "solve": "FreeCorner"}) from None
 
     def build(self, obj):
         import Part
         from cagd_wb.occ import to_part
+        isolines = as_count(obj.Isolines, "Isolines", 2, MAX_ISOLINES)
         quad, frame = self.quad(obj)
-        self._results(obj, quad, frame)
+        self._results(obj, quad, frame, isolines)
         pts = self.corners3(obj)
         if np.all(quad.weights > 0) or np.all(quad.weights < 0):
             geom = to_part(quad.to_bezier_surface())
@@ -151,7 +231,7 @@ class BirationalQuadProxy(ProxyBase):
                           "Bézier patch cannot hold; the shape is its outline only")
         return Part.makePolygon(_vectors(pts[[0, 1, 3, 2, 0]]))
 
-    def _results(self, obj, quad, frame):
+    def _results(self, obj, quad, frame, isolines):
         w = [float(x) for x in quad.weights]
         if list(obj.Weights) != w:
             obj.Weights = w
@@ -160,13 +240,15 @@ class BirationalQuadProxy(ProxyBase):
         obj.Rho = float(quad.rho) if np.isfinite(quad.rho) else 0.0
         finite = []
         for name, a in zip(("AxisS", "AxisT"), quad.axis_points()):
-            size = float(np.max(np.abs(quad.corners))) or 1.0
-            ok = abs(a[2]) > 1e-12 * np.linalg.norm(a[:2]) / size
+            size = float(np.max(np.ptp(quad.corners, axis=0)))
+            centre = quad.centre
+            # finite when the axis point lies within 1e12 sizes of the quad (a[:2] - a[2] c is its offset)
+            ok = abs(a[2]) * 1e12 * size > np.linalg.norm(a[:2] - a[2] * centre)
             finite.append(bool(ok))
             if ok:
                 setattr(obj, name, _vectors(frame.to_world(a[:2] / a[2]))[0])
         obj.AxisFinite = finite
-        segs_s, segs_t = pencil_segments(quad, int(obj.Isolines))
+        segs_s, segs_t = pencil_segments(quad, isolines)
         obj.PencilS = _vectors(frame.to_world(segs_s))
         obj.PencilT = _vectors(frame.to_world(segs_t))
 
@@ -174,7 +256,7 @@ class BirationalQuadProxy(ProxyBase):
 def pencil_segments(quad, count):
     """End points ``(2k, 2)`` of ``count`` isoparameter lines of each family inside the square's image, then the
     extensions from each line's nearer end to its axis point (when finite): ``(s_pencil, t_pencil)``."""
-    u = np.linspace(0.0, 1.0, max(2, count))
+    u = np.linspace(0.0, 1.0, as_count(count, "Isolines", 2, MAX_ISOLINES))
     a_s, a_t = quad.axis_points()
     out = []
     for axis, line in ((a_s, quad.s_isoline), (a_t, quad.t_isoline)):
@@ -182,13 +264,14 @@ def pencil_segments(quad, count):
         for x in u:
             segs.extend(line(x, 2))
         size = float(np.max(np.ptp(quad.corners, axis=0)))
-        if abs(axis[2]) > 1e-9 * np.linalg.norm(axis[:2]) / max(size, 1e-300):
+        centre = quad.centre
+        # the axis point within 50 sizes of the quad (a far axis would swamp the view); relative, no division
+        if abs(axis[2]) * 50 * size > np.linalg.norm(axis[:2] - axis[2] * centre):
             ap = axis[:2] / axis[2]
-            if np.linalg.norm(ap - quad.corners.mean(axis=0)) < 50 * size:  # far axes would swamp the view
-                for x in u:
-                    a, b = line(x, 2)
-                    near = a if np.linalg.norm(a - ap) < np.linalg.norm(b - ap) else b
-                    segs.extend([near, ap])
+            for x in u:
+                a, b = line(x, 2)
+                near = a if np.linalg.norm(a - ap) < np.linalg.norm(b - ap) else b
+                segs.extend([near, ap])
         out.append(np.array(segs))
     return out[0], out[1]
 
@@ -237,39 +320,62 @@ class QuadMapPointsProxy(ProxyBase):
     ]
 
     def groups(self, obj):
-        """Point groups (world ``(n, 3)``) of the linked items: single vertices, or polylines along edges."""
-        groups = []
-        items = [(o, subs) for o, subs in obj.Points] + [(o, [""]) for o in obj.Objects]
-        for o, subs in items:
+        """Point groups (world ``(n, 3)``) of the linked items: single vertices, or polylines along edges.
+        ``Samples`` is checked against :data:`MAX_SAMPLES`, and edges x Samples against :data:`MAX_MAP_POINTS`
+        before any edge is sampled."""
+        n = as_count(obj.Samples, "Samples", 2, MAX_SAMPLES)
+        items = [("Points", o, subs) for o, subs in obj.Points] + [("Objects", o, [""]) for o in obj.Objects]
+        shapes_of = []
+        for prop, o, subs in items:
             for s in (subs or [""]):
                 if s.startswith("Vertex"):
-                    groups.append(("point", shapes.linked_points([(o, s)])))
+                    shapes_of.append((prop, o, s, None))
                     continue
-                shape = shapes.sub_shape(o, s) if s else o.Shape
-                n = max(2, int(obj.Samples))
-                for e in shape.Edges:
-                    groups.append(("curve", np.array([[p.x, p.y, p.z] for p in e.discretize(n)])))
-                if not shape.Edges:
-                    groups.extend(("point", np.array([[v.X, v.Y, v.Z]])) for v in shape.Vertexes)
+                try:
+                    shape = shapes.sub_shape(o, s) if s else o.Shape
+                except CagdError as exc:
+                    raise type(exc)(f"{prop}: {exc}") from None
+                shapes_of.append((prop, o, s, shape))
+        n_edges = sum(len(shape.Edges) for *_, shape in shapes_of if shape is not None)
+        check_budget(n_edges * n, MAX_MAP_POINTS, f"Samples: {n_edges} edges x {n} samples", unit="points")
+        groups = []
+        for prop, o, s, shape in shapes_of:
+            if shape is None:
+                try:
+                    groups.append(("point", shapes.linked_points([(o, s)])))
+                except CagdError as exc:
+                    raise type(exc)(f"{prop}: {exc}") from None
+                continue
+            for e in shape.Edges:
+                groups.append(("curve", np.array([[p.x, p.y, p.z] for p in e.discretize(n)])))
+            if not shape.Edges:
+                groups.extend(("point", np.array([[v.X, v.Y, v.Z]])) for v in shape.Vertexes)
         if not groups:
-            raise GeometryError("nothing to map: link vertices or a sketch in Points")
+            raise GeometryError("Points: nothing to map; link vertices in Points or a sketch in Objects")
         return groups
+
+    def square(self, obj, quad):
+        """``(origin, side)`` of the drawn unit square, in the quad's plane coordinates, from SquareSize (0: the
+        quad's size) and SquareOrigin (when SquarePlaced); nonsense values are refused by name."""
+        size = float(np.max(np.ptp(quad.corners, axis=0)))
+        side = as_real(obj.SquareSize, "SquareSize", lo=0.0, hi=1e6 * size)
+        side = side or size
+        if obj.SquarePlaced:
+            origin = np.array([as_real(obj.SquareOrigin.x, "SquareOrigin.x"),
+                               as_real(obj.SquareOrigin.y, "SquareOrigin.y")])
+        else:
+            origin = np.array([quad.corners[:, 0].max() + 0.25 * size, quad.corners[:, 1].min()])
+        return origin, side
 
     def build(self, obj):
         import Part
-        if obj.Quad is None or not hasattr(obj.Quad, "Proxy") or not isinstance(obj.Quad.Proxy, BirationalQuadProxy):
-            raise GeometryError("Quad must link a CAGD birational quad")
-        quad, frame = obj.Quad.Proxy.quad(obj.Quad)
-        size = float(np.max(np.ptp(quad.corners, axis=0)))
-        side = float(obj.SquareSize) or size
-        if obj.SquarePlaced:
-            origin = np.array([obj.SquareOrigin.x, obj.SquareOrigin.y])
-        else:
-            origin = np.array([quad.corners[:, 0].max() + 0.25 * size, quad.corners[:, 1].min()])
+        quad, frame = _linked_quad(obj)
+        origin, side = self.square(obj, quad)
+        groups = self.groups(obj)
         params, edges, worst, singular = [], [], 0.0, 0
         square = origin + side * np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)], float)
         edges.append(Part.makePolygon(_vectors(frame.to_world(square))))
-        for kind, pts in self.groups(obj):
+        for kind, pts in groups:
             local = frame.to_local(pts)
             st, flag = quad.inverse(local, return_singular=True)
             singular += int(flag.sum())
@@ -292,6 +398,18 @@ class QuadMapPointsProxy(ProxyBase):
             report("warning", f"{obj.Label}: {singular} point(s) lie on the singular line (§21.3) and have no "
                               "unique pre-image; they are left out")
         return Part.Compound(edges)
+
+
+def _linked_quad(obj):
+    """The birational quad that ``obj.Quad`` links, ``(BirationalQuad, PlaneFrame)``; named errors."""
+    if obj.Quad is None or not isinstance(getattr(obj.Quad, "Proxy", None), BirationalQuadProxy):
+        raise GeometryError("Quad: must link a CAGD birational quad")
+    if obj.Quad is obj:
+        raise GeometryError("Quad: links the object itself")
+    try:
+        return obj.Quad.Proxy.quad(obj.Quad)
+    except CagdError as exc:
+        raise type(exc)(f"Quad: {obj.Quad.Label}: {exc}") from None
 
 
 def make_map_points(doc, quad, points, name="QuadMapPoints"):
@@ -331,34 +449,54 @@ class WarpedImageProxy(ProxyBase):
             if path and os.path.exists(path):
                 obj.ImageFile = path
 
+    def raster(self, obj, corners):
+        """``(bbox, (H, W))`` of the warped image: Resolution pixels along the longer side, checked against
+        :data:`MAX_RESOLUTION` and the warp's memory estimate (:func:`cagd_wb.core.quadmap.warp_bytes`)
+        before anything is allocated."""
+        res = as_count(obj.Resolution, "Resolution", MIN_RESOLUTION, MAX_RESOLUTION)
+        lo, hi = corners.min(axis=0), corners.max(axis=0)
+        ext = hi - lo
+        shape = (max(2, int(round(res * ext[1] / ext.max()))), max(2, int(round(res * ext[0] / ext.max()))))
+        check_budget(qm.warp_bytes(shape, 4), MAX_BYTES, f"Resolution: a warp of {shape[0]} x {shape[1]} pixels")
+        return (lo[0], lo[1], hi[0], hi[1]), shape
+
+    def mesh(self, obj):
+        """``(QuadMesh on plane coordinates, PlaneFrame, uv)`` from MeshVertices, MeshQuads and MeshColumns."""
+        verts = shapes.points_of_vectors(obj.MeshVertices)
+        if len(verts) < 4:
+            raise GeometryError("MeshVertices: give a Quad, or at least 4 MeshVertices and MeshQuads")
+        frame = PlaneFrame(verts, name="MeshVertices")
+        local = frame.to_local(verts)
+        if len(obj.MeshQuads) == 0 or len(obj.MeshQuads) % 4:
+            raise GeometryError(f"MeshQuads: needs 4 vertex indices a quad, got {len(obj.MeshQuads)} indices")
+        quads = np.array(obj.MeshQuads, dtype=np.int64).reshape(-1, 4)
+        try:
+            mesh = qm.QuadMesh(local, quads)
+        except CagdError as exc:
+            raise renamed(exc, {"vertices": "MeshVertices", "quads": "MeshQuads"}) from None
+        cols = as_count(obj.MeshColumns, "MeshColumns", 1, len(quads))
+        rows = -(-len(quads) // cols)
+        uv = np.array([[[(k // rows) / cols, (k % rows) / rows], [(k // rows + 1) / cols, (k % rows + 1) / rows]]
+                       for k in range(len(quads))])
+        return mesh, frame, uv
+
     def build(self, obj):
         import Part
         if not obj.ImageFile or not os.path.exists(obj.ImageFile):
-            raise GeometryError(f"ImageFile {obj.ImageFile!r} does not exist")
-        tex = read_png(obj.ImageFile)
+            raise GeometryError(f"ImageFile: {obj.ImageFile!r} does not exist")
         if obj.Quad is not None:
-            quad, frame = obj.Quad.Proxy.quad(obj.Quad)
+            quad, frame = _linked_quad(obj)
             corners = quad.corners
-            warp = lambda bbox, shape: qm.warp_image(quad, tex, bbox, shape)  # noqa: E731
+            bbox, shape = self.raster(obj, corners)
+            tex = read_png(obj.ImageFile)
+            img = qm.warp_image(quad, tex, bbox, shape)
         else:
-            verts = shapes.points_of_vectors(obj.MeshVertices)
-            if len(verts) < 4:
-                raise GeometryError("give a Quad or MeshVertices and MeshQuads")
-            frame = PlaneFrame(verts)
-            local = frame.to_local(verts)
-            quads = np.array(obj.MeshQuads, dtype=int).reshape(-1, 4)
-            mesh = qm.QuadMesh(local, quads)
-            cols = max(1, int(obj.MeshColumns))
-            rows = -(-len(quads) // cols)
-            uv = np.array([[[(k // rows) / cols, (k % rows) / rows], [(k // rows + 1) / cols, (k % rows + 1) / rows]]
-                           for k in range(len(quads))])
-            corners = local
-            warp = lambda bbox, shape: qm.warp_image_mesh(mesh, tex, bbox, shape, uv)  # noqa: E731
+            mesh, frame, uv = self.mesh(obj)
+            corners = mesh.vertices
+            bbox, shape = self.raster(obj, corners)
+            tex = read_png(obj.ImageFile)
+            img = qm.warp_image_mesh(mesh, tex, bbox, shape, uv)
         lo, hi = corners.min(axis=0), corners.max(axis=0)
-        ext = hi - lo
-        res = max(16, int(obj.Resolution))
-        shape = (max(2, int(round(res * ext[1] / ext.max()))), max(2, int(round(res * ext[0] / ext.max()))))
-        img = warp((lo[0], lo[1], hi[0], hi[1]), shape)
         if img.shape[2] == 3:
             alpha = (img.sum(axis=2) > 0) * 255.0
             img = np.concatenate([img, alpha[..., None]], axis=2)
@@ -419,22 +557,33 @@ def read_png(path):
     with open(path, "rb") as fh:
         data = fh.read()
     if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise CagdError(f"{path} is not a PNG file")
-    pos, idat, hdr = 8, b"", None
-    while pos < len(data):
+        raise FormatError(f"ImageFile: {path} is not a PNG file")
+    pos, idat, hdr = 8, [], None
+    while pos + 8 <= len(data):
         n, kind = struct.unpack(">I4s", data[pos:pos + 8])
         body = data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
+        if kind == b"IHDR" and len(body) == 13:
             hdr = struct.unpack(">IIBBBBB", body)
         elif kind == b"IDAT":
-            idat += body
+            idat.append(body)
         pos += 12 + n
+    if hdr is None:
+        raise FormatError(f"ImageFile: {path} has no PNG header (IHDR)")
     w, h, depth, ctype, _, _, interlace = hdr
     channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
     if depth != 8 or channels is None or interlace:
-        raise CagdError(f"{path}: only 8-bit non-interlaced grey/RGB/RGBA PNGs are read (depth {depth}, "
-                        f"colour type {ctype}, interlace {interlace})")
-    raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 1 + w * channels)
+        raise FormatError(f"ImageFile: {path}: only 8-bit non-interlaced grey/RGB/RGBA PNGs are read (depth "
+                          f"{depth}, colour type {ctype}, interlace {interlace})")
+    if not 0 < w * h <= MAX_TEXTURE_PIXELS:
+        raise ResourceError(f"ImageFile: {path} is {w} x {h} pixels; at most {MAX_TEXTURE_PIXELS} pixels are read")
+    size = h * (1 + w * channels)
+    try:  # never inflate more than the header promises (a decompression bomb stops there)
+        raw = zlib.decompressobj().decompress(b"".join(idat), size)
+    except zlib.error as exc:
+        raise FormatError(f"ImageFile: {path}: corrupt image data ({exc})") from None
+    if len(raw) != size:
+        raise FormatError(f"ImageFile: {path}: image data holds {len(raw)} bytes, the header needs {size}")
+    raw = np.frombuffer(raw, dtype=np.uint8).reshape(h, 1 + w * channels)
     out = np.zeros((h, w * channels), dtype=np.int32)
     prev = np.zeros(w * channels, dtype=np.int32)
     c = channels

@@ -10,6 +10,7 @@
 The pencil toggles are view properties (not part of the document's transaction): Cancel restores them by hand.
 """
 from cagd_wb import compat
+from cagd_wb.features.quadmap import MAX_ISOLINES, MAX_SAMPLES
 from cagd_wb.gui.taskpanels import TransactionPanel
 
 CORNER_NAMES = ["Q00", "Q10", "Q01", "Q11"]
@@ -40,12 +41,12 @@ def solved_corner(obj):
     """Index (0..3, order Q00, Q10, Q01, Q11) of the corner whose weight (21.6) solves, or None if unknown."""
     if obj.FreeCorner != "auto":
         return CORNER_NAMES.index(obj.FreeCorner)
+    from cagd_wb.core import quadmap as qm
+    from cagd_wb.errors import CagdError
     try:
-        from cagd_wb.core import quadmap as qm
-        from cagd_wb.features.quadmap import PlaneFrame
-        pts = obj.Proxy.corners3(obj)
-        return int(qm.default_free_corner(PlaneFrame(pts).to_local(pts)))
-    except Exception:  # an invalid quad: the status row says why
+        pts, frame = obj.Proxy.frame(obj)
+        return int(qm.default_free_corner(frame.to_local(pts)))
+    except CagdError:  # an invalid quad: the status row says why
         return None
 
 
@@ -82,8 +83,8 @@ class QuadPanel(TransactionPanel):
             layout.addRow(f"w{name[1:]}", box)
             self.weights.append(box)
         self.isolines = QtWidgets.QSpinBox()
-        self.isolines.setRange(2, 100)
-        self.isolines.setValue(max(2, int(self.obj.Isolines)))
+        self.isolines.setRange(2, MAX_ISOLINES)
+        self.isolines.setValue(min(max(2, int(self.obj.Isolines)), MAX_ISOLINES))
         self.isolines.setToolTip(_tr("isoparameter lines drawn per family"))
         self.isolines.valueChanged.connect(lambda n: self.on_change("Isolines", int(n)))
         layout.addRow(_tr("Isolines"), self.isolines)
@@ -164,8 +165,8 @@ class MapPointsPanel(TransactionPanel):
         mapped = "; ".join(s for s in (_source_text(o.Points), ", ".join(x.Label for x in o.Objects)) if s)
         layout.addRow(_tr("Mapped"), QtWidgets.QLabel(mapped or _tr("(nothing)")))
         self.samples = QtWidgets.QSpinBox()
-        self.samples.setRange(2, 10000)
-        self.samples.setValue(max(2, int(o.Samples)))
+        self.samples.setRange(2, MAX_SAMPLES)
+        self.samples.setValue(min(max(2, int(o.Samples)), MAX_SAMPLES))
         self.samples.setToolTip(_tr("samples per edge"))
         self.samples.valueChanged.connect(lambda n: self.on_change("Samples", int(n)))
         layout.addRow(_tr("Samples"), self.samples)
