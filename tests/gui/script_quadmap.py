@@ -5,7 +5,7 @@
 2. Cancel of a new quad after a previewed weight change: the document exactly as it was
 3. double-click (setEdit) re-opens the quad's panel: free corner and pencil toggle preview, Cancel restores
    everything, an Isolines edit with OK is one undo step
-4. CAGD_BirationalQuad from a quad face (a Part plane)
+4. CAGD_BirationalQuad from a quad face (a Part plane), and from a vertical box face (any orientation is planar)
 5. CAGD_MapPoints on a sketch: parameters in the unit square, round trip, its panel previews, OK is one undo
    step; setEdit re-opens it and Cancel restores the document
 4. bad input: nothing selected, three vertices: a message, the document unchanged
@@ -133,6 +133,32 @@ def main():
         checks.expect("made from the face", len(made) == 1 and made[0].Weights == [1.0] * 4,
                       [list(o.Weights) for o in made])
         checks.expect("same area", len(made) == 1 and abs(made[0].Shape.Area - 200) < 1e-9)
+        panel = commands.active_panel()
+        checks.expect("panel opened", isinstance(panel, QuadPanel) and panel.accept() is True)
+    with checks.step("birational quad from a vertical box face"):
+        box = doc.addObject("Part::Box", "QuadBox")
+        box.Length, box.Width, box.Height = 30.0, 20.0, 10.0
+        box.Placement.Base = FreeCAD.Vector(-40, 40, 0)
+        doc.recompute()
+        face = box.Shape.Face1  # the x = -40 side: normal -x, a vertical plane
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, box.Name, "Face1")
+        before = {o.Name for o in doc.Objects}
+        Gui.runCommand(BirationalQuadCommand.NAME)
+        testing.settle()
+        made = commands.new_objects(doc, before)
+        checks.expect("made from the vertical face", len(made) == 1, [o.Name for o in made])
+        checks.expect("valid: the face's own plane", made and not commands.failed_objects(made),
+                      [o.getStatusString() for o in made])
+        checks.expect("a rectangle: weights 1", len(made) == 1 and list(made[0].Weights) == [1.0] * 4,
+                      [list(o.Weights) for o in made])
+        checks.expect("same area as the face", len(made) == 1 and abs(made[0].Shape.Area - face.Area) < 1e-9,
+                      [o.Shape.Area for o in made])
+        checks.expect("in the face's plane x = -40", len(made) == 1 and
+                      all(abs(v.X + 40) < 1e-9 for v in made[0].Shape.Vertexes))
+        planes = [line for line in testing.report_text().splitlines() if "plane" in line and "[check]" not in line]
+        checks.expect("no planarity error in the Report view", not any("not in one" in x for x in planes),
+                      planes[-5:])
         panel = commands.active_panel()
         checks.expect("panel opened", isinstance(panel, QuadPanel) and panel.accept() is True)
     with checks.step("map points of a sketch"):

@@ -51,7 +51,10 @@ def solved_corner(obj):
 
 
 def _vec_text(v):
-    return f"({v.x:.6g}, {v.y:.6g}, {v.z:.6g})"
+    """``(x, y, z)`` to 6 digits; a component below 1e-12 of the largest shows as 0 (rounding, not data)."""
+    big = max(abs(v.x), abs(v.y), abs(v.z))
+    x, y, z = (0.0 if abs(c) <= 1e-12 * big else c for c in (v.x, v.y, v.z))
+    return f"({x:.6g}, {y:.6g}, {z:.6g})"
 
 
 class QuadPanel(TransactionPanel):
