@@ -421,7 +421,16 @@ def test_exact_translation_changes_nothing_but_the_sum(q, cx, cy, e):
     pm = moved.forward(*st_.T)
     assert np.all(np.abs(pm - (p + c)) <= 3 * U * np.abs(pm))
     g = np.round(p * 2.0 ** 12) / 2.0 ** 12  # grid points near the quad: g + c is exact
-    assert np.array_equal(moved.inverse(g + c), quad.inverse(g))
+    # (NaN on the singular line in both: a twisted square's line A_s A_t runs through its grid points)
+    assert np.array_equal(moved.inverse(g + c), quad.inverse(g), equal_nan=True)
+
+
+def test_exact_translation_fuzz_regression():
+    """Found by the fuzz profile: the twisted square (+-1/64) has its singular line through grid points, whose
+    inverse is NaN in both frames; NaN != NaN made the comparison fail, not the map."""
+    q = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1)], float) / 64
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 0, 0, 0)
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 3, -7, 18)
 
 
 def solved_weight_move(quad, delta):
