@@ -245,7 +245,7 @@ class BirationalQuad:
     __slots__ = ("_q", "_w", "_c", "_h", "_ql", "_wn", "_tr", "_wk", "_kind", "_inv", "_sing", "_pairs")
 
     def __init__(self, corners, weights=None, solve=None):
-        q = validate_corners(corners)
+        q = validate_corners(corners).copy()  # our own (read-only) copy, never the caller's array
         tr, zero = local_turns(q)
         kind = _kind(tr, zero)
         if weights is None:
@@ -646,8 +646,8 @@ class QuadMesh:
         w = mesh_weights(v, f) if weights is None else as_array(weights, "weights").copy()
         if w.shape != (v.shape[0],):
             raise GeometryError(f"weights: must have shape ({v.shape[0]},), one per vertex, got {w.shape}")
-        self._v, self._f, self._w = v, f, w
-        for a in (v, f, w):
+        self._v, self._f, self._w = v.copy(), f, w
+        for a in (self._v, f, w):
             a.setflags(write=False)
         self._maps = tuple(BirationalQuad(v[quad], w[quad]) for quad in f)
         self._lo = np.array([v[quad].min(axis=0) for quad in f])

@@ -244,3 +244,14 @@ def test_warp_arguments(quad, mesh):
 def test_warp_memory_estimate_is_documented():
     """The estimate the raster check uses: a 1000 x 1000 RGBA warp needs about 336 MB at its peak."""
     assert qm.warp_bytes((1000, 1000), 4) == 1000 * 1000 * 8 * (22 + 20)
+
+
+def test_caller_arrays_stay_writable():
+    """The map keeps read-only copies; the caller's own arrays are neither frozen nor shared."""
+    q = np.array(SEED_QUAD, float)
+    v = GRID_V.copy()
+    quad = BirationalQuad(q)
+    mesh = QuadMesh(v, GRID_F)
+    q[0, 0] = 1.0
+    v[0, 0] = 0.5
+    assert quad.corners[0, 0] == 0.0 and mesh.vertices[0, 0] == 0.0
