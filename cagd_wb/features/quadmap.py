@@ -159,30 +159,39 @@ class BirationalQuadProxy(ProxyBase):
     def corners3(self, obj, with_normal=False):
         """``(4, 3)`` world corners from Source (vertices or a face) or the stored Corners; with
         ``with_normal``, also the face's own normal (None for vertices and stored corners)."""
-        normal = None
         if obj.Source:
-            links = [(o, s) for o, subs in obj.Source for s in (subs or [""])]
-            if len(links) == 1 and (links[0][1].startswith("Face") or not links[0][1]):
-                o, s = links[0]
-                if not s and (o is None or not getattr(o, "Shape", None) or not o.Shape.Faces):
-                    raise GeometryError("Source: link one quad face or four vertices (Q00, Q10, Q01, Q11)")
-                face = shapes.sub_shape(o, s) if s else o.Shape.Faces[0]
-                pts = face_corners(face)
-                normal = face_normal(face)
-            else:
-                pts = shapes.linked_points(links)
-                if pts.shape != (4, 3):
-                    raise GeometryError(f"Source: a quad needs 4 vertices (Q00, Q10, Q01, Q11), got {len(pts)}")
-            stored = shapes.points_of_vectors(obj.Corners)
-            if stored.shape != pts.shape or not np.array_equal(stored, pts):
-                obj.Corners = _vectors(pts)
+            try:
+                pts, normal = self._source_corners(obj)
+            except CagdError as exc:
+                text = str(exc)
+                raise type(exc)(text if text.startswith("Source:") else f"Source: {text}") from None
         else:
-            pts = shapes.points_of_vectors(obj.Corners)
+            pts, normal = shapes.points_of_vectors(obj.Corners), None
             if pts.shape != (4, 3):
                 raise GeometryError(f"Corners: a quad needs 4 corners (Q00, Q10, Q01, Q11), got {len(pts)}")
             if not np.all(np.isfinite(pts)):
                 raise GeometryError(f"Corners: corner {int(np.argwhere(~np.isfinite(pts))[0][0])} is not finite")
         return (pts, normal) if with_normal else pts
+
+    def _source_corners(self, obj):
+        """Corners (and a face's normal) of the linked Source, stored into Corners when they changed."""
+        normal = None
+        links = [(o, s) for o, subs in obj.Source for s in (subs or [""])]
+        if len(links) == 1 and (links[0][1].startswith("Face") or not links[0][1]):
+            o, s = links[0]
+            if not s and (o is None or not getattr(o, "Shape", None) or not o.Shape.Faces):
+                raise GeometryError("Source: link one quad face or four vertices (Q00, Q10, Q01, Q11)")
+            face = shapes.sub_shape(o, s) if s else o.Shape.Faces[0]
+            pts = face_corners(face)
+            normal = face_normal(face)
+        else:
+            pts = shapes.linked_points(links)
+            if pts.shape != (4, 3):
+                raise GeometryError(f"Source: a quad needs 4 vertices (Q00, Q10, Q01, Q11), got {len(pts)}")
+        stored = shapes.points_of_vectors(obj.Corners)
+        if stored.shape != pts.shape or not np.array_equal(stored, pts):
+            obj.Corners = _vectors(pts)
+        return pts, normal
 
     def frame(self, obj):
         """``(world corners (4, 3), PlaneFrame)``: a face's own plane, else the plane of the corners."""

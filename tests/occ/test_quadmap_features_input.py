@@ -12,7 +12,7 @@ from cagd_wb.occ.freecad import import_freecad
 
 FreeCAD, Part = import_freecad()
 
-from cagd_wb.errors import FormatError, GeometryError, ResourceError  # noqa: E402
+from cagd_wb.errors import FormatError, GeometryError, ResourceError, SelectionError, TopologyError  # noqa: E402
 from cagd_wb.features import quadmap as fq  # noqa: E402
 
 SEED = [(0, 0, 0), (60, 0, 0), (40, 30, 0), (60, 20, 0)]
@@ -264,7 +264,7 @@ def test_mesh_properties(doc, texture):
     warp.MeshQuads = [0, 1, 3, 4, 1]
     refused(warp, GeometryError, "MeshQuads: needs 4 vertex indices a quad")
     warp.MeshQuads = [0, 1, 3, 40]
-    with pytest.raises(Exception, match="MeshQuads: a quad refers to vertex 40"):
+    with pytest.raises(TopologyError, match="MeshQuads: a quad refers to vertex 40"):
         warp.Proxy.execute(warp)
 
 
@@ -296,3 +296,19 @@ def test_bad_image_files(doc, tmp_path, texture):
                      + _png_chunk(b"IEND", b""))
     warp.ImageFile = str(huge)
     refused(warp, ResourceError, "ImageFile: .* is 100000 x 100000 pixels")
+
+
+def test_source_errors_name_source(doc):
+    verts = []
+    for i, (x, y, z) in enumerate(SEED[:3]):
+        v = doc.addObject("Part::Vertex", f"V{i}")
+        v.X, v.Y, v.Z = float(x), float(y), float(z)
+        verts.append((v, "Vertex1"))
+    doc.recompute()
+    quad = fq.make_quad(doc, vertices=verts)
+    refused(quad, GeometryError, r"Source: a quad needs 4 vertices \(Q00, Q10, Q01, Q11\), got 3")
+    box = doc.addObject("Part::Box", "Box")
+    doc.recompute()
+    quad.Source = [(box, ["Face9"])]
+    with pytest.raises(SelectionError, match="Source: Box has no sub-element 'Face9'"):
+        quad.Proxy.execute(quad)
