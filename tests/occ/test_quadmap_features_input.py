@@ -292,8 +292,8 @@ def test_bad_image_files(doc, tmp_path, texture):
     warp.ImageFile = str(short)
     refused(warp, FormatError, "ImageFile: .* image data holds 100 bytes, the header needs 410")
     huge = tmp_path / "huge.png"
-    huge.write_bytes(b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", struct.pack(">IIBBBBB", 10 ** 5, 10 ** 5, 8, 6, 0, 0, 0))
-                     + _png_chunk(b"IEND", b""))
+    big_header = _png_chunk(b"IHDR", struct.pack(">IIBBBBB", 10 ** 5, 10 ** 5, 8, 6, 0, 0, 0))
+    huge.write_bytes(b"\x89PNG\r\n\x1a\n" + big_header + _png_chunk(b"IEND", b""))
     warp.ImageFile = str(huge)
     refused(warp, ResourceError, "ImageFile: .* is 100000 x 100000 pixels")
 
