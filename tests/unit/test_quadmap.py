@@ -406,7 +406,7 @@ def test_power_of_two_scale_is_exact(q, k):
 def test_exact_translation_changes_nothing_but_the_sum(q, cx, cy, e):
     """Corners on a grid of 2**-12 moved by a multiple of 2**e (up to 2**38 ~ 3e11): the sums are exact (checked),
     so the local frame is bit-identical (same weights, same inverse of grid points); forward adds the centre
-    back with one rounding (c + h x), against two for forward(Q) + c: |difference| <= 3 u |P|."""
+    back with one rounding (c + h x, at most u |P'|), against two for forward(Q) + c (u |P| and u |P + c|)."""
     q = np.round(q * 2.0 ** 12) / 2.0 ** 12
     try:
         quad = BirationalQuad(q)
@@ -419,7 +419,8 @@ def test_exact_translation_changes_nothing_but_the_sum(q, cx, cy, e):
     st_ = np.random.default_rng(8).uniform(0, 1, (50, 2))
     p = quad.forward(*st_.T)
     pm = moved.forward(*st_.T)
-    assert np.all(np.abs(pm - (p + c)) <= 3 * U * np.abs(pm))
+    pc = p + c
+    assert np.all(np.abs(pm - pc) <= U * (np.abs(pm) + np.abs(p) + np.abs(pc)))
     g = np.round(p * 2.0 ** 12) / 2.0 ** 12  # grid points near the quad: g + c is exact
     # (NaN on the singular line in both: a twisted square's line A_s A_t runs through its grid points)
     assert np.array_equal(moved.inverse(g + c), quad.inverse(g), equal_nan=True)
@@ -431,6 +432,13 @@ def test_exact_translation_fuzz_regression():
     q = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1)], float) / 64
     test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 0, 0, 0)
     test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 3, -7, 18)
+
+
+def test_exact_translation_toward_the_origin_fuzz_regression():
+    """Found by the fuzz profile: a unit square at (-256.5, -256.5) moved by (0, 172) lands nearer the origin,
+    so forward(Q) + c carries the rounding of |P| ~ 256, not of |P + c| ~ 84 (a bound of 3 u |P + c| was wrong)."""
+    q = np.array([(-256.5, -256.5), (-255.5, -256.5), (-256.5, -255.5), (-255.5, -255.5)])
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 0, 86, 1)
 
 
 def solved_weight_move(quad, delta):
