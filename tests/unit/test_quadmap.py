@@ -392,13 +392,22 @@ def test_power_of_two_scale_is_exact(q, k):
     assert big.kind == quad.kind and np.array_equal(big.weights, quad.weights)
     st_ = np.random.default_rng(7).uniform(0, 1, (50, 2))
     p = quad.forward(*st_.T)
-    assert np.array_equal(big.forward(*st_.T), a * p)
-    assert np.array_equal(big.inverse(a * p), quad.inverse(p))
-    assert np.array_equal(big.jacobian(*st_.T), a * quad.jacobian(*st_.T))
+    # (equal_nan: points on the singular line are NaN in both, as the exact-translation test found)
+    assert np.array_equal(big.forward(*st_.T), a * p, equal_nan=True)
+    assert np.array_equal(big.inverse(a * p), quad.inverse(p), equal_nan=True)
+    assert np.array_equal(big.jacobian(*st_.T), a * quad.jacobian(*st_.T), equal_nan=True)
     for x, y in zip(big.axis_points(), quad.axis_points()):  # homogeneous: (a x, a y, w), normalised twice
         z = np.array([a * y[0], a * y[1], y[2]])
         z = z / np.max(np.abs(z))
         assert np.allclose(x, z / np.linalg.norm(z), rtol=0, atol=8 * EPS)
+
+
+@pytest.mark.parametrize("k", [-664, 5, 664])
+def test_power_of_two_scale_twisted_square(k):
+    """The twisted square whose singular line runs through sampled points (NaN in both maps): see
+    test_exact_translation_fuzz_regression."""
+    q = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1)], float) / 64
+    test_power_of_two_scale_is_exact.hypothesis.inner_test(q, k)
 
 
 @given(quads(kinds=("convex", "twisted", "concave")), st.integers(-2 ** 20, 2 ** 20), st.integers(-2 ** 20, 2 ** 20),
