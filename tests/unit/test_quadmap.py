@@ -196,51 +196,161 @@ def test_isoparameter_lines_are_pencils(q, u):
         assert sv[2] <= 1e-9 * sv[0]
 
 
+# ---------------------------------------------------------------- rounding bounds of forward and inverse
+U = EPS / 2  # unit roundoff
+
+
+def gamma(n):
+    """Higham's gamma_n = n u / (1 - n u): the relative error of n roundings."""
+    return n * U / (1 - n * U)
+
+
+def _bernstein_w(quad, s, t):
+    b = np.stack([(1 - s) * (1 - t), s * (1 - t), (1 - s) * t, s * t], axis=1)
+    return b * quad.weights
+
+
+def local_corners(quad):
+    """The corners the module computes with: (Q - centre) / unit, bit for bit (unit is a power of two)."""
+    return (quad.corners - quad.centre) / quad.unit
+
+
+def forward_condition(quad, s, t):
+    """C_f = sum |B_i w_i| (|Q^_i| + |x|) / |W| per coordinate, in local units: the condition number of the
+    rational map (21.2) at (s, t) with respect to relative perturbations of its terms."""
+    ql = local_corners(quad)
+    bw = _bernstein_w(quad, s, t)
+    x = (quad.forward(s, t) - quad.centre) / quad.unit
+    ab = np.abs(bw)
+    return (ab @ np.abs(ql) + ab.sum(axis=1)[:, None] * np.abs(x)) / np.abs(bw.sum(axis=1))[:, None]
+
+
+def turn_conditions(ql):
+    """kappa_i = (|d1x d2y| + |d1y d2x|) / |T_i| for the four turns of local corners ql: the relative error of a
+    computed turn is at most gamma_3 kappa_i (two differences, two products, one subtraction on exact corners)."""
+    q00, q10, q01, q11 = ql
+    out = []
+    for a, b, c in ((q01, q00, q10), (q00, q10, q11), (q11, q01, q00), (q10, q11, q01)):
+        d1, d2 = b - a, c - a
+        out.append((abs(d1[0] * d2[1]) + abs(d1[1] * d2[0])) / abs(d1[0] * d2[1] - d1[1] * d2[0]))
+    return np.array(out)
+
+
+def weight_error(quad, free):
+    """Relative error of the solved weight: six operations (solve_weight's (w_a / w_o) w_b (T_c / T_d)
+    (T_e / T_f)) and the four computed turns."""
+    eps_w = np.zeros(4)
+    if free is not None:
+        eps_w[free] = gamma(6) + gamma(3) * turn_conditions(local_corners(quad)).sum()
+    return eps_w
+
+
+def inverse_error(quad, p, st_exact, eps_w):
+    """First-order bound on |inverse(p) - (s, t)| for the exact pre-image (s, t) of p under the exactly
+    birational weights.
+
+    s = N / D with N = a L0(P), D = a L0(P) - b L1(P) on local coordinates P^ = (p - c) / h. With
+    Lambda = |l_x P^_x| + |l_y P^_y| + |e_x a_y| + |e_y a_x| (the magnitudes summed in the line function
+    |A B P|), the line's coefficients take 3 roundings (differences, c1's products and subtraction), N's and
+    D's coefficients one more (a * l), D's subtraction one, the evaluation dx m0 + dy m1 + m2 three and the
+    centring of p one: |dN| <= (gamma_8 + e_a) |a| Lambda0, |dD| <= (gamma_9 + e_a) |a| Lambda0 + (gamma_9 +
+    e_b) |b| Lambda1, where e_a, e_b are the relative errors of a = -w T (the weight's, the turn's gamma_3
+    kappa, one product). Then |ds| <= (|dN| + |s| |dD|) / |D| + u |s| (the division).
+    """
+    ql = local_corners(quad)
+    pl = (p - quad.centre) / quad.unit
+    w = quad.weights
+    tr = qm.turns(ql)
+    kap = turn_conditions(ql)
+    eq_s, eq_t = quad.inversion_equations
+    # (a, b) = (weight index, turn index) pairs of (21.8)-(21.11); edges (A, B) of L0, L1 (or M0, M1)
+    pairs = {"21.8": ((2, 3), (3, 2)), "21.9": ((0, 1), (1, 0)), "21.10": ((1, 3), (3, 1)), "21.11": ((0, 2), (2, 0))}
+    sign = {"21.8": -1, "21.9": -1, "21.10": 1, "21.11": 1}
+    edges = {"s": ((0, 2), (1, 3)), "t": ((0, 1), (2, 3))}
+    out = []
+    for eq, which, col in ((eq_s, "s", 0), (eq_t, "t", 1)):
+        (wa, ta), (wb, tb) = pairs[eq]
+        a, b = sign[eq] * w[wa] * tr[ta], sign[eq] * w[wb] * tr[tb]
+        e_a = eps_w[wa] + gamma(3) * kap[ta] + U
+        e_b = eps_w[wb] + gamma(3) * kap[tb] + U
+        lam, val = [], []
+        for i, j in edges[which]:
+            e = ql[j] - ql[i]
+            a0 = ql[i]
+            lam.append(np.abs(e[1] * pl[:, 0]) + np.abs(e[0] * pl[:, 1]) + abs(e[0] * a0[1]) + abs(e[1] * a0[0]))
+            val.append(e[0] * (pl[:, 1] - a0[1]) - e[1] * (pl[:, 0] - a0[0]))
+        d = a * val[0] - b * val[1]
+        dn = (gamma(8) + e_a) * abs(a) * lam[0]
+        dd = (gamma(9) + e_a) * abs(a) * lam[0] + (gamma(9) + e_b) * abs(b) * lam[1]
+        sx = np.abs(st_exact[:, col])
+        out.append((dn + sx * dd) / np.abs(d) + U * sx)
+    return np.stack(out, axis=1)
+
+
+def round_trip_bounds(quad, st_, free):
+    """Bounds (first order in u) on |forward(inverse(p)) - p| and on |inverse(p) - (s, t)| for p = forward(s, t).
+
+    - forward: b_i takes 3 roundings, times w_i 1, times Q^_i 1, the sum of four 3: |dH| <= gamma_8 sum |B w Q^|;
+      W: gamma_7 sum |B w|; the division 1: |dx| <= gamma_9 C_f (forward_condition); c + h x: u |P|.
+    - the solved weight's relative error eps_w moves the forward map off the exactly birational one by
+      eps_w C_f.
+    - the inverse's error (inverse_error) moves the image by the Jacobian (the map's condition at that point);
+      going the other way, the rounding of p moves (s, t) by the inverse Jacobian.
+    """
+    eps_w = weight_error(quad, free)
+    p = quad.forward(*st_.T)
+    back_st = quad.inverse(p)
+    e_w = eps_w.max()
+    fwd_p = quad.unit * (gamma(9) + e_w) * forward_condition(quad, *st_.T) + U * np.abs(p)
+    fwd_back = quad.unit * (gamma(9) + e_w) * forward_condition(quad, *back_st.T) + U * np.abs(p)
+    d_st = inverse_error(quad, p, st_, eps_w)
+    jac = np.abs(quad.jacobian(*st_.T))
+    tol_back = fwd_back + jac[:, :, 0] * d_st[:, :1] + jac[:, :, 1] * d_st[:, 1:]
+    jinv = np.abs(np.linalg.inv(quad.jacobian(*st_.T)))
+    tol_st = d_st + np.einsum("nij,nj->ni", jinv, fwd_p)
+    return p, back_st, tol_back, tol_st
+
+
 @given(quads(kinds=("convex", "twisted", "concave")))
 def test_round_trip_inverse_forward(q):
+    """forward(inverse(p)) = p and inverse(forward(s, t)) = (s, t) within the counted rounding bounds of
+    round_trip_bounds, which hold for every input (to first order in u), not a flat count of ulps.
+
+    Regression: a flat 6 ulps of max|P| on convex quads failed on fresh clones (1.78e-15 > 1.59e-15, and
+    2.28e-15 > 2.13e-15 under the fuzz profile on corners (-0.5, -1), (0.5, -1.751), (-0.5, 1),
+    (-0.1, -0.0499)): the error of (s, t) is carried by the Jacobian, which a multiple of |P| does not bound.
+    """
     quad = BirationalQuad(q)
-    rng = np.random.default_rng(0)
-    st_ = rng.uniform(0, 1, (300, 2))
+    st_ = np.random.default_rng(0).uniform(0, 1, (300, 2))
     p = quad.forward(*st_.T)
-    ok = np.all(np.isfinite(p), axis=1)
-    p, st_ = p[ok], st_[ok]
-    back = quad.forward(*quad.inverse(p).T)
-    size = np.max(np.ptp(q, axis=0))
-    scale = np.max(np.abs(p))
-    # a few ulps of the point plus a few ulps of (s, t) carried by the map's derivative, which grows near
-    # the blow-up point (inside the square for a concave quad); for convex quads this is a few ulps of |P|
-    # forward's rounding bound: sum |B_i w_i| (|Q_i - c| + |P - c|) / |W| (cancellation in H, W near blow-up)
-    c = quad.corners.mean(axis=0)
-    s_, t_ = st_.T
-    b = np.abs(np.stack([(1 - s_) * (1 - t_), s_ * (1 - t_), (1 - s_) * t_, s_ * t_], axis=1) * quad.weights)
-    qc = np.max(np.abs(quad.corners - c), axis=1)
-    fwd = (b @ qc + b.sum(axis=1) * np.max(np.abs(p - c), axis=1)) / np.abs(b @ np.sign(quad.weights))
-    jn = np.max(np.abs(quad.jacobian(*st_.T)), axis=(1, 2))
-    # Counted roundings, first order: forward's H = sum (b_i w_i) Q_i takes 3 for each b_i, 1 for w_i, 1 for
-    # Q_i and 3 for the sum (8), W takes 7, the division 1: 16 on the forward terms; the inverse's (s, t)
-    # carry about 8, through the Jacobian. (A single 6 undercounted: hypothesis found 9.8 on a twisted
-    # quad with a weight of 0.005.)
-    tol = EPS * (16 * (fwd + np.max(np.abs(c))) + 8 * jn * (1 + np.max(np.abs(st_), axis=1)))
-    assert np.all(np.max(np.abs(back - p), axis=1) <= tol)
-    if quad.kind == "convex":
-        assert np.max(np.abs(back - p)) <= 6 * EPS * scale
-    # inverse(forward) recovers (s, t) up to the rounding of the point, propagated by the map
-    if quad.kind == "convex":
-        size = np.max(np.ptp(q, axis=0))
-        assert np.max(np.abs(quad.inverse(p) - st_)) <= 200 * EPS * (1 + scale / size)
+    ok = np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(quad.jacobian(*st_.T)), axis=(1, 2))
+    p, back_st, tol_back, tol_st = round_trip_bounds(quad, st_[ok], qm.default_free_corner(q))
+    back = quad.forward(*back_st.T)
+    assert np.all(np.abs(back - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_[ok]) <= tol_st)
+
+
+FUZZ_ROUND_TRIP = [
+    # found by the fuzz profile (2000 examples) against the flat 6-ulp bound: a convex quad with a long
+    # edge Q10 Q11 and a short one, where the Jacobian carries (s, t)'s rounding further than 6 ulps of |P|
+    [(-0.5, -1.0), (0.5, -1.7509765625000013), (-0.5, 1.0), (-0.10003471374511663, -0.049874114990232976)],
+]
+
+
+@pytest.mark.parametrize("q", FUZZ_ROUND_TRIP)
+def test_round_trip_fuzz_regressions(q):
+    test_round_trip_inverse_forward.hypothesis.inner_test(np.array(q))
 
 
 @given(quads(near_parallelogram=True))
 def test_round_trip_near_parallelograms(q):
+    """Nearly parallel edges put the axis points near infinity; the inverse never forms them, so the same
+    counted bounds hold (they stay within about 80 ulps of (s, t) here)."""
     quad = BirationalQuad(q)
     st_ = np.random.default_rng(1).uniform(0, 1, (300, 2))
-    p = quad.forward(*st_.T)
-    back = quad.forward(*quad.inverse(p).T)
-    assert np.max(np.abs(back - p)) <= 6 * EPS * np.max(np.abs(p))
-    # centred at the origin with unit size, (s, t) itself comes back within a few ulps
-    local = BirationalQuad((q - q.mean(axis=0)) / np.max(np.ptp(q, axis=0)))
-    p = local.forward(*st_.T)
-    assert np.max(np.abs(local.inverse(p) - st_)) <= 16 * EPS
+    p, back_st, tol_back, tol_st = round_trip_bounds(quad, st_, qm.default_free_corner(q))
+    assert np.all(np.abs(quad.forward(*back_st.T) - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_) <= tol_st)
 
 
 @given(quads(kinds=("convex",)))
@@ -267,6 +377,143 @@ def test_jacobian_against_differences(q):
     scale = np.max(np.abs(jac[good])) if good.any() else 1.0
     assert np.allclose(jac[good, :, 0], fd_s[good], atol=1e-6 * scale)
     assert np.allclose(jac[good, :, 1], fd_t[good], atol=1e-6 * scale)
+
+
+# ---------------------------------------------------------------- scale and position (issue 11)
+SCALE_EXPONENTS = st.integers(-664, 664)  # 2**-664 ~ 1e-200, 2**664 ~ 1e200
+
+
+@given(quads(kinds=("convex", "twisted", "concave")), SCALE_EXPONENTS)
+def test_power_of_two_scale_is_exact(q, k):
+    """Scaling the corners by 2**k is exact, and so is everything the map computes from its local frame:
+    the same kind, bit-identical weights and inverse, and a forward map scaled by exactly 2**k."""
+    a = 2.0 ** k
+    quad, big = BirationalQuad(q), BirationalQuad(a * q)
+    assert big.kind == quad.kind and np.array_equal(big.weights, quad.weights)
+    st_ = np.random.default_rng(7).uniform(0, 1, (50, 2))
+    p = quad.forward(*st_.T)
+    # (equal_nan: points on the singular line are NaN in both, as the exact-translation test found)
+    assert np.array_equal(big.forward(*st_.T), a * p, equal_nan=True)
+    assert np.array_equal(big.inverse(a * p), quad.inverse(p), equal_nan=True)
+    assert np.array_equal(big.jacobian(*st_.T), a * quad.jacobian(*st_.T), equal_nan=True)
+    for x, y in zip(big.axis_points(), quad.axis_points()):  # homogeneous: (a x, a y, w), normalised twice
+        z = np.array([a * y[0], a * y[1], y[2]])
+        z = z / np.max(np.abs(z))
+        assert np.allclose(x, z / np.linalg.norm(z), rtol=0, atol=8 * EPS)
+
+
+@pytest.mark.parametrize("k", [-664, 5, 664])
+def test_power_of_two_scale_twisted_square(k):
+    """The twisted square whose singular line runs through sampled points (NaN in both maps): see
+    test_exact_translation_fuzz_regression."""
+    q = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1)], float) / 64
+    test_power_of_two_scale_is_exact.hypothesis.inner_test(q, k)
+
+
+@given(quads(kinds=("convex", "twisted", "concave")), st.integers(-2 ** 20, 2 ** 20), st.integers(-2 ** 20, 2 ** 20),
+       st.integers(0, 18))
+def test_exact_translation_changes_nothing_but_the_sum(q, cx, cy, e):
+    """Corners on a grid of 2**-12 moved by a multiple of 2**e (up to 2**38 ~ 3e11): the sums are exact (checked),
+    so the local frame is bit-identical (same weights, same inverse of grid points); forward adds the centre
+    back with one rounding (c + h x, at most u |P'|), against two for forward(Q) + c (u |P| and u |P + c|)."""
+    q = np.round(q * 2.0 ** 12) / 2.0 ** 12
+    try:
+        quad = BirationalQuad(q)
+    except GeometryError:
+        assume(False)
+    c = np.array([cx, cy], float) * 2.0 ** e
+    assume(np.array_equal((q + c) - c, q))
+    moved = BirationalQuad(q + c)
+    assert moved.kind == quad.kind and np.array_equal(moved.weights, quad.weights)
+    st_ = np.random.default_rng(8).uniform(0, 1, (50, 2))
+    p = quad.forward(*st_.T)
+    pm = moved.forward(*st_.T)
+    pc = p + c
+    assert np.all(np.abs(pm - pc) <= U * (np.abs(pm) + np.abs(p) + np.abs(pc)))
+    g = np.round(p * 2.0 ** 12) / 2.0 ** 12  # grid points near the quad: g + c is exact
+    # (NaN on the singular line in both: a twisted square's line A_s A_t runs through its grid points)
+    assert np.array_equal(moved.inverse(g + c), quad.inverse(g), equal_nan=True)
+
+
+def test_exact_translation_fuzz_regression():
+    """Found by the fuzz profile: the twisted square (+-1/64) has its singular line through grid points, whose
+    inverse is NaN in both frames; NaN != NaN made the comparison fail, not the map."""
+    q = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1)], float) / 64
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 0, 0, 0)
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 3, -7, 18)
+
+
+def test_exact_translation_toward_the_origin_fuzz_regression():
+    """Found by the fuzz profile: a unit square at (-256.5, -256.5) moved by (0, 172) lands nearer the origin,
+    so forward(Q) + c carries the rounding of |P| ~ 256, not of |P + c| ~ 84 (a bound of 3 u |P + c| was wrong)."""
+    q = np.array([(-256.5, -256.5), (-255.5, -256.5), (-256.5, -255.5), (-255.5, -255.5)])
+    test_exact_translation_changes_nothing_but_the_sum.hypothesis.inner_test(q, 0, 86, 1)
+
+
+def solved_weight_move(quad, delta):
+    """Bound on |d ln w| of the solved weight for corner moves |dQ| <= delta: each turn T = d1 x d2 moves by at
+    most 2 delta (|d1|_1 + |d2|_1), and ln w is a signed sum of the four ln |T_i| (21.6). In local units."""
+    q00, q10, q01, q11 = local_corners(quad)
+    dl = delta / quad.unit
+    dlog = 0.0
+    for a, b, c in ((q01, q00, q10), (q00, q10, q11), (q11, q01, q00), (q10, q11, q01)):
+        d1, d2 = b - a, c - a
+        dlog += 2 * dl * (np.abs(d1).sum() + np.abs(d2).sum()) / abs(d1[0] * d2[1] - d1[1] * d2[0])
+    return dlog
+
+
+def corner_perturbation_bound(quad, st_, delta, free):
+    """First-order bound on |map_{Q+dQ}(s, t) - map_Q(s, t)| for corner moves |dQ| <= delta (per coordinate),
+    with the free weight re-solved by (21.6): the corners move P by sum |B_i w_i| delta / |W|, the solved
+    weight (solved_weight_move) by |B_k w_k| |Q_k - P| d(ln w_k) / |W|."""
+    q = local_corners(quad)  # in local units: no product of tiny or huge lengths
+    dlog = solved_weight_move(quad, delta)
+    bw = _bernstein_w(quad, *st_.T)
+    p = (quad.forward(*st_.T) - quad.centre) / quad.unit
+    w_sum = np.abs(bw.sum(axis=1))[:, None]
+    move = np.abs(bw).sum(axis=1)[:, None] * (delta / quad.unit)
+    move = move + np.abs(bw[:, free])[:, None] * np.abs(q[free] - p) * dlog
+    return quad.unit * move / w_sum
+
+
+def forward_rounding(quad, st_, free):
+    """The forward map's own rounding (round_trip_bounds): unit (gamma_9 + eps_w) C_f + u |P|."""
+    e_w = weight_error(quad, free).max()
+    return quad.unit * (gamma(9) + e_w) * forward_condition(quad, *st_.T) + U * np.abs(quad.forward(*st_.T))
+
+
+@pytest.mark.parametrize("a, c", [(1e-200, 0.0), (1e-100, 0.0), (1e100, 0.0), (1e200, 0.0), (1.0, 1e12),
+                                  (3.7e-150, 2e-147), (1e150, -1e152), (1e-300, 0.0), (1e300, 0.0)])
+def test_issue_scales_and_translations(a, c):
+    """The issue's examples: corners x1e-200 were "collinear", x1e+-100 "coefficient vanishes", x1e200 an
+    OverflowError, +1e12 "Q00 and Q01 coincide". Now map(a Q + c) = a map(Q) + c to rounding: the corners
+    of a Q + c are rounded (delta = 2 u max|a Q + c| per coordinate), which moves the map by at most
+    corner_perturbation_bound; both maps round (forward_rounding); a P + c rounds twice more."""
+    q = np.array(SEED_QUAD, float)
+    quad = BirationalQuad(q)
+    qa = a * q + c
+    moved = BirationalQuad(qa)
+    assert moved.kind == quad.kind and moved.inversion_equations == quad.inversion_equations
+    free = qm.default_free_corner(q)
+    st_ = np.random.default_rng(9).uniform(0, 1, (200, 2))
+    want = a * quad.forward(*st_.T) + c
+    delta = 2 * U * np.max(np.abs(qa))
+    tol = (corner_perturbation_bound(moved, st_, delta, free) + forward_rounding(moved, st_, free)
+           + a * forward_rounding(quad, st_, free) + 2 * U * np.abs(want))
+    assert np.all(np.abs(moved.forward(*st_.T) - want) <= tol)
+    # the solved weight (21.6): moved by the corners' rounding, plus both solutions' own rounding
+    assert abs(moved.weights[free] / quad.weights[free] - 1) <= (solved_weight_move(moved, delta)
+                                                                 + weight_error(moved, free)[free]
+                                                                 + weight_error(quad, free)[free])
+    # the inverse of the moved quad meets its own counted bounds (nothing there depends on a or c)
+    p, back_st, tol_back, tol_st = round_trip_bounds(moved, st_, free)
+    assert np.all(np.abs(moved.forward(*back_st.T) - p) <= tol_back)
+    assert np.all(np.abs(back_st - st_) <= tol_st)
+    # and degeneracy is relative to the quad's size: a sliver 1e-9 thick (far above 64 ulps of size**2) is a
+    # quad at every scale, while three corners collinear to rounding are collinear at every scale
+    sliver = np.array([(0, 0), (1, 0), (0, 1e-9), (1, 2e-9)])
+    assert BirationalQuad(a * sliver).kind == "convex"
+    assert BirationalQuad(a * np.array([(0, 0), (4, 0), (0, 4), (2, 2)])).kind == "collinear3"
 
 
 # ---------------------------------------------------------------- special cases (Fig. 21.3, 21.4)
