@@ -309,7 +309,7 @@ def test_a_band_tolerance_below_the_certifiable_floor_names_tolerance(doc):
     band = fi.make_band(doc, (circle, "Edge1"), tolerance=0.01)
     doc.recompute()
     band.Tolerance = 1e-12
-    with pytest.raises(ToleranceError, match=r"^Tolerance 1e-12 is below what double precision can certify "
+    with pytest.raises(ToleranceError, match=r"^Tolerance: 1e-12 is below what double precision can certify "
                                              r".*: use Tolerance >= \S+$"):
         band.Proxy.execute(band)
 

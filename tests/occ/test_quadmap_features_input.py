@@ -134,19 +134,23 @@ def test_isolines_at_the_limit(doc):
 
 
 @pytest.mark.parametrize("weights, free, match", [
-    ([float("nan"), 1, 1, 1], "auto", "ChosenWeights: w00 is nan"),
-    ([1, float("inf"), 1, 1], "auto", "ChosenWeights: w10 is inf"),
+    # non-finite numbers are refused by the shared input check (features/base.py) before the build, entry by
+    # entry, even in the solved corner's slot: no NaN is accepted silently
+    ([float("nan"), 1, 1, 1], "auto", r"ChosenWeights: must be finite, got nan \(entry 0\)"),
+    ([1, float("inf"), 1, 1], "auto", r"ChosenWeights: must be finite, got inf \(entry 1\)"),
     ([1, 1, 1], "auto", "ChosenWeights: needs 4 values"),
-    ([1, 1, 1, 1], "Q01", None),
+    ([1, 1, float("nan"), 1], "Q01", r"ChosenWeights: must be finite, got nan \(entry 2\)"),
 ])
 def test_chosen_weights(doc, weights, free, match):
     quad = fq.make_quad(doc, corners=SEED, weights=weights, free=free)
-    if match is None:  # the solved corner's own entry is ignored, whatever it holds
-        quad.ChosenWeights = [1.0, 1.0, float("nan"), 1.0]
-        doc.recompute()
-        assert "Invalid" not in quad.State and abs(quad.Weights[2] - 5 / 3) <= 1e-15
-        return
     refused(quad, GeometryError, match)
+
+
+def test_the_solved_corners_entry_is_ignored(doc):
+    quad = fq.make_quad(doc, corners=SEED, weights=[1, 1, 7.5, 1], free="Q01")
+    doc.recompute()
+    # the seed's example: w01 solved by (21.6) is 5/3 whatever ChosenWeights holds for it (to rounding)
+    assert "Invalid" not in quad.State and abs(quad.Weights[2] - 5 / 3) <= 1e-15
 
 
 def test_unsolvable_free_corner_names_free_corner(doc):
@@ -203,7 +207,7 @@ def test_square_origin_nan(doc):
     mp = _map(doc, fq.make_quad(doc, corners=SEED))
     mp.SquareOrigin = FreeCAD.Vector(float("nan"), 0, 0)
     mp.SquarePlaced = True
-    refused(mp, GeometryError, "SquareOrigin.x: must be finite")
+    refused(mp, GeometryError, r"SquareOrigin: must be finite, got nan \(x\)")
 
 
 def test_samples_budget_checked_before_sampling(doc):
