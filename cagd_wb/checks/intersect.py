@@ -9,6 +9,8 @@
   OCC's ``intersectCC`` and the PyPI ``bezier`` package's ``Curve.intersect`` (installed into a cache folder as a
   peer, never a dependency), same pairs, same run; rational cubic pairs against OCC; and the seed's Table 7.1
   redone: the time of each of our four methods relative to Bézier clipping on the same pairs.
+- ``bench_intersect`` also times the ``CAGD_Intersect`` recompute on two 200-pole B-spline edges (against issue
+  14's 0.3 s) and our :func:`intersections` of those curves against OCC's ``intersectCC``.
 - ``demo_intersect(doc)``: the ``CAGD::Intersect`` feature on a sketch of two crossing curves and a tangent line.
 """
 import os
@@ -246,8 +248,66 @@ def bench_intersect(quick):
                          "peer_name": f"PyPI bezier {bez.__version__} Curve.intersect", "unit": "pairs/s",
                          "higher_is_better": True, "note": note})
     rows.append(_bench_rational(rng, quick, repeats))
+    rows += _bench_recompute(quick)
     rows += _table_7_1(rng, quick)
     return rows
+
+
+#: Issue 14's bound on an interactive recompute, seconds.
+RECOMPUTE_TARGET = 0.3
+
+
+def long_edges(n=200):
+    """Two planar cubic B-spline edges of ``n`` poles each over x in [0, 100] (waves 5 sin(x/3) and
+    4 cos(x/2.3) + 1/2 as control polygons) that cross 11 times: the interactive case of issue 14."""
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    x = np.linspace(0, 100, n)
+    out = []
+    for y in (5 * np.sin(x / 3.0), 4 * np.cos(x / 2.3) + 0.5):
+        g = Part.BSplineCurve()
+        g.buildFromPoles([V(float(a), float(b), 0) for a, b in zip(x, y)], False, 3)
+        out.append(g.toShape())
+    return out
+
+
+def _bench_recompute(quick):
+    """``CAGD_Intersect`` on two 200-pole edges: ``doc.recompute()`` after touching the feature (App side, this
+    process) against issue 14's 0.3 s; and the same two curves through :func:`intersections` against OCC's
+    ``Geom2d`` ``intersectCC`` (both give every crossing; the feature runs that OCC call too, as a cross-check)."""
+    FreeCAD, _ = import_freecad()
+    from cagd_wb.core.intersect import intersections
+    from cagd_wb.features.intersect import common_plane, make_intersect, to_plane
+    from cagd_wb.occ import to_part
+    from cagd_wb.occ.shapes import edge_nurbs
+    repeats = 5 if quick else 9
+    doc = FreeCAD.newDocument("CagdBenchIntersect")
+    try:
+        ea, eb = long_edges(200)
+        fa, fb = doc.addObject("Part::Feature", "A"), doc.addObject("Part::Feature", "B")
+        fa.Shape, fb.Shape = ea, eb
+        obj = make_intersect(doc, [(fa, ["Edge1"]), (fb, ["Edge1"])])
+        doc.recompute()
+
+        def recompute():
+            obj.touch()
+            doc.recompute()
+        t_rec = interleaved_medians([recompute], repeats)[0]
+        count = int(obj.Count)
+        curves = [edge_nurbs(e) for e in (ea, eb)]
+        origin, axes = common_plane(curves)
+        flat = [to_plane(c, origin, axes) for c in curves]
+        ga, gb = to_part(flat[0]), to_part(flat[1])
+        t_ours, t_occ = interleaved_medians([lambda: intersections(*flat), lambda: ga.intersectCC(gb)], repeats)
+        n_occ = len(ga.intersectCC(gb))
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    note = f"two planar cubic B-spline edges of 200 poles, {count} crossings; median of {repeats}"
+    return [{"benchmark": "CAGD_Intersect recompute, two 200-pole edges", "ours": t_rec, "peer": RECOMPUTE_TARGET,
+             "peer_name": "issue 14 target", "unit": "s", "higher_is_better": False, "note": note},
+            {"benchmark": "intersections of two 200-pole B-splines", "ours": t_ours, "peer": t_occ,
+             "peer_name": "OCC Geom2d intersectCC", "unit": "s", "higher_is_better": False,
+             "note": f"{count} crossings (OCC {n_occ}); same curves; median of {repeats} interleaved runs"}]
 
 
 def _bench_rational(rng, quick, repeats):

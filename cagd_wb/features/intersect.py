@@ -16,6 +16,7 @@ Points where two edges merely meet at their ends (the joints of a profile) are l
 import numpy as np
 
 from cagd_wb.core.intersect import METHODS, intersections
+from cagd_wb.core.intersect.pieces import spline_points
 from cagd_wb.errors import GeometryError, SelectionError
 from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ.shapes import edge_nurbs
@@ -112,22 +113,24 @@ def intersect_edges(edges, method="clip", end_contacts=False, with_occ=True):
             hits = intersections(flat[i], flat[j], method=method)
             (na, ea), (nb, eb) = edges[i], edges[j]
             mine = []
-            for (s, t), tan, k, ex in zip(hits.params, hits.tangent, hits.contact, hits.exact):
+            # 3-D points of all hits at once (de Boor at the hits: no Bézier extraction of a long edge).
+            p3s = spline_points(curves[i], hits.params[:, 0]) if len(hits) else np.zeros((0, 3))
+            for (s, t), tan, k, ex, p3, p2 in zip(hits.params, hits.tangent, hits.contact, hits.exact, p3s,
+                                                  hits.points):
                 at_ends = _is_end(s, flat[i]) and _is_end(t, flat[j])
                 if not end_contacts and at_ends:
                     res["end_contacts_left_out"] += 1
                     continue
                 res["contact"].append(int(k))
                 res["shared"].append(bool(ex and at_ends))
-                p3 = curves[i].evaluate(s).reshape(-1)[:3]
+                p3 = p3[:3]
                 res["points"].append(p3)
                 res["a"].append(na)
                 res["b"].append(nb)
                 res["s"].append(_edge_parameter(ea, s, p3, size))
                 res["t"].append(_edge_parameter(eb, t, p3, size))
                 res["tangent"].append(bool(tan))
-                mine.append((flat[i].evaluate(s).reshape(-1)[:2], bool(tan), _is_end(s, flat[i]) and
-                             _is_end(t, flat[j])))
+                mine.append((p2, bool(tan), at_ends))
             for (s0, s1), (t0, t1) in hits.overlaps:
                 res["overlaps"].append(f"{na} [{s0:.9g}, {s1:.9g}] = {nb} [{t0:.9g}, {t1:.9g}]")
             if with_occ:

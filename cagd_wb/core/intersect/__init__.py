@@ -39,6 +39,8 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
 from cagd_wb.core.intersect.contact import contact_order
 from cagd_wb.core.intersect.exact import polish, polish_on_end, residual_norm
+from cagd_wb.core.intersect.pairs import box_pairs, maybe_overlapping, piece_boxes
+from cagd_wb.core.intersect.pieces import bezier_pieces, spline_points
 from cagd_wb.core.validate import as_array, as_count, as_points, as_tolerance, as_weights
 from cagd_wb.errors import ConvergenceError, DegreeError, GeometryError
 
@@ -77,11 +79,12 @@ def _as_curve(c, name):
     if isinstance(c, BSplineCurve):
         _check_degree(c.degree, name)
         as_points(c.points, f"{name} control points")
-        pieces = c.to_bezier()
+        pts, weights, lo, hi = _spline_pieces(c)
     elif isinstance(c, BezierCurve):
         _check_degree(c.degree, name)
         as_points(c.points, f"{name} control points")
-        pieces = [c]
+        pts, weights = c.points[None], None if c.weights is None else c.weights[None]
+        lo, hi = [c.interval[0]], [c.interval[1]]
     else:
         try:
             arr = np.asarray(c, dtype=float)
@@ -91,23 +94,37 @@ def _as_curve(c, name):
         if arr.ndim != 2 or arr.shape[0] < 2:
             raise DegreeError(f"{name} needs at least 2 control points (degree >= 1), got shape {arr.shape}")
         _check_degree(arr.shape[0] - 1, name)
-        pieces = [BezierCurve(as_points(arr, f"{name} control points"))]
-    out = []
-    for p in pieces:
-        pts = p.points
-        if pts.shape[1] == 3:
-            if np.ptp(pts[:, 2]) > 1e-12 * max(1.0, np.abs(pts).max()):
-                raise GeometryError(f"{name} is not planar in z = const; intersection here is planar (ch. 7)")
-            pts = pts[:, :2]
-        elif pts.shape[1] != 2:
-            raise GeometryError(f"{name} must be planar (2D points), got dimension {pts.shape[1]}")
-        w = np.ones(pts.shape[0]) if p.weights is None else p.weights
-        out.append((np.hstack([pts * w[:, None], w[:, None]]), p.interval[0], p.interval[1], p.weights is not None))
-    allpts = np.vstack([h[:, :2] / h[:, 2:] for h, *_ in out])
+        pts, weights, lo, hi = as_points(arr, f"{name} control points")[None], None, [0.0], [1.0]
+    if pts.shape[2] == 3:
+        size = np.maximum(1.0, np.abs(pts).max(axis=(1, 2)))
+        if np.any(np.ptp(pts[:, :, 2], axis=1) > 1e-12 * size):
+            raise GeometryError(f"{name} is not planar in z = const; intersection here is planar (ch. 7)")
+        pts = pts[:, :, :2]
+    elif pts.shape[2] != 2:
+        raise GeometryError(f"{name} must be planar (2D points), got dimension {pts.shape[2]}")
+    w = np.ones(pts.shape[:2]) if weights is None else weights
+    H = np.concatenate([pts * w[:, :, None], w[:, :, None]], axis=2)
+    allpts = (H[:, :, :2] / H[:, :, 2:]).reshape(-1, 2)
     if np.ptp(allpts, axis=0).max() <= 1e-14 * max(1.0, np.abs(allpts).max()):
         raise GeometryError(f"{name} is degenerate: a zero-length curve (all control points coincide at "
                             f"{allpts[0].tolist()})")
-    return out
+    return [(H[i], lo[i], hi[i], weights is not None) for i in range(H.shape[0])]
+
+
+def _spline_pieces(c):
+    """``(points (S, p+1, dim), weights (S, p+1) or None, t0 (S,), t1 (S,))``: the Bézier pieces of a B-spline
+    curve, all spans at once by blossoms (:func:`~cagd_wb.core.intersect.pieces.bezier_pieces`); periodic
+    curves by ``to_bezier``."""
+    if c.periodic:
+        pieces = c.to_bezier()
+        weights = None if not c.is_rational else np.stack([b.weights for b in pieces])
+        return (np.stack([b.points for b in pieces]), weights, [b.interval[0] for b in pieces],
+                [b.interval[1] for b in pieces])
+    H, lo, hi = bezier_pieces(c.degree, c.knots, c.homogeneous())
+    lo, hi = lo.tolist(), hi.tolist()
+    if not c.is_rational:
+        return H[:, :, :-1], None, lo, hi
+    return H[:, :, :-1] / H[:, :, -1:], H[:, :, -1], lo, hi
 
 
 def _check_degree(n, name):
@@ -150,6 +167,13 @@ def _normalizer(*curves):
     centre = 0.5 * (lo + hi)
     r = max(0.5 * float(np.max(hi - lo)), 1e-300)
     return centre, r
+
+
+def _apply_stack(H, centre, r):
+    """:func:`_apply` on a stack ``(S, n+1, 3)`` (the same arithmetic, piece by piece)."""
+    out = H.copy()
+    out[:, :, :2] = (H[:, :, :2] - centre * H[:, :, 2:]) / r
+    return out
 
 
 def _apply(h, centre, r):
@@ -341,17 +365,18 @@ def _at_most_one(cp, cq):
 
 
 def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, raise_on_work=True,
-                 perpendicular=True, exact=True, shortcut=True, regions=None):
+                 perpendicular=True, exact=True, shortcut=True, regions=None, delta=None):
     """Bézier clipping of the pairs ``(P[k], Q[k])`` (stacks of normalized homogeneous control points).
 
     Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
     of the pairs that exceeded the work bound (only when ``raise_on_work`` is False). With a list ``regions``,
     stalled boxes are searched for tangencies (:func:`_contact_regions`) and each contact region found is
-    appended as ``(pair, s, t, rho_s, rho_t)`` and cut out of the pair's boxes.
+    appended as ``(pair, s, t, rho_s, rho_t)`` and cut out of the pair's boxes. ``delta`` (the fat lines'
+    rounding margin) defaults to :func:`_clip_delta` of the whole stack.
     """
     K = P.shape[0]
-    delta = 64 * EPS * max(1.0, float(np.abs(P[:, :, :2] / P[:, :, 2:]).max()),
-                           float(np.abs(Q[:, :, :2] / Q[:, :, 2:]).max()))
+    if delta is None:
+        delta = float(_clip_delta(P, Q).max())
     pid = np.arange(K)
     cp, cq = P.copy(), Q.copy()
     s0, s1 = np.zeros(K), np.ones(K)
@@ -408,14 +433,25 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             if cand.any():
                 idx = np.flatnonzero(cand)
                 found = _contact_regions(P, Q, pid[idx], s0[idx], s1[idx], t0[idx], t1[idx], delta, regions)
+                src = np.arange(pid.size)  # where each box after the cuts comes from (-1: a new one)
                 for k, sc, tc, rs, rt in found:
                     regions.append((k, sc, tc, rs, rt))
-                    pid, s0, s1, t0, t1 = _cut_box(pid, s0, s1, t0, t1, k, sc - rs, sc + rs, tc - rt, tc + rt)
+                    pid, s0, s1, t0, t1, src = _cut_box(pid, s0, s1, t0, t1, src, k, sc - rs, sc + rs, tc - rt,
+                                                        tc + rt)
                 if found:
-                    cp, cq = _segment(P[pid], s0, s1), _segment(Q[pid], t0, t1)
-                    # Halving resumes next round on the cut boxes (their clip ratios are unknown).
-                    kp = kq = np.zeros(pid.size)
-                    split = np.zeros(pid.size, dtype=bool)
+                    # Every box of a pair that was cut is segmented anew from the pair's curves and resumes by
+                    # halving next round (its clip ratios are unknown); the other pairs of the stack go on as
+                    # they were, so a pair's work does not depend on what else is in the stack.
+                    redo = np.isin(pid, [f[0] for f in found])
+                    old = src[~redo]
+                    ncp, ncq = np.empty((pid.size,) + cp.shape[1:]), np.empty((pid.size,) + cq.shape[1:])
+                    ncp[~redo], ncq[~redo] = cp[old], cq[old]
+                    ncp[redo], ncq[redo] = _segment(P[pid[redo]], s0[redo], s1[redo]), _segment(Q[pid[redo]],
+                                                                                                t0[redo], t1[redo])
+                    cp, cq = ncp, ncq
+                    nsplit = np.zeros(pid.size, dtype=bool)
+                    nsplit[~redo] = split[old]
+                    split = nsplit
         if split.any():
             sp = split & ((s1 - s0) >= (t1 - t0))
             sq = split & ~sp
@@ -450,6 +486,13 @@ def _clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, ra
             hard[pid] = True
     cat = (lambda xs, dt=float: np.concatenate(xs) if xs else np.zeros(0, dtype=dt))
     return cat(out_p, int), cat(out_s), cat(out_t), hard
+
+
+def _clip_delta(P, Q):
+    """The rounding margin of the fat lines of each pair of the stacks: 64 eps times the size (at least 1)."""
+    size = np.maximum(np.abs(P[:, :, :2] / P[:, :, 2:]).max(axis=(1, 2)),
+                      np.abs(Q[:, :, :2] / Q[:, :, 2:]).max(axis=(1, 2)))
+    return 64 * EPS * np.maximum(1.0, size)
 
 
 # --- contact regions (tangencies) inside the clipping engine -----------------------------------------------
@@ -604,13 +647,14 @@ def _contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
     return regions
 
 
-def _cut_box(pid, s0, s1, t0, t1, k, a, b, c, d):
+def _cut_box(pid, s0, s1, t0, t1, src, k, a, b, c, d):
     """Remove the rectangle ``[a, b] x [c, d]`` from every box of pair k: a box S x T meeting it becomes
-    ``(S minus [a, b]) x T`` and ``(S within [a, b]) x (T minus [c, d])`` (up to four boxes)."""
+    ``(S minus [a, b]) x T`` and ``(S within [a, b]) x (T minus [c, d])`` (up to four boxes). ``src`` follows
+    the boxes kept (the new ones get -1)."""
     hit = (pid == k) & (s0 < b) & (s1 > a) & (t0 < d) & (t1 > c)
     if not hit.any():
-        return pid, s0, s1, t0, t1
-    rows = [(pid[~hit], s0[~hit], s1[~hit], t0[~hit], t1[~hit])]
+        return pid, s0, s1, t0, t1, src
+    rows = [(pid[~hit], s0[~hit], s1[~hit], t0[~hit], t1[~hit], src[~hit])]
     for i in np.flatnonzero(hit):
         pieces = []
         if s0[i] < a:
@@ -624,8 +668,8 @@ def _cut_box(pid, s0, s1, t0, t1, k, a, b, c, d):
             if t1[i] > d:
                 pieces.append((ma, mb, max(t0[i], d), t1[i]))
         for x in pieces:
-            rows.append((np.array([k]),) + tuple(np.array([v]) for v in x))
-    return tuple(np.concatenate([r[j] for r in rows]) for j in range(5))
+            rows.append((np.array([k]),) + tuple(np.array([v]) for v in x) + (np.array([-1]),))
+    return tuple(np.concatenate([r[j] for r in rows]) for j in range(6))
 
 
 # --- Newton polishing and tangencies ---------------------------------------------------------------
@@ -675,14 +719,32 @@ def _tangent_point(P, Q, s, t, steps=30):
     return float(s[0]), float(t[0]), float(np.hypot(*(x - y)[0]))
 
 
-def _finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=()):
+def _newton_all(jobs):
+    """:func:`_newton` of the candidates of every ``(P, Q, s, t)`` of ``jobs`` as one stack (the steps run
+    candidate by candidate, so each job gets what a run of its own gives); a list of ``(s, t, res, sin)``."""
+    live = [k for k, (_, _, s, _) in enumerate(jobs) if s.size]
+    out = [None] * len(jobs)
+    if not live:
+        return out
+    P = np.concatenate([np.broadcast_to(jobs[k][0], (jobs[k][2].size,) + jobs[k][0].shape) for k in live])
+    Q = np.concatenate([np.broadcast_to(jobs[k][1], (jobs[k][2].size,) + jobs[k][1].shape) for k in live])
+    s, t, res, sin = _newton(P, Q, np.concatenate([jobs[k][2] for k in live]),
+                             np.concatenate([jobs[k][3] for k in live]))
+    cut = np.cumsum([0] + [jobs[k][2].size for k in live])
+    for m, k in enumerate(live):
+        sl = slice(cut[m], cut[m + 1])
+        out[k] = (s[sl], t[sl], res[sl], sin[sl])
+    return out
+
+
+def _finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=(), newton=None):
     """Polish candidates of one piece pair, drop the false ones, merge duplicates and tangency clusters.
 
     ``regions`` are contact regions ``(s, t, rho_s, rho_t)`` found by clipping: their centres are tangencies
     as they are, and candidates polished into a region are that tangency again. Returns ``(s, t, tangent)``
-    arrays, sorted by s.
+    arrays, sorted by s. ``newton``: the result of :func:`_newton` on the candidates, when already done.
     """
-    s, t, tan = _finish_candidates(P, Q, s, t, res_tol, merge_tol)
+    s, t, tan = _finish_candidates(P, Q, s, t, res_tol, merge_tol, newton)
     if not regions:
         return s, t, tan
     keep = np.ones(s.size, dtype=bool)
@@ -695,12 +757,14 @@ def _finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=()):
     return s[order], t[order], tan[order]
 
 
-def _finish_candidates(P, Q, s, t, res_tol, merge_tol):
+def _finish_candidates(P, Q, s, t, res_tol, merge_tol, newton=None):
     if s.size == 0:
         return np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
-    Pk = np.broadcast_to(P, (s.size,) + P.shape)
-    Qk = np.broadcast_to(Q, (s.size,) + Q.shape)
-    s, t, res, sin = _newton(Pk, Qk, s, t)
+    if newton is None:
+        Pk = np.broadcast_to(P, (s.size,) + P.shape)
+        Qk = np.broadcast_to(Q, (s.size,) + Q.shape)
+        newton = _newton(Pk, Qk, s, t)
+    s, t, res, sin = (x.copy() for x in newton)
     good = res <= res_tol
     # Newton converges only linearly onto a tangency (a double root, singular Jacobian): a candidate left short
     # with nearly parallel tangents gets the tangency system instead.
@@ -1113,6 +1177,38 @@ def _pair_candidates(P, Q, method, max_tasks):
     return _interval(P, Q, max_tasks=max_tasks) + ([],)
 
 
+#: Piece pairs clipped together in one run of the engine (bounds the live sub-pairs at this many times max_tasks).
+CLIP_CHUNK = 256
+
+
+def _all_candidates(pairs, method, max_tasks):
+    """:func:`_pair_candidates` of every ``(P, Q)`` of ``pairs``, in order. Bézier clipping runs the pairs of one
+    shape and one rounding margin as one stack (the engine works pair by pair inside the stack, so each pair's
+    candidates and contact regions are those of a run on its own)."""
+    if method != "clip":
+        return [_pair_candidates(P, Q, method, max_tasks) for P, Q in pairs]
+    out = [None] * len(pairs)
+    groups = {}
+    shapes = {}
+    for k, (P, Q) in enumerate(pairs):
+        shapes.setdefault((P.shape, Q.shape), []).append(k)
+    for (sp, sq), members in shapes.items():
+        deltas = _clip_delta(np.stack([pairs[k][0] for k in members]), np.stack([pairs[k][1] for k in members]))
+        for k, delta in zip(members, deltas.tolist()):
+            groups.setdefault((sp, sq, delta), []).append(k)
+    for (_, _, delta), members in groups.items():
+        for c in range(0, len(members), CLIP_CHUNK):
+            idx = members[c:c + CLIP_CHUNK]
+            regions = []
+            P = np.stack([pairs[k][0] for k in idx])
+            Q = np.stack([pairs[k][1] for k in idx])
+            pid, s, t, _ = _clip_engine(P, Q, max_tasks=max_tasks, regions=regions, delta=delta)
+            for m, k in enumerate(idx):
+                mine = pid == m
+                out[k] = (s[mine], t[mine], [r[1:] for r in regions if r[0] == m])
+    return out
+
+
 def _sub_ranges(ranges):
     """The complement in [0, 1] of a union of ranges, as a list of (a, b) with b - a > 0."""
     pts = sorted((min(r), max(r)) for r in ranges)
@@ -1143,29 +1239,39 @@ def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
     A0 = _as_curve(c1, "curve 1")
     B0 = _as_curve(c2, "curve 2")
     centre, r = _normalizer(A0, B0)
-    A = [(_apply(h, centre, r), a, b) for h, a, b, _ in A0]
-    B = [(_apply(h, centre, r), a, b) for h, a, b, _ in B0]
+    HA = _apply_stack(np.stack([h for h, *_ in A0]), centre, r)
+    HB = _apply_stack(np.stack([h for h, *_ in B0]), centre, r)
+    A = [(h, a, b) for h, (_, a, b, _) in zip(HA, A0)]
+    B = [(h, a, b) for h, (_, a, b, _) in zip(HB, B0)]
     res_tol = max(tol, 1e-12)
     rows = _exact_rows(c1, c2)  # (s, t, contact, exact)
     ovl = []
-    for (hp, a0, a1), (ho, _, _, _) in zip(A, A0):
-        for (hq, b0, b1), (hr, _, _, _) in zip(B, B0):
-            if not _box_meet(hp, hq, 1e-9):
-                continue
-            pieces_p = [(hp, 0.0, 1.0)]
-            local_ovl = _piece_overlaps(hp, hq, tol)
-            for (sa, sb), (ta, tb) in local_ovl:
-                ovl.append([_at(a0, a1, sa), _at(a0, a1, sb), _at(b0, b1, ta), _at(b0, b1, tb)])
-            if local_ovl:
-                pieces_p = [(bn.segment(hp, u, v), u, v) for u, v in _sub_ranges([o[0] for o in local_ovl])]
-            for hs, u0, u1 in pieces_p:
-                if not _box_meet(hs, hq, 1e-9):
-                    continue
-                s, t, regions = _pair_candidates(hs, hq, method, max_tasks)
-                s, t, tan = _finish(hs, hq, s, t, res_tol, regions=regions)
-                s = u0 + (u1 - u0) * s
-                for si, ti, ki, ex in zip(*_refine(ho, hr, hp, hq, s, t, tan)):
-                    rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
+    # Only piece pairs whose control-point boxes meet (sort and sweep), and the coincident-piece search only
+    # where two piece ends lie near the other piece's hull (:mod:`cagd_wb.core.intersect.pairs`).
+    ia, ib = box_pairs(*piece_boxes(HA), *piece_boxes(HB), 1e-9)
+    search = maybe_overlapping(HA[ia], HB[ib], tol)
+    jobs = []  # (piece of curve 1, piece of curve 2, sub-piece of P, its range u0, u1)
+    for i, j, look in zip(ia.tolist(), ib.tolist(), search.tolist()):
+        hp, a0, a1 = A[i]
+        hq, b0, b1 = B[j]
+        local_ovl = _piece_overlaps(hp, hq, tol) if look else []
+        for (sa, sb), (ta, tb) in local_ovl:
+            ovl.append([_at(a0, a1, sa), _at(a0, a1, sb), _at(b0, b1, ta), _at(b0, b1, tb)])
+        if not local_ovl:
+            jobs.append((i, j, hp, 0.0, 1.0))
+            continue
+        for u, v in _sub_ranges([o[0] for o in local_ovl]):
+            hs = bn.segment(hp, u, v)
+            if _box_meet(hs, hq, 1e-9):
+                jobs.append((i, j, hs, u, v))
+    found = _all_candidates([(hs, B[j][0]) for _, j, hs, _, _ in jobs], method, max_tasks)
+    newton = _newton_all([(hs, B[j][0], s, t) for (_, j, hs, _, _), (s, t, _) in zip(jobs, found)])
+    for (i, j, hs, u0, u1), (s, t, regions), nw in zip(jobs, found, newton):
+        (hp, a0, a1), (hq, b0, b1) = A[i], B[j]
+        s, t, tan = _finish(hs, hq, s, t, res_tol, regions=regions, newton=nw)
+        s = u0 + (u1 - u0) * s
+        for si, ti, ki, ex in zip(*_refine(A0[i][0], B0[j][0], hp, hq, s, t, tan)):
+            rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
     ovl = _join_ranges(ovl)
     arr = np.array(rows, dtype=float).reshape(-1, 4)
     arr = _drop_in_overlaps(arr, ovl, c1, c2)
@@ -1293,6 +1399,9 @@ def _drop_in_overlaps(arr, ovl, c1, c2):
 
 
 def _evaluate(c, s):
+    from cagd_wb.core.bspline import BSplineCurve  # local: bspline imports bezier
+    if isinstance(c, BSplineCurve) and not c.periodic:
+        return spline_points(c, s)[:, :2]  # de Boor at the few points: no Bézier extraction of a long curve
     if isinstance(c, (BezierCurve,)) or hasattr(c, "evaluate"):
         pts = np.asarray(c.evaluate(s))
     else:
