@@ -38,7 +38,7 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.roots import EPS, bernstein_roots, hull_clip
 from cagd_wb.core.intersect.contact import contact_order
-from cagd_wb.core.intersect.exact import polish, polish_on_end, residual_norm
+from cagd_wb.core.intersect.exact import polish_on_end, polish_stack, residual_norm
 from cagd_wb.core.intersect.pairs import box_pairs, maybe_overlapping, piece_boxes
 from cagd_wb.core.intersect.pieces import bezier_pieces, spline_points
 from cagd_wb.core.validate import as_array, as_count, as_points, as_tolerance, as_weights
@@ -1266,11 +1266,17 @@ def intersections(c1, c2, method="clip", tol=1e-9, max_tasks=MAX_TASKS):
                 jobs.append((i, j, hs, u, v))
     found = _all_candidates([(hs, B[j][0]) for _, j, hs, _, _ in jobs], method, max_tasks)
     newton = _newton_all([(hs, B[j][0], s, t) for (_, j, hs, _, _), (s, t, _) in zip(jobs, found)])
-    for (i, j, hs, u0, u1), (s, t, regions), nw in zip(jobs, found, newton):
-        (hp, a0, a1), (hq, b0, b1) = A[i], B[j]
-        s, t, tan = _finish(hs, hq, s, t, res_tol, regions=regions, newton=nw)
+    done = []  # (job, s, t, contact order) with the crossings polished below, all pairs as one stack
+    for k, ((i, j, hs, u0, u1), (s, t, regions), nw) in enumerate(zip(jobs, found, newton)):
+        s, t, tan = _finish(hs, B[j][0], s, t, res_tol, regions=regions, newton=nw)
         s = u0 + (u1 - u0) * s
-        for si, ti, ki, ex in zip(*_refine(A0[i][0], B0[j][0], hp, hq, s, t, tan)):
+        if s.size:
+            done.append((k, s, t, _contact_orders(A[i][0], B[j][0], s, t, tan)))
+    _polish_crossings([(A0[jobs[k][0]][0], B0[jobs[k][1]][0], s, t, order == 0) for k, s, t, order in done])
+    for k, s, t, order in done:
+        i, j = jobs[k][0], jobs[k][1]
+        (_, a0, a1), (_, b0, b1) = A[i], B[j]
+        for si, ti, ki, ex in zip(*_snap_all(A0[i][0], B0[j][0], s, t, order)):
             rows.append((_at(a0, a1, si), _at(b0, b1, ti), ki, ex))
     ovl = _join_ranges(ovl)
     arr = np.array(rows, dtype=float).reshape(-1, 4)
@@ -1324,21 +1330,37 @@ def _contact_at(c1, c2, u, v):
     return contact_order(hp, hq, s, t) if sin[0] <= 1e-4 else 0
 
 
-def _refine(ho, hr, hp, hq, s, t, tan):
-    """Final answers of one piece pair: ``(s, t, contact, exact)`` lists in the pieces' local parameters.
+def _contact_orders(hp, hq, s, t, tan):
+    """The order of contact of each candidate of one piece pair (normalized pieces): 0 where not tangent, and
+    a near-parallel candidate with one root in its disc is a (very shallow) crossing too."""
+    return np.array([contact_order(hp, hq, float(si), float(ti)) if g else 0 for si, ti, g in zip(s, t, tan)],
+                    dtype=int)
 
-    ``ho``, ``hr`` are the pieces' original homogeneous control points (unnormalized, so that no rounding of the
-    normalization enters), ``hp``, ``hq`` the normalized ones (for the contact order)."""
+
+def _polish_crossings(items):
+    """Compensated Newton polishing (:func:`~cagd_wb.core.intersect.exact.polish_stack`) of the crossings of
+    every ``(ho, hr, s, t, cross)`` of ``items`` at once, in place: ``ho``, ``hr`` are the pieces' original
+    homogeneous control points (unnormalized, so that no rounding of the normalization enters)."""
+    items = [it for it in items if it[4].any()]
+    if not items:
+        return
+    H1 = np.concatenate([np.broadcast_to(ho, (int(c.sum()),) + ho.shape) for ho, _, _, _, c in items])
+    H2 = np.concatenate([np.broadcast_to(hr, (int(c.sum()),) + hr.shape) for _, hr, _, _, c in items])
+    group = np.concatenate([np.full(int(c.sum()), g) for g, (*_, c) in enumerate(items)])
+    s, t = polish_stack(H1, H2, np.concatenate([it[2][it[4]] for it in items]),
+                        np.concatenate([it[3][it[4]] for it in items]), group)
+    for g, (_, _, si, ti, c) in enumerate(items):
+        mine = group == g
+        si[c], ti[c] = s[mine], t[mine]
+
+
+def _snap_all(ho, hr, s, t, order):
+    """Final answers of one piece pair: ``(s, t, contact, exact)`` lists in the pieces' local parameters, each
+    hit next to a piece end tried on the end (:func:`_snap_to_ends`)."""
     out_s, out_t, out_k, out_e = [], [], [], []
-    order = np.array([contact_order(hp, hq, float(si), float(ti)) if g else 0 for si, ti, g in zip(s, t, tan)],
-                     dtype=int)
-    cross = order == 0  # a near-parallel candidate with one root in its disc is a (very shallow) crossing
-    if cross.any():
-        s[cross], t[cross] = polish(ho, hr, s[cross], t[cross])
     for i in range(s.size):
-        k = int(order[i])
         si, ti, ex = _snap_to_ends(ho, hr, float(s[i]), float(t[i]))
-        out_s.append(si), out_t.append(ti), out_k.append(k), out_e.append(ex)
+        out_s.append(si), out_t.append(ti), out_k.append(int(order[i])), out_e.append(ex)
     return out_s, out_t, out_k, out_e
 
 

@@ -163,3 +163,62 @@ def polish_on_end(h_end, h_other, u_end, v, steps=6):
             break
         v = nv
     return float(v[0]), float(residual_norm(h_other, h_end, v, u)[0])
+
+
+def _stack_values(H, u):
+    """Compensated values ``(value, error)`` (3, k) of the homogeneous pieces ``H`` (k, n+1, 3), each at its u."""
+    return compensated_de_casteljau(H.transpose(1, 2, 0), u[None, :])
+
+
+def _stack_point_and_tangent(H, u):
+    """:func:`_point_and_tangent` with a piece per parameter: ``H`` (k, n+1, 3), ``u`` (k,)."""
+    n = H.shape[1] - 1
+    pts = H.transpose(1, 2, 0)
+    for _ in range(n - 1):
+        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
+    p = pts[0] + u * (pts[1] - pts[0])
+    dp = n * (pts[1] - pts[0])
+    x = p[:2] / p[2]
+    dx = (dp[:2] - x * dp[2]) / p[2]
+    return x, dx, p[2]
+
+
+def polish_stack(H1, H2, s, t, group, steps=6):
+    """:func:`polish` of many piece pairs at once: candidate i on the pieces ``H1[i]``, ``H2[i]`` (stacks of
+    homogeneous control points ``(k, n+1, 3)``, ``(k, m+1, 3)``); ``group`` (k,) numbers the pairs, candidates
+    of one pair consecutive. Each candidate gets what :func:`polish` of its pair gives: the arithmetic is the
+    same element by element, the singular-Jacobian threshold is taken over the pair's candidates, and a
+    candidate that stops moving stays where it is (a step from the same point is the same step), so running
+    on until the last pair stops changes nothing."""
+    s = np.array(s, dtype=float, copy=True).ravel()
+    t = np.array(t, dtype=float, copy=True).ravel()
+    group = np.asarray(group)
+    starts = np.flatnonzero(np.concatenate([[True], group[1:] != group[:-1]])) if group.size else group
+    poly = np.all(H1[:, :, 2] == 1.0, axis=1) & np.all(H2[:, :, 2] == 1.0, axis=1)
+    for _ in range(steps):
+        v1, e1 = _stack_values(H1, s)
+        v2, e2 = _stack_values(H2, t)
+        p_hi, p_lo = two_sum(v1[:2], -v2[:2])
+        p_lo = p_lo + (e1[:2] - e2[:2])
+        a_h, a_l = _dd_product(v1[:2], e1[:2], v2[2:3], e2[2:3])
+        b_h, b_l = _dd_product(v2[:2], e2[:2], v1[2:3], e1[2:3])
+        r_hi, r_lo = two_sum(a_h, -b_h)
+        r_lo = r_lo + (a_l - b_l)
+        hi, lo = np.where(poly, p_hi, r_hi), np.where(poly, p_lo, r_lo)
+        x1, d1, w1 = _stack_point_and_tangent(H1, s)
+        x2, d2, w2 = _stack_point_and_tangent(H2, t)
+        f = (hi + lo) / (w1 * w2)
+        det = -d1[0] * d2[1] + d2[0] * d1[1]
+        m1 = np.maximum.reduceat(np.abs(d1).max(axis=0), starts)
+        m2 = np.maximum.reduceat(np.abs(d2).max(axis=0), starts)
+        size = np.repeat(m1 * m2, np.diff(np.concatenate([starts, [s.size]])))
+        ok = np.abs(det) > 1e-300 * (1.0 + size)
+        sd = np.where(ok, det, 1.0)
+        ds = (-f[0] * d2[1] + d2[0] * f[1]) / sd
+        dt = (d1[0] * f[1] - d1[1] * f[0]) / sd
+        ns = np.clip(np.where(ok, s - ds, s), 0.0, 1.0)
+        nt = np.clip(np.where(ok, t - dt, t), 0.0, 1.0)
+        if np.array_equal(ns, s) and np.array_equal(nt, t):
+            break
+        s, t = ns, nt
+    return s, t
