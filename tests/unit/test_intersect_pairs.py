@@ -134,3 +134,28 @@ def test_long_bsplines_all_crossings_once():
     other = intersections(a, b, method="subdivision")
     assert other.params.shape == res.params.shape
     assert np.abs(other.params - res.params).max() <= 1e-12
+
+
+def test_stacked_polish_equals_pair_by_pair():
+    """``polish_stack`` gives every candidate bit for bit what ``polish`` of its own pair gives (polynomial and
+    rational pieces, several candidates per pair, one of them started at a piece end)."""
+    from cagd_wb.core.intersect.exact import polish, polish_stack
+    rng = np.random.default_rng(12)
+    H1, H2, S, T, G, ref = [], [], [], [], [], []
+    for g in range(8):
+        ho = np.concatenate([rng.uniform(-3, 3, (5, 2)), np.ones((5, 1))], axis=1)
+        hr = np.concatenate([rng.uniform(-3, 3, (4, 2)), np.ones((4, 1))], axis=1)
+        if g % 2:
+            w1, w2 = rng.uniform(0.5, 2, 5), rng.uniform(0.5, 2, 4)
+            ho, hr = ho * w1[:, None], hr * w2[:, None]
+        k = 1 + g % 3
+        s, t = rng.uniform(0, 1, k), rng.uniform(0, 1, k)
+        s[0] = 0.0 if g == 3 else s[0]
+        ref.append(polish(ho, hr, s, t))
+        H1.append(np.broadcast_to(ho, (k,) + ho.shape))
+        H2.append(np.broadcast_to(hr, (k,) + hr.shape))
+        S.append(s), T.append(t), G.append(np.full(k, g))
+    s, t = polish_stack(np.concatenate(H1), np.concatenate(H2), np.concatenate(S), np.concatenate(T),
+                        np.concatenate(G))
+    assert np.array_equal(s, np.concatenate([r[0] for r in ref]))
+    assert np.array_equal(t, np.concatenate([r[1] for r in ref]))
