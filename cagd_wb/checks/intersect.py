@@ -16,6 +16,7 @@
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -289,10 +290,14 @@ def _bench_recompute(quick):
         obj = make_intersect(doc, [(fa, ["Edge1"]), (fb, ["Edge1"])])
         doc.recompute()
 
-        def recompute():
+        walls, cpus = [], []
+        for _ in range(repeats):  # wall time (the row) and CPU time (the note: the share the load leaves us)
             obj.touch()
+            w, c = time.perf_counter(), time.process_time()
             doc.recompute()
-        t_rec = interleaved_medians([recompute], repeats)[0]
+            walls.append(time.perf_counter() - w)
+            cpus.append(time.process_time() - c)
+        t_rec, c_rec = sorted(walls)[repeats // 2], sorted(cpus)[repeats // 2]
         count = int(obj.Count)
         curves = [edge_nurbs(e) for e in (ea, eb)]
         origin, axes = common_plane(curves)
@@ -302,7 +307,8 @@ def _bench_recompute(quick):
         n_occ = len(ga.intersectCC(gb))
     finally:
         FreeCAD.closeDocument(doc.Name)
-    note = f"two planar cubic B-spline edges of 200 poles, {count} crossings; median of {repeats}"
+    note = (f"two planar cubic B-spline edges of 200 poles, {count} crossings; median of {repeats}; CPU time "
+            f"{c_rec:.3f} s")
     return [{"benchmark": "CAGD_Intersect recompute, two 200-pole edges", "ours": t_rec, "peer": RECOMPUTE_TARGET,
              "peer_name": "issue 14 target", "unit": "s", "higher_is_better": False, "note": note},
             {"benchmark": "intersections of two 200-pole B-splines", "ours": t_ours, "peer": t_occ,

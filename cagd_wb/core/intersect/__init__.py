@@ -162,7 +162,8 @@ def exact_points(c):
 
 def _normalizer(*curves):
     """A similarity ``x -> (x - c) / r`` taking all control points into the unit box (parameters unchanged)."""
-    pts = np.vstack([h[:, :2] / h[:, 2:] for cur in curves for h, *_ in cur])
+    stacks = [np.stack([h for h, *_ in cur]) for cur in curves]  # a curve's pieces share one degree
+    pts = np.concatenate([(H[:, :, :2] / H[:, :, 2:]).reshape(-1, 2) for H in stacks])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     centre = 0.5 * (lo + hi)
     r = max(0.5 * float(np.max(hi - lo)), 1e-300)
