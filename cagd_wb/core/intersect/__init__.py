@@ -1480,14 +1480,15 @@ def overlaps(c1, c2, tol=1e-9):
     A = _as_curve(c1, "curve 1")
     B = _as_curve(c2, "curve 2")
     centre, r = _normalizer(A, B)
+    HA = _apply_stack(np.stack([h for h, *_ in A]), centre, r)
+    HB = _apply_stack(np.stack([h for h, *_ in B]), centre, r)
+    ia, ib = box_pairs(*piece_boxes(HA), *piece_boxes(HB), 1e-9)  # the pairs whose boxes meet (sort and sweep)
+    search = maybe_overlapping(HA[ia], HB[ib], tol)
     out = []
-    for hp, a0, a1, _ in A:
-        for hq, b0, b1, _ in B:
-            hp_n, hq_n = _apply(hp, centre, r), _apply(hq, centre, r)
-            if not _box_meet(hp_n, hq_n, 1e-9):
-                continue
-            for (sa, sb), (ta, tb) in _piece_overlaps(hp_n, hq_n, tol):
-                out.append([a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb, b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb])
+    for i, j in zip(ia[search].tolist(), ib[search].tolist()):
+        (_, a0, a1, _), (_, b0, b1, _) = A[i], B[j]
+        for (sa, sb), (ta, tb) in _piece_overlaps(HA[i], HB[j], tol):
+            out.append([a0 + (a1 - a0) * sa, a0 + (a1 - a0) * sb, b0 + (b1 - b0) * ta, b0 + (b1 - b0) * tb])
     return [((a, b), (c, d)) for a, b, c, d in _join_ranges(out)]
 
 
