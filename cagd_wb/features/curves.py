@@ -178,7 +178,7 @@ class CurvatureCombProxy(ProxyBase):
 
     def build(self, obj):
         base, tips, kappa = self.comb(obj)
-        kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
+        kmax = shapes.finite_max(kappa)
         if abs(obj.MaxCurvature - kmax) > 0:
             obj.MaxCurvature = kmax
         return shapes.comb_shape(base, tips)

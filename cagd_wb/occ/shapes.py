@@ -109,6 +109,25 @@ def points_of_vectors(vectors):
     return np.array([[v.x, v.y, v.z] for v in vectors], dtype=float).reshape(-1, 3)
 
 
+def _kernel_curve(edge, at):
+    """The kernel curve of a Bézier or B-spline ``edge`` in global coordinates (checked against the placed edge
+    at the parameter ``at``), or ``None`` for other curves and for curves whose location is not carried by
+    their geometry."""
+    _, Part = import_freecad()
+    curve = edge.Curve
+    if not isinstance(curve, (Part.BezierCurve, Part.BSplineCurve)):
+        return None
+    core = from_part(curve)
+    if isinstance(curve, Part.BezierCurve):
+        lo, hi = curve.FirstParameter, curve.LastParameter
+        core = core.reparametrize(lo, hi) if (lo, hi) != (0.0, 1.0) else core
+    placed = edge.valueAt(at)
+    here = core.evaluate(at)
+    if np.linalg.norm(here - [placed.x, placed.y, placed.z]) <= 1e-9 * max(1.0, np.abs(here).max()):
+        return core
+    return None
+
+
 def edge_derivatives(edge, params):
     """``(P, P', P'')`` at ``params`` of ``edge``, each ``(len(params), 3)``, in global coordinates.
 
@@ -116,40 +135,44 @@ def edge_derivatives(edge, params):
     against the placed edge at one parameter); other curves (lines, circles, ...) by OCC's own derivatives.
     """
     params = np.asarray(params, dtype=float)
-    _, Part = import_freecad()
-    curve = edge.Curve
-    if isinstance(curve, (Part.BezierCurve, Part.BSplineCurve)):
-        core = from_part(curve)
-        if isinstance(curve, Part.BezierCurve):
-            lo, hi = curve.FirstParameter, curve.LastParameter
-            core = core.reparametrize(lo, hi) if (lo, hi) != (0.0, 1.0) else core
-        mid = float(params[len(params) // 2])
-        placed = edge.valueAt(mid)
-        here = core.evaluate(mid)
-        if np.linalg.norm(here - [placed.x, placed.y, placed.z]) <= 1e-9 * max(1.0, np.abs(here).max()):
-            d = core.derivatives(params, 2)
-            return d[0], d[1], d[2]
-    # Any other curve, or a curve whose location is not carried by its geometry: OCC's derivatives.
+    core = _kernel_curve(edge, float(params[len(params) // 2]))
+    if core is not None:
+        d = core.derivatives(params, 2)
+        return d[0], d[1], d[2]
     p = points_of_vectors([edge.valueAt(u) for u in params])
     d1 = points_of_vectors([edge.derivative1At(u) for u in params])
     d2 = points_of_vectors([edge.derivative2At(u) for u in params])
     return p, d1, d2
 
 
+def finite_max(kappa):
+    """The largest finite curvature (0 when there is none): infinite ones are cusps, drawn as zero teeth."""
+    k = np.abs(np.asarray(kappa, dtype=float))
+    k = k[np.isfinite(k)]
+    return float(k.max()) if k.size else 0.0
+
+
 def comb(edge, teeth, scale):
     """Curvature comb of ``edge`` (§2.11): ``(base, tips, curvature)`` with tooth ``i`` = ``-scale * kappa_i N_i``.
 
-    ``teeth`` samples evenly spaced in the edge's parameter; ``scale`` in mm per (1/mm) of curvature.
+    ``teeth`` samples evenly spaced in the edge's parameter; ``scale`` in mm per (1/mm) of curvature. Bézier and
+    B-spline edges follow the kernel's rule at cusps and zero-length legs (:func:`cagd_wb.core.bezier.frenet`:
+    the limit of the curvature where it exists, a zero tooth where it is infinite); other curves (lines, arcs,
+    conics) have no zero tangent.
     """
     lo, hi = edge.ParameterRange
     u = np.linspace(lo, hi, int(teeth))
-    p, d1, d2 = edge_derivatives(edge, u)
-    if np.any(np.linalg.norm(d1, axis=1) == 0):
-        raise GeometryError("the edge has a zero tangent at a comb sample; curvature is undefined there")
-    base, tips, kappa = comb_from_derivatives(p, d1, d2, 1.0)
-    kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
+    core = _kernel_curve(edge, float(u[len(u) // 2]))
+    if core is not None:
+        base, tips, kappa = core.curvature_comb(t=u, length=1.0)
+    else:
+        p, d1, d2 = edge_derivatives(edge, u)
+        if np.any(np.linalg.norm(d1, axis=1) == 0):
+            raise GeometryError("the edge has a zero tangent at a comb sample; curvature is undefined there")
+        base, tips, kappa = comb_from_derivatives(p, d1, d2, 1.0)
+    kmax = finite_max(kappa)
     if kmax > 0:
-        # comb_from_derivatives scales the longest tooth to the given length: scale it to scale * kmax.
+        # the longest finite tooth has length 1: scale it to scale * kmax.
         tips = base + (tips - base) * (scale * kmax)
     return base, tips, kappa
 
@@ -157,8 +180,8 @@ def comb(edge, teeth, scale):
 def auto_comb_scale(edge, fraction=0.25, samples=64):
     """A ``scale`` making the longest tooth ``fraction`` of the edge's length (1.0 for a straight edge)."""
     _, _, kappa = comb(edge, samples, 1.0)
-    kmax = float(np.nanmax(kappa)) if kappa.size else 0.0
-    if not np.isfinite(kmax) or kmax <= 1e-12:
+    kmax = finite_max(kappa)
+    if kmax <= 1e-12:
         return 1.0
     return fraction * edge.Length / kmax
 

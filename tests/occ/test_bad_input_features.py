@@ -6,7 +6,10 @@ import re
 import sys
 import zipfile
 
+import numpy as np
 import pytest
+
+from cagd_wb.core.bezier import BezierCurve
 
 from cagd_wb.occ.freecad import import_freecad
 
@@ -16,6 +19,7 @@ from cagd_wb.errors import (DegreeError, FormatError, GeometryError, ResourceErr
                             ToleranceError)
 from cagd_wb.features import base, curves  # noqa: E402
 from cagd_wb.features import interval as fi  # noqa: E402
+from cagd_wb.occ import shapes  # noqa: E402
 
 PTS = [(0, 0, 0), (15, 40, 0), (45, -25, 0), (70, 30, 0), (90, 5, 0)]
 
@@ -242,14 +246,21 @@ def test_missing_links_name_their_property(doc):
     _fails(doc, bez, SelectionError, "Vertices: BandProbe.Edge1 is an edge, not a vertex")
 
 
-def test_a_comb_on_an_edge_with_a_zero_tangent_names_edge(doc):
-    # A Bézier edge whose first two control points coincide has P'(0) = 0 (2.5): no curvature there.
-    cusp = curves.make_bezier(doc, points=[(0, 0, 0), (0, 0, 0), (10, 10, 0), (20, 0, 0)])
+def test_a_comb_on_an_edge_with_a_zero_tangent_follows_the_cusp_rule(doc):
+    # A Bézier edge whose first two control points coincide has P'(0) = 0 (2.5). The kernel's rule
+    # (core.bezier.frenet): the second and third derivatives are not parallel there (m = 3 < 2j = 4), so the
+    # curvature's limit is infinite: the comb draws a zero tooth at t = 0 and scales the others by the largest
+    # finite curvature.
+    pts = [(0, 0, 0), (0, 0, 0), (10, 10, 0), (20, 0, 0)]
+    cusp = curves.make_bezier(doc, points=pts)
     comb = curves.make_comb(doc, (cusp, "Edge1"), scale=1.0, density=16)
     doc.recompute()
-    assert "Invalid" not in cusp.State
-    with pytest.raises(GeometryError, match=r"^Edge: the edge has a zero tangent"):
-        comb.Proxy.execute(comb)
+    assert "Invalid" not in comb.State
+    base, tips, kappa = shapes.comb(cusp.Shape.Edges[0], 16, 1.0)
+    want = BezierCurve(np.array(pts, dtype=float)).curvature(np.linspace(0, 1, 16))
+    assert np.isinf(kappa[0]) and np.array_equal(tips[0], base[0])
+    assert np.array_equal(kappa[1:], np.abs(want[1:]))
+    assert comb.MaxCurvature == float(np.abs(want[1:]).max())
 
 
 @pytest.mark.parametrize("prop, value, error, message", [
