@@ -17,10 +17,6 @@ Implicit surfaces: (15.61), (15.62) from the gradient and Hessian of ``f``.
 """
 import numpy as np
 
-from cagd_wb.core import bernstein as bn
-from cagd_wb.core.bezier import check_domain
-from cagd_wb.core.bspline import BSplineSurface
-from cagd_wb.core.rational import surface_derivatives
 from cagd_wb.core.validate import as_array, as_degree, as_points, as_real, as_weights
 from cagd_wb.errors import GeometryError
 
@@ -109,57 +105,13 @@ def principal_directions(ru, rv, ruu, ruv, rvv):
     return cs * e1 + sn * e2, -sn * e1 + cs * e2
 
 
-def bspline_second_derivatives(surface, u, v, chunk=65536):
-    """``(S_u, S_v, S_uu, S_uv, S_vv)`` of a :class:`BSplineSurface` through its Bézier patches.
-
-    Equal to ``surface.derivatives(u, v, 2)`` to rounding, and several times faster on many points: each
-    point gathers the net of its patch (Bézier extraction, §6.3) and contracts it with Bernstein-derivative
-    bases of the local parameters (scaled by the span widths), homogeneous then quotient rule when rational.
-    """
-    (a, b), (c, d) = surface.domain
-    u = np.atleast_1d(check_domain(u, a, b, "u")).ravel()
-    v = np.atleast_1d(check_domain(v, c, d, "v")).ravel()
-    if u.shape != v.shape:
-        raise GeometryError(f"u and v must have equal lengths, got {u.size} and {v.size}")
-    pieces = surface.to_bezier()
-    bu = np.unique([pc[0][0] for pc in pieces] + [pieces[-1][0][1]])
-    bv = np.unique([pc[1][0] for pc in pieces] + [pieces[-1][1][1]])
-    p, q = surface.degree_u, surface.degree_v
-    rational = surface.is_rational
-    width = 4 if rational else 3
-    rows = np.empty((bu.size - 1, bv.size - 1, (p + 1) * (q + 1) * width))
-    for (u0, _), (v0, _), h in pieces:
-        rows[int(np.searchsorted(bu, u0)), int(np.searchsorted(bv, v0))] = (h if rational else h[..., :-1]).ravel()
-    rows = rows.reshape(-1, rows.shape[-1])
-    out = np.zeros((3, 3, u.size, width))
-    nsv = bv.size - 1
-    for s in range(0, u.size, chunk):
-        uu, vv = u[s:s + chunk], v[s:s + chunk]
-        i = np.clip(np.searchsorted(bu, uu, side="right") - 1, 0, bu.size - 2)
-        j = np.clip(np.searchsorted(bv, vv, side="right") - 1, 0, nsv - 1)
-        hu, hv = bu[i + 1] - bu[i], bv[j + 1] - bv[j]
-        x, y = (uu - bu[i]) / hu, (vv - bv[j]) / hv
-        net = rows[i * nsv + j].reshape(-1, p + 1, (q + 1) * width)
-        # d^k/du^k of the local parameter's basis carries 1/h^k (chain rule through x = (u - u_i)/h).
-        basis_v = [bn.basis_derivatives(q, y, l) / hv[:, None] ** l for l in range(3)]
-        for k in range(3):
-            basis_u = bn.basis_derivatives(p, x, k) / hu[:, None] ** k
-            tmp = np.einsum("mi,mik->mk", basis_u, net).reshape(-1, q + 1, width)
-            for l in range(3 - k):
-                out[k, l, s:s + chunk] = np.einsum("mj,mjd->md", basis_v[l], tmp)
-    if rational:
-        out = surface_derivatives(out)
-    return out[1, 0], out[0, 1], out[2, 0], out[1, 1], out[0, 2]
-
-
 def _second_derivatives(surface, u, v):
     """``(S_u, S_v, S_uu, S_uv, S_vv)`` from ``surface.derivatives(u, v, order=2)``.
 
     Accepts both layouts in the kernel: the array ``D[k, l]`` of B-spline and Bézier surfaces, and the tuple
-    ``(S, S_s, S_t, S_ss, S_st, S_tt)`` of T-splines. B-spline surfaces take :func:`bspline_second_derivatives`.
+    ``(S, S_s, S_t, S_ss, S_st, S_tt)`` of T-splines (B-spline surfaces evaluate through their Bézier
+    patches, :func:`cagd_wb.core.elements.evaluate_patches`).
     """
-    if isinstance(surface, BSplineSurface):
-        return bspline_second_derivatives(surface, u, v)
     d = surface.derivatives(u, v, order=2)
     if isinstance(d, tuple):
         _, ru, rv, ruu, ruv, rvv = d

@@ -193,7 +193,8 @@ def test_bspline_curvatures_method_agrees_with_module():
     s = BSplineSurface(3, 3, clamped_knots(3, 5), clamped_knots(3, 6), pts)
     u, v = rng.uniform(0, 1, 30), rng.uniform(0, 1, 30)
     got = s.curvatures(u, v)
-    want = sc.curvatures_from_derivatives(*sc.bspline_second_derivatives(s, u, v))
+    d2 = s.derivatives(u, v, 2)
+    want = sc.curvatures_from_derivatives(d2[1, 0], d2[0, 1], d2[2, 0], d2[1, 1], d2[0, 2])
     for a, b in zip(got, want):
         assert np.array_equal(a, b)
     # And against the Cox-de Boor derivatives: a few hundred roundings relative to max|k| (~20 here).
@@ -257,7 +258,10 @@ def test_tspline_curvatures_equal_the_bspline_they_refine():
 @examples(30)
 @given(st.integers(1, 4), st.integers(1, 4), st.booleans(), st.data())
 def test_fast_bspline_derivatives_equal_cox_de_boor(p, q, rational, data):
+    """``BSplineSurface.derivatives`` (through the Bézier patches) against Cox-de Boor basis derivatives."""
     from strategies import knot_vectors
+    from cagd_wb.core.bspline import basis_matrix
+    from cagd_wb.core.rational import surface_derivatives
     nu, nv = data.draw(st.integers(p + 1, p + 4)), data.draw(st.integers(q + 1, q + 4))
     ku, kv = data.draw(knot_vectors(p, nu)), data.draw(knot_vectors(q, nv))
     pts = data.draw(hnp.arrays(np.float64, (nu, nv, 3), elements=st.floats(-2, 2)))
@@ -265,9 +269,16 @@ def test_fast_bspline_derivatives_equal_cox_de_boor(p, q, rational, data):
     surf = BSplineSurface(p, q, ku, kv, pts, w)
     u = np.array(data.draw(st.lists(st.floats(0, 1), min_size=5, max_size=5)))
     v = np.array(data.draw(st.lists(st.floats(0, 1), min_size=5, max_size=5)))
-    fast = sc.bspline_second_derivatives(surf, u, v)
     d = surf.derivatives(u, v, 2)
-    ref = (d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])
+    fast = (d[1, 0], d[0, 1], d[2, 0], d[1, 1], d[0, 2])
+    h = surf.homogeneous() if rational else pts
+    cdb = np.zeros((3, 3, u.size, h.shape[2]))
+    for k in range(3):
+        for l in range(3 - k):
+            cdb[k, l] = np.einsum("mi,mj,ijd->md", basis_matrix(ku, p, nu, u, k), basis_matrix(kv, q, nv, v, l), h)
+    if rational:
+        cdb = surface_derivatives(cdb)
+    ref = (cdb[1, 0], cdb[0, 1], cdb[2, 0], cdb[1, 1], cdb[0, 2])
     # Two exact-arithmetic-equal evaluations: Bézier extraction (knot insertion) + Bernstein vs Cox-de Boor.
     # A derivative of order (k, l) rounds like |P| (p/h_u)^k (q/h_v)^l, h the shortest nonempty spans (its
     # basis functions carry those factors and cancel), or like the derivative itself if larger; ~1e3
