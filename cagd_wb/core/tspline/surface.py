@@ -261,3 +261,10 @@ class TSpline:
 
     def __repr__(self):
         return f"TSpline(degree={self.degree}, control points={self.count}, domain={self.domain()})"
+
+    @staticmethod
+    def simplify(surface, tol, norm="max"):
+        """A T-spline with proven ``max |S - T| <= tol`` and few control points, from a B-spline surface or
+        a T-spline ``surface`` (seed §15.7, Figs. 15.10-15.12; :mod:`.simplify`)."""
+        from cagd_wb.core.tspline import simplify
+        return simplify.simplify(surface, tol, norm)

@@ -1,0 +1,393 @@
+"""T-spline simplification with a proven error bound (seed §15.7, Figs. 15.10-15.12).
+
+A B-spline surface (or a T-spline) ``S`` in, a T-spline ``T`` with far fewer control points out, with
+``max |S(s,t) - T(s,t)| <= tol`` over the whole domain **proven**, not sampled.
+
+Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and local refinement"):
+
+1. ``T`` lives in ``S``'s index space (the same knot vectors), so both have the same Bézier elements: the
+   union of their knot lines is ``S``'s grid. Its T-mesh is the union of the sides of a set of *cells*
+   (index rectangles) that tile the domain, plus the boundary band of ``(p-1)/2`` lines that odd degree
+   needs (:mod:`.tmesh`). Start with one cell (a single Bézier patch).
+2. Fit ``T``'s control points by least squares to ``S`` at ``(p+1) x (q+1)`` points inside every element
+   (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear).
+3. Bound the error on every element (:func:`error_bound`) and split the cells (at their middle index
+   line) that hold an element above ``tol``; T-junctions that end up facing each other across a face are
+   joined (second rule of §15.7.1). Repeat until the bound holds everywhere.
+
+The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
+from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
+``(2p, 2q)`` whose Bernstein coefficients are products of the nets (exact formula, :func:`product`); by the
+convex hull property its Euclidean norm is at most the largest norm of its coefficients, and each
+denominator is at least its smallest Bézier coefficient. The rounding of the extraction and the products
+is bounded from magnitude nets (the same sums over ``|c| |P|``, all ``c >= 0``) and added, so the bound
+holds for the surfaces the stored doubles define.
+"""
+import math
+import warnings
+from collections import namedtuple
+
+import numpy as np
+
+from cagd_wb.core.validate import as_count, as_tolerance
+from cagd_wb.errors import CertificationError, GeometryError
+
+U = np.finfo(float).eps / 2  # unit roundoff
+
+Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
+Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
+``tol`` was reached (``False``: the input itself is returned as a T-spline), refinement rounds and a
+sentence saying what happened."""
+
+
+def gamma(k):
+    """Higham's ``gamma_k = k u / (1 - k u)``: relative error bound of k roundings of nonnegative terms."""
+    return k * U / (1.0 - k * U)
+
+
+# --- the proof -----------------------------------------------------------------------------------
+def product(a, b):
+    """Bernstein coefficients of the product of tensor-product polynomials, per element.
+
+    ``a`` ``(E, p+1, q+1, d)``, ``b`` ``(E, p+1, q+1)`` -> ``(E, 2p+1, 2q+1, d)``:
+    ``c_ij = sum_(k+l=i, r+s=j) C(p,k) C(p,l) C(q,r) C(q,s) / (C(2p,i) C(2q,j)) a_kr b_ls`` (seed's
+    product of Bernstein polynomials, applied in both directions)."""
+    E, p1, q1, d = a.shape
+    p, q = p1 - 1, q1 - 1
+    bp = np.array([math.comb(p, k) for k in range(p1)], dtype=float)
+    bq = np.array([math.comb(q, k) for k in range(q1)], dtype=float)
+    scale = bp[:, None] * bq[None, :]
+    a2 = a * scale[None, :, :, None]
+    b2 = (b * scale[None])[..., None]
+    out = np.zeros((E, 2 * p + 1, 2 * q + 1, d))
+    for k in range(p1):
+        for r in range(q1):
+            out[:, k:k + p1, r:r + q1] += a2[:, k:k + 1, r:r + 1] * b2
+    den = np.array([math.comb(2 * p, i) for i in range(2 * p + 1)], dtype=float)[:, None] * \
+        np.array([math.comb(2 * q, j) for j in range(2 * q + 1)], dtype=float)[None, :]
+    return out / den[None, :, :, None]
+
+
+def _same_elements(a, b):
+    ea, eb = a.extraction, b.extraction
+    if a.degree != b.degree or not (np.array_equal(ea.su, eb.su) and np.array_equal(ea.tu, eb.tu)):
+        raise GeometryError("the two T-splines must share degree and Bézier elements (the same knot lines)")
+    return ea
+
+
+def _rounding_count(ts):
+    """Roundings in one extraction net coefficient: de Boor's blossom of each 1-D coefficient (p levels,
+    at most 7 roundings each on nonnegative terms, counted 8), the product of the two (1) and the
+    homogeneous point (1), and the sum over the F functions of the element (F)."""
+    ext = ts.extraction
+    p, q = ts.degree
+    f = int(np.max(np.diff(ext.ptr)))
+    return 8 * p + 8 * q + 2 + f
+
+
+def element_bounds(ts, reference):
+    """Proven bounds ``(E,)`` of ``max |ts - reference|`` on each Bézier element (both T-splines on the
+    same knot lines). ``inf`` where a denominator cannot be certified positive."""
+    ext = _same_elements(ts, reference)
+    p, q = ts.degree
+    hs, hr = ts.nets, reference.nets
+    ms = ext.nets(np.abs(ts.homogeneous()))  # magnitude nets: sum |c| |h| >= |net|
+    mr = reference.extraction.nets(np.abs(reference.homogeneous()))
+    gk = gamma(max(_rounding_count(ts), _rounding_count(reference)))
+    gp = gamma((p + 1) * (q + 1) + 4)  # product: 3 products, one sum of (p+1)(q+1) terms, one division
+    num = product(hs[..., :3], hr[..., 3]) - product(hr[..., :3], hs[..., 3])
+    mag = product(ms[..., :3], mr[..., 3]) + product(mr[..., :3], ms[..., 3])
+    # |computed - exact| of each product coefficient: the operands' errors (gamma_k each, on magnitudes)
+    # and the product's own rounding; the subtraction adds one rounding of the result (gamma_1 below)
+    err = (2 * gk + gk * gk + gp) * (1 + gp) * mag
+    dn = np.linalg.norm(num, axis=-1) * (1 + gamma(5)) + np.linalg.norm(err, axis=-1) * (1 + gamma(5))
+    top = dn.reshape(dn.shape[0], -1).max(axis=1) + gamma(1) * np.linalg.norm(mag, axis=-1).reshape(
+        dn.shape[0], -1).max(axis=1)
+    wt = (hs[..., 3] - gk * ms[..., 3] * (1 + gk)).reshape(dn.shape[0], -1).min(axis=1)
+    wr = (hr[..., 3] - gk * mr[..., 3] * (1 + gk)).reshape(dn.shape[0], -1).min(axis=1)
+    den = wt * wr * (1 - gamma(4))
+    out = np.full(dn.shape[0], np.inf)
+    ok = (wt > 0) & (wr > 0)
+    out[ok] = top[ok] / den[ok] * (1 + gamma(2))
+    return out
+
+
+def error_bound(ts, reference):
+    """Proven bound of ``max |ts(s,t) - reference(s,t)|`` over the whole domain (Euclidean norm)."""
+    return float(element_bounds(ts, reference).max())
+
+
+# --- the input -----------------------------------------------------------------------------------
+def as_reference(surface):
+    """The input as a T-spline in its own index space (a B-spline surface becomes its full grid)."""
+    from cagd_wb.core.bspline import BSplineSurface
+    from cagd_wb.core.tspline.surface import TSpline
+    if isinstance(surface, TSpline):
+        return surface
+    if isinstance(surface, BSplineSurface):
+        return TSpline.from_bspline(surface)
+    raise GeometryError(f"surface: expected a BSplineSurface or a TSpline, got {type(surface).__name__} "
+                        f"(convert it to a B-spline surface first, in FreeCAD with toBSpline())")
+
+
+# --- T-mesh from cells ---------------------------------------------------------------------------
+def _vertices(hseg, vseg):
+    """Vertices ``{(i, j)}`` of a set of horizontal ``(j, i0, i1)`` and vertical ``(i, j0, j1)`` segments:
+    their ends and their crossings."""
+    H = np.array(sorted(hseg), dtype=np.int64).reshape(-1, 3)
+    V = np.array(sorted(vseg), dtype=np.int64).reshape(-1, 3)
+    pts = {(int(c), int(r)) for r, c0, c1 in H for c in (c0, c1)}
+    pts |= {(int(c), int(r)) for c, r0, r1 in V for r in (r0, r1)}
+    hit = ((H[:, None, 1] <= V[None, :, 0]) & (V[None, :, 0] <= H[:, None, 2]) &
+           (V[None, :, 1] <= H[:, None, 0]) & (H[:, None, 0] <= V[None, :, 2]))
+    a, b = np.nonzero(hit)
+    pts |= set(zip(V[b, 0].tolist(), H[a, 0].tolist()))
+    return pts
+
+
+def _edges(pts, hseg, vseg):
+    """Edges between consecutive vertices of a line where a segment covers the gap."""
+    vid = {v: k for k, v in enumerate(pts)}
+    edges = []
+    for axis, segs in ((0, hseg), (1, vseg)):
+        lines = {}
+        for v in pts:
+            line, x = (v[1], v[0]) if axis == 0 else (v[0], v[1])
+            lines.setdefault(line, []).append(x)
+        cover = {}
+        for line, x0, x1 in segs:
+            cover.setdefault(line, []).append((x0, x1))
+        for line, xs in lines.items():
+            xs.sort()
+            spans = cover.get(line, [])
+            for x, y in zip(xs[:-1], xs[1:]):
+                if any(x0 <= x and y <= x1 for x0, x1 in spans):
+                    a, b = ((x, line), (y, line)) if axis == 0 else ((line, x), (line, y))
+                    edges.append((vid[a], vid[b]))
+    return edges
+
+
+class _Layout:
+    """Index-space geometry of the reference: the element lines, the band of boundary lines."""
+
+    def __init__(self, ref):
+        p, q = ref.degree
+        self.degree = (p, q)
+        self.h = ((p + 1) // 2, (q + 1) // 2)
+        self.ns, self.nt = ref.knots_s.size, ref.knots_t.size
+        self.knots = (ref.knots_s, ref.knots_t)
+
+    def segments(self, cells, extra):
+        """Segments of the cells' sides, the joins ``extra`` and the boundary band."""
+        (p, q), (hs, ht), ns, nt = self.degree, self.h, self.ns, self.nt
+        hseg, vseg = set(extra[0]), set(extra[1])
+        for a0, a1, b0, b1 in cells:
+            hseg |= {(b0, a0, a1), (b1, a0, a1)}
+            vseg |= {(a0, b0, b1), (a1, b0, b1)}
+        for c in list(range(hs, p)) + list(range(ns - p, ns - hs)):
+            vseg.add((c, ht, nt - 1 - ht))
+        for r in list(range(ht, q)) + list(range(nt - q, nt - ht)):
+            hseg.add((r, hs, ns - 1 - hs))
+        pts = _vertices(hseg, vseg)
+        for c, r in pts:  # the band: continue every line that meets the domain boundary to the mesh edge
+            if r == q and q > ht:
+                vseg.add((c, ht, q))
+            if r == nt - 1 - q and q > ht:
+                vseg.add((c, nt - 1 - q, nt - 1 - ht))
+            if c == p and p > hs:
+                hseg.add((r, hs, p))
+            if c == ns - 1 - p and p > hs:
+                hseg.add((r, ns - 1 - p, ns - 1 - hs))
+        return hseg, vseg
+
+    def tspline(self, cells, extra, max_joins=10000):
+        """The valid T-spline (zero control points) whose mesh the cells define; facing T-junctions are
+        joined by adding segments to ``extra`` (in place)."""
+        from cagd_wb.core.tspline.surface import TSpline
+        from cagd_wb.core.tspline.tmesh import TMesh
+        for _ in range(max_joins):
+            hseg, vseg = self.segments(cells, extra)
+            pts = sorted(_vertices(hseg, vseg))
+            edges = _edges(pts, hseg, vseg)
+            ij = np.array(pts, dtype=np.int64)
+            mesh = TMesh(self.degree, self.knots[0], self.knots[1], ij, edges, validate=False)
+            joins = 0
+            for k in range(ij.shape[0]):
+                pair = mesh.connectable(k)
+                if pair is not None:
+                    (ia, ja), (ib, jb) = mesh.ij[pair[0]].tolist(), mesh.ij[pair[1]].tolist()
+                    if ja == jb:
+                        extra[0].add((ja, min(ia, ib), max(ia, ib)))
+                    else:
+                        extra[1].add((ia, min(ja, jb), max(ja, jb)))
+                    joins += 1
+            if not joins:
+                return TSpline(self.degree, self.knots[0], self.knots[1], ij, np.zeros((ij.shape[0], 3)),
+                               None, edges)
+        raise CertificationError("simplify: joining facing T-junctions did not settle")
+
+
+# --- fitting -------------------------------------------------------------------------------------
+def _samples(n):
+    """Bernstein matrix ``(n+1, n+1)`` at ``n+1`` points strictly inside [0, 1]."""
+    x = (np.arange(n + 1) + 0.5) / (n + 1)
+    return np.stack([math.comb(n, k) * x ** k * (1 - x) ** (n - k) for k in range(n + 1)], axis=1)
+
+
+def reference_samples(ref):
+    """``S`` at the fitting points of every element ``(E, p+1, q+1, 3)``."""
+    p, q = ref.degree
+    bs, bt = _samples(p), _samples(q)
+    h = np.einsum("ai,eijd,bj->eabd", bs, ref.nets, bt)
+    return h[..., :3] / h[..., 3:]
+
+
+def fit(ts, targets):
+    """Least-squares control points of ``ts`` (unit weights: the basis ``B_i / sum B_j`` of (15.7)) to the
+    ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element; a new T-spline."""
+    ext = ts.extraction
+    p, q = ts.degree
+    n = ts.count
+    bs, bt = _samples(p), _samples(q)
+    vs = ext.cs @ bs.T  # (M, p+1): each function's s-factor at the fitting abscissae
+    vt = ext.ct @ bt.T
+    val = (vs[:, :, None] * vt[:, None, :]).reshape(vs.shape[0], -1)
+    cells = ext.ptr.size - 1
+    w = np.add.reduceat(val, ext.ptr[:-1], axis=0)  # sum of the blending functions (ptr has no empty run)
+    val = val / w[ext.cell]
+    cnt = np.diff(ext.ptr)
+    kmax = int(cnt.max())
+    loc = np.arange(ext.func.size) - ext.ptr[ext.cell]
+    R = np.zeros((cells, kmax, val.shape[1]))
+    R[ext.cell, loc] = val
+    F = np.full((cells, kmax), n, dtype=np.int64)
+    F[ext.cell, loc] = ext.func
+    G = np.einsum("ckx,clx->ckl", R, R)
+    idx = (F[:, :, None] * (n + 1) + F[:, None, :]).ravel()
+    gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
+    tgt = targets.reshape(cells, -1, 3)
+    rl = np.einsum("ckx,cxd->ckd", R, tgt)
+    rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
+                    for d in range(3)], axis=1)
+    try:
+        L = np.linalg.cholesky(gram)
+        pts = np.linalg.solve(L.T, np.linalg.solve(L, rhs))
+    except np.linalg.LinAlgError:  # linearly dependent blending functions: the minimum-norm solution
+        pts = np.linalg.lstsq(gram, rhs, rcond=None)[0]
+    return ts.with_points(pts, np.ones(n))
+
+
+# --- refinement ----------------------------------------------------------------------------------
+def _split(cell):
+    a0, a1, b0, b1 = cell
+    sa = [(a0, (a0 + a1) // 2), ((a0 + a1) // 2, a1)] if a1 - a0 >= 2 else [(a0, a1)]
+    sb = [(b0, (b0 + b1) // 2), ((b0 + b1) // 2, b1)] if b1 - b0 >= 2 else [(b0, b1)]
+    return [(x0, x1, y0, y1) for x0, x1 in sa for y0, y1 in sb]
+
+
+def _cell_errors(cells, err, ext, knots):
+    """Largest element bound inside each cell ``(len(cells),)``."""
+    ks, kt = knots
+    out = np.zeros(len(cells))
+    for k, (a0, a1, b0, b1) in enumerate(cells):
+        e0, e1 = np.searchsorted(ext.su, ks[a0]), np.searchsorted(ext.su, ks[a1])
+        f0, f1 = np.searchsorted(ext.tu, kt[b0]), np.searchsorted(ext.tu, kt[b1])
+        block = err[e0:e1, f0:f1]
+        out[k] = block.max() if block.size else 0.0
+    return out
+
+
+def _neighbours(C):
+    """Side adjacency of the cells ``C`` ``(m, 4)``: boolean ``(m, m)`` arrays ``left[c, d]`` (d touches c's
+    left side along a stretch of positive length), ``right``, ``below``, ``above``."""
+    a0, a1, b0, b1 = (C[:, k] for k in range(4))
+    ov_t = (b0[:, None] < b1[None, :]) & (b0[None, :] < b1[:, None])
+    ov_s = (a0[:, None] < a1[None, :]) & (a0[None, :] < a1[:, None])
+    return ((a1[None, :] == a0[:, None]) & ov_t, (a0[None, :] == a1[:, None]) & ov_t,
+            (b1[None, :] == b0[:, None]) & ov_s, (b0[None, :] == b1[:, None]) & ov_s)
+
+
+def _refine(cells, bad, h, extra):
+    """Split the bad cells, each with a cross whose lines overhang into the next cell on both sides (so
+    that T-junction extensions of one cross do not meet, the analysis-suitable case where the blending
+    functions sum to one). A cell with split neighbours on two perpendicular sides is split too (no
+    re-entrant corners), and a bad cell that is one index interval both ways splits the cells within the
+    reach ``h`` of a blending function. Adds the overhangs to ``extra`` (in place)."""
+    C = np.array(cells, dtype=np.int64).reshape(-1, 4)
+    bad = np.asarray(bad, dtype=bool).copy()
+    single = bad & (C[:, 1] - C[:, 0] < 2) & (C[:, 3] - C[:, 2] < 2)
+    for g in C[single]:
+        bad |= ((C[:, 0] <= g[1] + h[0]) & (g[0] - h[0] <= C[:, 1]) & (C[:, 2] <= g[3] + h[1]) &
+                (g[2] - h[1] <= C[:, 3]))
+    left, right, below, above = _neighbours(C)
+    for _ in range(len(cells)):
+        side_s = (left & bad[None, :]).any(1) | (right & bad[None, :]).any(1)
+        side_t = (below & bad[None, :]).any(1) | (above & bad[None, :]).any(1)
+        grow = ~bad & side_s & side_t
+        if not grow.any():
+            break
+        bad |= grow
+    am, bm = (C[:, 0] + C[:, 1]) // 2, (C[:, 2] + C[:, 3]) // 2
+    for k in np.nonzero(bad)[0].tolist():
+        a0, a1, b0, b1 = C[k].tolist()
+        if a1 - a0 >= 2:
+            x = am[k]
+            dn = (C[:, 3] == b0) & (C[:, 0] <= x) & (x <= C[:, 1])
+            up = (C[:, 2] == b1) & (C[:, 0] <= x) & (x <= C[:, 1])
+            extra[1].add((int(x), int(C[dn, 2].max()) if dn.any() else b0, int(C[up, 3].min()) if up.any() else b1))
+        if b1 - b0 >= 2:
+            y = bm[k]
+            lf = (C[:, 1] == a0) & (C[:, 2] <= y) & (y <= C[:, 3])
+            rt = (C[:, 0] == a1) & (C[:, 2] <= y) & (y <= C[:, 3])
+            extra[0].add((int(y), int(C[lf, 0].max()) if lf.any() else a0, int(C[rt, 1].min()) if rt.any() else a1))
+    out = []
+    for c, b in zip(cells, bad.tolist()):
+        out.extend(_split(c) if b else [c])
+    return out
+
+
+def simplify_report(surface, tol, norm="max", max_rounds=64):
+    """:func:`simplify` with its certificate: a :class:`Simplified` ``(tspline, bound, reached, rounds,
+    message)``. ``max_rounds`` bounds the refinement rounds (the work bound)."""
+    if norm != "max":
+        raise GeometryError(f"norm: only 'max' (the largest Euclidean distance) is supported, got {norm!r}")
+    ref = as_reference(surface)
+    max_rounds = as_count(max_rounds, "max_rounds", minimum=1)
+    floor = 2.0 * error_bound(ref, ref)
+    tol = as_tolerance(tol, "tol", floor=floor, why="the rounding of the certifying comparison nets")
+    lay = _Layout(ref)
+    p, q = ref.degree
+    targets = reference_samples(ref)
+    cells = [(p, lay.ns - 1 - p, q, lay.nt - 1 - q)]
+    extra = (set(), set())
+    ext = ref.extraction
+    for rounds in range(1, max_rounds + 1):
+        ts = fit(lay.tspline(cells, extra), targets)
+        if ts.count >= ref.count:
+            break
+        err = element_bounds(ts, ref)
+        bound = float(err.max())
+        if bound <= tol:
+            return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
+                                                       f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
+        bad = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots) > tol
+        cells = _refine(cells, bad, lay.h, extra)
+    else:
+        rounds = max_rounds
+    bound = error_bound(ref, ref)
+    return Simplified(ref, bound, False, rounds,
+                      f"simplify could not reach tol {tol:.3g} with fewer control points within {rounds} rounds; "
+                      f"returned the input as a T-spline ({ref.count} control points)")
+
+
+def simplify(surface, tol, norm="max", max_rounds=64):
+    """A T-spline ``T`` with proven ``max |S(s,t) - T(s,t)| <= tol`` over the whole domain and (usually) far
+    fewer control points than the B-spline surface or T-spline ``surface`` (seed §15.7, Figs. 15.10-15.12).
+
+    When ``tol`` cannot be reached with fewer control points within ``max_rounds`` refinement rounds, the
+    input itself is returned as a T-spline, with a :class:`UserWarning` saying so. See
+    :func:`simplify_report` for the bound and the counts."""
+    r = simplify_report(surface, tol, norm, max_rounds)
+    if not r.reached:
+        warnings.warn(r.message, UserWarning, stacklevel=2)
+    return r.tspline
