@@ -280,8 +280,11 @@ def fit(ts, targets):
 # --- refinement ----------------------------------------------------------------------------------
 def _split(cell):
     a0, a1, b0, b1 = cell
-    sa = [(a0, (a0 + a1) // 2), ((a0 + a1) // 2, a1)] if a1 - a0 >= 2 else [(a0, a1)]
-    sb = [(b0, (b0 + b1) // 2), ((b0 + b1) // 2, b1)] if b1 - b0 >= 2 else [(b0, b1)]
+    ds, dt = a1 - a0, b1 - b0
+    sa = [(a0, (a0 + a1) // 2), ((a0 + a1) // 2, a1)] if ds >= 2 and ds >= dt else [(a0, a1)]
+    sb = [(b0, (b0 + b1) // 2), ((b0 + b1) // 2, b1)] if dt >= 2 and dt >= ds else [(b0, b1)]
+    if len(sa) == 2 and len(sb) == 2:
+        sb = [(b0, b1)]
     return [(x0, x1, y0, y1) for x0, x1 in sa for y0, y1 in sb]
 
 
@@ -297,45 +300,28 @@ def _cell_errors(cells, err, ext, knots):
     return out
 
 
-def _neighbours(C):
-    """Side adjacency of the cells ``C`` ``(m, 4)``: boolean ``(m, m)`` arrays ``left[c, d]`` (d touches c's
-    left side along a stretch of positive length), ``right``, ``below``, ``above``."""
-    a0, a1, b0, b1 = (C[:, k] for k in range(4))
-    ov_t = (b0[:, None] < b1[None, :]) & (b0[None, :] < b1[:, None])
-    ov_s = (a0[:, None] < a1[None, :]) & (a0[None, :] < a1[:, None])
-    return ((a1[None, :] == a0[:, None]) & ov_t, (a0[None, :] == a1[:, None]) & ov_t,
-            (b1[None, :] == b0[:, None]) & ov_s, (b0[None, :] == b1[:, None]) & ov_s)
-
-
 def _refine(cells, bad, h, extra):
-    """Split the bad cells, each with a cross whose lines overhang into the next cell on both sides (so
-    that T-junction extensions of one cross do not meet, the analysis-suitable case where the blending
-    functions sum to one). A cell with split neighbours on two perpendicular sides is split too (no
-    re-entrant corners), and a bad cell that is one index interval both ways splits the cells within the
-    reach ``h`` of a blending function. Adds the overhangs to ``extra`` (in place)."""
+    """Split the bad cells across their longer side, the new line overhanging into the next cell on both
+    ends (so that the T-junction extensions of one split do not meet, which keeps the blending functions
+    summing to one in the simple cases; the bound never relies on it). A bad cell that is one index interval
+    both ways splits the cells within the reach ``h - 1`` of it instead. Adds the overhangs to ``extra``
+    (in place)."""
     C = np.array(cells, dtype=np.int64).reshape(-1, 4)
     bad = np.asarray(bad, dtype=bool).copy()
     single = bad & (C[:, 1] - C[:, 0] < 2) & (C[:, 3] - C[:, 2] < 2)
     for g in C[single]:
-        bad |= ((C[:, 0] <= g[1] + h[0]) & (g[0] - h[0] <= C[:, 1]) & (C[:, 2] <= g[3] + h[1]) &
-                (g[2] - h[1] <= C[:, 3]))
-    left, right, below, above = _neighbours(C)
-    for _ in range(len(cells)):
-        side_s = (left & bad[None, :]).any(1) | (right & bad[None, :]).any(1)
-        side_t = (below & bad[None, :]).any(1) | (above & bad[None, :]).any(1)
-        grow = ~bad & side_s & side_t
-        if not grow.any():
-            break
-        bad |= grow
+        bad |= ((C[:, 0] <= g[1] + h[0] - 1) & (g[0] - h[0] + 1 <= C[:, 1]) & (C[:, 2] <= g[3] + h[1] - 1) &
+                (g[2] - h[1] + 1 <= C[:, 3]))
     am, bm = (C[:, 0] + C[:, 1]) // 2, (C[:, 2] + C[:, 3]) // 2
     for k in np.nonzero(bad)[0].tolist():
         a0, a1, b0, b1 = C[k].tolist()
-        if a1 - a0 >= 2:
+        kids = _split((a0, a1, b0, b1))
+        if len(kids) > 1 and kids[0][1] != a1:
             x = am[k]
             dn = (C[:, 3] == b0) & (C[:, 0] <= x) & (x <= C[:, 1])
             up = (C[:, 2] == b1) & (C[:, 0] <= x) & (x <= C[:, 1])
             extra[1].add((int(x), int(C[dn, 2].max()) if dn.any() else b0, int(C[up, 3].min()) if up.any() else b1))
-        if b1 - b0 >= 2:
+        if len(kids) > 1 and kids[0][3] != b1:
             y = bm[k]
             lf = (C[:, 1] == a0) & (C[:, 2] <= y) & (y <= C[:, 3])
             rt = (C[:, 0] == a1) & (C[:, 2] <= y) & (y <= C[:, 3])
@@ -371,7 +357,11 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
         bad = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots) > tol
-        cells = _refine(cells, bad, lay.h, extra)
+        before = len(extra[0]) + len(extra[1])
+        new = _refine(cells, bad, lay.h, extra)
+        if new == cells and len(extra[0]) + len(extra[1]) == before:  # nothing left to split
+            break
+        cells = new
     else:
         rounds = max_rounds
     bound = error_bound(ref, ref)

@@ -1,0 +1,137 @@
+"""TSpline.simplify (issue 16): proven bound, exact recovery, rational and T-spline input, bad input."""
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from strategies import examples
+
+from cagd_wb.core.bspline import BSplineSurface
+from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.tspline import simplify as sm
+from cagd_wb.errors import DegreeError, GeometryError, ToleranceError
+
+U = np.finfo(float).eps / 2
+
+
+def bumps(rng, n, radius=0.08, weights=False):
+    """A smooth bicubic graph with two random Gaussian bumps (control points at the Greville abscissae)."""
+    knots = np.r_[[0.0] * 3, np.linspace(0.0, 1.0, n - 2), [1.0] * 3]
+    g = np.array([knots[i + 1:i + 4].mean() for i in range(n)])
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    Z = 0.2 * np.sin(2 * X) * np.cos(1.5 * Y)
+    for _ in range(2):
+        cx, cy = rng.uniform(0.2, 0.8, 2)
+        Z = Z + 0.05 * np.exp(-((X - cx) ** 2 + (Y - cy) ** 2) / radius ** 2)
+    w = rng.uniform(0.7, 1.4, (n, n)) if weights else None
+    return BSplineSurface(3, 3, knots, knots, np.stack([X, Y, Z], axis=-1), w)
+
+
+def measured(a, b, m=61):
+    u = np.linspace(0.0, 1.0, m)
+    s, t = (x.ravel() for x in np.meshgrid(u, u, indexing="ij"))
+    return float(np.linalg.norm(a.evaluate(s, t) - b.evaluate(s, t), axis=1).max())
+
+
+def eval_slack(srf):
+    """Rounding of the *measured* distance: each evaluation (de Boor / extraction of a bicubic, at most ~64
+    roundings on convex combinations of points of size <= max|P|) errs by <= gamma_64 max|P| per coordinate,
+    two evaluations and the norm of 3 components: 4 * 64 u max|P| covers it."""
+    return 4 * 64 * U * float(np.abs(srf.points).max())
+
+
+def test_bump_surface_within_tol_with_fewer_points():
+    srf = bumps(np.random.default_rng(3), 20)
+    tol = 1e-3 * np.sqrt(2)
+    r = sm.simplify_report(srf, tol)
+    assert r.reached
+    assert r.bound <= tol
+    assert r.tspline.count < 400
+    assert measured(r.tspline, srf) <= r.bound + eval_slack(srf)
+
+
+def test_recovers_a_refined_bezier_patch():
+    """A bicubic Bézier patch refined by knot insertion to 10 x 10 control points is one T-spline
+    element in disguise: simplify finds the 16 points (the fit is exact up to rounding)."""
+    rng = np.random.default_rng(5)
+    srf = BSplineSurface(3, 3, [0, 0, 0, 0, 1, 1, 1, 1], [0, 0, 0, 0, 1, 1, 1, 1], rng.uniform(-1, 1, (4, 4, 3)))
+    for x in np.linspace(0, 1, 8)[1:-1]:
+        srf = srf.insert_knot_u(x).insert_knot_v(x)
+    ts = TSpline.simplify(srf, 1e-10)
+    assert ts.count == 16
+    assert sm.error_bound(ts, sm.as_reference(srf)) <= 1e-10
+
+
+def test_rational_input_bound_holds():
+    srf = bumps(np.random.default_rng(7), 12, weights=True)
+    r = sm.simplify_report(srf, 5e-3)
+    assert r.bound <= 5e-3 or not r.reached
+    assert measured(r.tspline, srf) <= r.bound + eval_slack(srf)
+
+
+def test_tspline_input():
+    """A T-spline after editing: refine a B-spline locally, move the new points, simplify it."""
+    srf = bumps(np.random.default_rng(11), 10)
+    ts = TSpline.from_bspline(srf)
+    ts = ts.insert([(0.5, 2 / 7), (0.5, 3 / 7)])
+    moved = ts.control_points.copy()
+    moved[-2:, 2] += 0.02
+    ts = ts.with_points(moved)
+    r = sm.simplify_report(ts, 2e-3)
+    assert r.reached and r.tspline.count < ts.count
+    assert measured(r.tspline, ts) <= r.bound + eval_slack(srf)
+
+
+def test_unreachable_within_work_bound_returns_input():
+    srf = bumps(np.random.default_rng(13), 12)
+    with pytest.warns(UserWarning, match="could not reach tol"):
+        ts = sm.simplify(srf, 1e-6, max_rounds=1)
+    assert ts.count == 144
+    assert np.array_equal(ts.control_points, srf.points.reshape(-1, 3))
+
+
+@pytest.mark.parametrize("tol", [0.0, -1e-3, float("nan"), float("inf"), "1e-3", None])
+def test_bad_tolerance(tol):
+    srf = bumps(np.random.default_rng(1), 8)
+    with pytest.raises(ToleranceError, match="tol"):
+        TSpline.simplify(srf, tol)
+
+
+def test_tolerance_below_the_certifiable_floor():
+    srf = bumps(np.random.default_rng(1), 8)
+    with pytest.raises(ToleranceError, match=r"tol: .* use tol >= "):
+        TSpline.simplify(srf, 1e-18)
+
+
+@pytest.mark.parametrize("thing", [np.zeros((4, 4, 3)), "surface", None])
+def test_not_a_bspline(thing):
+    with pytest.raises(GeometryError, match="surface: expected a BSplineSurface or a TSpline.*toBSpline"):
+        TSpline.simplify(thing, 1e-3)
+
+
+def test_bad_norm_and_even_degree():
+    srf = bumps(np.random.default_rng(1), 8)
+    with pytest.raises(GeometryError, match="norm"):
+        TSpline.simplify(srf, 1e-3, norm="l2")
+    quad = BSplineSurface(2, 2, [0, 0, 0, 1, 1, 1], [0, 0, 0, 1, 1, 1], np.zeros((3, 3, 3)))
+    with pytest.raises(DegreeError, match="degrees"):
+        TSpline.simplify(quad, 1e-3)
+
+
+@examples(12, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), n=st.integers(5, 9), rational=st.booleans(),
+       rel=st.floats(1e-4, 1e-1))
+def test_proven_bound_is_at_least_the_measured_error(seed, n, rational, rel):
+    rng = np.random.default_rng(seed)
+    knots = np.r_[[0.0] * 4, np.sort(rng.uniform(0.05, 0.95, n - 4)), [1.0] * 4]
+    knots_v = np.r_[[0.0] * 3, np.linspace(0, 1, n - 3), [1.0] * 3]
+    pts = rng.uniform(-1, 1, (n, n - 1, 3))
+    w = rng.uniform(0.5, 2.0, (n, n - 1)) if rational else None
+    srf = BSplineSurface(3, 3, knots, knots_v, pts, w)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # an unreachable tol returns the input: still a bound
+        r = sm.simplify_report(srf, rel)
+    assert measured(r.tspline, srf, 41) <= r.bound + eval_slack(srf)
+    assert r.bound <= rel or not r.reached
