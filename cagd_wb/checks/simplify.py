@@ -15,7 +15,7 @@ import numpy as np
 from cagd_wb.occ.freecad import import_freecad
 
 
-def bump_surface(rng, n=40, bumps=2, amplitude=0.05, radius=0.06):
+def bump_surface(rng, n=40, bumps=2, amplitude=0.05, radius=0.03):
     """A clamped uniform bicubic ``BSplineSurface`` on [0, 1]^2 with ``n x n`` control points: the graph of
     ``0.2 sin(2x) cos(1.5y)`` plus ``bumps`` Gaussians ``amplitude exp(-d^2 / radius^2)`` at random centres,
     sampled at the Greville abscissae (so x and y are linear in the parameters)."""
