@@ -85,15 +85,21 @@ def _rounding_count(ts):
     return 8 * p + 8 * q + 2 + f
 
 
-def element_bounds(ts, reference):
+def net_pair(ts):
+    """``(nets, magnitude nets, rounding count)`` of a T-spline: the homogeneous Bézier nets, the same sums
+    over ``|c| |h|`` (which bound ``|net|`` and scale its rounding) and :func:`_rounding_count`."""
+    return ts.nets, ts.extraction.nets(np.abs(ts.homogeneous())), _rounding_count(ts)
+
+
+def element_bounds(ts, reference, reference_nets=None):
     """Proven bounds ``(E,)`` of ``max |ts - reference|`` on each Bézier element (both T-splines on the
-    same knot lines). ``inf`` where a denominator cannot be certified positive."""
-    ext = _same_elements(ts, reference)
+    same knot lines). ``inf`` where a denominator cannot be certified positive. ``reference_nets``:
+    :func:`net_pair` of the reference, when the caller compares many T-splines with one reference."""
+    _same_elements(ts, reference)
     p, q = ts.degree
-    hs, hr = ts.nets, reference.nets
-    ms = ext.nets(np.abs(ts.homogeneous()))  # magnitude nets: sum |c| |h| >= |net|
-    mr = reference.extraction.nets(np.abs(reference.homogeneous()))
-    gk = gamma(max(_rounding_count(ts), _rounding_count(reference)))
+    hs, ms, ks = net_pair(ts)
+    hr, mr, kr = net_pair(reference) if reference_nets is None else reference_nets
+    gk = gamma(max(ks, kr))
     gp = gamma((p + 1) * (q + 1) + 4)  # product: 3 products, one sum of (p+1)(q+1) terms, one division
     num = product(hs[..., :3], hr[..., 3]) - product(hr[..., :3], hs[..., 3])
     mag = product(ms[..., :3], mr[..., 3]) + product(mr[..., :3], ms[..., 3])
@@ -112,9 +118,9 @@ def element_bounds(ts, reference):
     return out
 
 
-def error_bound(ts, reference):
+def error_bound(ts, reference, reference_nets=None):
     """Proven bound of ``max |ts(s,t) - reference(s,t)|`` over the whole domain (Euclidean norm)."""
-    return float(element_bounds(ts, reference).max())
+    return float(element_bounds(ts, reference, reference_nets).max())
 
 
 # --- the input -----------------------------------------------------------------------------------
@@ -339,7 +345,8 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         raise GeometryError(f"norm: only 'max' (the largest Euclidean distance) is supported, got {norm!r}")
     ref = as_reference(surface)
     max_rounds = as_count(max_rounds, "max_rounds", minimum=1)
-    floor = 2.0 * error_bound(ref, ref)
+    rn = net_pair(ref)
+    floor = 2.0 * error_bound(ref, ref, rn)
     tol = as_tolerance(tol, "tol", floor=floor, why="the rounding of the certifying comparison nets")
     lay = _Layout(ref)
     p, q = ref.degree
@@ -351,7 +358,7 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         ts = fit(lay.tspline(cells, extra), targets)
         if ts.count >= ref.count:
             break
-        err = element_bounds(ts, ref)
+        err = element_bounds(ts, ref, rn)
         bound = float(err.max())
         if bound <= tol:
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
@@ -364,7 +371,7 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         cells = new
     else:
         rounds = max_rounds
-    bound = error_bound(ref, ref)
+    bound = error_bound(ref, ref, rn)
     return Simplified(ref, bound, False, rounds,
                       f"simplify could not reach tol {tol:.3g} with fewer control points within {rounds} rounds; "
                       f"returned the input as a T-spline ({ref.count} control points)")
