@@ -33,6 +33,10 @@ from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import CertificationError, GeometryError
 
 U = np.finfo(float).eps / 2  # unit roundoff
+#: A round splits only the cells whose bound exceeds ``max(tol, worst / WORST_FIRST)``: the error is driven
+#: down where it is largest first, since a split usually cuts it ~10x and splitting every cell above tol at
+#: once overshoots (measured on the bench bumps: 238-255 points instead of 287-445 for 40 x 40).
+WORST_FIRST = 4.0
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -363,9 +367,12 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         if bound <= tol:
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
-        bad = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots) > tol
+        ce = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots)
+        bad = ce > max(tol, bound / WORST_FIRST)
         before = len(extra[0]) + len(extra[1])
         new = _refine(cells, bad, lay.h, extra)
+        if new == cells and len(extra[0]) + len(extra[1]) == before:  # the worst cannot split: all above tol
+            new = _refine(cells, ce > tol, lay.h, extra)
         if new == cells and len(extra[0]) + len(extra[1]) == before:  # nothing left to split
             break
         cells = new
