@@ -61,15 +61,16 @@ def product(a, b):
     bp = np.array([math.comb(p, k) for k in range(p1)], dtype=float)
     bq = np.array([math.comb(q, k) for k in range(q1)], dtype=float)
     scale = bp[:, None] * bq[None, :]
-    a2 = a * scale[None, :, :, None]
-    b2 = (b * scale[None])[..., None]
-    out = np.zeros((E, 2 * p + 1, 2 * q + 1, d))
+    # elements last, so every operation runs on contiguous rows of E numbers
+    a2 = np.ascontiguousarray((a * scale[None, :, :, None]).transpose(1, 2, 3, 0))  # (p+1, q+1, d, E)
+    b2 = np.ascontiguousarray((b * scale[None]).transpose(1, 2, 0))[:, :, None, :]  # (p+1, q+1, 1, E)
+    out = np.zeros((2 * p + 1, 2 * q + 1, d, E))
     for k in range(p1):
         for r in range(q1):
-            out[:, k:k + p1, r:r + q1] += a2[:, k:k + 1, r:r + 1] * b2
+            out[k:k + p1, r:r + q1] += a2[k, r] * b2
     den = np.array([math.comb(2 * p, i) for i in range(2 * p + 1)], dtype=float)[:, None] * \
         np.array([math.comb(2 * q, j) for j in range(2 * q + 1)], dtype=float)[None, :]
-    return out / den[None, :, :, None]
+    return (out / den[:, :, None, None]).transpose(3, 0, 1, 2)
 
 
 def _same_elements(a, b):
@@ -89,10 +90,32 @@ def _rounding_count(ts):
     return 8 * p + 8 * q + 2 + f
 
 
+def padded(ext):
+    """The extraction per element, padded to the most functions ``k`` of one element: coefficients
+    ``(E, k, (p+1)(q+1))`` (the outer products of the 1-D ones, zero in the padding) and function numbers
+    ``(E, k)`` (``n`` in the padding: the caller appends a zero row)."""
+    cells = ext.ptr.size - 1
+    kmax = int(np.diff(ext.ptr).max())
+    loc = np.arange(ext.func.size) - ext.ptr[ext.cell]
+    A = np.zeros((cells, kmax, ext.cs.shape[1] * ext.ct.shape[1]))
+    A[ext.cell, loc] = (ext.cs[:, :, None] * ext.ct[:, None, :]).reshape(ext.func.size, -1)
+    F = np.full((cells, kmax), -1, dtype=np.int64)
+    F[ext.cell, loc] = ext.func
+    return A, F
+
+
 def net_pair(ts):
-    """``(nets, magnitude nets, rounding count)`` of a T-spline: the homogeneous Bézier nets, the same sums
-    over ``|c| |h|`` (which bound ``|net|`` and scale its rounding) and :func:`_rounding_count`."""
-    return ts.nets, ts.extraction.nets(np.abs(ts.homogeneous())), _rounding_count(ts)
+    """``(nets, magnitude nets, rounding count)`` of a T-spline: the homogeneous Bézier nets
+    ``(E, p+1, q+1, 4)`` (15.7)-(15.8), the same sums over ``|c| |h|`` (which bound ``|net|`` and scale
+    its rounding) and :func:`_rounding_count`. One batched matrix product per element: the sum over
+    its F functions (in any order: the rounding count does not depend on it)."""
+    p, q = ts.degree
+    A, F = padded(ts.extraction)
+    h = ts.homogeneous()
+    hh = np.concatenate([np.concatenate([h, np.abs(h)], axis=1), np.zeros((1, 8))])
+    F = np.where(F < 0, h.shape[0], F)
+    N = np.matmul(A.transpose(0, 2, 1), hh[F]).reshape(A.shape[0], p + 1, q + 1, 8)
+    return N[..., :4], N[..., 4:], _rounding_count(ts)
 
 
 def element_bounds(ts, reference, reference_nets=None):
@@ -259,24 +282,15 @@ def fit(ts, targets):
     p, q = ts.degree
     n = ts.count
     bs, bt = _samples(p), _samples(q)
-    vs = ext.cs @ bs.T  # (M, p+1): each function's s-factor at the fitting abscissae
-    vt = ext.ct @ bt.T
-    val = (vs[:, :, None] * vt[:, None, :]).reshape(vs.shape[0], -1)
-    cells = ext.ptr.size - 1
-    w = np.add.reduceat(val, ext.ptr[:-1], axis=0)  # sum of the blending functions (ptr has no empty run)
-    val = val / w[ext.cell]
-    cnt = np.diff(ext.ptr)
-    kmax = int(cnt.max())
-    loc = np.arange(ext.func.size) - ext.ptr[ext.cell]
-    R = np.zeros((cells, kmax, val.shape[1]))
-    R[ext.cell, loc] = val
-    F = np.full((cells, kmax), n, dtype=np.int64)
-    F[ext.cell, loc] = ext.func
-    G = np.einsum("ckx,clx->ckl", R, R)
+    A, F = padded(ext)
+    F = np.where(F < 0, n, F)
+    R = np.matmul(A, np.kron(bs, bt).T)  # (E, k, samples): each function at the element's fitting points
+    R = R / R.sum(axis=1, keepdims=True)  # the basis B_i / sum B_j of (15.7) with unit weights
+    tgt = targets.reshape(A.shape[0], -1, 3)
+    G = np.matmul(R, R.transpose(0, 2, 1))
     idx = (F[:, :, None] * (n + 1) + F[:, None, :]).ravel()
     gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
-    tgt = targets.reshape(cells, -1, 3)
-    rl = np.einsum("ckx,cxd->ckd", R, tgt)
+    rl = np.matmul(R, tgt)
     rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
                     for d in range(3)], axis=1)
     try:
