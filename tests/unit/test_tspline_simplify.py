@@ -135,3 +135,30 @@ def test_proven_bound_is_at_least_the_measured_error(seed, n, rational, rel):
         r = sm.simplify_report(srf, rel)
     assert measured(r.tspline, srf, 41) <= r.bound + eval_slack(srf)
     assert r.bound <= rel or not r.reached
+
+
+def smooth(p, q, ku, kv):
+    """A smooth graph with one bump, control points at the Greville abscissae of any knot vectors."""
+    ku, kv = np.asarray(ku, float), np.asarray(kv, float)
+    gu = np.array([ku[i + 1:i + p + 1].mean() for i in range(ku.size - p - 1)])
+    gv = np.array([kv[i + 1:i + q + 1].mean() for i in range(kv.size - q - 1)])
+    X, Y = np.meshgrid(gu, gv, indexing="ij")
+    Z = 0.3 * np.sin(3 * X) * np.cos(2 * Y) + 0.05 * np.exp(-((X - 0.5) ** 2 + (Y - 0.5) ** 2) / 0.01)
+    return BSplineSurface(p, q, ku, kv, np.stack([X, Y, Z], axis=-1))
+
+
+@pytest.mark.parametrize("srf", [
+    smooth(1, 1, np.r_[0, np.linspace(0, 1, 16), 1], np.r_[0, np.linspace(0, 1, 12), 1]),
+    smooth(5, 5, np.r_[[0] * 6, np.linspace(0, 1, 12)[1:-1], [1] * 6], np.r_[[0] * 6, np.linspace(0, 1, 9)[1:-1], [1] * 6]),
+    smooth(3, 3, np.linspace(-0.1, 1.1, 18), np.linspace(-0.1, 1.1, 16)),  # unclamped
+    smooth(3, 3, np.sort(np.r_[[0] * 4, np.linspace(0, 1, 12)[1:-1], 0.5, 0.5, [1] * 4]),
+           np.r_[[0] * 4, np.linspace(0, 1, 10)[1:-1], [1] * 4]),  # a triple interior knot
+], ids=["linear", "quintic", "unclamped", "triple knot"])
+def test_degrees_and_knot_layouts(srf):
+    r = sm.simplify_report(srf, 1e-2)
+    assert r.reached and r.tspline.count < srf.points.shape[0] * srf.points.shape[1]
+    (s0, s1), (t0, t1) = srf.domain
+    u, v = np.linspace(s0, s1, 41), np.linspace(t0, t1, 41)
+    s, t = (x.ravel() for x in np.meshgrid(u, v, indexing="ij"))
+    d = float(np.linalg.norm(r.tspline.evaluate(s, t) - srf.evaluate(s, t), axis=1).max())
+    assert d <= r.bound + eval_slack(srf)
