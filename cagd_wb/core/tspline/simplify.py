@@ -37,6 +37,8 @@ U = np.finfo(float).eps / 2  # unit roundoff
 #: down where it is largest first, since a split usually cuts it ~10x and splitting every cell above tol at
 #: once overshoots (measured on the bench bumps: 238-255 points instead of 287-445 for 40 x 40).
 WORST_FIRST = 4.0
+#: The merge pass tries to undo the splits whose two halves are both below ``MERGE * tol``.
+MERGE = 0.5
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -324,7 +326,7 @@ def _cell_errors(cells, err, ext, knots):
     return out
 
 
-def _refine(cells, bad, h, extra):
+def _refine(cells, bad, h, extra, log=None):
     """Split the bad cells across their longer side, the new line overhanging into the next cell on both
     ends (so that the T-junction extensions of one split do not meet, which keeps the blending functions
     summing to one in the simple cases; the bound never relies on it). A bad cell that is one index interval
@@ -344,16 +346,60 @@ def _refine(cells, bad, h, extra):
             x = am[k]
             dn = (C[:, 3] == b0) & (C[:, 0] <= x) & (x <= C[:, 1])
             up = (C[:, 2] == b1) & (C[:, 0] <= x) & (x <= C[:, 1])
-            extra[1].add((int(x), int(C[dn, 2].max()) if dn.any() else b0, int(C[up, 3].min()) if up.any() else b1))
+            seg = (int(x), int(C[dn, 2].max()) if dn.any() else b0, int(C[up, 3].min()) if up.any() else b1)
+            if log is not None:
+                log.append((tuple(C[k].tolist()), tuple(kids), 1, None if seg in extra[1] else seg))
+            extra[1].add(seg)
         if len(kids) > 1 and kids[0][3] != b1:
             y = bm[k]
             lf = (C[:, 1] == a0) & (C[:, 2] <= y) & (y <= C[:, 3])
             rt = (C[:, 0] == a1) & (C[:, 2] <= y) & (y <= C[:, 3])
-            extra[0].add((int(y), int(C[lf, 0].max()) if lf.any() else a0, int(C[rt, 1].min()) if rt.any() else a1))
+            seg = (int(y), int(C[lf, 0].max()) if lf.any() else a0, int(C[rt, 1].min()) if rt.any() else a1)
+            if log is not None:
+                log.append((tuple(C[k].tolist()), tuple(kids), 0, None if seg in extra[0] else seg))
+            extra[0].add(seg)
     out = []
     for c, b in zip(cells, bad.tolist()):
         out.extend(_split(c) if b else [c])
     return out
+
+
+def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
+    """Coarsen after the bound holds: undo the last splits whose halves are still cells and lie well below
+    ``tol`` (all at once, then the better half of them, ...), keeping a merge only when the refitted
+    T-spline has fewer points and its proven bound still holds. Returns ``(ts, bound)``."""
+    from cagd_wb.errors import TopologyError
+    ts, err = fitted
+    ext = ref.extraction
+    for _ in range(tries):
+        ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
+        cand = [rec for rec in log if all(k in ce for k in rec[1]) and max(ce[k] for k in rec[1]) <= tol * MERGE]
+        cand.sort(key=lambda rec: max(ce[k] for k in rec[1]))
+        done = False
+        while cand and not done:
+            kids = {k for rec in cand for k in rec[1]}
+            new_cells = [c for c in cells if c not in kids] + [rec[0] for rec in cand]
+            new_extra = (set(extra[0]), set(extra[1]))
+            for rec in cand:
+                if rec[3] is not None:
+                    new_extra[rec[2]].discard(rec[3])
+            try:
+                t2 = fit(lay.tspline(new_cells, new_extra), targets)
+                e2 = element_bounds(t2, ref, rn)
+            except TopologyError:  # a join left behind by an undone split: not this merge
+                e2 = None
+            if e2 is not None and e2.max() <= tol and t2.count < ts.count:
+                gone = {id(rec) for rec in cand}
+                log[:] = [rec for rec in log if id(rec) not in gone]
+                cells[:] = new_cells
+                extra[0].clear(), extra[0].update(new_extra[0])
+                extra[1].clear(), extra[1].update(new_extra[1])
+                ts, err, done = t2, e2, True
+            else:
+                cand = cand[:len(cand) // 2]
+        if not done:
+            break
+    return ts, float(err.max())
 
 
 def simplify_report(surface, tol, norm="max", max_rounds=64):
@@ -371,6 +417,7 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
     targets = reference_samples(ref)
     cells = [(p, lay.ns - 1 - p, q, lay.nt - 1 - q)]
     extra = (set(), set())
+    log = []
     ext = ref.extraction
     for rounds in range(1, max_rounds + 1):
         ts = fit(lay.tspline(cells, extra), targets)
@@ -379,14 +426,15 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         err = element_bounds(ts, ref, rn)
         bound = float(err.max())
         if bound <= tol:
+            ts, bound = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
         ce = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots)
         bad = ce > max(tol, bound / WORST_FIRST)
         before = len(extra[0]) + len(extra[1])
-        new = _refine(cells, bad, lay.h, extra)
+        new = _refine(cells, bad, lay.h, extra, log)
         if new == cells and len(extra[0]) + len(extra[1]) == before:  # the worst cannot split: all above tol
-            new = _refine(cells, ce > tol, lay.h, extra)
+            new = _refine(cells, ce > tol, lay.h, extra, log)
         if new == cells and len(extra[0]) + len(extra[1]) == before:  # nothing left to split
             break
         cells = new
