@@ -399,6 +399,33 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
                 cand = cand[:len(cand) // 2]
         if not done:
             break
+    return _drop_overhangs(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+
+
+def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=6):
+    """Then try to drop overhangs (all, then halves of them, lowest error first) under the same rule."""
+    from cagd_wb.errors import TopologyError
+    ts, err = fitted
+    ext = ref.extraction
+    ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
+    recs = [rec for rec in log if rec[3] is not None and rec[3] in extra[rec[2]]]
+    recs.sort(key=lambda rec: max(ce.get(k, tol) for k in rec[1]))
+    for _ in range(tries):
+        if not recs:
+            break
+        new_extra = (set(extra[0]), set(extra[1]))
+        for rec in recs:
+            new_extra[rec[2]].discard(rec[3])
+        try:
+            t2 = fit(lay.tspline(cells, new_extra), targets)
+            e2 = element_bounds(t2, ref, rn)
+        except TopologyError:
+            e2 = None
+        if e2 is not None and e2.max() <= tol and t2.count < ts.count:
+            extra[0].clear(), extra[0].update(new_extra[0])
+            extra[1].clear(), extra[1].update(new_extra[1])
+            return t2, float(e2.max())
+        recs = recs[:len(recs) // 2]
     return ts, float(err.max())
 
 
