@@ -149,7 +149,8 @@ def smooth(p, q, ku, kv):
 
 @pytest.mark.parametrize("srf", [
     smooth(1, 1, np.r_[0, np.linspace(0, 1, 16), 1], np.r_[0, np.linspace(0, 1, 12), 1]),
-    smooth(5, 5, np.r_[[0] * 6, np.linspace(0, 1, 12)[1:-1], [1] * 6], np.r_[[0] * 6, np.linspace(0, 1, 9)[1:-1], [1] * 6]),
+    smooth(5, 5, np.r_[[0] * 6, np.linspace(0, 1, 12)[1:-1], [1] * 6],
+           np.r_[[0] * 6, np.linspace(0, 1, 9)[1:-1], [1] * 6]),
     smooth(3, 3, np.linspace(-0.1, 1.1, 18), np.linspace(-0.1, 1.1, 16)),  # unclamped
     smooth(3, 3, np.sort(np.r_[[0] * 4, np.linspace(0, 1, 12)[1:-1], 0.5, 0.5, [1] * 4]),
            np.r_[[0] * 4, np.linspace(0, 1, 10)[1:-1], [1] * 4]),  # a triple interior knot

@@ -30,7 +30,7 @@ from collections import namedtuple
 import numpy as np
 
 from cagd_wb.core.validate import as_count, as_tolerance
-from cagd_wb.errors import CertificationError, GeometryError
+from cagd_wb.errors import ConvergenceError, GeometryError
 
 U = np.finfo(float).eps / 2  # unit roundoff
 #: A round splits only the cells whose bound exceeds ``max(tol, worst / WORST_FIRST)``: the error is driven
@@ -259,7 +259,7 @@ class _Layout:
             if not joins:
                 return TSpline(self.degree, self.knots[0], self.knots[1], ij, np.zeros((ij.shape[0], 3)),
                                None, edges)
-        raise CertificationError("simplify: joining facing T-junctions did not settle")
+        raise ConvergenceError("simplify: joining facing T-junctions did not settle")
 
 
 # --- fitting -------------------------------------------------------------------------------------
