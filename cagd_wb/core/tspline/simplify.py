@@ -11,9 +11,12 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
    needs (:mod:`.tmesh`). Start with one cell (a single Bézier patch).
 2. Fit ``T``'s control points by least squares to ``S`` at ``(p+1) x (q+1)`` points inside every element
    (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear).
-3. Bound the error on every element (:func:`error_bound`) and split the cells (at their middle index
-   line) that hold an element above ``tol``; T-junctions that end up facing each other across a face are
-   joined (second rule of §15.7.1). Repeat until the bound holds everywhere.
+3. Bound the error on every element (:func:`error_bound`) and split the worst cells (above
+   ``max(tol, worst / WORST_FIRST)``) across their longer side at the middle index line, the new line
+   overhanging into the next cell; T-junctions that end up facing each other across a face are joined
+   (second rule of §15.7.1). Repeat until the bound holds everywhere.
+4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs, each kept only when
+   the refit has fewer points and its proven bound still holds.
 
 The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
 from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
