@@ -79,11 +79,11 @@ def object_points(obj):
     return _arr([v.Point for v in shape.Vertexes])
 
 
-def source_points(links):
+def source_points(links, prop="Sources"):
     """``(n, 3)`` points of a PropertyLinkSubList value ``[(obj, [subs]), ...]``, in link order.
 
     A link with sub-elements gives those vertices; a link without gives the object's points
-    (:func:`object_points`).
+    (:func:`object_points`). Messages name the property ``prop``.
     """
     out = []
     for obj, subs in links or []:
@@ -91,9 +91,9 @@ def source_points(links):
         if not subs:
             out.append(object_points(obj))
         for s in subs:
-            out.append(vertex_point(obj, s)[None])
+            out.append(vertex_point(obj, s, prop)[None])
     if not out:
-        raise SelectionError("no points are linked; link vertices, a sketch with points or a point cloud")
+        raise SelectionError(f"{prop}: no points are linked; link vertices, a sketch with points or a point cloud")
     return np.vstack(out)
 
 

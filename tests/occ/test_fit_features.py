@@ -168,11 +168,11 @@ def test_bad_input_names_the_property(doc):
     fair = fit.make_fair(doc, [cloud], weight=-1.0)
     provoke(fair, ToleranceError, "^Weight must be a finite number >= 0")
     empty = fit.make_interpolate(doc, [])
-    provoke(empty, SelectionError, "no points are linked")
+    provoke(empty, SelectionError, "Sources: no points are linked")
     box = doc.addObject("Part::Box", "Box")
     doc.recompute()
     wrong = fit.make_interpolate(doc, [(box, "Edge1")])
-    provoke(wrong, SelectionError, "Box.Edge1 is a edge, not a vertex")
+    provoke(wrong, SelectionError, "Sources: Box.Edge1 is an edge, not a vertex")
 
 
 def test_save_reopen(doc, tmp_path):
