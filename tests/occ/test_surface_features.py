@@ -278,6 +278,7 @@ def test_save_reopen(doc, tmp_path):
     tri = ft.make_triangular(doc, points=[(0, 0, 0), (10, 0, 0), (0, 10, 0)])
     doc.recompute()
     names = {o.Name: o.Proxy.TYPE for o in (an, lp, gd, ct, tri)}
+    an_name, lp_name, ct_name = an.Name, lp.Name, ct.Name
     path = os.path.join(str(tmp_path), "surfaces.FCStd")
     doc.saveAs(path)
     FreeCAD.closeDocument(doc.Name)
@@ -290,9 +291,10 @@ def test_save_reopen(doc, tmp_path):
         d2.recompute()
         for name in names:
             assert not _failed(d2.getObject(name)), d2.getObject(name).getStatusString()
-        assert d2.getObject(ct.Name).Order == 1
-        assert d2.getObject(lp.Name).Mesh.CountFacets == 48
-        assert d2.getObject(an.Name).Proxy.analysis(d2.getObject(an.Name)) is not None
+        assert d2.getObject(ct_name).Order == 1
+        assert d2.getObject(lp_name).Mesh.CountFacets == 48
+        restored = d2.getObject(an_name)
+        assert restored.Proxy.analysis(restored) is not None
     finally:
         FreeCAD.closeDocument(d2.Name)
 
