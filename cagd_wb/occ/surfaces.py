@@ -192,3 +192,11 @@ def side_patches(surf, side):
         if on:
             out.append(((v0 if side in ("s0", "s1") else u0), BezierSurface(pts)))
     return [p for _, p in sorted(out, key=lambda x: x[0])]
+
+
+def box_mesh(size=10.0):
+    """A closed 12-triangle cube mesh of edge ``size`` (``Mesh.createBox`` needs the mesh module's GUI set-up)."""
+    corners = [(size * x, size * y, size * z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    return to_mesh(corners, tris)

@@ -1,0 +1,281 @@
+"""Surface commands of issue 18: analysis maps, triangular patches, Loop subdivision, Gordon surfaces, C^n joins.
+
+Each command reads the selection, echoes one ``cagd_wb.features.surface_analysis`` / ``surface_tools``
+``make_*`` call (replayable as a macro) inside one transaction, and recomputes; a failed recompute aborts it
+(the document is as it was). With the wrong selection it says what to select and changes nothing.
+"""
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
+from cagd_wb.errors import SelectionError
+from cagd_wb.gui import commands
+from cagd_wb.gui.commands import BaseCommand, doc_expr
+
+TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD surfaces")
+MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Surfaces")]
+ORDER = 60
+
+ANALYSIS = "cagd_wb.features.surface_analysis"
+TOOLS = "cagd_wb.features.surface_tools"
+
+
+def _has(obj, kind):
+    shape = getattr(obj, "Shape", None)
+    return shape is not None and not shape.isNull() and bool(getattr(shape, kind))
+
+
+def grouped_selection(prefix, kind, what):
+    """``[(obj, [subs])]``: picked sub-elements starting with ``prefix`` grouped by object, or whole objects
+    that have ``kind`` (``"Faces"``, ``"Edges"``); raises SelectionError naming ``what`` to select."""
+    picked = complete_selection()
+    if not picked:
+        raise SelectionError(f"select {what}")
+    groups, order = {}, []
+    for obj, sub in picked:
+        if sub and not sub.startswith(prefix):
+            raise SelectionError(f"{obj.Label}.{sub} is not a {prefix.lower()}; select {what}")
+        if not sub and not _has(obj, kind):
+            raise SelectionError(f"{obj.Label} has no {kind.lower()}; select {what}")
+        if obj.Name not in groups:
+            groups[obj.Name] = (obj, [])
+            order.append(obj.Name)
+        if sub:
+            groups[obj.Name][1].append(sub)
+    return [groups[n] for n in order]
+
+
+def _links_expr(doc, groups):
+    return "[" + ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in groups) + "]"
+
+
+def _part_feature(doc, name, shape):
+    obj = doc.addObject("Part::Feature", name)
+    obj.Shape = shape
+    return obj
+
+
+def wavy_surface(doc, name="AnalysisSurface"):
+    """A bicubic B-spline face with bumps and saddles (test input of the analysis)."""
+    import math
+    import FreeCAD
+    import Part
+    poles = [[FreeCAD.Vector(10.0 * i, 10.0 * j, 6.0 * math.sin(1.3 * i) * math.cos(0.9 * j))
+              for j in range(7)] for i in range(8)]
+    s = Part.BSplineSurface()
+    s.buildFromPolesMultsKnots(poles, [4, 1, 1, 1, 1, 4], [4, 1, 1, 1, 4], [0, 1, 2, 3, 4, 5], [0, 1, 2, 3, 4],
+                               False, False, 3, 3)
+    return _part_feature(doc, name, s.toShape())
+
+
+class SurfaceAnalysisCommand(BaseCommand):
+    NAME = "CAGD_SurfaceAnalysis"
+    ICON = "CAGD_SurfaceAnalysis"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_SurfaceAnalysis", "Surface analysis")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_SurfaceAnalysis",
+                                "Curvature map (Gaussian, mean, absolute) with a legend, zebra stripes or isophotes\n"
+                                "on the selected faces (Part, PartDesign, STEP import, T-spline); Mode, Direction\n"
+                                "and StripeWidth are properties.")
+
+    def run(self, doc):
+        faces = grouped_selection("Face", "Faces", "faces (or objects with faces) to analyse")
+        code = f"{ANALYSIS}.make_analysis({doc_expr(doc)}, {_links_expr(doc, faces)}, mode='Gaussian')"
+        return commands.create_in_transaction(doc, "Surface analysis", ANALYSIS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        face = wavy_surface(doc)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, face.Name, "Face1")
+
+
+def triangular_points(n=3):
+    """Control points of a cubic triangular patch over a triangle of side 40, lifted in the middle."""
+    from cagd_wb.core.triangular import triangle_indices
+    out = []
+    for i, j, k in triangle_indices(n):
+        x = 40.0 * (i + 0.5 * j) / n
+        y = 40.0 * 0.866 * j / n
+        z = 10.0 * (i * j + 2 * j * k + 3 * i * k) / n ** 2
+        out.append((x, y, z))
+    return out
+
+
+class TriangularPatchCommand(BaseCommand):
+    NAME = "CAGD_TriangularPatch"
+    ICON = "CAGD_TriangularPatch"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TriangularPatch", "Triangular Bézier patch")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TriangularPatch",
+                                "Triangular Bézier patch whose control points are the selected vertices: 3, 6, 10,\n"
+                                "15 ... of them, in the order (i, j, n-i-j) for i = 0..n, j = 0..n-i. The control\n"
+                                "net is drawn; the points stay linked to the vertices.")
+
+    def run(self, doc):
+        from cagd_wb.gui.cmd_curves import selected_vertices
+        links = selected_vertices(3)
+        count, n = len(links), 1
+        while (n + 1) * (n + 2) // 2 < count:
+            n += 1
+        if (n + 1) * (n + 2) // 2 != count:
+            raise SelectionError(f"select a triangular number of vertices (3, 6, 10, 15, ...) for a patch of "
+                                 f"degree n ((n+1)(n+2)/2 points); {count} selected")
+        items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {s!r})" for o, s in links)
+        code = f"{TOOLS}.make_triangular({doc_expr(doc)}, vertices=[{items}])"
+        return commands.create_in_transaction(doc, "Triangular patch", TOOLS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        made = []
+        for k, (x, y, z) in enumerate(triangular_points()):
+            p = doc.addObject("Part::Vertex", f"TriPoint{k}")
+            p.X, p.Y, p.Z = x, y, z
+            made.append(p)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        for p in made:
+            Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
+
+
+def selected_mesh():
+    picked = complete_selection()
+    meshes = [o for o, _ in picked if hasattr(o, "Mesh")]
+    if len(picked) == 0 or len(meshes) != 1 or len({o.Name for o, _ in picked}) != 1:
+        raise SelectionError("select one mesh object (Mesh::Feature) to subdivide")
+    return meshes[0]
+
+
+class LoopSubdivideCommand(BaseCommand):
+    NAME = "CAGD_LoopSubdivide"
+    ICON = "CAGD_LoopSubdivide"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide", "Loop subdivision")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide",
+                                "Loop subdivision of the selected triangle mesh (Levels steps, boundary edges kept\n"
+                                "sharp); the result is a new mesh object that follows the source.")
+
+    def run(self, doc):
+        mesh = selected_mesh()
+        src = f"{doc_expr(doc)}.getObject({mesh.Name!r})"
+        code = [f"{TOOLS}.make_loop({doc_expr(doc)}, {src}, levels=2)", f"{src}.Visibility = False"]
+        return commands.create_in_transaction(doc, "Loop subdivision", TOOLS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        from cagd_wb.occ.surfaces import box_mesh
+        m = doc.addObject("Mesh::Feature", "LoopCube")
+        m.Mesh = box_mesh(20.0)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, m.Name)
+
+
+def network_edges(doc, name="GordonNetwork", z_scale=1.0):
+    """Three and three quadratic curves on z = 0.01 x^2 - 0.02 y^2 in one Part object, in mixed order."""
+    import FreeCAD
+    import Part
+    V = FreeCAD.Vector
+    a, b = 0.01 * z_scale, -0.02 * z_scale
+    rows = []
+    for y in (0.0, 15.0, 30.0):
+        c = b * y * y
+        rows.append([V(0, y, c), V(20, y, c), V(40, y, c + a * 1600)])
+    for x in (0.0, 20.0, 40.0):
+        c = a * x * x
+        rows.append([V(x, 0, c), V(x, 15, c), V(x, 30, c + b * 900)])
+    edges = []
+    for k in (4, 2, 0, 5, 1, 3):
+        bz = Part.BezierCurve()
+        bz.setPoles(rows[k] if k != 5 else rows[k][::-1])
+        edges.append(bz.toShape())
+    return _part_feature(doc, name, Part.Compound(edges))
+
+
+class GordonCommand(BaseCommand):
+    NAME = "CAGD_Gordon"
+    ICON = "CAGD_Gordon"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Gordon", "Gordon surface")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Gordon",
+                                "B-spline surface through a network of curves: select its edges or sketches (both\n"
+                                "directions, any order). The intersection tolerance used is a read-only property.")
+
+    def run(self, doc):
+        curves = grouped_selection("Edge", "Edges", "the edges (or sketches) of a curve network: at least 2 "
+                                   "curves in each direction")
+        code = f"{TOOLS}.make_gordon({doc_expr(doc)}, {_links_expr(doc, curves)})"
+        return commands.create_in_transaction(doc, "Gordon surface", TOOLS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        net = network_edges(doc, z_scale=0.5)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        for k in range(len(net.Shape.Edges)):
+            Gui.Selection.addSelection(doc.Name, net.Name, f"Edge{k + 1}")
+
+
+def c1_faces(doc, prefix="Join"):
+    """Two bicubic Bézier faces joined C1 but not C2 along x = 30."""
+    import math
+    import FreeCAD
+    import Part
+    V = FreeCAD.Vector
+    a = [[V(10.0 * i, 10.0 * j, 2.0 * math.sin(i + j)) for j in range(4)] for i in range(4)]
+    b = [[None] * 4 for _ in range(4)]
+    for j in range(4):
+        last, prev = a[3][j], a[2][j]
+        b[0][j] = V(last)
+        b[1][j] = last * 2 - prev
+        b[2][j] = last * 2 - prev + V(10, 0, 3.0 + j)
+        b[3][j] = V(60.0, 10.0 * j, 1.0)
+    out = []
+    for name, poles in (("A", a), ("B", b)):
+        s = Part.BezierSurface()
+        s.increase(3, 3)
+        for i in range(4):
+            for j in range(4):
+                s.setPole(i + 1, j + 1, poles[i][j])
+        out.append(_part_feature(doc, f"{prefix}{name}", s.toShape()))
+    return out
+
+
+def selected_two_faces():
+    picked = complete_selection()
+    faces = []
+    for obj, sub in picked:
+        if sub.startswith("Face"):
+            faces.append((obj, sub))
+        elif not sub and _has(obj, "Faces") and len(obj.Shape.Faces) == 1:
+            faces.append((obj, "Face1"))
+        else:
+            raise SelectionError(f"{sub or obj.Label} is not a face; select two faces that share an edge")
+    if len(faces) != 2:
+        raise SelectionError(f"select two faces that share an edge; {len(faces)} selected")
+    return faces
+
+
+class ContinuityCommand(BaseCommand):
+    NAME = "CAGD_Continuity"
+    ICON = "CAGD_Continuity"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Continuity", "Continuity of a join")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Continuity",
+                                "C^n order of two selected faces across their common edge (§15.5): the edge is\n"
+                                "drawn in the colour of the order (C0 red, C1 orange, C2 green, C3+ blue).")
+
+    def run(self, doc):
+        (a, sa), (b, sb) = selected_two_faces()
+        code = (f"{TOOLS}.make_continuity({doc_expr(doc)}, ({doc_expr(doc)}.getObject({a.Name!r}), {sa!r}), "
+                f"({doc_expr(doc)}.getObject({b.Name!r}), {sb!r}))")
+        return commands.create_in_transaction(doc, "Continuity", TOOLS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        a, b = c1_faces(doc)
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, a.Name, "Face1")
+        Gui.Selection.addSelection(doc.Name, b.Name, "Face1")
+
+
+COMMANDS = [SurfaceAnalysisCommand, TriangularPatchCommand, LoopSubdivideCommand, GordonCommand, ContinuityCommand]
