@@ -122,7 +122,7 @@ def main():
         from cagd_wb.features import surface_analysis as fa
         src = doc.getObject("AnalysisSurface")
         big = fa.make_analysis(doc, [(src, ["Face1"])], mode="Absolute", name="BigAnalysis")
-        big.Tolerance = 2e-4
+        big.Tolerance = 1.5e-3  # about 1.1e5 triangles on this surface
         doc.recompute()
         checks.expect("big: valid", "Invalid" not in big.State, big.getStatusString())
         checks.expect("big: about 1e5 triangles or more", big.Triangles >= 80_000, big.Triangles)
