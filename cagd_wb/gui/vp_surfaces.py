@@ -17,7 +17,7 @@ Coin nodes are built in ``attach`` (which runs on restore) and refreshed in ``up
 """
 import numpy as np
 
-from cagd_wb.gui.viewproviders import POINT_RGB, POLYGON_RGB, ViewProviderBase, ViewProviderControlPolygon
+from cagd_wb.gui.viewproviders import ViewProviderBase, ViewProviderControlPolygon
 
 ORDER_RGB = {-1: (0.5, 0.0, 0.0), 0: (0.85, 0.0, 0.0), 1: (0.95, 0.55, 0.0), 2: (0.1, 0.6, 0.1)}
 HIGH_ORDER_RGB = (0.1, 0.3, 0.85)
@@ -302,4 +302,4 @@ class ViewProviderContinuity(ViewProviderBase):
 
 
 __all__ = ["ViewProviderSurfaceAnalysis", "ViewProviderTriangularNet", "ViewProviderLoop", "ViewProviderGordon",
-           "ViewProviderContinuity", "colour_scale", "POINT_RGB", "POLYGON_RGB"]
+           "ViewProviderContinuity", "colour_scale"]

@@ -308,3 +308,37 @@ def test_face_surface_is_the_face(doc):
     pts = surf.evaluate(uu.ravel(), vv.ravel())
     # On the cylinder of radius 3 (the NURBS conversion is exact to its rounding).
     assert np.abs(np.hypot(pts[:, 0], pts[:, 1]) - 3).max() <= 1e-12
+
+
+def test_step_import_and_tspline_faces(doc, tmp_path):
+    """Faces of a STEP import and of a T-spline feature are analysed like any other."""
+    from cagd_wb.features import tspline as fts
+    solid = Part.makeCylinder(4, 10).fuse(Part.makeSphere(4, V(0, 0, 10)))
+    path = os.path.join(str(tmp_path), "part.step")
+    solid.exportStep(path)
+    imported = doc.addObject("Part::Feature", "Imported")
+    imported.Shape = Part.read(path)
+    ts = fts.make_tspline(doc)
+    doc.recompute()
+    sphere_faces = [f"Face{i + 1}" for i, f in enumerate(imported.Shape.Faces) if "Sphere" in type(f.Surface).__name__]
+    assert sphere_faces
+    step = fa.make_analysis(doc, [(imported, sphere_faces)], mode="Gaussian", name="StepAnalysis")
+    tsa = fa.make_analysis(doc, [ts], mode="Mean", name="TSplineAnalysis")
+    doc.recompute()
+    for obj in (step, tsa):
+        assert not _failed(obj), obj.getStatusString()
+        assert obj.Triangles > 0
+    # The spherical faces of the STEP file: K = 1/16 away from the poles (rounding as in the sphere test).
+    assert step.RangeMin == pytest.approx(1 / 16, rel=1e-9) and step.RangeMax == pytest.approx(1 / 16, rel=1e-9)
+    # The T-spline's faces: H at mesh vertices against OCC's curvature of the face surface at the vertex's
+    # projected parameters. The vertices lie on the surface to rounding, the projection finds their
+    # parameters to about 1e-10, and H changes by |grad H| times that: 1e-7 relative covers it.
+    for face in ts.Shape.Faces:
+        mesh = surfaces.analyse_face(face, 1e-2)
+        sign = -1.0 if face.Orientation == "Reversed" else 1.0
+        for k in np.linspace(0, len(mesh["vertices"]) - 1, 15).astype(int):
+            if mesh["degenerate"][k]:
+                continue
+            u, v = face.Surface.parameter(V(*mesh["vertices"][k]))
+            occ = sign * face.Surface.curvature(u, v, "Mean")
+            assert mesh["H"][k] == pytest.approx(occ, rel=1e-7, abs=1e-7 * abs(mesh["k1"][k] - mesh["k2"][k]) + 1e-12)
