@@ -342,3 +342,20 @@ def test_step_import_and_tspline_faces(doc, tmp_path):
             u, v = face.Surface.parameter(V(*mesh["vertices"][k]))
             occ = sign * face.Surface.curvature(u, v, "Mean")
             assert mesh["H"][k] == pytest.approx(occ, rel=1e-7, abs=1e-7 * abs(mesh["k1"][k] - mesh["k2"][k]) + 1e-12)
+
+
+def test_gordon_from_a_sketch(doc):
+    """A whole sketch as the network: three and three crossing lines give the plane through them."""
+    sketch = doc.addObject("Sketcher::SketchObject", "Grid")
+    for y in (0.0, 10.0, 20.0):
+        sketch.addGeometry(Part.LineSegment(V(0, y, 0), V(30, y, 0)), False)
+    for x in (30.0, 0.0, 15.0):  # in no particular order
+        sketch.addGeometry(Part.LineSegment(V(x, 20, 0), V(x, 0, 0)), False)
+    doc.recompute()
+    obj = ft.make_gordon(doc, [sketch])
+    doc.recompute()
+    assert not _failed(obj), obj.getStatusString()
+    face = obj.Shape.Faces[0]
+    # The rectangle [0, 30] x [0, 20]: its area to the rounding of OCC's area integration.
+    assert face.Area == pytest.approx(600.0, rel=1e-9)
+    assert obj.Network.count("Grid.Edge") == 6
