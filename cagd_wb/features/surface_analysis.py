@@ -15,7 +15,7 @@ and the curvatures of §15.9 at every vertex. ``Mode`` chooses what the view pro
   ``IsophoteStep`` degrees (the curves of constant brightness under a light in ``Direction``).
 
 The feature has no shape (``App::FeaturePython``); the mesh, normals and curvatures are rebuilt from the
-faces at every recompute and cached in the proxy (nothing that cannot be rebuilt; after a reopen the view
+faces when they or ``Tolerance`` change and cached in the proxy (nothing that cannot be rebuilt; after a reopen the view
 provider asks :meth:`SurfaceAnalysisProxy.analysis`, which recomputes them). Messages name the property
 (``Faces``, ``Tolerance``, ``Direction``, ``StripeWidth``, ``IsophoteStep``).
 """
@@ -110,10 +110,10 @@ class SurfaceAnalysisProxy(ProxyBase):
         super().__init__(obj)
         import FreeCAD
         obj.Direction = FreeCAD.Vector(0, 0, 1)
-        self.mesh = None
+        self.mesh, self.key = None, None
 
     def loads(self, state):
-        self.mesh = None
+        self.mesh, self.key = None, None
         return None
 
     def direction(self, obj):
@@ -133,6 +133,12 @@ class SurfaceAnalysisProxy(ProxyBase):
             for _, f in faces[1:]:
                 box.add(f.BoundBox)
             tol = AUTO_TOLERANCE * box.DiagonalLength
+        # The same faces (their BRep text: the geometry, not the shape's identity, which a new read of
+        # obj.Shape changes) at the same tolerance: a change of Mode, Direction or stripe width reuses the
+        # mesh and its curvatures.
+        key = (tol, tuple((label, hash(face.exportBrepToString())) for label, face in faces))
+        if getattr(self, "mesh", None) is not None and getattr(self, "key", None) == key:
+            return self.mesh
         parts = []
         for label, face in faces:
             try:
@@ -146,10 +152,11 @@ class SurfaceAnalysisProxy(ProxyBase):
             tris.append(p["triangles"] + offset)
             offset += p["vertices"].shape[0]
         mesh["triangles"] = np.vstack(tris).astype(np.int64)
-        for key in ("vertices", "normals", "K", "H", "k1", "k2"):
-            mesh[key] = np.concatenate([p[key] for p in parts])
+        for name in ("vertices", "normals", "K", "H", "k1", "k2"):
+            mesh[name] = np.concatenate([p[name] for p in parts])
         mesh["degenerate"] = np.concatenate([p["degenerate"] for p in parts])
         mesh["bound"] = max(p["bound"] for p in parts)
+        self.key = key
         return mesh
 
     def analysis(self, obj):

@@ -359,3 +359,21 @@ def test_gordon_from_a_sketch(doc):
     # The rectangle [0, 30] x [0, 20]: its area to the rounding of OCC's area integration.
     assert face.Area == pytest.approx(600.0, rel=1e-9)
     assert obj.Network.count("Grid.Edge") == 6
+
+
+def test_mode_change_reuses_the_mesh_until_the_face_changes(doc):
+    sphere = doc.addObject("Part::Sphere", "Ball")
+    doc.recompute()
+    obj = fa.make_analysis(doc, [(sphere, ["Face1"])], mode="Gaussian")
+    doc.recompute()
+    first = obj.Proxy.analysis(obj)
+    obj.Mode = "Zebra"
+    doc.recompute()
+    assert obj.Proxy.analysis(obj) is first
+    sphere.Radius = 7.0
+    doc.recompute()
+    again = obj.Proxy.analysis(obj)
+    assert again is not first
+    obj.Mode = "Gaussian"
+    doc.recompute()
+    assert obj.RangeMax == pytest.approx(1 / 49, rel=1e-9)
