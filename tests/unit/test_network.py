@@ -53,3 +53,22 @@ def test_sorts_orders_and_orients():
     # Skinning 3 curves with degree 2 reproduces quadratics, so the Gordon surface is the paraboloid itself;
     # 1e-12: a few hundred roundings of the size-40 coordinates.
     assert np.abs(p[:, 2] - (A * p[:, 0] ** 2 + B * p[:, 1] ** 2)).max() <= 1e-12
+
+
+def test_too_few_curves():
+    with pytest.raises(GeometryError, match="curves"):
+        sort_network([u_curve(0.0), v_curve(0.0), v_curve(20.0)])
+
+
+def test_a_lonely_curve_is_named():
+    far = BSplineCurve(1, clamped_knots(1, 2), np.array([[100.0, 100, 0], [120, 100, 0]]))
+    curves = [u_curve(0.0), u_curve(30.0), v_curve(0.0), v_curve(40.0), far]
+    with pytest.raises(GeometryError, match=r"curves\[4\] meets no curve"):
+        sort_network(curves)
+
+
+def test_three_curves_meeting_each_other_are_not_a_network():
+    diagonal = BSplineCurve(1, clamped_knots(1, 2), np.array([[0.0, 0, 0], [40, 30, A * 1600 + B * 900]]))
+    curves = [u_curve(0.0), u_curve(30.0), v_curve(0.0), v_curve(40.0), diagonal]
+    with pytest.raises(GeometryError, match="not a network of two directions"):
+        sort_network(curves)
