@@ -377,3 +377,28 @@ def test_mode_change_reuses_the_mesh_until_the_face_changes(doc):
     obj.Mode = "Gaussian"
     doc.recompute()
     assert obj.RangeMax == pytest.approx(1 / 49, rel=1e-9)
+
+
+def test_continuity_of_a_split_bspline_is_c2(doc):
+    """A bicubic with simple knots cut at a knot: the two faces join C^(3-1) = C2, patch by patch along the
+    edge (three spans in v), and the spans on both sides have equal widths, so the join is parametric C2."""
+    poles = [[V(10.0 * i, 10.0 * j, 3.0 * np.sin(i) * np.cos(0.7 * j)) for j in range(6)] for i in range(7)]
+    s = Part.BSplineSurface()
+    s.buildFromPolesMultsKnots(poles, [4, 1, 1, 1, 4], [4, 1, 1, 4], [0, 0.25, 0.5, 0.75, 1], [0, 1, 2, 3],
+                               False, False, 3, 3)
+    faces = []
+    for name, (u0, u1) in (("Left", (0.0, 0.5)), ("Right", (0.5, 1.0))):
+        piece = s.copy()
+        piece.segment(u0, u1, 0.0, 3.0)
+        faces.append(_part_feature(doc, name, piece.toShape()))
+    obj = ft.make_continuity(doc, (faces[0], "Face1"), (faces[1], "Face1"))
+    doc.recompute()
+    assert not _failed(obj), obj.getStatusString()
+    assert obj.Order == 2, obj.Verdict
+    assert obj.Deviations[3] > 1e-6
+
+
+def _part_feature(doc, name, shape):
+    obj = doc.addObject("Part::Feature", name)
+    obj.Shape = shape
+    return obj
