@@ -182,7 +182,7 @@ class SurfaceAnalysisProxy(ProxyBase):
                    "ValueMin": float(finite.min()) if finite.size else 0.0,
                    "ValueMax": float(finite.max()) if finite.size else 0.0,
                    "Triangles": int(mesh["triangles"].shape[0]), "Bound": float(mesh["bound"])}
-        for name, value in results.items():
+        for name, value in results.items():  # Bound last: the view provider redraws when it is set
             setattr(obj, name, value)
         return None
 

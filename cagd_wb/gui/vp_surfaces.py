@@ -201,8 +201,9 @@ class ViewProviderSurfaceAnalysis(ViewProviderBase):
             self.legend.addChild(sep)
 
     def updateData(self, obj, prop):
-        if prop in ("RangeMin", "RangeMax", "Triangles", "Bound", "ValueMax", "ValueMin", "Mode", "Direction",
-                    "StripeWidth", "IsophoteStep"):
+        # ``Bound`` is the last result a recompute sets (every recompute sets it): one refresh a recompute,
+        # not one per result property, each of which would resend the whole mesh to Coin.
+        if prop == "Bound":
             self.refresh()
 
 

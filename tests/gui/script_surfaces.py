@@ -43,6 +43,24 @@ def shot(doc, name, objs, iso=True):
     return os.path.exists(path) and os.path.getsize(path) > 5000
 
 
+def rotated_frames(doc, obj, frames=10):
+    """Seconds a redraw of the view showing only ``obj`` takes, the camera turned a little each frame."""
+    from pivy import coin
+    view = Gui.activeDocument().activeView()
+    for o in doc.Objects:
+        o.ViewObject.Visibility = o.Name == obj.Name
+    view.viewIsometric()
+    view.fitAll()
+    testing.settle()
+    start = time.monotonic()
+    for _ in range(frames):
+        cam = view.getCameraNode()
+        cam.orientation.setValue(coin.SbRotation(coin.SbVec3f(0, 0, 1), 0.1) * cam.orientation.getValue())
+        view.redraw()
+        Gui.updateGui()
+    return (time.monotonic() - start) / frames
+
+
 def run_command(doc, cls):
     """prepare_test, run; returns the new objects (checks: one valid object, one undo step, echoed)."""
     from cagd_wb.gui import commands
@@ -126,24 +144,20 @@ def main():
         doc.recompute()
         checks.expect("big: valid", "Invalid" not in big.State, big.getStatusString())
         checks.expect("big: about 1e5 triangles or more", big.Triangles >= 80_000, big.Triangles)
-        view = Gui.activeDocument().activeView()
-        for o in doc.Objects:
-            o.ViewObject.Visibility = o.Name == big.Name
-        view.viewIsometric()
-        view.fitAll()
-        testing.settle()
-        start = time.monotonic()
-        frames = 10
-        for k in range(frames):
-            cam = view.getCameraNode()
-            rot = coin.SbRotation(coin.SbVec3f(0, 0, 1), 0.1)
-            cam.orientation.setValue(rot * cam.orientation.getValue())
-            view.redraw()
-            Gui.updateGui()
-        per_frame = (time.monotonic() - start) / frames
+        per_frame = rotated_frames(doc, big)
+        # The same triangles as a plain FreeCAD mesh (its own view provider), for comparison.
+        from cagd_wb.occ.surfaces import to_mesh
+        mesh = big.Proxy.analysis(big)
+        plain = doc.addObject("Mesh::Feature", "SameTriangles")
+        plain.Mesh = to_mesh(mesh["vertices"], mesh["triangles"])
+        doc.recompute()
+        per_frame_mesh = rotated_frames(doc, plain)
         checks.extra["big_triangles"] = int(big.Triangles)
         checks.extra["seconds_per_frame"] = per_frame
-        print(f"[measure] {big.Triangles} triangles: {per_frame * 1000:.1f} ms a rotated frame", flush=True)
+        checks.extra["seconds_per_frame_plain_mesh"] = per_frame_mesh
+        print(f"[measure] {big.Triangles} triangles: {per_frame * 1000:.1f} ms a rotated frame; FreeCAD's mesh "
+              f"view of the same triangles {per_frame_mesh * 1000:.1f} ms", flush=True)
+        doc.removeObject(plain.Name)
         for o in doc.Objects:
             o.ViewObject.Visibility = True
         doc.removeObject(big.Name)

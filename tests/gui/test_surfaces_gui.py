@@ -12,4 +12,5 @@ def test_big_map_rendered(run):
     """The ~1e5-triangle analysis map was built and redrawn; the time a rotated frame took is printed (-s)."""
     results = run.results or {}
     assert results.get("big_triangles", 0) >= 80_000, results.get("big_triangles")
-    print(f"\n{results['big_triangles']} triangles: {1000 * results['seconds_per_frame']:.1f} ms a rotated frame")
+    print(f"\n{results['big_triangles']} triangles: {1000 * results['seconds_per_frame']:.1f} ms a rotated frame "
+          f"(FreeCAD's mesh view of the same triangles: {1000 * results['seconds_per_frame_plain_mesh']:.1f} ms)")
