@@ -24,10 +24,30 @@ import json
 import numpy as np
 
 from cagd_wb.core.tspline import TSpline
-from cagd_wb.errors import GeometryError, SelectionError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.errors import FormatError, GeometryError, SelectionError
+from cagd_wb.features.base import (Prop, ProxyBase, check_links, check_number, enumeration_problem,
+                                   newer_schema_message)
+from cagd_wb.occ.tspline import PatchShell, sewn_shape, tspline_shell  # noqa: F401  (re-exported)
 
 TYPE = "CAGD::TSpline"
+
+
+_BULK = ("Points", "Weights", "KnotsS", "KnotsT", "Anchors", "Edges")  # long lists: checked by numpy
+
+
+def _point_array(vectors):
+    """``(n, 3)`` floats of a vector-list property (one pass over the coordinates)."""
+    return np.fromiter((c for v in vectors for c in v), dtype=float, count=3 * len(vectors)).reshape(-1, 3)
+
+
+def _check_finite(name, values, vector=False):
+    """The message of ``check_number`` for the first non-finite entry of a long list, in one numpy pass."""
+    bad = np.nonzero(~np.isfinite(np.asarray(values, dtype=float).ravel()))[0]
+    if bad.size:
+        i = int(bad[0])
+        v = float(np.asarray(values, dtype=float).ravel()[i])
+        where = f" (vector {i // 3}, {'xyz'[i % 3]})" if vector else (f" (entry {i})" if np.size(values) > 1 else "")
+        raise GeometryError(f"{name}: must be finite, got {v}{where}")
 
 
 def _vectors(points):
@@ -69,17 +89,38 @@ class TSplineProxy(ProxyBase):
     def __init__(self, obj):
         super().__init__(obj)
         self._cache = None
+        self._shell = None
 
     def loads(self, state):
         self._cache = None
+        self._shell = None
         return None
+
+    def check_inputs(self, obj):
+        """What :meth:`ProxyBase.check_inputs` checks, with the long T-mesh lists left to :meth:`tspline`
+        (one numpy pass each, the same messages): the generic check walks every vector in Python."""
+        stored = obj.SchemaVersion if "SchemaVersion" in obj.PropertiesList else 0
+        if stored > self.SCHEMA_VERSION:
+            raise FormatError(newer_schema_message(stored, self.SCHEMA_VERSION))
+        for p in self.PROPERTIES:
+            if p.name not in obj.PropertiesList or p.name in _BULK:
+                continue
+            if p.choices is not None:
+                problem = enumeration_problem(obj, p.name)
+                if problem:
+                    raise FormatError(problem)
+            elif p.mode == 0:
+                check_number(p, getattr(obj, p.name))
+        check_links(obj)
 
     # --- the T-spline of the object ------------------------------------------------------------
     def tspline(self, obj):
         """The kernel T-spline of ``obj``'s properties (cached by topology; moving points re-multiplies)."""
-        pts = np.array([[v.x, v.y, v.z] for v in obj.Points], dtype=float).reshape(-1, 3)
+        pts = _point_array(obj.Points)
+        _check_finite("Points", pts, vector=True)
         n = pts.shape[0]
         weights = np.array(obj.Weights, dtype=float) if len(obj.Weights) else np.ones(n)
+        _check_finite("Weights", weights)
         if getattr(obj, "TsmData", ""):
             return self._general(obj, pts, weights)
         anchors = np.array(obj.Anchors, dtype=np.int64)
@@ -92,6 +133,8 @@ class TSplineProxy(ProxyBase):
         if weights.shape != (n,):
             raise GeometryError(f"{weights.size} weights for {n} control points")
         key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
+        _check_finite("KnotsS", key[1])
+        _check_finite("KnotsT", key[2])
         cache = getattr(self, "_cache", None)
         if cache is not None and cache[0] == key:
             base = cache[1]
@@ -130,7 +173,7 @@ class TSplineProxy(ProxyBase):
         ts = self.tspline(obj)
         if getattr(obj, "TsmData", ""):
             return self._build_general(obj, ts)
-        shell = tspline_shell(ts)
+        shell = self._shape(ts)
         counts = pole_counts(ts)
         info = {"Classification": ts.classify(), "ControlPointCount": ts.count,
                 "TJunctionCount": int(ts.mesh.t_junctions().size), "AnalysisSuitable": ts.is_analysis_suitable(),
@@ -141,6 +184,22 @@ class TSplineProxy(ProxyBase):
                 setattr(obj, name, value)
         return shell
 
+    def _shape(self, ts):
+        """The shell of ``ts``: the previous one with the moved points' poles set when the T-mesh is the same
+        (:class:`cagd_wb.occ.tspline.PatchShell`), else built anew."""
+        state = getattr(self, "_shell", None)
+        shape = None
+        if state is not None:
+            try:
+                shape = state.moved(ts)
+            except Exception:  # noqa: BLE001  (an update that failed half-way: rebuild from scratch)
+                shape = None
+        if shape is None:
+            self._shell = None
+            state = PatchShell(ts)
+            shape = state.shape
+        self._shell = state
+        return shape
 
     def _build_general(self, obj, ts):
         patches = ts.to_bspline_patches()
@@ -157,31 +216,6 @@ class TSplineProxy(ProxyBase):
         for line in ts.left_out:
             report("warning", f"{obj.Label}: {line}")
         return shape
-
-
-def sewn_shape(surfaces, scale=1.0):
-    """Part faces of kernel B-spline surfaces, sewn into a shell (a solid when the shell is closed), scaled."""
-    import Part
-    from cagd_wb.occ import to_part
-    faces = [to_part(srf).toShape() for srf in surfaces]
-    shape = Part.Shell(faces)
-    if len(faces) > 1:
-        shape.sewShape()
-        shells = shape.Shells if shape.ShapeType != "Shell" else [shape]
-        if len(shells) == 1:
-            shape = shells[0]
-    if shape.ShapeType == "Shell" and shape.isClosed():
-        shape = Part.Solid(shape)
-    if scale != 1.0:
-        shape = shape.copy()
-        shape.scale(scale)
-    return shape
-
-
-def tspline_shell(ts, scale=1.0):
-    """The exact Part shape of a kernel T-spline: one B-spline face per patch of ``ts.to_bspline_patches()``
-    (:mod:`cagd_wb.core.tspline.patches` for index-space T-splines), sewn along the shared edges."""
-    return sewn_shape([srf for srf, _, _ in ts.to_bspline_patches()], scale)
 
 
 def set_tspline(obj, ts):

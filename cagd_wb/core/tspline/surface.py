@@ -102,7 +102,14 @@ class TSpline:
     def nets(self):
         """Homogeneous Bézier nets of the elements ``(elements, p+1, q+1, 4)``."""
         if "nets" not in self._cache:
-            self._cache["nets"] = self.extraction.nets(self.homogeneous())
+            pending = self._cache.pop("pending", None)
+            if pending is None:
+                self._cache["nets"] = self.extraction.nets(self.homogeneous())
+            else:  # moved points (with_point): the parent's nets plus the changes, applied on first use
+                nets = pending[0].copy()
+                for k, delta in pending[1]:
+                    self.extraction.update_nets(nets, k, delta)
+                self._cache["nets"] = nets
         return self._cache["nets"]
 
     @property
@@ -192,12 +199,27 @@ class TSpline:
         if weight is not None:
             w[k] = float(weight)
         new = TSpline._make(self._mesh, pts, w, self._kv, self._topo)
-        if "nets" in self._cache:
-            nets = self._cache["nets"].copy()
-            delta = new.homogeneous()[k] - self.homogeneous()[k]
-            self._topo["ext"].update_nets(nets, k, delta)
-            new._cache["nets"] = nets
+        base = self._cache.get("nets")
+        pending = self._cache.get("pending") if base is None else (base, [])
+        if pending is not None and len(pending[1]) < 256:  # else a fresh multiplication is as cheap
+            delta = np.append(pts[k] * w[k], w[k]) - np.append(self._points[k] * self._weights[k], self._weights[k])
+            new._cache["pending"] = (pending[0], pending[1] + [(k, delta)])
         return new
+
+    def patch_influence(self, k):
+        """``[(patch, i0, j0, C_k)]``: the coefficients of blending function k in the spline spaces of the
+        B-spline patches (:func:`cagd_wb.core.tspline.editing.patch_influence`), so that moving control point
+        k by the homogeneous change ``d`` moves patch poles ``[i0.., j0..]`` by ``C_k d``. Per topology, cached
+        per k (shared by every T-spline on the same mesh)."""
+        from cagd_wb.core.tspline import editing
+        from cagd_wb.core.tspline.patches import patch_plan
+        k = int(k)
+        if not 0 <= k < self.count:
+            raise GeometryError(f"vertex {k} does not exist (0..{self.count - 1})")
+        cache = self._topo.setdefault("influence", {})
+        if k not in cache:
+            cache[k] = editing.patch_influence(self.extraction, patch_plan(self), self.degree, k)
+        return cache[k]
 
     def with_points(self, points, weights=None):
         """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
@@ -242,12 +264,19 @@ class TSpline:
         return patches.to_bspline_patches(self, check)
 
     def classify(self):
+        """Standard / semi-standard / non-standard (§15.7.6): a property of ``M_(1,n)``, so of the topology
+        only (cached per topology)."""
         from cagd_wb.core.tspline import convert
-        return convert.classify(self)
+        if "classify" not in self._topo:
+            self._topo["classify"] = convert.classify(self)
+        return self._topo["classify"]
 
     def is_analysis_suitable(self):
+        """No horizontal T-junction extension meets a vertical one (topology only, cached)."""
         from cagd_wb.core.tspline import convert
-        return convert.is_analysis_suitable(self)
+        if "suitable" not in self._topo:
+            self._topo["suitable"] = convert.is_analysis_suitable(self)
+        return self._topo["suitable"]
 
     def is_linearly_independent(self):
         from cagd_wb.core.tspline import convert

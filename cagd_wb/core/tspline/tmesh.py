@@ -421,7 +421,14 @@ class TMesh:
         return np.asarray(out, dtype=np.int64).reshape(-1, 2)
 
     def t_junctions(self):
-        """Vertex numbers of the T-junctions (valence 3, or valence 2 on a straight line inside the mesh)."""
+        """Vertex numbers of the T-junctions (valence 3, or valence 2 on a straight line inside the mesh);
+        computed once per mesh (meshes are immutable)."""
+        cached = getattr(self, "_t_junctions", None)
+        if cached is None:
+            cached = self._t_junctions = self._find_t_junctions()
+        return cached
+
+    def _find_t_junctions(self):
         flags = self.all_flags()
         i0, i1, j0, j1 = self.kbounds
         out = []
@@ -431,7 +438,9 @@ class TMesh:
                 continue
             if f != (LEFT | RIGHT | UP | DOWN):
                 out.append(k)
-        return np.asarray(out, dtype=np.int64)
+        out = np.asarray(out, dtype=np.int64)
+        out.flags.writeable = False
+        return out
 
 
 class AnchorMap:
