@@ -112,3 +112,34 @@ def test_tsm_sample_patches_in_occ_and_step(name, tmp_path):
     bpts = np.array([[*v.Point] for v in back.Vertexes])
     assert pts.shape == bpts.shape
     assert np.abs(np.sort(pts, axis=0) - np.sort(bpts, axis=0)).max() <= 1e-7 * scale
+
+
+def test_patch_shell_follows_moved_points():
+    """Moving points (and a weight) on one T-mesh updates the shell in place of a rebuild: every face agrees
+    with the T-spline (1e-12 relative, as the rebuilt shell), the face count is the rebuild's, and a shape
+    returned earlier is left as it was (the private surfaces are never handed out)."""
+    from cagd_wb.core.tspline.samples import locally_refined
+    from cagd_wb.occ.tspline import PatchShell, tspline_shell
+    rng = np.random.default_rng(21)
+    for ts in (random_tspline(rng, 7, 6, 3, rational=False), locally_refined(rng, 10, 1, rational=True)):
+        state = PatchShell(ts)
+        first = state.shape
+        probe = first.Faces[0].Surface.getPoles()
+        cur = ts
+        for it in range(5):
+            k = int(rng.integers(ts.count))
+            w = cur.weights[k] * (1.25 if it == 2 else 1.0)
+            cur = cur.with_point(k, cur.control_points[k] + rng.normal(size=3), w)
+            shape = state.moved(cur)
+            assert shape is not None and shape.isValid()
+        assert len(shape.Faces) == len(tspline_shell(cur).Faces)
+        size = max(1.0, float(np.abs(cur.control_points).max()))
+        for face in shape.Faces:
+            surf = face.Surface
+            u0, u1, v0, v1 = surf.bounds()
+            s, t = rng.uniform(u0, u1, 60), rng.uniform(v0, v1, 60)
+            got = np.array([[*surf.value(float(a), float(b))] for a, b in zip(s, t)])
+            assert np.abs(got - cur.evaluate(s, t)).max() <= 1e-12 * size
+        assert first.Faces[0].Surface.getPoles() == probe
+        other = TSpline.from_bspline(cur.to_bspline())  # another T-mesh: the caller must rebuild
+        assert state.moved(other) is None

@@ -12,6 +12,7 @@ from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients, refi
 from cagd_wb.core.tspline.convert import merge_bsplines
 from cagd_wb.core.tspline.samples import default_patch, random_bspline, random_tspline
 from cagd_wb.errors import CagdError, DegreeError, DomainError, GeometryError, KnotVectorError, TopologyError
+from strategies import examples
 
 
 def grid_mesh(cols, rows, drop=lambda i, j: False, no_right=(), no_up=()):
@@ -355,3 +356,55 @@ def test_tsm_round_trip_and_star_points(tmp_path):
         io.read_tsm("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3t 4\n", "bad.tsm")
     with pytest.raises(GeometryError, match="line 1"):
         io.read_tsm("v 0 zero 0\n", "nan.tsm")
+
+
+def test_chained_moves_apply_pending_nets():
+    """Moves chained without evaluating in between keep the parent's nets plus the changes; the result
+    equals a fresh T-spline. Tolerance: each net entry is a sum of at most 16 products per move plus the
+    3 updates (16 + 3*16 roundings of values of size |P| <= 1e2 here: 1e-12 absolute is above that)."""
+    rng = np.random.default_rng(16)
+    ts = random_tspline(rng, 6, 6, 4)
+    s, t = rng.uniform(0, 1, 300), rng.uniform(0, 1, 300)
+    ts.evaluate(s, t)
+    moved = ts
+    pts, w = ts.control_points.copy(), ts.weights.copy()
+    for k, d, wk in ((3, [1.0, 0, 0], None), (ts.count // 2, [0, -2.0, 1], 1.3), (3, [0, 0, 0.5], None)):
+        moved = moved.with_point(k, moved.control_points[k] + d, wk)
+        pts[k] += d
+        w[k] = w[k] if wk is None else wk
+    fresh = TSpline(ts.degree, ts.knots_s, ts.knots_t, ts.anchors, pts, w, ts.edges)
+    assert np.allclose(moved.evaluate(s, t), fresh.evaluate(s, t), rtol=0, atol=1e-12)
+    assert np.allclose(moved.nets, fresh.nets, rtol=0, atol=1e-12)
+
+
+def _homogeneous_patch_poles(ts):
+    out = []
+    for srf, _, _ in ts.to_bspline_patches():
+        w = np.ones(srf.points.shape[:2]) if srf.weights is None else np.asarray(srf.weights)
+        out.append(np.concatenate([srf.points * w[..., None], w[..., None]], axis=-1))
+    return out
+
+
+@examples(10)
+@given(st.integers(0, 10 ** 6), st.booleans())
+def test_patch_influence_is_the_pole_change(seed, rational):
+    """Moving control point k changes the homogeneous patch poles by ``C_k d`` inside the window and not at
+    all outside it. Tolerance: a pole is ``A+ X B+T``, sums of at most 10^4 products of entries <= ~1 of the
+    left inverses with net entries <= |X|; the rounding of two such sums stays below 1e-12 |X|."""
+    from cagd_wb.core.tspline.samples import locally_refined
+    rng = np.random.default_rng(seed)
+    ts = locally_refined(rng, int(rng.integers(6, 11)), 1, rational=rational) if seed % 2 else \
+        random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)), 4, rational=rational)
+    k = int(rng.integers(ts.count))
+    d = np.append(rng.normal(size=3), 0.0)
+    moved = ts.with_point(k, ts.control_points[k] + d[:3] / ts.weights[k])
+    before, after = _homogeneous_patch_poles(ts), _homogeneous_patch_poles(moved)
+    size = max(1.0, max(float(np.abs(h).max()) for h in before))
+    expect = [h.copy() for h in before]
+    infl = ts.patch_influence(k)
+    assert infl, "every control point influences some patch"
+    for r, i0, j0, ck in infl:
+        expect[r][i0:i0 + ck.shape[0], j0:j0 + ck.shape[1]] += ck[..., None] * d
+    for e, a in zip(expect, after):
+        assert np.abs(e - a).max() <= 1e-12 * size
+    assert ts.patch_influence(k) is infl  # cached per topology
