@@ -21,6 +21,7 @@ import bisect
 import numpy as np
 
 from cagd_wb.core.tspline.blend import split
+from cagd_wb.core.tspline.rows import Rows
 from cagd_wb.core.tspline.tmesh import TMesh, _between
 from cagd_wb.errors import ConvergenceError, DomainError, TopologyError
 
@@ -46,7 +47,7 @@ class _Mesh:
     def __init__(self, m):
         self.h = m.h
         self.keys_s, self.keys_t = m.keys_s, m.keys_t
-        self.n0 = m.kij.shape[0]
+        self.n0 = m.count
         names = ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink", "row_cross", "col_cross")
         for name in names:
             setattr(self, name, dict(getattr(m, name)))
@@ -213,9 +214,9 @@ def _with_lines(mesh, vectors, new_s, new_t):
             knots = mesh.knots_s if axis == 0 else mesh.knots_t
             pos = int(np.searchsorted(knots, x, "right"))
             if not mesh.has_gap(axis, pos):
-                dense = mesh.to_dense(vectors)
+                dense = mesh.to_dense((vectors[0].array(), vectors[1].array()))
                 mesh = mesh.renumbered()
-                vectors = mesh.to_keys(dense)
+                vectors = tuple(Rows.of(x) for x in mesh.to_keys(dense))
             mesh = mesh.with_line(axis, pos, x)
     return mesh, vectors
 
@@ -249,7 +250,7 @@ def insert(ts, points, max_steps=100000, validate=False):
                 pts[r, col] = knots[near]
     new_s = [s for s in pts[:, 0] if not np.any(ts.knots_s == s)]
     new_t = [t for t in pts[:, 1] if not np.any(ts.knots_t == t)]
-    mesh, (sv, tv) = ts.mesh, ts._kv
+    mesh, (sv, tv) = ts.mesh, ts._kv_rows  # Rule 1 as line keys, in row blocks (.rows)
     if new_s or new_t:
         mesh, (sv, tv) = _with_lines(mesh, (sv, tv), new_s, new_t)
     keys_s, keys_t = mesh.keys_s, mesh.keys_t
@@ -273,23 +274,28 @@ def insert(ts, points, max_steps=100000, validate=False):
         k = mesh.kvid.get(v)
         if k is not None and k not in materialized:
             materialized.add(k)
-            key = (tuple(sv[k].tolist()), tuple(tv[k].tolist()))
+            key = (tuple(sv.row(k).tolist()), tuple(tv.row(k).tolist()))
             pieces.setdefault(v, {}).setdefault(key, {})[k] = 1.0
             queue.add(v)
 
     queue = set()
 
     def flush():
-        for v in work.new:
-            work.join_facing(*v, changed)
-        while changed:
-            for v in work.affected(changed.pop()):
-                materialize(v)
-                queue.add(v)
+        # join facing T-junctions until none is left; the anchors whose rays a change crosses are queued
+        # (queueing does not change the mesh, so all changes are taken before the next round of joins)
+        seen = False
+        while True:
             for v in work.new:
-                queue.add(v)
-                if not changed:
-                    work.join_facing(*v, changed)
+                work.join_facing(*v, changed)
+            if not changed:
+                break
+            seen = True
+            while changed:
+                for v in work.affected(changed.pop()):
+                    materialize(v)
+                    queue.add(v)
+        if seen:
+            queue.update(work.new)
 
     flush()
     steps = 0
@@ -339,15 +345,19 @@ def insert(ts, points, max_steps=100000, validate=False):
                 break
         flush()
     # --- geometry phase: (15.21)-(15.23): only the touched control points are recomputed ----------
-    pts_old, w_old = ts.control_points, ts.weights
+    # (the per-point arrays are row blocks, .rows: the new T-spline copies only the blocks it changes)
+    pts_old, w_old = ts._rows
     n_old = ts.count
     new_ij = list(work.new)
-    n = n_old + len(new_ij)
     touched = sorted(set(materialized) | {n_old + k for k in range(len(new_ij))})
-    kij = np.concatenate([mesh.kij, np.array(new_ij, dtype=np.int64).reshape(-1, 2)])
+    old_kij = mesh.kij_rows
+
+    def anchor(k):
+        return tuple(int(x) for x in old_kij.row(k)) if k < n_old else new_ij[k - n_old]
+
     rows, src, coefs = [], [], []
     for r, k in enumerate(touched):
-        v = tuple(int(x) for x in kij[k])
+        v = anchor(k)
         group = pieces.get(v)
         if not group:
             raise TopologyError(f"refinement left the control point at index {_dense(mesh, v)} without a "
@@ -360,26 +370,25 @@ def insert(ts, points, max_steps=100000, validate=False):
             src.append(i)
             coefs.append(c)
     src = np.asarray(src, dtype=np.int64)
-    hp = np.concatenate([pts_old[src] * w_old[src, None], w_old[src, None]], axis=1)
+    ws = w_old.take(src)
+    hp = np.concatenate([pts_old.take(src) * ws[:, None], ws[:, None]], axis=1)
     H = np.zeros((len(touched), 4))
     np.add.at(H, np.asarray(rows, dtype=np.int64), np.asarray(coefs)[:, None] * hp)
     w_new = H[:, 3]
     if np.any(w_new <= 0) or not np.all(np.isfinite(H)):
         r = int(np.argwhere((w_new <= 0) | ~np.isfinite(H).all(axis=1))[0][0])
         raise TopologyError(f"refinement gave a control point weight {w_new[r]:g}")
-    points = np.empty((n, 3))
-    points[:n_old] = pts_old
-    weights = np.empty(n)
-    weights[:n_old] = w_old
-    points[touched] = H[:, :3] / w_new[:, None]
-    weights[touched] = w_new
+    m = len(new_ij)
+    points = pts_old.with_rows(touched, H[:, :3] / w_new[:, None], np.zeros((m, 3)))
+    weights = w_old.with_rows(touched, w_new, np.zeros(m))
+    kij = old_kij.with_rows([], np.zeros((0, 2), dtype=np.int64), np.array(new_ij, dtype=np.int64).reshape(-1, 2))
     new_mesh = work.mesh(mesh, kij)
-    nsv = np.concatenate([sv, np.zeros((len(new_ij), sv.shape[1]), dtype=np.int64)])
-    ntv = np.concatenate([tv, np.zeros((len(new_ij), tv.shape[1]), dtype=np.int64)])
-    for k in touched:  # Rule 1 changed only where the refinement looked
-        a, b = (int(x) for x in kij[k])
-        nsv[k] = work.s_vector(a, b)
-        ntv[k] = work.t_vector(a, b)
+    anchors = [anchor(k) for k in touched]  # Rule 1 changed only where the refinement looked
+    ls, lt = sv.shape[1], tv.shape[1]
+    nsv = sv.with_rows(touched, np.array([work.s_vector(a, b) for a, b in anchors], dtype=np.int64).reshape(-1, ls),
+                       np.zeros((m, ls), dtype=np.int64))
+    ntv = tv.with_rows(touched, np.array([work.t_vector(a, b) for a, b in anchors], dtype=np.int64).reshape(-1, lt),
+                       np.zeros((m, lt), dtype=np.int64))
     if validate:
         new_mesh.validate()
     return TSpline._make(new_mesh, points, weights, (nsv, ntv), trusted=True)

@@ -10,6 +10,7 @@ import numpy as np
 from cagd_wb.core.bezier import check_domain
 from cagd_wb.core.tspline import extract as ex
 from cagd_wb.core.tspline.blend import basis_function
+from cagd_wb.core.tspline.rows import Rows
 from cagd_wb.core.tspline.tmesh import TMesh, check_points
 from cagd_wb.errors import GeometryError
 
@@ -26,10 +27,11 @@ class TSpline:
                  _vectors=None):
         mesh = _mesh if _mesh is not None else TMesh(degree, knots_s, knots_t, anchors, edges)
         self._mesh = mesh
-        self._points, self._weights = check_points(points, weights, mesh.ij.shape[0])
-        self._points.flags.writeable = False
-        self._weights.flags.writeable = False
-        self._kv = _vectors if _vectors is not None else mesh.key_vectors()  # Rule 1 in line keys
+        pts, w = check_points(points, weights, mesh.ij.shape[0])
+        pts.flags.writeable = False
+        w.flags.writeable = False
+        self._rows = (Rows.of(pts), Rows.of(w))
+        self._kv_rows = self._vector_rows(_vectors if _vectors is not None else mesh.key_vectors())
         self._cache = {}  # depends on the control points (Bézier nets)
         self._topo = {}  # depends on the topology only (extraction, dense Rule 1): shared
 
@@ -39,10 +41,12 @@ class TSpline:
         fresh float arrays already checked by the caller (refinement), not re-validated."""
         if trusted:
             ts = cls.__new__(cls)
-            ts._mesh, ts._points, ts._weights = mesh, points, weights
-            points.flags.writeable = False
-            weights.flags.writeable = False
-            ts._kv = vectors if vectors is not None else mesh.key_vectors()
+            ts._mesh = mesh
+            for a in (points, weights):
+                if not isinstance(a, Rows):
+                    a.flags.writeable = False
+            ts._rows = (Rows.of(points), Rows.of(weights))
+            ts._kv_rows = cls._vector_rows(vectors if vectors is not None else mesh.key_vectors())
             ts._cache = {}
             ts._topo = {}
         else:
@@ -50,6 +54,19 @@ class TSpline:
         if topo is not None:
             ts._topo = topo
         return ts
+
+    @staticmethod
+    def _vector_rows(vectors):
+        sv, tv = vectors
+        for a in (sv, tv):
+            if not isinstance(a, Rows):
+                a.flags.writeable = False
+        return Rows.of(sv), Rows.of(tv)
+
+    # per-point data in row blocks (:mod:`.rows`): a refinement copies only the blocks it changes
+    _points = property(lambda self: self._rows[0].array())
+    _weights = property(lambda self: self._rows[1].array())
+    _kv = property(lambda self: (self._kv_rows[0].array(), self._kv_rows[1].array()))
 
     # --- data --------------------------------------------------------------------------------
     mesh = property(lambda self: self._mesh)
@@ -59,7 +76,7 @@ class TSpline:
     anchors = property(lambda self: self._mesh.ij)
     control_points = property(lambda self: self._points)
     weights = property(lambda self: self._weights)
-    count = property(lambda self: self._points.shape[0])
+    count = property(lambda self: len(self._rows[0]))
 
     @property
     def edges(self):
@@ -198,7 +215,7 @@ class TSpline:
             pts[k] = np.asarray(point, dtype=float)
         if weight is not None:
             w[k] = float(weight)
-        new = TSpline._make(self._mesh, pts, w, self._kv, self._topo)
+        new = TSpline._make(self._mesh, pts, w, self._kv_rows, self._topo)
         base = self._cache.get("nets")
         pending = self._cache.get("pending") if base is None else (base, [])
         if pending is not None and len(pending[1]) < 256:  # else a fresh multiplication is as cheap
@@ -224,7 +241,7 @@ class TSpline:
     def with_points(self, points, weights=None):
         """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
         return TSpline._make(self._mesh, points, self._weights if weights is None else weights,
-                             self._kv, self._topo)
+                             self._kv_rows, self._topo)
 
     # --- conversions and i/o (implemented in sibling modules) --------------------------------
     def to_dict(self):

@@ -19,6 +19,7 @@ import bisect
 
 import numpy as np
 
+from cagd_wb.core.tspline.rows import Rows
 from cagd_wb.errors import DegreeError, GeometryError, KnotVectorError, TopologyError
 
 LEFT, RIGHT, DOWN, UP = 1, 2, 4, 8
@@ -83,8 +84,9 @@ class TMesh:
         self._ij = ij
         self.keys_s = list(range(0, self.ns * _GAP, _GAP))
         self.keys_t = list(range(0, self.nt * _GAP, _GAP))
-        self.kij = ij * _GAP
-        self.kij.flags.writeable = False
+        kij = ij * _GAP
+        kij.flags.writeable = False
+        self.kij_rows = Rows.of(kij)
         self._build(edges, validate)
 
     @classmethod
@@ -94,14 +96,28 @@ class TMesh:
         m = cls.__new__(cls)
         m.degree, m.h, m.knots_s, m.knots_t = parent.degree, parent.h, parent.knots_s, parent.knots_t
         m.keys_s, m.keys_t = parent.keys_s, parent.keys_t
-        m.kij = kij
-        m.kij.flags.writeable = False
+        m.kij_rows = Rows.of(kij)
         m._ij = None
         for name, value in parts.items():
             setattr(m, name, value)
         return m
 
     # --- keys and dense indices --------------------------------------------------------------
+    @property
+    def kij(self):
+        """Anchors as line keys ``(n, 2)`` (read-only; ``kij_rows`` is the block store refinement edits)."""
+        return self.kij_rows.array()
+
+    @property
+    def count(self):
+        """Number of vertices (control points)."""
+        return len(self.kij_rows)
+
+    def anchor_keys(self, k):
+        """Line keys ``(a, b)`` of vertex k (without assembling ``kij``)."""
+        a, b = self.kij_rows.take([k])[0].tolist()
+        return a, b
+
     @property
     def ij(self):
         """Anchors as dense index pairs ``(n, 2)`` (computed from the keys on first use)."""
@@ -143,28 +159,29 @@ class TMesh:
             raise ValueError("no free key between the index lines; renumber first")
         key = (lo + hi) // 2
         nkeys = keys[:pos] + [key] + keys[pos:]
-        # the edges that now pass over the new line cross it there; each also crosses line ``lo``
-        lines, links = (self.rows, self.hlink) if axis == 0 else (self.cols, self.vlink)
+        # The edges that pass over the new line are those that cross both neighbours lo and hi: no vertex lies
+        # strictly between them, so an edge meeting both spans the gap, unless a vertex at lo lacking the edge
+        # towards hi faces a vertex at hi lacking the edge towards lo, and a valid mesh has joined those two
+        # (second rule of §15.7.1). One set lookup per crossing of lo (C speed, ~10 us for 300 rows).
         name = "col_cross" if axis == 0 else "row_cross"
-        cross = []
-        for other in getattr(self, name).get(lo, ()):
-            line = lines.get(other)
-            if line:
-                k = bisect.bisect_left(line, key)
-                if 0 < k < len(line) and links[other][k - 1]:
-                    cross.append(other)
-        crossings = dict(getattr(self, name))
+        table = getattr(self, name)
+        beyond = set(table.get(hi, ()))
+        cross = [o for o in table.get(lo, ()) if o in beyond]
+        crossings = dict(table)
         crossings[key] = cross
         parts = {n: getattr(self, n) for n in ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink",
                                                 "row_cross", "col_cross")}
         parts[name] = crossings
-        m = TMesh._from_parts(self, self.kij, parts)
+        m = TMesh._from_parts(self, self.kij_rows, parts)
+        old = self.knots_s if axis == 0 else self.knots_t
+        if not (pos > 0 and old[pos - 1] <= value) or not (pos < old.size and value <= old[pos]):
+            raise KnotVectorError(f"knot value {value:g} does not belong at index {pos} of knots_{'st'[axis]}")
+        knots = np.insert(old, pos, value)  # still non-decreasing (checked above), domain unchanged
+        knots.flags.writeable = False
         if axis == 0:
-            m.keys_s = nkeys
-            m.knots_s = _knots(np.insert(np.asarray(self.knots_s), pos, value), self.degree[0], "knots_s")
+            m.keys_s, m.knots_s = nkeys, knots
         else:
-            m.keys_t = nkeys
-            m.knots_t = _knots(np.insert(np.asarray(self.knots_t), pos, value), self.degree[1], "knots_t")
+            m.keys_t, m.knots_t = nkeys, knots
         return m
 
     # --- construction ----------------------------------------------------------------------
