@@ -123,7 +123,6 @@ def _grid_tspline(rng, n):
 
 
 def bench_tspline(quick):
-    from cagd_wb.core.tspline.samples import edge_point
     from cagd_wb.occ import to_part
     rng = np.random.default_rng(7)
     rows = []
@@ -164,55 +163,128 @@ def bench_tspline(quick):
     rows.append({"benchmark": f"T-spline scattered points + first derivatives ({n})", "ours": n / t_sd,
                  "peer": occ_1, "peer_name": "OCC value+getDN(1,0)+getDN(0,1) per point from Python",
                  "unit": "points/s", "higher_is_better": True})
+    rows += _insert_rows(rng, quick)
+    rows += _rebuild_rows(ts, quick)
+    rows += _count_rows(rng, ts)
+    return rows
+
+
+TARGET_MS = 1.0  # issue 14 item 5: one insertion, one shape rebuild
+
+
+def _runs(fn, runs, samples):
+    """Per run the median of ``samples`` timed calls (CPU time of this process, which the other users of the
+    shared machine disturb less than wall time); returns ``(median, lowest, highest)`` of the run medians,
+    in ms."""
+    meds = []
+    for _ in range(runs):
+        one = []
+        for _ in range(samples):
+            t0 = time.process_time()
+            fn()
+            one.append(time.process_time() - t0)
+        one.sort()
+        meds.append(one[len(one) // 2] * 1e3)
+    meds.sort()
+    return meds[len(meds) // 2], meds[0], meds[-1]
+
+
+def _spread(lo, hi, runs, samples):
+    return f"median of {runs} runs x {samples} calls (CPU time); run medians {lo:.3g}..{hi:.3g} ms"
+
+
+def _insert_rows(rng, quick):
+    """One insertion into T-meshes of 10x10, 100x100, 300x300 control points (plus 3 earlier insertions),
+    each time into the same T-spline (values are immutable), at random edge points; against the 1 ms target."""
+    from cagd_wb.core.tspline.samples import edge_point
+    rows = []
+    runs, samples = (3, 10) if quick else (5, 20)
     for size in ((10, 100) if quick else (10, 100, 300)):
         big = _grid_tspline(rng, size)
-        pts = [edge_point(rng, big) for _ in range(5)]
+        pts = [edge_point(rng, big) for _ in range(7)]
         i = [0]
 
         def ours():
             big.insert([pts[i[0] % len(pts)]])
             i[0] += 1
 
-        t_ins = median_time(ours, repeats=3, min_time=0.0)
-        bg = to_part(big.to_bspline()) if size <= 100 else None
-        if bg is not None:
-            def occ_ins():
-                h = bg.copy()
-                h.insertUKnot(float(rng.uniform(0.01, 0.99)), 1, 1e-9)
-            t_occ = median_time(occ_ins, repeats=3, min_time=0.0)
-            peer, name = t_occ * 1e3, "OCC insertUKnot on the converted B-spline (copy + insert)"
-        else:
-            peer, name = 10.0, "issue target (10 ms)"
-        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh", "ours": t_ins * 1e3,
-                     "peer": peer, "peer_name": name, "unit": "ms", "higher_is_better": False})
-    # shape rebuild after moving one control point
-    _, Part = import_freecad()
-    moved = [ts]
-    pole = ts.count // 2
-    ts.nets  # noqa: B018  (build once)
+        ours()  # first use assembles nothing more than later ones, but warms the caches
+        med, lo, hi = _runs(ours, runs, samples)
+        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh ({big.count} points)",
+                     "ours": med, "peer": TARGET_MS, "peer_name": "issue target 1 ms", "unit": "ms",
+                     "higher_is_better": False, "note": _spread(lo, hi, runs, samples)})
+    return rows
 
-    from cagd_wb.features.tspline import tspline_shell
-    tspline_shell(ts)  # the patch plan is per topology (cached); moving a point only re-multiplies
+
+def _rebuild_rows(ts, quick):
+    """The Part shape after moving one control point of the ~1000-point T-spline: the incremental patch shell
+    (:class:`cagd_wb.occ.tspline.PatchShell`: with_point + setPole on the affected poles + face + shell) vs OCC
+    ``setPole`` + ``toShape`` (+ ``Shell``) on the same B-spline surface, same run; and the whole feature path
+    (``move_point`` writing the Points property + ``execute``) in a document, vs the target."""
+    from cagd_wb.occ import to_part
+    from cagd_wb.occ.tspline import PatchShell
+    FreeCAD, Part = import_freecad()
+    runs, samples = (3, 20) if quick else (5, 40)
+    state = PatchShell(ts)
+    pole = ts.count // 2
+    moved = [ts]
 
     def rebuild():
         moved[0] = moved[0].with_point(pole, moved[0].control_points[pole] + 0.01)
-        tspline_shell(moved[0])
+        state.moved(moved[0])
 
-    t_reb = median_time(rebuild, repeats=3, min_time=0.0)
-    bs = ts.to_bspline()
-    g2 = to_part(bs)
-    FreeCAD, _ = import_freecad()
+    geom = to_part(ts.to_bspline())  # the same surface as the shell's single face (1 patch)
+    z = [0.0]
 
-    def occ_rebuild():
-        g2.setPole(5, 5, FreeCAD.Vector(1, 2, time.perf_counter() % 1))
-        Part.Shell([g2.toShape()])
+    def occ_shell():
+        z[0] += 0.01
+        geom.setPole(5, 5, FreeCAD.Vector(1, 2, z[0]))
+        Part.Shell([geom.toShape()])
 
-    t_occ = median_time(occ_rebuild, repeats=3, min_time=0.0)
-    rows.append({"benchmark": f"T-spline shape rebuild after moving one of {ts.count} control points",
-                 "ours": t_reb * 1e3, "peer": t_occ * 1e3, "peer_name": "OCC setPole + toShape + Shell",
-                 "unit": "ms", "higher_is_better": False, "note": "issue target 50 ms"})
-    rows += _count_rows(rng, ts)
+    def occ_face():
+        z[0] += 0.01
+        geom.setPole(5, 5, FreeCAD.Vector(1, 2, z[0]))
+        geom.toShape()
+
+    rebuild()
+    results = [_runs(f, runs, samples) for f in (rebuild, occ_shell, occ_face)]
+    (ours, lo, hi), (shell, slo, shi), (face, flo, fhi) = results
+    name = f"T-spline shape rebuild after moving one of {ts.count} control points"
+    rows = [{"benchmark": name, "ours": ours, "peer": shell, "peer_name": "OCC setPole + toShape + Shell, same surface",
+             "unit": "ms", "higher_is_better": False,
+             "note": _spread(lo, hi, runs, samples) + f"; peer {slo:.3g}..{shi:.3g} ms; issue target 1 ms"},
+            {"benchmark": name + " (vs a bare face)", "ours": ours, "peer": face,
+             "peer_name": "OCC setPole + toShape (a face, no shell)", "unit": "ms", "higher_is_better": False,
+             "note": f"peer run medians {flo:.3g}..{fhi:.3g} ms"}]
+    rows.append(_feature_row(ts, runs, samples))
     return rows
+
+
+def _feature_row(ts, runs, samples):
+    """``move_point`` + the feature's ``execute`` (properties read, checked, shape set) in a document."""
+    FreeCAD, _ = import_freecad()
+    from cagd_wb.features import tspline as feature
+    doc = FreeCAD.newDocument("BenchTSplineEdit")
+    try:
+        obj = feature.make_tspline(doc, tspline=ts)
+        doc.recompute()
+        pole = ts.count // 2
+        base = np.array(ts.control_points[pole])
+        i = [0]
+
+        def edit():
+            i[0] += 1
+            feature.move_point(obj, pole, base + 0.01 * (i[0] % 7))
+            obj.Proxy.execute(obj)
+
+        edit()
+        med, lo, hi = _runs(edit, runs, samples)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    return {"benchmark": f"T-spline feature: move_point + execute, {ts.count} control points", "ours": med,
+            "peer": TARGET_MS, "peer_name": "issue target 1 ms (the shape rebuild)", "unit": "ms",
+            "higher_is_better": False, "note": _spread(lo, hi, runs, samples) +
+            "; includes writing and reading the 1000-vector Points property"}
 
 
 def _count_rows(rng, ts):

@@ -346,7 +346,7 @@ def insert(ts, points, max_steps=100000, validate=False):
         flush()
     # --- geometry phase: (15.21)-(15.23): only the touched control points are recomputed ----------
     # (the per-point arrays are row blocks, .rows: the new T-spline copies only the blocks it changes)
-    pts_old, w_old = ts._rows
+    pts_old, w_old = ts._prow, ts._wrow
     n_old = ts.count
     new_ij = list(work.new)
     touched = sorted(set(materialized) | {n_old + k for k in range(len(new_ij))})

@@ -30,7 +30,7 @@ class TSpline:
         pts, w = check_points(points, weights, mesh.ij.shape[0])
         pts.flags.writeable = False
         w.flags.writeable = False
-        self._rows = (Rows.of(pts), Rows.of(w))
+        self._prow, self._wrow = Rows.of(pts), Rows.of(w)
         self._kv_rows = self._vector_rows(_vectors if _vectors is not None else mesh.key_vectors())
         self._cache = {}  # depends on the control points (Bézier nets)
         self._topo = {}  # depends on the topology only (extraction, dense Rule 1): shared
@@ -45,7 +45,7 @@ class TSpline:
             for a in (points, weights):
                 if not isinstance(a, Rows):
                     a.flags.writeable = False
-            ts._rows = (Rows.of(points), Rows.of(weights))
+            ts._prow, ts._wrow = Rows.of(points), Rows.of(weights)
             ts._kv_rows = cls._vector_rows(vectors if vectors is not None else mesh.key_vectors())
             ts._cache = {}
             ts._topo = {}
@@ -64,8 +64,8 @@ class TSpline:
         return Rows.of(sv), Rows.of(tv)
 
     # per-point data in row blocks (:mod:`.rows`): a refinement copies only the blocks it changes
-    _points = property(lambda self: self._rows[0].array())
-    _weights = property(lambda self: self._rows[1].array())
+    _points = property(lambda self: self._prow.array(), lambda self, a: setattr(self, "_prow", Rows.of(a)))
+    _weights = property(lambda self: self._wrow.array(), lambda self, a: setattr(self, "_wrow", Rows.of(a)))
     _kv = property(lambda self: (self._kv_rows[0].array(), self._kv_rows[1].array()))
 
     # --- data --------------------------------------------------------------------------------
@@ -76,7 +76,7 @@ class TSpline:
     anchors = property(lambda self: self._mesh.ij)
     control_points = property(lambda self: self._points)
     weights = property(lambda self: self._weights)
-    count = property(lambda self: len(self._rows[0]))
+    count = property(lambda self: len(self._prow))
 
     @property
     def edges(self):
