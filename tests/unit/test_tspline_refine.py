@@ -146,3 +146,32 @@ def test_running_out_of_key_gaps_renumbers_with_the_same_result(monkeypatch):
     again = TSpline.from_dict(narrow[-1].to_dict())
     assert np.array_equal(again.index_vectors[0], narrow[-1].index_vectors[0])
     assert np.array_equal(again.index_vectors[1], narrow[-1].index_vectors[1])
+
+
+def test_row_blocks_share_unchanged_blocks_and_keep_old_versions():
+    """``Rows`` (the per-point store of refinement) against plain numpy: set rows and append, across block
+    ends; every older version keeps its values; unchanged blocks are shared, not copied."""
+    from cagd_wb.core.tspline.rows import BLOCK, Rows
+    rng = np.random.default_rng(0)
+    for n in (0, 1, BLOCK - 1, BLOCK, BLOCK + 1, 3 * BLOCK + 5):
+        ref = rng.normal(size=(n, 3))
+        rows = Rows.of(ref.copy())
+        history = [(rows, ref)]
+        for _ in range(5):
+            m = int(rng.integers(0, 2 * BLOCK + 3))
+            idx = rng.choice(n + m, size=min(n + m, 7), replace=False) if n + m else np.zeros(0, dtype=np.int64)
+            vals, app = rng.normal(size=(idx.size, 3)), rng.normal(size=(m, 3))
+            new = rows.with_rows(idx, vals, app)
+            ref = np.concatenate([ref, app])
+            ref[idx] = vals
+            assert np.array_equal(new.array(), ref) and len(new) == ref.shape[0]
+            if idx.size:
+                assert np.array_equal(new.take(idx), vals) and np.array_equal(new.row(int(idx[0])), vals[0])
+            history.append((new, ref.copy()))
+            rows, n = new, ref.shape[0]
+        for version, values in history:
+            assert np.array_equal(version.array(), values)
+    big = Rows.of(np.zeros((4 * BLOCK, 2)))
+    one = big.with_rows([5], [[1.0, 2.0]])
+    assert not np.shares_memory(one.take([5]), big.array())
+    assert one.row(3 * BLOCK) is not None and np.shares_memory(one.row(3 * BLOCK), big.row(3 * BLOCK))

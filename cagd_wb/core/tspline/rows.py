@@ -60,10 +60,8 @@ class Rows:
         if self._full is not None:
             return self._full[idx]
         out = np.empty((idx.size,) + self._blocks[0].shape[1:], dtype=self._blocks[0].dtype)
-        blk = idx // BLOCK
-        for b in np.unique(blk).tolist():
-            sel = blk == b
-            out[sel] = self._blocks[b][idx[sel] - b * BLOCK]
+        for r, k in enumerate(idx.tolist()):  # a few rows: plain indexing beats grouping by block
+            out[r] = self._blocks[k // BLOCK][k % BLOCK]
         return out
 
     def with_rows(self, idx, values, appended=None):
@@ -86,13 +84,12 @@ class Rows:
         owned = set()
         if appended is not None and len(appended):
             owned = set(range((self._n // BLOCK), len(blocks)))  # fresh blocks: writable already
-        blk = idx // BLOCK
-        for b in np.unique(blk).tolist():
+        for r, k in enumerate(idx.tolist()):
+            b = k // BLOCK
             if b not in owned:
                 blocks[b] = blocks[b].copy()
                 owned.add(b)
-            sel = blk == b
-            blocks[b][idx[sel] - b * BLOCK] = values[sel]
+            blocks[b][k - b * BLOCK] = values[r]
         for b in owned:
             blocks[b].flags.writeable = False
         return Rows(blocks, n)
