@@ -54,6 +54,7 @@ class _Mesh:
         self._owned = {name: set() for name in names}
         self.verts = _Verts(m.kvid)
         self.new = []
+        self.version = 0  # counts changes of the mesh (vertices placed, edges linked)
 
     def own(self, name, key):
         """The writable list ``self.<name>[key]`` (created empty when missing)."""
@@ -101,6 +102,7 @@ class _Mesh:
     def _place(self, a, b, changed):
         """Put a vertex at (a, b) splitting whatever edges pass there (no new edges)."""
         k = self.n0 + len(self.new)
+        self.version += 1
         self._insert_line(self.own("rows", b), self.own("hlink", b), self.own("row_ids", b), a, k)
         self._insert_line(self.own("cols", a), self.own("vlink", a), self.own("col_ids", a), b, k)
         self.verts.extra[(a, b)] = k
@@ -111,6 +113,7 @@ class _Mesh:
             changed.append(("col", a, b))
 
     def _link_v(self, a, r0, r1, changed):
+        self.version += 1
         line, link = self.cols[a], self.own("vlink", a)
         m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
         for m in range(m0, m1):
@@ -120,6 +123,7 @@ class _Mesh:
                 changed.append(("row", r, a))
 
     def _link_h(self, b, c0, c1, changed):
+        self.version += 1
         line, link = self.rows[b], self.own("hlink", b)
         m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
         for m in range(m0, m1):
@@ -280,13 +284,20 @@ def insert(ts, points, max_steps=100000, validate=False):
 
     queue = set()
 
+    settled = [-1]  # the mesh version at which a round of joins last found nothing to join
+
     def flush():
         # join facing T-junctions until none is left; the anchors whose rays a change crosses are queued
-        # (queueing does not change the mesh, so all changes are taken before the next round of joins)
+        # (queueing does not change the mesh, so all changes are taken before the next round of joins, and a
+        # round on a mesh that has not changed since a round found nothing is skipped)
         seen = False
         while True:
-            for v in work.new:
-                work.join_facing(*v, changed)
+            if work.version != settled[0]:
+                before = work.version
+                for v in work.new:
+                    work.join_facing(*v, changed)
+                if work.version == before:
+                    settled[0] = before
             if not changed:
                 break
             seen = True
