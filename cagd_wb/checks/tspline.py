@@ -5,10 +5,12 @@
 - per Rhino sample ``.tsm`` in ``<repo>/../shared/data/tsm`` (when present): the T-spline's ``evaluate``
   against its exact B-spline patches (kernel) and against the Part faces of the sewn shell (OCC).
 - ``bench_tspline``: points + first derivatives on a 1000 x 1000 grid and scattered points vs OCC's
-  per-point loop from Python; one insertion into 10x10, 100x100, 300x300 meshes vs OCC's ``insertUKnot``;
-  rebuilding the FreeCAD shape (the sewn shell of B-spline patches) after moving one control point of a
-  ~1000-point T-spline vs OCC's ``setPole`` + ``toShape`` on the converted B-spline; control-point counts of
-  the T-spline, of its B-spline faces and of the single all-lines-extended B-spline.
+  per-point loop from Python; one insertion into 10x10, 100x100, 300x300 meshes (random edge points, and the
+  same mid-mesh insertion at every size) vs the 1 ms target; rebuilding the FreeCAD shape after moving one
+  control point of a ~1000-point T-spline (the incremental patch shell) vs OCC's ``setPole`` + ``toShape``
+  (+ ``Shell``) on the same B-spline surface, and the feature's ``move_point`` + ``execute``; timings are CPU
+  time, median of several runs with the spread of the run medians in the note; control-point counts of the
+  T-spline, of its B-spline faces and of the single all-lines-extended B-spline.
 - ``demo_tspline(doc)``: a refined T-spline feature with its net.
 """
 import time
@@ -210,10 +212,35 @@ def _insert_rows(rng, quick):
 
         ours()  # first use assembles nothing more than later ones, but warms the caches
         med, lo, hi = _runs(ours, runs, samples)
-        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh ({big.count} points)",
-                     "ours": med, "peer": TARGET_MS, "peer_name": "issue target 1 ms", "unit": "ms",
-                     "higher_is_better": False, "note": _spread(lo, hi, runs, samples)})
+        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh ({big.count} points), "
+                                  "random edge points", "ours": med, "peer": TARGET_MS, "peer_name": "issue target 1 ms",
+                     "unit": "ms", "higher_is_better": False, "note": _spread(lo, hi, runs, samples)})
+    for size in ((10, 100) if quick else (10, 100, 300)):  # the same local change on every mesh size
+        grid, pts = _mid_mesh_points(rng, size)
+        i = [0]
+
+        def same():
+            grid.insert([pts[i[0] % len(pts)]])
+            i[0] += 1
+
+        same()
+        med, lo, hi = _runs(same, runs, samples)
+        rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} B-spline mesh, the same "
+                                  "mid-mesh edge midpoints at every size", "ours": med, "peer": TARGET_MS,
+                     "peer_name": "issue target 1 ms", "unit": "ms", "higher_is_better": False,
+                     "note": _spread(lo, hi, runs, samples) + "; flat in mesh size when these rows agree"})
     return rows
+
+
+def _mid_mesh_points(rng, size):
+    """A size x size bicubic B-spline as a T-spline and 5 midpoints of horizontal edges around its centre
+    (each opens a new index column and needs the same local refinement at every size)."""
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.core.tspline.samples import random_bspline
+    ts = TSpline.from_bspline(random_bspline(rng, size, size, rational=False))
+    ks, kt = np.unique(ts.knots_s), np.unique(ts.knots_t)
+    c, r = ks.size // 2, kt.size // 2
+    return ts, [(0.5 * (ks[c + d] + ks[c + d + 1]), kt[r + d]) for d in range(-2, 3)]
 
 
 def _rebuild_rows(ts, quick):
