@@ -143,3 +143,45 @@ def test_patch_shell_follows_moved_points():
         assert first.Faces[0].Surface.getPoles() == probe
         other = TSpline.from_bspline(cur.to_bspline())  # another T-mesh: the caller must rebuild
         assert state.moved(other) is None
+
+
+def test_feature_follows_moved_points_and_names_a_bad_point():
+    """Through the document: moved points (the incremental shell) give the shape of a fresh build (1e-12
+    relative, as the patch shell test), an insertion (new topology) rebuilds, and a non-finite point is refused
+    with the generic check's message while the last good shape stays."""
+    from cagd_wb.errors import GeometryError
+    from cagd_wb.core.tspline.samples import edge_point
+    from cagd_wb.features import tspline as feature
+    FreeCAD, _ = import_freecad()
+    doc = FreeCAD.newDocument("TSplineEdit")
+    try:
+        rng = np.random.default_rng(8)
+        obj = feature.make_tspline(doc, tspline=random_tspline(rng, 6, 6, 3, rational=True))
+        doc.recompute()
+        for step in range(4):
+            ts = feature.tspline_of(obj)
+            k = int(rng.integers(ts.count))
+            feature.move_point(obj, k, ts.control_points[k] + rng.normal(size=3),
+                               weight=1.5 if step == 1 else None)
+            if step == 2:
+                feature.insert_points(obj, [edge_point(rng, feature.tspline_of(obj))])
+            doc.recompute()
+            assert "Invalid" not in obj.State
+            ts = feature.tspline_of(obj)
+            size = max(1.0, float(np.abs(ts.control_points).max()))
+            for face in obj.Shape.Faces:
+                surf = face.Surface
+                u0, u1, v0, v1 = surf.bounds()
+                s, t = rng.uniform(u0, u1, 40), rng.uniform(v0, v1, 40)
+                got = np.array([[*surf.value(float(a), float(b))] for a, b in zip(s, t)])
+                assert np.abs(got - ts.evaluate(s, t)).max() <= 1e-12 * size
+        area = obj.Shape.Area
+        pts = list(obj.Points)
+        pts[3] = FreeCAD.Vector(1.0, 2.0, float("nan"))
+        obj.Points = pts
+        with pytest.raises(GeometryError) as info:
+            obj.Proxy.execute(obj)
+        assert str(info.value) == "Points: must be finite, got nan (vector 3, z)"
+        assert obj.Shape.Area == area
+    finally:
+        FreeCAD.closeDocument(doc.Name)
