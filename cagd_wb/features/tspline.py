@@ -8,8 +8,10 @@ only the knot lines its region needs, merged as far as that saves control points
 Part shell, which FreeCAD exports to STEP/IGES/BREP as it is. A bad T-mesh keeps the last good shape and the
 message names the vertex or face.
 
-The proxy keeps a cache (rebuildable, never saved): the last T-spline by topology, so that moving control
-points reuses the extraction and the refinement matrix (only a re-multiplication).
+The proxy keeps caches (rebuildable, never saved): the last T-spline by topology, so that moving control
+points reuses the extraction, and the shape with its private patch surfaces
+(:class:`cagd_wb.occ.tspline.PatchShell`), so that moving a few control points sets only the poles they
+influence instead of rebuilding the faces.
 
 A T-spline imported from a Rhino / Fusion ``.tsm`` (TS0200, any union of faces: concave corners, holes) keeps
 the file's records in ``TsmData`` (bytes as Latin-1, so comments in any encoding survive) and its grips in

@@ -113,11 +113,6 @@ class TMesh:
         """Number of vertices (control points)."""
         return len(self.kij_rows)
 
-    def anchor_keys(self, k):
-        """Line keys ``(a, b)`` of vertex k (without assembling ``kij``)."""
-        a, b = self.kij_rows.take([k])[0].tolist()
-        return a, b
-
     @property
     def ij(self):
         """Anchors as dense index pairs ``(n, 2)`` (computed from the keys on first use)."""
