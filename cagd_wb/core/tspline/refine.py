@@ -30,14 +30,21 @@ class _Verts:
     """Membership of anchors: the parent mesh's plus the new ones (no copy of the parent's set)."""
 
     def __init__(self, base):
-        self.base, self.extra = base, {}
+        self.base, self.extra, self.seen = base, {}, {}  # seen: lookups in the (immutable) parent, kept
 
-    def __contains__(self, v):
-        return v in self.extra or v in self.base
+    def old(self, v):
+        """The parent mesh's vertex number at v, or None."""
+        k = self.seen.get(v, -1)
+        if k == -1:
+            k = self.seen[v] = self.base.get(v)
+        return k
 
     def get(self, v):
         k = self.extra.get(v)
-        return self.base.get(v) if k is None else k
+        return self.old(v) if k is None else k
+
+    def __contains__(self, v):
+        return self.get(v) is not None
 
 
 class _Mesh:
@@ -275,7 +282,7 @@ def insert(ts, points, max_steps=100000, validate=False):
     materialized = set()
 
     def materialize(v):
-        k = mesh.kvid.get(v)
+        k = work.verts.old(v)
         if k is not None and k not in materialized:
             materialized.add(k)
             key = (tuple(sv.row(k).tolist()), tuple(tv.row(k).tolist()))

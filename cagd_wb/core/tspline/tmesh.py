@@ -157,11 +157,15 @@ class TMesh:
         # The edges that pass over the new line are those that cross both neighbours lo and hi: no vertex lies
         # strictly between them, so an edge meeting both spans the gap, unless a vertex at lo lacking the edge
         # towards hi faces a vertex at hi lacking the edge towards lo, and a valid mesh has joined those two
-        # (second rule of §15.7.1). One set lookup per crossing of lo (C speed, ~10 us for 300 rows).
+        # (second rule of §15.7.1). Both lists are sorted; in a tensor region they are equal (one C compare).
         name = "col_cross" if axis == 0 else "row_cross"
         table = getattr(self, name)
-        beyond = set(table.get(hi, ()))
-        cross = [o for o in table.get(lo, ()) if o in beyond]
+        near, far = table.get(lo, []), table.get(hi, [])
+        if near == far:
+            cross = list(near)
+        else:
+            cross = np.intersect1d(np.asarray(near, dtype=np.int64), np.asarray(far, dtype=np.int64),
+                                   assume_unique=True).tolist()
         crossings = dict(table)
         crossings[key] = cross
         parts = {n: getattr(self, n) for n in ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink",
