@@ -213,8 +213,9 @@ def _insert_rows(rng, quick):
         ours()  # first use assembles nothing more than later ones, but warms the caches
         med, lo, hi = _runs(ours, runs, samples)
         rows.append({"benchmark": f"T-spline insert one control point, {size}x{size} T-mesh ({big.count} points), "
-                                  "random edge points", "ours": med, "peer": TARGET_MS, "peer_name": "issue target 1 ms",
-                     "unit": "ms", "higher_is_better": False, "note": _spread(lo, hi, runs, samples)})
+                                  "random edge points", "ours": med, "peer": TARGET_MS,
+                     "peer_name": "issue target 1 ms", "unit": "ms", "higher_is_better": False,
+                     "note": _spread(lo, hi, runs, samples)})
     for size in ((10, 100) if quick else (10, 100, 300)):  # the same local change on every mesh size
         grid, pts = _mid_mesh_points(rng, size)
         i = [0]
