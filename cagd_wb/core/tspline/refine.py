@@ -387,9 +387,9 @@ def insert(ts, points, max_steps=100000, validate=False):
             rows.append(r)
             src.append(i)
             coefs.append(c)
-    src = np.asarray(src, dtype=np.int64)
+    src, inv = np.unique(np.asarray(src, dtype=np.int64), return_inverse=True)  # each source once
     ws = w_old.take(src)
-    hp = np.concatenate([pts_old.take(src) * ws[:, None], ws[:, None]], axis=1)
+    hp = np.concatenate([pts_old.take(src) * ws[:, None], ws[:, None]], axis=1)[inv]
     H = np.zeros((len(touched), 4))
     np.add.at(H, np.asarray(rows, dtype=np.int64), np.asarray(coefs)[:, None] * hp)
     w_new = H[:, 3]

@@ -60,8 +60,18 @@ class Rows:
         if self._full is not None:
             return self._full[idx]
         out = np.empty((idx.size,) + self._blocks[0].shape[1:], dtype=self._blocks[0].dtype)
-        for r, k in enumerate(idx.tolist()):  # a few rows: plain indexing beats grouping by block
-            out[r] = self._blocks[k // BLOCK][k % BLOCK]
+        if idx.size <= 8:  # a few rows: plain indexing beats grouping by block
+            for r, k in enumerate(idx.tolist()):
+                out[r] = self._blocks[k // BLOCK][k % BLOCK]
+            return out
+        blk = idx // BLOCK
+        order = np.argsort(blk, kind="stable")
+        sb = blk[order]
+        cut = np.flatnonzero(sb[1:] != sb[:-1]) + 1
+        for a, b in zip(np.r_[0, cut].tolist(), np.r_[cut, sb.size].tolist()):
+            sel = order[a:b]
+            k = int(sb[a])
+            out[sel] = self._blocks[k][idx[sel] - k * BLOCK]
         return out
 
     def with_rows(self, idx, values, appended=None):
