@@ -10,6 +10,7 @@ import numpy as np
 from cagd_wb.core.bezier import check_domain
 from cagd_wb.core.tspline import extract as ex
 from cagd_wb.core.tspline.blend import basis_function
+from cagd_wb.core.tspline.rows import Rows
 from cagd_wb.core.tspline.tmesh import TMesh, check_points
 from cagd_wb.errors import GeometryError
 
@@ -26,10 +27,11 @@ class TSpline:
                  _vectors=None):
         mesh = _mesh if _mesh is not None else TMesh(degree, knots_s, knots_t, anchors, edges)
         self._mesh = mesh
-        self._points, self._weights = check_points(points, weights, mesh.ij.shape[0])
-        self._points.flags.writeable = False
-        self._weights.flags.writeable = False
-        self._kv = _vectors if _vectors is not None else mesh.key_vectors()  # Rule 1 in line keys
+        pts, w = check_points(points, weights, mesh.ij.shape[0])
+        pts.flags.writeable = False
+        w.flags.writeable = False
+        self._prow, self._wrow = Rows.of(pts), Rows.of(w)
+        self._kv_rows = self._vector_rows(_vectors if _vectors is not None else mesh.key_vectors())
         self._cache = {}  # depends on the control points (Bézier nets)
         self._topo = {}  # depends on the topology only (extraction, dense Rule 1): shared
 
@@ -39,10 +41,12 @@ class TSpline:
         fresh float arrays already checked by the caller (refinement), not re-validated."""
         if trusted:
             ts = cls.__new__(cls)
-            ts._mesh, ts._points, ts._weights = mesh, points, weights
-            points.flags.writeable = False
-            weights.flags.writeable = False
-            ts._kv = vectors if vectors is not None else mesh.key_vectors()
+            ts._mesh = mesh
+            for a in (points, weights):
+                if not isinstance(a, Rows):
+                    a.flags.writeable = False
+            ts._prow, ts._wrow = Rows.of(points), Rows.of(weights)
+            ts._kv_rows = cls._vector_rows(vectors if vectors is not None else mesh.key_vectors())
             ts._cache = {}
             ts._topo = {}
         else:
@@ -50,6 +54,19 @@ class TSpline:
         if topo is not None:
             ts._topo = topo
         return ts
+
+    @staticmethod
+    def _vector_rows(vectors):
+        sv, tv = vectors
+        for a in (sv, tv):
+            if not isinstance(a, Rows):
+                a.flags.writeable = False
+        return Rows.of(sv), Rows.of(tv)
+
+    # per-point data in row blocks (:mod:`.rows`): a refinement copies only the blocks it changes
+    _points = property(lambda self: self._prow.array(), lambda self, a: setattr(self, "_prow", Rows.of(a)))
+    _weights = property(lambda self: self._wrow.array(), lambda self, a: setattr(self, "_wrow", Rows.of(a)))
+    _kv = property(lambda self: (self._kv_rows[0].array(), self._kv_rows[1].array()))
 
     # --- data --------------------------------------------------------------------------------
     mesh = property(lambda self: self._mesh)
@@ -59,7 +76,7 @@ class TSpline:
     anchors = property(lambda self: self._mesh.ij)
     control_points = property(lambda self: self._points)
     weights = property(lambda self: self._weights)
-    count = property(lambda self: self._points.shape[0])
+    count = property(lambda self: len(self._prow))
 
     @property
     def edges(self):
@@ -102,7 +119,14 @@ class TSpline:
     def nets(self):
         """Homogeneous Bézier nets of the elements ``(elements, p+1, q+1, 4)``."""
         if "nets" not in self._cache:
-            self._cache["nets"] = self.extraction.nets(self.homogeneous())
+            pending = self._cache.pop("pending", None)
+            if pending is None:
+                self._cache["nets"] = self.extraction.nets(self.homogeneous())
+            else:  # moved points (with_point): the parent's nets plus the changes, applied on first use
+                nets = pending[0].copy()
+                for k, delta in pending[1]:
+                    self.extraction.update_nets(nets, k, delta)
+                self._cache["nets"] = nets
         return self._cache["nets"]
 
     @property
@@ -191,18 +215,33 @@ class TSpline:
             pts[k] = np.asarray(point, dtype=float)
         if weight is not None:
             w[k] = float(weight)
-        new = TSpline._make(self._mesh, pts, w, self._kv, self._topo)
-        if "nets" in self._cache:
-            nets = self._cache["nets"].copy()
-            delta = new.homogeneous()[k] - self.homogeneous()[k]
-            self._topo["ext"].update_nets(nets, k, delta)
-            new._cache["nets"] = nets
+        new = TSpline._make(self._mesh, pts, w, self._kv_rows, self._topo)
+        base = self._cache.get("nets")
+        pending = self._cache.get("pending") if base is None else (base, [])
+        if pending is not None and len(pending[1]) < 256:  # else a fresh multiplication is as cheap
+            delta = np.append(pts[k] * w[k], w[k]) - np.append(self._points[k] * self._weights[k], self._weights[k])
+            new._cache["pending"] = (pending[0], pending[1] + [(k, delta)])
         return new
+
+    def patch_influence(self, k):
+        """``[(patch, i0, j0, C_k)]``: the coefficients of blending function k in the spline spaces of the
+        B-spline patches (:func:`cagd_wb.core.tspline.editing.patch_influence`), so that moving control point
+        k by the homogeneous change ``d`` moves patch poles ``[i0.., j0..]`` by ``C_k d``. Per topology, cached
+        per k (shared by every T-spline on the same mesh)."""
+        from cagd_wb.core.tspline import editing
+        from cagd_wb.core.tspline.patches import patch_plan
+        k = int(k)
+        if not 0 <= k < self.count:
+            raise GeometryError(f"vertex {k} does not exist (0..{self.count - 1})")
+        cache = self._topo.setdefault("influence", {})
+        if k not in cache:
+            cache[k] = editing.patch_influence(self.extraction, patch_plan(self), self.degree, k)
+        return cache[k]
 
     def with_points(self, points, weights=None):
         """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
         return TSpline._make(self._mesh, points, self._weights if weights is None else weights,
-                             self._kv, self._topo)
+                             self._kv_rows, self._topo)
 
     # --- conversions and i/o (implemented in sibling modules) --------------------------------
     def to_dict(self):
@@ -242,12 +281,19 @@ class TSpline:
         return patches.to_bspline_patches(self, check)
 
     def classify(self):
+        """Standard / semi-standard / non-standard (§15.7.6): a property of ``M_(1,n)``, so of the topology
+        only (cached per topology)."""
         from cagd_wb.core.tspline import convert
-        return convert.classify(self)
+        if "classify" not in self._topo:
+            self._topo["classify"] = convert.classify(self)
+        return self._topo["classify"]
 
     def is_analysis_suitable(self):
+        """No horizontal T-junction extension meets a vertical one (topology only, cached)."""
         from cagd_wb.core.tspline import convert
-        return convert.is_analysis_suitable(self)
+        if "suitable" not in self._topo:
+            self._topo["suitable"] = convert.is_analysis_suitable(self)
+        return self._topo["suitable"]
 
     def is_linearly_independent(self):
         from cagd_wb.core.tspline import convert
