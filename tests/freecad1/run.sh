@@ -87,6 +87,11 @@ if [ "${1:-}" = "__inside" ]; then
     mkdir -p "$root/cagd"
     mount --bind "$REPO" "$root/cagd"; mounted+=("$root/cagd")
     mount -o remount,bind,ro "$root/cagd"                      # the 1.0 run never writes into the checkout
+    if [ -d "$REPO/../shared" ]; then                            # the shared test data beside the checkout
+      mkdir -p "$root/shared"
+      mount --bind "$REPO/../shared" "$root/shared"; mounted+=("$root/shared")
+      mount -o remount,bind,ro "$root/shared"
+    fi
     mount --bind "$run_tmp" "$root/tmp"; mounted+=("$root/tmp")
   fi
   set +e
