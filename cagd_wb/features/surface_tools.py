@@ -10,6 +10,8 @@
 - ``CAGD::Gordon``: the B-spline surface through a network of linked ``Curves`` (edges or whole sketches,
   in any order and direction: :func:`cagd_wb.core.network.sort_network` finds the two families);
   ``UsedTolerance`` is the intersection tolerance the construction used, ``MaxGap`` the largest gap found.
+- ``CAGD::Isocurves``: exact isocurves of a linked face's surface as edges (``Direction`` u, v or both,
+  ``Count`` a direction, evenly spaced over the face's parameter box).
 - ``CAGD::Continuity`` (§15.5): the C^n order of two faces (``FaceA``, ``FaceB``) across their common edge,
   ``Order`` and the relative ``Deviations`` of each cross-derivative order; its shape is the common edge,
   which the view provider colours by the order.
@@ -285,4 +287,37 @@ def make_continuity(doc, face_a, face_b, name="Continuity"):
     obj = ContinuityProxy.create(doc, name, label="Continuity")
     for prop, (src, sub) in (("FaceA", face_a), ("FaceB", face_b)):
         setattr(obj, prop, (src, [sub] if sub else []))
+    return obj
+
+
+MAX_ISOCURVES = 500  # a direction: each is one exact B-spline edge
+
+
+class IsocurvesProxy(ProxyBase):
+    TYPE = "CAGD::Isocurves"
+    ICON = "CAGD_Isocurves"
+    VIEW_PROVIDER = VP + "ViewProviderIsocurves"
+    PROPERTIES = [
+        Prop("App::PropertyLinkSub", "Source", "Isocurves", "the face whose surface's isocurves are drawn"),
+        Prop("App::PropertyEnumeration", "Direction", "Isocurves",
+             "u: curves along u at fixed v; v: along v at fixed u; both", choices=["both", "u", "v"]),
+        Prop("App::PropertyInteger", "Count", "Isocurves",
+             f"isocurves a direction, boundaries included (2 to {MAX_ISOCURVES})", 9, lo=2, hi=MAX_ISOCURVES),
+    ]
+
+    def build(self, obj):
+        _, Part = _part()
+        from cagd_wb.occ import surfaces
+        face = _face(obj.Source, "Source")
+        edges = surfaces.isocurve_edges(face, str(obj.Direction), int(obj.Count), "Source")
+        return Part.Compound(edges)
+
+
+def make_isocurves(doc, face, direction="both", count=9, name="Isocurves"):
+    """Isocurves of ``face = (obj, "Face1")``: ``count`` a direction, ``direction`` "u", "v" or "both"."""
+    obj = IsocurvesProxy.create(doc, name, label="Isocurves")
+    src, sub = face
+    obj.Source = (src, [sub] if sub else [])
+    obj.Direction = str(direction)
+    obj.Count = int(count)
     return obj

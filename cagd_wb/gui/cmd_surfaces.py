@@ -7,7 +7,7 @@ Each command reads the selection, echoes one ``cagd_wb.features.surface_analysis
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import BaseCommand, doc_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD surfaces")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Surfaces")]
@@ -278,4 +278,32 @@ class ContinuityCommand(BaseCommand):
         Gui.Selection.addSelection(doc.Name, b.Name, "Face1")
 
 
-COMMANDS = [SurfaceAnalysisCommand, TriangularPatchCommand, LoopSubdivideCommand, GordonCommand, ContinuityCommand]
+class IsocurvesCommand(BaseCommand):
+    NAME = "CAGD_Isocurves"
+    ICON = "CAGD_Isocurves"
+    MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Isocurves", "Isocurves")
+    TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Isocurves",
+                                "Exact isocurves of the selected face's surface as edges; Direction (u, v, both)\n"
+                                "and Count are properties.")
+
+    def run(self, doc):
+        picked = [(o, s) for o, s in complete_selection()]
+        faces = [(o, s) for o, s in picked if s.startswith("Face")]
+        faces += [(o, "Face1") for o, s in picked if not s and _has(o, "Faces") and len(o.Shape.Faces) == 1]
+        if len(faces) != 1:
+            raise SelectionError(f"select one face to draw its isocurves; {len(faces)} selected")
+        (obj, sub), = faces
+        code = f"{TOOLS}.make_isocurves({doc_expr(doc)}, ({obj_expr(obj)}, {sub!r}))"
+        return commands.create_in_transaction(doc, "Isocurves", TOOLS, code, edit=False)[0]
+
+    @classmethod
+    def prepare_test(cls, doc):
+        import FreeCADGui as Gui
+        face = wavy_surface(doc, "IsocurveSurface")
+        doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(doc.Name, face.Name, "Face1")
+
+
+COMMANDS = [SurfaceAnalysisCommand, TriangularPatchCommand, LoopSubdivideCommand, GordonCommand, ContinuityCommand,
+            IsocurvesCommand]

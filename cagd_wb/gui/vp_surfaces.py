@@ -253,6 +253,15 @@ class ViewProviderGordon(ViewProviderBase):
         vobj.LineColor = (0.1, 0.1, 0.3)
 
 
+class ViewProviderIsocurves(ViewProviderBase):
+    """Isocurves: Part's display of the edges, drawn thicker in a colour that reads over the face."""
+
+    def __init__(self, vobj):
+        super().__init__(vobj)
+        vobj.LineColor = (0.1, 0.35, 0.8)
+        vobj.LineWidth = 2.0
+
+
 class ViewProviderContinuity(ViewProviderBase):
     """The common edge in the colour of its C^n order, with a ``C<n>`` label."""
 

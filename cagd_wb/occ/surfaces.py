@@ -200,3 +200,23 @@ def box_mesh(size=10.0):
     quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
     tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
     return to_mesh(corners, tris)
+
+
+def isocurve_edges(face, direction, count, name="Face"):
+    """Exact isocurves of ``face``'s surface as Part edges: ``count`` curves ``u -> S(u, v_k)`` (direction
+    ``"u"``), ``v -> S(u_k, v)`` (``"v"``) or both, at parameters evenly spaced over the face's parameter box,
+    the two boundary values included (:func:`cagd_wb.core.surface_edges.isocurve`: the surface's columns
+    blended by the basis at the fixed parameter; same degree and knots as the surface in the free direction).
+
+    The curves span the surface's parameter box: on a trimmed face (a hole) they cross the trimmed region.
+    """
+    from cagd_wb.core.surface_edges import isocurve
+    from cagd_wb.occ import to_edge
+    surf, _ = face_surface(face, name)
+    (a, b), (c, d) = surf.domain
+    edges = []
+    for free in ("u", "v") if direction == "both" else (direction,):
+        lo, hi = (c, d) if free == "u" else (a, b)
+        for value in np.linspace(lo, hi, int(count)):
+            edges.append(to_edge(isocurve(surf, free, float(value))))
+    return edges

@@ -402,3 +402,32 @@ def _part_feature(doc, name, shape):
     obj = doc.addObject("Part::Feature", name)
     obj.Shape = shape
     return obj
+
+
+def test_isocurves_lie_on_the_face_exactly(doc):
+    """Each isocurve is the surface's exact restriction: OCC's own surface value at the fixed parameter equals
+    the edge's points (both evaluate one B-spline: a few dozen roundings of the poles' size)."""
+    rng = np.random.default_rng(5)
+    geom = Part.BSplineSurface()
+    grid = [[V(10.0 * i, 10.0 * j, float(rng.uniform(-3, 3))) for j in range(6)] for i in range(5)]
+    geom.buildFromPolesMultsKnots(grid, [4, 1, 4], [4, 2, 4], [0.0, 0.5, 1.0], [0.0, 0.5, 1.0], False, False, 3, 3)
+    src = doc.addObject("Part::Feature", "IsoSource")
+    src.Shape = geom.toShape()
+    iso = ft.make_isocurves(doc, (src, "Face1"), direction="both", count=4)
+    doc.recompute()
+    assert not _failed(iso)
+    edges = iso.Shape.Edges
+    assert len(edges) == 8
+    size = max(abs(c) for row in grid for p in row for c in (p.x, p.y, p.z))
+    fixed = np.linspace(0.0, 1.0, 4)
+    for k, edge in enumerate(edges):
+        along_u, value = k < 4, float(fixed[k % 4])
+        for t in np.linspace(*edge.ParameterRange, 7):
+            here = edge.valueAt(float(t))
+            want = geom.value(float(t), value) if along_u else geom.value(value, float(t))
+            assert (here - want).Length <= 64 * np.finfo(float).eps * size
+    iso.Count = 1
+    assert "Count: must be >= 2" in _recompute_error(doc, iso)
+    iso.Count = 3
+    iso.Source = (src, ["Edge1"])
+    assert _recompute_error(doc, iso).startswith("Source:")
