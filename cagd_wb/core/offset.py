@@ -1294,11 +1294,38 @@ def _hull_box(h):
 
 
 def _bez_point_ders(h, u):
-    """Point and derivative of a (homogeneous) Bézier on [0, 1] at scalar u."""
-    v = bn.de_casteljau(h, u)
-    d = bn.de_casteljau(bn.hodograph(h), u)
+    """Point and derivative of a (homogeneous) Bézier on [0, 1] at scalar u.
+
+    One de Casteljau run (2.4) without re-validation (the spans were validated when built): the last two
+    points of the next-to-last level give the hodograph ``n (b1 - b0)`` (2.7), the same arithmetic as
+    ``bn.de_casteljau`` of the hodograph up to rounding. Newton's method in the trimming calls this some
+    ten thousand times; the validated path cost 1 ms a call.
+    """
+    n = h.shape[0] - 1
+    pts = h
+    for _ in range(n - 1):
+        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
+    if n == 0:
+        v, d = pts[0], np.zeros_like(pts[0])
+    else:
+        v = pts[0] + u * (pts[1] - pts[0])
+        d = n * (pts[1] - pts[0])
     p = v[:-1] / v[-1]
     return p, (d[:-1] - d[-1] * p) / v[-1]
+
+
+def _split_half(h):
+    """``bn.subdivide(h, 0.5)`` without re-validating the (already valid) coefficients."""
+    n = h.shape[0] - 1
+    left = np.empty_like(h)
+    right = np.empty_like(h)
+    pts = h
+    left[0], right[n] = pts[0], pts[n]
+    for j in range(1, n + 1):
+        pts = pts[:-1] + 0.5 * (pts[1:] - pts[:-1])
+        left[j] = pts[0]
+        right[n - j] = pts[-1]
+    return left, right
 
 
 #: Most subdivision steps for one pair of spans in :func:`self_intersections` (coincident spans, as the
@@ -1330,15 +1357,145 @@ def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), o
         out.append((0.5 * sum(box1), 0.5 * sum(box2), box1, box2))
         return out
     if size1 >= size2:
-        l, r = bn.subdivide(h1, 0.5)
+        l, r = _split_half(h1)
         m = 0.5 * sum(box1)
         _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out, budget)
         _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out, budget)
     else:
-        l, r = bn.subdivide(h2, 0.5)
+        l, r = _split_half(h2)
         m = 0.5 * sum(box2)
         _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out, budget)
         _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out, budget)
+    return out
+
+
+def _halves_many(h):
+    """``bn.subdivide(h_k, 0.5)`` for stacked coefficients h (N, n+1, dim): ``(left, right)``."""
+    n = h.shape[1] - 1
+    left = np.empty_like(h)
+    right = np.empty_like(h)
+    pts = h
+    left[:, 0], right[:, n] = pts[:, 0], pts[:, n]
+    for j in range(1, n + 1):
+        pts = pts[:, :-1] + 0.5 * (pts[:, 1:] - pts[:, :-1])
+        left[:, j] = pts[:, 0]
+        right[:, n - j] = pts[:, -1]
+    return left, right
+
+
+def _batch_candidates(spans, pairs, scale):
+    """:func:`_intersect_spans` for all span pairs at once, breadth first: each level bounds, tests and halves
+    the boxes of every pair in one numpy pass (pairs grouped by the two degrees). The same tests and
+    leaves as the recursion; a pair that would spend more than :data:`MAX_PAIR_NODES` steps is handed to
+    :func:`_intersect_spans` itself (whose budget cuts the search in its own depth-first order)."""
+    out = [[] for _ in range(len(pairs))]
+    groups = {}
+    for k, (i, j) in enumerate(pairs):
+        groups.setdefault((spans[i][3].shape, spans[j][3].shape), []).append(k)
+    slack, small = 1e-12 * scale, 1e-4 * scale
+    for idx in groups.values():
+        idx = np.asarray(idx)
+        h1 = np.stack([spans[int(pairs[k][0])][3] for k in idx])
+        h2 = np.stack([spans[int(pairs[k][1])][3] for k in idx])
+        pid = idx.copy()
+        box = np.tile([0.0, 1.0, 0.0, 1.0], (idx.size, 1))
+        used = np.zeros(len(pairs), dtype=np.int64)
+        fallback = np.zeros(len(pairs), dtype=bool)
+        depth = 0
+        while pid.size:
+            np.add.at(used, pid, 1)
+            over = used[pid] > MAX_PAIR_NODES
+            if over.any():
+                fallback[pid[over]] = True
+            keep = ~fallback[pid]
+            pid, h1, h2, box = pid[keep], h1[keep], h2[keep], box[keep]
+            p1 = h1[:, :, :-1] / h1[:, :, -1:]
+            p2 = h2[:, :, :-1] / h2[:, :, -1:]
+            lo1, hi1, lo2, hi2 = p1.min(axis=1), p1.max(axis=1), p2.min(axis=1), p2.max(axis=1)
+            meet = ~(np.any(lo1 > hi2 + slack, axis=1) | np.any(lo2 > hi1 + slack, axis=1))
+            size1, size2 = np.max(hi1 - lo1, axis=1), np.max(hi2 - lo2, axis=1)
+            leaf = meet & ((np.maximum(size1, size2) < small) | (depth > 40))
+            for k, b in zip(pid[leaf], box[leaf]):
+                out[k].append((0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), (b[0], b[1]), (b[2], b[3])))
+            go = meet & ~leaf
+            pid, h1, h2, box, first = pid[go], h1[go], h2[go], box[go], (size1 >= size2)[go]
+            m1, m2 = 0.5 * (box[:, 0] + box[:, 1]), 0.5 * (box[:, 2] + box[:, 3])
+            l1, r1 = _halves_many(h1[first])
+            l2, r2 = _halves_many(h2[~first])
+            f, s_ = first, ~first
+            bl, br = box.copy(), box.copy()
+            bl[f, 1], br[f, 0] = m1[f], m1[f]
+            bl[s_, 3], br[s_, 2] = m2[s_], m2[s_]
+            nh1 = np.concatenate([l1, r1, h1[s_], h1[s_]])
+            nh2 = np.concatenate([h2[f], h2[f], l2, r2])
+            box = np.concatenate([bl[f], br[f], bl[s_], br[s_]])
+            pid = np.concatenate([pid[f], pid[f], pid[s_], pid[s_]])
+            h1, h2 = nh1, nh2
+            depth += 1
+        for k in np.flatnonzero(fallback):
+            i, j = pairs[k]
+            out[k] = _intersect_spans(spans[int(i)][3], spans[int(j)][3], scale)
+    for k in range(len(out)):
+        out[k].sort()        # the depth-first order: by the first span's parameter, then the second's
+    return out
+
+
+def _point_ders_many(h, u):
+    """:func:`_bez_point_ders` for stacked spans h (N, n+1, dim+1) at parameters u (N,)."""
+    n = h.shape[1] - 1
+    pts = h
+    uu = u[:, None, None]
+    for _ in range(n - 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    if n == 0:
+        v, d = pts[:, 0], np.zeros_like(pts[:, 0])
+    else:
+        v = pts[:, 0] + u[:, None] * (pts[:, 1] - pts[:, 0])
+        d = n * (pts[:, 1] - pts[:, 0])
+    p = v[:, :-1] / v[:, -1:]
+    return p, (d[:, :-1] - d[:, -1:] * p) / v[:, -1:]
+
+
+def _newton_many(spans, jobs, scale):
+    """:func:`_newton_pair` for every job ``(i, j, _, s, t)`` at once (jobs grouped by the spans' shapes):
+    the same steps, stops and acceptance test element by element. Returns ``(s, t)`` or None per job."""
+    out = [None] * len(jobs)
+    groups = {}
+    for k, (i, j, _, _, _) in enumerate(jobs):
+        groups.setdefault((spans[i][3].shape, spans[j][3].shape), []).append(k)
+    for idx in groups.values():
+        h1 = np.stack([spans[jobs[k][0]][3] for k in idx])
+        h2 = np.stack([spans[jobs[k][1]][3] for k in idx])
+        s = np.array([jobs[k][3] for k in idx], dtype=float)
+        t = np.array([jobs[k][4] for k in idx], dtype=float)
+        live = np.ones(len(idx), dtype=bool)
+        lost = np.zeros(len(idx), dtype=bool)
+        with np.errstate(all="ignore"):
+            for _ in range(30):
+                a = np.flatnonzero(live)
+                if not a.size:
+                    break
+                p1, d1 = _point_ders_many(h1[a], s[a])
+                p2, d2 = _point_ders_many(h2[a], t[a])
+                f = p1 - p2
+                det = d2[:, 0] * d1[:, 1] - d1[:, 0] * d2[:, 1]
+                sing = np.abs(det) < 1e-300
+                live[a[sing]] = False
+                a, f, d1, d2, det = a[~sing], f[~sing], d1[~sing], d2[~sing], det[~sing]
+                ds = (f[:, 0] * d2[:, 1] - f[:, 1] * d2[:, 0]) / det
+                dt = (f[:, 0] * d1[:, 1] - d1[:, 0] * f[:, 1]) / det
+                s[a] += ds
+                t[a] += dt
+                out_box = ~((-0.05 <= s[a]) & (s[a] <= 1.05) & (-0.05 <= t[a]) & (t[a] <= 1.05))
+                lost[a[out_box]] = True
+                live[a[out_box]] = False
+                live[a[~out_box & (np.abs(ds) + np.abs(dt) < 1e-15)]] = False
+        s, t = np.clip(s, 0.0, 1.0), np.clip(t, 0.0, 1.0)
+        p1, _ = _point_ders_many(h1, s)
+        p2, _ = _point_ders_many(h2, t)
+        good = ~lost & (np.linalg.norm(p1 - p2, axis=1) <= 1e-9 * scale)
+        for k, g, sv, tv in zip(idx, good, s, t):
+            out[k] = (float(sv), float(tv)) if g else None
     return out
 
 
@@ -1347,10 +1504,12 @@ def _newton_pair(h1, h2, s, t, scale):
         p1, d1 = _bez_point_ders(h1, s)
         p2, d2 = _bez_point_ders(h2, t)
         f = p1 - p2
-        jac = np.array([[d1[0], -d2[0]], [d1[1], -d2[1]]])
-        if abs(np.linalg.det(jac)) < 1e-300:
+        # The 2 x 2 system [d1, -d2] (ds, dt) = -f by Cramer's rule (np.linalg.solve cost 20 us a call).
+        det = float(d2[0] * d1[1] - d1[0] * d2[1])
+        if abs(det) < 1e-300:
             break
-        ds, dt = np.linalg.solve(jac, -f)
+        ds = float(f[0] * d2[1] - f[1] * d2[0]) / det
+        dt = float(f[0] * d1[1] - d1[0] * f[1]) / det
         s, t = s + ds, t + dt
         if not (-0.05 <= s <= 1.05 and -0.05 <= t <= 1.05):
             return None
@@ -1365,9 +1524,38 @@ def _newton_pair(h1, h2, s, t, scale):
 def _span_list(elements):
     spans = []
     for e, el in enumerate(elements):
-        for bez in el.to_bezier():
-            spans.append((e, bez.interval[0], bez.interval[1], bez.homogeneous()))
+        H, lo, hi = _extract_homogeneous(el)
+        spans.extend((e, float(a), float(b), h) for a, b, h in zip(lo, hi, H))
     return spans
+
+
+def _extract_homogeneous(curve):
+    """Bézier extraction (§6.3) of a B-spline in one batch: ``(H (S, p+1, dim+1), lo (S,), hi (S,))``.
+
+    The Bézier points of the span ``[u_s, u_(s+1)]`` are the blossoms ``b(u_s^(p-j), u_(s+1)^j)``
+    (de Boor's algorithm with varying arguments), evaluated for all spans and all j at once; the same
+    points as :meth:`BSplineCurve.to_bezier` (knot insertion) to rounding, without its loop over knots.
+    """
+    p, k, h = curve.degree, np.asarray(curve.knots, dtype=float), curve.homogeneous()
+    a, b = curve.domain
+    lo_idx = np.flatnonzero((k[:-1] < k[1:]) & (k[:-1] >= a) & (k[1:] <= b))
+    if p == 0:
+        return h[lo_idx][:, None], k[lo_idx], k[lo_idx + 1]
+    u0, u1 = k[lo_idx], k[lo_idx + 1]
+    S, J = lo_idx.size, p + 1
+    # args[s, j, r]: r-th blossom argument of Bézier point j of span s.
+    r = np.arange(p)
+    args = np.where(r[None, None, :] < (p - np.arange(J))[None, :, None], u0[:, None, None], u1[:, None, None])
+    g = lo_idx[:, None] - p + np.arange(J)[None, :]                       # (S, p+1) global pole indices
+    c = np.broadcast_to(h[g][:, None], (S, J, J, h.shape[1])).copy()     # (S, j, i, dim+1)
+    for lev in range(1, p + 1):
+        i = np.arange(lev, p + 1)
+        gi = g[:, i]                                                      # (S, len(i))
+        left, right = k[gi], k[gi + p + 1 - lev]
+        x = args[:, :, lev - 1][:, :, None]
+        alpha = (x - left[:, None, :]) / (right - left)[:, None, :]
+        c[:, :, i] = (1.0 - alpha)[..., None] * c[:, :, i - 1] + alpha[..., None] * c[:, :, i]
+    return c[:, :, p], u0, u1
 
 
 def self_intersections(elements, closed=False):
@@ -1385,38 +1573,38 @@ def self_intersections(elements, closed=False):
           (boxes[:, None, 1] <= boxes[None, :, 3] + slack) & (boxes[None, :, 1] <= boxes[:, None, 3] + slack))
     n = len(spans)
     found = []
-    for i in range(n):
-        for j in range(i + 1, n):
-            if not ov[i, j]:
+    pairs = np.argwhere(np.triu(ov, 1))     # row-major: the order of the double loop it replaced
+    all_cands = _batch_candidates(spans, pairs, scale)
+    jobs = []       # (i, j, adjacent, s, t): Newton starts, in the order the per-pair loop took them
+    for (i, j), cands in zip(pairs, all_cands):
+        i, j = int(i), int(j)
+        adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
+        if adjacent:
+            # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
+            # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
+            at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
+                (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
+            cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
+        if len(cands) > _OVERLAP_CANDIDATES:
+            # The spans run along each other: their crossings are the ends of the overlap.
+            cands = sorted(cands)
+            cands = [cands[0], cands[-1]]
+        jobs.extend((i, j, adjacent, s, t) for s, t, _, _ in cands)
+    for (i, j, adjacent, _, _), res in zip(jobs, _newton_many(spans, jobs, scale)):
+        if res is None:
+            continue
+        e1, a1, b1, _ = spans[i]
+        e2, a2, b2, _ = spans[j]
+        s, t = res
+        if adjacent:
+            p_shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
+            if p_shared:
                 continue
-            e1, a1, b1, h1 = spans[i]
-            e2, a2, b2, h2 = spans[j]
-            adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
-            cands = _intersect_spans(h1, h2, scale)
-            if adjacent:
-                # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
-                # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
-                at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
-                    (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
-                cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
-            if len(cands) > _OVERLAP_CANDIDATES:
-                # The spans run along each other: their crossings are the ends of the overlap.
-                cands = sorted(cands)
-                cands = [cands[0], cands[-1]]
-            for s, t, _, _ in cands:
-                res = _newton_pair(h1, h2, s, t, scale)
-                if res is None:
-                    continue
-                s, t = res
-                if adjacent:
-                    p_shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
-                    if p_shared:
-                        continue
-                t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
-                if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
-                       for x in found):
-                    continue
-                found.append((e1, t1g, e2, t2g))
+        t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
+        if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
+               for x in found):
+            continue
+        found.append((e1, t1g, e2, t2g))
     return found
 
 
@@ -1457,10 +1645,73 @@ def distances_to_curve(curve, points):
         best[s0:s0 + 256] = np.sqrt(((qq[:, None, :] - samples[None]) ** 2).sum(axis=2).min(axis=1))
     gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
     lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
-    for m in range(len(q)):
-        for k in np.flatnonzero(lower[m] <= best[m]):
-            best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
+    mm, kk = np.nonzero(lower <= best[:, None])
+    if not any(p.rational for p in pieces) and len({p.bez.degree for p in pieces}) == 1:
+        # All pairs at once (a piece pruned here has distance >= its box's, above the samples' best).
+        dist, ok = _foot_distances(np.stack([p.bez.points for p in pieces]), kk, q[mm])
+        np.minimum.at(best, mm[ok], dist[ok])
+        mm, kk = mm[~ok], kk[~ok]
+    for m, k in zip(mm, kk):
+        best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
     return best
+
+
+def _power_matrix(n):
+    """``M`` with ``a = M b``: power-basis coefficients of a degree-n Bernstein polynomial on [0, 1]
+    (``a_k = C(n, k) sum_i (-1)^(k-i) C(k, i) b_i``, §2.15)."""
+    m = np.zeros((n + 1, n + 1))
+    for k in range(n + 1):
+        for i in range(k + 1):
+            m[k, i] = math.comb(n, k) * math.comb(k, i) * (-1) ** (k - i)
+    return m
+
+
+def _foot_distances(points, piece, q):
+    """Distances from ``q[j]`` (J, 2) to polynomial Bézier pieces ``points[piece[j]]`` ((K, n+1, 2)) in one
+    batch: the foot-point condition ``(P(u) - q) . P'(u) = 0`` in power form (degree 2n - 1), its roots as
+    the eigenvalues of stacked companion matrices, one Newton step on them, and the ends u = 0, 1.
+
+    Every candidate is a point of the piece, so the minimum is never below the true distance; every real
+    root in [0, 1] is a candidate (eigenvalues near the real axis are kept, their real part clipped), so it
+    is the true distance to rounding. Returns ``(distances, ok)``: ``ok`` False where the leading
+    coefficient is too small for a companion matrix (those go through :func:`_piece_distance`).
+    """
+    n = points.shape[1] - 1
+    a = np.einsum("ki,sid->skd", _power_matrix(n), points)[piece]      # (J, n+1, 2)
+    r = a.copy()
+    r[:, 0] -= q
+    da = a[:, 1:] * np.arange(1, n + 1)[None, :, None]                 # P' in power form
+    deg = 2 * n - 1
+    f = np.zeros((piece.size, deg + 1))
+    for i in range(n + 1):
+        for j in range(n):
+            f[:, i + j] += np.einsum("jd,jd->j", r[:, i], da[:, j])
+    top = f[:, -1]
+    ok = np.abs(top) > 1e-9 * np.abs(f).max(axis=1)
+    cand = [np.zeros((piece.size, 1)), np.ones((piece.size, 1))]
+    if deg >= 1 and ok.any():
+        comp = np.zeros((piece.size, deg, deg))
+        comp[:, 1:, :-1] = np.eye(deg - 1)[None]
+        comp[:, :, -1] = -f[:, :-1] / np.where(ok, top, 1.0)[:, None]
+        ev = np.linalg.eigvals(np.where(ok[:, None, None], comp, 0.0))
+        near = (np.abs(ev.imag) < 0.1) & (ev.real > -0.1) & (ev.real < 1.1)
+        u = np.clip(np.where(near, ev.real, 0.0), 0.0, 1.0)
+        fu = _polyval(f, u)
+        dfu = _polyval(f[:, 1:] * np.arange(1, deg + 1)[None], u)
+        step = np.where(dfu != 0, fu / np.where(dfu != 0, dfu, 1.0), 0.0)
+        cand += [u, np.clip(u - step, 0.0, 1.0)]
+    u = np.concatenate(cand, axis=1)                                   # (J, C)
+    pts = np.stack([_polyval(a[:, :, 0], u), _polyval(a[:, :, 1], u)], axis=2)
+    dist = np.sqrt(((pts - q[:, None, :]) ** 2).sum(axis=2)).min(axis=1)
+    return dist, ok | (deg < 1)
+
+
+def _polyval(c, u):
+    """Horner's rule for power-basis rows ``c`` (J, k) at parameters ``u`` (J, C)."""
+    out = np.broadcast_to(c[:, -1:], u.shape).copy()
+    for j in range(c.shape[1] - 2, -1, -1):
+        out = out * u + c[:, j:j + 1]
+    return out
 
 
 def _piece_distance(piece, q):
