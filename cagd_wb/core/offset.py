@@ -537,9 +537,39 @@ class OffsetCurve:
                     kval = bn.de_casteljau(p.K, r)
                     if d * kval < 0:
                         found.append(p.to_global(r))
-        found = [self._polish_cusp(t) for t in found]
+        found = self._polish_cusps(np.array(found, dtype=float))
         self._cusps = _dedupe(found, self.domain)
         return self._cusps.copy()
+
+    def _polish_cusps(self, ts):
+        """:meth:`_polish_cusp` for all cusps at once (the same steps and stops, element by element): the
+        base is evaluated once a step for all of them instead of four times a cusp."""
+        if ts.size == 0:
+            return []
+        a, b = self.domain
+        d = self._d
+        t = ts.copy()
+        live = np.ones(t.size, dtype=bool)
+        with np.errstate(all="ignore"):
+            for _ in range(3):
+                i = np.flatnonzero(live)
+                if not i.size:
+                    break
+                dd = self._base_ders(t[i], 3)
+                p1, p2, p3 = dd[1], dd[2], dd[3]
+                s2 = np.einsum("ij,ij->i", p1, p1)
+                c = p1[:, 0] * p2[:, 1] - p1[:, 1] * p2[:, 0]
+                c1 = p1[:, 0] * p3[:, 1] - p1[:, 1] * p3[:, 0]
+                g = 1.0 + d * c / s2 ** 1.5
+                dg = d * (c1 * s2 - 3.0 * c * np.einsum("ij,ij->i", p1, p2)) / s2 ** 2.5
+                zero = dg == 0.0
+                nt = np.minimum(np.maximum(t[i] - g / np.where(zero, 1.0, dg), a), b)
+                far = np.abs(nt - t[i]) > 1e-6 * max(1.0, b - a)
+                worse = np.abs(self.speed_factor(nt)) > np.abs(g)
+                stop = zero | far | worse
+                live[i[stop]] = False
+                t[i[~stop]] = nt[~stop]
+        return [float(x) for x in t]
 
     def _polish_cusp(self, t):
         """Newton on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the square's)."""
@@ -798,7 +828,12 @@ def _lift_bspline(curve, z):
 
 def _is_closed(curve):
     a, b = curve.domain
-    pa, pb = curve.evaluate(a), curve.evaluate(b)
+    p, k = curve.degree, np.asarray(curve.knots)
+    if np.all(k[:p + 1] == a) and np.all(k[-p - 1:] == b):
+        # Clamped: the ends are the end poles (evaluating a 2000-pole spline built its Bézier pieces first).
+        pa, pb = curve.points[0], curve.points[-1]
+    else:
+        pa, pb = curve.evaluate(a), curve.evaluate(b)
     return bool(np.linalg.norm(pa - pb) <= 1e-9 * max(1.0, np.abs(curve.points).max()))
 
 
@@ -1079,15 +1114,16 @@ class _SpanStack:
     def __init__(self, spline):
         if spline.weights is not None and np.ptp(spline.weights) > 0:
             raise GeometryError("certify() bounds a polynomial B-spline; this one is rational")
-        spans = spline.to_bezier()
-        self.C = np.stack([sb.points[:, :2] for sb in spans])
+        H, self.a, self.b = _extract_homogeneous(spline)      # all spans in one batch (§6.3)
+        self.C = (H[:, :, :-1] / H[:, :, -1:])[:, :, :2]
         p = self.C.shape[1] - 1
-        self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((len(spans), 1, 2))
-        self.S1 = np.stack([_coef_slack(c, 1) for c in self.C])
-        self.C2 = p * (p - 1) * np.diff(self.C, 2, axis=1) if p >= 2 else np.zeros((len(spans), 1, 2))
-        self.S2 = np.stack([_coef_slack(c, 2) for c in self.C])
-        self.a = np.array([sb.interval[0] for sb in spans])
-        self.b = np.array([sb.interval[1] for sb in spans])
+        S = self.C.shape[0]
+        self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((S, 1, 2))
+        # _coef_slack for every span at once: 2^k n!/(n-k)! (k+1) 2 eps max|c| (k = 1, 2).
+        mag = np.abs(self.C).max(axis=1)
+        self.S1 = (2 ** 1) * math.perm(p, 1) * 2 * 2 * EPS * mag
+        self.C2 = p * (p - 1) * np.diff(self.C, 2, axis=1) if p >= 2 else np.zeros((S, 1, 2))
+        self.S2 = (2 ** 2) * math.perm(p, 2) * 3 * 2 * EPS * mag
         self.h = self.b - self.a
         self.inv_lo = _down(1.0 / _up(self.h))
         self.inv_hi = _up(1.0 / _down(self.h))

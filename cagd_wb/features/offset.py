@@ -97,11 +97,12 @@ def is_closed_chain(chain):
     return bool(np.linalg.norm(start - end) <= 1e-7 * scale)
 
 
-def occ_deviation(curve, distance, samples=64):
-    """Largest distance between our exact offset and ``Part.OffsetCurve`` at ``samples`` parameters."""
+def occ_deviation(curve, distance, samples=64, offset=None):
+    """Largest distance between our exact offset and ``Part.OffsetCurve`` at ``samples`` parameters
+    (``offset``: the ``OffsetCurve(curve, distance)`` when the caller has it already)."""
     FreeCAD, Part = _part()
     from cagd_wb.occ import to_part
-    oc = OffsetCurve(curve, distance)
+    oc = OffsetCurve(curve, distance) if offset is None else offset
     occ = Part.OffsetCurve(to_part(curve, three_d=True), float(distance), FreeCAD.Vector(0, 0, 1))
     t = np.linspace(*oc.domain, samples)
     ours = oc.evaluate(t)[:, :2]
@@ -154,13 +155,15 @@ class OffsetProxy(ProxyBase):
             report("warning", f"{obj.Label}: {msg}")
             return Part.Compound([])
         cusps, bound, dev = [], 0.0, 0.0
+        # One OffsetCurve an edge: it keeps its cusps and approximations (an immutable value), which the
+        # trimming and the reported bound then reuse instead of recomputing them.
+        offsets = [OffsetCurve(c, d) for c in chain]
         if d != 0.0:
-            for c in chain:
-                oc = OffsetCurve(c, d)
+            for c, oc in zip(chain, offsets):
                 cusps.extend(oc.evaluate(oc.cusps()).reshape(-1, oc.evaluate(oc.domain[0]).size))
-                dev = max(dev, occ_deviation(c, d))
+                dev = max(dev, occ_deviation(c, d, offset=oc))
         if len(chain) == 1:
-            oc = OffsetCurve(chain[0], d)
+            oc = offsets[0]
             if obj.Trim:
                 pieces = oc.trimmed(tol)
                 bound = tol if d != 0.0 else 0.0
