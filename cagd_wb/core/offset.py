@@ -457,7 +457,40 @@ class OffsetCurve:
         return np.concatenate([xy, np.full(xy.shape[:-1] + (1,), self._z)], axis=-1)
 
     def _base_ders(self, t, k):
-        return self._base2.derivatives(np.atleast_1d(np.asarray(t, dtype=float)), k)
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        stack = self._piece_stack()
+        a, b = self.domain
+        if stack is None or k > 3 or not t.size or not (t.min() >= a and t.max() <= b):
+            return self._base2.derivatives(t, k)   # rational, or out of the domain (it raises there)
+        starts, h, hods = stack
+        i = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 1)
+        u = ((t - starts[i]) / h[i])[:, None, None]
+        out = np.zeros((k + 1, t.size, 2))
+        for j in range(min(k, len(hods) - 1) + 1):
+            pts = hods[j][i]
+            for _ in range(pts.shape[1] - 1):         # de Casteljau (2.4) on the j-th hodograph
+                pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+            out[j] = pts[:, 0]
+        return out
+
+    def _piece_stack(self):
+        """``(starts, lengths, [hodographs j = 0..min(n, 3)])`` of a polynomial base of one degree, the
+        j-th hodograph (S, n+1-j, 2) already divided by ``h^j`` (d/dt = (1/h) d/du), for evaluating the base
+        at many parameters without the B-spline's per-call validation (None for a rational base)."""
+        if not hasattr(self, "_stack"):
+            pcs = self._pieces
+            if any(p.rational for p in pcs) or len({p.bez.degree for p in pcs}) != 1:
+                self._stack = None
+            else:
+                c = np.stack([p.bez.points for p in pcs])
+                starts = np.array([p.a for p in pcs])
+                h = np.array([p.b - p.a for p in pcs])
+                hods = [c]
+                for _ in range(min(c.shape[1] - 1, 3)):
+                    n = hods[-1].shape[1] - 1
+                    hods.append(n * np.diff(hods[-1], axis=1) / h[:, None, None])
+                self._stack = (starts, h, hods)
+        return self._stack
 
     def derivatives(self, t, k=1):
         """``[O, O', ..., O^(k)]`` at t for k <= 2, shape ``(k+1, len(t), dim)``.
