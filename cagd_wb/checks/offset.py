@@ -189,6 +189,60 @@ def bench_offset(quick):
                      "peer": measured, "peer_name": "measured error (20001 samples)", "unit": "distance",
                      "higher_is_better": False,
                      "note": "ratio = measured / bound: <= 1 means the bound holds"})
+    rows += _bench_recompute(quick)
+    return rows
+
+
+#: The interactive target of a recompute (issue 14): seconds a user accepts after an edit.
+RECOMPUTE_TARGET = 0.3
+#: The distances of the recompute rows: outward and inward of the 200-pole random walk, with loops.
+RECOMPUTE_DISTANCES = (2.0, -3.0)
+
+
+def edge_200(doc, poles=200, seed=1):
+    """A Part::Feature with a planar cubic B-spline edge through a random walk of ``poles`` points (x in
+    [0, 100], unit steps in y): the heavy edge of issue 14."""
+    FreeCAD, Part = _fc()
+    rng = np.random.default_rng(seed)
+    x = np.linspace(0.0, 100.0, poles)
+    y = np.cumsum(rng.normal(0.0, 1.0, poles))
+    geom = Part.BSplineCurve()
+    geom.buildFromPoles([FreeCAD.Vector(float(a), float(b), 0.0) for a, b in zip(x, y)], False, 3)
+    obj = doc.addObject("Part::Feature", "OffsetEdge200")
+    obj.Shape = geom.toShape()
+    return obj
+
+
+def _bench_recompute(quick):
+    """``CAGD::Offset`` recompute (App side, this process) on a 200-pole edge after its Distance changed,
+    at each of :data:`RECOMPUTE_DISTANCES` (trimmed, tol 1e-3): the median of alternating edits between
+    the distance and a nearby one, so that every timed recompute does the whole work."""
+    FreeCAD, Part = _fc()
+    from cagd_wb.checks._timing import median_time
+    from cagd_wb.features.offset import make_offset
+    repeats = 1 if quick else 3
+    rows = []
+    doc = FreeCAD.newDocument("CagdBenchOffsetRecompute")
+    try:
+        edge = edge_200(doc)
+        doc.recompute()
+        off = make_offset(doc, (edge, "Edge1"), distance=RECOMPUTE_DISTANCES[0], tolerance=1e-3)
+        doc.recompute()
+        for d in RECOMPUTE_DISTANCES:
+            state = {"up": False}
+
+            def run(d=d):
+                state["up"] = not state["up"]
+                off.Distance = d * (1.0 + (1e-3 if state["up"] else 0.0))
+                doc.recompute()
+                if "Invalid" in off.State:
+                    raise RuntimeError(f"the offset failed to recompute at distance {off.Distance}: {off.State}")
+            seconds = median_time(run, repeats=repeats, min_time=0.0)
+            rows.append({"benchmark": f"recompute: offset (trimmed, tol 1e-3) of a 200-pole edge, d = {d:g}",
+                         "ours": seconds, "peer": RECOMPUTE_TARGET, "peer_name": "target 0.3 s", "unit": "s",
+                         "higher_is_better": False, "note": f"{off.Poles} poles, {off.Status}"})
+    finally:
+        FreeCAD.closeDocument(doc.Name)
     return rows
 
 
