@@ -1054,7 +1054,8 @@ def _band_solve(L, b):
 
 
 def _fit_run(run, tol, target=0.6):
-    """The fewest spans whose sampled error is below ``target * tol`` and whose certified bound is <= tol."""
+    """``(attempt, n)``: the fewest spans n whose sampled error is below ``target * tol`` and the cached fit
+    ``attempt(k) -> (spline, sampled error, spans)``; :func:`_fit_runs` certifies and adds spans."""
     p = run.degree
     n = max(1, len(run.cuts) - 1)
     cache = {}
@@ -1088,15 +1089,36 @@ def _fit_run(run, tol, target=0.6):
             n = mid
         else:
             lo_n = mid
-    # Certify; add spans until the proven bound is within tol.
+    return attempt, n
+
+
+def _fit_runs(runs, tol):
+    """Fit every run (:func:`_fit_run`: the fewest spans whose sampled error is below 0.6 tol), then certify
+    all of them in one pass of :func:`_certify_runs` a round and add spans to the runs whose proven bound
+    exceeds tol (the same per-run decisions as certifying each run alone, in a few batched rounds instead
+    of one certificate a run: a 200-pole base offset with 128 cusps has 129 runs). Returns
+    ``(splines, bound)``."""
+    states = [list(_fit_run(run, tol)) for run in runs]
+    todo = list(range(len(runs)))
+    splines = [None] * len(runs)
+    bounds = np.zeros(len(runs))
     for _ in range(40):
-        spline, err, spans = attempt(n)
-        bound = _certify(run.oc, spline, tol)
-        if bound <= tol:
-            return spline, bound, err
-        n = n + max(1, n // 8)
-        if n > MAX_SPANS:
-            break
+        for r in todo:
+            splines[r] = states[r][0](states[r][1])[0]
+        part = _join([splines[r] for r in todo])
+        got = _certify_runs(runs[0].oc, part, tol, [runs[r].lo for r in todo] + [runs[todo[-1]].hi])
+        failed = []
+        for r, bnd in zip(todo, got):
+            bounds[r] = bnd
+            if not bnd <= tol:
+                failed.append(r)
+                n = states[r][1]
+                states[r][1] = n + max(1, n // 8)
+                if states[r][1] > MAX_SPANS:
+                    raise CertificationError(f"could not certify an approximation within {tol:g}")
+        if not failed:
+            return splines, float(bounds.max())
+        todo = failed
     raise CertificationError(f"could not certify an approximation within {tol:g}")
 
 
@@ -1117,14 +1139,9 @@ def _approximate(oc, tol, degree):
         else:
             merged.append((t, m))
     bounds = [a] + cusps + [b]
-    parts, total_bound = [], 0.0
-    for lo, hi in zip(bounds[:-1], bounds[1:]):
-        if hi - lo <= 1e-14 * max(1.0, b - a):
-            continue
-        run = _Run(oc, lo, hi, merged, degree)
-        spline, bound, _ = _fit_run(run, tol)
-        parts.append(spline)
-        total_bound = max(total_bound, bound)
+    runs = [_Run(oc, lo, hi, merged, degree) for lo, hi in zip(bounds[:-1], bounds[1:])
+            if hi - lo > 1e-14 * max(1.0, b - a)]
+    parts, total_bound = _fit_runs(runs, tol)
     spline = _join(parts)
     return _lift_bspline(spline, oc._z), float(total_bound)
 
@@ -1220,6 +1237,50 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
         t0, t1, si = np.concatenate([t0, m]), np.concatenate([m, t1]), np.concatenate([si, si])
     vals = [f.max() for f in final if f.size]
     return float(_up(max(vals))) if vals else 0.0
+
+
+def _certify_runs(oc, spline, tol, cuts, max_boxes=400000):
+    """:func:`_certify` of the parts of ``spline`` between consecutive ``cuts`` (the runs), all parts in
+    one pass a bisection round: ``(R,)`` proven bounds, one a part. Every part keeps its own target
+    (1.1 x its own largest sampled error, clamped to ``[tol/20, tol]``), box budget and stop, so each
+    bound is the one :func:`_certify` gives that part alone."""
+    d = oc._d
+    sp = _SpanStack(spline)
+    groups = _base_groups(oc)
+    starts = np.array([p.a for p in oc._pieces])
+    cuts = np.asarray(cuts, dtype=float)
+    R = cuts.size - 1
+    run_of = lambda t: np.clip(np.searchsorted(cuts, t, side="right") - 1, 0, R - 1)  # noqa: E731
+    t0, t1, si = _initial_boxes(sp, starts[1:])
+    us = np.linspace(0.0, 1.0, 33)
+    sample = np.minimum(sp.a[:, None] + sp.h[:, None] * us[None, :], sp.b[:, None]).ravel()
+    vals = np.einsum("uk,skd->sud", bn.basis(sp.C.shape[1] - 1, us), sp.C).reshape(-1, 2)
+    err = np.linalg.norm(vals - oc.derivatives(sample, 0)[0][:, :2], axis=1).reshape(sp.a.size, -1).max(axis=1)
+    span_run = run_of(0.5 * (sp.a + sp.b))
+    measured = np.zeros(R)
+    np.maximum.at(measured, span_run, err)
+    target = np.minimum(np.maximum(1.1 * measured + 1e-300, 0.05 * tol), tol)
+    best = np.zeros(R)
+    total = np.zeros(R, dtype=np.int64)
+    while t0.size:
+        run = span_run[si]
+        np.add.at(total, run, 1)
+        bnd = _round_bounds(groups, starts, sp, d, t0, t1, si)
+        over = bnd > target[run]
+        np.maximum.at(best, run[~over], bnd[~over])
+        if not over.any():
+            break
+        tiny = over & ((t1 - t0) <= 1e-15 * np.maximum(1.0, np.abs(t0)))
+        stop = np.zeros(R, dtype=bool)
+        stop[run[tiny]] = True
+        stop |= total > max_boxes
+        done = over & stop[run]
+        np.maximum.at(best, run[done], bnd[done])
+        go = over & ~stop[run]
+        t0, t1, si = t0[go], t1[go], si[go]
+        m = 0.5 * (t0 + t1)
+        t0, t1, si = np.concatenate([t0, m]), np.concatenate([m, t1]), np.concatenate([si, si])
+    return _up(best)
 
 
 def _round_bounds(groups, starts, sp, d, t0, t1, si):
