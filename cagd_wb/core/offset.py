@@ -73,6 +73,8 @@ def _roots01(coeffs):
     c = np.asarray(coeffs, dtype=float)
     if c.size == 0 or np.abs(c).max() == 0.0:
         return np.array([])
+    if np.all(c > 0) or np.all(c < 0):
+        return np.array([])     # one sign: no root in [0, 1] (convex hull, (12.69)); most pieces of a long base
     from cagd_wb.core.roots import bernstein_roots
     return np.asarray(bernstein_roots(c, (0.0, 1.0)), dtype=float).ravel()
 
@@ -1659,6 +1661,18 @@ def _span_list(elements):
     return spans
 
 
+def _evaluate_extracted(extracted, t):
+    """Points at parameters t (inside the domain) of a curve given by :func:`_extract_homogeneous`:
+    de Casteljau (2.4) on the span of each t, then the projection."""
+    H, lo, hi = extracted
+    i = np.clip(np.searchsorted(lo, t, side="right") - 1, 0, lo.size - 1)
+    u = ((t - lo[i]) / (hi[i] - lo[i]))[:, None, None]
+    pts = H[i]
+    for _ in range(pts.shape[1] - 1):
+        pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+    return pts[:, 0, :-1] / pts[:, 0, -1:]
+
+
 def _extract_homogeneous(curve):
     """Bézier extraction (§6.3) of a B-spline in one batch: ``(H (S, p+1, dim+1), lo (S,), hi (S,))``.
 
@@ -2012,10 +2026,13 @@ def _trim_chain(elements, bases, radius, tol, z, closed=False):
     for e, el in enumerate(elements):
         a, b = el.domain
         ts = [a] + sorted(t for t in breaks[e] if a < t < b) + [b]
-        for lo, hi in zip(ts[:-1], ts[1:]):
-            if hi - lo <= 1e-12 * max(1.0, b - a):
-                continue
-            pieces.append([e, lo, hi, el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))])
+        cut = [(lo, hi) for lo, hi in zip(ts[:-1], ts[1:]) if hi - lo > 1e-12 * max(1.0, b - a)]
+        if not cut:
+            continue
+        probe_t = np.concatenate([lo + (hi - lo) * np.array([0.25, 0.5, 0.75]) for lo, hi in cut])
+        probes = _evaluate_extracted(_extract_homogeneous(el), probe_t)
+        for k, (lo, hi) in enumerate(cut):
+            pieces.append([e, lo, hi, probes[3 * k:3 * k + 3]])
     # Three probes a piece, all pieces against every base in one batch (bounded by the pieces' boxes).
     if pieces:
         probes = np.vstack([pc[3] for pc in pieces])[:, :2]
