@@ -577,8 +577,9 @@ class OffsetCurve:
         return self._cusps.copy()
 
     def _polish_cusps(self, ts):
-        """:meth:`_polish_cusp` for all cusps at once (the same steps and stops, element by element): the
-        base is evaluated once a step for all of them instead of four times a cusp."""
+        """Newton's method on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the
+        square's), all cusps at once: at most 3 steps each, a step taken only when it moves by at most 1e-6
+        of the domain and does not increase ``|g|``. The base is evaluated once a step for all cusps."""
         if ts.size == 0:
             return []
         a, b = self.domain
@@ -605,26 +606,6 @@ class OffsetCurve:
                 live[i[stop]] = False
                 t[i[~stop]] = nt[~stop]
         return [float(x) for x in t]
-
-    def _polish_cusp(self, t):
-        """Newton on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the square's)."""
-        a, b = self.domain
-        d = self._d
-        for _ in range(3):
-            dd = self._base_ders(t, 3)
-            p1, p2, p3 = dd[1][0], dd[2][0], dd[3][0]
-            s2 = float(p1 @ p1)
-            c = p1[0] * p2[1] - p1[1] * p2[0]
-            c1 = p1[0] * p3[1] - p1[1] * p3[0]
-            g = 1.0 + d * c / s2 ** 1.5
-            dg = d * (c1 * s2 - 3.0 * c * float(p1 @ p2)) / s2 ** 2.5
-            if dg == 0.0:
-                break
-            nt = min(max(t - g / dg, a), b)
-            if abs(nt - t) > 1e-6 * max(1.0, b - a) or abs(self.speed_factor(nt)) > abs(g):
-                break
-            t = float(nt)
-        return t
 
     def inflections(self):
         """Sorted parameters where the base's curvature changes sign (roots of ``x'y'' - y'x''``)."""
@@ -1425,27 +1406,6 @@ def _hull_box(h):
     return pts.min(axis=0), pts.max(axis=0)
 
 
-def _bez_point_ders(h, u):
-    """Point and derivative of a (homogeneous) Bézier on [0, 1] at scalar u.
-
-    One de Casteljau run (2.4) without re-validation (the spans were validated when built): the last two
-    points of the next-to-last level give the hodograph ``n (b1 - b0)`` (2.7), the same arithmetic as
-    ``bn.de_casteljau`` of the hodograph up to rounding. Newton's method in the trimming calls this some
-    ten thousand times; the validated path cost 1 ms a call.
-    """
-    n = h.shape[0] - 1
-    pts = h
-    for _ in range(n - 1):
-        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
-    if n == 0:
-        v, d = pts[0], np.zeros_like(pts[0])
-    else:
-        v = pts[0] + u * (pts[1] - pts[0])
-        d = n * (pts[1] - pts[0])
-    p = v[:-1] / v[-1]
-    return p, (d[:-1] - d[-1] * p) / v[-1]
-
-
 def _split_half(h):
     """``bn.subdivide(h, 0.5)`` without re-validating the (already valid) coefficients."""
     n = h.shape[0] - 1
@@ -1573,7 +1533,11 @@ def _batch_candidates(spans, pairs, scale):
 
 
 def _point_ders_many(h, u):
-    """:func:`_bez_point_ders` for stacked spans h (N, n+1, dim+1) at parameters u (N,)."""
+    """Points and derivatives of stacked homogeneous Bézier spans h (N, n+1, dim+1) on [0, 1] at u (N,).
+
+    One de Casteljau run (2.4) a span, without re-validation (the spans were validated when built): the
+    next-to-last level gives the hodograph ``n (b1 - b0)`` (2.7); then the quotient rule.
+    """
     n = h.shape[1] - 1
     pts = h
     uu = u[:, None, None]
@@ -1589,8 +1553,10 @@ def _point_ders_many(h, u):
 
 
 def _newton_many(spans, jobs, scale):
-    """:func:`_newton_pair` for every job ``(i, j, _, s, t)`` at once (jobs grouped by the spans' shapes):
-    the same steps, stops and acceptance test element by element. Returns ``(s, t)`` or None per job."""
+    """Newton's method on ``c1(s) - c2(t) = 0`` from every job ``(i, j, _, s, t)`` at once (jobs grouped by
+    the spans' shapes): at most 30 steps, stopping at a singular Jacobian or a step below 1e-15, dropping a
+    start that leaves [-0.05, 1.05]^2; accepted when the clipped points are within 1e-9 scale. Returns
+    ``(s, t)`` or None per job."""
     out = [None] * len(jobs)
     groups = {}
     for k, (i, j, _, _, _) in enumerate(jobs):
@@ -1629,28 +1595,6 @@ def _newton_many(spans, jobs, scale):
         for k, g, sv, tv in zip(idx, good, s, t):
             out[k] = (float(sv), float(tv)) if g else None
     return out
-
-
-def _newton_pair(h1, h2, s, t, scale):
-    for _ in range(30):
-        p1, d1 = _bez_point_ders(h1, s)
-        p2, d2 = _bez_point_ders(h2, t)
-        f = p1 - p2
-        # The 2 x 2 system [d1, -d2] (ds, dt) = -f by Cramer's rule (np.linalg.solve cost 20 us a call).
-        det = float(d2[0] * d1[1] - d1[0] * d2[1])
-        if abs(det) < 1e-300:
-            break
-        ds = float(f[0] * d2[1] - f[1] * d2[0]) / det
-        dt = float(f[0] * d1[1] - d1[0] * f[1]) / det
-        s, t = s + ds, t + dt
-        if not (-0.05 <= s <= 1.05 and -0.05 <= t <= 1.05):
-            return None
-        if abs(ds) + abs(dt) < 1e-15:
-            break
-    s, t = min(max(s, 0.0), 1.0), min(max(t, 0.0), 1.0)
-    p1, _ = _bez_point_ders(h1, s)
-    p2, _ = _bez_point_ders(h2, t)
-    return (s, t) if np.linalg.norm(p1 - p2) <= 1e-9 * scale else None
 
 
 def _span_list(elements):
