@@ -73,6 +73,8 @@ def _roots01(coeffs):
     c = np.asarray(coeffs, dtype=float)
     if c.size == 0 or np.abs(c).max() == 0.0:
         return np.array([])
+    if np.all(c > 0) or np.all(c < 0):
+        return np.array([])     # one sign: no root in [0, 1] (convex hull, (12.69)); most pieces of a long base
     from cagd_wb.core.roots import bernstein_roots
     return np.asarray(bernstein_roots(c, (0.0, 1.0)), dtype=float).ravel()
 
@@ -457,7 +459,40 @@ class OffsetCurve:
         return np.concatenate([xy, np.full(xy.shape[:-1] + (1,), self._z)], axis=-1)
 
     def _base_ders(self, t, k):
-        return self._base2.derivatives(np.atleast_1d(np.asarray(t, dtype=float)), k)
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        stack = self._piece_stack()
+        a, b = self.domain
+        if stack is None or k > 3 or not t.size or not (t.min() >= a and t.max() <= b):
+            return self._base2.derivatives(t, k)   # rational, or out of the domain (it raises there)
+        starts, h, hods = stack
+        i = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 1)
+        u = ((t - starts[i]) / h[i])[:, None, None]
+        out = np.zeros((k + 1, t.size, 2))
+        for j in range(min(k, len(hods) - 1) + 1):
+            pts = hods[j][i]
+            for _ in range(pts.shape[1] - 1):         # de Casteljau (2.4) on the j-th hodograph
+                pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+            out[j] = pts[:, 0]
+        return out
+
+    def _piece_stack(self):
+        """``(starts, lengths, [hodographs j = 0..min(n, 3)])`` of a polynomial base of one degree, the
+        j-th hodograph (S, n+1-j, 2) already divided by ``h^j`` (d/dt = (1/h) d/du), for evaluating the base
+        at many parameters without the B-spline's per-call validation (None for a rational base)."""
+        if not hasattr(self, "_stack"):
+            pcs = self._pieces
+            if any(p.rational for p in pcs) or len({p.bez.degree for p in pcs}) != 1:
+                self._stack = None
+            else:
+                c = np.stack([p.bez.points for p in pcs])
+                starts = np.array([p.a for p in pcs])
+                h = np.array([p.b - p.a for p in pcs])
+                hods = [c]
+                for _ in range(min(c.shape[1] - 1, 3)):
+                    n = hods[-1].shape[1] - 1
+                    hods.append(n * np.diff(hods[-1], axis=1) / h[:, None, None])
+                self._stack = (starts, h, hods)
+        return self._stack
 
     def derivatives(self, t, k=1):
         """``[O, O', ..., O^(k)]`` at t for k <= 2, shape ``(k+1, len(t), dim)``.
@@ -537,29 +572,40 @@ class OffsetCurve:
                     kval = bn.de_casteljau(p.K, r)
                     if d * kval < 0:
                         found.append(p.to_global(r))
-        found = [self._polish_cusp(t) for t in found]
+        found = self._polish_cusps(np.array(found, dtype=float))
         self._cusps = _dedupe(found, self.domain)
         return self._cusps.copy()
 
-    def _polish_cusp(self, t):
-        """Newton on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the square's)."""
+    def _polish_cusps(self, ts):
+        """Newton's method on the unsquared ``g = 1 + d kappa`` (its root is better conditioned than the
+        square's), all cusps at once: at most 3 steps each, a step taken only when it moves by at most 1e-6
+        of the domain and does not increase ``|g|``. The base is evaluated once a step for all cusps."""
+        if ts.size == 0:
+            return []
         a, b = self.domain
         d = self._d
-        for _ in range(3):
-            dd = self._base_ders(t, 3)
-            p1, p2, p3 = dd[1][0], dd[2][0], dd[3][0]
-            s2 = float(p1 @ p1)
-            c = p1[0] * p2[1] - p1[1] * p2[0]
-            c1 = p1[0] * p3[1] - p1[1] * p3[0]
-            g = 1.0 + d * c / s2 ** 1.5
-            dg = d * (c1 * s2 - 3.0 * c * float(p1 @ p2)) / s2 ** 2.5
-            if dg == 0.0:
-                break
-            nt = min(max(t - g / dg, a), b)
-            if abs(nt - t) > 1e-6 * max(1.0, b - a) or abs(self.speed_factor(nt)) > abs(g):
-                break
-            t = float(nt)
-        return t
+        t = ts.copy()
+        live = np.ones(t.size, dtype=bool)
+        with np.errstate(all="ignore"):
+            for _ in range(3):
+                i = np.flatnonzero(live)
+                if not i.size:
+                    break
+                dd = self._base_ders(t[i], 3)
+                p1, p2, p3 = dd[1], dd[2], dd[3]
+                s2 = np.einsum("ij,ij->i", p1, p1)
+                c = p1[:, 0] * p2[:, 1] - p1[:, 1] * p2[:, 0]
+                c1 = p1[:, 0] * p3[:, 1] - p1[:, 1] * p3[:, 0]
+                g = 1.0 + d * c / s2 ** 1.5
+                dg = d * (c1 * s2 - 3.0 * c * np.einsum("ij,ij->i", p1, p2)) / s2 ** 2.5
+                zero = dg == 0.0
+                nt = np.minimum(np.maximum(t[i] - g / np.where(zero, 1.0, dg), a), b)
+                far = np.abs(nt - t[i]) > 1e-6 * max(1.0, b - a)
+                worse = np.abs(self.speed_factor(nt)) > np.abs(g)
+                stop = zero | far | worse
+                live[i[stop]] = False
+                t[i[~stop]] = nt[~stop]
+        return [float(x) for x in t]
 
     def inflections(self):
         """Sorted parameters where the base's curvature changes sign (roots of ``x'y'' - y'x''``)."""
@@ -798,7 +844,12 @@ def _lift_bspline(curve, z):
 
 def _is_closed(curve):
     a, b = curve.domain
-    pa, pb = curve.evaluate(a), curve.evaluate(b)
+    p, k = curve.degree, np.asarray(curve.knots)
+    if np.all(k[:p + 1] == a) and np.all(k[-p - 1:] == b):
+        # Clamped: the ends are the end poles (evaluating a 2000-pole spline built its Bézier pieces first).
+        pa, pb = curve.points[0], curve.points[-1]
+    else:
+        pa, pb = curve.evaluate(a), curve.evaluate(b)
     return bool(np.linalg.norm(pa - pb) <= 1e-9 * max(1.0, np.abs(curve.points).max()))
 
 
@@ -986,7 +1037,8 @@ def _band_solve(L, b):
 
 
 def _fit_run(run, tol, target=0.6):
-    """The fewest spans whose sampled error is below ``target * tol`` and whose certified bound is <= tol."""
+    """``(attempt, n)``: the fewest spans n whose sampled error is below ``target * tol`` and the cached fit
+    ``attempt(k) -> (spline, sampled error, spans)``; :func:`_fit_runs` certifies and adds spans."""
     p = run.degree
     n = max(1, len(run.cuts) - 1)
     cache = {}
@@ -1020,15 +1072,36 @@ def _fit_run(run, tol, target=0.6):
             n = mid
         else:
             lo_n = mid
-    # Certify; add spans until the proven bound is within tol.
+    return attempt, n
+
+
+def _fit_runs(runs, tol):
+    """Fit every run (:func:`_fit_run`: the fewest spans whose sampled error is below 0.6 tol), then certify
+    all of them in one pass of :func:`_certify_runs` a round and add spans to the runs whose proven bound
+    exceeds tol (the same per-run decisions as certifying each run alone, in a few batched rounds instead
+    of one certificate a run: a 200-pole base offset with 128 cusps has 129 runs). Returns
+    ``(splines, bound)``."""
+    states = [list(_fit_run(run, tol)) for run in runs]
+    todo = list(range(len(runs)))
+    splines = [None] * len(runs)
+    bounds = np.zeros(len(runs))
     for _ in range(40):
-        spline, err, spans = attempt(n)
-        bound = _certify(run.oc, spline, tol)
-        if bound <= tol:
-            return spline, bound, err
-        n = n + max(1, n // 8)
-        if n > MAX_SPANS:
-            break
+        for r in todo:
+            splines[r] = states[r][0](states[r][1])[0]
+        part = _join([splines[r] for r in todo])
+        got = _certify_runs(runs[0].oc, part, tol, [runs[r].lo for r in todo] + [runs[todo[-1]].hi])
+        failed = []
+        for r, bnd in zip(todo, got):
+            bounds[r] = bnd
+            if not bnd <= tol:
+                failed.append(r)
+                n = states[r][1]
+                states[r][1] = n + max(1, n // 8)
+                if states[r][1] > MAX_SPANS:
+                    raise CertificationError(f"could not certify an approximation within {tol:g}")
+        if not failed:
+            return splines, float(bounds.max())
+        todo = failed
     raise CertificationError(f"could not certify an approximation within {tol:g}")
 
 
@@ -1049,14 +1122,9 @@ def _approximate(oc, tol, degree):
         else:
             merged.append((t, m))
     bounds = [a] + cusps + [b]
-    parts, total_bound = [], 0.0
-    for lo, hi in zip(bounds[:-1], bounds[1:]):
-        if hi - lo <= 1e-14 * max(1.0, b - a):
-            continue
-        run = _Run(oc, lo, hi, merged, degree)
-        spline, bound, _ = _fit_run(run, tol)
-        parts.append(spline)
-        total_bound = max(total_bound, bound)
+    runs = [_Run(oc, lo, hi, merged, degree) for lo, hi in zip(bounds[:-1], bounds[1:])
+            if hi - lo > 1e-14 * max(1.0, b - a)]
+    parts, total_bound = _fit_runs(runs, tol)
     spline = _join(parts)
     return _lift_bspline(spline, oc._z), float(total_bound)
 
@@ -1079,15 +1147,16 @@ class _SpanStack:
     def __init__(self, spline):
         if spline.weights is not None and np.ptp(spline.weights) > 0:
             raise GeometryError("certify() bounds a polynomial B-spline; this one is rational")
-        spans = spline.to_bezier()
-        self.C = np.stack([sb.points[:, :2] for sb in spans])
+        H, self.a, self.b = _extract_homogeneous(spline)      # all spans in one batch (§6.3)
+        self.C = (H[:, :, :-1] / H[:, :, -1:])[:, :, :2]
         p = self.C.shape[1] - 1
-        self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((len(spans), 1, 2))
-        self.S1 = np.stack([_coef_slack(c, 1) for c in self.C])
-        self.C2 = p * (p - 1) * np.diff(self.C, 2, axis=1) if p >= 2 else np.zeros((len(spans), 1, 2))
-        self.S2 = np.stack([_coef_slack(c, 2) for c in self.C])
-        self.a = np.array([sb.interval[0] for sb in spans])
-        self.b = np.array([sb.interval[1] for sb in spans])
+        S = self.C.shape[0]
+        self.C1 = p * np.diff(self.C, axis=1) if p else np.zeros((S, 1, 2))
+        # _coef_slack for every span at once: 2^k n!/(n-k)! (k+1) 2 eps max|c| (k = 1, 2).
+        mag = np.abs(self.C).max(axis=1)
+        self.S1 = (2 ** 1) * math.perm(p, 1) * 2 * 2 * EPS * mag
+        self.C2 = p * (p - 1) * np.diff(self.C, 2, axis=1) if p >= 2 else np.zeros((S, 1, 2))
+        self.S2 = (2 ** 2) * math.perm(p, 2) * 3 * 2 * EPS * mag
         self.h = self.b - self.a
         self.inv_lo = _down(1.0 / _up(self.h))
         self.inv_hi = _up(1.0 / _down(self.h))
@@ -1151,6 +1220,50 @@ def _certify(oc, spline, tol=None, max_boxes=400000):
         t0, t1, si = np.concatenate([t0, m]), np.concatenate([m, t1]), np.concatenate([si, si])
     vals = [f.max() for f in final if f.size]
     return float(_up(max(vals))) if vals else 0.0
+
+
+def _certify_runs(oc, spline, tol, cuts, max_boxes=400000):
+    """:func:`_certify` of the parts of ``spline`` between consecutive ``cuts`` (the runs), all parts in
+    one pass a bisection round: ``(R,)`` proven bounds, one a part. Every part keeps its own target
+    (1.1 x its own largest sampled error, clamped to ``[tol/20, tol]``), box budget and stop, so each
+    bound is the one :func:`_certify` gives that part alone."""
+    d = oc._d
+    sp = _SpanStack(spline)
+    groups = _base_groups(oc)
+    starts = np.array([p.a for p in oc._pieces])
+    cuts = np.asarray(cuts, dtype=float)
+    R = cuts.size - 1
+    run_of = lambda t: np.clip(np.searchsorted(cuts, t, side="right") - 1, 0, R - 1)  # noqa: E731
+    t0, t1, si = _initial_boxes(sp, starts[1:])
+    us = np.linspace(0.0, 1.0, 33)
+    sample = np.minimum(sp.a[:, None] + sp.h[:, None] * us[None, :], sp.b[:, None]).ravel()
+    vals = np.einsum("uk,skd->sud", bn.basis(sp.C.shape[1] - 1, us), sp.C).reshape(-1, 2)
+    err = np.linalg.norm(vals - oc.derivatives(sample, 0)[0][:, :2], axis=1).reshape(sp.a.size, -1).max(axis=1)
+    span_run = run_of(0.5 * (sp.a + sp.b))
+    measured = np.zeros(R)
+    np.maximum.at(measured, span_run, err)
+    target = np.minimum(np.maximum(1.1 * measured + 1e-300, 0.05 * tol), tol)
+    best = np.zeros(R)
+    total = np.zeros(R, dtype=np.int64)
+    while t0.size:
+        run = span_run[si]
+        np.add.at(total, run, 1)
+        bnd = _round_bounds(groups, starts, sp, d, t0, t1, si)
+        over = bnd > target[run]
+        np.maximum.at(best, run[~over], bnd[~over])
+        if not over.any():
+            break
+        tiny = over & ((t1 - t0) <= 1e-15 * np.maximum(1.0, np.abs(t0)))
+        stop = np.zeros(R, dtype=bool)
+        stop[run[tiny]] = True
+        stop |= total > max_boxes
+        done = over & stop[run]
+        np.maximum.at(best, run[done], bnd[done])
+        go = over & ~stop[run]
+        t0, t1, si = t0[go], t1[go], si[go]
+        m = 0.5 * (t0 + t1)
+        t0, t1, si = np.concatenate([t0, m]), np.concatenate([m, t1]), np.concatenate([si, si])
+    return _up(best)
 
 
 def _round_bounds(groups, starts, sp, d, t0, t1, si):
@@ -1293,12 +1406,18 @@ def _hull_box(h):
     return pts.min(axis=0), pts.max(axis=0)
 
 
-def _bez_point_ders(h, u):
-    """Point and derivative of a (homogeneous) Bézier on [0, 1] at scalar u."""
-    v = bn.de_casteljau(h, u)
-    d = bn.de_casteljau(bn.hodograph(h), u)
-    p = v[:-1] / v[-1]
-    return p, (d[:-1] - d[-1] * p) / v[-1]
+def _split_half(h):
+    """``bn.subdivide(h, 0.5)`` without re-validating the (already valid) coefficients."""
+    n = h.shape[0] - 1
+    left = np.empty_like(h)
+    right = np.empty_like(h)
+    pts = h
+    left[0], right[n] = pts[0], pts[n]
+    for j in range(1, n + 1):
+        pts = pts[:-1] + 0.5 * (pts[1:] - pts[:-1])
+        left[j] = pts[0]
+        right[n - j] = pts[-1]
+    return left, right
 
 
 #: Most subdivision steps for one pair of spans in :func:`self_intersections` (coincident spans, as the
@@ -1330,44 +1449,201 @@ def _intersect_spans(h1, h2, scale, depth=0, box1=(0.0, 1.0), box2=(0.0, 1.0), o
         out.append((0.5 * sum(box1), 0.5 * sum(box2), box1, box2))
         return out
     if size1 >= size2:
-        l, r = bn.subdivide(h1, 0.5)
+        l, r = _split_half(h1)
         m = 0.5 * sum(box1)
         _intersect_spans(l, h2, scale, depth + 1, (box1[0], m), box2, out, budget)
         _intersect_spans(r, h2, scale, depth + 1, (m, box1[1]), box2, out, budget)
     else:
-        l, r = bn.subdivide(h2, 0.5)
+        l, r = _split_half(h2)
         m = 0.5 * sum(box2)
         _intersect_spans(h1, l, scale, depth + 1, box1, (box2[0], m), out, budget)
         _intersect_spans(h1, r, scale, depth + 1, box1, (m, box2[1]), out, budget)
     return out
 
 
-def _newton_pair(h1, h2, s, t, scale):
-    for _ in range(30):
-        p1, d1 = _bez_point_ders(h1, s)
-        p2, d2 = _bez_point_ders(h2, t)
-        f = p1 - p2
-        jac = np.array([[d1[0], -d2[0]], [d1[1], -d2[1]]])
-        if abs(np.linalg.det(jac)) < 1e-300:
-            break
-        ds, dt = np.linalg.solve(jac, -f)
-        s, t = s + ds, t + dt
-        if not (-0.05 <= s <= 1.05 and -0.05 <= t <= 1.05):
-            return None
-        if abs(ds) + abs(dt) < 1e-15:
-            break
-    s, t = min(max(s, 0.0), 1.0), min(max(t, 0.0), 1.0)
-    p1, _ = _bez_point_ders(h1, s)
-    p2, _ = _bez_point_ders(h2, t)
-    return (s, t) if np.linalg.norm(p1 - p2) <= 1e-9 * scale else None
+def _halves_many(h):
+    """``bn.subdivide(h_k, 0.5)`` for stacked coefficients h (N, n+1, dim): ``(left, right)``."""
+    n = h.shape[1] - 1
+    left = np.empty_like(h)
+    right = np.empty_like(h)
+    pts = h
+    left[:, 0], right[:, n] = pts[:, 0], pts[:, n]
+    for j in range(1, n + 1):
+        pts = pts[:, :-1] + 0.5 * (pts[:, 1:] - pts[:, :-1])
+        left[:, j] = pts[:, 0]
+        right[:, n - j] = pts[:, -1]
+    return left, right
+
+
+def _batch_candidates(spans, pairs, scale):
+    """:func:`_intersect_spans` for all span pairs at once, breadth first: each level bounds, tests and halves
+    the boxes of every pair in one numpy pass (pairs grouped by the two degrees). The same tests and
+    leaves as the recursion; a pair that would spend more than :data:`MAX_PAIR_NODES` steps is handed to
+    :func:`_intersect_spans` itself (whose budget cuts the search in its own depth-first order)."""
+    out = [[] for _ in range(len(pairs))]
+    groups = {}
+    for k, (i, j) in enumerate(pairs):
+        groups.setdefault((spans[i][3].shape, spans[j][3].shape), []).append(k)
+    slack, small = 1e-12 * scale, 1e-4 * scale
+    for idx in groups.values():
+        idx = np.asarray(idx)
+        h1 = np.stack([spans[int(pairs[k][0])][3] for k in idx])
+        h2 = np.stack([spans[int(pairs[k][1])][3] for k in idx])
+        pid = idx.copy()
+        box = np.tile([0.0, 1.0, 0.0, 1.0], (idx.size, 1))
+        used = np.zeros(len(pairs), dtype=np.int64)
+        fallback = np.zeros(len(pairs), dtype=bool)
+        depth = 0
+        while pid.size:
+            np.add.at(used, pid, 1)
+            over = used[pid] > MAX_PAIR_NODES
+            if over.any():
+                fallback[pid[over]] = True
+            keep = ~fallback[pid]
+            pid, h1, h2, box = pid[keep], h1[keep], h2[keep], box[keep]
+            p1 = h1[:, :, :-1] / h1[:, :, -1:]
+            p2 = h2[:, :, :-1] / h2[:, :, -1:]
+            lo1, hi1, lo2, hi2 = p1.min(axis=1), p1.max(axis=1), p2.min(axis=1), p2.max(axis=1)
+            meet = ~(np.any(lo1 > hi2 + slack, axis=1) | np.any(lo2 > hi1 + slack, axis=1))
+            size1, size2 = np.max(hi1 - lo1, axis=1), np.max(hi2 - lo2, axis=1)
+            leaf = meet & ((np.maximum(size1, size2) < small) | (depth > 40))
+            for k, b in zip(pid[leaf], box[leaf]):
+                out[k].append((0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), (b[0], b[1]), (b[2], b[3])))
+            go = meet & ~leaf
+            pid, h1, h2, box, first = pid[go], h1[go], h2[go], box[go], (size1 >= size2)[go]
+            m1, m2 = 0.5 * (box[:, 0] + box[:, 1]), 0.5 * (box[:, 2] + box[:, 3])
+            l1, r1 = _halves_many(h1[first])
+            l2, r2 = _halves_many(h2[~first])
+            f, s_ = first, ~first
+            bl, br = box.copy(), box.copy()
+            bl[f, 1], br[f, 0] = m1[f], m1[f]
+            bl[s_, 3], br[s_, 2] = m2[s_], m2[s_]
+            nh1 = np.concatenate([l1, r1, h1[s_], h1[s_]])
+            nh2 = np.concatenate([h2[f], h2[f], l2, r2])
+            box = np.concatenate([bl[f], br[f], bl[s_], br[s_]])
+            pid = np.concatenate([pid[f], pid[f], pid[s_], pid[s_]])
+            h1, h2 = nh1, nh2
+            depth += 1
+        for k in np.flatnonzero(fallback):
+            i, j = pairs[k]
+            out[k] = _intersect_spans(spans[int(i)][3], spans[int(j)][3], scale)
+    for k in range(len(out)):
+        out[k].sort()        # the depth-first order: by the first span's parameter, then the second's
+    return out
+
+
+def _point_ders_many(h, u):
+    """Points and derivatives of stacked homogeneous Bézier spans h (N, n+1, dim+1) on [0, 1] at u (N,).
+
+    One de Casteljau run (2.4) a span, without re-validation (the spans were validated when built): the
+    next-to-last level gives the hodograph ``n (b1 - b0)`` (2.7); then the quotient rule.
+    """
+    n = h.shape[1] - 1
+    pts = h
+    uu = u[:, None, None]
+    for _ in range(n - 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    if n == 0:
+        v, d = pts[:, 0], np.zeros_like(pts[:, 0])
+    else:
+        v = pts[:, 0] + u[:, None] * (pts[:, 1] - pts[:, 0])
+        d = n * (pts[:, 1] - pts[:, 0])
+    p = v[:, :-1] / v[:, -1:]
+    return p, (d[:, :-1] - d[:, -1:] * p) / v[:, -1:]
+
+
+def _newton_many(spans, jobs, scale):
+    """Newton's method on ``c1(s) - c2(t) = 0`` from every job ``(i, j, _, s, t)`` at once (jobs grouped by
+    the spans' shapes): at most 30 steps, stopping at a singular Jacobian or a step below 1e-15, dropping a
+    start that leaves [-0.05, 1.05]^2; accepted when the clipped points are within 1e-9 scale. Returns
+    ``(s, t)`` or None per job."""
+    out = [None] * len(jobs)
+    groups = {}
+    for k, (i, j, _, _, _) in enumerate(jobs):
+        groups.setdefault((spans[i][3].shape, spans[j][3].shape), []).append(k)
+    for idx in groups.values():
+        h1 = np.stack([spans[jobs[k][0]][3] for k in idx])
+        h2 = np.stack([spans[jobs[k][1]][3] for k in idx])
+        s = np.array([jobs[k][3] for k in idx], dtype=float)
+        t = np.array([jobs[k][4] for k in idx], dtype=float)
+        live = np.ones(len(idx), dtype=bool)
+        lost = np.zeros(len(idx), dtype=bool)
+        with np.errstate(all="ignore"):
+            for _ in range(30):
+                a = np.flatnonzero(live)
+                if not a.size:
+                    break
+                p1, d1 = _point_ders_many(h1[a], s[a])
+                p2, d2 = _point_ders_many(h2[a], t[a])
+                f = p1 - p2
+                det = d2[:, 0] * d1[:, 1] - d1[:, 0] * d2[:, 1]
+                sing = np.abs(det) < 1e-300
+                live[a[sing]] = False
+                a, f, d1, d2, det = a[~sing], f[~sing], d1[~sing], d2[~sing], det[~sing]
+                ds = (f[:, 0] * d2[:, 1] - f[:, 1] * d2[:, 0]) / det
+                dt = (f[:, 0] * d1[:, 1] - d1[:, 0] * f[:, 1]) / det
+                s[a] += ds
+                t[a] += dt
+                out_box = ~((-0.05 <= s[a]) & (s[a] <= 1.05) & (-0.05 <= t[a]) & (t[a] <= 1.05))
+                lost[a[out_box]] = True
+                live[a[out_box]] = False
+                live[a[~out_box & (np.abs(ds) + np.abs(dt) < 1e-15)]] = False
+        s, t = np.clip(s, 0.0, 1.0), np.clip(t, 0.0, 1.0)
+        p1, _ = _point_ders_many(h1, s)
+        p2, _ = _point_ders_many(h2, t)
+        good = ~lost & (np.linalg.norm(p1 - p2, axis=1) <= 1e-9 * scale)
+        for k, g, sv, tv in zip(idx, good, s, t):
+            out[k] = (float(sv), float(tv)) if g else None
+    return out
 
 
 def _span_list(elements):
     spans = []
     for e, el in enumerate(elements):
-        for bez in el.to_bezier():
-            spans.append((e, bez.interval[0], bez.interval[1], bez.homogeneous()))
+        H, lo, hi = _extract_homogeneous(el)
+        spans.extend((e, float(a), float(b), h) for a, b, h in zip(lo, hi, H))
     return spans
+
+
+def _evaluate_extracted(extracted, t):
+    """Points at parameters t (inside the domain) of a curve given by :func:`_extract_homogeneous`:
+    de Casteljau (2.4) on the span of each t, then the projection."""
+    H, lo, hi = extracted
+    i = np.clip(np.searchsorted(lo, t, side="right") - 1, 0, lo.size - 1)
+    u = ((t - lo[i]) / (hi[i] - lo[i]))[:, None, None]
+    pts = H[i]
+    for _ in range(pts.shape[1] - 1):
+        pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+    return pts[:, 0, :-1] / pts[:, 0, -1:]
+
+
+def _extract_homogeneous(curve):
+    """Bézier extraction (§6.3) of a B-spline in one batch: ``(H (S, p+1, dim+1), lo (S,), hi (S,))``.
+
+    The Bézier points of the span ``[u_s, u_(s+1)]`` are the blossoms ``b(u_s^(p-j), u_(s+1)^j)``
+    (de Boor's algorithm with varying arguments), evaluated for all spans and all j at once; the same
+    points as :meth:`BSplineCurve.to_bezier` (knot insertion) to rounding, without its loop over knots.
+    """
+    p, k, h = curve.degree, np.asarray(curve.knots, dtype=float), curve.homogeneous()
+    a, b = curve.domain
+    lo_idx = np.flatnonzero((k[:-1] < k[1:]) & (k[:-1] >= a) & (k[1:] <= b))
+    if p == 0:
+        return h[lo_idx][:, None], k[lo_idx], k[lo_idx + 1]
+    u0, u1 = k[lo_idx], k[lo_idx + 1]
+    S, J = lo_idx.size, p + 1
+    # args[s, j, r]: r-th blossom argument of Bézier point j of span s.
+    r = np.arange(p)
+    args = np.where(r[None, None, :] < (p - np.arange(J))[None, :, None], u0[:, None, None], u1[:, None, None])
+    g = lo_idx[:, None] - p + np.arange(J)[None, :]                       # (S, p+1) global pole indices
+    c = np.broadcast_to(h[g][:, None], (S, J, J, h.shape[1])).copy()     # (S, j, i, dim+1)
+    for lev in range(1, p + 1):
+        i = np.arange(lev, p + 1)
+        gi = g[:, i]                                                      # (S, len(i))
+        left, right = k[gi], k[gi + p + 1 - lev]
+        x = args[:, :, lev - 1][:, :, None]
+        alpha = (x - left[:, None, :]) / (right - left)[:, None, :]
+        c[:, :, i] = (1.0 - alpha)[..., None] * c[:, :, i - 1] + alpha[..., None] * c[:, :, i]
+    return c[:, :, p], u0, u1
 
 
 def self_intersections(elements, closed=False):
@@ -1385,38 +1661,38 @@ def self_intersections(elements, closed=False):
           (boxes[:, None, 1] <= boxes[None, :, 3] + slack) & (boxes[None, :, 1] <= boxes[:, None, 3] + slack))
     n = len(spans)
     found = []
-    for i in range(n):
-        for j in range(i + 1, n):
-            if not ov[i, j]:
+    pairs = np.argwhere(np.triu(ov, 1))     # row-major: the order of the double loop it replaced
+    all_cands = _batch_candidates(spans, pairs, scale)
+    jobs = []       # (i, j, adjacent, s, t): Newton starts, in the order the per-pair loop took them
+    for (i, j), cands in zip(pairs, all_cands):
+        i, j = int(i), int(j)
+        adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
+        if adjacent:
+            # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
+            # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
+            at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
+                (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
+            cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
+        if len(cands) > _OVERLAP_CANDIDATES:
+            # The spans run along each other: their crossings are the ends of the overlap.
+            cands = sorted(cands)
+            cands = [cands[0], cands[-1]]
+        jobs.extend((i, j, adjacent, s, t) for s, t, _, _ in cands)
+    for (i, j, adjacent, _, _), res in zip(jobs, _newton_many(spans, jobs, scale)):
+        if res is None:
+            continue
+        e1, a1, b1, _ = spans[i]
+        e2, a2, b2, _ = spans[j]
+        s, t = res
+        if adjacent:
+            p_shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
+            if p_shared:
                 continue
-            e1, a1, b1, h1 = spans[i]
-            e2, a2, b2, h2 = spans[j]
-            adjacent = j == i + 1 or (closed and i == 0 and j == n - 1)
-            cands = _intersect_spans(h1, h2, scale)
-            if adjacent:
-                # Boxes at the shared end of consecutive spans are that shared point (tangent-continuous
-                # offsets: Newton there has a singular Jacobian and ran its 30 steps for nothing).
-                at_end = (lambda b1, b2: b1[1] == 1.0 and b2[0] == 0.0) if j == i + 1 else \
-                    (lambda b1, b2: b1[0] == 0.0 and b2[1] == 1.0)
-                cands = [cd for cd in cands if not at_end(cd[2], cd[3])]
-            if len(cands) > _OVERLAP_CANDIDATES:
-                # The spans run along each other: their crossings are the ends of the overlap.
-                cands = sorted(cands)
-                cands = [cands[0], cands[-1]]
-            for s, t, _, _ in cands:
-                res = _newton_pair(h1, h2, s, t, scale)
-                if res is None:
-                    continue
-                s, t = res
-                if adjacent:
-                    p_shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
-                    if p_shared:
-                        continue
-                t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
-                if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
-                       for x in found):
-                    continue
-                found.append((e1, t1g, e2, t2g))
+        t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
+        if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
+               for x in found):
+            continue
+        found.append((e1, t1g, e2, t2g))
     return found
 
 
@@ -1457,10 +1733,73 @@ def distances_to_curve(curve, points):
         best[s0:s0 + 256] = np.sqrt(((qq[:, None, :] - samples[None]) ** 2).sum(axis=2).min(axis=1))
     gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
     lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
-    for m in range(len(q)):
-        for k in np.flatnonzero(lower[m] <= best[m]):
-            best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
+    mm, kk = np.nonzero(lower <= best[:, None])
+    if not any(p.rational for p in pieces) and len({p.bez.degree for p in pieces}) == 1:
+        # All pairs at once (a piece pruned here has distance >= its box's, above the samples' best).
+        dist, ok = _foot_distances(np.stack([p.bez.points for p in pieces]), kk, q[mm])
+        np.minimum.at(best, mm[ok], dist[ok])
+        mm, kk = mm[~ok], kk[~ok]
+    for m, k in zip(mm, kk):
+        best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
     return best
+
+
+def _power_matrix(n):
+    """``M`` with ``a = M b``: power-basis coefficients of a degree-n Bernstein polynomial on [0, 1]
+    (``a_k = C(n, k) sum_i (-1)^(k-i) C(k, i) b_i``, §2.15)."""
+    m = np.zeros((n + 1, n + 1))
+    for k in range(n + 1):
+        for i in range(k + 1):
+            m[k, i] = math.comb(n, k) * math.comb(k, i) * (-1) ** (k - i)
+    return m
+
+
+def _foot_distances(points, piece, q):
+    """Distances from ``q[j]`` (J, 2) to polynomial Bézier pieces ``points[piece[j]]`` ((K, n+1, 2)) in one
+    batch: the foot-point condition ``(P(u) - q) . P'(u) = 0`` in power form (degree 2n - 1), its roots as
+    the eigenvalues of stacked companion matrices, one Newton step on them, and the ends u = 0, 1.
+
+    Every candidate is a point of the piece, so the minimum is never below the true distance; every real
+    root in [0, 1] is a candidate (eigenvalues near the real axis are kept, their real part clipped), so it
+    is the true distance to rounding. Returns ``(distances, ok)``: ``ok`` False where the leading
+    coefficient is too small for a companion matrix (those go through :func:`_piece_distance`).
+    """
+    n = points.shape[1] - 1
+    a = np.einsum("ki,sid->skd", _power_matrix(n), points)[piece]      # (J, n+1, 2)
+    r = a.copy()
+    r[:, 0] -= q
+    da = a[:, 1:] * np.arange(1, n + 1)[None, :, None]                 # P' in power form
+    deg = 2 * n - 1
+    f = np.zeros((piece.size, deg + 1))
+    for i in range(n + 1):
+        for j in range(n):
+            f[:, i + j] += np.einsum("jd,jd->j", r[:, i], da[:, j])
+    top = f[:, -1]
+    ok = np.abs(top) > 1e-9 * np.abs(f).max(axis=1)
+    cand = [np.zeros((piece.size, 1)), np.ones((piece.size, 1))]
+    if deg >= 1 and ok.any():
+        comp = np.zeros((piece.size, deg, deg))
+        comp[:, 1:, :-1] = np.eye(deg - 1)[None]
+        comp[:, :, -1] = -f[:, :-1] / np.where(ok, top, 1.0)[:, None]
+        ev = np.linalg.eigvals(np.where(ok[:, None, None], comp, 0.0))
+        near = (np.abs(ev.imag) < 0.1) & (ev.real > -0.1) & (ev.real < 1.1)
+        u = np.clip(np.where(near, ev.real, 0.0), 0.0, 1.0)
+        fu = _polyval(f, u)
+        dfu = _polyval(f[:, 1:] * np.arange(1, deg + 1)[None], u)
+        step = np.where(dfu != 0, fu / np.where(dfu != 0, dfu, 1.0), 0.0)
+        cand += [u, np.clip(u - step, 0.0, 1.0)]
+    u = np.concatenate(cand, axis=1)                                   # (J, C)
+    pts = np.stack([_polyval(a[:, :, 0], u), _polyval(a[:, :, 1], u)], axis=2)
+    dist = np.sqrt(((pts - q[:, None, :]) ** 2).sum(axis=2)).min(axis=1)
+    return dist, ok | (deg < 1)
+
+
+def _polyval(c, u):
+    """Horner's rule for power-basis rows ``c`` (J, k) at parameters ``u`` (J, C)."""
+    out = np.broadcast_to(c[:, -1:], u.shape).copy()
+    for j in range(c.shape[1] - 2, -1, -1):
+        out = out * u + c[:, j:j + 1]
+    return out
 
 
 def _piece_distance(piece, q):
@@ -1631,10 +1970,13 @@ def _trim_chain(elements, bases, radius, tol, z, closed=False):
     for e, el in enumerate(elements):
         a, b = el.domain
         ts = [a] + sorted(t for t in breaks[e] if a < t < b) + [b]
-        for lo, hi in zip(ts[:-1], ts[1:]):
-            if hi - lo <= 1e-12 * max(1.0, b - a):
-                continue
-            pieces.append([e, lo, hi, el.evaluate(lo + (hi - lo) * np.array([0.25, 0.5, 0.75]))])
+        cut = [(lo, hi) for lo, hi in zip(ts[:-1], ts[1:]) if hi - lo > 1e-12 * max(1.0, b - a)]
+        if not cut:
+            continue
+        probe_t = np.concatenate([lo + (hi - lo) * np.array([0.25, 0.5, 0.75]) for lo, hi in cut])
+        probes = _evaluate_extracted(_extract_homogeneous(el), probe_t)
+        for k, (lo, hi) in enumerate(cut):
+            pieces.append([e, lo, hi, probes[3 * k:3 * k + 3]])
     # Three probes a piece, all pieces against every base in one batch (bounded by the pieces' boxes).
     if pieces:
         probes = np.vstack([pc[3] for pc in pieces])[:, :2]
