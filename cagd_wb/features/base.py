@@ -174,10 +174,23 @@ class ProxyBase:
                 problem = enumeration_problem(obj, p.name)
                 if problem:
                     report("error", f"{obj.Label}: {problem}")
+                    self.renew_enumeration(obj, p, problem)
+
+    def renew_enumeration(self, obj, p, problem):
+        """Make an enumeration restored out of range choosable again, and refuse to build until it is chosen.
+
+        FreeCAD 1.0 leaves such a property unable to take any of its choices ("'4' is not part of the
+        enumeration", even after its list is set again); one added anew takes them. It then holds its first
+        choice, which the user never picked: ``execute`` refuses with ``problem`` until the property changes.
+        """
+        obj.removeProperty(p.name)
+        self.ensure_properties(obj)
+        self.__dict__.setdefault("unchosen", {})[p.name] = problem
 
     def onChanged(self, obj, prop):
         if "Restore" in obj.State:
             return
+        self.__dict__.get("unchosen", {}).pop(prop, None)  # the user picked a choice (renew_enumeration)
         self.changed(obj, prop)
 
     def changed(self, obj, prop):
@@ -205,7 +218,7 @@ class ProxyBase:
             if p.name not in obj.PropertiesList:
                 continue
             if p.choices is not None:
-                problem = enumeration_problem(obj, p.name)
+                problem = self.__dict__.get("unchosen", {}).get(p.name) or enumeration_problem(obj, p.name)
                 if problem:
                     raise FormatError(problem)
             elif p.mode == 0:

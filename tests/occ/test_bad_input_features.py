@@ -98,7 +98,12 @@ def test_freecads_own_record_has_no_inner_frames(doc, capfd):
     out, err = capfd.readouterr()
     text = out + err
     line = "Bézier curve: Weights: weight 2 is -1; weights must be > 0"
-    assert text.splitlines().count(line) == 1
+    lines = text.splitlines()
+    assert lines[0] == line                      # ours, before FreeCAD's record
+    record = lines[1:]
+    # FreeCAD's own record of the exception follows: 0.20 prints the (cut) traceback; 1.0 ends it with its own
+    # "Label: message" line, the same words as ours
+    assert record.count(line) <= 1 and (line not in record or record[-1] == line)
     assert "in build" not in text and "validate.py" not in text and "curves.py" not in text
     assert "Invalid" in obj.State
 
@@ -157,7 +162,7 @@ def test_an_enumeration_index_out_of_range_is_refused(doc, tmp_path, reported):
         message = "Degree: the stored choice is out of range of its 4 choices (4, 2, 6, 8); choose one of them"
         assert ("error", f"Tolerance band: {message}") in reported
         _fails(d, again, FormatError, message)
-        again.Degree = "4"                          # the user picks a choice: it recomputes again
+        again.Degree = "6"                          # the user picks a choice: it recomputes again
         d.recompute()
         assert "Invalid" not in again.State
     finally:
