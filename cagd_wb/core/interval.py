@@ -620,6 +620,15 @@ def _iv_evaluate(ctrl, t):
     return stack(terms, axis=0).sum(axis=0) if terms else acc
 
 
+def _iv_evaluate_rows(ctrl, t):
+    """:func:`_iv_evaluate` with one curve per parameter: ctrl (N, n+1, d) (the stacked Bézier layout), t (N,)
+    (float or Interval): Interval (N, d), row i the box of curve i at t_i (the same operations per box)."""
+    n = ctrl.shape[1] - 1
+    b = interval_basis(n, t)                          # (N, n+1)
+    terms = [b[:, k:k + 1] * ctrl[:, k] for k in range(n + 1)]
+    return stack(terms, axis=0).sum(axis=0)
+
+
 class IntervalBezier:
     """An interval Bézier curve ``[P](t) = sum [P_k] B_k^n(t)`` (12.15) with box control points.
 

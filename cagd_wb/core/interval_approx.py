@@ -62,7 +62,7 @@ import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
-                                   _iv_evaluate, _iv_hodograph, _max_basis, _up, eval_rounding, interval_basis,
+                                   _iv_evaluate_rows, _max_basis, _up, eval_rounding, interval_basis,
                                    interval_const, stack)
 from cagd_wb.core.validate import as_array, as_count, as_degree, as_params, as_real, as_tolerance
 from cagd_wb.errors import (CertificationError, DegreeError, DomainError, GeometryError, ResourceError,
@@ -103,33 +103,57 @@ def _quotient(hd):
 
 
 class _Spans:
-    """Bézier spans ``(T0, T1, H)`` with interval homogeneous control points H (n+1, d+1)."""
+    """Bézier spans ``(T0, T1, H)`` with interval homogeneous control points H (n+1, d+1).
+
+    Held stacked: ``T0``, ``T1`` (S,) and the j-th homogeneous hodographs of every span as one Interval
+    ``(S, n+1-j, d+1)`` (the stacked Bézier layout), so every query runs over all spans in numpy.
+    ``spans`` gives the list form."""
 
     def __init__(self, spans, rational, breaks):
-        self.spans = spans
+        T0 = np.array([float(s[0]) for s in spans])
+        T1 = np.array([float(s[1]) for s in spans])
+        H = Interval._raw(np.stack([s[2].lo for s in spans]), np.stack([s[2].hi for s in spans]))
+        self._setup(T0, T1, H, rational, breaks)
+
+    @classmethod
+    def stacked(cls, T0, T1, H, rational, breaks):
+        """From stacked spans: ``T0``, ``T1`` (S,), ``H`` an Interval (S, n+1, d+1) (trusted, internal)."""
+        obj = object.__new__(cls)
+        obj._setup(np.asarray(T0, float), np.asarray(T1, float), H, rational, breaks)
+        return obj
+
+    #: Bounds of every row are computed alone (one call for many cells gives the same numbers as many calls).
+    rowwise = True
+
+    def _setup(self, T0, T1, H, rational, breaks):
+        self.T0, self.T1, self.H = T0, T1, H
         self.rational = rational
-        self.dim = spans[0][2].shape[1] - 1
-        self.domain = (spans[0][0], spans[-1][1])
+        self.dim = H.shape[2] - 1
+        self.domain = (float(T0[0]), float(T1[-1]))
         self.breaks = np.asarray(breaks, dtype=float)
-        self.starts = np.array([s[0] for s in spans])
-        self.cell_edges = np.array([s[0] for s in spans] + [spans[-1][1]])
-        self._hod = []
-        for _, _, h in spans:
-            hs = [h]
-            for _ in range(h.shape[0] - 1):
-                hs.append(_iv_hodograph(hs[-1]))
-            self._hod.append(hs)
-        mags = [np.abs(np.concatenate([h.lo, h.hi])) for _, _, h in spans]
-        w = [m[:, -1:] for m in mags]
-        self.size = max(float((m[:, :-1] / np.maximum(wi, 1e-300)).max()) for m, wi in zip(mags, w))
-        self.slack = max(_evaluator_slack(T0, T1, h.mid(), rational) for T0, T1, h in spans)
+        self.starts = T0
+        self.cell_edges = np.concatenate([T0, T1[-1:]])
+        # Interval hodographs of every span at once (§12.2.5), along the control-point axis.
+        self._hod = [H]
+        for _ in range(H.shape[1] - 1):
+            h = self._hod[-1]
+            self._hod.append((h[:, 1:] - h[:, :-1]) * float(h.shape[1] - 1))
+        mags = np.maximum(np.abs(H.lo), np.abs(H.hi))                       # (S, n+1, d+1)
+        self.size = float((mags[:, :, :-1] / np.maximum(mags[:, :, -1:], 1e-300)).max())
+        self.slack = float(_evaluator_slack(T0, T1, H.mid(), rational).max())
+        self._L = _iv(T1) - T0                                              # span lengths, enclosed
+
+    @property
+    def spans(self):
+        return [(float(a), float(b), Interval._raw(lo, hi))
+                for a, b, lo, hi in zip(self.T0, self.T1, self.H.lo, self.H.hi)]
 
     def _span_of(self, t, side):
         if side == "left":
             i = np.searchsorted(self.starts, t, side="left") - 1
         else:
             i = np.searchsorted(self.starts, t, side="right") - 1
-        return np.clip(i, 0, len(self.spans) - 1)
+        return np.clip(i, 0, len(self.T0) - 1)
 
     def _finish(self, hd):
         if self.rational:
@@ -139,69 +163,53 @@ class _Spans:
     def cell_bounds(self, ta, tb, k):
         """Enclosure of P^(k) over each cell [ta_i, tb_i] (cells inside one span): Interval (M, dim)."""
         ta, tb = np.asarray(ta, float), np.asarray(tb, float)
-        out_lo = np.empty((ta.size, self.dim))
-        out_hi = np.empty((ta.size, self.dim))
         idx = self._span_of(0.5 * ta + 0.5 * tb, "right")
-        for s in np.unique(idx):
-            sel = np.flatnonzero(idx == s)
-            T0, T1, H = self.spans[s]
-            L = _iv(T1) - T0
-            ua = ((_iv(ta[sel]) - T0) / L).lo
-            ub = ((_iv(tb[sel]) - T0) / L).hi
-            with np.errstate(divide="ignore", invalid="ignore"):
-                s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
-            hd = []
-            for j in range(k + 1):
-                # (12.68)-(12.69): the j-th hodograph of the whole span (scaled once), cut to the cell by
-                # interval de Casteljau, then its convex hull. Differencing the cell's own control points
-                # instead would divide rounding by the cell length^j and lose everything on small cells.
-                if (j >= len(self._hod[s])) or (not self.rational and j < k):
-                    z = np.zeros((sel.size, self.dim + 1))   # polynomial: only the k-th is needed
-                    hd.append(Interval._raw(z, z.copy()))
-                    continue
-                hj = self._hod[s][j]
-                ctrl = Interval._raw(np.broadcast_to(hj.lo, (sel.size,) + hj.shape).copy(),
-                                     np.broadcast_to(hj.hi, (sel.size,) + hj.shape).copy())
-                left, _ = _iv_de_casteljau_split(ctrl, ub)
-                _, seg = _iv_de_casteljau_split(left, s_par)    # covers u in [s ub, ub], which holds [ua, ub]
-                hull = Interval._raw(seg.lo.min(axis=1), seg.hi.max(axis=1))
-                hd.append(hull / (L ** j) if j else hull)
-            if not self.rational:
-                res = hd[k][:, :-1]
-            else:
-                res = _quotient(hd)[k]
-            out_lo[sel], out_hi[sel] = res.lo, res.hi
-        return Interval._raw(out_lo, out_hi)
+        T0 = self.T0[idx]
+        L = Interval._raw(self._L.lo[idx], self._L.hi[idx])
+        ua = ((_iv(ta) - T0) / L).lo
+        ub = ((_iv(tb) - T0) / L).hi
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
+        hd = []
+        for j in range(k + 1):
+            # (12.68)-(12.69): the j-th hodograph of the whole span (scaled once), cut to the cell by
+            # interval de Casteljau, then its convex hull. Differencing the cell's own control points
+            # instead would divide rounding by the cell length^j and lose everything on small cells.
+            if (j >= len(self._hod)) or (not self.rational and j < k):
+                z = np.zeros((ta.size, self.dim + 1))   # polynomial: only the k-th is needed
+                hd.append(Interval._raw(z, z.copy()))
+                continue
+            hj = self._hod[j]
+            ctrl = Interval._raw(hj.lo[idx], hj.hi[idx])
+            left, _ = _iv_de_casteljau_split(ctrl, ub)
+            _, seg = _iv_de_casteljau_split(left, s_par)    # covers u in [s ub, ub], which holds [ua, ub]
+            hull = Interval._raw(seg.lo.min(axis=1), seg.hi.max(axis=1))
+            hd.append(hull / (L ** j).reshape(-1, 1) if j else hull)
+        return hd[k][:, :-1] if not self.rational else _quotient(hd)[k]
 
     def point_ders(self, t, K, side):
         """Enclosures of P^(j)(t), j = 0..K, at the nodes t: list of Interval (M, dim)."""
         t = np.asarray(t, float)
-        out = [[np.empty((t.size, self.dim)), np.empty((t.size, self.dim))] for _ in range(K + 1)]
         idx = self._span_of(t, side)
-        for s in np.unique(idx):
-            sel = np.flatnonzero(idx == s)
-            T0, T1, H = self.spans[s]
-            L = _iv(T1) - T0
-            u = (_iv(t[sel]) - T0) / L
-            hd = []
-            for j in range(K + 1):
-                hj = self._hod[s][j] if j < len(self._hod[s]) else None
-                if hj is None:
-                    z = np.zeros((sel.size, self.dim + 1))
-                    hd.append(Interval._raw(z, z.copy()))
-                    continue
-                v = _iv_evaluate(hj, u)
-                hd.append(v / (L ** j) if j else v)
-            res = self._finish(hd)
-            for j in range(K + 1):
-                out[j][0][sel], out[j][1][sel] = res[j].lo, res[j].hi
-        return [Interval._raw(lo, hi) for lo, hi in out]
+        L = Interval._raw(self._L.lo[idx], self._L.hi[idx])
+        u = (_iv(t) - self.T0[idx]) / L
+        hd = []
+        for j in range(K + 1):
+            if j >= len(self._hod):
+                z = np.zeros((t.size, self.dim + 1))
+                hd.append(Interval._raw(z, z.copy()))
+                continue
+            hj = self._hod[j]
+            v = _iv_evaluate_rows(Interval._raw(hj.lo[idx], hj.hi[idx]), u)
+            hd.append(v / (L ** j).reshape(-1, 1) if j else v)
+        return self._finish(hd)
 
 
 def _evaluator_slack(T0, T1, h, rational):
-    """Rounding error of a foreign floating-point evaluator on this span, which the band also covers.
+    """Rounding error of a foreign floating-point evaluator on each span, which the band also covers: (S,).
 
-    OpenCASCADE evaluates B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
+    ``T0``, ``T1`` (S,), ``h`` the spans' homogeneous control points (S, n+1, d+1). OpenCASCADE evaluates
+    B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
     rounding error at u is about ``eps sum_j |a_j| u^j`` (a_j the span's power coefficients; we measured
     0.33-0.46 times ``eps sum |a_j|`` for degrees 5-25), divided by the weight ``w(u)`` for a rational span,
     and it rounds the local parameter, moving the point by up to ``eps |t| / (T1 - T0) |P'|``. Four times the
@@ -210,25 +218,33 @@ def _evaluator_slack(T0, T1, h, rational):
     """
     from cagd_wb.core import bernstein as bn
     eps = 2.0 ** -52
-    n = h.shape[0] - 1
+    T0, T1 = np.asarray(T0, float)[:, None], np.asarray(T1, float)[:, None]
+    n = h.shape[1] - 1
     u = np.linspace(0.0, 1.0, 65)
-    a = np.abs(bn.bernstein_to_power(h))                          # (n+1, d+1)
-    horner_num = np.abs(np.vander(u, n + 1, increasing=True)) @ a  # (65, d+1): sum_j |a_j| u^j
-    v = bn.evaluate(h, u) if n else np.repeat(h, u.size, axis=0)
-    dv = bn.evaluate(bn.hodograph(h), u) if n else np.zeros_like(v)
-    if rational:
-        w = v[:, -1]
-        pts = v[:, :-1] / w[:, None]
-        big = np.abs(pts).max()
-        horner = float(((horner_num[:, :-1].max(axis=1) + big * horner_num[:, -1]) / w).max())
-        speed = np.abs(dv[:, :-1] - dv[:, -1:] * pts).max(axis=1) / w
+    # (3.3) Bernstein to power basis, the matrix of bernstein.bernstein_to_power, on every span at once.
+    m = np.array([[math.comb(n, i) * (-1) ** (i - k) * math.comb(i, k) if k <= i else 0.0 for k in range(n + 1)]
+                  for i in range(n + 1)])
+    a = np.abs(m @ h)                                              # (S, n+1, d+1)
+    horner_num = np.abs(np.vander(u, n + 1, increasing=True)) @ a  # (S, 65, d+1): sum_j |a_j| u^j
+    if n:
+        v = bn.basis(n, u) @ h
+        dv = bn.basis(n - 1, u) @ (n * np.diff(h, axis=1))
     else:
-        horner = float(horner_num[:, :-1].max())
-        speed = np.abs(dv[:, :-1]).max(axis=1)
+        v = np.repeat(h, u.size, axis=1)
+        dv = np.zeros_like(v)
+    if rational:
+        w = v[:, :, -1]
+        pts = v[:, :, :-1] / w[:, :, None]
+        big = np.abs(pts).max(axis=(1, 2))[:, None]
+        horner = ((horner_num[:, :, :-1].max(axis=2) + big * horner_num[:, :, -1]) / w).max(axis=1)
+        speed = np.abs(dv[:, :, :-1] - dv[:, :, -1:] * pts).max(axis=2) / w
+    else:
+        horner = horner_num[:, :, :-1].max(axis=(1, 2))
+        speed = np.abs(dv[:, :, :-1]).max(axis=2)
     # The local parameter u = (t - T0)/(T1 - T0) errs by about eps ((|t| + |T0|)/(T1 - T0) + u).
-    par = (np.abs(T0 + u * (T1 - T0)) + abs(T0)) / (T1 - T0) + u
-    dp = float((par * speed).max()) * 1.5
-    return float(4.0 * eps * (horner + dp))
+    par = (np.abs(T0 + u * (T1 - T0)) + np.abs(T0)) / (T1 - T0) + u
+    dp = (par * speed).max(axis=1) * 1.5
+    return 4.0 * eps * (horner + dp)
 
 
 def _pow2_unit(values):
@@ -270,36 +286,40 @@ def _bezier_provider(curve, N):
 def _bspline_spans(curve, H=None):
     """Interval Bézier extraction of a B-spline: control point i of span j is the blossom
     ``P(k_j^(p-i), k_(j+1)^i)`` (§6.1), by de Boor's recursion in interval arithmetic.
-    ``H``: the (scaled) homogeneous control points as an Interval (default: the curve's own)."""
+    ``H``: the (scaled) homogeneous control points as an Interval (default: the curve's own).
+
+    Returns ``(T0, T1, B)``: the spans' knot intervals (S,) and their control boxes, an Interval
+    (S, p+1, d+1). The recursion runs on all spans, all blossoms and all points of a level at once (each
+    box gets the same operations, in the same order, as one blossom at a time would give it)."""
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
     if H is None:
         h = curve.homogeneous()
         H = Interval._raw(h, h.copy())
     count = H.shape[0]
-    spans = []
-    for j in range(p, count):
-        a, b = k[j], k[j + 1]
-        if not b > a:
-            continue
-        rows = []
-        for i in range(p + 1):
-            args = [a] * (p - i) + [b] * i
-            d = [H[j - p + r] for r in range(p + 1)]
-            for lev in range(1, p + 1):
-                u = args[lev - 1]
-                for r in range(p, lev - 1, -1):
-                    ii = j - p + r
-                    alpha = (_iv(u) - k[ii]) / (_iv(k[ii + p + 1 - lev]) - k[ii])
-                    d[r] = (1.0 - alpha) * d[r - 1] + alpha * d[r]
-            rows.append(d[p])
-        spans.append((float(a), float(b), stack(rows)))
-    return spans
+    js = np.array([j for j in range(p, count) if k[j + 1] > k[j]], dtype=int)
+    a, b = k[js], k[js + 1]
+    rows = np.arange(p + 1)
+    ctrl = js[:, None] - p + rows[None, :]                              # (S, p+1): the span's points
+    shape = (js.size, p + 1, p + 1, H.shape[1])                         # (span, blossom i, point r, coord)
+    d = Interval._raw(np.broadcast_to(H.lo[ctrl][:, None], shape).copy(),
+                      np.broadcast_to(H.hi[ctrl][:, None], shape).copy())
+    for lev in range(1, p + 1):
+        # Blossom i has arguments a (p - i times) then b (i times); level lev uses the lev-th.
+        u = np.where(lev - 1 < p - rows[None, :], a[:, None], b[:, None])[:, :, None]   # (S, p+1, 1)
+        r = np.arange(lev, p + 1)
+        ii = ctrl[:, r]                                                 # (S, R) knot indices
+        den = (_iv(k[ii + p + 1 - lev]) - k[ii])[:, None, :]
+        alpha = ((_iv(np.broadcast_to(u, (js.size, p + 1, r.size)).copy()) - k[ii][:, None, :]) / den)
+        alpha = alpha.reshape(js.size, p + 1, r.size, 1)
+        new = (1.0 - alpha) * d[:, :, r - 1] + alpha * d[:, :, r]
+        d.lo[:, :, r], d.hi[:, :, r] = new.lo, new.hi
+    return a, b, Interval._raw(d.lo[:, :, p].copy(), d.hi[:, :, p].copy())
 
 
 def _bspline_provider(curve, N):
     H, unit = _scaled_homogeneous(curve.points, curve.weights)
-    spans = _bspline_spans(curve, H)
+    T0, T1, B = _bspline_spans(curve, H)
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
     a, b = curve.domain
@@ -308,7 +328,7 @@ def _bspline_provider(curve, N):
         mult = int(np.sum(k == u))
         if p - mult < N - 1:
             breaks.append(float(u))
-    prov = _Spans(spans, curve.is_rational, np.unique(breaks))
+    prov = _Spans.stacked(T0, T1, B, curve.is_rational, np.unique(breaks))
     prov.unit = unit
     return prov
 
@@ -355,6 +375,8 @@ class Arc:
 
 
 class _ArcProvider:
+    rowwise = True
+
     def __init__(self, arc):
         self.arc = arc
         self.dim = arc.dim
@@ -388,6 +410,8 @@ class _ArcProvider:
 
 class _LineProvider:
     """``P(t) = origin + t direction`` (OpenCASCADE's Geom_Line parametrization)."""
+
+    rowwise = True
 
     def __init__(self, origin, direction, domain):
         o, d = np.asarray(origin, float), np.asarray(direction, float)
@@ -940,14 +964,22 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     node_runs = []    # (t array of nodes) per certified run
     gaps = []
     cells_used = 0
+    rowwise = getattr(prov, "rowwise", False)
+    grids = []
+    edges = np.asarray(getattr(prov, "cell_edges", ()), dtype=float)
     for ra, rb in zip(breaks[:-1], breaks[1:]):
         t = np.linspace(ra, rb, 17)
         t[-1] = rb
         # Cells never straddle a span boundary (the N-th derivative jumps there).
-        edges = np.asarray(getattr(prov, "cell_edges", ()), dtype=float)
-        t = np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]]))
-        R = prov.cell_bounds(t[:-1], t[1:], N)
-        rlo, rhi = R.lo.copy(), R.hi.copy()
+        grids.append(np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]])))
+    first = _run_cell_bounds(prov, grids, N) if rowwise else None
+    for r_i, (ra, rb) in enumerate(zip(breaks[:-1], breaks[1:])):
+        t = grids[r_i]
+        if first is not None:
+            rlo, rhi = first[r_i]
+        else:
+            R = prov.cell_bounds(t[:-1], t[1:], N)
+            rlo, rhi = R.lo.copy(), R.hi.copy()
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
         for _ in range(40):
             idx, bad = _greedy(t, rlo, rhi, target, N, extra, limit=4 * max_pieces)
@@ -992,10 +1024,15 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     if not node_runs:
         raise CertificationError("no part of the curve could be certified")
     ranges, los, his, diags = [], [], [], []
-    for idx, t, rlo, rhi in node_runs:
+    # Providers whose bounds are computed row by row (the same numbers in one call as in many) build every
+    # piece of every run at once; others run by run, as their bound functions were asked before.
+    groups = [node_runs] if rowwise else [[run] for run in node_runs]
+    for group in groups:
         # Piece bounds: hull of the cells' enclosures.
-        splits = [(idx[i], idx[i + 1]) for i in range(len(idx) - 1)]
-        pieces = [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0)) for i0, i1 in splits]
+        pieces = []
+        for idx, t, rlo, rhi in group:
+            pieces += [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0))
+                       for i0, i1 in zip(idx[:-1], idx[1:])]
         for _ in range(60):
             if len(ranges) + len(pieces) > max_pieces:
                 raise _too_many(tol, max_pieces, f"{len(ranges) + len(pieces)} pieces")
@@ -1003,19 +1040,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
             over = diag > tol_s
             if not over.any():
                 break
-            newp = []
-            for pc, o in zip(pieces, over):
-                if not o:
-                    newp.append(pc)
-                    continue
-                ta, tb = pc[0], pc[1]
-                tm = 0.5 * (ta + tb)
-                if not ta < tm < tb:
-                    raise CertificationError(f"tol {tol:g} cannot be met near t = {ta:.17g} in double precision")
-                for x0, x1 in ((ta, tm), (tm, tb)):
-                    R = prov.cell_bounds(np.array([x0]), np.array([x1]), N)
-                    newp.append((x0, x1, np.maximum(R.lo[0], pc[2]), np.minimum(R.hi[0], pc[3])))
-            pieces = newp
+            pieces = _split_pieces(prov, pieces, over, N, tol, rowwise)
         else:
             raise CertificationError(f"tol {tol:g} could not be met after 60 rounds of splitting")
         ranges += [(pc[0], pc[1]) for pc in pieces]
@@ -1031,6 +1056,46 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise ResourceError("the band's boxes overflow double precision (the curve reaches the largest double)")
     return IntervalSpline(ranges, lo, hi, tol, diag, gaps)
+
+
+def _run_cell_bounds(prov, grids, N):
+    """``[(rlo, rhi)]``: the N-th derivative bounds of the cells of every grid, in one call (row-wise providers)."""
+    ta = np.concatenate([t[:-1] for t in grids])
+    tb = np.concatenate([t[1:] for t in grids])
+    R = prov.cell_bounds(ta, tb, N)
+    cuts = np.cumsum([len(t) - 1 for t in grids])[:-1]
+    return list(zip(np.split(R.lo, cuts), np.split(R.hi, cuts)))
+
+
+def _split_pieces(prov, pieces, over, N, tol, rowwise):
+    """Halve every piece marked in ``over``; each half's bound is its own cell bound, within the piece's."""
+    halves = []
+    for pc, o in zip(pieces, over):
+        if not o:
+            continue
+        ta, tb = pc[0], pc[1]
+        tm = 0.5 * (ta + tb)
+        if not ta < tm < tb:
+            raise CertificationError(f"tol {tol:g} cannot be met near t = {ta:.17g} in double precision")
+        halves += [(ta, tm, pc), (tm, tb, pc)]
+    if rowwise:
+        R = prov.cell_bounds(np.array([h[0] for h in halves]), np.array([h[1] for h in halves]), N)
+        bounds = list(zip(R.lo, R.hi))
+    else:
+        bounds = []
+        for x0, x1, _ in halves:
+            R = prov.cell_bounds(np.array([x0]), np.array([x1]), N)
+            bounds.append((R.lo[0], R.hi[0]))
+    split = iter(zip(halves, bounds))
+    newp = []
+    for pc, o in zip(pieces, over):
+        if not o:
+            newp.append(pc)
+            continue
+        for _ in range(2):
+            (x0, x1, _), (blo, bhi) = next(split)
+            newp.append((x0, x1, np.maximum(blo, pc[2]), np.minimum(bhi, pc[3])))
+    return newp
 
 
 def _merge(ranges):
