@@ -715,17 +715,81 @@ class IntervalSpline:
             out.append([ib.corner_curve(c) for c in itertools.product((0, 1), repeat=self.dim)])
         return out
 
+    def _stacked(self):
+        """All pieces' control boxes as one Interval (P, N+1, dim) (the stacked Bézier layout)."""
+        return Interval._raw(self._lo, self._hi)
+
     def _box_samples(self, samples):
         cache = self.__dict__.setdefault("_sample_cache", {})
         if samples not in cache:
             u = np.linspace(0.0, 1.0, samples + 1)
-            los, his = [], []
-            for _, _, ib in self._pieces:
-                lo, hi = ib.evaluate(u)
-                los.append(lo)
-                his.append(hi)
-            cache[samples] = (np.concatenate(los), np.concatenate(his))
+            P = len(self._pieces)
+            rows = np.repeat(np.arange(P), u.size)
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), np.tile(u, P))
+            cache[samples] = (v.lo, v.hi)
         return cache[samples]
+
+    def _sharpen(self, p, dist, best, samples, chunk=256):
+        """Distance bounds sharpened near the best sampled box: 128 more boxes around it (points with dist > 0)."""
+        todo = np.flatnonzero(dist > 0)
+        for s in range(0, todo.size, chunk):
+            ii = todo[s:s + chunk]
+            piece, j = np.divmod(best[ii], samples + 1)
+            u = np.linspace(np.maximum(j - 1, 0), np.minimum(j + 1, samples), 129, axis=1) / samples   # (K, 129)
+            rows = np.repeat(piece, 129)
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), u.ravel())
+            blo, bhi = v.lo.reshape(ii.size, 129, -1), v.hi.reshape(ii.size, 129, -1)
+            q = p[ii][:, None, :]
+            gap = np.maximum(np.maximum(blo - q, q - bhi), 0.0)
+            dist[ii] = np.minimum(dist[ii], np.sqrt(np.einsum("kij,kij->ki", gap, gap).min(axis=1)))
+        return dist
+
+    def _search(self, q, depth, chunk=1024):
+        """``(found, maybe)`` for points q (Q, dim): subdivision search of every piece at once, level by level.
+
+        A sub-piece whose hull misses a point is dropped for it; the box of the piece at the sub-piece's
+        middle parameter certifies "inside" (found); a point still in a hull at ``depth`` is undecided (maybe).
+        """
+        found = np.zeros(len(q), dtype=bool)
+        maybe = np.zeros(len(q), dtype=bool)
+        for s in range(0, len(q), chunk):
+            f, m = self._search_chunk(q[s:s + chunk], depth)
+            found[s:s + chunk], maybe[s:s + chunk] = f, m
+        return found, maybe
+
+    def _search_chunk(self, q, depth):
+        P = len(self._pieces)
+        found = np.zeros(len(q), dtype=bool)
+        maybe = np.zeros(len(q), dtype=bool)
+        clo, chi = self._lo, self._hi
+        piece = np.arange(P)
+        ua, ub = np.zeros(P), np.ones(P)
+        for lev in range(depth + 1):
+            hlo, hhi = clo.min(axis=1), chi.max(axis=1)                       # (K, dim) hulls
+            hit = np.all((q[None] >= hlo[:, None]) & (q[None] <= hhi[:, None]), axis=2) & ~found[None]   # (K, Q)
+            live = hit.any(axis=1)
+            if not live.any():
+                break
+            k = np.flatnonzero(live)
+            hit, clo, chi, piece, ua, ub = hit[k], clo[k], chi[k], piece[k], ua[k], ub[k]
+            um = 0.5 * (ua + ub)
+            box = _iv_evaluate_rows(Interval._raw(self._lo[piece], self._hi[piece]), um)
+            inside = hit & np.all((q[None] >= box.lo[:, None]) & (q[None] <= box.hi[:, None]), axis=2)
+            found |= inside.any(axis=0)
+            hit &= ~inside
+            live = hit.any(axis=1)
+            if lev >= depth:
+                maybe |= hit.any(axis=0)
+                break
+            k = np.flatnonzero(live)
+            if not k.size:
+                break
+            left, right = _iv_de_casteljau_split(Interval._raw(clo[k], chi[k]), np.full(k.size, 0.5))
+            clo = np.concatenate([left.lo, right.lo])
+            chi = np.concatenate([left.hi, right.hi])
+            piece = np.concatenate([piece[k], piece[k]])
+            ua, ub = np.concatenate([ua[k], um[k]]), np.concatenate([um[k], ub[k]])
+        return found, maybe
 
     def classify_points(self, points, samples=64, depth=12):
         """Parameter-free test: does each point lie in the region the band covers (the union of its boxes)?
@@ -749,41 +813,11 @@ class IntervalSpline:
             d2 = np.einsum("ijk,ijk->ij", gap, gap)
             best[s:s + 256] = d2.argmin(axis=1)
             dist[s:s + 256] = np.sqrt(d2.min(axis=1))
-        # Sharpen the distance bound near the best sampled box: 64 more boxes on each side of it.
-        for i in np.flatnonzero(dist > 0):
-            piece, j = divmod(int(best[i]), samples + 1)
-            u = np.linspace(max(j - 1, 0), min(j + 1, samples), 129) / samples
-            blo, bhi = self._pieces[piece][2].evaluate(u)
-            gap = np.maximum(np.maximum(blo - p[i], p[i] - bhi), 0.0)
-            dist[i] = min(dist[i], float(np.sqrt(np.einsum("ij,ij->i", gap, gap).min())))
+        dist = self._sharpen(p, dist, best, samples)
         status = np.where(dist == 0, 1, 0)
         todo = np.flatnonzero(status == 0)
         if todo.size:
-            # Search every piece by subdivision: a sub-piece whose hull misses the point is dropped; the box
-            # at the sub-piece's middle parameter certifies "inside"; no surviving sub-piece, "outside".
-            maybe = np.zeros(todo.size, dtype=bool)
-            found = np.zeros(todo.size, dtype=bool)
-            q = p[todo]
-            for _, _, ib in self._pieces:
-                stackp = [(ib, 0.0, 1.0, 0)]
-                while stackp:
-                    cur, ua, ub, lev = stackp.pop()
-                    hlo, hhi = cur.lo.min(axis=0), cur.hi.max(axis=0)
-                    hit = np.all((q >= hlo) & (q <= hhi), axis=1) & ~found
-                    if not hit.any():
-                        continue
-                    blo, bhi = ib.evaluate(np.array([0.5 * (ua + ub)]))
-                    inside = hit & np.all((q >= blo[0]) & (q <= bhi[0]), axis=1)
-                    found |= inside
-                    hit &= ~inside
-                    if not hit.any():
-                        continue
-                    if lev >= depth:
-                        maybe |= hit
-                        continue
-                    l, r = cur.subdivide(0.5)
-                    um = 0.5 * (ua + ub)
-                    stackp += [(l, ua, um, lev + 1), (r, um, ub, lev + 1)]
+            found, maybe = self._search(p[todo], depth)
             status[todo[found]] = 1
             dist[todo[found]] = 0.0
             status[todo[~found & ~maybe]] = -1
