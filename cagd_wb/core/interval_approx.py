@@ -686,18 +686,45 @@ class IntervalSpline:
 
     def envelope_sides(self):
         """Planar bands: ``(left, right)`` lists of BezierCurves along the whole band (§12.2.4)."""
+        if self.dim != 2:
+            raise GeometryError(f"the envelope (§12.2.4) is built for planar interval curves, got dim {self.dim}")
+        simple, corners = self._monotone_corners()
         left, right = [], []
-        for _, _, ib in self._pieces:
-            l, r, _ = ib.envelope_sides()
+        for i, (_, _, ib) in enumerate(self._pieces):
+            if simple[i]:
+                # No horizontal or vertical tangency inside the piece: one corner curve a side (the general
+                # method's result for a piece without cuts).
+                (lx, ly), (rx, ry) = corners[i]
+                l = [BezierCurve(np.column_stack([(self._hi if lx else self._lo)[i, :, 0],
+                                                  (self._hi if ly else self._lo)[i, :, 1]]))]
+                r = [BezierCurve(np.column_stack([(self._hi if rx else self._lo)[i, :, 0],
+                                                  (self._hi if ry else self._lo)[i, :, 1]]))]
+            else:
+                l, r, _ = ib.envelope_sides()
             for side, new in ((left, l), (right, r)):
                 if side:
                     # A tangency exactly at a node switches corners between pieces: join with the box edge.
-                    a = side[-1].evaluate(side[-1].interval[1])
-                    b = new[0].evaluate(new[0].interval[0])
+                    a = _end_point(side[-1], 1)
+                    b = _end_point(new[0], 0)
                     if np.linalg.norm(b - a) > 1e-12 * max(1.0, np.abs(a).max()):
                         side.append(BezierCurve([a, b]))
                 side += new
         return left, right
+
+    def _monotone_corners(self):
+        """``(simple, corners)`` for every piece: simple when both coordinates of the center curve's hodograph
+        have Bernstein coefficients of one strict sign (no root in [0, 1], so no tangency cut); corners are the
+        left and right corners ``((x, y), (x, y))`` (1 = hi) of the direction of travel, as in
+        :meth:`IntervalBezier.envelope_sides`."""
+        c = Interval._raw(self._lo, self._hi).mid()                          # centers (12.21)
+        n = self.degree
+        hod = np.diff(c, axis=1) * max(n, 1)                                  # (P, n, 2)
+        pos, neg = np.all(hod > 0, axis=1), np.all(hod < 0, axis=1)           # (P, 2)
+        simple = np.all(pos | neg, axis=1) & (n >= 1)
+        sx, sy = np.where(pos[:, 0], 1.0, -1.0), np.where(pos[:, 1], 1.0, -1.0)
+        lc = np.column_stack([(-sy > 0).astype(int), (sx > 0).astype(int)])
+        corners = [((int(a), int(b)), (1 - int(a), 1 - int(b))) for a, b in lc]
+        return simple, corners
 
     def envelope(self):
         """Planar bands: the boundary as a closed loop of core BezierCurves (§12.2.4)."""
@@ -718,6 +745,15 @@ class IntervalSpline:
     def _stacked(self):
         """All pieces' control boxes as one Interval (P, N+1, dim) (the stacked Bézier layout)."""
         return Interval._raw(self._lo, self._hi)
+
+    def piece_boxes(self, u):
+        """Boxes of every piece at local parameters ``u`` in [0, 1]: ``(lo, hi)``, each (pieces, len(u), dim),
+        the same boxes as ``ib.evaluate(u)`` of each piece, in one evaluation."""
+        u = as_params(u, "u")[0].ravel()
+        P = len(self._pieces)
+        rows = np.repeat(np.arange(P), u.size)
+        v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), np.tile(u, P))
+        return v.lo.reshape(P, u.size, -1), v.hi.reshape(P, u.size, -1)
 
     def _box_samples(self, samples):
         cache = self.__dict__.setdefault("_sample_cache", {})
@@ -1130,6 +1166,14 @@ def _split_pieces(prov, pieces, over, N, tol, rowwise):
             (x0, x1, _), (blo, bhi) = next(split)
             newp.append((x0, x1, np.maximum(blo, pc[2]), np.minimum(bhi, pc[3])))
     return newp
+
+
+def _end_point(curve, end):
+    """The first (end 0) or last (end 1) point of a core Bézier curve on its interval: its end control point
+    for a polynomial curve (which is what evaluating there gives, exactly), else the evaluated point."""
+    if curve.weights is None:
+        return curve.points[-1 if end else 0]
+    return curve.evaluate(curve.interval[end])
 
 
 def _merge(ranges):

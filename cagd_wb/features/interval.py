@@ -130,6 +130,25 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
     return (band.widen(zone) if zone > 0 else band), z
 
 
+def band_key(edge, tol, degree, zone):
+    """Everything a band depends on, as a hashable value, for Bézier and B-spline edges: the curve's
+    (placed) poles, weights, knots and multiplicities as exact floats, its parameter range, and the band's
+    parameters. None for other edges (they are not cached)."""
+    _, Part = _part()
+    try:
+        c = edge.Curve
+    except Exception:  # a null or degenerated edge: band_for_edge says why
+        return None
+    if not isinstance(c, (Part.BezierCurve, Part.BSplineCurve)):
+        return None
+    poles = tuple((p.x, p.y, p.z) for p in c.getPoles())
+    weights = tuple(c.getWeights())
+    knots = (tuple(c.getKnots()), tuple(c.getMultiplicities()), c.isPeriodic()) \
+        if isinstance(c, Part.BSplineCurve) else ()
+    return (type(c).__name__, c.Degree, poles, weights, knots, tuple(edge.ParameterRange), float(tol), int(degree),
+            float(zone))
+
+
 def _vec(p, z=None):
     FreeCAD, _ = _part()
     if z is not None:
@@ -152,7 +171,9 @@ def envelope_shape(band, z):
         loop = band.envelope()
         edges = []
         for c in loop:
-            p0, p1 = c.evaluate(c.interval[0]), c.evaluate(c.interval[1])
+            # End points: a polynomial curve's end control points are its values there, exactly.
+            p0, p1 = (c.points[0], c.points[-1]) if c.weights is None else \
+                (c.evaluate(c.interval[0]), c.evaluate(c.interval[1]))
             if c.degree >= 1 and np.linalg.norm(p1 - p0) == 0 and np.ptp(c.points, axis=0).max() == 0:
                 continue
             edges.append(to_edge(_lift(c, z)))
@@ -180,9 +201,10 @@ def box_outlines(band, z, per_piece=None):
     if z is None:
         return loops
     per_piece = per_piece or max(2, 60 // len(band))
-    for a, b, ib in band.pieces:
-        lo, hi = ib.evaluate(np.linspace(0, 1, per_piece + 1)[:-1] if len(loops) else np.linspace(0, 1, per_piece + 1))
-        for l, h in zip(lo, hi):
+    # Every piece at once; the first piece keeps its end box, the others drop their last one.
+    plo, phi = band.piece_boxes(np.linspace(0, 1, per_piece + 1))
+    for i, (lo, hi) in enumerate(zip(plo, phi)):
+        for l, h in zip(lo, hi) if i == 0 else zip(lo[:-1], hi[:-1]):
             loops.append([_vec((l[0], l[1]), z), _vec((h[0], l[1]), z), _vec((h[0], h[1]), z), _vec((l[0], h[1]), z)])
     return loops
 
@@ -209,9 +231,18 @@ class ToleranceBandProxy(ProxyBase):
     ]
 
     def band(self, obj):
+        """``(band, z)`` of the linked edge. The last band is kept on the proxy (a value that is rebuilt
+        whenever the edge's geometry, its range, Tolerance, Degree or Zone differ), so a check of a probe
+        against an unchanged band does not recompute it."""
         from cagd_wb.occ import shapes
         edge = shapes.linked_edge(obj.Source, "Source")
-        return band_for_edge(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        key = band_key(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        last = getattr(self, "_last_band", None)
+        if key is not None and last is not None and last[0] == key:
+            return last[1]
+        result = band_for_edge(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        self._last_band = (key, result) if key is not None else None
+        return result
 
     def build(self, obj):
         band, z = self.band(obj)
