@@ -620,11 +620,12 @@ def _iv_evaluate(ctrl, t):
     return stack(terms, axis=0).sum(axis=0) if terms else acc
 
 
-def _iv_evaluate_rows(ctrl, t):
+def _iv_evaluate_rows(ctrl, t, basis=None):
     """:func:`_iv_evaluate` with one curve per parameter: ctrl (N, n+1, d) (the stacked Bézier layout), t (N,)
-    (float or Interval): Interval (N, d), row i the box of curve i at t_i (the same operations per box)."""
+    (float or Interval): Interval (N, d), row i the box of curve i at t_i (the same operations per box).
+    ``basis``: ``interval_basis(n, t)`` when the caller has it already (t is then ignored)."""
     n = ctrl.shape[1] - 1
-    b = interval_basis(n, t)                          # (N, n+1)
+    b = interval_basis(n, t) if basis is None else basis    # (N, n+1)
     terms = [b[:, k:k + 1] * ctrl[:, k] for k in range(n + 1)]
     return stack(terms, axis=0).sum(axis=0)
 
@@ -911,6 +912,13 @@ class IntervalBezier:
 
         left, right = [], []
         prev = None
+        corner_curves = {}
+
+        def corner_curve(corner):     # each corner curve built once (a value)
+            if corner not in corner_curves:
+                corner_curves[corner] = self.corner_curve(corner)
+            return corner_curves[corner]
+
         for a, b in zip(cuts[:-1], cuts[1:]):
             sx, sy = direction(0.5 * (a + b))
             # The corner furthest along the left normal (-sy, sx), and its opposite on the right.
@@ -918,12 +926,12 @@ class IntervalBezier:
             rc = (1 - lc[0], 1 - lc[1])
             if prev is not None and prev[0] != lc:   # a tangency: a box edge joins the two corner curves
                 for side, old, new in ((left, prev[0], lc), (right, prev[1], rc)):
-                    p0 = self.corner_curve(old).evaluate(a)
-                    p1 = self.corner_curve(new).evaluate(a)
+                    p0 = corner_curve(old).evaluate(a)
+                    p1 = corner_curve(new).evaluate(a)
                     if np.linalg.norm(p1 - p0) > 0:
                         side.append(BezierCurve([p0, p1], interval=(0.0, 1.0)))
             for side, corner in ((left, lc), (right, rc)):
-                cc = self.corner_curve(corner)
+                cc = corner_curve(corner)
                 side.append(cc.segment(a, b).reparametrize(0.0, 1.0) if (a, b) != (0.0, 1.0) else cc)
             prev = (lc, rc)
         return left, right, cuts

@@ -673,6 +673,17 @@ class IntervalSpline:
         return [BezierCurve(0.5 * l + 0.5 * h, interval=(a, b))
                 for a, b, l, h in zip(self._t0, self._t1, self._lo, self._hi)]
 
+    def center_points(self, per_piece=12):
+        """Points of the center curves (12.23) at ``per_piece + 1`` equally spaced parameters of every piece,
+        the shared node once: (pieces * per_piece + 1, dim), the values of :meth:`center_curves`."""
+        from cagd_wb.core import bernstein as bn
+        per_piece = as_count(per_piece, "per_piece", minimum=1, maximum=4096)
+        t = np.linspace(self._t0, self._t1, per_piece + 1, axis=1)                # (P, per_piece + 1)
+        u = (t - self._t0[:, None]) / (self._t1 - self._t0)[:, None]
+        b = bn.basis(self.degree, u.ravel()).reshape(u.shape + (self.degree + 1,))
+        pts = b @ (0.5 * self._lo + 0.5 * self._hi)                                 # (P, per_piece + 1, dim)
+        return np.concatenate([pts[0], pts[1:, 1:].reshape(-1, self.dim)])
+
     def center_bspline(self):
         """The center curve as one B-spline of degree N (every node of multiplicity N: exact, C⁰ form)."""
         from cagd_wb.core.bspline import BSplineCurve
@@ -765,15 +776,51 @@ class IntervalSpline:
             cache[samples] = (v.lo, v.hi)
         return cache[samples]
 
+    def _nearest_box(self, p, samples, chunk=256):
+        """``(dist, best)``: the distance from each point to the nearest of the sampled boxes, and that box's
+        index (the first of equals), as a search of every box would give them.
+
+        Pieces are screened by the hull of their sampled boxes: its distance is at most that of any of its
+        boxes (also in floating point: every step is monotone), so a piece whose hull lies further than a box
+        already measured holds no nearer box and is skipped."""
+        lo, hi = self._box_samples(samples)
+        P, S = len(self._pieces), samples + 1
+        blo, bhi = lo.reshape(P, S, -1), hi.reshape(P, S, -1)
+        hlo, hhi = blo.min(axis=1), bhi.max(axis=1)                              # (P, dim) hulls
+        dist = np.empty(len(p))
+        best = np.empty(len(p), dtype=int)
+        for s in range(0, len(p), chunk):
+            q = p[s:s + chunk]
+            g = np.maximum(np.maximum(hlo[None] - q[:, None], q[:, None] - hhi[None]), 0.0)
+            h2 = np.einsum("ijk,ijk->ij", g, g)                                 # (Q, P) hull distances^2
+            near = h2.argmin(axis=1)
+            g = np.maximum(np.maximum(blo[near] - q[:, None], q[:, None] - bhi[near]), 0.0)
+            bound = np.einsum("ijk,ijk->ij", g, g).min(axis=1)                  # a box's distance^2
+            pi, pc = np.nonzero(h2 <= bound[:, None])                           # point-major, pieces ascending
+            g = np.maximum(np.maximum(blo[pc] - q[pi][:, None], q[pi][:, None] - bhi[pc]), 0.0)
+            d2 = np.einsum("ijk,ijk->ij", g, g)                                 # (pairs, S)
+            m, am = d2.min(axis=1), d2.argmin(axis=1)
+            starts = np.flatnonzero(np.r_[True, pi[1:] != pi[:-1]])
+            gmin = np.minimum.reduceat(m, starts)
+            ismin = m == np.repeat(gmin, np.diff(np.r_[starts, m.size]))
+            first = np.minimum.reduceat(np.where(ismin, np.arange(m.size), m.size), starts)
+            best[s:s + chunk] = pc[first] * S + am[first]
+            dist[s:s + chunk] = np.sqrt(gmin)
+        return dist, best
+
     def _sharpen(self, p, dist, best, samples, chunk=256):
         """Distance bounds sharpened near the best sampled box: 128 more boxes around it (points with dist > 0)."""
         todo = np.flatnonzero(dist > 0)
         for s in range(0, todo.size, chunk):
             ii = todo[s:s + chunk]
             piece, j = np.divmod(best[ii], samples + 1)
-            u = np.linspace(np.maximum(j - 1, 0), np.minimum(j + 1, samples), 129, axis=1) / samples   # (K, 129)
+            # The parameters depend on j only: the interval basis once per distinct j, gathered per point.
+            uj, inv = np.unique(j, return_inverse=True)
+            u = np.linspace(np.maximum(uj - 1, 0), np.minimum(uj + 1, samples), 129, axis=1) / samples
+            b = interval_basis(self.degree, u.ravel())
+            sel = (inv[:, None] * 129 + np.arange(129)[None, :]).ravel()
             rows = np.repeat(piece, 129)
-            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), u.ravel())
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), None, basis=b[sel])
             blo, bhi = v.lo.reshape(ii.size, 129, -1), v.hi.reshape(ii.size, 129, -1)
             q = p[ii][:, None, :]
             gap = np.maximum(np.maximum(blo - q, q - bhi), 0.0)
@@ -840,15 +887,7 @@ class IntervalSpline:
         depth = as_count(depth, "depth", minimum=0, maximum=40)
         if p.shape[1] != self.dim:
             raise GeometryError(f"points must have {self.dim} coordinates, got {p.shape[1]}")
-        lo, hi = self._box_samples(samples)
-        dist = np.empty(len(p))
-        best = np.empty(len(p), dtype=int)
-        for s in range(0, len(p), 256):
-            q = p[s:s + 256]
-            gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
-            d2 = np.einsum("ijk,ijk->ij", gap, gap)
-            best[s:s + 256] = d2.argmin(axis=1)
-            dist[s:s + 256] = np.sqrt(d2.min(axis=1))
+        dist, best = self._nearest_box(p, samples)
         dist = self._sharpen(p, dist, best, samples)
         status = np.where(dist == 0, 1, 0)
         todo = np.flatnonzero(status == 0)

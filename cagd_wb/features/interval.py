@@ -187,12 +187,7 @@ def envelope_shape(band, z):
 
 def center_points(band, z, per_piece=12):
     """Points along the center curve (12.23), for drawing: list of FreeCAD vectors."""
-    out = []
-    for c in band.center_curves():
-        t = np.linspace(*c.interval, per_piece + 1)
-        pts = c.evaluate(t)
-        out.extend(pts if not out else pts[1:])
-    return [_vec(p, z) for p in out]
+    return [_vec(p, z) for p in band.center_points(per_piece)]
 
 
 def box_outlines(band, z, per_piece=None):
