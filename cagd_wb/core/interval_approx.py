@@ -700,8 +700,9 @@ class IntervalSpline:
         if self.dim != 2:
             raise GeometryError(f"the envelope (§12.2.4) is built for planar interval curves, got dim {self.dim}")
         simple, corners = self._monotone_corners()
+        general = self._envelope_tangent_pieces(np.flatnonzero(~simple))
         left, right = [], []
-        for i, (_, _, ib) in enumerate(self._pieces):
+        for i in range(len(self._pieces)):
             if simple[i]:
                 # No horizontal or vertical tangency inside the piece: one corner curve a side (the general
                 # method's result for a piece without cuts).
@@ -711,7 +712,7 @@ class IntervalSpline:
                 r = [BezierCurve(np.column_stack([(self._hi if rx else self._lo)[i, :, 0],
                                                   (self._hi if ry else self._lo)[i, :, 1]]))]
             else:
-                l, r, _ = ib.envelope_sides()
+                l, r = general[i]
             for side, new in ((left, l), (right, r)):
                 if side:
                     # A tangency exactly at a node switches corners between pieces: join with the box edge.
@@ -721,6 +722,58 @@ class IntervalSpline:
                         side.append(BezierCurve([a, b]))
                 side += new
         return left, right
+
+    def _envelope_tangent_pieces(self, which):
+        """:meth:`IntervalBezier.envelope_sides` of the pieces ``which`` (those that may have a horizontal or
+        vertical tangency): ``{piece: (left, right)}``. The cuts are found piece by piece; the corner curves of
+        all sub-intervals are cut out at once, by the blossoms ``P(a^(n-i), b^i)`` of §6.1 on stacked
+        (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the same points)."""
+        from cagd_wb.core import bernstein as bn
+        from cagd_wb.core.bezier import _real_roots_01
+        n = self.degree
+        subs = []                              # (piece, a, b, left corner, right corner)
+        for i in which:
+            c = Interval._raw(self._lo[i], self._hi[i]).mid()
+            hod = np.diff(c, axis=0) * max(n, 1)
+            cuts = [0.0, 1.0]
+            if n >= 2:
+                for k in range(2):
+                    r = _real_roots_01(hod[:, k])
+                    cuts.extend(r[(r > 1e-12) & (r < 1 - 1e-12)].tolist())
+            cuts = np.unique(np.array(cuts))
+            mids = 0.5 * (cuts[:-1] + cuts[1:])
+            v = np.atleast_2d(bn.evaluate(hod, mids)) if n >= 1 else np.zeros((mids.size, 2))
+            for a, b, (vx, vy) in zip(cuts[:-1], cuts[1:], v):
+                sx, sy = (1.0 if vx >= 0 else -1.0), (1.0 if vy >= 0 else -1.0)
+                # The corner furthest along the left normal (-sy, sx), and its opposite on the right.
+                lc = (1 if -sy > 0 else 0, 1 if sx > 0 else 0)
+                subs.append((int(i), float(a), float(b), lc, (1 - lc[0], 1 - lc[1])))
+        if not subs:
+            return {}
+        piece = np.array([x[0] for x in subs])
+        a = np.array([x[1] for x in subs])
+        b = np.array([x[2] for x in subs])
+        both = np.concatenate([self._lo[piece], self._hi[piece]], axis=2)        # (K, n+1, 4): lo x, y, hi x, y
+        seg = _blossom_segments(both, a, b)
+        out = {int(i): ([], []) for i in which}
+        prev = {}
+        for s_i, (i, aa, bb, lc, rc) in enumerate(subs):
+            left, right = out[i]
+            pts = both[s_i]
+
+            def corner(cr, p=pts):   # C order: evaluate's matrix product then rounds as for a corner curve
+                return np.ascontiguousarray(p[:, [2 * cr[0], 2 * cr[1] + 1]])
+
+            if i in prev and prev[i][0] != lc:   # a tangency: a box edge joins the two corner curves
+                for side, old, new in ((left, prev[i][0], lc), (right, prev[i][1], rc)):
+                    p0, p1 = bn.evaluate(corner(old), aa), bn.evaluate(corner(new), aa)
+                    if np.linalg.norm(p1 - p0) > 0:
+                        side.append(BezierCurve([p0, p1], interval=(0.0, 1.0)))
+            for side, cr in ((left, lc), (right, rc)):
+                whole = (aa, bb) == (0.0, 1.0)
+                side.append(BezierCurve(corner(cr) if whole else seg[s_i][:, [2 * cr[0], 2 * cr[1] + 1]]))
+            prev[i] = (lc, rc)
+        return out
 
     def _monotone_corners(self):
         """``(simple, corners)`` for every piece: simple when both coordinates of the center curve's hodograph
@@ -1205,6 +1258,20 @@ def _split_pieces(prov, pieces, over, N, tol, rowwise):
             (x0, x1, _), (blo, bhi) = next(split)
             newp.append((x0, x1, np.maximum(blo, pc[2]), np.minimum(bhi, pc[3])))
     return newp
+
+
+def _blossom_segments(ctrl, a, b):
+    """Control points of the pieces over [a_k, b_k] of the curves ctrl (K, n+1, d), each reparametrized to
+    [0, 1]: point i is the blossom ``P(a^(n-i), b^i)`` (§6.1), de Casteljau with one argument a level, as in
+    :func:`cagd_wb.core.bernstein.segment`, on every curve and every point at once."""
+    K, n1, _ = ctrl.shape
+    n = n1 - 1
+    rows = np.arange(n1)
+    pts = np.broadcast_to(ctrl[:, None], (K, n1) + ctrl.shape[1:]).copy()     # (K, i, points, d)
+    for lev in range(n):
+        u = np.where(lev < n - rows[None, :], a[:, None], b[:, None])[:, :, None, None]
+        pts = pts[:, :, :-1] + u * (pts[:, :, 1:] - pts[:, :, :-1])
+    return pts[:, :, 0]
 
 
 def _end_point(curve, end):
