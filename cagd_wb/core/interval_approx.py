@@ -1135,6 +1135,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         # Cells never straddle a span boundary (the N-th derivative jumps there).
         grids.append(np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]])))
     first = _run_cell_bounds(prov, grids, N) if rowwise else None
+    whole = _whole_runs(grids, first, target, N, extra) if rowwise else np.zeros(len(grids), dtype=bool)
     for r_i, (ra, rb) in enumerate(zip(breaks[:-1], breaks[1:])):
         t = grids[r_i]
         if first is not None:
@@ -1142,6 +1143,11 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         else:
             R = prov.cell_bounds(t[:-1], t[1:], N)
             rlo, rhi = R.lo.copy(), R.hi.copy()
+        if whole[r_i]:
+            # One piece over the whole run, of enough cells: what the greedy pass returns, without refining.
+            cells_used += len(t) - 1
+            node_runs.append((np.array([0, len(t) - 1]), t, rlo, rhi))
+            continue
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
         for _ in range(40):
             idx, bad = _greedy(t, rlo, rhi, target, N, extra, limit=4 * max_pieces)
@@ -1227,6 +1233,32 @@ def _run_cell_bounds(prov, grids, N):
     R = prov.cell_bounds(ta, tb, N)
     cuts = np.cumsum([len(t) - 1 for t in grids])[:-1]
     return list(zip(np.split(R.lo, cuts), np.split(R.hi, cuts)))
+
+
+def _whole_runs(grids, bounds, target, N, extra):
+    """For each run: does every prefix of its cells pass the greedy test, over at least ``_MIN_CELLS`` cells?
+
+    Then :func:`_greedy` takes the whole run as one piece (it accepts the longest run of passing prefixes)
+    and no cell is refined. Runs of one cell count are tested together, with the greedy pass's arithmetic
+    (the same running hulls and widths, element by element)."""
+    kappa = 1.0 / (math.comb(N, N // 2) * math.factorial(N)) * _max_basis(N)[N // 2]
+    out = np.zeros(len(grids), dtype=bool)
+    sizes = np.array([len(t) - 1 for t in grids])
+    for M in np.unique(sizes):
+        if M < _MIN_CELLS:
+            continue
+        runs = np.flatnonzero(sizes == M)
+        rlo = np.stack([bounds[r][0] for r in runs])                      # (R, M, dim)
+        rhi = np.stack([bounds[r][1] for r in runs])
+        t = np.stack([grids[r] for r in runs])                             # (R, M + 1)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            hi_acc = np.maximum.accumulate(rhi, axis=1)
+            lo_acc = np.minimum.accumulate(rlo, axis=1)
+            h = t[:, 1:] - t[:, :1]
+            w = (hi_acc - lo_acc) * (h[:, :, None] ** N) * kappa + extra
+            diag = _norm_rows(w.reshape(-1, w.shape[2])).reshape(w.shape[:2])
+            out[runs] = np.all(np.isfinite(diag) & (diag <= target), axis=1)
+    return out
 
 
 def _split_pieces(prov, pieces, over, N, tol, rowwise):
