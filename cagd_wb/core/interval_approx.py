@@ -738,6 +738,8 @@ class IntervalSpline:
             cuts = [0.0, 1.0]
             if n >= 2:
                 for k in range(2):
+                    if np.all(hod[:, k] > 0) or np.all(hod[:, k] < 0):
+                        continue   # Bernstein coefficients of one strict sign: no root in [0, 1] (convex hull)
                     r = _real_roots_01(hod[:, k])
                     cuts.extend(r[(r > 1e-12) & (r < 1 - 1e-12)].tolist())
             cuts = np.unique(np.array(cuts))
@@ -765,8 +767,9 @@ class IntervalSpline:
                 return np.ascontiguousarray(p[:, [2 * cr[0], 2 * cr[1] + 1]])
 
             if i in prev and prev[i][0] != lc:   # a tangency: a box edge joins the two corner curves
+                basis = bn.basis(n, np.array([aa]))    # bernstein.evaluate's product, the basis made once
                 for side, old, new in ((left, prev[i][0], lc), (right, prev[i][1], rc)):
-                    p0, p1 = bn.evaluate(corner(old), aa), bn.evaluate(corner(new), aa)
+                    p0, p1 = (basis @ corner(old))[0], (basis @ corner(new))[0]
                     if np.linalg.norm(p1 - p0) > 0:
                         side.append(BezierCurve([p0, p1], interval=(0.0, 1.0)))
             for side, cr in ((left, lc), (right, rc)):
