@@ -14,7 +14,9 @@ or undecided, refines every crossing by bisection, and reports where the probe l
 (an upper bound of the distance to the band, from boxes sampled along every piece). Its shape holds the
 probe's parts outside the band and the exit points (the whole probe when it lies inside).
 
-Both recompute when their links change. The proxies hold no state: the band is rebuilt from the edge.
+Both recompute when their links change. The band proxy keeps only its last band (a value rebuilt from the
+edge whenever the edge's poles, knots, weights, range, Tolerance, Degree or Zone differ), so a check of a
+new probe against an unchanged band does not recompute the band; nothing of it is saved.
 ``Samples`` is at most :data:`MAX_SAMPLES`, and the memory of the classification is estimated against
 :data:`cagd_wb.core.validate.MAX_BYTES` before it runs. Messages name the property to fix (``Source``,
 ``Tolerance``, ``Zone``, ``Band``, ``Probe``, ``Samples``).

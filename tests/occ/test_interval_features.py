@@ -57,3 +57,28 @@ def test_three_d_band_and_bad_input(doc):
     for tol, zone in ((0.0, 0.0), (float("nan"), 0.0), (0.1, -1.0)):
         with pytest.raises(ToleranceError):
             fi.band_for_edge(edge, tol, zone=zone)
+
+
+def test_band_kept_for_checks_follows_its_edge(doc):
+    """The band proxy keeps its last band: a check of an unchanged band reuses it, and a changed source edge
+    (placement, then poles) gives the check the new band, never the kept one."""
+    from cagd_wb.features import interval as fi
+    src, _ = fi.demo_edges(doc, "K")
+    twin = doc.addObject("Part::Feature", "Twin")
+    twin.Shape = src.Shape.copy()
+    doc.recompute()
+    band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05)
+    chk = fi.make_check(doc, band, (twin, "Edge1"))
+    doc.recompute()
+    assert chk.Inside
+    first, _ = fi.band_of(band)
+    assert fi.band_of(band)[0] is first            # unchanged edge: the kept band
+    src.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 3, 0), FreeCAD.Rotation())
+    doc.recompute()
+    assert not chk.Inside and fi.band_of(band)[0] is not first
+    src.Placement = FreeCAD.Placement()
+    geom = src.Shape.Edges[0].Curve
+    geom.setPole(3, FreeCAD.Vector(60, -20, 0))    # one pole moved: the twin leaves the band near it
+    src.Shape = geom.toShape()
+    doc.recompute()
+    assert not chk.Inside and "leaves the band at" in chk.Verdict

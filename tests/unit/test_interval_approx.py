@@ -316,3 +316,56 @@ def test_uniform_weight_scale_does_not_change_the_floor():
     base = certifiable_tol(BezierCurve(pts, [1.0, 2.0, 1.0]))
     for s in (1e-300, 1e300):
         assert certifiable_tol(BezierCurve(pts, np.array([1.0, 2.0, 1.0]) * s)) == pytest.approx(base, rel=1e-12)
+
+
+def _walk_spline(seed, poles=60, degree=3):
+    """A planar random-walk B-spline (many horizontal tangencies), like the bench's 200-pole edge."""
+    rng = np.random.default_rng(seed)
+    pts = np.column_stack([np.linspace(0.0, 30.0, poles), np.cumsum(rng.normal(0.0, 1.0, poles))])
+    knots = np.concatenate([[0.0] * degree, np.linspace(0.0, 1.0, poles - degree + 1), [1.0] * degree])
+    return BSplineCurve(degree, knots, pts)
+
+
+@pytest.mark.parametrize("seed, tol", [(0, 0.5), (1, 1e-3), (2, 1e-6)])
+def test_stacked_band_paths_equal_the_per_piece_ones(seed, tol):
+    """The band's envelope, center points and sampled boxes, computed for all pieces at once, are the
+    per-piece results bit for bit (the same operations on every box): exact equality, no tolerance."""
+    band = approximate(_walk_spline(seed), tol)
+    left, right = [], []
+    for _, _, ib in band.pieces:
+        l, r, _ = ib.envelope_sides()
+        for side, new in ((left, l), (right, r)):
+            if side:
+                a = side[-1].evaluate(side[-1].interval[1])
+                b = new[0].evaluate(new[0].interval[0])
+                if np.linalg.norm(b - a) > 1e-12 * max(1.0, np.abs(a).max()):
+                    side.append(BezierCurve([a, b]))
+            side += new
+    got_l, got_r = band.envelope_sides()
+    assert len(got_l) == len(left) and len(got_r) == len(right)
+    for x, y in zip(got_l + got_r, left + right):
+        assert np.array_equal(x.points, y.points) and x.interval == y.interval
+    ref = []
+    for c in band.center_curves():
+        p = c.evaluate(np.linspace(*c.interval, 13))
+        ref.extend(p if not ref else p[1:])
+    assert np.array_equal(band.center_points(12), np.array(ref))
+    u = np.linspace(0.0, 1.0, 7)
+    lo, hi = band.piece_boxes(u)
+    for i, (_, _, ib) in enumerate(band.pieces):
+        elo, ehi = ib.evaluate(u)
+        assert np.array_equal(lo[i], elo) and np.array_equal(hi[i], ehi)
+
+
+def test_nearest_box_equals_a_search_of_every_box():
+    """The hull screening in classify_points finds the box (first of equals) and the distance that a search of
+    every sampled box finds: exact equality."""
+    band = approximate(_walk_spline(3), 0.05)
+    rng = np.random.default_rng(4)
+    curve = _walk_spline(3)
+    p = curve.evaluate(rng.uniform(0, 1, 300)) + rng.normal(0.0, 0.5, (300, 2))
+    lo, hi = band._box_samples(64)
+    gap = np.maximum(np.maximum(lo[None] - p[:, None], p[:, None] - hi[None]), 0.0)
+    d2 = np.einsum("ijk,ijk->ij", gap, gap)
+    dist, best = band._nearest_box(p, 64)
+    assert np.array_equal(best, d2.argmin(axis=1)) and np.array_equal(dist, np.sqrt(d2.min(axis=1)))
