@@ -732,9 +732,9 @@ class IntervalSpline:
         from cagd_wb.core.bezier import _real_roots_01
         n = self.degree
         subs = []                              # (piece, a, b, left corner, right corner)
+        hods = np.diff(Interval._raw(self._lo, self._hi).mid(), axis=1) * max(n, 1)   # center hodographs
         for i in which:
-            c = Interval._raw(self._lo[i], self._hi[i]).mid()
-            hod = np.diff(c, axis=0) * max(n, 1)
+            hod = hods[i]
             cuts = [0.0, 1.0]
             if n >= 2:
                 for k in range(2):
