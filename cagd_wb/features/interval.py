@@ -158,27 +158,21 @@ def _vec(p, z=None):
     return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
 
 
-def _lift(curve, z):
-    """A 2-D core Bézier curve at height z as a 3-D one."""
-    from cagd_wb.core.bezier import BezierCurve
-    pts = np.column_stack([curve.points, np.full(len(curve.points), z)])
-    return BezierCurve(pts, curve.weights, curve.interval)
-
-
 def envelope_shape(band, z):
     """The band's envelope as Part geometry: a closed wire (planar) or the corner curves (3-D)."""
     FreeCAD, Part = _part()
     from cagd_wb.occ import to_edge
+    from cagd_wb.occ.interval_edges import planar_bezier_edges
     if z is not None:
-        loop = band.envelope()
-        edges = []
-        for c in loop:
+        keep = []
+        for c in band.envelope():
             # End points: a polynomial curve's end control points are its values there, exactly.
             p0, p1 = (c.points[0], c.points[-1]) if c.weights is None else \
                 (c.evaluate(c.interval[0]), c.evaluate(c.interval[1]))
             if c.degree >= 1 and np.linalg.norm(p1 - p0) == 0 and np.ptp(c.points, axis=0).max() == 0:
                 continue
-            edges.append(to_edge(_lift(c, z)))
+            keep.append(c)
+        edges = planar_bezier_edges(keep, z)
         try:
             return Part.Wire(edges)
         except RuntimeError:  # Part.OCCError (a RuntimeError): rounding gaps between pieces, keep the edges
