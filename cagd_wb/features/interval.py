@@ -183,7 +183,11 @@ def envelope_shape(band, z):
 
 def center_points(band, z, per_piece=12):
     """Points along the center curve (12.23), for drawing: list of FreeCAD vectors."""
-    return [_vec(p, z) for p in band.center_points(per_piece)]
+    V = _part()[0].Vector
+    pts = band.center_points(per_piece).tolist()
+    if z is not None:
+        return [V(x, y, float(z)) for x, y in pts]
+    return [V(*p) for p in pts]
 
 
 def box_outlines(band, z, per_piece=None):
@@ -194,9 +198,10 @@ def box_outlines(band, z, per_piece=None):
     per_piece = per_piece or max(2, 60 // len(band))
     # Every piece at once; the first piece keeps its end box, the others drop their last one.
     plo, phi = band.piece_boxes(np.linspace(0, 1, per_piece + 1))
-    for i, (lo, hi) in enumerate(zip(plo, phi)):
+    V, zf = _part()[0].Vector, float(z)
+    for i, (lo, hi) in enumerate(zip(plo.tolist(), phi.tolist())):
         for l, h in zip(lo, hi) if i == 0 else zip(lo[:-1], hi[:-1]):
-            loops.append([_vec((l[0], l[1]), z), _vec((h[0], l[1]), z), _vec((h[0], h[1]), z), _vec((l[0], h[1]), z)])
+            loops.append([V(l[0], l[1], zf), V(h[0], l[1], zf), V(h[0], h[1], zf), V(l[0], h[1], zf)])
     return loops
 
 
