@@ -864,19 +864,26 @@ class IntervalSpline:
             dist[s:s + chunk] = np.sqrt(gmin)
         return dist, best
 
+    def _sharpen_basis(self, samples):
+        """The interval basis at the 129 parameters around every sampled box j (they depend on j only):
+        Interval ((samples + 1) * 129, N + 1), kept with the band (a value, like the sampled boxes)."""
+        cache = self.__dict__.setdefault("_sharpen_cache", {})
+        if samples not in cache:
+            j = np.arange(samples + 1)
+            u = np.linspace(np.maximum(j - 1, 0), np.minimum(j + 1, samples), 129, axis=1) / samples
+            cache[samples] = interval_basis(self.degree, u.ravel())
+        return cache[samples]
+
     def _sharpen(self, p, dist, best, samples, chunk=256):
         """Distance bounds sharpened near the best sampled box: 128 more boxes around it (points with dist > 0)."""
         todo = np.flatnonzero(dist > 0)
         for s in range(0, todo.size, chunk):
             ii = todo[s:s + chunk]
             piece, j = np.divmod(best[ii], samples + 1)
-            # The parameters depend on j only: the interval basis once per distinct j, gathered per point.
-            uj, inv = np.unique(j, return_inverse=True)
-            u = np.linspace(np.maximum(uj - 1, 0), np.minimum(uj + 1, samples), 129, axis=1) / samples
-            b = interval_basis(self.degree, u.ravel())
-            sel = (inv[:, None] * 129 + np.arange(129)[None, :]).ravel()
+            sel = (j[:, None] * 129 + np.arange(129)[None, :]).ravel()
             rows = np.repeat(piece, 129)
-            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), None, basis=b[sel])
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), None,
+                                  basis=self._sharpen_basis(samples)[sel])
             blo, bhi = v.lo.reshape(ii.size, 129, -1), v.hi.reshape(ii.size, 129, -1)
             q = p[ii][:, None, :]
             gap = np.maximum(np.maximum(blo - q, q - bhi), 0.0)
