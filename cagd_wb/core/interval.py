@@ -977,6 +977,24 @@ def close_envelope(left, right, d_start, d_end):
 
 
 # --- interval polynomial approximants (§12.3) ---------------------------------------------------------
+def close_polygons(left, right, d_start, d_end):
+    """:func:`close_envelope` on control polygons (arrays (k+1, 2) of Bézier curves on [0, 1], whose end
+    control points are their end values): the same closed loop, as polygons."""
+    loop = list(left)
+    end_l, end_r = left[-1][-1], right[-1][-1]
+    start_l, start_r = left[0][0], right[0][0]
+
+    def cap(p, q, d, sign):
+        c1, c2 = np.array([q[0], p[1]]), np.array([p[0], q[1]])
+        corner = c1 if sign * np.dot(c1 - c2, d) >= 0 else c2
+        return [np.array([a, b]) for a, b in ((p, corner), (corner, q)) if np.linalg.norm(b - a) > 0]
+
+    loop += cap(end_l, end_r, np.asarray(d_end, float), 1.0)
+    loop += [p[::-1] for p in reversed(right)]
+    loop += cap(start_r, start_l, np.asarray(d_start, float), -1.0)
+    return loop
+
+
 def bernstein_derivative_bounds(coeffs, r):
     """(12.69): ``n!/(n-r)! [min_k Delta^r p_k, max_k Delta^r p_k]`` bounds ``f^(r)`` on [0, 1], rigorously.
 

@@ -697,6 +697,12 @@ class IntervalSpline:
 
     def envelope_sides(self):
         """Planar bands: ``(left, right)`` lists of BezierCurves along the whole band (§12.2.4)."""
+        left, right = self.envelope_side_polygons()
+        return [BezierCurve(p) for p in left], [BezierCurve(p) for p in right]
+
+    def envelope_side_polygons(self):
+        """:meth:`envelope_sides` as control polygons: ``(left, right)`` lists of (k+1, 2) arrays, each the
+        control points of a Bézier curve on [0, 1] (for building many edges without a core curve each)."""
         if self.dim != 2:
             raise GeometryError(f"the envelope (§12.2.4) is built for planar interval curves, got dim {self.dim}")
         simple, corners = self._monotone_corners()
@@ -707,27 +713,27 @@ class IntervalSpline:
                 # No horizontal or vertical tangency inside the piece: one corner curve a side (the general
                 # method's result for a piece without cuts).
                 (lx, ly), (rx, ry) = corners[i]
-                l = [BezierCurve(np.column_stack([(self._hi if lx else self._lo)[i, :, 0],
-                                                  (self._hi if ly else self._lo)[i, :, 1]]))]
-                r = [BezierCurve(np.column_stack([(self._hi if rx else self._lo)[i, :, 0],
-                                                  (self._hi if ry else self._lo)[i, :, 1]]))]
+                l = [np.column_stack([(self._hi if lx else self._lo)[i, :, 0],
+                                      (self._hi if ly else self._lo)[i, :, 1]])]
+                r = [np.column_stack([(self._hi if rx else self._lo)[i, :, 0],
+                                      (self._hi if ry else self._lo)[i, :, 1]])]
             else:
                 l, r = general[i]
             for side, new in ((left, l), (right, r)):
                 if side:
                     # A tangency exactly at a node switches corners between pieces: join with the box edge.
-                    a = _end_point(side[-1], 1)
-                    b = _end_point(new[0], 0)
+                    # (A polynomial curve's end control points are its values at the ends, exactly.)
+                    a, b = side[-1][-1], new[0][0]
                     if np.linalg.norm(b - a) > 1e-12 * max(1.0, np.abs(a).max()):
-                        side.append(BezierCurve([a, b]))
+                        side.append(np.array([a, b]))
                 side += new
         return left, right
 
     def _envelope_tangent_pieces(self, which):
         """:meth:`IntervalBezier.envelope_sides` of the pieces ``which`` (those that may have a horizontal or
-        vertical tangency): ``{piece: (left, right)}``. The cuts are found piece by piece; the corner curves of
-        all sub-intervals are cut out at once, by the blossoms ``P(a^(n-i), b^i)`` of §6.1 on stacked
-        (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the same points)."""
+        vertical tangency): ``{piece: (left, right)}``, lists of control polygons. The cuts are found piece by
+        piece; the corner curves of all sub-intervals are cut out at once, by the blossoms ``P(a^(n-i), b^i)`` of
+        §6.1 on stacked (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the same points)."""
         from cagd_wb.core import bernstein as bn
         from cagd_wb.core.bezier import _real_roots_01
         n = self.degree
@@ -771,10 +777,10 @@ class IntervalSpline:
                 for side, old, new in ((left, prev[i][0], lc), (right, prev[i][1], rc)):
                     p0, p1 = (basis @ corner(old))[0], (basis @ corner(new))[0]
                     if np.linalg.norm(p1 - p0) > 0:
-                        side.append(BezierCurve([p0, p1], interval=(0.0, 1.0)))
+                        side.append(np.array([p0, p1]))
             for side, cr in ((left, lc), (right, rc)):
                 whole = (aa, bb) == (0.0, 1.0)
-                side.append(BezierCurve(corner(cr) if whole else seg[s_i][:, [2 * cr[0], 2 * cr[1] + 1]]))
+                side.append(corner(cr) if whole else seg[s_i][:, [2 * cr[0], 2 * cr[1] + 1]])
             prev[i] = (lc, rc)
         return out
 
@@ -792,6 +798,14 @@ class IntervalSpline:
         lc = np.column_stack([(-sy > 0).astype(int), (sx > 0).astype(int)])
         corners = [((int(a), int(b)), (1 - int(a), 1 - int(b))) for a, b in lc]
         return simple, corners
+
+    def envelope_polygons(self):
+        """:meth:`envelope` as control polygons (arrays (k+1, 2), Bézier curves on [0, 1]): the same loop."""
+        from cagd_wb.core.interval import close_polygons
+        left, right = self.envelope_side_polygons()
+        c0 = self._pieces[0][2].center()
+        c1 = self._pieces[-1][2].center()
+        return close_polygons(left, right, c0[1] - c0[0], c1[-1] - c1[-2])
 
     def envelope(self):
         """Planar bands: the boundary as a closed loop of core BezierCurves (§12.2.4)."""
@@ -1314,14 +1328,6 @@ def _blossom_segments(ctrl, a, b):
         u = np.where(lev < n - rows[None, :], a[:, None], b[:, None])[:, :, None, None]
         pts = pts[:, :, :-1] + u * (pts[:, :, 1:] - pts[:, :, :-1])
     return pts[:, :, 0]
-
-
-def _end_point(curve, end):
-    """The first (end 0) or last (end 1) point of a core Bézier curve on its interval: its end control point
-    for a polynomial curve (which is what evaluating there gives, exactly), else the evaluated point."""
-    if curve.weights is None:
-        return curve.points[-1 if end else 0]
-    return curve.evaluate(curve.interval[end])
 
 
 def _merge(ranges):

@@ -164,14 +164,9 @@ def envelope_shape(band, z):
     from cagd_wb.occ import to_edge
     from cagd_wb.occ.interval_edges import planar_bezier_edges
     if z is not None:
-        keep = []
-        for c in band.envelope():
-            # End points: a polynomial curve's end control points are its values there, exactly.
-            p0, p1 = (c.points[0], c.points[-1]) if c.weights is None else \
-                (c.evaluate(c.interval[0]), c.evaluate(c.interval[1]))
-            if c.degree >= 1 and np.linalg.norm(p1 - p0) == 0 and np.ptp(c.points, axis=0).max() == 0:
-                continue
-            keep.append(c)
+        # Control polygons of polynomial Bézier curves on [0, 1]: the end points are the end control points.
+        keep = [p for p in band.envelope_polygons()
+                if not (np.linalg.norm(p[-1] - p[0]) == 0 and np.ptp(p, axis=0).max() == 0)]
         edges = planar_bezier_edges(keep, z)
         try:
             return Part.Wire(edges)

@@ -110,23 +110,16 @@ def edge_provider(obj, N=4):
     return prov
 
 
-def planar_bezier_edges(curves, z):
-    """Part edges of 2-D core Bézier curves lifted to the plane at height ``z``, as
-    ``to_edge`` of the lifted 3-D curves gives them (``Part.BezierCurve`` through the same poles); a curve that
-    is rational or not on [0, 1] goes through ``to_edge`` itself. For the many small curves of a band's
-    envelope: no 3-D core curve is built per edge."""
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.occ import to_edge
+def planar_bezier_edges(polygons, z):
+    """Part edges of 2-D Bézier control polygons (arrays (k+1, 2), curves on [0, 1]) lifted to the plane at
+    height ``z``: ``Part.BezierCurve`` through the lifted poles, as ``to_edge`` of the lifted core curve gives
+    it. For the many small curves of a band's envelope: no core curve is built per edge."""
     FreeCAD, Part = import_freecad()
     V = FreeCAD.Vector
     zf = float(z)
     edges = []
-    for c in curves:
-        if c.weights is not None or c.interval != (0.0, 1.0):
-            pts = np.column_stack([c.points, np.full(len(c.points), zf)])
-            edges.append(to_edge(BezierCurve(pts, c.weights, c.interval)))
-            continue
+    for pts in polygons:
         geom = Part.BezierCurve()
-        geom.setPoles([V(float(x), float(y), zf) for x, y in c.points.tolist()])
+        geom.setPoles([V(float(x), float(y), zf) for x, y in np.asarray(pts, dtype=float).tolist()])
         edges.append(geom.toShape())
     return edges

@@ -369,3 +369,13 @@ def test_nearest_box_equals_a_search_of_every_box():
     d2 = np.einsum("ijk,ijk->ij", gap, gap)
     dist, best = band._nearest_box(p, 64)
     assert np.array_equal(best, d2.argmin(axis=1)) and np.array_equal(dist, np.sqrt(d2.min(axis=1)))
+
+
+def test_envelope_polygons_are_the_envelope():
+    """The envelope as control polygons (for drawing many edges) is the envelope's curves, point for point."""
+    band = approximate(_walk_spline(5), 0.1)
+    loop = band.envelope()
+    polys = band.envelope_polygons()
+    assert len(loop) == len(polys)
+    for c, p in zip(loop, polys):
+        assert c.interval == (0.0, 1.0) and c.weights is None and np.array_equal(c.points, p)
