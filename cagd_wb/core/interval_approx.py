@@ -733,7 +733,8 @@ class IntervalSpline:
         """:meth:`IntervalBezier.envelope_sides` of the pieces ``which`` (those that may have a horizontal or
         vertical tangency): ``{piece: (left, right)}``, lists of control polygons. The cuts are found piece by
         piece; the corner curves of all sub-intervals are cut out at once, by the blossoms ``P(a^(n-i), b^i)`` of
-        §6.1 on stacked (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the same points)."""
+        §6.1 on stacked (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the
+        same points). The cuts use the root finder of :meth:`IntervalBezier.envelope_sides`, for the same cuts."""
         from cagd_wb.core import bernstein as bn
         from cagd_wb.core.bezier import _real_roots_01
         n = self.degree
