@@ -620,6 +620,16 @@ def _iv_evaluate(ctrl, t):
     return stack(terms, axis=0).sum(axis=0) if terms else acc
 
 
+def _iv_evaluate_rows(ctrl, t, basis=None):
+    """:func:`_iv_evaluate` with one curve per parameter: ctrl (N, n+1, d) (the stacked Bézier layout), t (N,)
+    (float or Interval): Interval (N, d), row i the box of curve i at t_i (the same operations per box).
+    ``basis``: ``interval_basis(n, t)`` when the caller has it already (t is then ignored)."""
+    n = ctrl.shape[1] - 1
+    b = interval_basis(n, t) if basis is None else basis    # (N, n+1)
+    terms = [b[:, k:k + 1] * ctrl[:, k] for k in range(n + 1)]
+    return stack(terms, axis=0).sum(axis=0)
+
+
 class IntervalBezier:
     """An interval Bézier curve ``[P](t) = sum [P_k] B_k^n(t)`` (12.15) with box control points.
 
@@ -902,6 +912,13 @@ class IntervalBezier:
 
         left, right = [], []
         prev = None
+        corner_curves = {}
+
+        def corner_curve(corner):     # each corner curve built once (a value)
+            if corner not in corner_curves:
+                corner_curves[corner] = self.corner_curve(corner)
+            return corner_curves[corner]
+
         for a, b in zip(cuts[:-1], cuts[1:]):
             sx, sy = direction(0.5 * (a + b))
             # The corner furthest along the left normal (-sy, sx), and its opposite on the right.
@@ -909,12 +926,12 @@ class IntervalBezier:
             rc = (1 - lc[0], 1 - lc[1])
             if prev is not None and prev[0] != lc:   # a tangency: a box edge joins the two corner curves
                 for side, old, new in ((left, prev[0], lc), (right, prev[1], rc)):
-                    p0 = self.corner_curve(old).evaluate(a)
-                    p1 = self.corner_curve(new).evaluate(a)
+                    p0 = corner_curve(old).evaluate(a)
+                    p1 = corner_curve(new).evaluate(a)
                     if np.linalg.norm(p1 - p0) > 0:
                         side.append(BezierCurve([p0, p1], interval=(0.0, 1.0)))
             for side, corner in ((left, lc), (right, rc)):
-                cc = self.corner_curve(corner)
+                cc = corner_curve(corner)
                 side.append(cc.segment(a, b).reparametrize(0.0, 1.0) if (a, b) != (0.0, 1.0) else cc)
             prev = (lc, rc)
         return left, right, cuts
@@ -960,6 +977,24 @@ def close_envelope(left, right, d_start, d_end):
 
 
 # --- interval polynomial approximants (§12.3) ---------------------------------------------------------
+def close_polygons(left, right, d_start, d_end):
+    """:func:`close_envelope` on control polygons (arrays (k+1, 2) of Bézier curves on [0, 1], whose end
+    control points are their end values): the same closed loop, as polygons."""
+    loop = list(left)
+    end_l, end_r = left[-1][-1], right[-1][-1]
+    start_l, start_r = left[0][0], right[0][0]
+
+    def cap(p, q, d, sign):
+        c1, c2 = np.array([q[0], p[1]]), np.array([p[0], q[1]])
+        corner = c1 if sign * np.dot(c1 - c2, d) >= 0 else c2
+        return [np.array([a, b]) for a, b in ((p, corner), (corner, q)) if np.linalg.norm(b - a) > 0]
+
+    loop += cap(end_l, end_r, np.asarray(d_end, float), 1.0)
+    loop += [p[::-1] for p in reversed(right)]
+    loop += cap(start_r, start_l, np.asarray(d_start, float), -1.0)
+    return loop
+
+
 def bernstein_derivative_bounds(coeffs, r):
     """(12.69): ``n!/(n-r)! [min_k Delta^r p_k, max_k Delta^r p_k]`` bounds ``f^(r)`` on [0, 1], rigorously.
 

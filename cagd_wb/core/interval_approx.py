@@ -62,7 +62,7 @@ import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, _iv, _iv_de_casteljau_split, _iv_elevate,
-                                   _iv_evaluate, _iv_hodograph, _max_basis, _up, eval_rounding, interval_basis,
+                                   _iv_evaluate_rows, _max_basis, _up, eval_rounding, interval_basis,
                                    interval_const, stack)
 from cagd_wb.core.validate import as_array, as_count, as_degree, as_params, as_real, as_tolerance
 from cagd_wb.errors import (CertificationError, DegreeError, DomainError, GeometryError, ResourceError,
@@ -103,33 +103,57 @@ def _quotient(hd):
 
 
 class _Spans:
-    """Bézier spans ``(T0, T1, H)`` with interval homogeneous control points H (n+1, d+1)."""
+    """Bézier spans ``(T0, T1, H)`` with interval homogeneous control points H (n+1, d+1).
+
+    Held stacked: ``T0``, ``T1`` (S,) and the j-th homogeneous hodographs of every span as one Interval
+    ``(S, n+1-j, d+1)`` (the stacked Bézier layout), so every query runs over all spans in numpy.
+    ``spans`` gives the list form."""
 
     def __init__(self, spans, rational, breaks):
-        self.spans = spans
+        T0 = np.array([float(s[0]) for s in spans])
+        T1 = np.array([float(s[1]) for s in spans])
+        H = Interval._raw(np.stack([s[2].lo for s in spans]), np.stack([s[2].hi for s in spans]))
+        self._setup(T0, T1, H, rational, breaks)
+
+    @classmethod
+    def stacked(cls, T0, T1, H, rational, breaks):
+        """From stacked spans: ``T0``, ``T1`` (S,), ``H`` an Interval (S, n+1, d+1) (trusted, internal)."""
+        obj = object.__new__(cls)
+        obj._setup(np.asarray(T0, float), np.asarray(T1, float), H, rational, breaks)
+        return obj
+
+    #: Bounds of every row are computed alone (one call for many cells gives the same numbers as many calls).
+    rowwise = True
+
+    def _setup(self, T0, T1, H, rational, breaks):
+        self.T0, self.T1, self.H = T0, T1, H
         self.rational = rational
-        self.dim = spans[0][2].shape[1] - 1
-        self.domain = (spans[0][0], spans[-1][1])
+        self.dim = H.shape[2] - 1
+        self.domain = (float(T0[0]), float(T1[-1]))
         self.breaks = np.asarray(breaks, dtype=float)
-        self.starts = np.array([s[0] for s in spans])
-        self.cell_edges = np.array([s[0] for s in spans] + [spans[-1][1]])
-        self._hod = []
-        for _, _, h in spans:
-            hs = [h]
-            for _ in range(h.shape[0] - 1):
-                hs.append(_iv_hodograph(hs[-1]))
-            self._hod.append(hs)
-        mags = [np.abs(np.concatenate([h.lo, h.hi])) for _, _, h in spans]
-        w = [m[:, -1:] for m in mags]
-        self.size = max(float((m[:, :-1] / np.maximum(wi, 1e-300)).max()) for m, wi in zip(mags, w))
-        self.slack = max(_evaluator_slack(T0, T1, h.mid(), rational) for T0, T1, h in spans)
+        self.starts = T0
+        self.cell_edges = np.concatenate([T0, T1[-1:]])
+        # Interval hodographs of every span at once (§12.2.5), along the control-point axis.
+        self._hod = [H]
+        for _ in range(H.shape[1] - 1):
+            h = self._hod[-1]
+            self._hod.append((h[:, 1:] - h[:, :-1]) * float(h.shape[1] - 1))
+        mags = np.maximum(np.abs(H.lo), np.abs(H.hi))                       # (S, n+1, d+1)
+        self.size = float((mags[:, :, :-1] / np.maximum(mags[:, :, -1:], 1e-300)).max())
+        self.slack = float(_evaluator_slack(T0, T1, H.mid(), rational).max())
+        self._L = _iv(T1) - T0                                              # span lengths, enclosed
+
+    @property
+    def spans(self):
+        return [(float(a), float(b), Interval._raw(lo, hi))
+                for a, b, lo, hi in zip(self.T0, self.T1, self.H.lo, self.H.hi)]
 
     def _span_of(self, t, side):
         if side == "left":
             i = np.searchsorted(self.starts, t, side="left") - 1
         else:
             i = np.searchsorted(self.starts, t, side="right") - 1
-        return np.clip(i, 0, len(self.spans) - 1)
+        return np.clip(i, 0, len(self.T0) - 1)
 
     def _finish(self, hd):
         if self.rational:
@@ -139,69 +163,53 @@ class _Spans:
     def cell_bounds(self, ta, tb, k):
         """Enclosure of P^(k) over each cell [ta_i, tb_i] (cells inside one span): Interval (M, dim)."""
         ta, tb = np.asarray(ta, float), np.asarray(tb, float)
-        out_lo = np.empty((ta.size, self.dim))
-        out_hi = np.empty((ta.size, self.dim))
         idx = self._span_of(0.5 * ta + 0.5 * tb, "right")
-        for s in np.unique(idx):
-            sel = np.flatnonzero(idx == s)
-            T0, T1, H = self.spans[s]
-            L = _iv(T1) - T0
-            ua = ((_iv(ta[sel]) - T0) / L).lo
-            ub = ((_iv(tb[sel]) - T0) / L).hi
-            with np.errstate(divide="ignore", invalid="ignore"):
-                s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
-            hd = []
-            for j in range(k + 1):
-                # (12.68)-(12.69): the j-th hodograph of the whole span (scaled once), cut to the cell by
-                # interval de Casteljau, then its convex hull. Differencing the cell's own control points
-                # instead would divide rounding by the cell length^j and lose everything on small cells.
-                if (j >= len(self._hod[s])) or (not self.rational and j < k):
-                    z = np.zeros((sel.size, self.dim + 1))   # polynomial: only the k-th is needed
-                    hd.append(Interval._raw(z, z.copy()))
-                    continue
-                hj = self._hod[s][j]
-                ctrl = Interval._raw(np.broadcast_to(hj.lo, (sel.size,) + hj.shape).copy(),
-                                     np.broadcast_to(hj.hi, (sel.size,) + hj.shape).copy())
-                left, _ = _iv_de_casteljau_split(ctrl, ub)
-                _, seg = _iv_de_casteljau_split(left, s_par)    # covers u in [s ub, ub], which holds [ua, ub]
-                hull = Interval._raw(seg.lo.min(axis=1), seg.hi.max(axis=1))
-                hd.append(hull / (L ** j) if j else hull)
-            if not self.rational:
-                res = hd[k][:, :-1]
-            else:
-                res = _quotient(hd)[k]
-            out_lo[sel], out_hi[sel] = res.lo, res.hi
-        return Interval._raw(out_lo, out_hi)
+        T0 = self.T0[idx]
+        L = Interval._raw(self._L.lo[idx], self._L.hi[idx])
+        ua = ((_iv(ta) - T0) / L).lo
+        ub = ((_iv(tb) - T0) / L).hi
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_par = np.nextafter(np.where(ub != 0, ua / ub, 0.0), -np.inf)
+        hd = []
+        for j in range(k + 1):
+            # (12.68)-(12.69): the j-th hodograph of the whole span (scaled once), cut to the cell by
+            # interval de Casteljau, then its convex hull. Differencing the cell's own control points
+            # instead would divide rounding by the cell length^j and lose everything on small cells.
+            if (j >= len(self._hod)) or (not self.rational and j < k):
+                z = np.zeros((ta.size, self.dim + 1))   # polynomial: only the k-th is needed
+                hd.append(Interval._raw(z, z.copy()))
+                continue
+            hj = self._hod[j]
+            ctrl = Interval._raw(hj.lo[idx], hj.hi[idx])
+            left, _ = _iv_de_casteljau_split(ctrl, ub)
+            _, seg = _iv_de_casteljau_split(left, s_par)    # covers u in [s ub, ub], which holds [ua, ub]
+            hull = Interval._raw(seg.lo.min(axis=1), seg.hi.max(axis=1))
+            hd.append(hull / (L ** j).reshape(-1, 1) if j else hull)
+        return hd[k][:, :-1] if not self.rational else _quotient(hd)[k]
 
     def point_ders(self, t, K, side):
         """Enclosures of P^(j)(t), j = 0..K, at the nodes t: list of Interval (M, dim)."""
         t = np.asarray(t, float)
-        out = [[np.empty((t.size, self.dim)), np.empty((t.size, self.dim))] for _ in range(K + 1)]
         idx = self._span_of(t, side)
-        for s in np.unique(idx):
-            sel = np.flatnonzero(idx == s)
-            T0, T1, H = self.spans[s]
-            L = _iv(T1) - T0
-            u = (_iv(t[sel]) - T0) / L
-            hd = []
-            for j in range(K + 1):
-                hj = self._hod[s][j] if j < len(self._hod[s]) else None
-                if hj is None:
-                    z = np.zeros((sel.size, self.dim + 1))
-                    hd.append(Interval._raw(z, z.copy()))
-                    continue
-                v = _iv_evaluate(hj, u)
-                hd.append(v / (L ** j) if j else v)
-            res = self._finish(hd)
-            for j in range(K + 1):
-                out[j][0][sel], out[j][1][sel] = res[j].lo, res[j].hi
-        return [Interval._raw(lo, hi) for lo, hi in out]
+        L = Interval._raw(self._L.lo[idx], self._L.hi[idx])
+        u = (_iv(t) - self.T0[idx]) / L
+        hd = []
+        for j in range(K + 1):
+            if j >= len(self._hod):
+                z = np.zeros((t.size, self.dim + 1))
+                hd.append(Interval._raw(z, z.copy()))
+                continue
+            hj = self._hod[j]
+            v = _iv_evaluate_rows(Interval._raw(hj.lo[idx], hj.hi[idx]), u)
+            hd.append(v / (L ** j).reshape(-1, 1) if j else v)
+        return self._finish(hd)
 
 
 def _evaluator_slack(T0, T1, h, rational):
-    """Rounding error of a foreign floating-point evaluator on this span, which the band also covers.
+    """Rounding error of a foreign floating-point evaluator on each span, which the band also covers: (S,).
 
-    OpenCASCADE evaluates B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
+    ``T0``, ``T1`` (S,), ``h`` the spans' homogeneous control points (S, n+1, d+1). OpenCASCADE evaluates
+    B-spline and Bézier spans from a cached local power-basis (Taylor) form, whose
     rounding error at u is about ``eps sum_j |a_j| u^j`` (a_j the span's power coefficients; we measured
     0.33-0.46 times ``eps sum |a_j|`` for degrees 5-25), divided by the weight ``w(u)`` for a rational span,
     and it rounds the local parameter, moving the point by up to ``eps |t| / (T1 - T0) |P'|``. Four times the
@@ -210,25 +218,33 @@ def _evaluator_slack(T0, T1, h, rational):
     """
     from cagd_wb.core import bernstein as bn
     eps = 2.0 ** -52
-    n = h.shape[0] - 1
+    T0, T1 = np.asarray(T0, float)[:, None], np.asarray(T1, float)[:, None]
+    n = h.shape[1] - 1
     u = np.linspace(0.0, 1.0, 65)
-    a = np.abs(bn.bernstein_to_power(h))                          # (n+1, d+1)
-    horner_num = np.abs(np.vander(u, n + 1, increasing=True)) @ a  # (65, d+1): sum_j |a_j| u^j
-    v = bn.evaluate(h, u) if n else np.repeat(h, u.size, axis=0)
-    dv = bn.evaluate(bn.hodograph(h), u) if n else np.zeros_like(v)
-    if rational:
-        w = v[:, -1]
-        pts = v[:, :-1] / w[:, None]
-        big = np.abs(pts).max()
-        horner = float(((horner_num[:, :-1].max(axis=1) + big * horner_num[:, -1]) / w).max())
-        speed = np.abs(dv[:, :-1] - dv[:, -1:] * pts).max(axis=1) / w
+    # (3.3) Bernstein to power basis, the matrix of bernstein.bernstein_to_power, on every span at once.
+    m = np.array([[math.comb(n, i) * (-1) ** (i - k) * math.comb(i, k) if k <= i else 0.0 for k in range(n + 1)]
+                  for i in range(n + 1)])
+    a = np.abs(m @ h)                                              # (S, n+1, d+1)
+    horner_num = np.abs(np.vander(u, n + 1, increasing=True)) @ a  # (S, 65, d+1): sum_j |a_j| u^j
+    if n:
+        v = bn.basis(n, u) @ h
+        dv = bn.basis(n - 1, u) @ (n * np.diff(h, axis=1))
     else:
-        horner = float(horner_num[:, :-1].max())
-        speed = np.abs(dv[:, :-1]).max(axis=1)
+        v = np.repeat(h, u.size, axis=1)
+        dv = np.zeros_like(v)
+    if rational:
+        w = v[:, :, -1]
+        pts = v[:, :, :-1] / w[:, :, None]
+        big = np.abs(pts).max(axis=(1, 2))[:, None]
+        horner = ((horner_num[:, :, :-1].max(axis=2) + big * horner_num[:, :, -1]) / w).max(axis=1)
+        speed = np.abs(dv[:, :, :-1] - dv[:, :, -1:] * pts).max(axis=2) / w
+    else:
+        horner = horner_num[:, :, :-1].max(axis=(1, 2))
+        speed = np.abs(dv[:, :, :-1]).max(axis=2)
     # The local parameter u = (t - T0)/(T1 - T0) errs by about eps ((|t| + |T0|)/(T1 - T0) + u).
-    par = (np.abs(T0 + u * (T1 - T0)) + abs(T0)) / (T1 - T0) + u
-    dp = float((par * speed).max()) * 1.5
-    return float(4.0 * eps * (horner + dp))
+    par = (np.abs(T0 + u * (T1 - T0)) + np.abs(T0)) / (T1 - T0) + u
+    dp = (par * speed).max(axis=1) * 1.5
+    return 4.0 * eps * (horner + dp)
 
 
 def _pow2_unit(values):
@@ -270,36 +286,40 @@ def _bezier_provider(curve, N):
 def _bspline_spans(curve, H=None):
     """Interval Bézier extraction of a B-spline: control point i of span j is the blossom
     ``P(k_j^(p-i), k_(j+1)^i)`` (§6.1), by de Boor's recursion in interval arithmetic.
-    ``H``: the (scaled) homogeneous control points as an Interval (default: the curve's own)."""
+    ``H``: the (scaled) homogeneous control points as an Interval (default: the curve's own).
+
+    Returns ``(T0, T1, B)``: the spans' knot intervals (S,) and their control boxes, an Interval
+    (S, p+1, d+1). The recursion runs on all spans, all blossoms and all points of a level at once (each
+    box gets the same operations, in the same order, as one blossom at a time would give it)."""
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
     if H is None:
         h = curve.homogeneous()
         H = Interval._raw(h, h.copy())
     count = H.shape[0]
-    spans = []
-    for j in range(p, count):
-        a, b = k[j], k[j + 1]
-        if not b > a:
-            continue
-        rows = []
-        for i in range(p + 1):
-            args = [a] * (p - i) + [b] * i
-            d = [H[j - p + r] for r in range(p + 1)]
-            for lev in range(1, p + 1):
-                u = args[lev - 1]
-                for r in range(p, lev - 1, -1):
-                    ii = j - p + r
-                    alpha = (_iv(u) - k[ii]) / (_iv(k[ii + p + 1 - lev]) - k[ii])
-                    d[r] = (1.0 - alpha) * d[r - 1] + alpha * d[r]
-            rows.append(d[p])
-        spans.append((float(a), float(b), stack(rows)))
-    return spans
+    js = np.array([j for j in range(p, count) if k[j + 1] > k[j]], dtype=int)
+    a, b = k[js], k[js + 1]
+    rows = np.arange(p + 1)
+    ctrl = js[:, None] - p + rows[None, :]                              # (S, p+1): the span's points
+    shape = (js.size, p + 1, p + 1, H.shape[1])                         # (span, blossom i, point r, coord)
+    d = Interval._raw(np.broadcast_to(H.lo[ctrl][:, None], shape).copy(),
+                      np.broadcast_to(H.hi[ctrl][:, None], shape).copy())
+    for lev in range(1, p + 1):
+        # Blossom i has arguments a (p - i times) then b (i times); level lev uses the lev-th.
+        u = np.where(lev - 1 < p - rows[None, :], a[:, None], b[:, None])[:, :, None]   # (S, p+1, 1)
+        r = np.arange(lev, p + 1)
+        ii = ctrl[:, r]                                                 # (S, R) knot indices
+        den = (_iv(k[ii + p + 1 - lev]) - k[ii])[:, None, :]
+        alpha = ((_iv(np.broadcast_to(u, (js.size, p + 1, r.size)).copy()) - k[ii][:, None, :]) / den)
+        alpha = alpha.reshape(js.size, p + 1, r.size, 1)
+        new = (1.0 - alpha) * d[:, :, r - 1] + alpha * d[:, :, r]
+        d.lo[:, :, r], d.hi[:, :, r] = new.lo, new.hi
+    return a, b, Interval._raw(d.lo[:, :, p].copy(), d.hi[:, :, p].copy())
 
 
 def _bspline_provider(curve, N):
     H, unit = _scaled_homogeneous(curve.points, curve.weights)
-    spans = _bspline_spans(curve, H)
+    T0, T1, B = _bspline_spans(curve, H)
     p = curve.degree
     k = np.asarray(curve.knots, dtype=float)
     a, b = curve.domain
@@ -308,7 +328,7 @@ def _bspline_provider(curve, N):
         mult = int(np.sum(k == u))
         if p - mult < N - 1:
             breaks.append(float(u))
-    prov = _Spans(spans, curve.is_rational, np.unique(breaks))
+    prov = _Spans.stacked(T0, T1, B, curve.is_rational, np.unique(breaks))
     prov.unit = unit
     return prov
 
@@ -355,6 +375,8 @@ class Arc:
 
 
 class _ArcProvider:
+    rowwise = True
+
     def __init__(self, arc):
         self.arc = arc
         self.dim = arc.dim
@@ -388,6 +410,8 @@ class _ArcProvider:
 
 class _LineProvider:
     """``P(t) = origin + t direction`` (OpenCASCADE's Geom_Line parametrization)."""
+
+    rowwise = True
 
     def __init__(self, origin, direction, domain):
         o, d = np.asarray(origin, float), np.asarray(direction, float)
@@ -649,6 +673,17 @@ class IntervalSpline:
         return [BezierCurve(0.5 * l + 0.5 * h, interval=(a, b))
                 for a, b, l, h in zip(self._t0, self._t1, self._lo, self._hi)]
 
+    def center_points(self, per_piece=12):
+        """Points of the center curves (12.23) at ``per_piece + 1`` equally spaced parameters of every piece,
+        the shared node once: (pieces * per_piece + 1, dim), the values of :meth:`center_curves`."""
+        from cagd_wb.core import bernstein as bn
+        per_piece = as_count(per_piece, "per_piece", minimum=1, maximum=4096)
+        t = np.linspace(self._t0, self._t1, per_piece + 1, axis=1)                # (P, per_piece + 1)
+        u = (t - self._t0[:, None]) / (self._t1 - self._t0)[:, None]
+        b = bn.basis(self.degree, u.ravel()).reshape(u.shape + (self.degree + 1,))
+        pts = b @ (0.5 * self._lo + 0.5 * self._hi)                                 # (P, per_piece + 1, dim)
+        return np.concatenate([pts[0], pts[1:, 1:].reshape(-1, self.dim)])
+
     def center_bspline(self):
         """The center curve as one B-spline of degree N (every node of multiplicity N: exact, C⁰ form)."""
         from cagd_wb.core.bspline import BSplineCurve
@@ -662,18 +697,116 @@ class IntervalSpline:
 
     def envelope_sides(self):
         """Planar bands: ``(left, right)`` lists of BezierCurves along the whole band (§12.2.4)."""
+        left, right = self.envelope_side_polygons()
+        return [BezierCurve(p) for p in left], [BezierCurve(p) for p in right]
+
+    def envelope_side_polygons(self):
+        """:meth:`envelope_sides` as control polygons: ``(left, right)`` lists of (k+1, 2) arrays, each the
+        control points of a Bézier curve on [0, 1] (for building many edges without a core curve each)."""
+        if self.dim != 2:
+            raise GeometryError(f"the envelope (§12.2.4) is built for planar interval curves, got dim {self.dim}")
+        simple, corners = self._monotone_corners()
+        general = self._envelope_tangent_pieces(np.flatnonzero(~simple))
         left, right = [], []
-        for _, _, ib in self._pieces:
-            l, r, _ = ib.envelope_sides()
+        for i in range(len(self._pieces)):
+            if simple[i]:
+                # No horizontal or vertical tangency inside the piece: one corner curve a side (the general
+                # method's result for a piece without cuts).
+                (lx, ly), (rx, ry) = corners[i]
+                l = [np.column_stack([(self._hi if lx else self._lo)[i, :, 0],
+                                      (self._hi if ly else self._lo)[i, :, 1]])]
+                r = [np.column_stack([(self._hi if rx else self._lo)[i, :, 0],
+                                      (self._hi if ry else self._lo)[i, :, 1]])]
+            else:
+                l, r = general[i]
             for side, new in ((left, l), (right, r)):
                 if side:
                     # A tangency exactly at a node switches corners between pieces: join with the box edge.
-                    a = side[-1].evaluate(side[-1].interval[1])
-                    b = new[0].evaluate(new[0].interval[0])
+                    # (A polynomial curve's end control points are its values at the ends, exactly.)
+                    a, b = side[-1][-1], new[0][0]
                     if np.linalg.norm(b - a) > 1e-12 * max(1.0, np.abs(a).max()):
-                        side.append(BezierCurve([a, b]))
+                        side.append(np.array([a, b]))
                 side += new
         return left, right
+
+    def _envelope_tangent_pieces(self, which):
+        """:meth:`IntervalBezier.envelope_sides` of the pieces ``which`` (those that may have a horizontal or
+        vertical tangency): ``{piece: (left, right)}``, lists of control polygons. The cuts are found piece by
+        piece; the corner curves of all sub-intervals are cut out at once, by the blossoms ``P(a^(n-i), b^i)`` of
+        §6.1 on stacked (sub-intervals, n+1, 2 dim) boxes (the operations of ``BezierCurve.segment``, so the
+        same points). The cuts use the root finder of :meth:`IntervalBezier.envelope_sides`, for the same cuts."""
+        from cagd_wb.core import bernstein as bn
+        from cagd_wb.core.bezier import _real_roots_01
+        n = self.degree
+        subs = []                              # (piece, a, b, left corner, right corner)
+        hods = np.diff(Interval._raw(self._lo, self._hi).mid(), axis=1) * max(n, 1)   # center hodographs
+        for i in which:
+            hod = hods[i]
+            cuts = [0.0, 1.0]
+            if n >= 2:
+                for k in range(2):
+                    if np.all(hod[:, k] > 0) or np.all(hod[:, k] < 0):
+                        continue   # Bernstein coefficients of one strict sign: no root in [0, 1] (convex hull)
+                    r = _real_roots_01(hod[:, k])
+                    cuts.extend(r[(r > 1e-12) & (r < 1 - 1e-12)].tolist())
+            cuts = np.unique(np.array(cuts))
+            mids = 0.5 * (cuts[:-1] + cuts[1:])
+            v = np.atleast_2d(bn.evaluate(hod, mids)) if n >= 1 else np.zeros((mids.size, 2))
+            for a, b, (vx, vy) in zip(cuts[:-1], cuts[1:], v):
+                sx, sy = (1.0 if vx >= 0 else -1.0), (1.0 if vy >= 0 else -1.0)
+                # The corner furthest along the left normal (-sy, sx), and its opposite on the right.
+                lc = (1 if -sy > 0 else 0, 1 if sx > 0 else 0)
+                subs.append((int(i), float(a), float(b), lc, (1 - lc[0], 1 - lc[1])))
+        if not subs:
+            return {}
+        piece = np.array([x[0] for x in subs])
+        a = np.array([x[1] for x in subs])
+        b = np.array([x[2] for x in subs])
+        both = np.concatenate([self._lo[piece], self._hi[piece]], axis=2)        # (K, n+1, 4): lo x, y, hi x, y
+        seg = _blossom_segments(both, a, b)
+        out = {int(i): ([], []) for i in which}
+        prev = {}
+        for s_i, (i, aa, bb, lc, rc) in enumerate(subs):
+            left, right = out[i]
+            pts = both[s_i]
+
+            def corner(cr, p=pts):   # C order: evaluate's matrix product then rounds as for a corner curve
+                return np.ascontiguousarray(p[:, [2 * cr[0], 2 * cr[1] + 1]])
+
+            if i in prev and prev[i][0] != lc:   # a tangency: a box edge joins the two corner curves
+                basis = bn.basis(n, np.array([aa]))    # bernstein.evaluate's product, the basis made once
+                for side, old, new in ((left, prev[i][0], lc), (right, prev[i][1], rc)):
+                    p0, p1 = (basis @ corner(old))[0], (basis @ corner(new))[0]
+                    if np.linalg.norm(p1 - p0) > 0:
+                        side.append(np.array([p0, p1]))
+            for side, cr in ((left, lc), (right, rc)):
+                whole = (aa, bb) == (0.0, 1.0)
+                side.append(corner(cr) if whole else seg[s_i][:, [2 * cr[0], 2 * cr[1] + 1]])
+            prev[i] = (lc, rc)
+        return out
+
+    def _monotone_corners(self):
+        """``(simple, corners)`` for every piece: simple when both coordinates of the center curve's hodograph
+        have Bernstein coefficients of one strict sign (no root in [0, 1], so no tangency cut); corners are the
+        left and right corners ``((x, y), (x, y))`` (1 = hi) of the direction of travel, as in
+        :meth:`IntervalBezier.envelope_sides`."""
+        c = Interval._raw(self._lo, self._hi).mid()                          # centers (12.21)
+        n = self.degree
+        hod = np.diff(c, axis=1) * max(n, 1)                                  # (P, n, 2)
+        pos, neg = np.all(hod > 0, axis=1), np.all(hod < 0, axis=1)           # (P, 2)
+        simple = np.all(pos | neg, axis=1) & (n >= 1)
+        sx, sy = np.where(pos[:, 0], 1.0, -1.0), np.where(pos[:, 1], 1.0, -1.0)
+        lc = np.column_stack([(-sy > 0).astype(int), (sx > 0).astype(int)])
+        corners = [((int(a), int(b)), (1 - int(a), 1 - int(b))) for a, b in lc]
+        return simple, corners
+
+    def envelope_polygons(self):
+        """:meth:`envelope` as control polygons (arrays (k+1, 2), Bézier curves on [0, 1]): the same loop."""
+        from cagd_wb.core.interval import close_polygons
+        left, right = self.envelope_side_polygons()
+        c0 = self._pieces[0][2].center()
+        c1 = self._pieces[-1][2].center()
+        return close_polygons(left, right, c0[1] - c0[0], c1[-1] - c1[-2])
 
     def envelope(self):
         """Planar bands: the boundary as a closed loop of core BezierCurves (§12.2.4)."""
@@ -691,17 +824,133 @@ class IntervalSpline:
             out.append([ib.corner_curve(c) for c in itertools.product((0, 1), repeat=self.dim)])
         return out
 
+    def _stacked(self):
+        """All pieces' control boxes as one Interval (P, N+1, dim) (the stacked Bézier layout)."""
+        return Interval._raw(self._lo, self._hi)
+
+    def piece_boxes(self, u):
+        """Boxes of every piece at local parameters ``u`` in [0, 1]: ``(lo, hi)``, each (pieces, len(u), dim),
+        the same boxes as ``ib.evaluate(u)`` of each piece, in one evaluation."""
+        u = as_params(u, "u")[0].ravel()
+        P = len(self._pieces)
+        rows = np.repeat(np.arange(P), u.size)
+        v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), np.tile(u, P))
+        return v.lo.reshape(P, u.size, -1), v.hi.reshape(P, u.size, -1)
+
     def _box_samples(self, samples):
         cache = self.__dict__.setdefault("_sample_cache", {})
         if samples not in cache:
             u = np.linspace(0.0, 1.0, samples + 1)
-            los, his = [], []
-            for _, _, ib in self._pieces:
-                lo, hi = ib.evaluate(u)
-                los.append(lo)
-                his.append(hi)
-            cache[samples] = (np.concatenate(los), np.concatenate(his))
+            P = len(self._pieces)
+            rows = np.repeat(np.arange(P), u.size)
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), np.tile(u, P))
+            cache[samples] = (v.lo, v.hi)
         return cache[samples]
+
+    def _nearest_box(self, p, samples, chunk=256):
+        """``(dist, best)``: the distance from each point to the nearest of the sampled boxes, and that box's
+        index (the first of equals), as a search of every box would give them.
+
+        Pieces are screened by the hull of their sampled boxes: its distance is at most that of any of its
+        boxes (also in floating point: every step is monotone), so a piece whose hull lies further than a box
+        already measured holds no nearer box and is skipped."""
+        lo, hi = self._box_samples(samples)
+        P, S = len(self._pieces), samples + 1
+        blo, bhi = lo.reshape(P, S, -1), hi.reshape(P, S, -1)
+        hlo, hhi = blo.min(axis=1), bhi.max(axis=1)                              # (P, dim) hulls
+        dist = np.empty(len(p))
+        best = np.empty(len(p), dtype=int)
+        for s in range(0, len(p), chunk):
+            q = p[s:s + chunk]
+            g = np.maximum(np.maximum(hlo[None] - q[:, None], q[:, None] - hhi[None]), 0.0)
+            h2 = np.einsum("ijk,ijk->ij", g, g)                                 # (Q, P) hull distances^2
+            near = h2.argmin(axis=1)
+            g = np.maximum(np.maximum(blo[near] - q[:, None], q[:, None] - bhi[near]), 0.0)
+            bound = np.einsum("ijk,ijk->ij", g, g).min(axis=1)                  # a box's distance^2
+            pi, pc = np.nonzero(h2 <= bound[:, None])                           # point-major, pieces ascending
+            g = np.maximum(np.maximum(blo[pc] - q[pi][:, None], q[pi][:, None] - bhi[pc]), 0.0)
+            d2 = np.einsum("ijk,ijk->ij", g, g)                                 # (pairs, S)
+            m, am = d2.min(axis=1), d2.argmin(axis=1)
+            starts = np.flatnonzero(np.r_[True, pi[1:] != pi[:-1]])
+            gmin = np.minimum.reduceat(m, starts)
+            ismin = m == np.repeat(gmin, np.diff(np.r_[starts, m.size]))
+            first = np.minimum.reduceat(np.where(ismin, np.arange(m.size), m.size), starts)
+            best[s:s + chunk] = pc[first] * S + am[first]
+            dist[s:s + chunk] = np.sqrt(gmin)
+        return dist, best
+
+    def _sharpen_basis(self, samples):
+        """The interval basis at the 129 parameters around every sampled box j (they depend on j only):
+        Interval ((samples + 1) * 129, N + 1), kept with the band (a value, like the sampled boxes)."""
+        cache = self.__dict__.setdefault("_sharpen_cache", {})
+        if samples not in cache:
+            j = np.arange(samples + 1)
+            u = np.linspace(np.maximum(j - 1, 0), np.minimum(j + 1, samples), 129, axis=1) / samples
+            cache[samples] = interval_basis(self.degree, u.ravel())
+        return cache[samples]
+
+    def _sharpen(self, p, dist, best, samples, chunk=256):
+        """Distance bounds sharpened near the best sampled box: 128 more boxes around it (points with dist > 0)."""
+        todo = np.flatnonzero(dist > 0)
+        for s in range(0, todo.size, chunk):
+            ii = todo[s:s + chunk]
+            piece, j = np.divmod(best[ii], samples + 1)
+            sel = (j[:, None] * 129 + np.arange(129)[None, :]).ravel()
+            rows = np.repeat(piece, 129)
+            v = _iv_evaluate_rows(Interval._raw(self._lo[rows], self._hi[rows]), None,
+                                  basis=self._sharpen_basis(samples)[sel])
+            blo, bhi = v.lo.reshape(ii.size, 129, -1), v.hi.reshape(ii.size, 129, -1)
+            q = p[ii][:, None, :]
+            gap = np.maximum(np.maximum(blo - q, q - bhi), 0.0)
+            dist[ii] = np.minimum(dist[ii], np.sqrt(np.einsum("kij,kij->ki", gap, gap).min(axis=1)))
+        return dist
+
+    def _search(self, q, depth, chunk=1024):
+        """``(found, maybe)`` for points q (Q, dim): subdivision search of every piece at once, level by level.
+
+        A sub-piece whose hull misses a point is dropped for it; the box of the piece at the sub-piece's
+        middle parameter certifies "inside" (found); a point still in a hull at ``depth`` is undecided (maybe).
+        """
+        found = np.zeros(len(q), dtype=bool)
+        maybe = np.zeros(len(q), dtype=bool)
+        for s in range(0, len(q), chunk):
+            f, m = self._search_chunk(q[s:s + chunk], depth)
+            found[s:s + chunk], maybe[s:s + chunk] = f, m
+        return found, maybe
+
+    def _search_chunk(self, q, depth):
+        P = len(self._pieces)
+        found = np.zeros(len(q), dtype=bool)
+        maybe = np.zeros(len(q), dtype=bool)
+        clo, chi = self._lo, self._hi
+        piece = np.arange(P)
+        ua, ub = np.zeros(P), np.ones(P)
+        for lev in range(depth + 1):
+            hlo, hhi = clo.min(axis=1), chi.max(axis=1)                       # (K, dim) hulls
+            hit = np.all((q[None] >= hlo[:, None]) & (q[None] <= hhi[:, None]), axis=2) & ~found[None]   # (K, Q)
+            live = hit.any(axis=1)
+            if not live.any():
+                break
+            k = np.flatnonzero(live)
+            hit, clo, chi, piece, ua, ub = hit[k], clo[k], chi[k], piece[k], ua[k], ub[k]
+            um = 0.5 * (ua + ub)
+            box = _iv_evaluate_rows(Interval._raw(self._lo[piece], self._hi[piece]), um)
+            inside = hit & np.all((q[None] >= box.lo[:, None]) & (q[None] <= box.hi[:, None]), axis=2)
+            found |= inside.any(axis=0)
+            hit &= ~inside
+            live = hit.any(axis=1)
+            if lev >= depth:
+                maybe |= hit.any(axis=0)
+                break
+            k = np.flatnonzero(live)
+            if not k.size:
+                break
+            left, right = _iv_de_casteljau_split(Interval._raw(clo[k], chi[k]), np.full(k.size, 0.5))
+            clo = np.concatenate([left.lo, right.lo])
+            chi = np.concatenate([left.hi, right.hi])
+            piece = np.concatenate([piece[k], piece[k]])
+            ua, ub = np.concatenate([ua[k], um[k]]), np.concatenate([um[k], ub[k]])
+        return found, maybe
 
     def classify_points(self, points, samples=64, depth=12):
         """Parameter-free test: does each point lie in the region the band covers (the union of its boxes)?
@@ -716,50 +965,12 @@ class IntervalSpline:
         depth = as_count(depth, "depth", minimum=0, maximum=40)
         if p.shape[1] != self.dim:
             raise GeometryError(f"points must have {self.dim} coordinates, got {p.shape[1]}")
-        lo, hi = self._box_samples(samples)
-        dist = np.empty(len(p))
-        best = np.empty(len(p), dtype=int)
-        for s in range(0, len(p), 256):
-            q = p[s:s + 256]
-            gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
-            d2 = np.einsum("ijk,ijk->ij", gap, gap)
-            best[s:s + 256] = d2.argmin(axis=1)
-            dist[s:s + 256] = np.sqrt(d2.min(axis=1))
-        # Sharpen the distance bound near the best sampled box: 64 more boxes on each side of it.
-        for i in np.flatnonzero(dist > 0):
-            piece, j = divmod(int(best[i]), samples + 1)
-            u = np.linspace(max(j - 1, 0), min(j + 1, samples), 129) / samples
-            blo, bhi = self._pieces[piece][2].evaluate(u)
-            gap = np.maximum(np.maximum(blo - p[i], p[i] - bhi), 0.0)
-            dist[i] = min(dist[i], float(np.sqrt(np.einsum("ij,ij->i", gap, gap).min())))
+        dist, best = self._nearest_box(p, samples)
+        dist = self._sharpen(p, dist, best, samples)
         status = np.where(dist == 0, 1, 0)
         todo = np.flatnonzero(status == 0)
         if todo.size:
-            # Search every piece by subdivision: a sub-piece whose hull misses the point is dropped; the box
-            # at the sub-piece's middle parameter certifies "inside"; no surviving sub-piece, "outside".
-            maybe = np.zeros(todo.size, dtype=bool)
-            found = np.zeros(todo.size, dtype=bool)
-            q = p[todo]
-            for _, _, ib in self._pieces:
-                stackp = [(ib, 0.0, 1.0, 0)]
-                while stackp:
-                    cur, ua, ub, lev = stackp.pop()
-                    hlo, hhi = cur.lo.min(axis=0), cur.hi.max(axis=0)
-                    hit = np.all((q >= hlo) & (q <= hhi), axis=1) & ~found
-                    if not hit.any():
-                        continue
-                    blo, bhi = ib.evaluate(np.array([0.5 * (ua + ub)]))
-                    inside = hit & np.all((q >= blo[0]) & (q <= bhi[0]), axis=1)
-                    found |= inside
-                    hit &= ~inside
-                    if not hit.any():
-                        continue
-                    if lev >= depth:
-                        maybe |= hit
-                        continue
-                    l, r = cur.subdivide(0.5)
-                    um = 0.5 * (ua + ub)
-                    stackp += [(l, ua, um, lev + 1), (r, um, ub, lev + 1)]
+            found, maybe = self._search(p[todo], depth)
             status[todo[found]] = 1
             dist[todo[found]] = 0.0
             status[todo[~found & ~maybe]] = -1
@@ -940,14 +1151,28 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     node_runs = []    # (t array of nodes) per certified run
     gaps = []
     cells_used = 0
+    rowwise = getattr(prov, "rowwise", False)
+    grids = []
+    edges = np.asarray(getattr(prov, "cell_edges", ()), dtype=float)
     for ra, rb in zip(breaks[:-1], breaks[1:]):
         t = np.linspace(ra, rb, 17)
         t[-1] = rb
         # Cells never straddle a span boundary (the N-th derivative jumps there).
-        edges = np.asarray(getattr(prov, "cell_edges", ()), dtype=float)
-        t = np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]]))
-        R = prov.cell_bounds(t[:-1], t[1:], N)
-        rlo, rhi = R.lo.copy(), R.hi.copy()
+        grids.append(np.unique(np.concatenate([t, edges[(edges > ra) & (edges < rb)]])))
+    first = _run_cell_bounds(prov, grids, N) if rowwise else None
+    whole = _whole_runs(grids, first, target, N, extra) if rowwise else np.zeros(len(grids), dtype=bool)
+    for r_i, (ra, rb) in enumerate(zip(breaks[:-1], breaks[1:])):
+        t = grids[r_i]
+        if first is not None:
+            rlo, rhi = first[r_i]
+        else:
+            R = prov.cell_bounds(t[:-1], t[1:], N)
+            rlo, rhi = R.lo.copy(), R.hi.copy()
+        if whole[r_i]:
+            # One piece over the whole run, of enough cells: what the greedy pass returns, without refining.
+            cells_used += len(t) - 1
+            node_runs.append((np.array([0, len(t) - 1]), t, rlo, rhi))
+            continue
         min_cell = max(abs(rb - ra), abs(ra), abs(rb)) * 2.0 ** -40
         for _ in range(40):
             idx, bad = _greedy(t, rlo, rhi, target, N, extra, limit=4 * max_pieces)
@@ -992,10 +1217,15 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
     if not node_runs:
         raise CertificationError("no part of the curve could be certified")
     ranges, los, his, diags = [], [], [], []
-    for idx, t, rlo, rhi in node_runs:
+    # Providers whose bounds are computed row by row (the same numbers in one call as in many) build every
+    # piece of every run at once; others run by run, as their bound functions were asked before.
+    groups = [node_runs] if rowwise else [[run] for run in node_runs]
+    for group in groups:
         # Piece bounds: hull of the cells' enclosures.
-        splits = [(idx[i], idx[i + 1]) for i in range(len(idx) - 1)]
-        pieces = [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0)) for i0, i1 in splits]
+        pieces = []
+        for idx, t, rlo, rhi in group:
+            pieces += [(t[i0], t[i1], rlo[i0:i1].min(axis=0), rhi[i0:i1].max(axis=0))
+                       for i0, i1 in zip(idx[:-1], idx[1:])]
         for _ in range(60):
             if len(ranges) + len(pieces) > max_pieces:
                 raise _too_many(tol, max_pieces, f"{len(ranges) + len(pieces)} pieces")
@@ -1003,19 +1233,7 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
             over = diag > tol_s
             if not over.any():
                 break
-            newp = []
-            for pc, o in zip(pieces, over):
-                if not o:
-                    newp.append(pc)
-                    continue
-                ta, tb = pc[0], pc[1]
-                tm = 0.5 * (ta + tb)
-                if not ta < tm < tb:
-                    raise CertificationError(f"tol {tol:g} cannot be met near t = {ta:.17g} in double precision")
-                for x0, x1 in ((ta, tm), (tm, tb)):
-                    R = prov.cell_bounds(np.array([x0]), np.array([x1]), N)
-                    newp.append((x0, x1, np.maximum(R.lo[0], pc[2]), np.minimum(R.hi[0], pc[3])))
-            pieces = newp
+            pieces = _split_pieces(prov, pieces, over, N, tol, rowwise)
         else:
             raise CertificationError(f"tol {tol:g} could not be met after 60 rounds of splitting")
         ranges += [(pc[0], pc[1]) for pc in pieces]
@@ -1031,6 +1249,86 @@ def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise ResourceError("the band's boxes overflow double precision (the curve reaches the largest double)")
     return IntervalSpline(ranges, lo, hi, tol, diag, gaps)
+
+
+def _run_cell_bounds(prov, grids, N):
+    """``[(rlo, rhi)]``: the N-th derivative bounds of the cells of every grid, in one call (row-wise providers)."""
+    ta = np.concatenate([t[:-1] for t in grids])
+    tb = np.concatenate([t[1:] for t in grids])
+    R = prov.cell_bounds(ta, tb, N)
+    cuts = np.cumsum([len(t) - 1 for t in grids])[:-1]
+    return list(zip(np.split(R.lo, cuts), np.split(R.hi, cuts)))
+
+
+def _whole_runs(grids, bounds, target, N, extra):
+    """For each run: does every prefix of its cells pass the greedy test, over at least ``_MIN_CELLS`` cells?
+
+    Then :func:`_greedy` takes the whole run as one piece (it accepts the longest run of passing prefixes)
+    and no cell is refined. Runs of one cell count are tested together, with the greedy pass's arithmetic
+    (the same running hulls and widths, element by element)."""
+    kappa = 1.0 / (math.comb(N, N // 2) * math.factorial(N)) * _max_basis(N)[N // 2]
+    out = np.zeros(len(grids), dtype=bool)
+    sizes = np.array([len(t) - 1 for t in grids])
+    for M in np.unique(sizes):
+        if M < _MIN_CELLS:
+            continue
+        runs = np.flatnonzero(sizes == M)
+        rlo = np.stack([bounds[r][0] for r in runs])                      # (R, M, dim)
+        rhi = np.stack([bounds[r][1] for r in runs])
+        t = np.stack([grids[r] for r in runs])                             # (R, M + 1)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            hi_acc = np.maximum.accumulate(rhi, axis=1)
+            lo_acc = np.minimum.accumulate(rlo, axis=1)
+            h = t[:, 1:] - t[:, :1]
+            w = (hi_acc - lo_acc) * (h[:, :, None] ** N) * kappa + extra
+            diag = _norm_rows(w.reshape(-1, w.shape[2])).reshape(w.shape[:2])
+            out[runs] = np.all(np.isfinite(diag) & (diag <= target), axis=1)
+    return out
+
+
+def _split_pieces(prov, pieces, over, N, tol, rowwise):
+    """Halve every piece marked in ``over``; each half's bound is its own cell bound, within the piece's."""
+    halves = []
+    for pc, o in zip(pieces, over):
+        if not o:
+            continue
+        ta, tb = pc[0], pc[1]
+        tm = 0.5 * (ta + tb)
+        if not ta < tm < tb:
+            raise CertificationError(f"tol {tol:g} cannot be met near t = {ta:.17g} in double precision")
+        halves += [(ta, tm, pc), (tm, tb, pc)]
+    if rowwise:
+        R = prov.cell_bounds(np.array([h[0] for h in halves]), np.array([h[1] for h in halves]), N)
+        bounds = list(zip(R.lo, R.hi))
+    else:
+        bounds = []
+        for x0, x1, _ in halves:
+            R = prov.cell_bounds(np.array([x0]), np.array([x1]), N)
+            bounds.append((R.lo[0], R.hi[0]))
+    split = iter(zip(halves, bounds))
+    newp = []
+    for pc, o in zip(pieces, over):
+        if not o:
+            newp.append(pc)
+            continue
+        for _ in range(2):
+            (x0, x1, _), (blo, bhi) = next(split)
+            newp.append((x0, x1, np.maximum(blo, pc[2]), np.minimum(bhi, pc[3])))
+    return newp
+
+
+def _blossom_segments(ctrl, a, b):
+    """Control points of the pieces over [a_k, b_k] of the curves ctrl (K, n+1, d), each reparametrized to
+    [0, 1]: point i is the blossom ``P(a^(n-i), b^i)`` (§6.1), de Casteljau with one argument a level, as in
+    :func:`cagd_wb.core.bernstein.segment`, on every curve and every point at once."""
+    K, n1, _ = ctrl.shape
+    n = n1 - 1
+    rows = np.arange(n1)
+    pts = np.broadcast_to(ctrl[:, None], (K, n1) + ctrl.shape[1:]).copy()     # (K, i, points, d)
+    for lev in range(n):
+        u = np.where(lev < n - rows[None, :], a[:, None], b[:, None])[:, :, None, None]
+        pts = pts[:, :, :-1] + u * (pts[:, :, 1:] - pts[:, :, :-1])
+    return pts[:, :, 0]
 
 
 def _merge(ranges):

@@ -14,7 +14,9 @@ or undecided, refines every crossing by bisection, and reports where the probe l
 (an upper bound of the distance to the band, from boxes sampled along every piece). Its shape holds the
 probe's parts outside the band and the exit points (the whole probe when it lies inside).
 
-Both recompute when their links change. The proxies hold no state: the band is rebuilt from the edge.
+Both recompute when their links change. The band proxy keeps only its last band (a value rebuilt from the
+edge whenever the edge's poles, knots, weights, range, Tolerance, Degree or Zone differ), so a check of a
+new probe against an unchanged band does not recompute the band; nothing of it is saved.
 ``Samples`` is at most :data:`MAX_SAMPLES`, and the memory of the classification is estimated against
 :data:`cagd_wb.core.validate.MAX_BYTES` before it runs. Messages name the property to fix (``Source``,
 ``Tolerance``, ``Zone``, ``Band``, ``Probe``, ``Samples``).
@@ -130,6 +132,25 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
     return (band.widen(zone) if zone > 0 else band), z
 
 
+def band_key(edge, tol, degree, zone):
+    """Everything a band depends on, as a hashable value, for Bézier and B-spline edges: the curve's
+    (placed) poles, weights, knots and multiplicities as exact floats, its parameter range, and the band's
+    parameters. None for other edges (they are not cached)."""
+    _, Part = _part()
+    try:
+        c = edge.Curve
+    except Exception:  # a null or degenerated edge: band_for_edge says why
+        return None
+    if not isinstance(c, (Part.BezierCurve, Part.BSplineCurve)):
+        return None
+    poles = tuple((p.x, p.y, p.z) for p in c.getPoles())
+    weights = tuple(c.getWeights())
+    knots = (tuple(c.getKnots()), tuple(c.getMultiplicities()), c.isPeriodic()) \
+        if isinstance(c, Part.BSplineCurve) else ()
+    return (type(c).__name__, c.Degree, poles, weights, knots, tuple(edge.ParameterRange), float(tol), int(degree),
+            float(zone))
+
+
 def _vec(p, z=None):
     FreeCAD, _ = _part()
     if z is not None:
@@ -137,25 +158,16 @@ def _vec(p, z=None):
     return FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]))
 
 
-def _lift(curve, z):
-    """A 2-D core Bézier curve at height z as a 3-D one."""
-    from cagd_wb.core.bezier import BezierCurve
-    pts = np.column_stack([curve.points, np.full(len(curve.points), z)])
-    return BezierCurve(pts, curve.weights, curve.interval)
-
-
 def envelope_shape(band, z):
     """The band's envelope as Part geometry: a closed wire (planar) or the corner curves (3-D)."""
     FreeCAD, Part = _part()
     from cagd_wb.occ import to_edge
+    from cagd_wb.occ.interval_edges import planar_bezier_edges
     if z is not None:
-        loop = band.envelope()
-        edges = []
-        for c in loop:
-            p0, p1 = c.evaluate(c.interval[0]), c.evaluate(c.interval[1])
-            if c.degree >= 1 and np.linalg.norm(p1 - p0) == 0 and np.ptp(c.points, axis=0).max() == 0:
-                continue
-            edges.append(to_edge(_lift(c, z)))
+        # Control polygons of polynomial Bézier curves on [0, 1]: the end points are the end control points.
+        keep = [p for p in band.envelope_polygons()
+                if not (np.linalg.norm(p[-1] - p[0]) == 0 and np.ptp(p, axis=0).max() == 0)]
+        edges = planar_bezier_edges(keep, z)
         try:
             return Part.Wire(edges)
         except RuntimeError:  # Part.OCCError (a RuntimeError): rounding gaps between pieces, keep the edges
@@ -166,12 +178,11 @@ def envelope_shape(band, z):
 
 def center_points(band, z, per_piece=12):
     """Points along the center curve (12.23), for drawing: list of FreeCAD vectors."""
-    out = []
-    for c in band.center_curves():
-        t = np.linspace(*c.interval, per_piece + 1)
-        pts = c.evaluate(t)
-        out.extend(pts if not out else pts[1:])
-    return [_vec(p, z) for p in out]
+    V = _part()[0].Vector
+    pts = band.center_points(per_piece).tolist()
+    if z is not None:
+        return [V(x, y, float(z)) for x, y in pts]
+    return [V(*p) for p in pts]
 
 
 def box_outlines(band, z, per_piece=None):
@@ -180,10 +191,12 @@ def box_outlines(band, z, per_piece=None):
     if z is None:
         return loops
     per_piece = per_piece or max(2, 60 // len(band))
-    for a, b, ib in band.pieces:
-        lo, hi = ib.evaluate(np.linspace(0, 1, per_piece + 1)[:-1] if len(loops) else np.linspace(0, 1, per_piece + 1))
-        for l, h in zip(lo, hi):
-            loops.append([_vec((l[0], l[1]), z), _vec((h[0], l[1]), z), _vec((h[0], h[1]), z), _vec((l[0], h[1]), z)])
+    # Every piece at once; the first piece keeps its end box, the others drop their last one.
+    plo, phi = band.piece_boxes(np.linspace(0, 1, per_piece + 1))
+    V, zf = _part()[0].Vector, float(z)
+    for i, (lo, hi) in enumerate(zip(plo.tolist(), phi.tolist())):
+        for l, h in zip(lo, hi) if i == 0 else zip(lo[:-1], hi[:-1]):
+            loops.append([V(l[0], l[1], zf), V(h[0], l[1], zf), V(h[0], h[1], zf), V(l[0], h[1], zf)])
     return loops
 
 
@@ -209,9 +222,18 @@ class ToleranceBandProxy(ProxyBase):
     ]
 
     def band(self, obj):
+        """``(band, z)`` of the linked edge. The last band is kept on the proxy (a value that is rebuilt
+        whenever the edge's geometry, its range, Tolerance, Degree or Zone differ), so a check of a probe
+        against an unchanged band does not recompute it."""
         from cagd_wb.occ import shapes
         edge = shapes.linked_edge(obj.Source, "Source")
-        return band_for_edge(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        key = band_key(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        last = getattr(self, "_last_band", None)
+        if key is not None and last is not None and last[0] == key:
+            return last[1]
+        result = band_for_edge(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
+        self._last_band = (key, result) if key is not None else None
+        return result
 
     def build(self, obj):
         band, z = self.band(obj)

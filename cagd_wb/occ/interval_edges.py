@@ -108,3 +108,18 @@ def edge_provider(obj, N=4):
     br = np.asarray(prov.breaks, dtype=float)
     prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
     return prov
+
+
+def planar_bezier_edges(polygons, z):
+    """Part edges of 2-D Bézier control polygons (arrays (k+1, 2), curves on [0, 1]) lifted to the plane at
+    height ``z``: ``Part.BezierCurve`` through the lifted poles, as ``to_edge`` of the lifted core curve gives
+    it. For the many small curves of a band's envelope: no core curve is built per edge."""
+    FreeCAD, Part = import_freecad()
+    V = FreeCAD.Vector
+    zf = float(z)
+    edges = []
+    for pts in polygons:
+        geom = Part.BezierCurve()
+        geom.setPoles([V(float(x), float(y), zf) for x, y in np.asarray(pts, dtype=float).tolist()])
+        edges.append(geom.toShape())
+    return edges
