@@ -414,6 +414,9 @@ def main():
     global guard
     guard = testing.ModalGuard()
     check_workbench()
+    # Every command adds one undo step and the checks count them: keep more than FreeCAD's default of 20
+    # (App::Document reads MaxUndoSize when it is created; the test's home is thrown away afterwards).
+    FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Document").SetInt("MaxUndoSize", 500)
     doc = FreeCAD.newDocument("Commands")
     made = check_commands(doc)
     check_cancel_and_edit(doc, made)
