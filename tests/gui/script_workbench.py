@@ -311,7 +311,12 @@ def check_self_links(doc):
             checks.expect("marked as failed", "Invalid" in obj.State, obj.State)
             checks.expect("the status names the property", obj.getStatusString() == message,
                           obj.getStatusString())
-            checks.expect("one Report line says so", said.count(f"{obj.Label}: {message}") == 1, said[-400:])
+            # our line comes first; FreeCAD 1.0 closes its own record of the exception with the same words
+            # ("Label: message"), 0.20 does not: the line stands once before the record, at most once after
+            line = f"{obj.Label}: {message}"
+            before, _, record = said.partition("Traceback")
+            checks.expect("one Report line says so", before.count(line) == 1 and record.count(line) <= 1,
+                          said[-600:])
             checks.expect("no inner frames in the Report view", "in build" not in said, said[-400:])
             checks.expect("the last good shape stays",
                           len(obj.Shape.Edges) == edges and obj.Shape.Length == length)
