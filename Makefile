@@ -33,7 +33,7 @@ screenshots: setup
 FUZZ_EXAMPLES ?= 2000
 fuzz: setup
 	CAGD_HYPOTHESIS_PROFILE=fuzz CAGD_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest tests/unit tests/occ -q \
-		-p no:cacheprovider --hypothesis-show-statistics -k "not slow_gui"
+		-p no:cacheprovider --hypothesis-show-statistics
 
 verify: setup
 	$(PY) -m cagd_wb verify
