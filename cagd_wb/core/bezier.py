@@ -47,10 +47,12 @@ def check_domain(t, lo, hi, what="t"):
     a, scalar = as_params(t, what)
     t = a[0] if scalar else a
     slack = DOMAIN_SLACK * max(1.0, abs(hi - lo), abs(lo), abs(hi))
-    if np.any(t < lo - slack) or np.any(t > hi + slack):
+    t_min, t_max = (t.min(), t.max()) if np.size(t) else (lo, hi)
+    if t_min < lo - slack or t_max > hi + slack:
         bad = t[(t < lo - slack) | (t > hi + slack)].ravel()[0]
         raise DomainError(f"{what}: parameter {bad:.17g} is outside the domain [{lo:g}, {hi:g}]")
-    return np.clip(t, lo, hi)
+    # clip (a copy as large as t) only when some parameter lies in the slack: the common case allocates nothing
+    return np.clip(t, lo, hi) if (t_min < lo or t_max > hi) else t
 
 
 def _interval(interval, name="interval"):

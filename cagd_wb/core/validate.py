@@ -118,7 +118,8 @@ def as_weights(weights, count, name="weights"):
 def as_params(t, name="t"):
     """Finite parameters: ``(array of ndim >= 1, was_scalar)``."""
     a = _real_array(t, name)
-    if a.size and not np.all(np.isfinite(a)):
+    # min and max propagate NaN and keep inf: two reductions, no boolean array as large as t (issue 14, memory)
+    if a.size and not (np.isfinite(a.min()) and np.isfinite(a.max())):
         raise DomainError(f"{name}: parameter {a[~np.isfinite(a)].ravel()[0]} is not finite")
     return np.atleast_1d(a), a.ndim == 0
 
