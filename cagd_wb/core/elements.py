@@ -316,8 +316,8 @@ def evaluate_patch_grid(grid, nets, s, t, order=0, rational=True):
             cols = slice(int(cols[0]), int(cols[-1]) + 1)
 
         def block(x, basis):
-            xe = x[e].reshape(q + 1, d * s.size)  # (j, d*s)
-            return (basis[cols] @ xe).reshape(-1, d, s.size).transpose(1, 2, 0)  # (d, s, c)
+            # (d*s, j) @ (j, c): the product comes out in the output's own (d, s, c) order, no transpose
+            return (x[e].reshape(q + 1, d * s.size).T @ basis[cols].T).reshape(d, s.size, -1)
 
         h = block(xs[0], bv[0])
         w = h[-1]
@@ -368,6 +368,12 @@ def _grid_polynomial(grid, nets, s, t, order):
         if np.all(np.diff(cols) == 1):
             cols = slice(int(cols[0]), int(cols[-1]) + 1)
         for m, k, l in pairs:
-            y = (bv[l][cols] @ xs[k][e].reshape(q + 1, d * s.size)).reshape(-1, d, s.size)
-            out[m][:, :, cols] = y.transpose(1, 2, 0)
+            # out[m] as (d*s, t): the block (d*s, j) @ (j, c) lands in place, in the output's order (a
+            # transposed copy of every block cost 4-5x the products themselves)
+            xe = xs[k][e].reshape(q + 1, d * s.size).T
+            flat = out[m].reshape(d * s.size, t.size)
+            if isinstance(cols, slice):
+                np.matmul(xe, bv[l][cols].T, out=flat[:, cols])
+            else:
+                flat[:, cols] = xe @ bv[l][cols].T
     return out
