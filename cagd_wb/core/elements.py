@@ -9,7 +9,8 @@ the piece of each parameter comes from a lookup table (:class:`Locator`) instead
 
 - :class:`Locator`: the piece index of many parameters.
 - :func:`bernstein_rows`, :func:`basis_rows`: ``B_i^n(u)`` and its derivatives as rows ``(n+1, m)``.
-- :func:`evaluate_pieces`: a curve's points and derivatives ``(k+1, N, d)`` from its pieces.
+- :func:`hodograph_tables`, :func:`evaluate_pieces`: a curve's points and derivatives ``(k+1, N, d)`` from its
+  pieces.
 - :class:`PatchGrid` and :func:`evaluate_patches`: a surface's partial derivatives ``(k+1, k+1, N, d)``
   from its patches at scattered points; :func:`evaluate_patch_grid` on a parameter grid, using the tensor
   structure.
@@ -59,8 +60,9 @@ class Locator:
 
     def __call__(self, x):
         k = self._bins(x)
-        a = self.table[k]
-        a += x >= self.split[k]
+        # np.take, not fancy indexing: the same gather at about twice the speed on 1-D tables
+        a = np.take(self.table, k)
+        a += x >= np.take(self.split, k)
         if self.any_multi:
             m = np.flatnonzero(self.multi[k])
             if m.size:
@@ -121,37 +123,50 @@ def basis_rows(deg, u, order, inv=None):
     return out
 
 
+def hodograph_tables(nets, breaks, order):
+    """Per derivative order k <= min(order, p), the coefficient table ``(p-k+1, d, pieces)`` of the k-th
+    derivative of every piece in the Bernstein basis of degree p-k: the hodograph rule (§2.7) applied k times,
+    ``(p-k+1) (P_(i+1) - P_i) / width``, so that evaluation needs only the lower-degree basis."""
+    p = nets.shape[1] - 1
+    with np.errstate(over="ignore"):  # a subnormal-wide piece: its derivatives are huge (inf), as they are
+        scale = 1.0 / np.diff(breaks)
+    tables = [np.ascontiguousarray(np.moveaxis(nets, 0, -1))]  # (p+1, d, pieces)
+    for k in range(1, min(order, p) + 1):
+        prev = tables[-1]
+        with np.errstate(over="ignore", invalid="ignore"):
+            tables.append(np.ascontiguousarray((prev[1:] - prev[:-1]) * ((p - k + 1) * scale)))
+    return tables
+
+
 def evaluate_pieces(breaks, nets, t, order=0, locator=None, slab=65536):
     """Values and derivatives ``(order+1, N, d)`` at ``t`` of the piecewise Bézier curve whose piece ``e``
     over ``[breaks[e], breaks[e+1]]`` has the points ``nets[e]`` ``(p+1, d)``.
 
-    Per slab of parameters: the piece of each parameter, its local parameter, the basis rows, and for
-    every coordinate and basis function one gather from the small table of piece coefficients and one
+    Per slab of parameters: the piece of each parameter, its local parameter, and for each derivative order
+    k the Bernstein rows of degree p-k against the piece's hodograph coefficients (:func:`hodograph_tables`):
+    for every coordinate and basis function one gather from the small coefficient table and one
     multiply-add (channels first, all contiguous). ``t`` must lie in ``[breaks[0], breaks[-1]]``.
     """
     nel, p1, d = nets.shape
     p = p1 - 1
     loc = locator if locator is not None else Locator(breaks)
     width = np.diff(breaks)
-    table = np.ascontiguousarray(np.moveaxis(nets, 0, -1))  # (p+1, d, pieces)
+    tables = hodograph_tables(nets, breaks, order)
     n = t.size
     out = np.empty((order + 1, d, n))
+    out[p + 1:] = 0.0  # derivatives above the degree
     for i0 in range(0, n, slab):
         sl = slice(i0, i0 + slab)
         a = loc(t[sl])
-        w = width[a]
-        u = (t[sl] - breaks[a]) / w  # a division, not a multiplication by 1/w: 1/w overflows on subnormal widths
-        rows = basis_rows(p, u, min(order, p), 1.0 / w if order else None)
-        for k in range(order + 1):
+        u = (t[sl] - np.take(breaks, a)) / np.take(width, a)  # a division, not a multiplication by 1/w: 1/w overflows on subnormal widths
+        for k, table in enumerate(tables):
+            rows = bernstein_rows(p - k, u)
             dst = out[k, :, sl]
-            if k > p:
-                dst[...] = 0.0
-                continue
             for c in range(d):
                 acc = dst[c]
-                np.multiply(rows[k][0], table[0, c][a], out=acc)
-                for i in range(1, p1):
-                    acc += rows[k][i] * table[i, c][a]
+                np.multiply(rows[0], np.take(table[0, c], a), out=acc)
+                for i in range(1, p - k + 1):
+                    acc += rows[i] * np.take(table[i, c], a)
     return np.ascontiguousarray(np.moveaxis(out, 1, 2))
 
 
@@ -172,16 +187,16 @@ class PatchGrid:
     def locate(self, s, t):
         """Patch indices, local parameters and patch widths ``(a, b, u, v, ws, wt)`` of the points."""
         a, b = self.locators[0](s), self.locators[1](t)
-        ds, dt = self.ws[a], self.wt[b]
-        return a, b, (s - self.su[a]) / ds, (t - self.tu[b]) / dt, ds, dt
+        ds, dt = np.take(self.ws, a), np.take(self.wt, b)
+        return a, b, (s - np.take(self.su, a)) / ds, (t - np.take(self.tu, b)) / dt, ds, dt
 
 
 def tensor_rows(grid, u, v, ia, ib, order, out=None):
     """Tensor-product basis rows ``(len(pairs), (p+1)(q+1), m)`` for the derivative pairs ``(k, l)``,
     ``k + l <= order``."""
     p, q = grid.degree
-    bu = basis_rows(p, u, order, grid.inv_s[ia] if order else None)
-    bv = basis_rows(q, v, order, grid.inv_t[ib] if order else None)
+    bu = basis_rows(p, u, order, np.take(grid.inv_s, ia) if order else None)
+    bv = basis_rows(q, v, order, np.take(grid.inv_t, ib) if order else None)
     pairs = [(k, l) for k in range(order + 1) for l in range(order + 1 - k)]
     tb = np.empty((len(pairs), (p + 1) * (q + 1), u.size)) if out is None else out
     for r, (k, l) in enumerate(pairs):
@@ -218,8 +233,8 @@ def evaluate_patches(grid, nets, s, t, order=0, slab=32768):
         for i0 in range(0, n, slab):
             sl = slice(i0, i0 + slab)
             a, b = ia[sl], ib[sl]
-            u = (s[sl] - grid.su[a]) / grid.ws[a]
-            v = (t[sl] - grid.tu[b]) / grid.wt[b]
+            u = (s[sl] - np.take(grid.su, a)) / np.take(grid.ws, a)
+            v = (t[sl] - np.take(grid.tu, b)) / np.take(grid.wt, b)
             _, tb = tensor_rows(grid, u, v, a, b, order)
             X = np.take(flat, ids[sl], axis=0)  # (m, K, d)
             for r, dst in enumerate(views):
