@@ -56,8 +56,8 @@ def _jiggle(obj):
 
 
 def bench_recompute(quick):
-    """Recompute times of the curve, comb, band and band-check features on a 200-pole planar edge and of a
-    quad map, against the interactive target."""
+    """Recompute times of the curve, comb, band and band-check features on a 200-pole planar edge, of a
+    quad map and of a 30 x 30 T-spline, against the interactive target."""
     FreeCAD, Part = import_freecad()
     from cagd_wb.features import curves, interval, quadmap
     repeats = 3 if quick else 5
@@ -100,6 +100,37 @@ def bench_recompute(quick):
             points.Points = pts
         rows.append(_row("B-spline curve of 200 poles (one pole moved)",
                          _time_recompute(doc, points, touch_points, repeats)))
+        rows.extend(_tspline_rows(doc, repeats))
     finally:
         FreeCAD.closeDocument(doc.Name)
+    return rows
+
+
+def _tspline_rows(doc, repeats):
+    """A 30 x 30 bicubic T-spline feature (from a random B-spline surface): recompute after moving one control
+    point, and after inserting one point (a new T-junction)."""
+    from cagd_wb.core.bspline import BSplineSurface, clamped_knots
+    from cagd_wb.core.tspline import TSpline
+    from cagd_wb.features import tspline as ft
+    rng = np.random.default_rng(3)
+    n = 30
+    g = np.stack(np.meshgrid(np.linspace(0, 100, n), np.linspace(0, 100, n), indexing="ij"), axis=-1)
+    pts = np.concatenate([g, rng.normal(0.0, 2.0, (n, n, 1))], axis=-1)
+    ts = TSpline.from_bspline(BSplineSurface(3, 3, clamped_knots(3, n), clamped_knots(3, n), pts))
+    obj = ft.make_tspline(doc, ts, name="TSpline30")
+    doc.recompute()
+    state = {"up": False}
+
+    def touch_move():
+        state["up"] = not state["up"]
+        p = obj.Points[400]
+        ft.move_point(obj, 400, (p.x, p.y, p.z + (0.5 if state["up"] else -0.5)))
+    rows = [_row("T-spline 30x30 (one control point moved)", _time_recompute(doc, obj, touch_move, repeats))]
+    base = ft.tspline_of(obj)
+    spans = iter(range(4, n - 4))
+
+    def touch_insert():
+        i = next(spans)  # a new T-junction in another span at every repeat: each one changes the topology
+        ft.insert_points(obj, [(0.5 * (base.knots_s[i] + base.knots_s[i + 1]), base.knots_t[15])])
+    rows.append(_row("T-spline 30x30 (one point inserted)", _time_recompute(doc, obj, touch_insert, repeats)))
     return rows
