@@ -341,6 +341,7 @@ class _Solver:
             k = int(np.argmax(self.original != 0))
             l = int(np.argmax(self.original[::-1] != 0))
             orig = [float(x) for x in self.original]
+            defl = [float(x) for x in c]
             d0, d1 = float(c[0]), float(c[-1])
 
             def f(_, w):
@@ -348,10 +349,20 @@ class _Solver:
                     return d0
                 if w >= 1.0:
                     return d1
-                return _fine_evaluator(orig)(orig, w) / (w ** k * (1.0 - w) ** l)
+                den = w ** k * (1.0 - w) ** l
+                if den < _DEFLATE_FLOOR:
+                    # u^k (1-u)^l (and p(u) with it) would underflow, to 0 or to a subnormal with few bits
+                    # left (found by make fuzz: a root bracket at u = 4.7e-156 with k = 2): the deflated
+                    # coefficients, whose rounding is a few ulps of theirs, are the accurate form there.
+                    return _fine_evaluator(defl)(defl, w)
+                return _fine_evaluator(orig)(orig, w) / den
             return [(r, 1) for r in illinois(c, u, v, evaluate=f)]
         return [(r, 1) for r in illinois(c, u, v)]
 
+
+#: Below this, ``u^k (1-u)^l`` is too close to the subnormal range (2^60 above the smallest normal float) for
+#: the original coefficients to give the deflated polynomial to full precision.
+_DEFLATE_FLOOR = 2.0 ** 60 * 2.2250738585072014e-308
 
 #: Above this many coefficients the one-point evaluators run on numpy arrays (O(n) vector steps) instead
 #: of Python lists (O(n^2) interpreted steps, 40 ms a call at degree 128).

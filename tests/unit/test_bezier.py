@@ -134,6 +134,17 @@ def test_bounding_box_contains_curve_and_is_tight(c):
     assert np.all(p.max(axis=0) >= hi - speed * 1e-3 - 1e-9 * s)
 
 
+def test_bounding_box_with_a_tiny_coordinate_near_an_end_root():
+    """Found by `make fuzz`: the y-derivative has a double root at t = 0 and a root near t = 4.7e-156, where
+    the deflated evaluation divided by u^2 (1-u)^0, which underflows to 0 (ZeroDivisionError)."""
+    c = BezierCurve([[0.0, 0.0, 0.0]] * 5 + [[0.0, 9.448652818862489e-157, 0.0], [0.0, -1.0, 0.0]],
+                    [1.0] * 7)
+    lo, hi = c.bounding_box()
+    p = c.evaluate(np.linspace(0, 1, 2001))
+    assert np.all(p >= lo) and np.all(p <= hi)
+    assert lo[1] == pytest.approx(-1.0) and hi[1] >= 0.0
+
+
 def test_curvature_comb_teeth():
     c = BezierCurve([[0, 0], [1, 2], [3, -1], [4, 1]])
     base, tips, k = c.curvature_comb(teeth=41, length=2.0)
