@@ -11,7 +11,6 @@
   redone: the time of each of our four methods relative to Bézier clipping on the same pairs.
 - ``bench_intersect`` also times the ``CAGD_Intersect`` recompute on two 200-pole B-spline edges (against issue
   14's 0.3 s) and our :func:`intersections` of those curves against OCC's ``intersectCC``.
-- ``demo_intersect(doc)``: the ``CAGD::Intersect`` feature on a sketch of two crossing curves and a tangent line.
 """
 import os
 import subprocess
@@ -351,19 +350,3 @@ def _table_7_1(rng, quick):
                          "ours": t_clip / count, "peer": t / count, "peer_name": f"our {method}", "unit": "s/pair",
                          "higher_is_better": False, "note": "ratio = relative time with clip = 1"})
     return rows
-
-
-def demo_intersect(doc):
-    """A sketch with two B-spline curves crossing five times and a line tangent to one of them; the
-    intersection feature on every pair of its edges (crossings as red dots, the tangency as a magenta diamond)."""
-    from cagd_wb.features.intersect import crossing_sketch, make_intersect
-    sketch = crossing_sketch(doc, "IntersectDemoSketch", tangent=True)
-    obj = make_intersect(doc, [(sketch, [])], name="IntersectDemo")
-    obj.Label = "Intersection points"
-    doc.recompute()
-    view = getattr(sketch, "ViewObject", None)
-    if view is not None:  # the GUI is up: show the curves under their points, in a colour that reads on white
-        view.Visibility = True
-        view.LineColor = (0.1, 0.3, 0.85)
-        view.LineWidth = 2.0
-    return [sketch, obj]

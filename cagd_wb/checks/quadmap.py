@@ -6,8 +6,8 @@
   trip forward(inverse(P)) in ulps of the point's size, and the C⁰ mesh against OCC patch by patch.
 - ``bench_quadmap``: points per second of our inverse against OCC's ``parameter()``, against the numpy closed
   form of the plain bilinear inverse (both roots, [Wol90]) and against Newton's method, same run, same points.
-- ``demo_quadmap(doc)``: the seed's quad with its pencils, mapped points, and a warped texture on a quad and
-  on a small quad mesh.
+
+The random quads and meshes are :mod:`cagd_wb.samples.quadmap`'s (the demo is there too).
 """
 import numpy as np
 
@@ -15,26 +15,9 @@ from cagd_wb.checks._timing import median_time
 from cagd_wb.core import quadmap as qm
 from cagd_wb.core.quadmap import BirationalQuad, QuadMesh
 from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.samples.quadmap import grid_mesh, random_quad
 
 EPS = np.finfo(float).eps
-
-
-def random_quad(rng, kinds=("convex", "twisted")):
-    """A random well-shaped quad of one of ``kinds`` anywhere within +-500, size 0.1..100."""
-    while True:
-        size = float(10 ** rng.uniform(-1, 2))
-        ang = rng.uniform(0, 2 * np.pi)
-        rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
-        unit = np.array([(0, 0), (1, 0), (0, 1), (1, 1)], float) + rng.uniform(-0.4, 0.4, (4, 2))
-        if "twisted" in kinds and rng.random() < 0.3:
-            unit = unit[[0, 1, 3, 2]]
-        q = rng.uniform(-500, 500, 2) + (unit - 0.5) @ (rot * size).T
-        try:
-            kind = qm.classify(q)
-        except Exception:
-            continue
-        if kind in kinds and np.min(np.abs(qm.turns(q))) > 0.05 * size * size:
-            return q
 
 
 def part_surface(quad, z=0.0):
@@ -107,15 +90,6 @@ def verify_quadmap(rng):
             for k, dev in worst.items()]
 
 
-def grid_mesh(rng, m=3, n=3, jitter=0.25):
-    """A jittered m x n grid of quads: ``(vertices, quads)`` in the corner order Q00, Q10, Q01, Q11."""
-    xs, ys = np.meshgrid(np.arange(m + 1, dtype=float), np.arange(n + 1, dtype=float), indexing="ij")
-    v = np.stack([xs.ravel(), ys.ravel()], axis=1) + rng.uniform(-jitter, jitter, ((m + 1) * (n + 1), 2))
-    idx = lambda i, j: i * (n + 1) + j  # noqa: E731
-    f = [(idx(i, j), idx(i + 1, j), idx(i, j + 1), idx(i + 1, j + 1)) for i in range(m) for j in range(n)]
-    return v, np.array(f)
-
-
 def bench_quadmap(quick):
     FreeCAD, _ = import_freecad()
     rng = np.random.default_rng(2024)
@@ -144,41 +118,3 @@ def bench_quadmap(quick):
         {"benchmark": "quadmap inverse vs Newton on the bilinear map", "ours": rate, "peer": n / t_newton,
          "peer_name": "numpy Newton, 8 steps", "unit": "points/s", "higher_is_better": True, "note": note},
     ]
-
-
-def _demo_texture(folder=None):
-    """Write the demo's checkerboard texture (numpy only) and return its path."""
-    import os
-    import tempfile
-    from cagd_wb.features import quadmap as fq
-    folder = folder or os.path.join(tempfile.gettempdir(), "cagd_wb_images")
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "quadmap_checker.png")
-    fq.write_png(path, fq.checker_texture(256).astype(np.uint8))
-    return path
-
-
-def demo_quadmap(doc):
-    """The seed's Fig. 21.1 quad (x5) with its pencils and axis points; a sketch mapped into the unit square and
-    back; a checkerboard warped onto a concave-looking quad and onto a 3 x 2 quad mesh."""
-    FreeCAD, Part = import_freecad()
-    from cagd_wb.features import quadmap as fq
-    quad = fq.make_quad(doc, corners=[(0, 0), (60, 0), (40, 30), (60, 20)], name="DemoQuad")
-    quad.Label = "Birational quad (Fig. 21.2)"
-    doc.recompute()
-    sketch = doc.addObject("Sketcher::SketchObject", "DemoMapSketch")
-    pts = [FreeCAD.Vector(x, y, 0) for x, y in [(12, 3), (50, 4), (44, 17), (25, 13), (12, 3)]]
-    for a, b in zip(pts[:-1], pts[1:]):
-        sketch.addGeometry(Part.LineSegment(a, b), False)
-    sketch.addGeometry(Part.Circle(FreeCAD.Vector(40, 10, 0), FreeCAD.Vector(0, 0, 1), 4.0), False)
-    doc.recompute()
-    fq.make_map_points(doc, quad, [(sketch, "")], name="DemoMapPoints")
-    texture = _demo_texture()
-    target = fq.make_quad(doc, corners=[(0, -70), (70, -60), (10, -15), (55, -35)], name="DemoWarpQuad")
-    target.Label = "Warp target quad"
-    doc.recompute()
-    fq.make_warped_image(doc, texture, quad=target, resolution=400, name="DemoWarpedImage")
-    v, f = grid_mesh(np.random.default_rng(21), 3, 2, jitter=0.2)
-    v = v * 25 + np.array([100.0, -70.0])
-    fq.make_warped_image(doc, texture, mesh=(v, f, 3), resolution=400, name="DemoWarpedMesh")
-    doc.recompute()

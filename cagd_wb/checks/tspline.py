@@ -11,7 +11,6 @@
   (+ ``Shell``) on the same B-spline surface, and the feature's ``move_point`` + ``execute``; timings are CPU
   time, median of several runs with the spread of the run medians in the note; control-point counts of the
   T-spline, of its B-spline faces and of the single all-lines-extended B-spline.
-- ``demo_tspline(doc)``: a refined T-spline feature with its net.
 """
 import time
 
@@ -335,16 +334,3 @@ def _count_rows(rng, ts):
                                   "extended B-spline", "ours": c["patches"], "peer": c["bspline"],
                      "peer_name": "to_bspline()", "unit": "points", "higher_is_better": False})
     return rows
-
-
-def demo_tspline(doc):
-    """A default patch refined at three points (T-junctions in the net), and its exact B-spline faces."""
-    from cagd_wb.features import tspline
-    obj = tspline.make_tspline(doc, name="DemoTSpline")
-    tspline.insert_points(obj, [(0.25, 0.5)])
-    tspline.insert_points(obj, [(0.75, 0.5)])
-    ts = obj.Proxy.tspline(obj)
-    centre = int(np.argmin(np.abs(ts.anchor_values() - 0.5).sum(axis=1)))  # the control point at (0.5, 0.5)
-    tspline.move_point(obj, centre, (4.0, 4.0, 6.0))
-    obj.Label = "T-spline (refined, one point lifted)"
-    doc.recompute()

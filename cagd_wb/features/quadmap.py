@@ -9,21 +9,21 @@
 - ``CAGD::WarpedImage``: a PNG texture warped onto a quad or a small C⁰ quad mesh (§21.5) by inverse mapping
   each output pixel; the warped PNG is drawn on the quad's bounding rectangle.
 
-Geometry comes from :mod:`cagd_wb.core.quadmap`; the Part surface from :mod:`cagd_wb.occ`. Use the ``make_*``
-functions (what the GUI commands echo).
+Geometry comes from :mod:`cagd_wb.core.quadmap`; every Part shape (the surface, polygons, vertices) from
+:mod:`cagd_wb.occ.shapes`; PNG files are read and written by :mod:`cagd_wb.png`. Use the ``make_*`` functions
+(what the GUI commands echo); the demo's texture is :func:`cagd_wb.samples.quadmap.checker_texture`.
 """
 import os
-import struct
 import tempfile
-import zlib
 
 import numpy as np
 
 from cagd_wb.core import quadmap as qm
 from cagd_wb.core.validate import MAX_BYTES, as_count, as_real, check_budget
-from cagd_wb.errors import CagdError, FormatError, GeometryError, ResourceError
+from cagd_wb.errors import CagdError, GeometryError
 from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ import shapes
+from cagd_wb.png import read_png, write_png
 
 VP_MODULE = "cagd_wb.gui.vp_quadmap"
 CORNER_CHOICES = ["auto", "Q00", "Q10", "Q01", "Q11"]
@@ -33,9 +33,6 @@ MAX_ISOLINES = 500          # isoparameter lines per family (4 points each, and 
 MAX_SAMPLES = 10000         # samples per edge of QuadMapPoints
 MAX_MAP_POINTS = 1_000_000  # all mapped points of one QuadMapPoints (edges x Samples), checked before sampling
 MIN_RESOLUTION, MAX_RESOLUTION = 16, 2048  # pixels along the warped image's longer side (peak ~1.4 GB at 2048)
-#: Largest PNG texture read (pixels); checked from its header before anything is decompressed (the PNG filters
-#: run per byte in Python: a megapixel takes a few seconds).
-MAX_TEXTURE_PIXELS = 1024 * 1024
 
 
 def renamed(exc, names):
@@ -46,11 +43,6 @@ def renamed(exc, names):
         if text.startswith(arg + ":"):
             return type(exc)(prop + ":" + text[len(arg) + 1:])
     return exc
-
-
-def _vectors(points):
-    import FreeCAD
-    return [FreeCAD.Vector(*map(float, p)) for p in np.asarray(points, dtype=float).reshape(-1, 3)]
 
 
 # --- planes: the quad may lie in any plane ---------------------------------------------------------
@@ -118,17 +110,11 @@ def face_corners(face, name="Source"):
 
 def face_normal(face, name="Source"):
     """The normal of a planar face's own plane (any orientation); refuses a curved face."""
-    import Part
-    surface = face.Surface
-    if isinstance(surface, Part.Plane):
-        a = surface.Axis
-        return np.array([a.x, a.y, a.z])
-    if hasattr(face, "findPlane"):
-        plane = face.findPlane()
-        if plane is not None:
-            a = plane.Axis
-            return np.array([a.x, a.y, a.z])
-    raise GeometryError(f"{name}: the face is not planar ({type(surface).__name__}); a quad map needs a plane")
+    normal = shapes.plane_normal(face)
+    if normal is None:
+        raise GeometryError(f"{name}: the face is not planar ({type(face.Surface).__name__}); a quad map needs a "
+                            "plane")
+    return normal
 
 
 # --- the birational quad ---------------------------------------------------------------------------
@@ -190,7 +176,7 @@ class BirationalQuadProxy(ProxyBase):
                 raise GeometryError(f"Source: a quad needs 4 vertices (Q00, Q10, Q01, Q11), got {len(pts)}")
         stored = shapes.points_of_vectors(obj.Corners)
         if stored.shape != pts.shape or not np.array_equal(stored, pts):
-            obj.Corners = _vectors(pts)
+            obj.Corners = shapes.vectors(pts)
         return pts, normal
 
     def frame(self, obj):
@@ -224,21 +210,16 @@ class BirationalQuadProxy(ProxyBase):
             raise renamed(exc, {"corners": where, "weights": "ChosenWeights", "solve": "FreeCorner"}) from None
 
     def build(self, obj):
-        import Part
-        from cagd_wb.occ import to_part
         isolines = as_count(obj.Isolines, "Isolines", 2, MAX_ISOLINES)
         quad, frame = self.quad(obj)
         self._results(obj, quad, frame, isolines)
         pts = self.corners3(obj)
         if np.all(quad.weights > 0) or np.all(quad.weights < 0):
-            geom = to_part(quad.to_bezier_surface())
-            for k, (i, j) in enumerate([(1, 1), (2, 1), (1, 2), (2, 2)]):  # the plane's own poles
-                import FreeCAD
-                geom.setPole(i, j, FreeCAD.Vector(*map(float, pts[k])))
-            return geom.toShape()
+            # the plane's own poles: (Q00, Q01), (Q10, Q11) in OCC's (u, v) order
+            return shapes.surface_face(quad.to_bezier_surface(), poles=pts[[0, 2, 1, 3]].reshape(2, 2, 3))
         report("warning", f"{obj.Label}: a {quad.kind} quad has weights {quad.weights.tolist()}, which a rational "
                           "Bézier patch cannot hold; the shape is its outline only")
-        return Part.makePolygon(_vectors(pts[[0, 1, 3, 2, 0]]))
+        return shapes.polygon(pts[[0, 1, 3, 2, 0]])
 
     def _results(self, obj, quad, frame, isolines):
         w = [float(x) for x in quad.weights]
@@ -255,11 +236,11 @@ class BirationalQuadProxy(ProxyBase):
             ok = abs(a[2]) * 1e12 * size > np.linalg.norm(a[:2] - a[2] * centre)
             finite.append(bool(ok))
             if ok:
-                setattr(obj, name, _vectors(frame.to_world(a[:2] / a[2]))[0])
+                setattr(obj, name, shapes.vectors(frame.to_world(a[:2] / a[2]))[0])
         obj.AxisFinite = finite
         segs_s, segs_t = pencil_segments(quad, isolines)
-        obj.PencilS = _vectors(frame.to_world(segs_s))
-        obj.PencilT = _vectors(frame.to_world(segs_t))
+        obj.PencilS = shapes.vectors(frame.to_world(segs_s))
+        obj.PencilT = shapes.vectors(frame.to_world(segs_t))
 
 
 def pencil_segments(quad, count):
@@ -291,7 +272,7 @@ def make_quad(doc, vertices=None, face=None, corners=None, weights=None, free="a
     obj = BirationalQuadProxy.create(doc, name, label="Birational quad")
     if vertices:
         obj.Source = [(o, [s or "Vertex1"]) for o, s in vertices]
-        obj.Corners = _vectors(shapes.linked_points([(o, s or "Vertex1") for o, s in vertices]))
+        obj.Corners = shapes.vectors(shapes.linked_points([(o, s or "Vertex1") for o, s in vertices]))
     elif face is not None:
         o, s = face if isinstance(face, (tuple, list)) else (face, "Face1")
         obj.Source = [(o, [s or "Face1"])]
@@ -299,7 +280,7 @@ def make_quad(doc, vertices=None, face=None, corners=None, weights=None, free="a
         c = np.asarray(corners, dtype=float)
         if c.ndim == 2 and c.shape[1] == 2:
             c = np.hstack([c, np.zeros((len(c), 1))])
-        obj.Corners = _vectors(c)
+        obj.Corners = shapes.vectors(c)
     if weights is not None:
         obj.ChosenWeights = [float(w) for w in weights]
     obj.FreeCorner = free
@@ -378,13 +359,12 @@ class QuadMapPointsProxy(ProxyBase):
         return origin, side
 
     def build(self, obj):
-        import Part
         quad, frame = _linked_quad(obj)
         origin, side = self.square(obj, quad)
         groups = self.groups(obj)
         params, edges, worst, singular = [], [], 0.0, 0
         square = origin + side * np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)], float)
-        edges.append(Part.makePolygon(_vectors(frame.to_world(square))))
+        edges.append(shapes.polygon(frame.to_world(square)))
         for kind, pts in groups:
             local = frame.to_local(pts)
             st, flag = quad.inverse(local, return_singular=True)
@@ -396,18 +376,18 @@ class QuadMapPointsProxy(ProxyBase):
             params.extend(np.hstack([st, np.zeros((len(st), 1))]))
             in_square = frame.to_world(origin + side * st[good])
             if kind == "curve" and good.sum() >= 2:
-                edges.append(Part.makePolygon(_vectors(in_square)))
-                edges.append(Part.makePolygon(_vectors(frame.to_world(back))))
+                edges.append(shapes.polygon(in_square))
+                edges.append(shapes.polygon(frame.to_world(back)))
             else:
-                edges.extend(Part.Vertex(v) for v in _vectors(in_square))
-                edges.extend(Part.Vertex(v) for v in _vectors(frame.to_world(back)))
-        obj.Parameters = _vectors(np.nan_to_num(np.array(params), nan=0.0))
+                edges.extend(shapes.vertices(in_square))
+                edges.extend(shapes.vertices(frame.to_world(back)))
+        obj.Parameters = shapes.vectors(np.nan_to_num(np.array(params), nan=0.0))
         obj.RoundTrip = worst
         obj.Singular = singular
         if singular:
             report("warning", f"{obj.Label}: {singular} point(s) lie on the singular line (§21.3) and have no "
                               "unique pre-image; they are left out")
-        return Part.Compound(edges)
+        return shapes.compound(edges)
 
 
 def _linked_quad(obj):
@@ -491,7 +471,6 @@ class WarpedImageProxy(ProxyBase):
         return mesh, frame, uv
 
     def build(self, obj):
-        import Part
         if not obj.ImageFile or not os.path.exists(obj.ImageFile):
             raise GeometryError(f"ImageFile: {obj.ImageFile!r} does not exist")
         if obj.Quad is not None:
@@ -517,7 +496,7 @@ class WarpedImageProxy(ProxyBase):
         obj.Rectangle = [float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])]
         rect = frame.to_world(np.array([(lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1]),
                                         (lo[0], lo[1])]))
-        return Part.Face(Part.makePolygon(_vectors(rect)))
+        return shapes.polygon_face(rect)
 
 
 def _output_folder(obj):
@@ -541,126 +520,7 @@ def make_warped_image(doc, image_file, quad=None, mesh=None, resolution=400, nam
         v = np.asarray(v, dtype=float)
         if v.shape[1] == 2:
             v = np.hstack([v, np.zeros((len(v), 1))])
-        obj.MeshVertices = _vectors(v)
+        obj.MeshVertices = shapes.vectors(v)
         obj.MeshQuads = [int(i) for i in np.asarray(f).ravel()]
         obj.MeshColumns = int(cols)
     return obj
-
-
-# --- PNG, in numpy (no imaging library in FreeCAD's Python) ---------------------------------------
-def write_png(path, rgba):
-    """Write ``(H, W, 4)`` uint8 as an 8-bit RGBA PNG."""
-    a = np.ascontiguousarray(rgba, dtype=np.uint8)
-    h, w = a.shape[:2]
-    raw = b"".join(b"\x00" + a[y].tobytes() for y in range(h))
-
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))
-    png += chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
-    with open(path, "wb") as fh:
-        fh.write(png)
-
-
-def read_png(path):
-    """Read an 8-bit RGB/RGBA/grey PNG (non-interlaced) as ``(H, W, 4)`` floats 0..255."""
-    with open(path, "rb") as fh:
-        data = fh.read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise FormatError(f"ImageFile: {path} is not a PNG file")
-    pos, idat, hdr = 8, [], None
-    while pos + 8 <= len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR" and len(body) == 13:
-            hdr = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat.append(body)
-        pos += 12 + n
-    if hdr is None:
-        raise FormatError(f"ImageFile: {path} has no PNG header (IHDR)")
-    w, h, depth, ctype, _, _, interlace = hdr
-    channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
-    if depth != 8 or channels is None or interlace:
-        raise FormatError(f"ImageFile: {path}: only 8-bit non-interlaced grey/RGB/RGBA PNGs are read (depth "
-                          f"{depth}, colour type {ctype}, interlace {interlace})")
-    if not 0 < w * h <= MAX_TEXTURE_PIXELS:
-        raise ResourceError(f"ImageFile: {path} is {w} x {h} pixels; at most {MAX_TEXTURE_PIXELS} pixels are read")
-    size = h * (1 + w * channels)
-    try:  # never inflate more than the header promises (a decompression bomb stops there)
-        raw = zlib.decompressobj().decompress(b"".join(idat), size)
-    except zlib.error as exc:
-        raise FormatError(f"ImageFile: {path}: corrupt image data ({exc})") from None
-    if len(raw) != size:
-        raise FormatError(f"ImageFile: {path}: image data holds {len(raw)} bytes, the header needs {size}")
-    raw = np.frombuffer(raw, dtype=np.uint8).reshape(h, 1 + w * channels)
-    out = np.zeros((h, w * channels), dtype=np.int32)
-    prev = np.zeros(w * channels, dtype=np.int32)
-    c = channels
-    for y in range(h):
-        f, line = raw[y, 0], raw[y, 1:].astype(np.int32)
-        if f == 0:
-            cur = line
-        elif f == 2:
-            cur = (line + prev) & 255
-        else:  # Sub, Average, Paeth depend on the pixel to the left: sequential
-            cur = line.copy()
-            for x in range(len(cur)):
-                left = cur[x - c] if x >= c else 0
-                up, ul = prev[x], (prev[x - c] if x >= c else 0)
-                if f == 1:
-                    cur[x] = (cur[x] + left) & 255
-                elif f == 3:
-                    cur[x] = (cur[x] + (left + up) // 2) & 255
-                else:
-                    p = left + up - ul
-                    pa, pb, pc = abs(p - left), abs(p - up), abs(p - ul)
-                    pred = left if pa <= pb and pa <= pc else (up if pb <= pc else ul)
-                    cur[x] = (cur[x] + pred) & 255
-        out[y] = cur
-        prev = cur
-    img = out.reshape(h, w, c).astype(float)
-    if c == 1:
-        img = np.repeat(img, 3, axis=2)
-    elif c == 2:
-        img = np.concatenate([np.repeat(img[..., :1], 3, axis=2), img[..., 1:]], axis=2)
-    if img.shape[2] == 3:
-        img = np.concatenate([img, np.full(img.shape[:2] + (1,), 255.0)], axis=2)
-    return img
-
-
-_FONT = {  # 5 x 7 bitmaps, one string a row
-    "C": ["01111", "10000", "10000", "10000", "10000", "10000", "01111"],
-    "A": ["01110", "10001", "10001", "11111", "10001", "10001", "10001"],
-    "G": ["01111", "10000", "10000", "10111", "10001", "10001", "01110"],
-    "D": ["11110", "10001", "10001", "10001", "10001", "10001", "11110"],
-    "2": ["01110", "10001", "00001", "00110", "01000", "10000", "11111"],
-    "1": ["00100", "01100", "00100", "00100", "00100", "00100", "01110"],
-}
-
-
-def checker_texture(size=256, squares=8, text="CAGD 21"):
-    """A test texture: a two-colour checkerboard, a red border, coloured corners and ``text`` in the middle."""
-    n = size
-    y, x = np.mgrid[0:n, 0:n]
-    check = ((x * squares // n) + (y * squares // n)) % 2
-    img = np.zeros((n, n, 4))
-    img[..., :3] = np.where(check[..., None] == 1, [40, 90, 200], [235, 235, 225])
-    img[..., 3] = 255
-    border = (x < n // 64 + 2) | (y < n // 64 + 2) | (x >= n - n // 64 - 2) | (y >= n - n // 64 - 2)
-    img[border, :3] = [200, 30, 30]
-    img[: n // 8, : n // 8, :3] = [250, 200, 0]  # top-left (s = 0, t = 1) marked yellow
-    chars = [c for c in text]
-    scale = max(1, n // (6 * len(chars) + 4))
-    width = 6 * len(chars) * scale
-    x0, y0 = (n - width) // 2, (n - 7 * scale) // 2
-    img[y0 - scale: y0 + 8 * scale, x0 - scale: x0 + width, :3] = [255, 255, 255]
-    for k, ch in enumerate(chars):
-        rows = _FONT.get(ch)
-        if rows is None:
-            continue
-        bm = np.array([[c == "1" for c in r] for r in rows])
-        big = np.kron(bm, np.ones((scale, scale), dtype=bool))
-        block = img[y0: y0 + 7 * scale, x0 + 6 * k * scale: x0 + 6 * k * scale + 5 * scale]
-        block[big, :3] = [0, 0, 0]
-    return img

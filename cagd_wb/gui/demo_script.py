@@ -1,17 +1,21 @@
 """Runs inside the FreeCAD GUI (``python -m cagd_wb demo --out DIR`` starts it through :mod:`.launch`).
 
-Creates a document, calls every ``demo_*(doc)`` entry of :mod:`cagd_wb.checks`, recomputes, saves
+Creates a document, calls every ``demo_*(doc)`` function of the modules of :mod:`cagd_wb.samples` (one module a
+capability, in name order; :func:`demo_entries`), recomputes, saves
 ``demo.FCStd`` into ``$CAGD_DEMO_OUT`` and renders one ``<module>_<entry>.png`` per entry (the other objects
 hidden, the view fitted; top view for flat results, isometric otherwise) and ``overview.png``, a contact sheet
 of those renders. Prints a summary; exits non-zero if any entry raised or left an
 object that failed to recompute.
 """
+import importlib
 import os
+import pkgutil
 import traceback
 
 import FreeCAD
 import FreeCADGui as Gui
 
+import cagd_wb.samples as samples
 from cagd_wb.gui import launch
 
 WIDTH, HEIGHT = 1200, 800
@@ -59,14 +63,26 @@ def contact_sheet(path, tiles, columns=2, scale=0.5):
     return sheet.save(path)
 
 
+def demo_entries():
+    """``[(module_name, function_name, function)]``: every ``demo_*`` function defined in a module of
+    :mod:`cagd_wb.samples`, sorted by module, then name."""
+    out = []
+    for info in sorted(pkgutil.iter_modules(samples.__path__), key=lambda m: m.name):
+        mod = importlib.import_module(f"{samples.__name__}.{info.name}")
+        for name in sorted(vars(mod)):
+            fn = getattr(mod, name)
+            if name.startswith("demo_") and callable(fn) and getattr(fn, "__module__", None) == mod.__name__:
+                out.append((info.name, name, fn))
+    return out
+
+
 def main():
-    from cagd_wb.checks import entries
     out = os.path.abspath(os.environ.get("CAGD_DEMO_OUT", "demo"))
     os.makedirs(out, exist_ok=True)
     Gui.activateWorkbench("CagdWorkbench")
     doc = FreeCAD.newDocument("CAGD_demo")
     groups, rows = [], []
-    for mod, name, fn in entries("demo_"):
+    for mod, name, fn in demo_entries():
         before = {o.Name for o in doc.Objects}
         row = {"entry": f"{mod}.{name}", "objects": 0, "failed": [], "error": None, "image": None}
         try:

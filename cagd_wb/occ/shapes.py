@@ -9,7 +9,7 @@ import numpy as np
 from cagd_wb.core.bezier import comb_from_derivatives
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.errors import GeometryError, SelectionError
-from cagd_wb.occ import from_part, to_edge
+from cagd_wb.occ import from_part, to_edge, to_part
 from cagd_wb.occ.freecad import import_freecad
 
 
@@ -245,3 +245,58 @@ def edge_nurbs(edge):
     if not isinstance(c, BSplineCurve):
         c = BSplineCurve.from_bezier(c)
     return c
+
+
+# --- plain shapes from point arrays (what features would otherwise build with Part themselves) -------------
+def vectors(points):
+    """``[FreeCAD.Vector]`` of ``(n, 3)`` points."""
+    return [_vector(p) for p in np.asarray(points, dtype=float).reshape(-1, 3)]
+
+
+def polygon(points):
+    """The polyline wire through ``points`` (``(n, 3)``, n >= 2) as given: close it by repeating the first."""
+    _, Part = import_freecad()
+    return Part.makePolygon(vectors(points))
+
+
+def polygon_face(points):
+    """The planar face bounded by the closed polygon ``points`` (first point repeated at the end)."""
+    _, Part = import_freecad()
+    return Part.Face(polygon(points))
+
+
+def vertices(points):
+    """``[Part.Vertex]`` at ``points`` (``(n, 3)``)."""
+    _, Part = import_freecad()
+    return [Part.Vertex(v) for v in vectors(points)]
+
+
+def compound(shapes):
+    """``Part.Compound`` of ``shapes``."""
+    _, Part = import_freecad()
+    return Part.Compound(list(shapes))
+
+
+def plane_normal(face):
+    """The unit normal ``(3,)`` of a planar face's own plane (a ``Part.Plane``, else ``findPlane()``), or
+    ``None`` for a face that is not planar."""
+    _, Part = import_freecad()
+    surface = face.Surface
+    plane = surface if isinstance(surface, Part.Plane) else (face.findPlane() if hasattr(face, "findPlane") else None)
+    if plane is None:
+        return None
+    a = plane.Axis
+    return np.array([a.x, a.y, a.z])
+
+
+def surface_face(surface, poles=None):
+    """The face of a core Bézier/B-spline ``surface`` (through :func:`cagd_wb.occ.to_part`); ``poles``
+    (``(nu, nv, 3)``), when given, replaces its control points, e.g. by the world positions of a surface
+    computed in plane coordinates (the weights stay)."""
+    geom = to_part(surface)
+    if poles is not None:
+        p = np.asarray(poles, dtype=float)
+        for i in range(p.shape[0]):
+            for j in range(p.shape[1]):
+                geom.setPole(i + 1, j + 1, _vector(p[i, j]))  # OCC counts from 1
+    return geom.toShape()

@@ -12,7 +12,7 @@ Contents:
   kernel and converted by :func:`cagd_wb.occ.to_part`;
 - ``Fixture``: a ``Part::FeaturePython`` with a proxy defined here (every common property type, a link, a
   unicode string, JSON proxy state, a shape built in ``execute``);
-- the workbench's own features, through every ``demo_*(doc)`` entry of :mod:`cagd_wb.checks` that runs
+- the workbench's own features, through every ``demo_*(doc)`` entry of :mod:`cagd_wb.samples` that runs
   without the GUI, and the curve features of :mod:`cagd_wb.features.curves`.
 
 The proxy lives in this module under a unique top-level name (``cagd_fc1_fixture``): FreeCAD stores the
@@ -113,6 +113,21 @@ def _kernel_geometry(doc):
     face.Shape = to_part(surf).toShape()
 
 
+def _demo_entries():
+    """``[(module, name, fn)]``: the ``demo_*`` functions of :mod:`cagd_wb.samples`' modules (as the demo runs
+    them, ``cagd_wb/gui/demo_script.py``, which starts the GUI when imported)."""
+    import importlib
+    import pkgutil
+
+    import cagd_wb.samples as samples
+    out = []
+    for info in sorted(pkgutil.iter_modules(samples.__path__), key=lambda m: m.name):
+        mod = importlib.import_module(f"{samples.__name__}.{info.name}")
+        out.extend((info.name, n, getattr(mod, n)) for n in sorted(vars(mod))
+                   if n.startswith("demo_") and getattr(getattr(mod, n), "__module__", None) == mod.__name__)
+    return out
+
+
 def _workbench_features(doc, notes):
     """The workbench's own features: the curve features, then every demo_* entry that runs without the GUI."""
     curves_file = os.path.join(REPO, "cagd_wb", "features", "curves.py")
@@ -126,10 +141,9 @@ def _workbench_features(doc, notes):
     else:
         notes.append("cagd_wb/features/curves.py is missing: no curve features")
     try:
-        from cagd_wb import checks
-        demos = checks.entries("demo_")
+        demos = _demo_entries()
     except Exception as exc:  # a broken module of others is reported, not hidden
-        notes.append(f"cagd_wb.checks failed to load: {type(exc).__name__}: {exc}")
+        notes.append(f"cagd_wb.samples failed to load: {type(exc).__name__}: {exc}")
         demos = []
     for module, name, fn in demos:
         before = {o.Name for o in doc.Objects}

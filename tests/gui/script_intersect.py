@@ -89,7 +89,8 @@ def main():
     sketch = None
     whole = None
     with checks.step("a whole sketch with a tangent line"):
-        sketch = fi.crossing_sketch(doc, "TangentSketch", tangent=True)
+        from cagd_wb.samples.intersect import crossing_sketch
+        sketch = crossing_sketch(doc, "TangentSketch", tangent=True)
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(doc.Name, sketch.Name)
         before = {o.Name for o in doc.Objects}

@@ -214,7 +214,7 @@ def main():
                       testing.diff(before, testing.snapshot(doc))[:5])
     warped = []
     with checks.step("warped images"):
-        from cagd_wb.checks.quadmap import demo_quadmap
+        from cagd_wb.samples.quadmap import demo_quadmap
         before = {o.Name for o in doc.Objects}
         demo_quadmap(doc)
         doc.recompute()

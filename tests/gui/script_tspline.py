@@ -130,7 +130,7 @@ def main():
         doc.recompute()
         checks.expect("valid again", not ("Invalid" in ts_obj.State or "Error" in ts_obj.State), ts_obj.State)
     with checks.step("from a B-spline face, to B-spline faces, import, demo"):
-        from cagd_wb.checks.tspline import demo_tspline
+        from cagd_wb.samples.tspline import demo_tspline
         for cls in (TSplineCommand, TSplineToBSplineCommand, TSplineImportCommand):
             cls.prepare_test(doc)
             before = {o.Name for o in doc.Objects}

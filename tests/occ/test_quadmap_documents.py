@@ -5,7 +5,7 @@ from cagd_wb.occ.freecad import import_freecad
 
 FreeCAD, Part = import_freecad()
 
-from cagd_wb.checks.quadmap import _demo_texture  # noqa: E402
+from cagd_wb.samples.quadmap import texture_file  # noqa: E402
 from cagd_wb.features import quadmap as fq  # noqa: E402
 
 CORNERS = [(0, 0, 0), (12, 0, 0), (8, 6, 0), (12, 4, 0)]
@@ -19,7 +19,7 @@ def _reopen(doc, folder):
 
 
 def test_texture_travels_inside_the_document(tmp_path):
-    tex = _demo_texture(str(tmp_path / "tex"))
+    tex = texture_file(str(tmp_path / "tex"))
     doc = FreeCAD.newDocument("warp_inside")
     quad = fq.make_quad(doc, corners=CORNERS)
     warp = fq.make_warped_image(doc, tex, quad=quad)
@@ -39,7 +39,7 @@ def test_texture_travels_inside_the_document(tmp_path):
 
 
 def test_schema_1_outside_path_is_migrated_into_the_document(tmp_path):
-    tex = _demo_texture(str(tmp_path / "tex"))
+    tex = texture_file(str(tmp_path / "tex"))
     doc = FreeCAD.newDocument("warp_schema1")
     quad = fq.make_quad(doc, corners=CORNERS)
     warp = fq.make_warped_image(doc, tex, quad=quad)

@@ -14,6 +14,8 @@ FreeCAD, Part = import_freecad()
 
 from cagd_wb.errors import FormatError, GeometryError, ResourceError, SelectionError, TopologyError  # noqa: E402
 from cagd_wb.features import quadmap as fq  # noqa: E402
+from cagd_wb.png import read_png, write_png  # noqa: E402
+from cagd_wb.samples.quadmap import checker_texture  # noqa: E402
 
 SEED = [(0, 0, 0), (60, 0, 0), (40, 30, 0), (60, 20, 0)]
 
@@ -30,7 +32,7 @@ def doc():
 @pytest.fixture
 def texture(tmp_path):
     path = str(tmp_path / "checker.png")
-    fq.write_png(path, fq.checker_texture(64).astype(np.uint8))
+    write_png(path, checker_texture(64).astype(np.uint8))
     return path
 
 
@@ -289,7 +291,7 @@ def test_bad_image_files(doc, tmp_path, texture):
     bomb = tmp_path / "bomb.png"
     bomb.write_bytes(b"\x89PNG\r\n\x1a\n" + header + _png_chunk(b"IDAT", zlib.compress(b"\x00" * 10 ** 8))
                      + _png_chunk(b"IEND", b""))
-    assert fq.read_png(str(bomb)).shape == (10, 10, 4)
+    assert read_png(str(bomb)).shape == (10, 10, 4)
     short = tmp_path / "short.png"
     short.write_bytes(b"\x89PNG\r\n\x1a\n" + header + _png_chunk(b"IDAT", zlib.compress(b"\x00" * 100))
                       + _png_chunk(b"IEND", b""))

@@ -4,11 +4,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from cagd_wb.checks.quadmap import grid_mesh, part_surface, random_quad
+from cagd_wb.checks.quadmap import part_surface
 from cagd_wb.core.quadmap import BirationalQuad, QuadMesh
 from cagd_wb.errors import GeometryError
 from cagd_wb.occ import from_part, to_part
 from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.samples.quadmap import grid_mesh, random_quad
 from strategies import examples
 
 FreeCAD, Part = import_freecad()

@@ -1,5 +1,5 @@
-"""Demo entries of the curve toolkit's FreeCAD side (issue 17): fits with whiskers and combs, an FFD lattice,
-region properties. The kernel's verify and bench entries are in :mod:`cagd_wb.checks.toolkit`."""
+"""Toolkit geometry for the demo (issue 17): fits with whiskers and combs, an FFD lattice, region properties
+(``python -m cagd_wb demo``). The kernel's verify and bench entries are in :mod:`cagd_wb.checks.toolkit`."""
 
 
 def demo_fit(doc):
