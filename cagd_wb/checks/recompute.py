@@ -10,22 +10,10 @@ Inputs are the README tour's and the heavy ones a user meets: a planar B-spline 
 import numpy as np
 
 from cagd_wb.checks._timing import median_time
+from cagd_wb.checks.fixtures import random_walk_feature
 from cagd_wb.occ.freecad import import_freecad
 
 TARGET = 0.3  # seconds: the wait a user accepts after an edit
-
-
-def _edge_feature(doc, name, poles, rng=None, offset=(0.0, 0.0)):
-    """A Part::Feature holding a planar cubic B-spline edge through ``poles`` random-walk points."""
-    FreeCAD, Part = import_freecad()
-    rng = rng or np.random.default_rng(1)
-    x = np.linspace(0.0, 100.0, poles)
-    y = np.cumsum(rng.normal(0.0, 1.0, poles)) + offset[1]
-    geom = Part.BSplineCurve()
-    geom.buildFromPoles([FreeCAD.Vector(float(a) + offset[0], float(b), 0.0) for a, b in zip(x, y)], False, 3)
-    obj = doc.addObject("Part::Feature", name)
-    obj.Shape = geom.toShape()
-    return obj
 
 
 def _time_recompute(doc, feature, touch, repeats):
@@ -58,13 +46,13 @@ def _jiggle(obj):
 def bench_recompute(quick):
     """Recompute times of the curve, comb, band and band-check features on a 200-pole planar edge and of a
     quad map, against the interactive target."""
-    FreeCAD, Part = import_freecad()
+    FreeCAD, _ = import_freecad()
     from cagd_wb.features import curves, interval, quadmap
     repeats = 3 if quick else 5
     rows = []
     doc = FreeCAD.newDocument("CagdBenchRecompute")
     try:
-        edge = _edge_feature(doc, "Edge200", 200)
+        edge = random_walk_feature(doc, "Edge200", 200)
         doc.recompute()
         comb = curves.make_comb(doc, (edge, "Edge1"))
         doc.recompute()
@@ -74,7 +62,7 @@ def bench_recompute(quick):
         doc.recompute()
         rows.append(_row("tolerance band (tol 0.5) around a 200-pole edge",
                          _time_recompute(doc, band, _jiggle(edge), repeats)))
-        probe = _edge_feature(doc, "Probe200", 200, np.random.default_rng(1), offset=(0.0, 0.2))
+        probe = random_walk_feature(doc, "Probe200", 200, np.random.default_rng(1), offset=(0.0, 0.2))
         doc.recompute()
         check = interval.make_check(doc, band, (probe, "Edge1"))
         doc.recompute()
