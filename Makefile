@@ -2,7 +2,12 @@
 PY ?= /usr/bin/python3
 DEMO_OUT ?= demo
 
-.PHONY: setup demo test test-core test-freecad1 fuzz screenshots verify bench install uninstall
+.PHONY: setup demo test test-core test-freecad1 lint fuzz screenshots verify bench install uninstall
+
+# ruff, pinned; `make lint` installs it once into $(TOOLS) (see .ci/install-deps).
+RUFF_VERSION = 0.17.7
+TOOLS ?= $(HOME)/.cache/cagd-wb/tools
+RUFF = $(TOOLS)/ruff-$(RUFF_VERSION)/bin/ruff
 
 setup:
 	bash .ci/install-deps
@@ -10,9 +15,14 @@ setup:
 demo: setup
 	$(PY) -m cagd_wb demo --out $(DEMO_OUT)
 
-test: setup
+test: setup lint
 	$(PY) -m pytest tests
 	$(MAKE) test-freecad1
+
+# ruff (pycodestyle, pyflakes, import order; ruff.toml) on the whole checkout.
+lint:
+	RUFF_VERSION=$(RUFF_VERSION) TOOLS=$(TOOLS) bash .ci/install-deps lint
+	$(RUFF) check .
 
 # The unit, OCC and GUI suites on this machine's FreeCAD only.
 test-core: setup

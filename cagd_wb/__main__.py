@@ -8,7 +8,6 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 import traceback
 

@@ -242,7 +242,8 @@ def main():
         q2 = doc.getObject(name)
         checks.expect("restored weights", q2 is not None and list(q2.Weights) == weights)
         checks.expect("proxy restored", q2 is not None and type(q2.Proxy).__name__ == "BirationalQuadProxy")
-        checks.expect("overlay rebuilt on restore", q2 is not None and q2.ViewObject.Proxy.axis_markers.numPoints.getValue() == 2)
+        checks.expect("overlay rebuilt on restore",
+                      q2 is not None and q2.ViewObject.Proxy.axis_markers.numPoints.getValue() == 2)
         bad = [o.Label for o in doc.Objects if "Invalid" in o.State or "Error" in o.State]
         checks.expect("everything recomputes", not bad, bad)
     return checks.results()

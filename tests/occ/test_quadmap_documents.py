@@ -5,8 +5,8 @@ from cagd_wb.occ.freecad import import_freecad
 
 FreeCAD, Part = import_freecad()
 
-from cagd_wb.samples.quadmap import texture_file  # noqa: E402
 from cagd_wb.features import quadmap as fq  # noqa: E402
+from cagd_wb.samples.quadmap import texture_file  # noqa: E402
 
 CORNERS = [(0, 0, 0), (12, 0, 0), (8, 6, 0), (12, 4, 0)]
 

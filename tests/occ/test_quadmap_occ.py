@@ -1,8 +1,7 @@
 """Birational quad maps against OCC: the same rational 1x1 Part.BezierSurface, value() and parameter()."""
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
+from hypothesis import given, strategies as st
 
 from cagd_wb.checks.quadmap import part_surface
 from cagd_wb.core.quadmap import BirationalQuad, QuadMesh

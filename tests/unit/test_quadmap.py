@@ -3,8 +3,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
-from hypothesis import strategies as st
+from hypothesis import assume, given, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from cagd_wb.core import quadmap as qm
