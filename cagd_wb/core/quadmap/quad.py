@@ -1,44 +1,16 @@
-"""Birational quadrilateral maps (seed ch. 21).
+"""One birational quad (seed §21.1-§21.3): the predicates of four corners (turns, kind, rho), the weight solved
+by (21.6), and :class:`BirationalQuad` with its forward map (21.2) and rational linear inverse (21.8)-(21.11).
 
-A planar quad ``Q00, Q10, Q01, Q11`` defines the bilinear map (21.1), generally 2:1 with an inverse that
-needs a square root. Giving the corners weights that satisfy (21.6),
-
-    w00 w11 / (w01 w10) = rho = |Q01 Q00 Q10| |Q10 Q11 Q01| / (|Q11 Q01 Q00| |Q00 Q10 Q11|),
-
-makes the rational bilinear map (21.2) birational: the s-isoparameter lines form a pencil through the axis
-point ``A_s`` and the t-isoparameter lines a pencil through ``A_t`` (21.3), and the inverse is rational
-linear, (21.8)-(21.11).
-
-Notation used throughout: ``|ABC|`` is the triple product of homogeneous points ``(x, y, 1)``, i.e. twice the
-signed area of triangle ABC. The *turn* at a corner is the triple product of the corner with its two
-neighbours along the boundary ``Q00 -> Q10 -> Q11 -> Q01``:
-
-    T00 = |Q01 Q00 Q10|,  T10 = |Q00 Q10 Q11|,  T11 = |Q10 Q11 Q01|,  T01 = |Q11 Q01 Q00|,
-
-so (21.6) reads ``w00 w11 T01 T10 = w01 w10 T00 T11`` and the affine weights (21.13) are
-``w00 : w10 : w01 : w11 = T11 : T01 : T10 : T00``. All four turns share a sign for a convex quad; one
-differs at the concave corner of a non-convex quad (rho < 0, a negative weight, Fig. 21.4.a); two differ for
-a twisted (self-intersecting) quad (Fig. 21.4.b); a zero turn means three collinear corners (Fig. 21.3), whose
-middle corner gets weight 0.
-
-Expanding ``A_s`` and ``A_t`` with ``(A x B) x (C x D) = (A.(B x D)) C - (A.(B x C)) D`` turns the inversion
-equations into two edge-line functions each:
-
-    (21.8)  s = a L0 / (a L0 - b L1),  a = -w01 T11, b = -w11 T01
-    (21.9)  s = a L0 / (a L0 - b L1),  a = -w00 T10, b = -w10 T00
-    (21.10) t = a M0 / (a M0 - b M1),  a =  w10 T11, b =  w11 T10
-    (21.11) t = a M0 / (a M0 - b M1),  a =  w00 T01, b =  w01 T00
-
-with ``L0 = |Q00 Q01 P|`` (edge s = 0), ``L1 = |Q10 Q11 P|`` (edge s = 1), ``M0 = |Q00 Q10 P|`` (edge t = 0),
-``M1 = |Q01 Q11 P|`` (edge t = 1). Nothing here passes through the axis points, which go to infinity as the
-quad approaches a parallelogram: the inverse stays as well conditioned as the edge distances are.
+The notation (turns ``T``, the edge-line functions ``L0, L1, M0, M1``) is the package's, :mod:`cagd_wb.core.quadmap`.
+``parameter_pairs`` and ``point_rows`` are the argument checks that the package's other modules share.
 """
 import math
 
 import numpy as np
 
-from cagd_wb.core.validate import MAX_BYTES, as_array, as_count, as_points, as_real, as_tolerance, check_budget
-from cagd_wb.errors import DomainError, GeometryError, ResourceError, ToleranceError, TopologyError
+from cagd_wb.core.bezier_surface import BezierSurface
+from cagd_wb.core.validate import MAX_BYTES, as_array, as_count, as_real, check_budget
+from cagd_wb.errors import DomainError, GeometryError
 
 #: Corner names in the order of the public arrays.
 CORNERS = ("00", "10", "01", "11")
@@ -53,13 +25,6 @@ SINGULAR_ULPS = 16.0
 
 #: Most points one isoparameter line is sampled at (:meth:`BirationalQuad.s_isoline`).
 MAX_ISOLINE_POINTS = 10 ** 6
-#: Most Newton steps of the comparison peer :func:`bilinear_inverse_newton`.
-MAX_NEWTON_ITERATIONS = 100
-#: Most quads of a :class:`QuadMesh`: mesh_weights grows it one quad at a time (quadratic in Python) and
-#: the inverse locates points quad by quad; 1000 quads take a few seconds. Vertices: at most 4 per quad.
-MAX_MESH_QUADS = 1000
-#: Longest side of a warped raster (pixels); the memory estimate :func:`warp_bytes` is checked as well.
-MAX_RASTER_SIDE = 16384
 
 _EPS = np.finfo(float).eps
 
@@ -191,8 +156,9 @@ def default_free_corner(corners):
     return 2
 
 
-def _pow2_weights(w):
-    """``(w / 2**k, 2**k)`` with ``max |w / 2**k|`` in [0.5, 1): exact, and the same map (21.2)."""
+def pow2_weights(w):
+    """Weights scaled by a power of two, as every computation of the package uses them: ``(w / 2**k, 2**k)``
+    with ``max |w / 2**k|`` in [0.5, 1): exact, and the same map (21.2)."""
     k = _pow2_scale(float(np.max(np.abs(w))))
     return w / k, k
 
@@ -225,6 +191,39 @@ def solve_weight(corners, weights, free, name="free"):
     if not np.isfinite(w[k]):
         raise GeometryError(f"weights: the solved weight w{CORNERS[k]} overflows (weights {w.tolist()})")
     return w
+
+
+def parameter_pairs(s, t):
+    """``(s, t)`` as two flat float arrays of one length (broadcast), refusing non-finite values and a pair
+    count beyond the memory budget; messages name ``s`` and ``t``."""
+    s = as_array(s, "s", finite=False)
+    t = as_array(t, "t", finite=False)
+    for name, a in (("s", s), ("t", t)):
+        if a.size and not np.all(np.isfinite(a)):
+            raise DomainError(f"{name}: parameter {a[~np.isfinite(a)].ravel()[0]} is not finite")
+    try:
+        shape = np.broadcast_shapes(s.shape, t.shape)
+    except ValueError:
+        raise DomainError(f"s, t: shapes {s.shape} and {t.shape} do not broadcast") from None
+    # forward and jacobian hold about 16 floats a parameter pair at their peak
+    check_budget(8 * 16 * int(np.prod(shape)), MAX_BYTES, f"s, t: {int(np.prod(shape))} parameter pairs")
+    s, t = np.broadcast_arrays(s, t)
+    return s.ravel(), t.ravel()
+
+
+def point_rows(points, name="points"):
+    """Points as an ``(N, 2)`` float array (a single point, or ``(N, 3)`` with z ignored, accepted), within the
+    memory budget of an inverse; non-finite points are kept (the inverse flags them)."""
+    p = as_array(points, name, finite=False)
+    if p.ndim == 1:
+        p = p[None, :]
+    if p.ndim != 2 or p.shape[1] not in (2, 3):
+        raise GeometryError(f"{name}: must have shape (N, 2) (or (N, 3) with z ignored), got {p.shape}")
+    if p.shape[1] == 3:
+        p = p[:, :2]
+    # the inverse holds about 12 floats a point at its peak
+    check_budget(8 * 12 * p.shape[0], MAX_BYTES, f"{name}: {p.shape[0]} points")
+    return p
 
 
 class BirationalQuad:
@@ -270,7 +269,7 @@ class BirationalQuad:
             w = solve_weight(q, w, free, name="solve")
         if (w == 0).sum() > 1:
             raise GeometryError(f"weights: {w.tolist()}: more than one is zero, the map collapses an edge")
-        wn, wk = _pow2_weights(w)
+        wn, wk = pow2_weights(w)
         lhs, rhs = wn[0] * wn[3] * tr[2] * tr[1], wn[2] * wn[1] * tr[0] * tr[3]
         if abs(lhs - rhs) > WEIGHT_RTOL * max(abs(lhs), abs(rhs)) or (lhs == 0 and rhs == 0 and kind != "collinear3"):
             raise GeometryError(f"weights: {w.tolist()} violate (21.6): w00 w11 T01 T10 = {lhs:.17g} but "
@@ -389,22 +388,6 @@ class BirationalQuad:
         return hash((self._q.tobytes(), self._w.tobytes()))
 
     # ------------------------------------------------------------------ forward map
-    @staticmethod
-    def _params(s, t):
-        s = as_array(s, "s", finite=False)
-        t = as_array(t, "t", finite=False)
-        for name, a in (("s", s), ("t", t)):
-            if a.size and not np.all(np.isfinite(a)):
-                raise DomainError(f"{name}: parameter {a[~np.isfinite(a)].ravel()[0]} is not finite")
-        try:
-            shape = np.broadcast_shapes(s.shape, t.shape)
-        except ValueError:
-            raise DomainError(f"s, t: shapes {s.shape} and {t.shape} do not broadcast") from None
-        # forward and jacobian hold about 16 floats a parameter pair at their peak
-        check_budget(8 * 16 * int(np.prod(shape)), MAX_BYTES, f"s, t: {int(np.prod(shape))} parameter pairs")
-        s, t = np.broadcast_arrays(s, t)
-        return s.ravel(), t.ravel()
-
     def _local_homogeneous(self, s, t):
         """``(H, W)`` of (21.2) on local corners and normalised weights: ``H`` ``(N, 2)``, ``W`` ``(N,)``."""
         su, tu = 1.0 - s, 1.0 - t
@@ -414,7 +397,7 @@ class BirationalQuad:
     def forward_homogeneous(self, s, t):
         """Homogeneous ``(w x, w y, w)`` of (21.2) with the given weights, shape ``(N, 3)``, in coordinates
         relative to :attr:`centre` (add ``w * centre`` for world coordinates; :meth:`forward` does)."""
-        s, t = self._params(s, t)
+        s, t = parameter_pairs(s, t)
         hl, wl = self._local_homogeneous(s, t)
         k = self._wk
         return np.hstack([hl * (self._h * k), (wl * k)[:, None]])
@@ -422,14 +405,14 @@ class BirationalQuad:
     def forward(self, s, t):
         """``Point(Q(s, t))`` of (21.2), shape ``(N, 2)``. NaN at the blow-up point, inf on ``W = 0``.
         Evaluated on the local corners and normalised weights, then ``c + h x`` (``h x`` exact)."""
-        s, t = self._params(s, t)
+        s, t = parameter_pairs(s, t)
         hl, wl = self._local_homogeneous(s, t)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             return (hl / wl[:, None]) * self._h + self._c
 
     def jacobian(self, s, t):
         """``dQ/d(s, t)`` of (21.2), shape ``(N, 2, 2)`` with ``[:, :, 0] = dQ/ds``, by the quotient rule."""
-        s, t = self._params(s, t)
+        s, t = parameter_pairs(s, t)
         hl, wl = self._local_homogeneous(s, t)
         qh = np.hstack([self._ql, np.ones((4, 1))]) * self._wn[:, None]
         hs = np.outer(1 - t, qh[1] - qh[0]) + np.outer(t, qh[3] - qh[2])
@@ -441,25 +424,12 @@ class BirationalQuad:
         return np.stack([ds, dt], axis=2) * self._h
 
     # ------------------------------------------------------------------ inverse map
-    @staticmethod
-    def _points(points, name="points"):
-        p = as_array(points, name, finite=False)
-        if p.ndim == 1:
-            p = p[None, :]
-        if p.ndim != 2 or p.shape[1] not in (2, 3):
-            raise GeometryError(f"{name}: must have shape (N, 2) (or (N, 3) with z ignored), got {p.shape}")
-        if p.shape[1] == 3:
-            p = p[:, :2]
-        # the inverse holds about 12 floats a point at its peak
-        check_budget(8 * 12 * p.shape[0], MAX_BYTES, f"{name}: {p.shape[0]} points")
-        return p
-
     def inverse(self, points, return_singular=False):
         """``(s, t)`` of each point, shape ``(N, 2)``, by the rational linear inversion equations (21.8)-(21.11)
         (the valid pair chosen as in Fig. 21.3). Points on the singular line (§21.3) have no unique pre-image:
         they get NaN and, with ``return_singular=True``, a True flag in the returned mask ``(st, mask)``.
         A non-finite point gives NaN (and is flagged). Points mapped to a parameter at infinity give ``±inf``."""
-        p = self._points(points)
+        p = point_rows(points)
         m = self._inv
         # local coordinates, as the coefficients: one rounding in the subtraction, the division by h is exact.
         # Column views and scalar coefficients: numpy broadcasting over a length-2 last axis is several times
@@ -545,7 +515,6 @@ class BirationalQuad:
         """The same map as a core rational :class:`~cagd_wb.core.bezier_surface.BezierSurface` of degree
         (1, 1) in the plane ``z`` (u = s, v = t), for OCC. Its weights must share a sign (a common sign
         change leaves (21.2) unchanged); a concave quad's negative weight or a zero weight cannot go there."""
-        from cagd_wb.core.bezier_surface import BezierSurface
         z = as_real(z, "z")
         w = self._w if self._w[0] > 0 else -self._w
         if np.any(w <= 0):
@@ -564,349 +533,3 @@ class BirationalQuad:
             poles[i, j, :2] = self._q[k]
             wts[i, j] = self._w[k]
         return poles, wts
-
-
-# ====================================================================== inverse bilinear (comparison peers)
-def bilinear_forward(corners, s, t):
-    """The plain bilinear map (21.1), shape ``(N, 2)``."""
-    q = validate_corners(corners)
-    s, t = BirationalQuad._params(s, t)
-    s, t = s[:, None], t[:, None]
-    return q[0] * ((1 - s) * (1 - t)) + q[1] * (s * (1 - t)) + q[2] * ((1 - s) * t) + q[3] * (s * t)
-
-
-def bilinear_inverse_roots(corners, points):
-    """Both pre-images of each point under the plain bilinear map (21.1), closed form (the square root of
-    [Wol90]): returns ``(N, 2, 2)`` with ``[:, k] = (s, t)`` of root ``k`` (NaN where there is none; the
-    linear case of a trapezoid gives one root twice). This is the comparison peer of the bench."""
-    q = validate_corners(corners)
-    p = BirationalQuad._points(points)
-    e = q[1] - q[0]
-    f = q[2] - q[0]
-    g = q[0] - q[1] - q[2] + q[3]
-    hx, hy = p[:, 0] - q[0, 0], p[:, 1] - q[0, 1]
-    # P - Q00 = e s + f t + g s t; eliminate s: k2 t^2 + k1 t + k0 = 0
-    k2 = _cross(g[0], g[1], f[0], f[1])
-    k1 = _cross(e[0], e[1], f[0], f[1]) + (hx * g[1] - hy * g[0])
-    k0 = hx * e[1] - hy * e[0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if abs(k2) <= 1e-14 * (abs(k1).max() if np.size(k1) else 1.0):
-            t1 = -k0 / k1
-            t2 = t1
-        else:
-            disc = np.sqrt(k1 * k1 - 4.0 * k0 * k2)
-            # the stable pair of quadratic roots (no cancellation between -k1 and the root)
-            qq = -0.5 * (k1 + np.copysign(disc, k1))
-            t1 = qq / k2
-            t2 = k0 / qq
-        out = np.empty((p.shape[0], 2, 2))
-        for k, tk in enumerate((t1, t2)):
-            dx, dy = e[0] + g[0] * tk, e[1] + g[1] * tk
-            use_x = np.abs(dx) >= np.abs(dy)
-            sk = np.where(use_x, (hx - f[0] * tk) / dx, (hy - f[1] * tk) / dy)
-            out[:, k, 0] = sk
-            out[:, k, 1] = tk
-    return out
-
-
-def bilinear_inverse_newton(corners, points, iterations=8):
-    """Newton's method on (21.1) from the centre of the square, a fixed number of vectorised steps;
-    the second comparison peer."""
-    q = validate_corners(corners)
-    p = BirationalQuad._points(points)
-    iterations = as_count(iterations, "iterations", 0, MAX_NEWTON_ITERATIONS)
-    e = q[1] - q[0]
-    f = q[2] - q[0]
-    g = q[0] - q[1] - q[2] + q[3]
-    hx, hy = p[:, 0] - q[0, 0], p[:, 1] - q[0, 1]
-    s = np.full(p.shape[0], 0.5)
-    t = np.full(p.shape[0], 0.5)
-    for _ in range(iterations):
-        rx = e[0] * s + f[0] * t + g[0] * s * t - hx
-        ry = e[1] * s + f[1] * t + g[1] * s * t - hy
-        ja, jb = e[0] + g[0] * t, f[0] + g[0] * s
-        jc, jd = e[1] + g[1] * t, f[1] + g[1] * s
-        det = ja * jd - jb * jc
-        s = s - (jd * rx - jb * ry) / det
-        t = t - (ja * ry - jc * rx) / det
-    return np.stack([s, t], axis=1)
-
-
-# ====================================================================== quad meshes (§21.5)
-class QuadMesh:
-    """A planar quad mesh with one weight per vertex chosen so that every quad satisfies (21.6) and the
-    piecewise map is C⁰ (shared vertices share weights, so shared edges have one rational parametrisation).
-
-    ``vertices`` ``(V, 2)``; ``quads`` ``(F, 4)`` vertex indices in the order Q00, Q10, Q01, Q11 of each quad;
-    ``weights`` ``(V,)`` or ``None`` for :func:`mesh_weights`.
-    """
-
-    def __init__(self, vertices, quads, weights=None):
-        v, f = _validate_mesh(vertices, quads)
-        w = mesh_weights(v, f) if weights is None else as_array(weights, "weights").copy()
-        if w.shape != (v.shape[0],):
-            raise GeometryError(f"weights: must have shape ({v.shape[0]},), one per vertex, got {w.shape}")
-        self._v, self._f, self._w = v.copy(), f, w
-        for a in (self._v, f, w):
-            a.setflags(write=False)
-        self._maps = tuple(BirationalQuad(v[quad], w[quad]) for quad in f)
-        self._lo = np.array([v[quad].min(axis=0) for quad in f])
-        self._hi = np.array([v[quad].max(axis=0) for quad in f])
-
-    @property
-    def vertices(self):
-        return self._v
-
-    @property
-    def quads(self):
-        return self._f
-
-    @property
-    def weights(self):
-        return self._w
-
-    @property
-    def maps(self):
-        """One :class:`BirationalQuad` per quad."""
-        return self._maps
-
-    def forward(self, quad, s, t):
-        """Points of quad(s) ``quad`` (scalar or ``(N,)``) at ``(s, t)``, shape ``(N, 2)``."""
-        s, t = BirationalQuad._params(s, t)
-        k = as_array(quad, "quad")
-        if k.size and not np.all(k == np.round(k)):
-            raise DomainError(f"quad: index {k[k != np.round(k)].ravel()[0]} is not an integer")
-        try:
-            s, t, k = np.broadcast_arrays(s, t, k.ravel())
-        except ValueError:
-            raise DomainError(f"quad: {k.size} indices for {s.size} parameters") from None
-        if np.any((k < 0) | (k >= len(self._maps))):
-            bad = k[(k < 0) | (k >= len(self._maps))][0]
-            raise DomainError(f"quad: index {bad:g} is outside 0..{len(self._maps) - 1}")
-        quad = k.astype(np.int64)
-        out = np.full((s.shape[0], 2), np.nan)
-        for k in np.unique(quad):
-            sel = quad == k
-            out[sel] = self._maps[k].forward(s[sel], t[sel])
-        return out
-
-    def inverse(self, points, tol=1e-12):
-        """Point location plus the rational inverse: ``(quad, st)`` with ``quad`` ``(N,)`` (-1 outside the
-        mesh) and ``st`` ``(N, 2)`` (NaN outside). A point on a shared edge goes to the lowest quad index.
-        ``tol`` (a fraction of the unit square, in (0, 0.5)) widens the square to accept points on its edges."""
-        tol = as_tolerance(tol, "tol")
-        if tol >= 0.5:
-            raise ToleranceError(f"tol: {tol:g} is a fraction of the unit square and must be < 0.5")
-        p = BirationalQuad._points(points)
-        quad = np.full(p.shape[0], -1)
-        st = np.full((p.shape[0], 2), np.nan)
-        size = float(np.max(np.ptp(self._v, axis=0)))
-        pad = tol * size
-        for k, m in enumerate(self._maps):
-            todo = np.flatnonzero((quad < 0) & np.all(p >= self._lo[k] - pad, axis=1)
-                                  & np.all(p <= self._hi[k] + pad, axis=1))
-            if todo.size == 0:
-                continue
-            r = m.inverse(p[todo])
-            inside = np.all((r >= -tol) & (r <= 1 + tol), axis=1)
-            quad[todo[inside]] = k
-            st[todo[inside]] = np.clip(r[inside], 0.0, 1.0)
-        return quad, st
-
-
-def _validate_mesh(vertices, quads):
-    v = as_points(vertices, "vertices", min_rows=4, dim=2)
-    if v.shape[0] > 4 * MAX_MESH_QUADS:
-        raise ResourceError(f"vertices: {v.shape[0]} vertices, above the limit of {4 * MAX_MESH_QUADS}")
-    try:
-        f = as_array(quads, "quads")
-    except GeometryError as exc:
-        f = _big_indices(quads, exc)
-    if f.ndim != 2 or f.shape[1] != 4 or f.shape[0] == 0:
-        raise TopologyError(f"quads: must have shape (F, 4) with F >= 1, got {f.shape}")
-    if f.shape[0] > MAX_MESH_QUADS:
-        raise ResourceError(f"quads: {f.shape[0]} quads, above the limit of {MAX_MESH_QUADS}")
-    if not np.all(f == np.round(f)):
-        raise TopologyError(f"quads: vertex index {f[f != np.round(f)][0]} is not an integer")
-    if f.min() < 0 or f.max() >= v.shape[0]:
-        bad = f[(f < 0) | (f >= v.shape[0])][0]
-        raise TopologyError(f"quads: a quad refers to vertex {bad:.0f}, outside 0..{v.shape[0] - 1}")
-    f = f.astype(np.int64)
-    for k, quad in enumerate(f):
-        if len(set(quad.tolist())) != 4:
-            raise TopologyError(f"quad {k} repeats a vertex: {quad.tolist()}")
-        try:
-            validate_corners(v[quad], "corners")
-            if classify(v[quad]) == "collinear3":
-                raise GeometryError("three of its corners are collinear")
-        except GeometryError as exc:
-            raise GeometryError(f"quads: quad {k}: {exc}") from None
-    return v, f
-
-
-def _big_indices(quads, exc):
-    """Index lists that numpy holds as Python objects (integers beyond int64, such as 10**30) as floats, so
-    that the range check can name them; anything else keeps the validation error."""
-    if isinstance(quads, (str, bytes)) or quads is None:
-        raise TopologyError(str(exc)) from None
-    try:
-        f = np.array(quads, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise TopologyError(str(exc)) from None
-    if not np.all(np.isfinite(f)):
-        raise TopologyError(str(exc)) from None
-    return f
-
-
-def mesh_weights(vertices, quads):
-    """Vertex weights for a C⁰ birational quad mesh, grown one quad at a time (§21.5).
-
-    The first quad gets weights 1 at three corners and (21.6) for the fourth; every further quad (taken in
-    breadth-first order over shared edges, preferring quads with the most known vertices) keeps its known
-    weights, sets all but one unknown to 1 and solves the last by (21.6). A quad whose four weights are all
-    known already must satisfy (21.6); otherwise :class:`TopologyError` names it. Returns ``(V,)``.
-    """
-    v, f = _validate_mesh(vertices, quads)
-    nv, nf = v.shape[0], f.shape[0]
-    w = np.full(nv, np.nan)
-    done = np.zeros(nf, dtype=bool)
-    edge_quads = {}
-    for k, quad in enumerate(f):
-        a, b, c, d = quad.tolist()
-        for e in ((a, b), (b, d), (d, c), (c, a)):
-            edge_quads.setdefault(frozenset(e), []).append(k)
-    neighbours = [set() for _ in range(nf)]
-    for ks in edge_quads.values():
-        for k in ks:
-            neighbours[k].update(x for x in ks if x != k)
-    while not done.all():
-        frontier = [k for k in range(nf) if not done[k] and any(done[n] for n in neighbours[k])]
-        if not frontier:  # a new component
-            frontier = [int(np.argmin(done))]
-        known = [int(np.isfinite(w[f[k]]).sum()) for k in frontier]
-        # the most known vertices, but fewer than four if any such quad exists
-        order = sorted(range(len(frontier)), key=lambda i: (known[i] == 4, -known[i], frontier[i]))
-        k = frontier[order[0]]
-        quad = f[k]
-        wq = w[quad]
-        unknown = np.flatnonzero(np.isnan(wq))
-        if unknown.size:
-            corners = v[quad]
-            free = default_free_corner(corners)
-            if free not in unknown:
-                free = int(unknown[-1])
-            for i in unknown:
-                if i != free:
-                    wq[i] = 1.0
-            try:
-                wq = solve_weight(corners, wq, free)
-            except GeometryError as exc:
-                raise TopologyError(f"quads: quad {k}: {exc}") from None
-            w[quad] = wq
-        else:
-            tr = local_turns(v[quad])[0]
-            wn = _pow2_weights(wq)[0]
-            lhs, rhs = wn[0] * wn[3] * tr[2] * tr[1], wn[2] * wn[1] * tr[0] * tr[3]
-            if abs(lhs - rhs) > 1e3 * _EPS * max(abs(lhs), abs(rhs)):
-                raise TopologyError(f"quads: quad {k} closes a cycle: its four vertex weights are fixed by its "
-                                    f"neighbours and violate (21.6) ({lhs:.6g} vs {rhs:.6g}); no C0 vertex "
-                                    f"weights exist for this growth order")
-        done[k] = True
-    return w
-
-
-# ====================================================================== image warping (texture mapping)
-def sample_texture(texture, u, v):
-    """Bilinear samples of ``texture`` ``(H, W, C)`` at texture coordinates ``u`` (left to right) and ``v``
-    (bottom to top) in [0, 1]; outside [0, 1] or NaN gives zeros (transparent). Returns ``(N, C)`` floats."""
-    tex = _texture(texture)
-    h, w = tex.shape[:2]
-    u, v = as_array(u, "u", finite=False).ravel(), as_array(v, "v", finite=False).ravel()
-    if u.shape != v.shape:
-        raise DomainError(f"u, v: {u.size} and {v.size} values; give one v per u")
-    check_budget(8 * (10 + 5 * tex.shape[2]) * u.size, MAX_BYTES, f"u, v: {u.size} samples")
-    ok = (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)  # False for NaN
-    x = np.where(ok, u, 0.0) * (w - 1)
-    y = (1.0 - np.where(ok, v, 0.0)) * (h - 1)  # row 0 is the top of the image
-    x0, y0 = np.minimum(np.floor(x).astype(int), w - 2 if w > 1 else 0), \
-        np.minimum(np.floor(y).astype(int), h - 2 if h > 1 else 0)
-    x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
-    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    out = (tex[y0, x0] * (1 - fx) * (1 - fy) + tex[y0, x1] * fx * (1 - fy)
-           + tex[y1, x0] * (1 - fx) * fy + tex[y1, x1] * fx * fy)
-    out[~ok] = 0.0
-    return out
-
-
-def _texture(texture):
-    tex = as_array(texture, "texture")
-    if tex.ndim != 3 or min(tex.shape) < 1:
-        raise GeometryError(f"texture: must have shape (H, W, C), got {tex.shape}")
-    check_budget(tex.nbytes, MAX_BYTES, "texture")
-    return tex
-
-
-def _raster(bbox, shape, channels=4):
-    """Validated ``((x0, y0, x1, y1), (H, W))``; refuses a raster whose warp would need more than MAX_BYTES."""
-    b = as_array(bbox, "bbox")
-    if b.shape != (4,):
-        raise GeometryError(f"bbox: must be (xmin, ymin, xmax, ymax), got shape {b.shape}")
-    if not (b[2] > b[0] and b[3] > b[1]):
-        raise GeometryError(f"bbox: needs xmin < xmax and ymin < ymax, got {b.tolist()}")
-    if isinstance(shape, (str, bytes)) or np.ndim(shape) != 1 or len(shape) != 2:
-        raise GeometryError(f"shape: must be (H, W), got {shape!r}")
-    h, w = as_count(shape[0], "shape[0] (H)", 1), as_count(shape[1], "shape[1] (W)", 1)
-    if max(h, w) > MAX_RASTER_SIDE:
-        raise ResourceError(f"shape: {h} x {w} pixels; each side must be <= {MAX_RASTER_SIDE}")
-    check_budget(warp_bytes((h, w), channels), MAX_BYTES, f"shape: a warp of {h} x {w} pixels")
-    return tuple(float(x) for x in b), (h, w)
-
-
-def warp_bytes(shape, channels=4):
-    """Memory a warp of ``shape = (H, W)`` pixels and ``channels`` channels needs at its peak, in bytes:
-    pixel centres (2 floats a pixel), the grids they are made of (2), (s, t) (2), the inverse's temporaries
-    (about 8), and the sampler's indices, fractions and four weighted taps (about 8 + 5 C)."""
-    h, w = (int(x) for x in shape)
-    return h * w * 8 * (22 + 5 * int(channels))
-
-
-def pixel_centres(bbox, shape):
-    """World coordinates ``(H*W, 2)`` of the pixel centres of a raster ``shape = (H, W)`` covering
-    ``bbox = (xmin, ymin, xmax, ymax)``, row 0 at the top."""
-    (x0, y0, x1, y1), (h, w) = _raster(bbox, shape)
-    xs = x0 + (np.arange(w) + 0.5) * (x1 - x0) / w
-    ys = y1 - (np.arange(h) + 0.5) * (y1 - y0) / h
-    gx, gy = np.meshgrid(xs, ys)
-    return np.stack([gx.ravel(), gy.ravel()], axis=1)
-
-
-def warp_image(quad, texture, bbox, shape):
-    """Inverse-mapping image warp: every output pixel centre P goes to ``(s, t) = quad.inverse(P)`` by the
-    rational linear inverse (21.8)-(21.11) and samples ``texture`` at ``(u, v) = (s, t)``; pixels outside the
-    square's image (or on the singular line) stay transparent. Returns ``(H, W, C)`` floats."""
-    if not isinstance(quad, BirationalQuad):
-        raise GeometryError(f"quad: expected a BirationalQuad, got {type(quad).__name__}")
-    tex = _texture(texture)
-    bbox, shape = _raster(bbox, shape, tex.shape[2])
-    st = quad.inverse(pixel_centres(bbox, shape))
-    return sample_texture(tex, st[:, 0], st[:, 1]).reshape(shape[0], shape[1], tex.shape[2])
-
-
-def warp_image_mesh(mesh, texture, bbox, shape, quad_uv):
-    """The same warp for a :class:`QuadMesh`: point location plus the rational inverse per pixel; quad ``k``
-    shows the texture rectangle ``quad_uv[k] = ((u0, v0), (u1, v1))``, ``u = u0 + s (u1 - u0)``."""
-    if not isinstance(mesh, QuadMesh):
-        raise GeometryError(f"mesh: expected a QuadMesh, got {type(mesh).__name__}")
-    tex = _texture(texture)
-    bbox, shape = _raster(bbox, shape, tex.shape[2])
-    uv = as_array(quad_uv, "quad_uv")
-    if uv.shape != (len(mesh.maps), 2, 2):
-        raise GeometryError(f"quad_uv: must have shape ({len(mesh.maps)}, 2, 2), got {uv.shape}")
-    k, st = mesh.inverse(pixel_centres(bbox, shape))
-    inside = k >= 0
-    u = np.full(k.shape, np.nan)
-    v = np.full(k.shape, np.nan)
-    kk = k[inside]
-    u[inside] = uv[kk, 0, 0] + st[inside, 0] * (uv[kk, 1, 0] - uv[kk, 0, 0])
-    v[inside] = uv[kk, 0, 1] + st[inside, 1] * (uv[kk, 1, 1] - uv[kk, 0, 1])
-    return sample_texture(tex, u, v).reshape(shape[0], shape[1], tex.shape[2])
