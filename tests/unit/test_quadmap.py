@@ -578,6 +578,29 @@ def test_points_on_singular_line_are_flagged():
     assert np.allclose(np.hstack([on, np.ones((len(on), 1))]) @ line, 0, atol=1e-14)
 
 
+def test_blocked_inverse_equals_point_by_point():
+    """The inverse runs in blocks of ``qm.INVERSE_BLOCK`` points and skips the singular-line test where the
+    points' box is clear of the line: over 2.5 blocks, with singular, non-finite and ordinary points in
+    different blocks, every (s, t) and flag equals that of the point inverted alone (the same arithmetic,
+    so the comparison is exact)."""
+    quad = BirationalQuad(SEED_QUAD)
+    n = int(2.5 * qm.INVERSE_BLOCK)
+    rng = np.random.default_rng(12)
+    pts = quad.forward(*rng.uniform(-0.5, 1.5, (2, n)))
+    a_s, a_t = np.array([12.0, 9.0]), np.array([20.0, 0.0])
+    on = a_s + (np.arange(-8, 9)[:, None] / 8.0) * (a_t - a_s)  # exactly on the singular line
+    pts[qm.INVERSE_BLOCK + 3: qm.INVERSE_BLOCK + 3 + len(on)] = on
+    pts[5] = [np.nan, 1.0]
+    pts[-2] = [np.inf, 0.0]
+    st_, flag = quad.inverse(pts, return_singular=True)
+    assert st_.shape == (n, 2) and flag.shape == (n,)
+    assert flag[qm.INVERSE_BLOCK + 3: qm.INVERSE_BLOCK + 3 + len(on)].all() and flag[5] and flag[-2]
+    picks = np.concatenate([np.arange(0, n, 97), [5, n - 2], np.arange(qm.INVERSE_BLOCK, qm.INVERSE_BLOCK + 30)])
+    for i in picks:
+        one, one_flag = quad.inverse(pts[i], return_singular=True)
+        assert np.array_equal(one[0], st_[i], equal_nan=True) and one_flag[0] == flag[i], i
+
+
 def test_blowup_point_and_axis_preimages():
     quad = BirationalQuad(SEED_QUAD)
     s_hat, t_hat = quad.blowup_point()

@@ -55,6 +55,7 @@ from cagd_wb.core.quadmap.quad import (
     COLLINEAR_ULPS,
     CORNERS,
     DEGENERATE_RTOL,
+    INVERSE_BLOCK,
     MAX_ISOLINE_POINTS,
     SINGULAR_ULPS,
     WEIGHT_RTOL,
@@ -81,7 +82,8 @@ from cagd_wb.core.quadmap.warp import (
 )
 
 __all__ = [
-    "COLLINEAR_ULPS", "CORNERS", "DEGENERATE_RTOL", "MAX_ISOLINE_POINTS", "MAX_MESH_QUADS", "MAX_NEWTON_ITERATIONS",
+    "COLLINEAR_ULPS", "CORNERS", "DEGENERATE_RTOL", "INVERSE_BLOCK", "MAX_ISOLINE_POINTS", "MAX_MESH_QUADS",
+    "MAX_NEWTON_ITERATIONS",
     "MAX_RASTER_SIDE", "SINGULAR_ULPS", "WEIGHT_RTOL", "BirationalQuad", "QuadMesh", "bilinear_forward",
     "bilinear_inverse_newton", "bilinear_inverse_roots", "classify", "default_free_corner", "local_frame",
     "local_turns", "mesh_weights", "parameter_pairs", "pixel_centres", "point_rows", "pow2_weights", "rho",

@@ -22,6 +22,9 @@ DEGENERATE_RTOL = 1e-12
 COLLINEAR_ULPS = 64.0
 #: Points closer to the singular line than this many rounding units (of the line's terms) are flagged.
 SINGULAR_ULPS = 16.0
+#: Points per block of :meth:`BirationalQuad.inverse`: a block's work arrays (about 12 floats a point) stay in
+#: the processor's cache, where one numpy pass over all points would stream each temporary through memory.
+INVERSE_BLOCK = 16384
 
 #: Most points one isoparameter line is sampled at (:meth:`BirationalQuad.s_isoline`).
 MAX_ISOLINE_POINTS = 10 ** 6
@@ -241,7 +244,8 @@ class BirationalQuad:
     ``a Q + c`` is ``a map(Q) + c`` to rounding for any ``a`` in [1e-200, 1e200] and any translation ``c``.
     """
 
-    __slots__ = ("_q", "_w", "_c", "_h", "_ql", "_wn", "_tr", "_wk", "_kind", "_inv", "_sing", "_pairs")
+    __slots__ = ("_q", "_w", "_c", "_h", "_ql", "_wn", "_tr", "_wk", "_kind", "_inv", "_sing", "_pairs",
+                 "_rows")
 
     def __init__(self, corners, weights=None, solve=None):
         q = validate_corners(corners).copy()  # our own (read-only) copy, never the caller's array
@@ -310,6 +314,9 @@ class BirationalQuad:
         # columns: [N_s, N_t, D_s, D_t, singular]; rows: x, y, constant, all on local coordinates (P - c) / h
         self._inv = np.stack([ns, nt, ds, dt, sing], axis=1)
         self._sing = sing
+        # N_s, N_t, D_s, D_t as rows (4, 1) on world offsets P - c: the x and y coefficients divided by h, which
+        # is exact (a power of two), so that (P - c) (a / h) rounds as ((P - c) / h) a does
+        self._rows = (self._inv[0, :4, None] / self._h, self._inv[1, :4, None] / self._h, self._inv[2, :4, None])
 
     def _axis_local(self):
         """``A_s``, ``A_t`` (21.3) in local homogeneous coordinates, expanded so that no cross product of
@@ -428,41 +435,79 @@ class BirationalQuad:
         """``(s, t)`` of each point, shape ``(N, 2)``, by the rational linear inversion equations (21.8)-(21.11)
         (the valid pair chosen as in Fig. 21.3). Points on the singular line (§21.3) have no unique pre-image:
         they get NaN and, with ``return_singular=True``, a True flag in the returned mask ``(st, mask)``.
-        A non-finite point gives NaN (and is flagged). Points mapped to a parameter at infinity give ``±inf``."""
-        p = point_rows(points)
-        m = self._inv
-        # local coordinates, as the coefficients: one rounding in the subtraction, the division by h is exact.
-        # Column views and scalar coefficients: numpy broadcasting over a length-2 last axis is several times
-        # slower than these whole-column operations.
-        with np.errstate(over="ignore", invalid="ignore"):
-            dx = (p[:, 0] - self._c[0]) / self._h
-            dy = (p[:, 1] - self._c[1]) / self._h
+        A non-finite point gives NaN (and is flagged). Points mapped to a parameter at infinity give ``±inf``.
 
-        def affine(j):
-            r = dx * m[0, j]
-            r += dy * m[1, j]
-            r += m[2, j]
-            return r
-        st = np.empty((p.shape[0], 2))
+        The points go in blocks of :data:`INVERSE_BLOCK` (:meth:`_inverse_block`): the same arithmetic, but each
+        block's temporaries stay in the cache. The result is the transpose of a ``(2, N)`` array (s and t each
+        contiguous), so that no interleaved copy is made."""
+        p = point_rows(points)
+        n = p.shape[0]
+        out = np.empty((2, n))
+        mask = np.zeros(n, dtype=bool)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            np.divide(affine(0), affine(2), out=st[:, 0])
-            np.divide(affine(1), affine(3), out=st[:, 1])
-            g = np.abs(affine(4))
-            lx, ly, lc = abs(m[0, 4]), abs(m[1, 4]), abs(m[2, 4])
-            # coarse test with the largest |d| (a few reductions), refined only on the few candidates
-            r = max(np.abs(dx).max(), np.abs(dy).max()) if p.shape[0] else 0.0
-            cand = ~(g > SINGULAR_ULPS * _EPS * (lc + (lx + ly) * r))  # non-finite points are candidates too
-        mask = np.zeros(p.shape[0], dtype=bool)
-        if cand.any():
-            idx = np.flatnonzero(cand)
-            with np.errstate(over="ignore", invalid="ignore"):
-                fine = SINGULAR_ULPS * _EPS * (lc + lx * np.abs(dx[idx]) + ly * np.abs(dy[idx]))
-            hit = ~(g[idx] > fine) | ~np.isfinite(dx[idx] + dy[idx])
-            mask[idx[hit]] = True
-            st[idx[hit]] = np.nan
+            clear = self._clear_of_singular_line(p)
+            for lo in range(0, n, INVERSE_BLOCK):
+                hi = min(lo + INVERSE_BLOCK, n)
+                self._inverse_block(p[lo:hi], out[:, lo:hi], mask[lo:hi], clear)
+        st = out.T
         if return_singular:
             return st, mask
         return st
+
+    def _inverse_block(self, p, st_rows, mask, clear):
+        """(21.8)-(21.11) on the points ``p`` of one block, into ``st_rows`` (``(2, n)``: s, t) and ``mask``;
+        the singular-line test runs unless ``clear`` says that no point can be on it."""
+        # offsets from the local frame's centre: one rounding each; the coefficients carry the exact 1 / h.
+        # Column views and (4, 1) coefficient rows: numpy broadcasting over a length-2 last axis is several times
+        # slower than whole-column operations.
+        dx = p[:, 0] - self._c[0]
+        dy = p[:, 1] - self._c[1]
+        ax, ay, ak = self._rows
+        f = ax * dx  # rows N_s, N_t, D_s, D_t
+        f += ay * dy
+        f += ak
+        np.divide(f[:2], f[2:], out=st_rows)
+        if not clear:
+            self._flag_singular(dx / self._h, dy / self._h, st_rows.T, mask)
+
+    def _clear_of_singular_line(self, p):
+        """True when no point of ``p`` can be flagged by :meth:`_flag_singular`: the singular line's function is
+        affine, so on the bounding box of the local points it lies between its values at the box's corners.
+        Those must share a sign and exceed twice the flagging threshold of the farthest point (twice: the
+        rounding of these few terms, and of each point's, stays below a quarter of it). The box of the local
+        points is that of the points, shifted and scaled: subtracting the centre rounds monotonically."""
+        if p.shape[0] == 0:
+            return True
+        (c0, c1), h = self._c, self._h
+        x0, x1 = (float(p[:, 0].min()) - c0) / h, (float(p[:, 0].max()) - c0) / h
+        y0, y1 = (float(p[:, 1].min()) - c1) / h, (float(p[:, 1].max()) - c1) / h
+        if not math.isfinite(x0 + x1 + y0 + y1):
+            return False  # a non-finite point: the per-point test decides
+        gx, gy, gc = (float(x) for x in self._inv[:, 4])
+        far = max(-x0, x1, -y0, y1)
+        thr = 2.0 * SINGULAR_ULPS * _EPS * (abs(gc) + (abs(gx) + abs(gy)) * far)
+        g = [gx * x + gy * y + gc for x in (x0, x1) for y in (y0, y1)]
+        return min(g) > thr or max(g) < -thr
+
+    def _flag_singular(self, dx, dy, st, mask):
+        """Flag (and set to NaN) the points whose local offsets ``dx, dy`` lie on the singular line to rounding:
+        ``|g| <= SINGULAR_ULPS eps (|gc| + |gx dx| + |gy dy|)`` for its function ``g = gx dx + gy dy + gc``;
+        a coarse test with the largest offset first, refined only on the few candidates."""
+        m = self._inv
+        g = dx * m[0, 4]
+        g += dy * m[1, 4]
+        g += m[2, 4]
+        g = np.abs(g)
+        lx, ly, lc = abs(m[0, 4]), abs(m[1, 4]), abs(m[2, 4])
+        r = max(np.abs(dx).max(), np.abs(dy).max()) if dx.size else 0.0
+        cand = ~(g > SINGULAR_ULPS * _EPS * (lc + (lx + ly) * r))  # non-finite points are candidates too
+        if not cand.any():
+            return
+        idx = np.flatnonzero(cand)
+        fine = SINGULAR_ULPS * _EPS * (lc + lx * np.abs(dx[idx]) + ly * np.abs(dy[idx]))
+        hit = ~(g[idx] > fine) | ~np.isfinite(dx[idx] + dy[idx])
+        mask[idx[hit]] = True
+        st[idx[hit]] = np.nan
 
     def is_singular(self, points):
         """True for points on the singular line ``Line(A_s x A_t)`` (§21.3), to rounding."""
