@@ -4,11 +4,15 @@
   them), our forward map (21.2) against OCC's evaluation of the same rational 1x1 ``Part.BezierSurface``
   (``value(u, v)``), and our inverse (21.8)-(21.11) against OCC's ``Surface.parameter(point)``; also the round
   trip forward(inverse(P)) in ulps of the point's size, and the C⁰ mesh against OCC patch by patch.
-- ``bench_quadmap``: points per second of our inverse against OCC's ``parameter()``, against the numpy closed
-  form of the plain bilinear inverse (both roots, [Wol90]) and against Newton's method, same run, same points.
+- ``bench_quadmap``: points per second of our inverse against OCC's ``parameter()``, against a lean numpy closed
+  form of the plain bilinear inverse (:func:`lean_bilinear_inverse`: one root, no checks), against the closed
+  form that returns both roots ([Wol90], :func:`cagd_wb.core.quadmap.bilinear_inverse_roots`) and against
+  Newton's method, same run, same points.
 
 The random quads and meshes are :mod:`cagd_wb.samples.quadmap`'s (the demo is there too).
 """
+import time
+
 import numpy as np
 
 from cagd_wb.checks._timing import median_time
@@ -90,6 +94,42 @@ def verify_quadmap(rng):
             for k, dev in worst.items()]
 
 
+def lean_bilinear_inverse(corners, points):
+    """The plain bilinear map's (21.1) inverse as a user would write it in numpy: the closed form [Wol90], one
+    root, no validation, no singular or degenerate cases (a convex quad with no two edges parallel).
+
+    ``P - Q00 = e s + f t + g s t``; eliminating s gives ``k2 t^2 + k1 t + k0 = 0`` with ``k2 = g x f``,
+    ``k1 = e x f + h x g``, ``k0 = h x e`` (``h = P - Q00``). Inside a convex quad the discriminant stays positive
+    and one branch of the root is the one in [0, 1] everywhere, so the branch is chosen once (at the quad's
+    centre); then ``s = (h - f t) / (e + g t)`` on the coordinate where ``e`` is larger."""
+    q = np.asarray(corners, dtype=float)
+    e, f, g = q[1] - q[0], q[2] - q[0], q[0] - q[1] - q[2] + q[3]
+    k2 = g[0] * f[1] - g[1] * f[0]
+    kef = e[0] * f[1] - e[1] * f[0]
+    c = 0.25 * (q[0] + q[1] + q[2] + q[3]) - q[0]  # the image of (1/2, 1/2), from Q00
+    k1c, k0c = kef + (c[0] * g[1] - c[1] * g[0]), c[0] * e[1] - c[1] * e[0]
+    sign = 1.0 if abs((np.sqrt(k1c * k1c - 4 * k0c * k2) - k1c) / (2 * k2) - 0.5) < 1e-9 else -1.0
+    ax = 0 if abs(e[0]) >= abs(e[1]) else 1
+    hx = points[:, 0] - q[0, 0]
+    hy = points[:, 1] - q[0, 1]
+    k1 = kef + (hx * g[1] - hy * g[0])
+    k0 = hx * e[1] - hy * e[0]
+    t = (sign * np.sqrt(k1 * k1 - (4 * k2) * k0) - k1) / (2 * k2)
+    s = ((hx if ax == 0 else hy) - f[ax] * t) / (e[ax] + g[ax] * t)
+    return np.stack([s, t], axis=1)
+
+
+def interleaved_medians(fns, repeats):
+    """Median seconds of each of ``fns``, run in turn ``repeats`` times (ours and a peer see the same load)."""
+    times = [[] for _ in fns]
+    for _ in range(repeats):
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t0)
+    return [sorted(t)[len(t) // 2] for t in times]
+
+
 def bench_quadmap(quick):
     FreeCAD, _ = import_freecad()
     rng = np.random.default_rng(2024)
@@ -100,6 +140,10 @@ def bench_quadmap(quick):
     pts = np.ascontiguousarray(quad.forward(*st.T))
     repeats = 3 if quick else 7
     t_ours = median_time(lambda: quad.inverse(pts), repeats=repeats)
+    # the lean peer needs the plain bilinear map's points: the same parameters through (21.1)
+    pts_bilinear = np.ascontiguousarray(qm.bilinear_forward(q, *st.T))
+    t_ours_i, t_lean = interleaved_medians([lambda: quad.inverse(pts), lambda: lean_bilinear_inverse(q, pts_bilinear)],
+                                           3 * repeats)
     t_roots = median_time(lambda: qm.bilinear_inverse_roots(q, pts), repeats=repeats)
     t_newton = median_time(lambda: qm.bilinear_inverse_newton(q, pts), repeats=repeats)
     # OCC one point at a time from Python, on a prefix of the same points
@@ -112,6 +156,11 @@ def bench_quadmap(quick):
     return [
         {"benchmark": "quadmap inverse vs OCC Surface.parameter", "ours": rate, "peer": m / t_occ,
          "peer_name": "OCC parameter()", "unit": "points/s", "higher_is_better": True, "note": note},
+        {"benchmark": "quadmap inverse vs lean closed-form bilinear inverse", "ours": n / t_ours_i,
+         "peer": n / t_lean, "peer_name": "numpy bilinear closed form (one root, no checks)", "unit": "points/s",
+         "higher_is_better": True,
+         "note": note + f"; interleaved with the peer, median of {3 * repeats}; the peer inverts the plain "
+                        "bilinear map's image of the same parameters"},
         {"benchmark": "quadmap inverse vs closed-form bilinear inverse", "ours": rate, "peer": n / t_roots,
          "peer_name": "numpy bilinear closed form (both roots)", "unit": "points/s", "higher_is_better": True,
          "note": note},

@@ -445,42 +445,37 @@ class BirationalQuad:
         out = np.empty((2, n))
         mask = np.zeros(n, dtype=bool)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            clear = self._clear_of_singular_line(p)
             for lo in range(0, n, INVERSE_BLOCK):
                 hi = min(lo + INVERSE_BLOCK, n)
-                self._inverse_block(p[lo:hi], out[:, lo:hi], mask[lo:hi], clear)
+                self._inverse_block(p[lo:hi], out[:, lo:hi], mask[lo:hi])
         st = out.T
         if return_singular:
             return st, mask
         return st
 
-    def _inverse_block(self, p, st_rows, mask, clear):
-        """(21.8)-(21.11) on the points ``p`` of one block, into ``st_rows`` (``(2, n)``: s, t) and ``mask``;
-        the singular-line test runs unless ``clear`` says that no point can be on it."""
-        # offsets from the local frame's centre: one rounding each; the coefficients carry the exact 1 / h.
-        # Column views and (4, 1) coefficient rows: numpy broadcasting over a length-2 last axis is several times
-        # slower than whole-column operations.
-        dx = p[:, 0] - self._c[0]
-        dy = p[:, 1] - self._c[1]
+    def _inverse_block(self, p, st_rows, mask):
+        """(21.8)-(21.11) on the points ``p`` of one block, into ``st_rows`` (``(2, n)``: s, t) and ``mask``."""
+        # offsets from the local frame's centre as rows (2, n): one rounding each; the coefficients carry the exact
+        # 1 / h. Rows and (4, 1) coefficient columns: numpy broadcasting over a length-2 last axis is several
+        # times slower than whole-row operations.
+        d = np.subtract(p.T, self._c[:, None], out=np.empty((2, p.shape[0])))
+        dx, dy = d
         ax, ay, ak = self._rows
         f = ax * dx  # rows N_s, N_t, D_s, D_t
         f += ay * dy
         f += ak
         np.divide(f[:2], f[2:], out=st_rows)
-        if not clear:
+        if not self._clear_of_singular_line(d.min(axis=1), d.max(axis=1)):
             self._flag_singular(dx / self._h, dy / self._h, st_rows.T, mask)
 
-    def _clear_of_singular_line(self, p):
-        """True when no point of ``p`` can be flagged by :meth:`_flag_singular`: the singular line's function is
-        affine, so on the bounding box of the local points it lies between its values at the box's corners.
-        Those must share a sign and exceed twice the flagging threshold of the farthest point (twice: the
-        rounding of these few terms, and of each point's, stays below a quarter of it). The box of the local
-        points is that of the points, shifted and scaled: subtracting the centre rounds monotonically."""
-        if p.shape[0] == 0:
-            return True
-        (c0, c1), h = self._c, self._h
-        x0, x1 = (float(p[:, 0].min()) - c0) / h, (float(p[:, 0].max()) - c0) / h
-        y0, y1 = (float(p[:, 1].min()) - c1) / h, (float(p[:, 1].max()) - c1) / h
+    def _clear_of_singular_line(self, lo, hi):
+        """True when no point whose offsets from the centre lie in the box ``lo..hi`` (``(2,)`` each) can be flagged
+        by :meth:`_flag_singular`: the singular line's function is affine, so on the box of the local points it
+        lies between its values at the box's corners. Those must share a sign and exceed twice the flagging
+        threshold of the farthest point (twice: the rounding of these few terms, and of each point's, stays below
+        a quarter of it)."""
+        h = self._h
+        x0, y0, x1, y1 = float(lo[0]) / h, float(lo[1]) / h, float(hi[0]) / h, float(hi[1]) / h
         if not math.isfinite(x0 + x1 + y0 + y1):
             return False  # a non-finite point: the per-point test decides
         gx, gy, gc = (float(x) for x in self._inv[:, 4])
