@@ -114,7 +114,8 @@ def lean_bilinear_inverse(corners, points):
     hy = points[:, 1] - q[0, 1]
     k1 = kef + (hx * g[1] - hy * g[0])
     k0 = hx * e[1] - hy * e[0]
-    t = (sign * np.sqrt(k1 * k1 - (4 * k2) * k0) - k1) / (2 * k2)
+    root = np.sqrt(k1 * k1 - (4 * k2) * k0)
+    t = ((root - k1) if sign > 0 else -(root + k1)) / (2 * k2)
     s = ((hx if ax == 0 else hy) - f[ax] * t) / (e[ax] + g[ax] * t)
     return np.stack([s, t], axis=1)
 
