@@ -1,6 +1,7 @@
 """Command line: ``python -m cagd_wb verify | bench [--quick] [--json FILE] [--md FILE] | demo --out DIR``.
 
-Entries come from the modules of :mod:`cagd_wb.checks` (each capability registers its own).
+The verify and bench entries come from the modules of :mod:`cagd_wb.checks`, the demo entries from those of
+:mod:`cagd_wb.samples` (each capability registers its own; see ``docs/architecture.md``).
 Run with FreeCAD's Python (``/usr/bin/python3`` on Debian); FreeCAD's lib folder is found by
 :mod:`cagd_wb.occ.freecad`.
 """
@@ -126,7 +127,8 @@ def _plot(rows, path):
 
 
 def _run_demo(args):
-    """Build ``demo.FCStd`` in the real FreeCAD GUI under Xvfb and render PNGs into ``--out``."""
+    """Build ``demo.FCStd`` in the real FreeCAD GUI under Xvfb (``gui/demo_script.py``, which runs every
+    ``demo_*`` of :mod:`cagd_wb.samples`) and render PNGs into ``--out``."""
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui", "demo_script.py")
