@@ -34,7 +34,7 @@ def _row(name, seconds):
 
 def _jiggle(obj):
     """A touch that changes the source edge's placement a little and back, alternately."""
-    FreeCAD, _ = import_freecad()
+    FreeCAD, Part = import_freecad()
     state = {"up": False}
 
     def touch():
@@ -46,7 +46,7 @@ def _jiggle(obj):
 def bench_recompute(quick):
     """Recompute times of the curve, comb, band and band-check features on a 200-pole planar edge and of a
     quad map, against the interactive target."""
-    FreeCAD, _ = import_freecad()
+    FreeCAD, Part = import_freecad()
     from cagd_wb.features import curves, interval, quadmap
     repeats = 3 if quick else 5
     rows = []
