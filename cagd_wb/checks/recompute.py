@@ -34,7 +34,7 @@ def _row(name, seconds):
 
 def _jiggle(obj):
     """A touch that changes the source edge's placement a little and back, alternately."""
-    FreeCAD, Part = import_freecad()
+    FreeCAD, _ = import_freecad()
     state = {"up": False}
 
     def touch():
