@@ -20,7 +20,6 @@ import time
 import numpy as np
 
 from cagd_wb.checks._timing import median_time
-from cagd_wb.checks.fixtures import shape_feature
 from cagd_wb.occ.freecad import import_freecad
 
 TOL = 1e-10
@@ -285,7 +284,8 @@ def _bench_recompute(quick):
     doc = FreeCAD.newDocument("CagdBenchIntersect")
     try:
         ea, eb = long_edges(200)
-        fa, fb = shape_feature(doc, "A", ea), shape_feature(doc, "B", eb)
+        fa, fb = doc.addObject("Part::Feature", "A"), doc.addObject("Part::Feature", "B")
+        fa.Shape, fb.Shape = ea, eb
         obj = make_intersect(doc, [(fa, ["Edge1"]), (fb, ["Edge1"])])
         doc.recompute()
 
