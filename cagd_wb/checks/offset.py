@@ -244,3 +244,23 @@ def _bench_recompute(quick):
     finally:
         FreeCAD.closeDocument(doc.Name)
     return rows
+
+
+def demo_offset(doc):
+    """An offset with cusps and trimmed loops: the dented profile offset inward by 1."""
+    try:
+        from cagd_wb.features.offset import make_offset_demo
+    except ImportError:
+        make_offset_demo = None
+    if make_offset_demo is not None:
+        make_offset_demo(doc)
+        return
+    FreeCAD, Part = _fc()
+    from cagd_wb.occ import to_edge
+    base = dented_profile()
+    obj = doc.addObject("Part::Feature", "OffsetBase")
+    obj.Shape = to_edge(base)
+    pieces = OffsetCurve(base, -1.0).trimmed(1e-4)
+    res = doc.addObject("Part::Feature", "OffsetTrimmed")
+    res.Shape = Part.Compound([to_edge(p) for p in pieces])
+    doc.recompute()

@@ -1,11 +1,39 @@
-"""Offset geometry for the demo (seed ch. 8): ``demo_offset(doc)``, the dented profile offset inward (with its
-cusps and loops, untrimmed and trimmed) and outward (``python -m cagd_wb demo``).
-"""
+"""Offset sample geometry (demos, checks and tests): the dented closed profile whose inward offsets have cusps
+and loops, as a kernel B-spline and as a FreeCAD sketch."""
+import numpy as np
+
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.occ import to_part
+
+
+def dented_profile(dent=1.0):
+    """A closed periodic cubic B-spline with two dents (counter-clockwise): the trimming test profile."""
+    ang = np.linspace(0, 2 * np.pi, 9)[:-1]
+    r = np.array([3, dent, 3, 3, 3, dent, 3, 3])
+    return BSplineCurve.periodic_from(3, np.stack([r * np.cos(ang), r * np.sin(ang)], axis=1))
+
+
+def dented_sketch(doc, name="OffsetProfile", dent=10.0, radius=30.0):
+    """A sketch in ``doc`` holding one closed periodic B-spline with two dents (counter-clockwise), in mm."""
+    base = dented_profile(dent / radius)
+    pts = base.points * (radius / 3.0)
+    scaled = BSplineCurve(base.degree, base.knots, pts, None, periodic=True)
+    sketch = doc.addObject("Sketcher::SketchObject", name)
+    sketch.addGeometry(to_part(scaled, three_d=True), False)
+    doc.recompute()
+    return sketch
 
 
 def demo_offset(doc):
-    """The dented profile, its inward offset with cusps and loops, the trimmed offset and an outer one."""
-    # the profile and the demo's objects are built by cagd_wb.features.offset today; they move into this module
-    # with dented_sketch in the offset refactor of issue 12
-    from cagd_wb.features.offset import make_offset_demo
-    return make_offset_demo(doc)
+    """The demo (``python -m cagd_wb demo``): a dented profile, its inward offset with cusps and loops, the
+    trimmed offset and an outer one."""
+    from cagd_wb.features.offset import make_offset
+    sketch = dented_sketch(doc, "OffsetDemoProfile")
+    loops = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=False, name="OffsetWithLoops")
+    loops.Label = "Offset with loops and cusps"
+    trimmed = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=True, name="OffsetTrimmed")
+    trimmed.Label = "Offset trimmed"
+    outer = make_offset(doc, [(sketch, [])], distance=5.0, tolerance=1e-3, trim=True, name="OffsetOutside")
+    outer.Label = "Offset outside"
+    doc.recompute()
+    return [sketch, loops, trimmed, outer]
