@@ -259,3 +259,8 @@ def make_intersect(doc, source, method="clip", end_contacts=False, name="Interse
     obj.Method = str(method)
     obj.EndContacts = bool(end_contacts)
     return obj
+
+
+# The sketch of the GUI tests' prepare_test hook (gui/cmd_intersect.py), re-exported until that hook imports it from
+# its new home, cagd_wb.samples.intersect (the GUI branch of issue 12 rewrites that module); nothing here calls it.
+from cagd_wb.samples.intersect import crossing_sketch  # noqa: E402, F401

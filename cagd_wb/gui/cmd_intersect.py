@@ -70,7 +70,7 @@ class IntersectCommand(BaseCommand):
     def prepare_test(cls, doc):
         """A sketch with two B-spline curves crossing five times; its first two edges are selected."""
         import FreeCADGui as Gui
-        from cagd_wb.samples.intersect import crossing_sketch
+        from cagd_wb.features.intersect import crossing_sketch
         sketch = crossing_sketch(doc, "IntersectTestSketch", tangent=False)
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge1")
