@@ -4,37 +4,24 @@
   them), our forward map (21.2) against OCC's evaluation of the same rational 1x1 ``Part.BezierSurface``
   (``value(u, v)``), and our inverse (21.8)-(21.11) against OCC's ``Surface.parameter(point)``; also the round
   trip forward(inverse(P)) in ulps of the point's size, and the C⁰ mesh against OCC patch by patch.
-- ``bench_quadmap``: points per second of our inverse against OCC's ``parameter()``, against the numpy closed
-  form of the plain bilinear inverse (both roots, [Wol90]) and against Newton's method, same run, same points.
-- ``demo_quadmap(doc)``: the seed's quad with its pencils, mapped points, and a warped texture on a quad and
-  on a small quad mesh.
+- ``bench_quadmap``: points per second of our inverse against OCC's ``parameter()``, against a lean numpy closed
+  form of the plain bilinear inverse (:func:`lean_bilinear_inverse`: one root, no checks), against the closed
+  form that returns both roots ([Wol90], :func:`cagd_wb.core.quadmap.bilinear_inverse_roots`) and against
+  Newton's method, same run, same points.
+
+The random quads and meshes are :mod:`cagd_wb.samples.quadmap`'s (the demo is there too).
 """
+import time
+
 import numpy as np
 
 from cagd_wb.checks._timing import median_time
 from cagd_wb.core import quadmap as qm
 from cagd_wb.core.quadmap import BirationalQuad, QuadMesh
 from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.samples.quadmap import grid_mesh, random_quad
 
 EPS = np.finfo(float).eps
-
-
-def random_quad(rng, kinds=("convex", "twisted")):
-    """A random well-shaped quad of one of ``kinds`` anywhere within +-500, size 0.1..100."""
-    while True:
-        size = float(10 ** rng.uniform(-1, 2))
-        ang = rng.uniform(0, 2 * np.pi)
-        rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
-        unit = np.array([(0, 0), (1, 0), (0, 1), (1, 1)], float) + rng.uniform(-0.4, 0.4, (4, 2))
-        if "twisted" in kinds and rng.random() < 0.3:
-            unit = unit[[0, 1, 3, 2]]
-        q = rng.uniform(-500, 500, 2) + (unit - 0.5) @ (rot * size).T
-        try:
-            kind = qm.classify(q)
-        except Exception:
-            continue
-        if kind in kinds and np.min(np.abs(qm.turns(q))) > 0.05 * size * size:
-            return q
 
 
 def part_surface(quad, z=0.0):
@@ -107,13 +94,41 @@ def verify_quadmap(rng):
             for k, dev in worst.items()]
 
 
-def grid_mesh(rng, m=3, n=3, jitter=0.25):
-    """A jittered m x n grid of quads: ``(vertices, quads)`` in the corner order Q00, Q10, Q01, Q11."""
-    xs, ys = np.meshgrid(np.arange(m + 1, dtype=float), np.arange(n + 1, dtype=float), indexing="ij")
-    v = np.stack([xs.ravel(), ys.ravel()], axis=1) + rng.uniform(-jitter, jitter, ((m + 1) * (n + 1), 2))
-    idx = lambda i, j: i * (n + 1) + j  # noqa: E731
-    f = [(idx(i, j), idx(i + 1, j), idx(i, j + 1), idx(i + 1, j + 1)) for i in range(m) for j in range(n)]
-    return v, np.array(f)
+def lean_bilinear_inverse(corners, points):
+    """The plain bilinear map's (21.1) inverse as a user would write it in numpy: the closed form [Wol90], one
+    root, no validation, no singular or degenerate cases (a convex quad with no two edges parallel).
+
+    ``P - Q00 = e s + f t + g s t``; eliminating s gives ``k2 t^2 + k1 t + k0 = 0`` with ``k2 = g x f``,
+    ``k1 = e x f + h x g``, ``k0 = h x e`` (``h = P - Q00``). Inside a convex quad the discriminant stays positive
+    and one branch of the root is the one in [0, 1] everywhere, so the branch is chosen once (at the quad's
+    centre); then ``s = (h - f t) / (e + g t)`` on the coordinate where ``e`` is larger."""
+    q = np.asarray(corners, dtype=float)
+    e, f, g = q[1] - q[0], q[2] - q[0], q[0] - q[1] - q[2] + q[3]
+    k2 = g[0] * f[1] - g[1] * f[0]
+    kef = e[0] * f[1] - e[1] * f[0]
+    c = 0.25 * (q[0] + q[1] + q[2] + q[3]) - q[0]  # the image of (1/2, 1/2), from Q00
+    k1c, k0c = kef + (c[0] * g[1] - c[1] * g[0]), c[0] * e[1] - c[1] * e[0]
+    sign = 1.0 if abs((np.sqrt(k1c * k1c - 4 * k0c * k2) - k1c) / (2 * k2) - 0.5) < 1e-9 else -1.0
+    ax = 0 if abs(e[0]) >= abs(e[1]) else 1
+    hx = points[:, 0] - q[0, 0]
+    hy = points[:, 1] - q[0, 1]
+    k1 = kef + (hx * g[1] - hy * g[0])
+    k0 = hx * e[1] - hy * e[0]
+    root = np.sqrt(k1 * k1 - (4 * k2) * k0)
+    t = ((root - k1) if sign > 0 else -(root + k1)) / (2 * k2)
+    s = ((hx if ax == 0 else hy) - f[ax] * t) / (e[ax] + g[ax] * t)
+    return np.stack([s, t], axis=1)
+
+
+def interleaved_medians(fns, repeats):
+    """Median seconds of each of ``fns``, run in turn ``repeats`` times (ours and a peer see the same load)."""
+    times = [[] for _ in fns]
+    for _ in range(repeats):
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t0)
+    return [sorted(t)[len(t) // 2] for t in times]
 
 
 def bench_quadmap(quick):
@@ -126,6 +141,10 @@ def bench_quadmap(quick):
     pts = np.ascontiguousarray(quad.forward(*st.T))
     repeats = 3 if quick else 7
     t_ours = median_time(lambda: quad.inverse(pts), repeats=repeats)
+    # the lean peer needs the plain bilinear map's points: the same parameters through (21.1)
+    pts_bilinear = np.ascontiguousarray(qm.bilinear_forward(q, *st.T))
+    t_ours_i, t_lean = interleaved_medians([lambda: quad.inverse(pts), lambda: lean_bilinear_inverse(q, pts_bilinear)],
+                                           3 * repeats)
     t_roots = median_time(lambda: qm.bilinear_inverse_roots(q, pts), repeats=repeats)
     t_newton = median_time(lambda: qm.bilinear_inverse_newton(q, pts), repeats=repeats)
     # OCC one point at a time from Python, on a prefix of the same points
@@ -138,47 +157,14 @@ def bench_quadmap(quick):
     return [
         {"benchmark": "quadmap inverse vs OCC Surface.parameter", "ours": rate, "peer": m / t_occ,
          "peer_name": "OCC parameter()", "unit": "points/s", "higher_is_better": True, "note": note},
+        {"benchmark": "quadmap inverse vs lean closed-form bilinear inverse", "ours": n / t_ours_i,
+         "peer": n / t_lean, "peer_name": "numpy bilinear closed form (one root, no checks)", "unit": "points/s",
+         "higher_is_better": True,
+         "note": note + f"; interleaved with the peer, median of {3 * repeats}; the peer inverts the plain "
+                        "bilinear map's image of the same parameters"},
         {"benchmark": "quadmap inverse vs closed-form bilinear inverse", "ours": rate, "peer": n / t_roots,
          "peer_name": "numpy bilinear closed form (both roots)", "unit": "points/s", "higher_is_better": True,
          "note": note},
         {"benchmark": "quadmap inverse vs Newton on the bilinear map", "ours": rate, "peer": n / t_newton,
          "peer_name": "numpy Newton, 8 steps", "unit": "points/s", "higher_is_better": True, "note": note},
     ]
-
-
-def _demo_texture(folder=None):
-    """Write the demo's checkerboard texture (numpy only) and return its path."""
-    import os
-    import tempfile
-    from cagd_wb.features import quadmap as fq
-    folder = folder or os.path.join(tempfile.gettempdir(), "cagd_wb_images")
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "quadmap_checker.png")
-    fq.write_png(path, fq.checker_texture(256).astype(np.uint8))
-    return path
-
-
-def demo_quadmap(doc):
-    """The seed's Fig. 21.1 quad (x5) with its pencils and axis points; a sketch mapped into the unit square and
-    back; a checkerboard warped onto a concave-looking quad and onto a 3 x 2 quad mesh."""
-    FreeCAD, Part = import_freecad()
-    from cagd_wb.features import quadmap as fq
-    quad = fq.make_quad(doc, corners=[(0, 0), (60, 0), (40, 30), (60, 20)], name="DemoQuad")
-    quad.Label = "Birational quad (Fig. 21.2)"
-    doc.recompute()
-    sketch = doc.addObject("Sketcher::SketchObject", "DemoMapSketch")
-    pts = [FreeCAD.Vector(x, y, 0) for x, y in [(12, 3), (50, 4), (44, 17), (25, 13), (12, 3)]]
-    for a, b in zip(pts[:-1], pts[1:]):
-        sketch.addGeometry(Part.LineSegment(a, b), False)
-    sketch.addGeometry(Part.Circle(FreeCAD.Vector(40, 10, 0), FreeCAD.Vector(0, 0, 1), 4.0), False)
-    doc.recompute()
-    fq.make_map_points(doc, quad, [(sketch, "")], name="DemoMapPoints")
-    texture = _demo_texture()
-    target = fq.make_quad(doc, corners=[(0, -70), (70, -60), (10, -15), (55, -35)], name="DemoWarpQuad")
-    target.Label = "Warp target quad"
-    doc.recompute()
-    fq.make_warped_image(doc, texture, quad=target, resolution=400, name="DemoWarpedImage")
-    v, f = grid_mesh(np.random.default_rng(21), 3, 2, jitter=0.2)
-    v = v * 25 + np.array([100.0, -70.0])
-    fq.make_warped_image(doc, texture, mesh=(v, f, 3), resolution=400, name="DemoWarpedMesh")
-    doc.recompute()
