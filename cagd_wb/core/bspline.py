@@ -1,5 +1,9 @@
 """B-spline curves and surfaces, polynomial and rational (seed ch. 6, §15.6).
 
+This module holds :class:`BSplineCurve`; the surface is in :mod:`cagd_wb.core.bspline_surface` and the knot
+and basis layer in :mod:`cagd_wb.core.knots`, both re-exported here (their public names import from
+``cagd_wb.core.bspline`` as before).
+
 A B-spline of degree p with control points ``P_0..P_n`` has a full knot vector ``t_0..t_(n+p+1)``
 (clamped, unclamped, or periodic) and the domain ``[t_p, t_(n+1)]``. Control point ``P_i`` is the
 polar value (blossom) ``f(t_(i+1), ..., t_(i+p))`` of every segment it influences (§6.1, §6.11).
@@ -13,254 +17,58 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.bezier import (MAX_CUSP_ORDER, MAX_SAMPLES, BezierCurve, check_domain, comb_from_frame, frenet,
-                                 normalized_points)
-from cagd_wb.core.elements import Locator, PatchGrid, evaluate_patch_grid, evaluate_patches, evaluate_pieces
-from cagd_wb.core.rational import curve_derivatives, surface_derivatives
-from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_count, as_degree, as_interval, as_order, as_points,
-                                   as_real, as_weights, check_array_size, check_budget)
+from cagd_wb.core.bezier import (
+    MAX_CUSP_ORDER,
+    MAX_SAMPLES,
+    BezierCurve,
+    check_domain,
+    comb_from_frame,
+    frenet,
+    normalized_points,
+)
+from cagd_wb.core.bspline_surface import MAX_RATIONAL_ORDER, BSplineSurface, unit_normals
+from cagd_wb.core.elements import Locator, evaluate_pieces
+from cagd_wb.core.knots import (
+    EPS,
+    basis_funs,
+    basis_matrix,
+    blossom_segment,
+    clamped_knots,
+    ders_basis_funs,
+    find_span,
+    insert_homogeneous,
+    knot_intervals,
+    knots_from_intervals,
+    validate_knots,
+    validate_points,
+    validate_weights,
+    widest_span,
+)
+from cagd_wb.core.rational import curve_derivatives
+from cagd_wb.core.validate import (
+    MAX_DEGREE,
+    as_array,
+    as_count,
+    as_degree,
+    as_order,
+    as_points,
+    as_real,
+    as_weights,
+    check_array_size,
+    check_budget,
+)
 from cagd_wb.errors import DegreeError, DomainError, GeometryError, KnotVectorError
 
-EPS = np.finfo(float).eps
+__all__ = ["BSplineCurve", "BSplineSurface", "EPS", "MAX_ELEVATION_WORK", "MAX_RATIONAL_ORDER", "MAX_REFINE_WORK",
+           "basis_funs", "basis_matrix", "clamped_knots", "ders_basis_funs", "find_span", "knot_intervals",
+           "knots_from_intervals", "unit_normals", "validate_knots", "validate_points", "validate_weights",
+           "widest_span"]
+
 #: Work bound of :meth:`BSplineCurve.elevate` in blossom steps (about 7 microseconds each, measured): a
 #: 5-point cubic with one interior knot elevated by 10 costs 1.9e5 (1.8 s), by 14 about 8e5; by 15 it is refused.
 MAX_ELEVATION_WORK = 1e6
-#: Highest derivative order of a rational surface (the quotient rule of rational.py costs O(order^4)).
-MAX_RATIONAL_ORDER = 20
 #: Work bound of :meth:`BSplineCurve.refine` in copied control points (10^4 knots into a short curve: 1e8).
 MAX_REFINE_WORK = 1e8
-
-
-def validate_points(points, min_rows=1, name="points"):
-    """Control points ``(n+1, dim)`` (:func:`cagd_wb.core.validate.as_points`)."""
-    return as_points(points, name, min_rows=min_rows)
-
-
-def validate_weights(weights, count, name="weights"):
-    """Positive finite weights (:func:`cagd_wb.core.validate.as_weights`)."""
-    return as_weights(weights, count, name)
-
-
-# --- knot vectors ---------------------------------------------------------------------------------
-def validate_knots(knots, degree, count, what="knots"):
-    """Check a full knot vector for ``count`` control points of ``degree``; names the first fault."""
-    degree = as_degree(degree, "degree", minimum=1)
-    k = as_array(knots, what, finite=False)
-    if k.ndim != 1:
-        raise KnotVectorError(f"{what}: must be one-dimensional, got shape {k.shape}")
-    if count < degree + 1:
-        raise GeometryError(f"degree {degree} needs at least {degree + 1} control points, got {count}")
-    if k.size != count + degree + 1:
-        raise KnotVectorError(f"{what}: has {k.size} knots; {count} control points of degree {degree} "
-                              f"need {count + degree + 1}")
-    if not np.all(np.isfinite(k)):
-        raise KnotVectorError(f"{what}: knot {int(np.argwhere(~np.isfinite(k))[0][0])} is not finite")
-    dec = np.flatnonzero(np.diff(k) < 0)
-    if dec.size:
-        i = int(dec[0]) + 1
-        raise KnotVectorError(f"{what}: decreases at index {i} ({k[i]:g} < {k[i - 1]:g})")
-    if k[degree] >= k[count]:
-        raise KnotVectorError(f"{what}: has an empty domain [t_{degree}, t_{count}]")
-    # A knot of multiplicity > p+1 inside would break the curve into unrelated pieces.
-    vals, mult = np.unique(k, return_counts=True)
-    if np.any(mult > degree + 1):
-        bad = vals[np.argmax(mult > degree + 1)]
-        raise KnotVectorError(f"{what}: knot {bad:g} has multiplicity {mult.max()} > degree + 1 = {degree + 1}")
-    return k
-
-
-def clamped_knots(degree, count, interior=None, domain=(0.0, 1.0)):
-    """Clamped knot vector (Bézier end conditions, §6.6) with uniform or given interior knots."""
-    degree = as_degree(degree, "degree", minimum=1)
-    count = as_count(count, "count", degree + 1, error=GeometryError)
-    a, b = _domain(domain)
-    if interior is not None:
-        interior = as_array(interior, "interior", ndim=1)
-    if interior is None:
-        interior = np.linspace(a, b, count - degree + 1)[1:-1]
-    return np.concatenate([np.full(degree + 1, a), np.asarray(interior, float), np.full(degree + 1, b)])
-
-
-def _domain(domain, name="domain"):
-    return as_interval(domain, name)
-
-
-def find_span(knots, degree, u):
-    """Index ``i`` with ``t_i <= u < t_(i+1)`` in ``[p, n]`` (the last span includes the domain's end)."""
-    knots = np.asarray(knots)
-    n = knots.size - degree - 2
-    span = np.clip(np.searchsorted(knots, u, side="right") - 1, degree, n)
-    # At the domain's end (and only there) the span found can be empty; take the last nonempty one.
-    empty = knots[span] == knots[span + 1]
-    if np.any(empty):
-        back = np.clip(np.searchsorted(knots, u, side="left") - 1, degree, n)
-        span = np.where(empty, back, span)
-    return span
-
-
-def basis_funs(knots, degree, span, u):
-    """Nonzero basis functions ``N_(span-p..span),p(u)``, shape ``(len(u), p+1)`` (Cox-de Boor, §6.14.3)."""
-    u = np.atleast_1d(np.asarray(u, dtype=float))
-    span = np.atleast_1d(span)
-    m = u.size
-    n = np.zeros((m, degree + 1))
-    n[:, 0] = 1.0
-    left = np.empty((m, degree + 1))
-    right = np.empty((m, degree + 1))
-    for j in range(1, degree + 1):
-        left[:, j] = u - knots[span + 1 - j]
-        right[:, j] = knots[span + j] - u
-        saved = np.zeros(m)
-        for r in range(j):
-            # N/denom could overflow on a tiny span; right/denom and left/denom lie in [0, 1].
-            denom = right[:, r + 1] + left[:, j - r]
-            nz = denom != 0
-            a = np.divide(right[:, r + 1], denom, out=np.zeros(m), where=nz)
-            b = np.divide(left[:, j - r], denom, out=np.zeros(m), where=nz)
-            nr = n[:, r].copy()
-            n[:, r] = saved + a * nr
-            saved = b * nr
-        n[:, j] = saved
-    return n
-
-
-def ders_basis_funs(knots, degree, span, u, k):
-    """Basis functions and their derivatives up to order k: shape ``(k+1, len(u), p+1)``.
-
-    The derivative of a B-spline basis function is a difference of lower-degree ones (§6.10); orders
-    above the degree are zero (the array is allocated, so k is bounded by the memory limit).
-    """
-    k = as_order(k, "k")
-    u = np.atleast_1d(np.asarray(u, dtype=float))
-    check_array_size((k + 1, u.size, degree + 1), "ders_basis_funs")
-    span = np.atleast_1d(span)
-    m, p = u.size, degree
-    ndu = np.zeros((p + 1, p + 1, m))
-    ndu[0, 0] = 1.0
-    left = np.empty((p + 1, m))
-    right = np.empty((p + 1, m))
-    for j in range(1, p + 1):
-        left[j] = u - knots[span + 1 - j]
-        right[j] = knots[span + j] - u
-        saved = np.zeros(m)
-        for r in range(j):
-            ndu[j, r] = right[r + 1] + left[j - r]
-            nz = ndu[j, r] != 0
-            a = np.divide(right[r + 1], ndu[j, r], out=np.zeros(m), where=nz)
-            b = np.divide(left[j - r], ndu[j, r], out=np.zeros(m), where=nz)
-            ndu[r, j] = saved + a * ndu[r, j - 1]
-            saved = b * ndu[r, j - 1]
-        ndu[j, j] = saved
-    ders = np.zeros((k + 1, m, p + 1))
-    for j in range(p + 1):
-        ders[0, :, j] = ndu[j, p]
-    for r in range(p + 1):
-        s1, s2 = 0, 1
-        a = np.zeros((2, p + 1, m))
-        a[0, 0] = 1.0
-        for kk in range(1, min(k, p) + 1):
-            d = np.zeros(m)
-            rk, pk = r - kk, p - kk
-            if r >= kk:
-                a[s2, 0] = np.divide(a[s1, 0], ndu[pk + 1, rk], out=np.zeros(m), where=ndu[pk + 1, rk] != 0)
-                d = a[s2, 0] * ndu[rk, pk]
-            j1 = 1 if rk >= -1 else -rk
-            j2 = kk - 1 if r - 1 <= pk else p - r
-            for j in range(j1, j2 + 1):
-                den = ndu[pk + 1, rk + j]
-                a[s2, j] = np.divide(a[s1, j] - a[s1, j - 1], den, out=np.zeros(m), where=den != 0)
-                d += a[s2, j] * ndu[rk + j, pk]
-            if r <= pk:
-                a[s2, kk] = np.divide(-a[s1, kk - 1], ndu[pk + 1, r], out=np.zeros(m), where=ndu[pk + 1, r] != 0)
-                d += a[s2, kk] * ndu[r, pk]
-            ders[kk, :, r] = d
-            s1, s2 = s2, s1
-    fac = float(p)
-    for kk in range(1, k + 1):
-        ders[kk] *= fac
-        fac *= p - kk
-    return ders
-
-
-def basis_matrix(knots, degree, count, u, k=0):
-    """Dense matrix of the k-th derivatives of all ``count`` basis functions at ``u``: ``(len(u), count)``."""
-    k = as_order(k, "k")
-    u = np.atleast_1d(np.asarray(u, dtype=float))
-    check_array_size((u.size, count), "basis_matrix")
-    if k > degree:
-        return np.zeros((u.size, count))
-    span = find_span(knots, degree, u)
-    vals = ders_basis_funs(knots, degree, span, u, k)[k] if k else basis_funs(knots, degree, span, u)
-    out = np.zeros((u.size, count))
-    cols = span[:, None] - degree + np.arange(degree + 1)[None, :]
-    np.put_along_axis(out, cols, vals, axis=1)
-    return out
-
-
-def knot_intervals(knots):
-    """Knot-interval form (§6.13): the differences ``d_i = t_(i+1) - t_i``."""
-    return np.diff(as_array(knots, "knots", ndim=1))
-
-
-def knots_from_intervals(intervals, start=0.0):
-    """The knot vector whose knot intervals are ``intervals`` (§6.13), starting at ``start``."""
-    d = as_array(intervals, "intervals", ndim=1)
-    if np.any(d < 0):
-        raise KnotVectorError(f"intervals: knot interval {int(np.argmax(d < 0))} is negative")
-    return as_real(start, "start") + np.concatenate([[0.0], np.cumsum(d)])
-
-
-def _insert_homogeneous(knots, degree, ctrl, u, r):
-    """Boehm knot insertion (§6.7) of ``u`` r times into homogeneous control points ``ctrl`` (any trailing shape)."""
-    k = np.asarray(knots, dtype=float)
-    p = degree
-    for _ in range(r):
-        s = int(np.sum(k == u))
-        if s >= p:
-            raise KnotVectorError(f"r: knot {u:g} already has multiplicity {s}; a B-spline of degree {p} "
-                                  f"allows at most {p}")
-        i = int(np.searchsorted(k, u, side="right") - 1)
-        # New points Q_j = (1-a_j) P_(j-1) + a_j P_j, a_j = (u - t_j)/(t_(j+p) - t_j), j = i-p+1..i-s;
-        # P_0..P_(i-p) and P_(i-s)..P_n are kept.
-        j = np.arange(i - p + 1, i - s + 1)
-        alpha = (u - k[j]) / (k[j + p] - k[j])
-        alpha = alpha.reshape((-1,) + (1,) * (ctrl.ndim - 1))
-        new = (1 - alpha) * ctrl[j - 1] + alpha * ctrl[j]
-        ctrl = np.concatenate([ctrl[: i - p + 1], new, ctrl[i - s:]], axis=0)
-        k = np.insert(k, i + 1, u)
-    return k, ctrl
-
-
-def widest_span(knots, degree, lo, hi):
-    """The nonempty span of the domain overlapping [lo, hi] the most (the widest if none overlaps).
-
-    Blossoms may be evaluated through any span a control point influences, but a short span makes the
-    de Boor steps extrapolate with factors of (span width)^-1: the widest one is the stable choice.
-    """
-    k = np.asarray(knots)
-    n = k.size - degree - 2
-    s = np.arange(degree, n + 1)
-    overlap = np.minimum(k[s + 1], hi) - np.maximum(k[s], lo)
-    width = k[s + 1] - k[s]
-    score = np.where(width > 0, np.where(overlap > 0, overlap, -1.0 / (1.0 + width)), -np.inf)
-    return int(s[np.argmax(score)])
-
-
-def _blossom_segment(knots, degree, ctrl, span, args):
-    """Blossom (§6.11) of the polynomial segment on ``[t_span, t_(span+1)]`` at the p arguments ``args``.
-
-    The de Boor recursion with a different argument on each level: level r uses ``args[r-1]``.
-    """
-    p = degree
-    d = ctrl[span - p: span + 1].astype(float).copy()
-    for r in range(1, p + 1):
-        u = args[r - 1]
-        for j in range(p, r - 1, -1):
-            i = span - p + j
-            den = knots[i + p - r + 1] - knots[i]
-            a = 0.0 if den == 0 else (u - knots[i]) / den
-            d[j] = (1 - a) * d[j - 1] + a * d[j]
-    return d[p]
 
 
 class BSplineCurve:
@@ -465,7 +273,7 @@ class BSplineCurve:
         n = self._points.shape[0] - 1
         span = self._degree if span is None else as_count(span, "span", self._degree, n, error=KnotVectorError)
         ctrl = self._points if self._weights is None else self.homogeneous()
-        v = _blossom_segment(self._knots, self._degree, ctrl, span, args)
+        v = blossom_segment(self._knots, self._degree, ctrl, span, args)
         return v if self._weights is None else v[:-1] / v[-1]
 
     # --- knot operations -----------------------------------------------------------------------
@@ -474,7 +282,7 @@ class BSplineCurve:
         a, b = self.domain
         u = float(check_domain(as_real(u, "u", error=DomainError), a, b, "u"))
         r = as_count(r, "r", 0, error=KnotVectorError)  # too many: the multiplicity check stops it
-        k, h = _insert_homogeneous(self._knots, self._degree, self.homogeneous(), u, r)
+        k, h = insert_homogeneous(self._knots, self._degree, self.homogeneous(), u, r)
         return self._from_h(self._degree, k, h)
 
     def refine(self, new_knots):
@@ -485,7 +293,7 @@ class BSplineCurve:
         # One Boehm insertion copies the knots and points: m insertions cost about m (n + m) copies.
         check_budget(float(new.size) * (new.size + h.shape[0]), MAX_REFINE_WORK, "new_knots", unit="point copies")
         for u in np.sort(new):
-            k, h = _insert_homogeneous(k, self._degree, h, float(u), 1)
+            k, h = insert_homogeneous(k, self._degree, h, float(u), 1)
         return self._from_h(self._degree, k, h)
 
     def to_bezier(self):
@@ -496,12 +304,12 @@ class BSplineCurve:
         for u in np.unique(k[(k > a) & (k < b)]):
             s = int(np.sum(k == u))
             if s < p:
-                k, h = _insert_homogeneous(k, p, h, float(u), p - s)
+                k, h = insert_homogeneous(k, p, h, float(u), p - s)
         # Clamp the ends too (unclamped and periodic curves): insert a and b up to multiplicity p.
         for u in (a, b):
             s = int(np.sum(k == u))
             if s < p:
-                k, h = _insert_homogeneous(k, p, h, float(u), p - s)
+                k, h = insert_homogeneous(k, p, h, float(u), p - s)
         pieces = []
         breaks = np.unique(k[(k >= a) & (k <= b)])
         for lo, hi in zip(breaks[:-1], breaks[1:]):
@@ -551,7 +359,7 @@ class BSplineCurve:
             span = widest_span(k, p, nk[j], nk[j + p + 2])
             acc = np.zeros(h.shape[1])
             for i in range(p + 1):
-                acc += _blossom_segment(k, p, h, span, np.delete(args, i))
+                acc += blossom_segment(k, p, h, span, np.delete(args, i))
             out[j] = acc / (p + 1)
         return self._from_h(p + 1, nk, out)
 
@@ -605,217 +413,3 @@ class BSplineCurve:
         return knot_removal.require_removed(knot_removal.remove_knot(self, u, num, tol), num, u, tol)
 
 
-class BSplineSurface:
-    """A tensor-product B-spline surface (§15.6), optionally rational; points ``(nu, nv, dim)``."""
-
-    def __init__(self, degree_u, degree_v, knots_u, knots_v, points, weights=None,
-                 periodic_u=False, periodic_v=False):
-        p = as_array(points, "points", finite=False)
-        if p.ndim != 3 or min(p.shape) < 1:
-            raise GeometryError(f"points: surface control points must have shape (nu, nv, dim), got {p.shape}")
-        if not np.all(np.isfinite(p)):
-            i, j = np.argwhere(~np.isfinite(p).all(axis=2))[0]
-            raise GeometryError(f"points: control point ({i}, {j}) is not finite (non-finite coordinate)")
-        self._pu = as_degree(degree_u, "degree_u", minimum=1)
-        self._pv = as_degree(degree_v, "degree_v", minimum=1)
-        self._ku = validate_knots(knots_u, self._pu, p.shape[0], "knots_u")
-        self._kv = validate_knots(knots_v, self._pv, p.shape[1], "knots_v")
-        self._points = p
-        self._weights = None if weights is None else as_weights(weights, p.shape[:2], "weights")
-        self._periodic = (bool(periodic_u), bool(periodic_v))
-        for a in (self._ku, self._kv, self._points) + (() if self._weights is None else (self._weights,)):
-            a.flags.writeable = False
-
-    degree_u = property(lambda self: self._pu)
-    degree_v = property(lambda self: self._pv)
-    knots_u = property(lambda self: self._ku)
-    knots_v = property(lambda self: self._kv)
-    points = property(lambda self: self._points)
-    weights = property(lambda self: self._weights)
-    is_rational = property(lambda self: self._weights is not None)
-    periodic_u = property(lambda self: self._periodic[0])
-    periodic_v = property(lambda self: self._periodic[1])
-    dim = property(lambda self: self._points.shape[2])
-
-    @property
-    def domain(self):
-        nu, nv = self._points.shape[:2]
-        return ((float(self._ku[self._pu]), float(self._ku[nu])), (float(self._kv[self._pv]), float(self._kv[nv])))
-
-    def homogeneous(self):
-        w = np.ones(self._points.shape[:2]) if self._weights is None else self._weights
-        return np.concatenate([self._points * w[..., None], w[..., None]], axis=2)
-
-    def _ctrl(self):
-        return self._points if self._weights is None else self.homogeneous()
-
-    def _uv(self, u, v):
-        (a, b), (c, d) = self.domain
-        u = np.atleast_1d(check_domain(u, a, b, "u"))
-        v = np.atleast_1d(check_domain(v, c, d, "v"))
-        if u.shape != v.shape:
-            raise GeometryError(f"v: u and v must have equal lengths, got {u.shape} and {v.shape}")
-        return u.ravel(), v.ravel()
-
-    def _patches(self):
-        """Bézier patches of every span pair, cached on this immutable object (§6.3 on both directions).
-
-        Returns ``(grid, nets)``: the :class:`~cagd_wb.core.elements.PatchGrid` of the span breaks and the
-        nets ``(patches, p+1, q+1, d)``, homogeneous when rational (``d = dim + 1``), patch ``(i, j)`` being
-        number ``i * (spans in v) + j``.
-        """
-        cache = getattr(self, "_patch_cache", None)
-        if cache is None:
-            pieces = self.to_bezier()
-            bu = np.unique([p[0][0] for p in pieces] + [pieces[-1][0][1]])
-            bv = np.unique([p[1][0] for p in pieces] + [pieces[-1][1][1]])
-            d = self._ctrl().shape[2]
-            nets = np.empty((bu.size - 1, bv.size - 1, self._pu + 1, self._pv + 1, d))
-            for (u0, _), (v0, _), h in pieces:
-                i = int(np.searchsorted(bu, u0))
-                j = int(np.searchsorted(bv, v0))
-                nets[i, j] = h if self._weights is not None else h[..., :-1]
-            cache = (PatchGrid((self._pu, self._pv), bu, bv), nets.reshape((-1,) + nets.shape[2:]))
-            self._patch_cache = cache
-        return cache
-
-    def _patch_ders(self, u, v, order, chunk=1 << 18):
-        """Homogeneous (or Cartesian, when polynomial) partials ``(order+1, order+1, N, d)`` through the
-        patches, in chunks of ``chunk`` points so that memory stays flat for any N."""
-        grid, nets = self._patches()
-        # polynomial partials of order above p + q vanish: compute only up to there
-        eff = order if self._weights is not None else min(order, self._pu + self._pv)
-        out = np.zeros((order + 1, order + 1, u.size, nets.shape[-1]))
-        for s in range(0, u.size, chunk):
-            out[:eff + 1, :eff + 1, s:s + chunk] = evaluate_patches(grid, nets, u[s:s + chunk], v[s:s + chunk], eff)
-        return out
-
-    def evaluate(self, u, v):
-        """Points at the pairs ``(u[i], v[i])``: shape ``(N, dim)`` (or ``(dim,)`` for scalars).
-
-        Each point is evaluated on the Bézier patch of its span pair: the tensor Bernstein basis of the local
-        parameters times that patch's net (:func:`cagd_wb.core.elements.evaluate_patches`), equal to
-        Cox-de Boor to rounding; rational surfaces divide by the weight (§15.2).
-        """
-        scalar = np.ndim(u) == 0 and np.ndim(v) == 0
-        u, v = self._uv(u, v)
-        check_array_size((u.size, self._ctrl().shape[2]), "evaluate")
-        out = self._patch_ders(u, v, 0)[0, 0]
-        if self._weights is not None:
-            out = out[:, :-1] / out[:, -1:]
-        return out[0] if scalar else out
-
-    def evaluate_grid(self, u, v):
-        """Points on the grid ``u x v``: shape ``(len(u), len(v), dim)``.
-
-        Through the Bézier patches with the tensor structure (:func:`cagd_wb.core.elements.evaluate_patch_grid`):
-        the u-contraction once per u value and patch row, then one matrix product per patch column.
-        """
-        (a, b), (c, d) = self.domain
-        u = np.atleast_1d(check_domain(u, a, b, "u")).ravel()
-        v = np.atleast_1d(check_domain(v, c, d, "v")).ravel()
-        check_array_size((u.size, v.size, self._ctrl().shape[2]), "evaluate_grid")
-        grid, nets = self._patches()
-        pts = evaluate_patch_grid(grid, nets, u, v, 0, rational=self._weights is not None)[0]
-        return np.moveaxis(pts, 0, -1)
-
-    def derivatives(self, u, v, order=1):
-        """Partial derivatives ``D[k, l] = d^(k+l) S / du^k dv^l`` for ``k + l <= order``.
-
-        Shape ``(order+1, order+1, N, dim)``; entries with ``k + l > order`` are zero. Through the Bézier
-        patches (hodograph rule, §2.7, in each direction); rational surfaces by the quotient rule. ``order`` is
-        at most MAX_DEGREE (``MAX_RATIONAL_ORDER`` = 20 for rational surfaces, whose quotient rule costs
-        O(order^4)), and the result must fit the memory limit.
-        """
-        order = as_order(order, "order", maximum=MAX_DEGREE if self._weights is None else MAX_RATIONAL_ORDER)
-        u, v = self._uv(u, v)
-        check_array_size((order + 1, order + 1, u.size, self._ctrl().shape[2]), "derivatives")
-        out = self._patch_ders(u, v, order)
-        if self._weights is not None:
-            out = surface_derivatives(out)
-        return out
-
-    def normal(self, u, v):
-        """Unit normals ``S_u x S_v / |S_u x S_v|`` (§15.3), 3-D surfaces; see :func:`unit_normals`."""
-        if self.dim != 3:
-            raise GeometryError(f"points: normals need a 3-D surface, got dimension {self.dim}")
-        d = self.derivatives(u, v, 1)
-        return unit_normals(d[1, 0], d[0, 1])
-
-    def insert_knot_u(self, u, r=1):
-        """Insert a u knot r times (Boehm on every column)."""
-        u = float(check_domain(as_real(u, "u", error=DomainError), *self.domain[0], "u"))
-        r = as_count(r, "r", 0, error=KnotVectorError)
-        k, h = _insert_homogeneous(self._ku, self._pu, self.homogeneous(), u, r)
-        return self._from_h(k, self._kv, h)
-
-    def insert_knot_v(self, v, r=1):
-        """Insert a v knot r times (Boehm on every row)."""
-        v = float(check_domain(as_real(v, "v", error=DomainError), *self.domain[1], "v"))
-        r = as_count(r, "r", 0, error=KnotVectorError)
-        k, h = _insert_homogeneous(self._kv, self._pv, np.swapaxes(self.homogeneous(), 0, 1), v, r)
-        return self._from_h(self._ku, k, np.swapaxes(h, 0, 1))
-
-    def _from_h(self, ku, kv, h):
-        if self._weights is None:
-            return BSplineSurface(self._pu, self._pv, ku, kv, h[..., :-1])
-        return BSplineSurface(self._pu, self._pv, ku, kv, h[..., :-1] / h[..., -1:], h[..., -1])
-
-    def to_bezier(self):
-        """Bézier extraction: ``[((u0, u1), (v0, v1), homogeneous points (p+1, q+1, dim+1))]`` per nonempty patch."""
-        surf = self
-        (a, b), (c, d) = self.domain
-        for kn, p, ins, lo, hi in ((self._ku, self._pu, "insert_knot_u", a, b),
-                                   (self._kv, self._pv, "insert_knot_v", c, d)):
-            for x in np.unique(kn[(kn >= lo) & (kn <= hi)]):
-                cur = surf._ku if ins == "insert_knot_u" else surf._kv
-                s = int(np.sum(cur == x))
-                if s < p:
-                    surf = getattr(surf, ins)(float(x), p - s)
-        h = surf.homogeneous()
-        patches = []
-        bu = np.unique(surf._ku[(surf._ku >= a) & (surf._ku <= b)])
-        bv = np.unique(surf._kv[(surf._kv >= c) & (surf._kv <= d)])
-        for u0, u1 in zip(bu[:-1], bu[1:]):
-            iu = int(np.searchsorted(surf._ku, u0, side="right") - 1)
-            for v0, v1 in zip(bv[:-1], bv[1:]):
-                iv = int(np.searchsorted(surf._kv, v0, side="right") - 1)
-                patches.append(((float(u0), float(u1)), (float(v0), float(v1)),
-                                h[iu - self._pu: iu + 1, iv - self._pv: iv + 1].copy()))
-        return patches
-
-
-    def remove_knot_u(self, u, num=1, tol=None):
-        """This surface with the interior u knot ``u`` removed ``num`` times within ``tol`` (§11.1 example 4)."""
-        from cagd_wb.core import knot_removal  # knot_removal builds on this module
-        return knot_removal.require_removed(knot_removal.remove_knot_u(self, u, num, tol), num, u, tol)
-
-    def remove_knot_v(self, v, num=1, tol=None):
-        """This surface with the interior v knot ``v`` removed ``num`` times within ``tol`` (§11.1 example 4)."""
-        from cagd_wb.core import knot_removal  # knot_removal builds on this module
-        return knot_removal.require_removed(knot_removal.remove_knot_v(self, v, num, tol), num, v, tol, "v")
-
-    def curvatures(self, u, v):
-        """``(K, H, k1, k2)``: Gaussian, mean and principal (``k1 >= k2``) curvatures at ``(u[i], v[i])`` (§15.9).
-
-        Delegates to :func:`cagd_wb.core.surface_curvature.surface_curvatures`; 3-D surfaces only.
-        """
-        from cagd_wb.core import surface_curvature  # surface_curvature builds on this module
-        if self.dim != 3:
-            raise GeometryError(f"curvatures: the surface must be 3-D, it has dimension {self.dim}")
-        return surface_curvature.surface_curvatures(self, u, v)
-
-
-def unit_normals(su, sv):
-    """``S_u x S_v`` normalized, row by row, scaled before the product (no overflow or underflow at 1e+-300).
-
-    Where the cross product vanishes (a degenerate corner or a collapsed edge) the normal is undefined and
-    the zero vector is returned, never NaN.
-    """
-    su, sv = np.atleast_2d(su), np.atleast_2d(sv)
-    a = np.ldexp(su, -np.frexp(np.abs(su).max(axis=1))[1][:, None])
-    b = np.ldexp(sv, -np.frexp(np.abs(sv).max(axis=1))[1][:, None])
-    n = np.cross(a, b)
-    n = np.ldexp(n, -np.frexp(np.abs(n).max(axis=1))[1][:, None])
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return np.where(length > 0, n / np.where(length > 0, length, 1.0), 0.0)
