@@ -1,6 +1,6 @@
 """Entries of the interval capability (seed ch. 12-13).
 
-- ``verify_interval_enclosure``: bands from :func:`cagd_wb.core.interval.approximate` around random curves
+- ``verify_interval_enclosure``: bands from :func:`cagd_wb.occ.interval_edges.approximate` around random curves
   (degree 1-15 Bézier, strongly rational, near-cusp, B-splines with C⁰ knots, circles, ellipses, lines)
   must hold OpenCASCADE's own samples ``edge.valueAt(t)`` at the same parameters: 10⁶ samples in all,
   the deviation is the largest distance of a sample outside its box (0 = no escape, the tolerance is 0).
@@ -70,8 +70,7 @@ def _edge_points(edge, t):
 
 
 def verify_interval_enclosure(rng, samples=SAMPLES):
-    from cagd_wb.core.interval import approximate
-    from cagd_wb.core.interval_approx import certifiable_tol
+    from cagd_wb.occ.interval_edges import approximate, certifiable_tol
     edges = random_edges(rng)
     per = samples // len(edges) + 1
     worst_out, worst_ratio, total, cases = 0.0, 0.0, 0, 0
@@ -96,9 +95,7 @@ def verify_interval_enclosure(rng, samples=SAMPLES):
 
 
 def verify_interval_seed(rng):
-    from cagd_wb.core.interval import Interval, hermite_quartic, iv_e, iv_pi
-    from cagd_wb.core.interval_approx import Arc
-    from cagd_wb.core.interval import approximate
+    from cagd_wb.core.interval import Arc, Interval, approximate, hermite_quartic, iv_e, iv_pi
     e, pi = iv_e(), iv_pi()
     w1 = hermite_quartic(1.0, 1.0, e, e, Interval(1.0).hull(e)).width()[0]
     w2 = hermite_quartic(0.0, pi / 2, 1.0, 0.0, Interval(0.0).hull(pi ** 4 / 16)).width()[0]

@@ -54,7 +54,7 @@ def planar_curve(edge):
     """
     from cagd_wb.core.bezier import BezierCurve
     from cagd_wb.core.bspline import BSplineCurve
-    from cagd_wb.core.interval_approx import Arc
+    from cagd_wb.core.interval import Arc
     from cagd_wb.occ.interval_edges import edge_curve, offset_curve
     found = offset_curve(edge)
     if found is not None:  # a Part.OffsetCurve: the exact offset of its (planar) basis, (8.2)
@@ -98,27 +98,13 @@ def _planar_offset(oc):
     return OffsetCurve(b2, oc.distance)
 
 
-def _provider(curve, rng, degree):
-    from cagd_wb.core.interval_approx import _LineProvider, provider_for
-    import copy
-    if isinstance(curve, tuple):
-        return _LineProvider(curve[1], curve[2], rng)
-    prov = copy.copy(provider_for(curve, degree))
-    lo, hi = prov.domain
-    a = max(rng[0], lo) if abs(rng[0] - lo) < 1e-12 * max(1.0, abs(lo)) else rng[0]
-    b = min(rng[1], hi) if abs(rng[1] - hi) < 1e-12 * max(1.0, abs(hi)) else rng[1]
-    prov.domain = (a, b)
-    br = np.asarray(prov.breaks, dtype=float)
-    prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
-    return prov
-
-
 def band_for_edge(edge, tol, degree=4, zone=0.0):
     """``(band, z)``: the certified band of a Part edge; planar (2-D, z the plane's height) when possible.
 
     ``zone`` >= 0 grows every box by that much on each side (a tolerance zone around the enclosure).
     """
     from cagd_wb.core.interval import approximate
+    from cagd_wb.occ.interval_edges import curve_provider
     tol = as_tolerance(tol, "Tolerance")
     zone = float(zone)
     if not np.isfinite(zone) or zone < 0:
@@ -126,7 +112,7 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
     c2, z, c3, rng = planar_curve(edge)
     curve = c2 if c2 is not None else c3
     try:
-        band = approximate(_provider(curve, rng, degree), tol, degree=degree)
+        band = approximate(curve_provider(curve, rng, degree, check_range=False), tol, degree=degree)
     except ToleranceError as exc:  # the kernel names its argument "tol": the user sets Tolerance
         raise ToleranceError(re.sub(r"\btol\b", "Tolerance", str(exc))) from None
     return (band.widen(zone) if zone > 0 else band), z

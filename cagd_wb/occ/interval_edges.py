@@ -1,4 +1,5 @@
-"""FreeCAD edges and Part curves as certified-enclosure providers for :func:`cagd_wb.core.interval.approximate`.
+"""FreeCAD edges and Part curves as certified-enclosure providers: :func:`approximate` and :func:`certifiable_tol`
+for edges, on top of :func:`cagd_wb.core.interval.approximate` (core knows no FreeCAD object: the dispatch is here).
 
 An edge is taken through its OCC geometry (``edge.Curve``, already placed) on ``edge.ParameterRange``, so
 the band's parameter is the edge's own: ``band.encloses(edge.valueAt(t) ..., t)`` holds.
@@ -14,14 +15,22 @@ OffsetCurve                 (:func:`edge_provider` only) :class:`cagd_wb.core.of
                             offset direction is ±Z: rigorous interval Taylor series (8.2)
 ==========================  ==================================================================
 
-:func:`edge_curve` keeps its three kinds of result (core Bézier/B-spline, Arc, line tuple) that callers
+:func:`approximate` and :func:`certifiable_tol` take an edge, a Part curve or anything the core functions take;
+:func:`provider` is the dispatch (:func:`edge_provider` for FreeCAD objects, else
+:func:`cagd_wb.core.interval.provider_for`). :func:`edge_curve` keeps its three kinds of result (core Bézier/B-spline, Arc, line tuple) that callers
 unpack; offset edges are recognized by :func:`offset_curve` and enter the band through :func:`edge_provider`.
 """
 import copy
 
 import numpy as np
 
+from cagd_wb.core.interval import Arc, LineProvider, provider_for
+from cagd_wb.core.interval.band import MAX_PIECES, check_degree, check_options
+from cagd_wb.core.interval.band import approximate as core_approximate
+from cagd_wb.core.interval.band import certifiable_tol as core_certifiable_tol
+from cagd_wb.core.offset import OffsetCurve
 from cagd_wb.errors import GeometryError
+from cagd_wb.occ import from_part
 from cagd_wb.occ.freecad import import_freecad
 
 
@@ -44,8 +53,6 @@ def _geometry(obj, name="edge"):
 
 def edge_curve(obj):
     """``(core_curve, (t0, t1))`` for a Part.Edge or a Part curve (its full parameter range)."""
-    from cagd_wb.core.interval_approx import Arc
-    from cagd_wb.occ import from_part
     _, Part = import_freecad()
     geom, rng = _geometry(obj)
     if isinstance(geom, (Part.BezierCurve, Part.BSplineCurve, Part.Geom2d.BezierCurve2d, Part.Geom2d.BSplineCurve2d)):
@@ -68,8 +75,6 @@ def offset_curve(obj):
     ``d sign(v)`` (for v > 0 the right of travel, the convention of :mod:`cagd_wb.core.offset`). The parameter
     is the basis curve's, so the band's parameter is the edge's own.
     """
-    from cagd_wb.core.offset import OffsetCurve
-    from cagd_wb.occ import from_part
     _, Part = import_freecad()
     geom, rng = _geometry(obj)
     if not isinstance(geom, Part.OffsetCurve):
@@ -89,25 +94,52 @@ def offset_curve(obj):
 
 def edge_provider(obj, N=4):
     """The provider for ``approximate`` restricted to the edge's parameter range."""
-    from cagd_wb.core.interval_approx import _LineProvider, provider_for
     found = offset_curve(obj)
-    curve, (a, b) = found if found is not None else edge_curve(obj)
+    curve, rng = found if found is not None else edge_curve(obj)
+    return curve_provider(curve, rng, N)
+
+
+def curve_provider(curve, rng, N=4, check_range=True):
+    """The provider of ``curve`` (a result of :func:`edge_curve` or :func:`offset_curve`) on the edge's parameter
+    range ``rng``. OCC keeps parameters within a rounding of the curve's domain; those are clamped. With
+    ``check_range`` a range outside the curve's domain (arcs excepted: any angle is theirs) is refused."""
+    a, b = rng
     if isinstance(curve, tuple):
-        return _LineProvider(curve[1], curve[2], (a, b))
+        return LineProvider(curve[1], curve[2], (a, b))
     prov = copy.copy(provider_for(curve, N))
     lo, hi = prov.domain
-    # OCC keeps parameters within a rounding of the curve's domain; clamp those.
-    a, b = max(a, lo) if abs(a - lo) < 1e-12 * max(1.0, abs(lo)) else a, \
-        min(b, hi) if abs(b - hi) < 1e-12 * max(1.0, abs(hi)) else b
-    if hasattr(prov, "arc"):
-        prov.domain = (a, b)
-    else:
-        if not (lo <= a < b <= hi):
-            raise GeometryError(f"edge range [{a}, {b}] lies outside its curve's domain [{lo}, {hi}]")
-        prov.domain = (a, b)
+    a = max(a, lo) if abs(a - lo) < 1e-12 * max(1.0, abs(lo)) else a
+    b = min(b, hi) if abs(b - hi) < 1e-12 * max(1.0, abs(hi)) else b
+    if check_range and not hasattr(prov, "arc") and not (lo <= a < b <= hi):
+        raise GeometryError(f"edge range [{a}, {b}] lies outside its curve's domain [{lo}, {hi}]")
+    prov.domain = (a, b)
     br = np.asarray(prov.breaks, dtype=float)
     prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
     return prov
+
+
+def is_part_curve(obj):
+    """Is ``obj`` a FreeCAD edge or a Part curve (what this module converts)?"""
+    return hasattr(obj, "ParameterRange") or type(obj).__module__.startswith("Part")
+
+
+def provider(curve, N=4):
+    """:func:`cagd_wb.core.interval.provider_for`, with FreeCAD edges and Part curves through :func:`edge_provider`."""
+    return edge_provider(curve, N) if is_part_curve(curve) else provider_for(curve, N)
+
+
+def approximate(curve, tol, degree=4, domain=None, allow_gaps=False, max_pieces=MAX_PIECES):
+    """:func:`cagd_wb.core.interval.approximate` of a FreeCAD edge or Part curve (on the edge's own parameter, so
+    ``band.encloses(edge.valueAt(t) ..., t)`` holds), or of anything the core function takes."""
+    if is_part_curve(curve):
+        _, N, _ = check_options(tol, degree, allow_gaps, max_pieces)   # in the core function's order
+        curve = edge_provider(curve, N)
+    return core_approximate(curve, tol, degree, domain, allow_gaps, max_pieces)
+
+
+def certifiable_tol(curve, degree=4):
+    """:func:`cagd_wb.core.interval.certifiable_tol` of a FreeCAD edge or Part curve, or of any core curve."""
+    return core_certifiable_tol(provider(curve, check_degree(degree)), degree)
 
 
 def planar_bezier_edges(polygons, z):

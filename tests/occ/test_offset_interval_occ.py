@@ -4,7 +4,7 @@ import pytest
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.interval import approximate
+from cagd_wb.occ.interval_edges import approximate  # edges and Part curves: the OCC bridge's dispatch
 from cagd_wb.core.offset import OffsetCurve
 from cagd_wb.errors import GeometryError
 from cagd_wb.occ import to_part
