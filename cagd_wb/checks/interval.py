@@ -19,7 +19,14 @@ import os
 
 import numpy as np
 
+from cagd_wb.checks._timing import median_time
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.interval import Arc, Interval, IntervalBezier, approximate, hermite_quartic, iv_e, iv_pi
+from cagd_wb.occ import to_part
 from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.occ.interval_edges import approximate as approximate_edge
+from cagd_wb.occ.interval_edges import certifiable_tol
 
 #: Total OCC samples the enclosure entry draws (the goal: zero escapes in 10^6).
 SAMPLES = 1_000_000
@@ -32,9 +39,6 @@ def _vec(FreeCAD, p):
 def random_edges(rng):
     """``[(name, edge)]``: the adversarial and ordinary curves of the enclosure check, as Part edges."""
     FreeCAD, Part = import_freecad()
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.bspline import BSplineCurve
-    from cagd_wb.occ import to_part
     out = []
     for n in (1, 2, 3, 5, 8, 12, 15):
         out.append((f"Bézier degree {n}", BezierCurve(rng.uniform(-10, 10, (n + 1, 3)))))
@@ -70,7 +74,6 @@ def _edge_points(edge, t):
 
 
 def verify_interval_enclosure(rng, samples=SAMPLES):
-    from cagd_wb.occ.interval_edges import approximate, certifiable_tol
     edges = random_edges(rng)
     per = samples // len(edges) + 1
     worst_out, worst_ratio, total, cases = 0.0, 0.0, 0, 0
@@ -80,7 +83,7 @@ def verify_interval_enclosure(rng, samples=SAMPLES):
         # From twice the certifiable floor (degree-15 edges can't go to 1e-7 of their size) up to 1e-2.
         floor = 2.0 * certifiable_tol(edge)
         tol = float(10.0 ** rng.uniform(np.log10(max(size * 1e-7, floor)), np.log10(max(size * 1e-2, 2 * floor))))
-        band = approximate(edge, tol)
+        band = approximate_edge(edge, tol)
         a, b = edge.ParameterRange
         t = np.concatenate([rng.uniform(a, b, per - len(band.nodes)), band.nodes])
         pts = _edge_points(edge, t)
@@ -95,7 +98,6 @@ def verify_interval_enclosure(rng, samples=SAMPLES):
 
 
 def verify_interval_seed(rng):
-    from cagd_wb.core.interval import Arc, Interval, approximate, hermite_quartic, iv_e, iv_pi
     e, pi = iv_e(), iv_pi()
     w1 = hermite_quartic(1.0, 1.0, e, e, Interval(1.0).hull(e)).width()[0]
     w2 = hermite_quartic(0.0, pi / 2, 1.0, 0.0, Interval(0.0).hull(pi ** 4 / 16)).width()[0]
@@ -135,15 +137,18 @@ def _mpmath_iv():
 
 
 def bench_interval(quick):
-    rows = []
     iv, peer_note = _mpmath_iv()
     if iv is None:
         return [{"benchmark": "interval de Casteljau (skipped)", "ours": 1.0, "peer": 1.0,
                  "peer_name": "mpmath.iv (not available)", "unit": "boxes/s", "higher_is_better": True,
                  "note": peer_note}]
-    from cagd_wb.checks._timing import median_time
-    from cagd_wb.core.interval import IntervalBezier
     rng = np.random.default_rng(0)
+    reps = 3 if quick else 5
+    return [_bench_evaluation(iv, rng, quick, reps, peer_note), _bench_band(iv, rng, reps)]
+
+
+def _bench_evaluation(iv, rng, quick, reps, peer_note):
+    """Evaluating a degree-7 interval Bézier curve: ours against mpmath.iv's de Casteljau (same rigour)."""
     n, dim = 7, 2
     c = rng.normal(size=(n + 1, dim))
     e = rng.uniform(0, 0.01, size=(n + 1, dim))
@@ -174,17 +179,17 @@ def bench_interval(quick):
         for d in range(dim):
             a, b = float(ref[k][d].a), float(ref[k][d].b)
             assert lo[k, d] <= b and a <= hi[k, d], "enclosures disagree"
-    reps = 3 if quick else 5
     tp = median_time(peer, repeats=reps, min_time=0.05)
     to = median_time(ours, repeats=reps, min_time=0.05)
-    rows.append({"benchmark": f"interval Bézier evaluation, degree {n}, {count} boxes", "ours": count / to,
-                 "peer": count / tp, "peer_name": "mpmath.iv (prec 53)", "unit": "boxes/s",
-                 "higher_is_better": True,
-                 "note": "both round outward on every operation; mpmath via de Casteljau (12.19); " + peer_note})
-    # Approximation throughput: certified quartic pieces per second (no peer computes this; mpmath.iv
-    # evaluating the same Hermite formula (12.77) per piece is the equal-rigour reference).
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.interval import approximate
+    return {"benchmark": f"interval Bézier evaluation, degree {n}, {count} boxes", "ours": count / to,
+            "peer": count / tp, "peer_name": "mpmath.iv (prec 53)", "unit": "boxes/s",
+            "higher_is_better": True,
+            "note": "both round outward on every operation; mpmath via de Casteljau (12.19); " + peer_note}
+
+
+def _bench_band(iv, rng, reps):
+    """Approximation throughput: certified quartic pieces per second (no peer computes this; mpmath.iv
+    evaluating the same Hermite formula (12.77) per piece is the equal-rigour reference)."""
     curve = BezierCurve(rng.normal(size=(10, 2)))
     band = approximate(curve, 1e-6)
     nodes = band.nodes
@@ -216,12 +221,11 @@ def bench_interval(quick):
     tp = median_time(peer_hermite, repeats=reps, min_time=0.05)
     to = median_time(ours_approx, repeats=reps, min_time=0.05)
     pieces = len(nodes) - 1
-    rows.append({"benchmark": f"certified quartic band, degree 9 Bézier, {pieces} pieces", "ours": pieces / to,
-                 "peer": pieces / tp, "peer_name": "mpmath.iv (12.77) per piece", "unit": "pieces/s",
-                 "higher_is_better": True,
-                 "note": "ours includes the search for the fewest pieces; the peer only evaluates (12.77) "
-                         "on our nodes with a cruder [P''''] (interval de Casteljau on the parameter box)"})
-    return rows
+    return {"benchmark": f"certified quartic band, degree 9 Bézier, {pieces} pieces", "ours": pieces / to,
+            "peer": pieces / tp, "peer_name": "mpmath.iv (12.77) per piece", "unit": "pieces/s",
+            "higher_is_better": True,
+            "note": "ours includes the search for the fewest pieces; the peer only evaluates (12.77) "
+                    "on our nodes with a cruder [P''''] (interval de Casteljau on the parameter box)"}
 
 
 def demo_interval(doc):

@@ -681,36 +681,6 @@ def adaptive_length(speed, a, b, tol, depth=40, max_panels=MAX_PANELS):
     return float(total + gl(lo, hi).sum())  # depth exhausted: accept the finest estimate
 
 
-def _real_roots_01(coeffs):
-    """Real roots in [0, 1] of a scalar Bernstein polynomial (for extrema; polished by Newton).
-
-    Kept for old callers; :func:`cagd_wb.core.roots.bernstein_roots` is the accurate root finder.
-    """
-    from cagd_wb.core.roots import ROOT_MAX_DEGREE, bernstein_roots
-    c = bn.as_coefficients(coeffs)
-    if c.ndim == 1 and 0 < c.size - 1 <= ROOT_MAX_DEGREE and np.any(c):
-        try:
-            return bernstein_roots(c)
-        except ConvergenceError:
-            pass
-    if np.all(np.abs(c) <= 1e-300):
-        return np.array([])
-    a = bn.bernstein_to_power(c)
-    nz = np.flatnonzero(np.abs(a) > 1e-14 * np.abs(a).max())
-    if nz.size == 0 or nz[-1] == 0:
-        return np.array([])
-    r = np.roots(a[: nz[-1] + 1][::-1])
-    r = r[np.abs(r.imag) < 1e-7].real
-    r = r[(r >= -1e-9) & (r <= 1 + 1e-9)]
-    d = bn.hodograph(c)
-    for _ in range(3):  # Newton polish in Bernstein form
-        f = bn.evaluate(c, r)
-        fp = bn.evaluate(d, r) if d.shape[0] else np.zeros_like(r)
-        step = np.where(fp != 0, f / np.where(fp == 0, 1, fp), 0)
-        r = r - step
-    return np.clip(r, 0, 1)
-
-
 def circular_arc(center, radius, start, end):
     """A circular arc as a rational quadratic Bézier curve (§2.12), for |end - start| < pi.
 

@@ -25,9 +25,16 @@ import re
 
 import numpy as np
 
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.interval import Arc, approximate
+from cagd_wb.core.offset import OffsetCurve
 from cagd_wb.core.validate import MAX_BYTES, as_tolerance, check_array_size
 from cagd_wb.errors import CagdError, SelectionError, ToleranceError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, is_proxy
+from cagd_wb.occ import shapes, to_edge
+from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.occ.interval_edges import curve_provider, edge_curve, offset_curve, planar_bezier_edges
 
 DEGREES = ["4", "2", "6", "8"]
 
@@ -42,7 +49,6 @@ CLASSIFY_ARRAYS = 4
 
 
 def _part():
-    from cagd_wb.occ.freecad import import_freecad
     return import_freecad()
 
 
@@ -52,10 +58,6 @@ def planar_curve(edge):
     Returns ``(curve_2d, z, curve_3d, (t0, t1))``; the curves are core curves (or a line tuple) on the edge's
     own parameter.
     """
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.bspline import BSplineCurve
-    from cagd_wb.core.interval import Arc
-    from cagd_wb.occ.interval_edges import edge_curve, offset_curve
     found = offset_curve(edge)
     if found is not None:  # a Part.OffsetCurve: the exact offset of its (planar) basis, (8.2)
         oc, rng = found
@@ -85,15 +87,12 @@ def planar_curve(edge):
 
 def _planar_offset(oc):
     """The same offset on the 2-D copy of its basis (which lies in a plane z = const)."""
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.offset import OffsetCurve
     base = oc.base
     if base.dim == 2:
         return oc
     if isinstance(base, BezierCurve):
         b2 = BezierCurve(base.points[:, :2], base.weights, base.interval)
     else:
-        from cagd_wb.core.bspline import BSplineCurve
         b2 = BSplineCurve(base.degree, base.knots, base.points[:, :2], base.weights, base.periodic)
     return OffsetCurve(b2, oc.distance)
 
@@ -103,8 +102,6 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
 
     ``zone`` >= 0 grows every box by that much on each side (a tolerance zone around the enclosure).
     """
-    from cagd_wb.core.interval import approximate
-    from cagd_wb.occ.interval_edges import curve_provider
     tol = as_tolerance(tol, "Tolerance")
     zone = float(zone)
     if not np.isfinite(zone) or zone < 0:
@@ -147,8 +144,6 @@ def _vec(p, z=None):
 def envelope_shape(band, z):
     """The band's envelope as Part geometry: a closed wire (planar) or the corner curves (3-D)."""
     FreeCAD, Part = _part()
-    from cagd_wb.occ import to_edge
-    from cagd_wb.occ.interval_edges import planar_bezier_edges
     if z is not None:
         # Control polygons of polynomial Bézier curves on [0, 1]: the end points are the end control points.
         keep = [p for p in band.envelope_polygons()
@@ -211,7 +206,6 @@ class ToleranceBandProxy(ProxyBase):
         """``(band, z)`` of the linked edge. The last band is kept on the proxy (a value that is rebuilt
         whenever the edge's geometry, its range, Tolerance, Degree or Zone differ), so a check of a probe
         against an unchanged band does not recompute it."""
-        from cagd_wb.occ import shapes
         edge = shapes.linked_edge(obj.Source, "Source")
         key = band_key(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
         last = getattr(self, "_last_band", None)
@@ -239,7 +233,6 @@ def _set(obj, name, value):
 
 def band_of(band_obj):
     """``(band, z)`` of a ToleranceBand object (rebuilt from its edge, after the band's own input checks)."""
-    from cagd_wb.features.base import is_proxy
     if not is_proxy(band_obj, ToleranceBandProxy.TYPE):
         raise SelectionError(f"Band: {getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
     try:
@@ -341,7 +334,6 @@ class CheckInBandProxy(ProxyBase):
 
     def build(self, obj):
         FreeCAD, Part = _part()
-        from cagd_wb.occ import shapes
         if obj.Band is None:
             raise SelectionError("Band: no band is linked; link a tolerance band")
         band, z = band_of(obj.Band)

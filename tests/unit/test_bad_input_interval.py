@@ -1,4 +1,4 @@
-"""Bad input to the interval kernel (interval.py, interval_approx.py): the exact exception class, and a message
+"""Bad input to the interval kernel (the package cagd_wb.core.interval): the exact exception class, and a message
 that names the argument. Each example of issue 11 that concerns intervals has a test here."""
 import math
 
