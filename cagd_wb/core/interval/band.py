@@ -82,6 +82,8 @@ from cagd_wb.errors import CertificationError, DegreeError, DomainError, Geometr
 PAD = 2.0 ** -42
 #: Smallest tol accepted, relative to the curve's coordinate size.
 MIN_REL_TOL = 2.0 ** -36
+#: Smallest tol accepted, relative to the rounding of a foreign (power-basis) evaluator on the curve.
+SLACK_FLOOR = 64.0
 #: Cells of a run's first grid, and the fewest cells a piece spans before its cells stop being refined.
 MIN_CELLS = 16
 #: Default most pieces of a band (the work bound of :func:`approximate`).
@@ -169,8 +171,6 @@ def _greedy(t, rlo, rhi, target, N, extra=0.0, limit=None):
     return np.array(idx), bad
 
 
-
-
 def _tol_floor(prov):
     """``(size, evaluator slack, smallest certifiable tol)`` of a provider, in the curve's own units.
 
@@ -179,7 +179,7 @@ def _tol_floor(prov):
     unit = float(getattr(prov, "unit", 1.0))
     size = max(float(getattr(prov, "size", 1.0)), 1e-300)
     slack = float(getattr(prov, "slack", 0.0))
-    return size * unit, slack * unit, max(MIN_REL_TOL * size, 64.0 * slack) * unit
+    return size * unit, slack * unit, max(MIN_REL_TOL * size, SLACK_FLOOR * slack) * unit
 
 
 def check_degree(degree):
@@ -213,8 +213,9 @@ def _too_many(tol, max_pieces, what):
 
 
 def _refine_cells(prov, t, rlo, rhi, refine, N):
-    """Split every cell marked in ``refine`` into four (vectorized); bounds recomputed on the new cells only."""
-    k = np.where(refine, 4, 1)
+    """Split every cell marked in ``refine`` into :data:`REFINE_SPLIT` (vectorized); bounds recomputed on the new
+    cells only."""
+    k = np.where(refine, REFINE_SPLIT, 1)
     first = np.repeat(np.cumsum(k) - k, k)
     j = np.arange(int(k.sum())) - first                       # index inside the cell: 0..k-1
     kk = np.repeat(k, k)
@@ -228,8 +229,6 @@ def _refine_cells(prov, t, rlo, rhi, refine, N):
         Rn = prov.cell_bounds(t_new[sel], t_new[sel + 1], N)
         nlo[sel], nhi[sel] = Rn.lo, Rn.hi
     return t_new, nlo, nhi
-
-
 
 
 class _Job:
@@ -495,8 +494,6 @@ def _split_pieces(prov, pieces, over, N, tol, rowwise):
             (x0, x1, _), (blo, bhi) = next(split)
             newp.append((x0, x1, np.maximum(blo, pc[2]), np.minimum(bhi, pc[3])))
     return newp
-
-
 
 
 def _merge(ranges):

@@ -233,7 +233,7 @@ class IntervalBezier:
             wlo, whi = iv_elevate(wlo), iv_elevate(whi)
         diffs = stack([q - wlo, whi - q], axis=0)          # (2, m+1, dim): both must be >= 0
         d = Interval.trusted(np.moveaxis(diffs.lo, 1, 0).reshape(q.shape[0], -1),
-                          np.moveaxis(diffs.hi, 1, 0).reshape(q.shape[0], -1))   # (m+1, 2*dim)
+                             np.moveaxis(diffs.hi, 1, 0).reshape(q.shape[0], -1))   # (m+1, 2*dim)
         stackq = [(d, 0.0, 1.0, 0)]
         undecided = None
         nodes = 0

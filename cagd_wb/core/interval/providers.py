@@ -248,7 +248,7 @@ def bspline_spans(curve, H=None):
     ctrl = js[:, None] - p + rows[None, :]                              # (S, p+1): the span's points
     shape = (js.size, p + 1, p + 1, H.shape[1])                         # (span, blossom i, point r, coord)
     d = Interval.trusted(np.broadcast_to(H.lo[ctrl][:, None], shape).copy(),
-                      np.broadcast_to(H.hi[ctrl][:, None], shape).copy())
+                         np.broadcast_to(H.hi[ctrl][:, None], shape).copy())
     for lev in range(1, p + 1):
         # Blossom i has arguments a (p - i times) then b (i times); level lev uses the lev-th.
         u = np.where(lev - 1 < p - rows[None, :], a[:, None], b[:, None])[:, :, None]   # (S, p+1, 1)
@@ -328,7 +328,7 @@ class ArcProvider:
         self.domain = arc.domain
         self.breaks = np.array(arc.domain)
         self.unit = pow2_unit(np.concatenate([arc.center, [max(arc.radius, arc.minor_radius)
-                                               * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max())]]))
+                                                           * max(np.abs(arc.xaxis).max(), np.abs(arc.yaxis).max())]]))
         # Work at size ~1 (exact power-of-two scaling): no overflow for radii of 1e300.
         self._c, self._ra, self._rb = arc.center / self.unit, arc.radius / self.unit, arc.minor_radius / self.unit
         self.size = float(np.abs(self._c).max() + max(self._ra, self._rb)
