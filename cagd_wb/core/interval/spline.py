@@ -35,7 +35,7 @@ class IntervalSpline:
     ``gaps``: parameter ranges that could not be certified (only with ``allow_gaps=True``).
     """
 
-    def __init__(self, nodes_list, lo, hi, tol, diag, gaps=(), dim=None):
+    def __init__(self, nodes_list, lo, hi, tol, diag, gaps=()):
         self._t0 = np.asarray([a for a, _ in nodes_list], dtype=float)
         self._t1 = np.asarray([b for _, b in nodes_list], dtype=float)
         self._lo = np.asarray(lo, dtype=float)     # (P, N+1, dim)
@@ -306,10 +306,6 @@ class IntervalSpline:
         for _, _, ib in self._pieces:
             out.append([ib.corner_curve(c) for c in itertools.product((0, 1), repeat=self.dim)])
         return out
-
-    def _stacked(self):
-        """All pieces' control boxes as one Interval (P, N+1, dim) (the stacked Bézier layout)."""
-        return Interval.trusted(self._lo, self._hi)
 
     def piece_boxes(self, u):
         """Boxes of every piece at local parameters ``u`` in [0, 1]: ``(lo, hi)``, each (pieces, len(u), dim),
