@@ -104,3 +104,23 @@ def test_circle_edges_of_huge_and_tiny_radius_give_scaled_bands():
         assert band.encloses(pts, t).all()
         counts.append(len(band))
     assert counts[0] == counts[1] == counts[2]
+
+
+def test_edge_dispatch_lives_in_the_bridge():
+    """Core knows no FreeCAD object: its ``approximate`` refuses an edge and names the bridge function; the bridge's
+    ``approximate`` and ``certifiable_tol`` give the band and floor of the edge's provider, and pass core curves
+    through unchanged."""
+    from cagd_wb.core import interval as core
+    from cagd_wb.occ.interval_edges import certifiable_tol, edge_provider, provider
+    rng = np.random.default_rng(14)
+    edge = _edges(rng)["Bézier degree 7"]
+    with pytest.raises(GeometryError, match="interval_edges"):
+        core.approximate(edge, 1e-3)
+    direct = core.approximate(edge_provider(edge), 1e-3)
+    band = approximate(edge, 1e-3)
+    assert np.array_equal(band.nodes, direct.nodes) and np.array_equal(band.pieces[0][2].lo, direct.pieces[0][2].lo)
+    assert certifiable_tol(edge) == core.certifiable_tol(edge_provider(edge))
+    c = BezierCurve(rng.normal(size=(6, 2)))
+    assert np.array_equal(approximate(c, 1e-4).nodes, core.approximate(c, 1e-4).nodes)
+    assert certifiable_tol(c) == core.certifiable_tol(c)
+    assert type(provider(c)) is type(core.provider_for(c))
