@@ -17,8 +17,9 @@ OffsetCurve                 (:func:`edge_provider` only) :class:`cagd_wb.core.of
 
 :func:`approximate` and :func:`certifiable_tol` take an edge, a Part curve or anything the core functions take;
 :func:`provider` is the dispatch (:func:`edge_provider` for FreeCAD objects, else
-:func:`cagd_wb.core.interval.provider_for`). :func:`edge_curve` keeps its three kinds of result (core Bézier/B-spline, Arc, line tuple) that callers
-unpack; offset edges are recognized by :func:`offset_curve` and enter the band through :func:`edge_provider`.
+:func:`cagd_wb.core.interval.provider_for`). :func:`edge_curve` keeps its three kinds of result (core
+Bézier/B-spline, Arc, line tuple) that callers unpack; offset edges are recognized by :func:`offset_curve`
+and enter the band through :func:`edge_provider`.
 """
 import copy
 
