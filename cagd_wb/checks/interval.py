@@ -56,7 +56,8 @@ def random_edges(rng):
     out.append(("rational quintic B-spline", BSplineCurve(5, kn5, rng.uniform(-5, 5, (10, 3)),
                                                           rng.uniform(0.1, 10, 10))))
     edges = [(name, to_part(c, three_d=True).toShape()) for name, c in out]
-    placement = FreeCAD.Placement(_vec(FreeCAD, rng.uniform(-5, 5, 3)), FreeCAD.Rotation(*map(float, rng.uniform(-90, 90, 3))))
+    placement = FreeCAD.Placement(_vec(FreeCAD, rng.uniform(-5, 5, 3)),
+                                  FreeCAD.Rotation(*map(float, rng.uniform(-90, 90, 3))))
     circle = Part.makeCircle(float(rng.uniform(0.5, 20)), _vec(FreeCAD, rng.uniform(-5, 5, 3)),
                              _vec(FreeCAD, rng.normal(size=3)), 0.0, float(rng.uniform(30, 360)))
     circle.Placement = placement
@@ -211,7 +212,8 @@ def _bench_band(iv, rng, reps):
             p0, p1 = ev(hod[0], xa), ev(hod[0], xb)
             d0, d1 = ev(hod[1], xa), ev(hod[1], xb)
             d4 = ev(hod[4], iv.mpf([float(a), float(b)]))
-            mid = [(u + v) / 2 + (h * du - h * dv) / 6 + h ** 4 * w / 144 for u, v, du, dv, w in zip(p0, p1, d0, d1, d4)]
+            mid = [(u + v) / 2 + (h * du - h * dv) / 6 + h ** 4 * w / 144
+                   for u, v, du, dv, w in zip(p0, p1, d0, d1, d4)]
             out.append(mid)
         return out
 

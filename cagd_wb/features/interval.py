@@ -3,8 +3,8 @@
 ``CAGD::ToleranceBand`` links one edge (never a copy) and holds the certified interval spline of
 :func:`cagd_wb.core.interval.approximate` around it: every box ``[P](t)`` contains the edge's point of the
 same parameter, in floating point, and its diagonal is at most ``Tolerance``. ``Zone`` > 0 grows every box
-by that much on each side: a tolerance zone that holds every point within ``Zone`` of the edge. Its shape is the envelope of
-the band (§12.2.4) as Part geometry: for an edge in a plane z = const the closed boundary of the planar
+by that much on each side: a tolerance zone that holds every point within ``Zone`` of the edge. Its shape is the
+envelope of the band (§12.2.4) as Part geometry: for an edge in a plane z = const the closed boundary of the planar
 band (corner Bézier curves and box edges), otherwise the 2^3 corner curves of every piece. The view
 provider draws the center curve and, optionally, the boxes.
 
