@@ -3,8 +3,8 @@
 ``CAGD::ToleranceBand`` links one edge (never a copy) and holds the certified interval spline of
 :func:`cagd_wb.core.interval.approximate` around it: every box ``[P](t)`` contains the edge's point of the
 same parameter, in floating point, and its diagonal is at most ``Tolerance``. ``Zone`` > 0 grows every box
-by that much on each side: a tolerance zone that holds every point within ``Zone`` of the edge. Its shape is the envelope of
-the band (§12.2.4) as Part geometry: for an edge in a plane z = const the closed boundary of the planar
+by that much on each side: a tolerance zone that holds every point within ``Zone`` of the edge. Its shape is the
+envelope of the band (§12.2.4) as Part geometry: for an edge in a plane z = const the closed boundary of the planar
 band (corner Bézier curves and box edges), otherwise the 2^3 corner curves of every piece. The view
 provider draws the center curve and, optionally, the boxes.
 
@@ -25,9 +25,16 @@ import re
 
 import numpy as np
 
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.interval import Arc, approximate
+from cagd_wb.core.offset import OffsetCurve
 from cagd_wb.core.validate import MAX_BYTES, as_tolerance, check_array_size
 from cagd_wb.errors import CagdError, SelectionError, ToleranceError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, is_proxy
+from cagd_wb.occ import shapes, to_edge
+from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.occ.interval_edges import curve_provider, edge_curve, offset_curve, planar_bezier_edges
 
 DEGREES = ["4", "2", "6", "8"]
 
@@ -42,7 +49,6 @@ CLASSIFY_ARRAYS = 4
 
 
 def _part():
-    from cagd_wb.occ.freecad import import_freecad
     return import_freecad()
 
 
@@ -52,10 +58,6 @@ def planar_curve(edge):
     Returns ``(curve_2d, z, curve_3d, (t0, t1))``; the curves are core curves (or a line tuple) on the edge's
     own parameter.
     """
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.bspline import BSplineCurve
-    from cagd_wb.core.interval_approx import Arc
-    from cagd_wb.occ.interval_edges import edge_curve, offset_curve
     found = offset_curve(edge)
     if found is not None:  # a Part.OffsetCurve: the exact offset of its (planar) basis, (8.2)
         oc, rng = found
@@ -85,32 +87,14 @@ def planar_curve(edge):
 
 def _planar_offset(oc):
     """The same offset on the 2-D copy of its basis (which lies in a plane z = const)."""
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.offset import OffsetCurve
     base = oc.base
     if base.dim == 2:
         return oc
     if isinstance(base, BezierCurve):
         b2 = BezierCurve(base.points[:, :2], base.weights, base.interval)
     else:
-        from cagd_wb.core.bspline import BSplineCurve
         b2 = BSplineCurve(base.degree, base.knots, base.points[:, :2], base.weights, base.periodic)
     return OffsetCurve(b2, oc.distance)
-
-
-def _provider(curve, rng, degree):
-    from cagd_wb.core.interval_approx import _LineProvider, provider_for
-    import copy
-    if isinstance(curve, tuple):
-        return _LineProvider(curve[1], curve[2], rng)
-    prov = copy.copy(provider_for(curve, degree))
-    lo, hi = prov.domain
-    a = max(rng[0], lo) if abs(rng[0] - lo) < 1e-12 * max(1.0, abs(lo)) else rng[0]
-    b = min(rng[1], hi) if abs(rng[1] - hi) < 1e-12 * max(1.0, abs(hi)) else rng[1]
-    prov.domain = (a, b)
-    br = np.asarray(prov.breaks, dtype=float)
-    prov.breaks = np.unique(np.concatenate([[a, b], br[(br > a) & (br < b)]]))
-    return prov
 
 
 def band_for_edge(edge, tol, degree=4, zone=0.0):
@@ -118,7 +102,6 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
 
     ``zone`` >= 0 grows every box by that much on each side (a tolerance zone around the enclosure).
     """
-    from cagd_wb.core.interval import approximate
     tol = as_tolerance(tol, "Tolerance")
     zone = float(zone)
     if not np.isfinite(zone) or zone < 0:
@@ -126,7 +109,7 @@ def band_for_edge(edge, tol, degree=4, zone=0.0):
     c2, z, c3, rng = planar_curve(edge)
     curve = c2 if c2 is not None else c3
     try:
-        band = approximate(_provider(curve, rng, degree), tol, degree=degree)
+        band = approximate(curve_provider(curve, rng, degree, check_range=False), tol, degree=degree)
     except ToleranceError as exc:  # the kernel names its argument "tol": the user sets Tolerance
         raise ToleranceError(re.sub(r"\btol\b", "Tolerance", str(exc))) from None
     return (band.widen(zone) if zone > 0 else band), z
@@ -161,8 +144,6 @@ def _vec(p, z=None):
 def envelope_shape(band, z):
     """The band's envelope as Part geometry: a closed wire (planar) or the corner curves (3-D)."""
     FreeCAD, Part = _part()
-    from cagd_wb.occ import to_edge
-    from cagd_wb.occ.interval_edges import planar_bezier_edges
     if z is not None:
         # Control polygons of polynomial Bézier curves on [0, 1]: the end points are the end control points.
         keep = [p for p in band.envelope_polygons()
@@ -225,7 +206,6 @@ class ToleranceBandProxy(ProxyBase):
         """``(band, z)`` of the linked edge. The last band is kept on the proxy (a value that is rebuilt
         whenever the edge's geometry, its range, Tolerance, Degree or Zone differ), so a check of a probe
         against an unchanged band does not recompute it."""
-        from cagd_wb.occ import shapes
         edge = shapes.linked_edge(obj.Source, "Source")
         key = band_key(edge, obj.Tolerance, int(obj.Degree), obj.Zone)
         last = getattr(self, "_last_band", None)
@@ -253,7 +233,6 @@ def _set(obj, name, value):
 
 def band_of(band_obj):
     """``(band, z)`` of a ToleranceBand object (rebuilt from its edge, after the band's own input checks)."""
-    from cagd_wb.features.base import is_proxy
     if not is_proxy(band_obj, ToleranceBandProxy.TYPE):
         raise SelectionError(f"Band: {getattr(band_obj, 'Label', band_obj)} is not a tolerance band")
     try:
@@ -355,7 +334,6 @@ class CheckInBandProxy(ProxyBase):
 
     def build(self, obj):
         FreeCAD, Part = _part()
-        from cagd_wb.occ import shapes
         if obj.Band is None:
             raise SelectionError("Band: no band is linked; link a tolerance band")
         band, z = band_of(obj.Band)
