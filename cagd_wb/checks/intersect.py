@@ -21,6 +21,8 @@ import time
 import numpy as np
 
 from cagd_wb.checks._timing import median_time
+from cagd_wb.core.bezier import BezierCurve
+from cagd_wb.core.intersect import intersect, intersect_batch, intersections
 from cagd_wb.occ.freecad import import_freecad
 
 TOL = 1e-10
@@ -61,7 +63,6 @@ def occ_parameters(a, b):
 
 def compare_with_occ(P, Q, wP=None, wQ=None):
     """``(cases, count_mismatches, max_param_dev)`` of :func:`intersect_batch` against OCC on the pairs."""
-    from cagd_wb.core.intersect import intersect_batch
     pid, prm = intersect_batch(P, Q, wP, wQ)
     bad, worst = 0, 0.0
     for k in range(P.shape[0]):
@@ -92,8 +93,6 @@ def verify_intersect_occ(rng):
         if bad:
             rows[-1]["error"] = f"{bad} pairs with a different number of points"
     # The four methods agree with each other on the same pairs (no OCC needed, but same table).
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.intersect import intersect
     P, Q, _, _ = crossing_pairs(rng, 20, 3)
     worst, bad = 0.0, 0
     for p, q in zip(P, Q):
@@ -222,7 +221,6 @@ def interleaved_medians(fns, repeats):
 
 
 def bench_intersect(quick):
-    from cagd_wb.core.intersect import intersect_batch
     rng = np.random.default_rng(7)
     bez = load_bezier_peer()
     rows = []
@@ -277,7 +275,6 @@ def _bench_recompute(quick):
     process) against issue 14's 0.3 s; and the same two curves through :func:`intersections` against OCC's
     ``Geom2d`` ``intersectCC`` (both give every crossing; the feature runs that OCC call too, as a cross-check)."""
     FreeCAD, _ = import_freecad()
-    from cagd_wb.core.intersect import intersections
     from cagd_wb.features.intersect import common_plane, make_intersect, to_plane
     from cagd_wb.occ import to_part
     from cagd_wb.occ.shapes import edge_nurbs
@@ -318,7 +315,6 @@ def _bench_recompute(quick):
 
 def _bench_rational(rng, quick, repeats):
     """Rational cubic pairs (weights in [0.5, 2]): our batch (the homogeneous clip engine) against OCC."""
-    from cagd_wb.core.intersect import intersect_batch
     count = 500 if quick else 2000
     P, Q, wP, wQ = crossing_pairs(rng, count, 3, rational=True)
     A = [occ_curve(p, w) for p, w in zip(P, wP)]
@@ -332,8 +328,6 @@ def _bench_rational(rng, quick, repeats):
 
 def _table_7_1(rng, quick):
     """Table 7.1 redone: each method's time relative to Bézier clipping, same pairs (curves one at a time)."""
-    from cagd_wb.core.bezier import BezierCurve
-    from cagd_wb.core.intersect import intersect
     rows = []
     count = 6 if quick else 20
     for example, n in ((1, 3), (2, 3), (3, 5), (4, 10)):

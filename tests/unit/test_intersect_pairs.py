@@ -7,7 +7,8 @@ from strategies import examples
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bspline import BSplineCurve, clamped_knots
-from cagd_wb.core.intersect import _all_candidates, _pair_candidates, intersections
+from cagd_wb.core.intersect import intersections
+from cagd_wb.core.intersect.pipeline import _all_candidates, _pair_candidates
 from cagd_wb.core.intersect.pairs import _hull_distance, box_pairs, maybe_overlapping
 from cagd_wb.core.intersect.pieces import bezier_pieces, spline_points
 from cagd_wb.core.roots import EPS

@@ -18,6 +18,8 @@ Public names: :func:`two_sum`, :func:`two_product`, :func:`compensated_de_castel
 """
 import numpy as np
 
+from cagd_wb.core.intersect.layout import evaluate_d1
+
 #: Veltkamp's splitting constant 2^27 + 1 for Dekker's TwoProduct without a fused multiply-add.
 _SPLIT = 134217729.0
 
@@ -94,16 +96,9 @@ def homogeneous_residual(h1, h2, s, t):
 
 
 def _point_and_tangent(h, u):
-    """Cartesian points (2, k) and first derivatives (2, k) of the homogeneous Bézier ``h`` at ``u`` (k,)."""
-    n = h.shape[0] - 1
-    pts = np.repeat(h[:, :, None], u.size, axis=2)
-    for _ in range(n - 1):
-        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
-    p = pts[0] + u * (pts[1] - pts[0])
-    dp = n * (pts[1] - pts[0])
-    x = p[:2] / p[2]
-    dx = (dp[:2] - x * dp[2]) / p[2]
-    return x, dx, p[2]
+    """Cartesian points (2, k), first derivatives (2, k) and weights (k,) of the homogeneous Bézier ``h`` at
+    ``u`` (k,) (:func:`~cagd_wb.core.intersect.layout.evaluate_d1` on k copies of the curve)."""
+    return evaluate_d1(np.broadcast_to(h.T[:, :, None], h.T.shape + (u.size,)), u)
 
 
 def polish(h1, h2, s, t, steps=6):
@@ -172,15 +167,7 @@ def _stack_values(H, u):
 
 def _stack_point_and_tangent(H, u):
     """:func:`_point_and_tangent` with a piece per parameter: ``H`` (k, n+1, 3), ``u`` (k,)."""
-    n = H.shape[1] - 1
-    pts = H.transpose(1, 2, 0)
-    for _ in range(n - 1):
-        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
-    p = pts[0] + u * (pts[1] - pts[0])
-    dp = n * (pts[1] - pts[0])
-    x = p[:2] / p[2]
-    dx = (dp[:2] - x * dp[2]) / p[2]
-    return x, dx, p[2]
+    return evaluate_d1(H.transpose(2, 1, 0), u)
 
 
 def polish_stack(H1, H2, s, t, group, steps=6):

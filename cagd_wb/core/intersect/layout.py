@@ -1,0 +1,258 @@
+"""The stacked array layout of the intersection engines: the package's low-level API.
+
+A *stack* holds K Bézier curves of one degree n as an array ``(d, n+1, K)``: coordinate, control point, curve.
+``d`` is 2 for polynomial curves (x, y) and 3 for homogeneous ones (w x, w y, w; §3.4, weights > 0). The curve
+index is the last, contiguous axis, so every step of de Casteljau's algorithm (2.4), of a clip or of a Newton
+step runs on contiguous rows of K values: a round of Bézier clipping costs the same few dozen numpy calls
+whatever K is. Every engine of :mod:`cagd_wb.core.intersect` (clipping, batch, tangencies, Newton) works on
+this layout; :func:`to_stack` turns the usual ``(K, n+1, d)`` arrays into it.
+
+Contract: functions take and return stacks in this layout and never modify their inputs, except where a
+docstring says "overwrites". Parameters ``u`` are arrays ``(K,)`` (one value per curve) unless stated.
+
+Public names: :func:`to_stack`, :func:`de_casteljau_left`, :func:`de_casteljau_right`, :func:`segment`,
+:func:`halves`, :func:`bernstein_rows`, :func:`elevate_rows`, :func:`evaluate_d1`, :func:`evaluate_d2`,
+:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`at_most_one`.
+"""
+import math
+
+import numpy as np
+
+__all__ = ["to_stack", "de_casteljau_left", "de_casteljau_right", "segment", "halves", "bernstein_rows",
+           "elevate_rows", "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one"]
+
+_COLS = {}
+_BINOMS = {}
+
+
+def to_stack(H):
+    """The stack ``(d, n+1, K)`` (contiguous) of an array of K curves ``(K, n+1, d)``."""
+    return np.ascontiguousarray(np.asarray(H).transpose(2, 1, 0))
+
+
+def _col(m):
+    xs = _COLS.get(m)
+    if xs is None:
+        xs = _COLS[m] = np.linspace(0.0, 1.0, m)[:, None]
+    return xs
+
+
+def _binoms(n):
+    b = _BINOMS.get(n)
+    if b is None:
+        b = _BINOMS[n] = [float(math.comb(n, i)) for i in range(n + 1)]
+    return b
+
+
+# --- de Casteljau (2.4): left and right parts, segments, halves ------------------------------------------
+def de_casteljau_left(C, u, tmp=None):
+    """Left parts on ``[0, u]`` of the stack C (de Casteljau, 2.4), on one work array (``tmp``: scratch space
+    of C's shape, allocated when None)."""
+    n = C.shape[1] - 1
+    tmp = np.empty_like(C) if tmp is None else tmp
+    left = np.empty_like(C)
+    work = C.copy()
+    left[:, 0] = C[:, 0]
+    for j in range(1, n + 1):
+        m = n + 1 - j
+        w, t = work[:, :m], tmp[:, :m]
+        np.subtract(work[:, 1:m + 1], w, out=t)
+        t *= u
+        w += t
+        left[:, j] = work[:, 0]
+    return left
+
+
+def de_casteljau_right(C, u, tmp=None):
+    """Right parts on ``[u, 1]`` of the stack C; overwrites C."""
+    n = C.shape[1] - 1
+    tmp = np.empty_like(C) if tmp is None else tmp
+    out = np.empty_like(C)
+    out[:, n] = C[:, n]
+    for j in range(1, n + 1):
+        m = n + 1 - j
+        w, t = C[:, :m], tmp[:, :m]
+        np.subtract(C[:, 1:m + 1], w, out=t)
+        t *= u
+        w += t
+        out[:, n - j] = C[:, m - 1]
+    return out
+
+
+def segment(C, a, b, skip_ends=False):
+    """The pieces over ``[a, b]`` of the curves of the stack ``C``, reparametrized to [0, 1]: de Casteljau (2.4)
+    at b, then the right part of that at ``a / b``.
+
+    With ``skip_ends`` the columns with ``b = 1`` (or ``a = 0``) skip the first (second) pass when they are
+    many (a clip often keeps one end); the first pass at ``b = 1`` is the identity only up to rounding, so a
+    column's result then depends on its neighbours: engines whose pairs must not depend on the rest of the
+    stack leave it off."""
+    if not skip_ends:
+        out = de_casteljau_left(C, b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(b > 0, a / b, 0.0)
+        return de_casteljau_right(out, r)
+    J = C.shape[2]
+    out = C.copy()
+    cut = b < 1.0
+    cols = np.flatnonzero(cut) if cut.sum() < 0.8 * J else None
+    if cols is None:
+        out = de_casteljau_left(C, b)
+    elif cols.size:
+        out[:, :, cols] = de_casteljau_left(C[:, :, cols], b[cols])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(b > 0, a / b, 0.0)
+    cut = r > 0.0
+    cols = np.flatnonzero(cut) if cut.sum() < 0.8 * J else None
+    if cols is None:
+        return de_casteljau_right(out, r)
+    if cols.size:
+        out[:, :, cols] = de_casteljau_right(out[:, :, cols], r[cols])
+    return out
+
+
+def halves(C):
+    """``(left, right)``: the halves on ``[0, 1/2]`` and ``[1/2, 1]`` of every curve of the stack (2.4 at 1/2,
+    exact up to the rounding of the midpoints)."""
+    n = C.shape[1] - 1
+    left = np.empty_like(C)
+    right = np.empty_like(C)
+    pts = C
+    left[:, 0], right[:, n] = C[:, 0], C[:, n]
+    for j in range(1, n + 1):
+        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
+        left[:, j] = pts[:, 0]
+        right[:, n - j] = pts[:, -1]
+    return left, right
+
+
+# --- evaluation -------------------------------------------------------------------------------------------
+def bernstein_rows(C, u):
+    """Values ``(d, K)`` of the stack ``C`` at ``u`` ((K,) or (d, K)): sum c_i C(n,i) u^i (1-u)^(n-i) by the
+    nested scheme without division, O(n) rows instead of de Casteljau's O(n^2); on [0, 1] its rounding error
+    is of the size of de Casteljau's."""
+    n = C.shape[1] - 1
+    if n == 0:
+        return C[:, 0] + 0.0 * u
+    s = 1.0 - u
+    bc = _binoms(n)
+    acc = C[:, 0] * s
+    un = u
+    for i in range(1, n):
+        acc = (acc + (bc[i] * un) * C[:, i]) * s
+        un = un * u
+    return acc + un * C[:, n]
+
+
+def elevate_rows(C):
+    """Degree elevation by one (§2.4) of every curve of a stack ``(d, n+1, K)``."""
+    n = C.shape[1] - 1
+    out = np.empty((C.shape[0], n + 2) + C.shape[2:])
+    out[:, 0] = C[:, 0]
+    out[:, -1] = C[:, -1]
+    if n > 0:
+        r = (np.arange(1, n + 1) / (n + 1.0))[:, None]
+        out[:, 1:-1] = r * C[:, :-1] + (1.0 - r) * C[:, 1:]
+    return out
+
+
+def evaluate_d1(C, u):
+    """``(x, dx, w)``: Cartesian points ``(2, K)``, first derivatives ``(2, K)`` and weights ``(K,)`` of every
+    curve of the homogeneous stack ``C`` (3, n+1, K) at its own ``u`` (de Casteljau to the last level, whose
+    difference is the derivative, §2.7; quotient rule for X/W)."""
+    pts = C
+    n = C.shape[1] - 1
+    for _ in range(n - 1):
+        pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+    h = pts[:, 0] + u * (pts[:, 1] - pts[:, 0])
+    dh = n * (pts[:, 1] - pts[:, 0])
+    w = h[2:3]
+    x = h[:2] / w
+    dx = (dh[:2] - x * dh[2:3]) / w
+    return x, dx, w[0]
+
+
+def evaluate_d2(C, u):
+    """``(x, x', x'')`` ``(2, K)`` each: points, first and second derivatives of the homogeneous stack at u."""
+    n = C.shape[1] - 1
+    pts = C
+    for _ in range(max(n - 2, 0)):
+        pts = pts[:, :-1] + u * (pts[:, 1:] - pts[:, :-1])
+    if n == 1:
+        h = pts[:, 0] + u * (pts[:, 1] - pts[:, 0])
+        d1 = pts[:, 1] - pts[:, 0]
+        d2 = np.zeros_like(d1)
+    else:
+        a = pts[:, 0] + u * (pts[:, 1] - pts[:, 0])
+        b = pts[:, 1] + u * (pts[:, 2] - pts[:, 1])
+        h = a + u * (b - a)
+        d1 = n * (b - a)
+        d2 = n * (n - 1) * (pts[:, 2] - 2 * pts[:, 1] + pts[:, 0])
+    w, w1, w2 = h[2:3], d1[2:3], d2[2:3]
+    x = h[:2] / w
+    x1 = (d1[:2] - x * w1) / w
+    x2 = (d2[:2] - 2 * x1 * w1 - x * w2) / w
+    return x, x1, x2
+
+
+def cross(a, b):
+    """The cross product ``a_x b_y - a_y b_x`` of vectors along axis 0."""
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def sine(dx, dy):
+    """``|sin|`` of the angle between the vectors ``dx``, ``dy`` (2, K) (0 where one of them vanishes)."""
+    return np.abs(cross(dx, dy)) / np.maximum(np.hypot(dx[0], dx[1]) * np.hypot(dy[0], dy[1]), 1e-300)
+
+
+# --- clipping and cones -----------------------------------------------------------------------------------
+def fan_clip(y):
+    """The clip of §7.7.8 on the columns of ``y`` (m, R): the range ``(lo, hi)`` of u where the explicit curve
+    ``(i/(m-1), y_i)`` can reach ``y <= 0``.
+
+    From ``E_0`` (above the axis) the lines ``E_0 E_i`` fan out; the steepest one bounds the convex hull from
+    below, so where it meets the axis is a safe left clip (the seed's V_i), likewise from ``E_n`` on the right.
+    O(n) per column instead of the exact hull's O(n^2), and equal to it in most cases (Fig. 7.13). Columns
+    with every ``y_i > 0`` give no meaningful range: test ``(y <= 0).any(axis=0)``.
+    """
+    m = y.shape[0]
+    xs = _col(m)
+    y0 = y[:1]
+    yn = y[-1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        left = np.where(y[1:] < y0, xs[1:] * (y0 / (y0 - y[1:])), np.inf).min(axis=0)
+        right = np.where(y[:-1] < yn, 1.0 - (1.0 - xs[:-1]) * (yn / (yn - y[:-1])), -np.inf).max(axis=0)
+    return np.where(y0[0] <= 0, 0.0, left), np.where(yn[0] <= 0, 1.0, right)
+
+
+def cone(C):
+    """The tightest cone about the chord holding the hodograph vectors of each curve of the polynomial stack
+    ``C`` (2 or more rows, the first two x and y): ``(centre angle, half-width)`` of the range of their
+    directions (pi where it is not inside a half-plane around the chord)."""
+    d = C[:2, 1:] - C[:2, :-1]
+    u = C[:2, -1] - C[:2, 0]
+    ln = np.hypot(u[0], u[1])
+    u = u / np.where(ln > 0, ln, 1.0)
+    phi = np.arctan2(u[0] * d[1] - u[1] * d[0], d[0] * u[0] + d[1] * u[1])
+    lo, hi = phi.min(axis=0), phi.max(axis=0)
+    zero = (d[0] == 0) & (d[1] == 0)  # a repeated control point adds no direction
+    if zero.any():
+        lo = np.where(zero, np.inf, phi).min(axis=0)
+        hi = np.where(zero, -np.inf, phi).max(axis=0)
+    alpha = np.arctan2(u[1], u[0])
+    half = 0.5 * (hi - lo)
+    ok = (ln > 0) & (lo > -0.5 * np.pi) & (hi < 0.5 * np.pi)
+    return alpha + 0.5 * (lo + hi), np.where(ok, half, np.pi)
+
+
+def at_most_one(A, B, limit):
+    """True where the polynomial sub-curves ``A[..., k]``, ``B[..., k]`` can meet at most once (a sound test).
+
+    If the cones (:func:`cone`) of A's and B's hodograph vectors, as sets of lines (directions mod pi), are
+    disjoint, two common points would give parallel chords ``A(s2) - A(s1) = B(t2) - B(t1)`` from the two
+    cones: impossible. ``limit`` bounds each half-width (uniqueness needs only < pi/2, a convex cone; a smaller
+    limit keeps Newton's start from the sub-pair's centre good)."""
+    ca, aa = cone(A)
+    cb, ab = cone(B)
+    gap = np.mod(ca - cb + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # the angle between the centre lines
+    return (aa < limit) & (ab < limit) & (aa + ab < np.abs(gap) - 1e-9)
