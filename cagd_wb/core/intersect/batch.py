@@ -9,7 +9,8 @@ weighted distances (§7.7.6). Pairs with a tangency, a coincident piece or a wor
 of :func:`~cagd_wb.core.intersect.intersections`.
 
 Public names: :func:`intersect_batch`, :func:`batch_engine`, :func:`fat_lines`, :func:`clip_to`,
-:func:`monotone_pieces`, ``CONE_LIMIT``, ``MONOTONE_DEGREE``.
+:func:`monotone_pieces`, :func:`uniform_pieces`, ``CONE_LIMIT``, ``MONOTONE_DEGREE``, ``SPLIT_DEGREE``,
+``SPLIT_PIECES``.
 """
 import math
 
@@ -19,15 +20,16 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.intersect.clip import MAX_ROUNDS, PTOL
 from cagd_wb.core.intersect.curves import MAX_INTERSECT_DEGREE, check_degree
-from cagd_wb.core.intersect.layout import at_most_one, bernstein_rows, fan_clip, halves, segment, sine, to_stack
+from cagd_wb.core.intersect.layout import (at_most_one, bernstein_rows, chord_start, fan_clip, halves, segment, sine,
+                                           to_stack)
 from cagd_wb.core.intersect.newton import TANGENT_TOL, newton
 from cagd_wb.core.intersect.pipeline import intersect
 from cagd_wb.core.roots import EPS
 from cagd_wb.core.validate import as_array, as_tolerance, as_weights
 from cagd_wb.errors import DegreeError, GeometryError
 
-__all__ = ["intersect_batch", "batch_engine", "fat_lines", "clip_to", "monotone_pieces", "CONE_LIMIT",
-           "MONOTONE_DEGREE"]
+__all__ = ["intersect_batch", "batch_engine", "fat_lines", "clip_to", "monotone_pieces", "uniform_pieces",
+           "CONE_LIMIT", "MONOTONE_DEGREE", "SPLIT_DEGREE", "SPLIT_PIECES"]
 
 #: Largest half-angle of a hodograph cone for the one-crossing test of the batch engine: uniqueness needs only
 #: < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
@@ -36,6 +38,14 @@ CONE_LIMIT = 1.5
 #: bench pairs (degrees 3-10) the split costs more than the clipping it saves (0.6-0.8x), so it is opt-in
 #: (``intersect_batch(..., monotone=True)``) until a profile says otherwise.
 MONOTONE_DEGREE = MAX_INTERSECT_DEGREE + 1
+#: Degree from which the batch first splits every curve into ``SPLIT_PIECES`` pieces of equal parameter length
+#: (one constant matrix product) and clips only the piece pairs whose boxes meet.
+SPLIT_DEGREE = 1
+SPLIT_PIECES = 6
+#: Levels of splitting and screening before the clipping engine (the first into SPLIT_PIECES, then halves).
+SPLIT_LEVELS = 3
+#: Newton steps of the screen (from the chords' crossing).
+SCREEN_STEPS = 4
 
 
 def fat_lines(S, delta, tight=True):
@@ -262,7 +272,8 @@ def batch_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     rational = C1.shape[0] == 3
     if simultaneous is None:
         simultaneous = C1.shape[1] <= 4
-    delta = 64 * EPS * max(1.0, float(np.abs(C1).max()), float(np.abs(C2).max()))
+    delta = 64 * EPS * max(1.0, float(np.abs(C1).max(initial=0.0)),
+                           float(np.abs(C2).max(initial=0.0)))
     st = _Pairs(np.arange(K), np.concatenate([C1, C2], axis=2), np.zeros(2 * K), np.ones(2 * K))
     hits = _BatchHits()
     hard = np.zeros(K, dtype=bool)
@@ -351,32 +362,135 @@ def monotone_pieces(C):
     return segment(C[:, :, col], lo, hi, skip_ends=True), col, lo, hi
 
 
-def _monotone_engine(E1, E2):
-    """:func:`batch_engine` on the pairs of monotone pieces (:func:`monotone_pieces`) whose control polygons'
-    boxes meet; parameters mapped back to the whole curves. Pieces of the two curves with hodographs in
-    quadrants that hold no common line meet at most once, which the engine's cone test sees at once, and the
-    others clip quickly: their fat lines are thin. Returns what :func:`batch_engine` returns, per curve pair."""
-    K = E1.shape[2]
-    A, oa, la, ha = monotone_pieces(E1)
-    B, ob, lb, hb = monotone_pieces(E2)
+_SPLITS = {}
+
+
+def uniform_pieces(C, m):
+    """Split every curve of the stack C (d, n+1, K) into m pieces of equal parameter length: one matrix product
+    with the (constant) subdivision matrices of §2.4. Returns what :func:`monotone_pieces` returns."""
+    n, K = C.shape[1] - 1, C.shape[2]
+    M = _SPLITS.get((n, m))
+    if M is None:
+        eye = np.eye(n + 1)
+        M = _SPLITS[n, m] = np.concatenate([bn.segment(eye, k / m, (k + 1) / m) for k in range(m)])
+    pieces = np.matmul(M, C).reshape(C.shape[0], m, n + 1, K).transpose(0, 2, 3, 1)
+    pieces = pieces.reshape(C.shape[0], n + 1, K * m)  # column k m + i: piece i of curve k
+    lo = np.tile(np.arange(m) / m, K)
+    hi = np.tile(np.arange(1, m + 1) / m, K)
+    hi[m - 1::m] = 1.0
+    return np.ascontiguousarray(pieces), np.repeat(np.arange(K), m), lo, hi
+
+
+def _piece_pairs(A, oa, B, ob, K):
+    """The pairs ``(ia, ib)`` of pieces of the same curve pair whose control-point boxes meet, sorted (A, B:
+    Cartesian stacks)."""
+    lo_a, hi_a = A.min(axis=1), A.max(axis=1)
+    lo_b, hi_b = B.min(axis=1), B.max(axis=1)
+    margin = 1e-12
     cb = np.bincount(ob, minlength=K)
+    if np.all(cb == cb[0]) and np.all(np.bincount(oa, minlength=K) == oa.size // K):
+        # m pieces a curve (uniform splits): every piece pair of a curve pair as one (K, ma, mb) block.
+        ma, mb = oa.size // K, cb[0]
+        la, ha = lo_a.reshape(2, K, ma, 1), hi_a.reshape(2, K, ma, 1)
+        lb, hb = lo_b.reshape(2, K, 1, mb), hi_b.reshape(2, K, 1, mb)
+        k, i, j = np.nonzero(np.all((la <= hb + margin) & (lb <= ha + margin), axis=0))
+        return k * ma + i, k * mb + j
     sb = np.concatenate([[0], np.cumsum(cb)[:-1]])
     reps = cb[oa]                                  # each piece of A meets every piece of B of its pair
     ia = np.repeat(np.arange(oa.size), reps)
     first = np.repeat(np.cumsum(reps) - reps, reps)
     ib = sb[oa[ia]] + (np.arange(ia.size) - first)
-    lo_a, hi_a = A.min(axis=1), A.max(axis=1)
-    lo_b, hi_b = B.min(axis=1), B.max(axis=1)
-    margin = 1e-12
     meet = np.all((lo_a[:, ia] <= hi_b[:, ib] + margin) & (lo_b[:, ib] <= hi_a[:, ia] + margin), axis=0)
-    ia, ib = ia[meet], ib[meet]
-    pid, s, t, conv, hard_pieces = batch_engine(A[:, :, ia], B[:, :, ib])
-    owner = oa[ia]
+    return ia[meet], ib[meet]
+
+
+def _apart(A, B, delta, tight=True):
+    """True where the curves of the Cartesian stacks A and B cannot meet: the control points of one lie wholly
+    on one side of the other's fat line (7.6) (the clip of §7.7 would find nothing, without its divisions).
+    For the control points of rational curves (positive weights: the curve lies in their convex hull, §3.4)
+    ``tight`` must be False."""
+    out = np.zeros(A.shape[2], dtype=bool)
+    for T, L in ((A, B), (B, A)):
+        a, b, c, dmin, dmax = fat_lines(L, delta, tight)
+        d = a * T[0] + b * T[1] + c
+        out |= (d.max(axis=0) < dmin) | (d.min(axis=0) > dmax)
+    return out
+
+
+def _screen(A, B, ia, ib, steps):
+    """The piece pairs ``(A[..., ia], B[..., ib])`` that meet at most once (:func:`~.layout.at_most_one`), solved
+    by Newton's method from the chords' crossing: ``(done, s, t)``, the pairs whose Newton converged inside the
+    pair and their local parameters."""
+    Ap, Bp = A[:, :, ia], B[:, :, ib]
+    one = np.flatnonzero(at_most_one(Ap, Bp, CONE_LIMIT))
+    Ao, Bo = Ap[:, :, one], Bp[:, :, one]
+    u, v, res, _, _ = newton(Ao, Bo, *chord_start(Ao, Bo), steps, inside=False)
+    hit = (res <= 1e-13) & (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
+    return one[hit], u[hit], v[hit]
+
+
+def _halving(C):
+    return uniform_pieces(C, 2)
+
+
+def _split_level(A, B, split):
+    """One level of :func:`_split_engine` on the pairs ``(A[..., k], B[..., k])``: split both curves, keep the
+    piece pairs whose boxes meet and that are not apart (:func:`_apart`), finish those that meet once
+    (:func:`_screen`). Returns ``(rest, done)``: ``rest = (PA, PB, pair, piece of A, piece of B)`` and
+    ``done = (pair, s, t)`` (parameters on the pair's curves), with the pieces' ranges ``(la, ha, lb, hb)``."""
+    K = A.shape[2]
+    PA, oa, la, ha = split(A)
+    PB, ob, lb, hb = split(B)
+    rational = PA.shape[0] == 3
+    XA, XB = (PA[:2] / PA[2:], PB[:2] / PB[2:]) if rational else (PA, PB)
+    ia, ib = _piece_pairs(XA, oa, XB, ob, K)
+    delta = 64 * EPS * max(1.0, float(np.abs(XA).max(initial=0.0)),
+                           float(np.abs(XB).max(initial=0.0)))
+    near = ~_apart(XA[:, :, ia], XB[:, :, ib], delta, tight=not rational)
+    ia, ib = ia[near], ib[near]
+    if rational:  # (no cone test: the hodograph of a rational curve is not its control point differences)
+        done, u, v = np.zeros(0, dtype=int), np.zeros(0), np.zeros(0)
+    else:
+        done, u, v = _screen(PA, PB, ia, ib, SCREEN_STEPS)
+    rest = np.ones(ia.size, dtype=bool)
+    rest[done] = False
+    ja, jb = ia[done], ib[done]
+    hits = (oa[ja], la[ja] + (ha[ja] - la[ja]) * u, lb[jb] + (hb[jb] - lb[jb]) * v)
+    return (PA, PB, oa[ia[rest]], ia[rest], ib[rest]), hits, (la, ha, lb, hb)
+
+
+def _split_engine(E1, E2, split, levels=None):
+    """Split and screen before clipping: ``levels`` times (:func:`_split_level`; ``split(stack)`` gives ``(pieces,
+    owner, lo, hi)`` at the first level, halves at the next ones), then :func:`batch_engine` on the piece
+    pairs left; parameters mapped back to the whole curves. Pieces hold fewer wiggles than their curves: their
+    hodograph cones are narrower, so most piece pairs are certified to meet at most once and finished by
+    Newton's method at once, and the fat lines of the others are thinner.
+    Returns what :func:`batch_engine` returns, per curve pair."""
+    K = E1.shape[2]
+    levels = SPLIT_LEVELS if levels is None else levels
+    owner = np.arange(K)
+    A, B = E1, E2
+    ga0, ga1, gb0, gb1 = np.zeros(K), np.ones(K), np.zeros(K), np.ones(K)  # the pieces' ranges on their curves
+    out_p, out_s, out_t = [], [], []
+    for level in range(levels):
+        (PA, PB, pair, ia, ib), (hp, hs, ht), (la, ha, lb, hb) = _split_level(A, B, split if level == 0 else
+                                                                              _halving)
+        out_p.append(owner[hp])
+        out_s.append(ga0[hp] + (ga1[hp] - ga0[hp]) * hs)
+        out_t.append(gb0[hp] + (gb1[hp] - gb0[hp]) * ht)
+        ga0, ga1 = ga0[pair] + (ga1[pair] - ga0[pair]) * la[ia], ga0[pair] + (ga1[pair] - ga0[pair]) * ha[ia]
+        gb0, gb1 = gb0[pair] + (gb1[pair] - gb0[pair]) * lb[ib], gb0[pair] + (gb1[pair] - gb0[pair]) * hb[ib]
+        owner, A, B = owner[pair], PA[:, :, ia], PB[:, :, ib]
+        if owner.size == 0:
+            break
+    pid, s, t, conv, hard_pieces = batch_engine(A, B)
     hard = np.zeros(K, dtype=bool)
     hard[owner[hard_pieces]] = True
-    s = la[ia[pid]] + (ha[ia[pid]] - la[ia[pid]]) * s
-    t = lb[ib[pid]] + (hb[ib[pid]] - lb[ib[pid]]) * t
-    return owner[pid], s, t, conv, hard
+    nd = sum(x.size for x in out_p)
+    pid_all = np.concatenate(out_p + [owner[pid]])
+    s_all = np.concatenate(out_s + [ga0[pid] + (ga1[pid] - ga0[pid]) * s])
+    t_all = np.concatenate(out_t + [gb0[pid] + (gb1[pid] - gb0[pid]) * t])
+    return pid_all, s_all, t_all, np.concatenate([np.ones(nd, dtype=bool), conv]), hard
 
 
 # --- the batch form ---------------------------------------------------------------------------------------
@@ -421,7 +535,12 @@ def _polynomial_hits(C1, C2, monotone):
     """Polynomial pairs: the engine on Cartesian stacks with the tight cubic fat lines and the O(n) clip of
     §7.7.8; hits Newton finished inside a one-crossing sub-pair need no polish. ``(pid, s, t, res, sin, hard)``."""
     E1, E2 = _same_degree(C1, C2)
-    pid, s, t, conv, hard = (_monotone_engine if monotone else batch_engine)(E1, E2)
+    if monotone:
+        pid, s, t, conv, hard = _split_engine(E1, E2, monotone_pieces)
+    elif E1.shape[1] - 1 >= SPLIT_DEGREE:
+        pid, s, t, conv, hard = _split_engine(E1, E2, lambda C: uniform_pieces(C, SPLIT_PIECES))
+    else:
+        pid, s, t, conv, hard = batch_engine(E1, E2)
     if (~conv).any():
         k = np.flatnonzero(~conv)
         s[k], t[k], _, _, _ = newton(C1[:, :, pid[k]], C2[:, :, pid[k]], s[k], t[k], 3, inside=False)
@@ -441,7 +560,11 @@ def _rational_hits(C1, C2, w1, w2):
     line, §7.7.6); every candidate box is polished by Newton on the rational curves."""
     H1 = np.concatenate([C1 * w1.T[None], w1.T[None]], axis=0)
     H2 = np.concatenate([C2 * w2.T[None], w2.T[None]], axis=0)
-    pid, s, t, _, hard = batch_engine(*_same_degree(H1, H2))
+    E1, E2 = _same_degree(H1, H2)
+    if E1.shape[1] - 1 >= SPLIT_DEGREE:
+        pid, s, t, _, hard = _split_engine(E1, E2, lambda C: uniform_pieces(C, SPLIT_PIECES))
+    else:
+        pid, s, t, _, hard = batch_engine(E1, E2)
     s, t, res, dx, dy = newton(H1[:, :, pid], H2[:, :, pid], s, t, steps=4)
     return pid, s, t, res, sine(dx, dy), hard
 

@@ -167,24 +167,24 @@ def clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, rai
     return hits.arrays() + (hard,)
 
 
+#: The fields of a side of the sub-pairs: (clipped curve, other curve, its box, the share kept).
+_SIDES = (("cp", "cq", "s0", "s1", "kp"), ("cq", "cp", "t0", "t1", "kq"))
+
+
 def _clip_both(live, delta):
     """One round's clips: P to Q's fat lines, then Q to the clipped P's. False when no sub-pair is left."""
-    a, b, ok = clip_range(live.cp, live.cq, delta)
-    if not ok.all():
-        live.take(ok)
-        a, b = a[ok], b[ok]
-    live.kp = b - a
-    live.cp = segment(live.cp, a, b)
-    live.s0, live.s1 = live.s0 + (live.s1 - live.s0) * a, live.s0 + (live.s1 - live.s0) * b
-    if live.size == 0:
-        return False
-    c, d, ok = clip_range(live.cq, live.cp, delta)
-    if not ok.all():
-        live.take(ok)
-        c, d = c[ok], d[ok]
-    live.kq = d - c
-    live.cq = segment(live.cq, c, d)
-    live.t0, live.t1 = live.t0 + (live.t1 - live.t0) * c, live.t0 + (live.t1 - live.t0) * d
+    for mine, other, lo, hi, kept in _SIDES:
+        a, b, ok = clip_range(getattr(live, mine), getattr(live, other), delta)
+        if not ok.all():
+            live.take(ok)
+            a, b = a[ok], b[ok]
+        setattr(live, kept, b - a)
+        setattr(live, mine, segment(getattr(live, mine), a, b))
+        u0, u1 = getattr(live, lo), getattr(live, hi)
+        setattr(live, lo, u0 + (u1 - u0) * a)
+        setattr(live, hi, u0 + (u1 - u0) * b)
+        if live.size == 0:
+            return False
     return True
 
 

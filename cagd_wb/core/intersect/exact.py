@@ -107,26 +107,13 @@ def polish(h1, h2, s, t, steps=6):
     The Jacobian is the plain double one (its error only slows convergence); the residual is
     :func:`homogeneous_residual` divided by ``W1 W2``, which is ``c1(s) - c2(t)`` where they meet. Iterates
     until the step no longer moves either parameter (at most ``steps`` times). Candidates with parallel
-    tangents (a singular Jacobian) are left as they are.
+    tangents (a singular Jacobian) are left as they are. (:func:`polish_stack` with one pair.)
     """
     s = np.array(s, dtype=float, copy=True).ravel()
     t = np.array(t, dtype=float, copy=True).ravel()
-    for _ in range(steps):
-        hi, lo = homogeneous_residual(h1, h2, s, t)
-        x1, d1, w1 = _point_and_tangent(h1, s)
-        x2, d2, w2 = _point_and_tangent(h2, t)
-        f = (hi + lo) / (w1 * w2)
-        det = -d1[0] * d2[1] + d2[0] * d1[1]
-        ok = np.abs(det) > 1e-300 * (1.0 + np.abs(d1).max() * np.abs(d2).max())
-        sd = np.where(ok, det, 1.0)
-        ds = (-f[0] * d2[1] + d2[0] * f[1]) / sd
-        dt = (d1[0] * f[1] - d1[1] * f[0]) / sd
-        ns = np.clip(np.where(ok, s - ds, s), 0.0, 1.0)
-        nt = np.clip(np.where(ok, t - dt, t), 0.0, 1.0)
-        if np.array_equal(ns, s) and np.array_equal(nt, t):
-            break
-        s, t = ns, nt
-    return s, t
+    H1 = np.broadcast_to(h1, (s.size,) + h1.shape)
+    H2 = np.broadcast_to(h2, (s.size,) + h2.shape)
+    return polish_stack(H1, H2, s, t, np.zeros(s.size, dtype=int), steps)
 
 
 def residual_norm(h1, h2, s, t):

@@ -12,14 +12,16 @@ docstring says "overwrites". Parameters ``u`` are arrays ``(K,)`` (one value per
 
 Public names: :func:`to_stack`, :func:`de_casteljau_left`, :func:`de_casteljau_right`, :func:`segment`,
 :func:`halves`, :func:`bernstein_rows`, :func:`elevate_rows`, :func:`evaluate_d1`, :func:`evaluate_d2`,
-:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`at_most_one`.
+:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`at_most_one`, :func:`cones_apart`,
+:func:`chord_start`.
 """
 import math
 
 import numpy as np
 
 __all__ = ["to_stack", "de_casteljau_left", "de_casteljau_right", "segment", "halves", "bernstein_rows",
-           "elevate_rows", "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one"]
+           "elevate_rows", "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one",
+           "cones_apart", "chord_start"]
 
 _COLS = {}
 _BINOMS = {}
@@ -228,21 +230,24 @@ def fan_clip(y):
 def cone(C):
     """The tightest cone about the chord holding the hodograph vectors of each curve of the polynomial stack
     ``C`` (2 or more rows, the first two x and y): ``(centre angle, half-width)`` of the range of their
-    directions (pi where it is not inside a half-plane around the chord)."""
+    directions (pi where it is not inside the open half-plane ahead of the chord).
+
+    Inside that half-plane a direction's angle to the chord grows with its slope ``cross / dot`` (the tangent of
+    the angle), so only the two extreme slopes need an arctangent."""
     d = C[:2, 1:] - C[:2, :-1]
     u = C[:2, -1] - C[:2, 0]
     ln = np.hypot(u[0], u[1])
     u = u / np.where(ln > 0, ln, 1.0)
-    phi = np.arctan2(u[0] * d[1] - u[1] * d[0], d[0] * u[0] + d[1] * u[1])
-    lo, hi = phi.min(axis=0), phi.max(axis=0)
+    crs = u[0] * d[1] - u[1] * d[0]
+    dot = d[0] * u[0] + d[1] * u[1]
     zero = (d[0] == 0) & (d[1] == 0)  # a repeated control point adds no direction
-    if zero.any():
-        lo = np.where(zero, np.inf, phi).min(axis=0)
-        hi = np.where(zero, -np.inf, phi).max(axis=0)
+    ahead = np.all((dot > 0) | zero, axis=0) & (ln > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = crs / dot
+    lo = np.arctan(np.where(zero, np.inf, slope).min(axis=0))
+    hi = np.arctan(np.where(zero, -np.inf, slope).max(axis=0))
     alpha = np.arctan2(u[1], u[0])
-    half = 0.5 * (hi - lo)
-    ok = (ln > 0) & (lo > -0.5 * np.pi) & (hi < 0.5 * np.pi)
-    return alpha + 0.5 * (lo + hi), np.where(ok, half, np.pi)
+    return alpha + 0.5 * (lo + hi), np.where(ahead, 0.5 * (hi - lo), np.pi)
 
 
 def at_most_one(A, B, limit):
@@ -252,7 +257,23 @@ def at_most_one(A, B, limit):
     disjoint, two common points would give parallel chords ``A(s2) - A(s1) = B(t2) - B(t1)`` from the two
     cones: impossible. ``limit`` bounds each half-width (uniqueness needs only < pi/2, a convex cone; a smaller
     limit keeps Newton's start from the sub-pair's centre good)."""
-    ca, aa = cone(A)
-    cb, ab = cone(B)
+    return cones_apart(*cone(A), *cone(B), limit)
+
+
+def cones_apart(ca, aa, cb, ab, limit):
+    """:func:`at_most_one` from the cones ``(centre, half-width)`` of :func:`cone`."""
     gap = np.mod(ca - cb + 0.5 * np.pi, np.pi) - 0.5 * np.pi  # the angle between the centre lines
     return (aa < limit) & (ab < limit) & (aa + ab < np.abs(gap) - 1e-9)
+
+
+def chord_start(A, B):
+    """``(s, t)``: where the chords of the curves of the stacks A and B cross (clipped onto [0, 1]; 1/2 where
+    they are parallel), a start for Newton's method on sub-pairs that meet once and are nearly straight."""
+    p0, q0 = A[:2, 0], B[:2, 0]
+    d1, d2, r = A[:2, -1] - p0, B[:2, -1] - q0, q0 - p0
+    den = cross(d1, d2)
+    ok = den != 0
+    den = np.where(ok, den, 1.0)
+    s = np.where(ok, cross(r, d2) / den, 0.5)
+    t = np.where(ok, cross(r, d1) / den, 0.5)
+    return np.minimum(np.maximum(s, 0.0), 1.0), np.minimum(np.maximum(t, 0.0), 1.0)
