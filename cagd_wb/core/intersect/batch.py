@@ -1,5 +1,8 @@
 """The batch engine: Bézier clipping (§7.7) of many curve pairs at once, the pairs as numpy's fast axis.
 
+First (:mod:`.split`) every curve is split into ``SPLIT_PIECES`` pieces, the piece pairs that cannot meet are
+dropped and those that meet once are finished by Newton's method, for ``SPLIT_LEVELS`` levels; then the
+clipping engine (:func:`batch_engine`) takes the few piece pairs left. In the engine
 Both curves of every pair live in one stack ``S = [A | B]`` of the package's layout (:mod:`.layout`),
 ``(d, n+1, 2K)``: a round clips every curve to its partner's fat line (7.6) with the O(n) fan clip of §7.7.8,
 segments it, lets Newton's method finish every sub-pair whose hodograph cones show that it meets at most once,
@@ -8,11 +11,9 @@ of degree 2 and 3 (Sederberg and Nishita 1990); rational pairs the homogeneous s
 weighted distances (§7.7.6). Pairs with a tangency, a coincident piece or a work overflow take the careful path
 of :func:`~cagd_wb.core.intersect.intersections`.
 
-Public names: :func:`intersect_batch`, :func:`batch_engine`, :func:`fat_lines`, :func:`clip_to`,
-:func:`monotone_pieces`, :func:`uniform_pieces`, ``CONE_LIMIT``, ``MONOTONE_DEGREE``, ``SPLIT_DEGREE``,
-``SPLIT_PIECES``.
+Public names: :func:`intersect_batch`, :func:`batch_engine`, :func:`clip_to`, ``CONE_LIMIT`` (of :mod:`.layout`),
+``MONOTONE_DEGREE``, ``SPLIT_DEGREE``, ``SPLIT_PIECES``, ``SPLIT_LEVELS``, ``SCREEN_STEPS``.
 """
-import math
 
 import numpy as np
 
@@ -20,71 +21,31 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.intersect.clip import MAX_ROUNDS, PTOL
 from cagd_wb.core.intersect.curves import MAX_INTERSECT_DEGREE, check_degree
-from cagd_wb.core.intersect.layout import (at_most_one, bernstein_rows, chord_start, fan_clip, halves, segment, sine,
+from cagd_wb.core.intersect.layout import (CONE_LIMIT, at_most_one, fan_clip, fat_lines, halves, segment, sine,
                                            to_stack)
 from cagd_wb.core.intersect.newton import TANGENT_TOL, newton
 from cagd_wb.core.intersect.pipeline import intersect
+from cagd_wb.core.intersect.split import monotone_pieces, split_phase, uniform_pieces
 from cagd_wb.core.roots import EPS
 from cagd_wb.core.validate import as_array, as_tolerance, as_weights
 from cagd_wb.errors import DegreeError, GeometryError
 
-__all__ = ["intersect_batch", "batch_engine", "fat_lines", "clip_to", "monotone_pieces", "uniform_pieces",
-           "CONE_LIMIT", "MONOTONE_DEGREE", "SPLIT_DEGREE", "SPLIT_PIECES"]
+__all__ = ["intersect_batch", "batch_engine", "clip_to", "CONE_LIMIT", "MONOTONE_DEGREE", "SPLIT_DEGREE",
+           "SPLIT_PIECES", "SPLIT_LEVELS", "SCREEN_STEPS"]
 
-#: Largest half-angle of a hodograph cone for the one-crossing test of the batch engine: uniqueness needs only
-#: < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
-CONE_LIMIT = 1.5
-#: Degree from which the batch splits curves at their x and y extrema before clipping by default. Measured on the
-#: bench pairs (degrees 3-10) the split costs more than the clipping it saves (0.6-0.8x), so it is opt-in
-#: (``intersect_batch(..., monotone=True)``) until a profile says otherwise.
+#: Degree from which the first phase splits curves at their x and y extrema (:func:`~.split.monotone_pieces`)
+#: instead of into equal pieces. On the bench pairs (degrees 3-10) the equal split with the screen is faster
+#: (no root finding), so the monotone split is opt-in (``intersect_batch(..., monotone=True)``).
 MONOTONE_DEGREE = MAX_INTERSECT_DEGREE + 1
 #: Degree from which the batch first splits every curve into ``SPLIT_PIECES`` pieces of equal parameter length
-#: (one constant matrix product) and clips only the piece pairs whose boxes meet.
-SPLIT_DEGREE = 1
+#: (one constant matrix product) and screens the piece pairs (:mod:`.split`) before clipping: measured on the
+#: bench pairs, it pays from degree 2 on (lines are clipped at once).
+SPLIT_DEGREE = 2
 SPLIT_PIECES = 6
 #: Levels of splitting and screening before the clipping engine (the first into SPLIT_PIECES, then halves).
 SPLIT_LEVELS = 3
 #: Newton steps of the screen (from the chords' crossing).
 SCREEN_STEPS = 4
-
-
-def fat_lines(S, delta, tight=True):
-    """The fat line (7.6) parallel to the chord of every curve of the Cartesian stack ``S`` (2, n+1, J): unit
-    normal ``(a, b)``, offset ``c`` (distance ``a x + b y + c``) and band ``[dmin, dmax]``.
-
-    For degree 2 or 3 the chord's end distances vanish and the band is the tighter one of Sederberg and
-    Nishita (1990): ``d_1 / 2`` for a quadratic; for a cubic 3/4 of the extreme inner distance when
-    ``d_1 d_2 > 0`` (``B_1 + B_2 <= 3/4``), else 4/9 (``max B_1 = 4/9``).
-    """
-    x0, y0 = S[0, 0], S[1, 0]
-    dx, dy = S[0, -1] - x0, S[1, -1] - y0
-    ln = np.hypot(dx, dy)
-    closed = ln <= 1e-9
-    if closed.any():  # a closed piece: any direction gives a valid (if wide) fat line
-        ln = np.where(closed, 1.0, ln)
-        dx = np.where(closed, 0.0, dx)
-        dy = np.where(closed, -1.0, dy)
-    a = -dy / ln
-    b = dx / ln
-    c = -(a * x0 + b * y0)
-    d = a * S[0] + b * S[1] + c
-    n = S.shape[1] - 1
-    if tight and n in (2, 3):
-        e = np.maximum(np.abs(d[0]), np.abs(d[-1])) + delta  # the end distances vanish up to rounding
-        if n == 2:
-            dmin = 0.5 * np.minimum(d[1], 0.0) - e
-            dmax = 0.5 * np.maximum(d[1], 0.0) + e
-        else:
-            f = np.where(d[1] * d[2] > 0, 0.75, 4.0 / 9.0)
-            dmin = f * np.minimum(np.minimum(d[1], d[2]), 0.0) - e
-            dmax = f * np.maximum(np.maximum(d[1], d[2]), 0.0) + e
-        if closed.any():
-            dmin = np.where(closed, d.min(axis=0) - delta, dmin)
-            dmax = np.where(closed, d.max(axis=0) + delta, dmax)
-    else:
-        dmin = d.min(axis=0) - delta
-        dmax = d.max(axis=0) + delta
-    return a, b, c, dmin, dmax
 
 
 def clip_to(T, L, delta):
@@ -189,13 +150,11 @@ def _round_sequential(st, delta):
 
 
 def _one_crossing(st, rational, newton_steps, hits):
-    """Newton's method on the sub-pairs that meet at most once (:func:`~.layout.at_most_one`); hits it finds
-    inside their sub-pair are the one. Returns the keep flags (K,) or None (nothing finished). (The hodograph
-    of a rational curve is not its control point differences: no cone test there.)"""
+    """Newton's method on the sub-pairs that meet at most once (:func:`~.layout.at_most_one`, the cones of the
+    tangents of rational curves for homogeneous stacks); hits it finds inside their sub-pair are the one.
+    Returns the keep flags (K,) or None (nothing finished)."""
     K = st.K
-    if rational:
-        return None
-    one = at_most_one(st.S[:, :, :K], st.S[:, :, K:], CONE_LIMIT)
+    one = at_most_one(st.S[:, :, :K], st.S[:, :, K:], CONE_LIMIT, rational)
     if not one.any():
         return None
     idx = np.flatnonzero(one)
@@ -305,192 +264,17 @@ def batch_engine(C1, C2, ptol=PTOL, max_tasks=64, max_rounds=MAX_ROUNDS, newton_
     return hits.arrays() + (hard,)
 
 
-# --- monotone splitting (§7.6) ------------------------------------------------------------------------------
-_GRIDS = {}
-
-
-def _interior_roots(R, steps=4):
-    """Sign changes in (0, 1) of the Bernstein polynomials in the columns of R (d+1, J): ``(col, t)``.
-
-    The polynomials are sampled on 4d + 4 points by one matrix product (the Bernstein basis there, (2.1)), each
-    sign change between neighbours is placed by a few Illinois steps (regula falsi that keeps its bracket).
-    Two roots closer than the grid can be missed; that only leaves a piece that is not monotone, which the
-    clipping engine handles like any other: the split points serve speed, not correctness."""
-    d = R.shape[0] - 1
-    g = _GRIDS.get(d)
-    if g is None:
-        u = np.linspace(0.0, 1.0, 4 * d + 5)
-        basis = np.stack([math.comb(d, i) * u ** i * (1 - u) ** (d - i) for i in range(d + 1)], axis=1)
-        g = _GRIDS[d] = (u, basis)
-    u, basis = g
-    V = basis @ R  # (G, J)
-    neg = V < 0
-    k, c = np.nonzero(neg[1:] != neg[:-1])
-    if c.size == 0:
-        return c, np.zeros(0)
-    u0, u1, f0, f1 = u[k], u[k + 1], V[k, c], V[k + 1, c]
-    w = R[:, c]
-    for _ in range(steps):
-        den = f1 - f0
-        m = np.where(den != 0, u0 - f0 * (u1 - u0) / np.where(den != 0, den, 1.0), 0.5 * (u0 + u1))
-        m = np.minimum(np.maximum(m, u0), u1)
-        v = bernstein_rows(w[None], m)[0]
-        right = (v < 0) == (f0 < 0)  # the root lies right of m
-        u0, f0, f1 = np.where(right, m, u0), np.where(right, v, f0), np.where(right, 0.5 * f1, f1)
-        u1, f1, f0 = np.where(right, u1, m), np.where(right, f1, v), np.where(right, f0, 0.5 * f0)
-    t = 0.5 * (u0 + u1)
-    inner = (t > 1e-9) & (t < 1 - 1e-9)
-    return c[inner], t[inner]
-
-
-def monotone_pieces(C):
-    """Split every curve of the stack C (2, n+1, K) at the interior zeros of x' and y' (§7.6): pieces whose
-    hodographs lie in one quadrant. Returns ``(pieces (2, n+1, M), owner (M,), lo (M,), hi (M,))``, sorted by
-    owner then parameter."""
-    K = C.shape[2]
-    D = np.diff(C, axis=1)  # the hodograph's Bernstein coefficients, up to the factor n
-    c, t = _interior_roots(np.concatenate([D[0], D[1]], axis=1))  # x' and y' in one stack
-    col = np.concatenate([np.arange(K), c % K])
-    brk = np.concatenate([np.zeros(K), t])
-    order = np.lexsort((brk, col))
-    col, brk = col[order], brk[order]
-    nxt = np.concatenate([brk[1:], [1.0]])
-    last = np.concatenate([col[1:] != col[:-1], [True]])
-    hi = np.where(last, 1.0, nxt)
-    keep = hi - brk > 1e-12
-    col, lo, hi = col[keep], brk[keep], hi[keep]
-    return segment(C[:, :, col], lo, hi, skip_ends=True), col, lo, hi
-
-
-_SPLITS = {}
-
-
-def uniform_pieces(C, m):
-    """Split every curve of the stack C (d, n+1, K) into m pieces of equal parameter length: one matrix product
-    with the (constant) subdivision matrices of §2.4. Returns what :func:`monotone_pieces` returns."""
-    n, K = C.shape[1] - 1, C.shape[2]
-    M = _SPLITS.get((n, m))
-    if M is None:
-        eye = np.eye(n + 1)
-        M = _SPLITS[n, m] = np.concatenate([bn.segment(eye, k / m, (k + 1) / m) for k in range(m)])
-    pieces = np.matmul(M, C).reshape(C.shape[0], m, n + 1, K).transpose(0, 2, 3, 1)
-    pieces = pieces.reshape(C.shape[0], n + 1, K * m)  # column k m + i: piece i of curve k
-    lo = np.tile(np.arange(m) / m, K)
-    hi = np.tile(np.arange(1, m + 1) / m, K)
-    hi[m - 1::m] = 1.0
-    return np.ascontiguousarray(pieces), np.repeat(np.arange(K), m), lo, hi
-
-
-def _piece_pairs(A, oa, B, ob, K):
-    """The pairs ``(ia, ib)`` of pieces of the same curve pair whose control-point boxes meet, sorted (A, B:
-    Cartesian stacks)."""
-    lo_a, hi_a = A.min(axis=1), A.max(axis=1)
-    lo_b, hi_b = B.min(axis=1), B.max(axis=1)
-    margin = 1e-12
-    cb = np.bincount(ob, minlength=K)
-    if np.all(cb == cb[0]) and np.all(np.bincount(oa, minlength=K) == oa.size // K):
-        # m pieces a curve (uniform splits): every piece pair of a curve pair as one (K, ma, mb) block.
-        ma, mb = oa.size // K, cb[0]
-        la, ha = lo_a.reshape(2, K, ma, 1), hi_a.reshape(2, K, ma, 1)
-        lb, hb = lo_b.reshape(2, K, 1, mb), hi_b.reshape(2, K, 1, mb)
-        k, i, j = np.nonzero(np.all((la <= hb + margin) & (lb <= ha + margin), axis=0))
-        return k * ma + i, k * mb + j
-    sb = np.concatenate([[0], np.cumsum(cb)[:-1]])
-    reps = cb[oa]                                  # each piece of A meets every piece of B of its pair
-    ia = np.repeat(np.arange(oa.size), reps)
-    first = np.repeat(np.cumsum(reps) - reps, reps)
-    ib = sb[oa[ia]] + (np.arange(ia.size) - first)
-    meet = np.all((lo_a[:, ia] <= hi_b[:, ib] + margin) & (lo_b[:, ib] <= hi_a[:, ia] + margin), axis=0)
-    return ia[meet], ib[meet]
-
-
-def _apart(A, B, delta, tight=True):
-    """True where the curves of the Cartesian stacks A and B cannot meet: the control points of one lie wholly
-    on one side of the other's fat line (7.6) (the clip of §7.7 would find nothing, without its divisions).
-    For the control points of rational curves (positive weights: the curve lies in their convex hull, §3.4)
-    ``tight`` must be False."""
-    out = np.zeros(A.shape[2], dtype=bool)
-    for T, L in ((A, B), (B, A)):
-        a, b, c, dmin, dmax = fat_lines(L, delta, tight)
-        d = a * T[0] + b * T[1] + c
-        out |= (d.max(axis=0) < dmin) | (d.min(axis=0) > dmax)
-    return out
-
-
-def _screen(A, B, ia, ib, steps):
-    """The piece pairs ``(A[..., ia], B[..., ib])`` that meet at most once (:func:`~.layout.at_most_one`), solved
-    by Newton's method from the chords' crossing: ``(done, s, t)``, the pairs whose Newton converged inside the
-    pair and their local parameters."""
-    Ap, Bp = A[:, :, ia], B[:, :, ib]
-    one = np.flatnonzero(at_most_one(Ap, Bp, CONE_LIMIT))
-    Ao, Bo = Ap[:, :, one], Bp[:, :, one]
-    u, v, res, _, _ = newton(Ao, Bo, *chord_start(Ao, Bo), steps, inside=False)
-    hit = (res <= 1e-13) & (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
-    return one[hit], u[hit], v[hit]
-
-
-def _halving(C):
-    return uniform_pieces(C, 2)
-
-
-def _split_level(A, B, split):
-    """One level of :func:`_split_engine` on the pairs ``(A[..., k], B[..., k])``: split both curves, keep the
-    piece pairs whose boxes meet and that are not apart (:func:`_apart`), finish those that meet once
-    (:func:`_screen`). Returns ``(rest, done)``: ``rest = (PA, PB, pair, piece of A, piece of B)`` and
-    ``done = (pair, s, t)`` (parameters on the pair's curves), with the pieces' ranges ``(la, ha, lb, hb)``."""
-    K = A.shape[2]
-    PA, oa, la, ha = split(A)
-    PB, ob, lb, hb = split(B)
-    rational = PA.shape[0] == 3
-    XA, XB = (PA[:2] / PA[2:], PB[:2] / PB[2:]) if rational else (PA, PB)
-    ia, ib = _piece_pairs(XA, oa, XB, ob, K)
-    delta = 64 * EPS * max(1.0, float(np.abs(XA).max(initial=0.0)),
-                           float(np.abs(XB).max(initial=0.0)))
-    near = ~_apart(XA[:, :, ia], XB[:, :, ib], delta, tight=not rational)
-    ia, ib = ia[near], ib[near]
-    if rational:  # (no cone test: the hodograph of a rational curve is not its control point differences)
-        done, u, v = np.zeros(0, dtype=int), np.zeros(0), np.zeros(0)
-    else:
-        done, u, v = _screen(PA, PB, ia, ib, SCREEN_STEPS)
-    rest = np.ones(ia.size, dtype=bool)
-    rest[done] = False
-    ja, jb = ia[done], ib[done]
-    hits = (oa[ja], la[ja] + (ha[ja] - la[ja]) * u, lb[jb] + (hb[jb] - lb[jb]) * v)
-    return (PA, PB, oa[ia[rest]], ia[rest], ib[rest]), hits, (la, ha, lb, hb)
-
-
-def _split_engine(E1, E2, split, levels=None):
-    """Split and screen before clipping: ``levels`` times (:func:`_split_level`; ``split(stack)`` gives ``(pieces,
-    owner, lo, hi)`` at the first level, halves at the next ones), then :func:`batch_engine` on the piece
-    pairs left; parameters mapped back to the whole curves. Pieces hold fewer wiggles than their curves: their
-    hodograph cones are narrower, so most piece pairs are certified to meet at most once and finished by
-    Newton's method at once, and the fat lines of the others are thinner.
-    Returns what :func:`batch_engine` returns, per curve pair."""
+def _split_engine(E1, E2, split):
+    """:func:`~.split.split_phase`, then :func:`batch_engine` on the piece pairs left; parameters mapped back to
+    the whole curves. Returns what :func:`batch_engine` returns, per curve pair."""
     K = E1.shape[2]
-    levels = SPLIT_LEVELS if levels is None else levels
-    owner = np.arange(K)
-    A, B = E1, E2
-    ga0, ga1, gb0, gb1 = np.zeros(K), np.ones(K), np.zeros(K), np.ones(K)  # the pieces' ranges on their curves
-    out_p, out_s, out_t = [], [], []
-    for level in range(levels):
-        (PA, PB, pair, ia, ib), (hp, hs, ht), (la, ha, lb, hb) = _split_level(A, B, split if level == 0 else
-                                                                              _halving)
-        out_p.append(owner[hp])
-        out_s.append(ga0[hp] + (ga1[hp] - ga0[hp]) * hs)
-        out_t.append(gb0[hp] + (gb1[hp] - gb0[hp]) * ht)
-        ga0, ga1 = ga0[pair] + (ga1[pair] - ga0[pair]) * la[ia], ga0[pair] + (ga1[pair] - ga0[pair]) * ha[ia]
-        gb0, gb1 = gb0[pair] + (gb1[pair] - gb0[pair]) * lb[ib], gb0[pair] + (gb1[pair] - gb0[pair]) * hb[ib]
-        owner, A, B = owner[pair], PA[:, :, ia], PB[:, :, ib]
-        if owner.size == 0:
-            break
+    (hp, hs, ht), (A, B, owner, a0, a1, b0, b1) = split_phase(E1, E2, split, SPLIT_LEVELS, SCREEN_STEPS)
     pid, s, t, conv, hard_pieces = batch_engine(A, B)
     hard = np.zeros(K, dtype=bool)
     hard[owner[hard_pieces]] = True
-    nd = sum(x.size for x in out_p)
-    pid_all = np.concatenate(out_p + [owner[pid]])
-    s_all = np.concatenate(out_s + [ga0[pid] + (ga1[pid] - ga0[pid]) * s])
-    t_all = np.concatenate(out_t + [gb0[pid] + (gb1[pid] - gb0[pid]) * t])
-    return pid_all, s_all, t_all, np.concatenate([np.ones(nd, dtype=bool), conv]), hard
+    return (np.concatenate([hp, owner[pid]]), np.concatenate([hs, a0[pid] + (a1[pid] - a0[pid]) * s]),
+            np.concatenate([ht, b0[pid] + (b1[pid] - b0[pid]) * t]),
+            np.concatenate([np.ones(hp.size, dtype=bool), conv]), hard)
 
 
 # --- the batch form ---------------------------------------------------------------------------------------

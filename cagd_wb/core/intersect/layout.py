@@ -11,17 +11,21 @@ Contract: functions take and return stacks in this layout and never modify their
 docstring says "overwrites". Parameters ``u`` are arrays ``(K,)`` (one value per curve) unless stated.
 
 Public names: :func:`to_stack`, :func:`de_casteljau_left`, :func:`de_casteljau_right`, :func:`segment`,
-:func:`halves`, :func:`bernstein_rows`, :func:`elevate_rows`, :func:`evaluate_d1`, :func:`evaluate_d2`,
-:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`at_most_one`, :func:`cones_apart`,
-:func:`chord_start`.
+:func:`halves`, :func:`bernstein_rows`, :func:`evaluate_d1`, :func:`evaluate_d2`,
+:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`rational_cone`, :func:`at_most_one`, :func:`cones_apart`,
+:func:`chord_start`, :func:`fat_lines`, ``CONE_LIMIT``.
 """
 import math
 
 import numpy as np
 
 __all__ = ["to_stack", "de_casteljau_left", "de_casteljau_right", "segment", "halves", "bernstein_rows",
-           "elevate_rows", "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one",
-           "cones_apart", "chord_start"]
+           "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one",
+           "rational_cone", "cones_apart", "chord_start", "fat_lines", "CONE_LIMIT"]
+
+#: Largest half-angle of a hodograph cone for the batch's one-crossing test (:func:`at_most_one`): uniqueness
+#: needs only < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
+CONE_LIMIT = 1.5
 
 _COLS = {}
 _BINOMS = {}
@@ -146,18 +150,6 @@ def bernstein_rows(C, u):
     return acc + un * C[:, n]
 
 
-def elevate_rows(C):
-    """Degree elevation by one (§2.4) of every curve of a stack ``(d, n+1, K)``."""
-    n = C.shape[1] - 1
-    out = np.empty((C.shape[0], n + 2) + C.shape[2:])
-    out[:, 0] = C[:, 0]
-    out[:, -1] = C[:, -1]
-    if n > 0:
-        r = (np.arange(1, n + 1) / (n + 1.0))[:, None]
-        out[:, 1:-1] = r * C[:, :-1] + (1.0 - r) * C[:, 1:]
-    return out
-
-
 def evaluate_d1(C, u):
     """``(x, dx, w)``: Cartesian points ``(2, K)``, first derivatives ``(2, K)`` and weights ``(K,)`` of every
     curve of the homogeneous stack ``C`` (3, n+1, K) at its own ``u`` (de Casteljau to the last level, whose
@@ -227,20 +219,17 @@ def fan_clip(y):
     return np.where(y0[0] <= 0, 0.0, left), np.where(yn[0] <= 0, 1.0, right)
 
 
-def cone(C):
-    """The tightest cone about the chord holding the hodograph vectors of each curve of the polynomial stack
-    ``C`` (2 or more rows, the first two x and y): ``(centre angle, half-width)`` of the range of their
-    directions (pi where it is not inside the open half-plane ahead of the chord).
+def _cone_about(d, u):
+    """``(centre angle, half-width)`` of the directions ``d`` (2, m, K) about the chords ``u`` (2, K) (pi where
+    they are not all inside the open half-plane ahead of the chord; zero vectors add no direction).
 
     Inside that half-plane a direction's angle to the chord grows with its slope ``cross / dot`` (the tangent of
     the angle), so only the two extreme slopes need an arctangent."""
-    d = C[:2, 1:] - C[:2, :-1]
-    u = C[:2, -1] - C[:2, 0]
     ln = np.hypot(u[0], u[1])
     u = u / np.where(ln > 0, ln, 1.0)
     crs = u[0] * d[1] - u[1] * d[0]
     dot = d[0] * u[0] + d[1] * u[1]
-    zero = (d[0] == 0) & (d[1] == 0)  # a repeated control point adds no direction
+    zero = (d[0] == 0) & (d[1] == 0)
     ahead = np.all((dot > 0) | zero, axis=0) & (ln > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = crs / dot
@@ -250,14 +239,44 @@ def cone(C):
     return alpha + 0.5 * (lo + hi), np.where(ahead, 0.5 * (hi - lo), np.pi)
 
 
-def at_most_one(A, B, limit):
-    """True where the polynomial sub-curves ``A[..., k]``, ``B[..., k]`` can meet at most once (a sound test).
+def cone(C):
+    """The tightest cone about the chord holding the hodograph vectors (§2.7) of each curve of the polynomial
+    stack ``C`` (2 or more rows, the first two x and y): ``(centre angle, half-width)``."""
+    return _cone_about(C[:2, 1:] - C[:2, :-1], C[:2, -1] - C[:2, 0])
 
-    If the cones (:func:`cone`) of A's and B's hodograph vectors, as sets of lines (directions mod pi), are
-    disjoint, two common points would give parallel chords ``A(s2) - A(s1) = B(t2) - B(t1)`` from the two
-    cones: impossible. ``limit`` bounds each half-width (uniqueness needs only < pi/2, a convex cone; a smaller
-    limit keeps Newton's start from the sub-pair's centre good)."""
-    return cones_apart(*cone(A), *cone(B), limit)
+
+_PRODUCTS = {}
+
+
+def rational_cone(H):
+    """:func:`cone` of the homogeneous stack ``H`` (3, n+1, K) (weights > 0): the tangent of ``X / W`` has the
+    direction of ``X'W - XW'``, whose Bernstein coefficients of degree 2n - 1 (products of Bernstein
+    polynomials, ``C(n-1, i) C(n, j) / C(2n-1, i+j)``) hold it in their cone; about the Cartesian chord."""
+    n = H.shape[1] - 1
+    T = _PRODUCTS.get(n)
+    if T is None:
+        T = np.zeros((2 * n, n, n + 1))
+        for i in range(n):
+            for j in range(n + 1):
+                T[i + j, i, j] = math.comb(n - 1, i) * math.comb(n, j) / math.comb(2 * n - 1, i + j)
+        T = _PRODUCTS[n] = T.reshape(2 * n, n * (n + 1))
+    X, W = H[:2], H[2]
+    dX, dW = X[:, 1:] - X[:, :-1], W[1:] - W[:-1]
+    D = dX[:, :, None] * W[None, None] - X[:, None] * dW[None, :, None]  # (2, n, n+1, K): i, j
+    N = np.matmul(T, D.reshape(2, n * (n + 1), -1))
+    return _cone_about(N, X[:, -1] / W[-1] - X[:, 0] / W[0])
+
+
+def at_most_one(A, B, limit=CONE_LIMIT, rational=False):
+    """True where the sub-curves ``A[..., k]``, ``B[..., k]`` can meet at most once (a sound test).
+
+    If the cones (:func:`cone`; :func:`rational_cone` for homogeneous stacks with ``rational``) of A's and B's
+    tangents, as sets of lines (directions mod pi), are disjoint, two common points would give parallel chords
+    ``A(s2) - A(s1) = B(t2) - B(t1)`` from the two cones: impossible. ``limit`` bounds each half-width
+    (uniqueness needs only < pi/2, a convex cone; a smaller limit keeps Newton's start from the sub-pair's
+    centre good)."""
+    cone_of = rational_cone if rational else cone
+    return cones_apart(*cone_of(A), *cone_of(B), limit)
 
 
 def cones_apart(ca, aa, cb, ab, limit):
@@ -269,11 +288,53 @@ def cones_apart(ca, aa, cb, ab, limit):
 def chord_start(A, B):
     """``(s, t)``: where the chords of the curves of the stacks A and B cross (clipped onto [0, 1]; 1/2 where
     they are parallel), a start for Newton's method on sub-pairs that meet once and are nearly straight."""
-    p0, q0 = A[:2, 0], B[:2, 0]
-    d1, d2, r = A[:2, -1] - p0, B[:2, -1] - q0, q0 - p0
+    if A.shape[0] == 3:
+        p0, p1, q0, q1 = A[:2, 0] / A[2, 0], A[:2, -1] / A[2, -1], B[:2, 0] / B[2, 0], B[:2, -1] / B[2, -1]
+    else:
+        p0, p1, q0, q1 = A[:2, 0], A[:2, -1], B[:2, 0], B[:2, -1]
+    d1, d2, r = p1 - p0, q1 - q0, q0 - p0
     den = cross(d1, d2)
     ok = den != 0
     den = np.where(ok, den, 1.0)
     s = np.where(ok, cross(r, d2) / den, 0.5)
     t = np.where(ok, cross(r, d1) / den, 0.5)
     return np.minimum(np.maximum(s, 0.0), 1.0), np.minimum(np.maximum(t, 0.0), 1.0)
+
+
+def fat_lines(S, delta, tight=True):
+    """The fat line (7.6) parallel to the chord of every curve of the Cartesian stack ``S`` (2, n+1, J): unit
+    normal ``(a, b)``, offset ``c`` (distance ``a x + b y + c``) and band ``[dmin, dmax]``.
+
+    For degree 2 or 3 the chord's end distances vanish and the band is the tighter one of Sederberg and
+    Nishita (1990): ``d_1 / 2`` for a quadratic; for a cubic 3/4 of the extreme inner distance when
+    ``d_1 d_2 > 0`` (``B_1 + B_2 <= 3/4``), else 4/9 (``max B_1 = 4/9``).
+    """
+    x0, y0 = S[0, 0], S[1, 0]
+    dx, dy = S[0, -1] - x0, S[1, -1] - y0
+    ln = np.hypot(dx, dy)
+    closed = ln <= 1e-9
+    if closed.any():  # a closed piece: any direction gives a valid (if wide) fat line
+        ln = np.where(closed, 1.0, ln)
+        dx = np.where(closed, 0.0, dx)
+        dy = np.where(closed, -1.0, dy)
+    a = -dy / ln
+    b = dx / ln
+    c = -(a * x0 + b * y0)
+    d = a * S[0] + b * S[1] + c
+    n = S.shape[1] - 1
+    if tight and n in (2, 3):
+        e = np.maximum(np.abs(d[0]), np.abs(d[-1])) + delta  # the end distances vanish up to rounding
+        if n == 2:
+            dmin = 0.5 * np.minimum(d[1], 0.0) - e
+            dmax = 0.5 * np.maximum(d[1], 0.0) + e
+        else:
+            f = np.where(d[1] * d[2] > 0, 0.75, 4.0 / 9.0)
+            dmin = f * np.minimum(np.minimum(d[1], d[2]), 0.0) - e
+            dmax = f * np.maximum(np.maximum(d[1], d[2]), 0.0) + e
+        if closed.any():
+            dmin = np.where(closed, d.min(axis=0) - delta, dmin)
+            dmax = np.where(closed, d.max(axis=0) + delta, dmax)
+    else:
+        dmin = d.min(axis=0) - delta
+        dmax = d.max(axis=0) + delta
+    return a, b, c, dmin, dmax

@@ -9,8 +9,7 @@
 """
 import numpy as np
 
-from cagd_wb.core.intersect.layout import (bernstein_rows, cross, elevate_rows, evaluate_d1, evaluate_d2, sine,
-                                           to_stack)
+from cagd_wb.core.intersect.layout import bernstein_rows, cross, evaluate_d1, evaluate_d2, sine, to_stack
 
 __all__ = ["newton", "tangent_points", "tangent_point", "newton_all", "finish", "TANGENT_TOL"]
 
@@ -27,17 +26,18 @@ def _homogeneous_residual(A, B):
 
 
 def _polynomial_residual(A, B):
-    """With equal degrees the curves and their hodographs (raised to the same degree) are one stack of 8 rows:
-    an evaluation is one pass of :func:`~.layout.bernstein_rows`."""
+    """With equal degrees the curves are one stack of 4 rows and their hodographs another: an evaluation is two
+    passes of :func:`~.layout.bernstein_rows`."""
     n, m = A.shape[1] - 1, B.shape[1] - 1
     dA = n * (A[:, 1:] - A[:, :-1])
     dB = m * (B[:, 1:] - B[:, :-1])
     if n == m:
-        S = np.concatenate([A, B, elevate_rows(dA), elevate_rows(dB)], axis=0)
+        S, dS = np.concatenate([A, B], axis=0), np.concatenate([dA, dB], axis=0)
 
         def ev(s, t):
-            v = bernstein_rows(S, np.stack([s, s, t, t, s, s, t, t]))
-            return v[0:2] - v[2:4], v[4:6], v[6:8]
+            u = np.stack([s, s, t, t])
+            v, d = bernstein_rows(S, u), bernstein_rows(dS, u)
+            return v[0:2] - v[2:4], d[0:2], d[2:4]
         return ev
 
     def ev2(s, t):
