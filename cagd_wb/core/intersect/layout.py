@@ -11,17 +11,17 @@ Contract: functions take and return stacks in this layout and never modify their
 docstring says "overwrites". Parameters ``u`` are arrays ``(K,)`` (one value per curve) unless stated.
 
 Public names: :func:`to_stack`, :func:`de_casteljau_left`, :func:`de_casteljau_right`, :func:`segment`,
-:func:`halves`, :func:`bernstein_rows`, :func:`evaluate_d1`, :func:`evaluate_d2`,
-:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`cone`, :func:`rational_cone`, :func:`at_most_one`, :func:`cones_apart`,
-:func:`chord_start`, :func:`fat_lines`, ``CONE_LIMIT``.
+:func:`halves`, :func:`bernstein_rows`, :func:`binomial_scaled`, :func:`evaluate_d1`, :func:`evaluate_d2`,
+:func:`cross`, :func:`sine`, :func:`fan_clip`, :func:`fat_lines`, :func:`cone`, :func:`rational_cone`,
+:func:`at_most_one`, :func:`cones_apart`, :func:`chord_start`, ``CONE_LIMIT``.
 """
 import math
 
 import numpy as np
 
 __all__ = ["to_stack", "de_casteljau_left", "de_casteljau_right", "segment", "halves", "bernstein_rows",
-           "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "cone", "at_most_one",
-           "rational_cone", "cones_apart", "chord_start", "fat_lines", "CONE_LIMIT"]
+           "binomial_scaled", "evaluate_d1", "evaluate_d2", "cross", "sine", "fan_clip", "fat_lines", "cone",
+           "rational_cone", "at_most_one", "cones_apart", "chord_start", "CONE_LIMIT"]
 
 #: Largest half-angle of a hodograph cone for the batch's one-crossing test (:func:`at_most_one`): uniqueness
 #: needs only < pi/2 (a convex cone); the limit keeps Newton's start from the sub-pair's centre good.
@@ -133,21 +133,33 @@ def halves(C):
 
 
 # --- evaluation -------------------------------------------------------------------------------------------
-def bernstein_rows(C, u):
+def bernstein_rows(C, u, scaled=False):
     """Values ``(d, K)`` of the stack ``C`` at ``u`` ((K,) or (d, K)): sum c_i C(n,i) u^i (1-u)^(n-i) by the
     nested scheme without division, O(n) rows instead of de Casteljau's O(n^2); on [0, 1] its rounding error
-    is of the size of de Casteljau's."""
+    is of the size of de Casteljau's. ``scaled``: C holds ``C(n,i) c_i`` already (:func:`binomial_scaled`, for
+    many evaluations of one stack)."""
     n = C.shape[1] - 1
     if n == 0:
         return C[:, 0] + 0.0 * u
     s = 1.0 - u
-    bc = _binoms(n)
     acc = C[:, 0] * s
     un = u
-    for i in range(1, n):
-        acc = (acc + (bc[i] * un) * C[:, i]) * s
-        un = un * u
+    if scaled:
+        for i in range(1, n):
+            acc = (acc + un * C[:, i]) * s
+            un = un * u
+    else:
+        bc = _binoms(n)
+        for i in range(1, n):
+            acc = (acc + (bc[i] * un) * C[:, i]) * s
+            un = un * u
     return acc + un * C[:, n]
+
+
+def binomial_scaled(C):
+    """The stack with coefficients ``C(n,i) c_i`` (for :func:`bernstein_rows` with ``scaled``)."""
+    n = C.shape[1] - 1
+    return C * np.array(_binoms(n))[:, None]
 
 
 def evaluate_d1(C, u):

@@ -9,7 +9,8 @@
 """
 import numpy as np
 
-from cagd_wb.core.intersect.layout import bernstein_rows, cross, evaluate_d1, evaluate_d2, sine, to_stack
+from cagd_wb.core.intersect.layout import (bernstein_rows, binomial_scaled, cross, evaluate_d1, evaluate_d2, sine,
+                                           to_stack)
 
 __all__ = ["newton", "tangent_points", "tangent_point", "newton_all", "finish", "TANGENT_TOL"]
 
@@ -26,17 +27,18 @@ def _homogeneous_residual(A, B):
 
 
 def _polynomial_residual(A, B):
-    """With equal degrees the curves are one stack of 4 rows and their hodographs another: an evaluation is two
-    passes of :func:`~.layout.bernstein_rows`."""
+    """With equal degrees the curves are one stack of 4 rows and their hodographs another, their coefficients
+    scaled by the binomials once: an evaluation is two passes of :func:`~.layout.bernstein_rows`."""
     n, m = A.shape[1] - 1, B.shape[1] - 1
     dA = n * (A[:, 1:] - A[:, :-1])
     dB = m * (B[:, 1:] - B[:, :-1])
     if n == m:
-        S, dS = np.concatenate([A, B], axis=0), np.concatenate([dA, dB], axis=0)
+        S = binomial_scaled(np.concatenate([A, B], axis=0))
+        dS = binomial_scaled(np.concatenate([dA, dB], axis=0))
 
         def ev(s, t):
             u = np.stack([s, s, t, t])
-            v, d = bernstein_rows(S, u), bernstein_rows(dS, u)
+            v, d = bernstein_rows(S, u, scaled=True), bernstein_rows(dS, u, scaled=True)
             return v[0:2] - v[2:4], d[0:2], d[2:4]
         return ev
 

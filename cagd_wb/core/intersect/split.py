@@ -135,12 +135,16 @@ def apart(A, B, delta, tight=True):
 
 def screen(A, B, ia, ib, steps):
     """The piece pairs ``(A[..., ia], B[..., ib])`` that meet at most once (:func:`~.layout.at_most_one`), solved
-    by Newton's method from the chords' crossing: ``(done, s, t)``, the pairs whose Newton converged inside the
-    pair and their local parameters."""
+    by Newton's method from the chords' crossing (``steps`` steps at most): ``(done, s, t)``, the pairs whose
+    Newton converged inside the pair and their local parameters."""
     Ap, Bp = A[:, :, ia], B[:, :, ib]
     one = np.flatnonzero(at_most_one(Ap, Bp, rational=Ap.shape[0] == 3))
     Ao, Bo = Ap[:, :, one], Bp[:, :, one]
-    u, v, res, _, _ = newton(Ao, Bo, *chord_start(Ao, Bo), steps, inside=False)
+    u, v, res, _, _ = newton(Ao, Bo, *chord_start(Ao, Bo), steps - 1, inside=False)
+    late = np.flatnonzero(res > 1e-13)  # most converge a step early: the last step only for the others
+    if late.size:
+        u[late], v[late], res[late], _, _ = newton(Ao[:, :, late], Bo[:, :, late], u[late], v[late], 1,
+                                                   inside=False)
     hit = (res <= 1e-13) & (u >= -1e-9) & (u <= 1 + 1e-9) & (v >= -1e-9) & (v <= 1 + 1e-9)
     return one[hit], u[hit], v[hit]
 
@@ -150,10 +154,11 @@ def _halving(C):
 
 
 def split_level(A, B, split, steps=4):
-    """One level of :func:`_split_engine` on the pairs ``(A[..., k], B[..., k])``: split both curves, keep the
+    """One level of :func:`split_phase` on the pairs ``(A[..., k], B[..., k])``: split both curves, keep the
     piece pairs whose boxes meet and that are not apart (:func:`apart`), finish those that meet once
-    (:func:`screen`). Returns ``(rest, done)``: ``rest = (PA, PB, pair, piece of A, piece of B)`` and
-    ``done = (pair, s, t)`` (parameters on the pair's curves), with the pieces' ranges ``(la, ha, lb, hb)``."""
+    (:func:`screen`). Returns ``(rest, done, ranges)``: ``rest = (PA, PB, pair, piece of A, piece of B)`` of
+    the pairs left, ``done = (pair, s, t)`` (parameters on the pair's curves) and the pieces' ranges
+    ``(la, ha, lb, hb)`` on their curves."""
     K = A.shape[2]
     PA, oa, la, ha = split(A)
     PB, ob, lb, hb = split(B)
