@@ -51,38 +51,34 @@ def _binoms(n):
 
 
 # --- de Casteljau (2.4): left and right parts, segments, halves ------------------------------------------
-def de_casteljau_left(C, u, tmp=None):
-    """Left parts on ``[0, u]`` of the stack C (de Casteljau, 2.4), on one work array (``tmp``: scratch space
-    of C's shape, allocated when None)."""
+def _de_casteljau_part(C, u, tmp, right):
+    """The levels of de Casteljau's algorithm (2.4) at u on one work array: the left part (first points of the
+    levels) on ``[0, u]``, or the right part (last points) on ``[u, 1]``, which works in C itself."""
     n = C.shape[1] - 1
     tmp = np.empty_like(C) if tmp is None else tmp
-    left = np.empty_like(C)
-    work = C.copy()
-    left[:, 0] = C[:, 0]
+    out = np.empty_like(C)
+    work = C if right else C.copy()
+    end = n if right else 0
+    out[:, end] = C[:, end]
     for j in range(1, n + 1):
         m = n + 1 - j
         w, t = work[:, :m], tmp[:, :m]
         np.subtract(work[:, 1:m + 1], w, out=t)
         t *= u
         w += t
-        left[:, j] = work[:, 0]
-    return left
+        out[:, n - j if right else j] = work[:, m - 1 if right else 0]
+    return out
+
+
+def de_casteljau_left(C, u, tmp=None):
+    """Left parts on ``[0, u]`` of the stack C (de Casteljau, 2.4), on one work array (``tmp``: scratch space
+    of C's shape, allocated when None)."""
+    return _de_casteljau_part(C, u, tmp, right=False)
 
 
 def de_casteljau_right(C, u, tmp=None):
     """Right parts on ``[u, 1]`` of the stack C; overwrites C."""
-    n = C.shape[1] - 1
-    tmp = np.empty_like(C) if tmp is None else tmp
-    out = np.empty_like(C)
-    out[:, n] = C[:, n]
-    for j in range(1, n + 1):
-        m = n + 1 - j
-        w, t = C[:, :m], tmp[:, :m]
-        np.subtract(C[:, 1:m + 1], w, out=t)
-        t *= u
-        w += t
-        out[:, n - j] = C[:, m - 1]
-    return out
+    return _de_casteljau_part(C, u, tmp, right=True)
 
 
 def segment(C, a, b, skip_ends=False):
