@@ -18,6 +18,8 @@ Public names: :func:`two_sum`, :func:`two_product`, :func:`compensated_de_castel
 """
 import numpy as np
 
+from cagd_wb.core.intersect.layout import evaluate_d1
+
 #: Veltkamp's splitting constant 2^27 + 1 for Dekker's TwoProduct without a fused multiply-add.
 _SPLIT = 134217729.0
 
@@ -94,16 +96,9 @@ def homogeneous_residual(h1, h2, s, t):
 
 
 def _point_and_tangent(h, u):
-    """Cartesian points (2, k) and first derivatives (2, k) of the homogeneous Bézier ``h`` at ``u`` (k,)."""
-    n = h.shape[0] - 1
-    pts = np.repeat(h[:, :, None], u.size, axis=2)
-    for _ in range(n - 1):
-        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
-    p = pts[0] + u * (pts[1] - pts[0])
-    dp = n * (pts[1] - pts[0])
-    x = p[:2] / p[2]
-    dx = (dp[:2] - x * dp[2]) / p[2]
-    return x, dx, p[2]
+    """Cartesian points (2, k), first derivatives (2, k) and weights (k,) of the homogeneous Bézier ``h`` at
+    ``u`` (k,) (:func:`~cagd_wb.core.intersect.layout.evaluate_d1` on k copies of the curve)."""
+    return evaluate_d1(np.broadcast_to(h.T[:, :, None], h.T.shape + (u.size,)), u)
 
 
 def polish(h1, h2, s, t, steps=6):
@@ -112,26 +107,13 @@ def polish(h1, h2, s, t, steps=6):
     The Jacobian is the plain double one (its error only slows convergence); the residual is
     :func:`homogeneous_residual` divided by ``W1 W2``, which is ``c1(s) - c2(t)`` where they meet. Iterates
     until the step no longer moves either parameter (at most ``steps`` times). Candidates with parallel
-    tangents (a singular Jacobian) are left as they are.
+    tangents (a singular Jacobian) are left as they are. (:func:`polish_stack` with one pair.)
     """
     s = np.array(s, dtype=float, copy=True).ravel()
     t = np.array(t, dtype=float, copy=True).ravel()
-    for _ in range(steps):
-        hi, lo = homogeneous_residual(h1, h2, s, t)
-        x1, d1, w1 = _point_and_tangent(h1, s)
-        x2, d2, w2 = _point_and_tangent(h2, t)
-        f = (hi + lo) / (w1 * w2)
-        det = -d1[0] * d2[1] + d2[0] * d1[1]
-        ok = np.abs(det) > 1e-300 * (1.0 + np.abs(d1).max() * np.abs(d2).max())
-        sd = np.where(ok, det, 1.0)
-        ds = (-f[0] * d2[1] + d2[0] * f[1]) / sd
-        dt = (d1[0] * f[1] - d1[1] * f[0]) / sd
-        ns = np.clip(np.where(ok, s - ds, s), 0.0, 1.0)
-        nt = np.clip(np.where(ok, t - dt, t), 0.0, 1.0)
-        if np.array_equal(ns, s) and np.array_equal(nt, t):
-            break
-        s, t = ns, nt
-    return s, t
+    H1 = np.broadcast_to(h1, (s.size,) + h1.shape)
+    H2 = np.broadcast_to(h2, (s.size,) + h2.shape)
+    return polish_stack(H1, H2, s, t, np.zeros(s.size, dtype=int), steps)
 
 
 def residual_norm(h1, h2, s, t):
@@ -172,15 +154,7 @@ def _stack_values(H, u):
 
 def _stack_point_and_tangent(H, u):
     """:func:`_point_and_tangent` with a piece per parameter: ``H`` (k, n+1, 3), ``u`` (k,)."""
-    n = H.shape[1] - 1
-    pts = H.transpose(1, 2, 0)
-    for _ in range(n - 1):
-        pts = pts[:-1] + u * (pts[1:] - pts[:-1])
-    p = pts[0] + u * (pts[1] - pts[0])
-    dp = n * (pts[1] - pts[0])
-    x = p[:2] / p[2]
-    dx = (dp[:2] - x * dp[2]) / p[2]
-    return x, dx, p[2]
+    return evaluate_d1(H.transpose(2, 1, 0), u)
 
 
 def polish_stack(H1, H2, s, t, group, steps=6):
