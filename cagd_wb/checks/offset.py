@@ -12,7 +12,8 @@ import numpy as np
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.offset import OffsetCurve
+from cagd_wb.core.offset import OffsetCurve, distance_to_curve
+from cagd_wb.samples.offset import dented_profile, dented_sketch
 
 BENCH_POLES = np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])
 BENCH_TOLS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
@@ -87,13 +88,6 @@ def verify_offset_certified(rng):
             {"capability": "offset certified bound / tol", "cases": cases, "max_dev": worst_over, "tol": 1.0}]
 
 
-def dented_profile(dent=1.0):
-    """A closed periodic cubic B-spline with two dents (counter-clockwise): the trimming test profile."""
-    ang = np.linspace(0, 2 * np.pi, 9)[:-1]
-    r = np.array([3, dent, 3, 3, 3, dent, 3, 3])
-    return BSplineCurve.periodic_from(3, np.stack([r * np.cos(ang), r * np.sin(ang)], axis=1))
-
-
 def hausdorff_to_shape(pieces, shape, samples=60):
     """Symmetric Hausdorff distance (sampled both ways) between core curves and a Part shape."""
     FreeCAD, Part = _fc()
@@ -111,7 +105,6 @@ def hausdorff_to_shape(pieces, shape, samples=60):
 
 
 def _distance_error(points, bases, radius):
-    from cagd_wb.core.offset import distance_to_curve
     return max(abs(min(distance_to_curve(b, p) for b in bases) - radius) for p in points)
 
 
@@ -129,7 +122,7 @@ def verify_offset_trimmed(rng):
     ours_err, occ_err, haus, cases, failed_occ, ours_ok = 0.0, 0.0, 0.0, 0, 0, 0
     tol = 1e-4
     for d in (0.5, -0.5, -1.0, -1.5):
-        pieces = OffsetCurve(base, d).trimmed(tol)
+        pieces, _ = OffsetCurve(base, d).trimmed(tol)
         pts = np.vstack([p.evaluate(np.linspace(*p.domain, 40)) for p in pieces]) if pieces else np.zeros((0, 2))
         ours_err = max(ours_err, _distance_error(pts, [base], abs(d)) if len(pts) else np.inf)
         try:
@@ -247,20 +240,14 @@ def _bench_recompute(quick):
 
 
 def demo_offset(doc):
-    """An offset with cusps and trimmed loops: the dented profile offset inward by 1."""
-    try:
-        from cagd_wb.features.offset import make_offset_demo
-    except ImportError:
-        make_offset_demo = None
-    if make_offset_demo is not None:
-        make_offset_demo(doc)
-        return
-    FreeCAD, Part = _fc()
-    from cagd_wb.occ import to_edge
-    base = dented_profile()
-    obj = doc.addObject("Part::Feature", "OffsetBase")
-    obj.Shape = to_edge(base)
-    pieces = OffsetCurve(base, -1.0).trimmed(1e-4)
-    res = doc.addObject("Part::Feature", "OffsetTrimmed")
-    res.Shape = Part.Compound([to_edge(p) for p in pieces])
+    """The demo: a dented profile, its inward offset with cusps and loops, and the trimmed offset."""
+    from cagd_wb.features.offset import make_offset
+    sketch = dented_sketch(doc, "OffsetDemoProfile")
+    loops = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=False, name="OffsetWithLoops")
+    loops.Label = "Offset with loops and cusps"
+    trimmed = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=True, name="OffsetTrimmed")
+    trimmed.Label = "Offset trimmed"
+    outer = make_offset(doc, [(sketch, [])], distance=5.0, tolerance=1e-3, trim=True, name="OffsetOutside")
+    outer.Label = "Offset outside"
     doc.recompute()
+    return [sketch, loops, trimmed, outer]

@@ -9,66 +9,25 @@ Offsets are planar: the edges must lie in a plane z = const (the XY plane of a s
 """
 import numpy as np
 
-from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import JOINS, OffsetCurve, erased_by_offset, offset_wire
 from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
 from cagd_wb.features.base import Prop, ProxyBase, report
-
-
-def _part():
-    from cagd_wb.occ.freecad import import_freecad
-    return import_freecad()
+from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.occ import shapes
+from cagd_wb.occ.offset import edge_curve, occ_offset_points, pieces_shape, reverse, sorted_edge_groups
 
 
 def source_edges(links):
     """The ``Part.Edge`` list of a PropertyLinkSubList value: named edges, or every edge of an object."""
-    from cagd_wb.occ import shapes
     edges = [e for _, e in shapes.linked_edges(links)]
     if not edges:
         raise SelectionError("no edges to offset: link edges, a wire or a sketch in Source")
     return edges
 
 
-def _reverse(c):
-    a, b = c.domain
-    w = None if c.weights is None else c.weights[::-1]
-    return BSplineCurve(c.degree, (a + b) - c.knots[::-1], c.points[::-1], w)
-
-
-def edge_curve(edge):
-    """The kernel B-spline of one edge, exact. Periodic curves (a Part circle or ellipse, a Sketcher circle,
-    through their NURBS form) are first made non-periodic by OCC (``setNotPeriodic``): the shared converter
-    reads OCC's periodic pole layout as a different curve (a circle of radius 5 came out with points at
-    radius 10), which then showed a false corner at every knot. A full period stays one smooth curve."""
-    FreeCAD, Part = _part()
-    from cagd_wb.occ import from_part, shapes
-    geom = edge.Curve
-    periodic = isinstance(geom, Part.BSplineCurve) and geom.isPeriodic()
-    if not periodic and not isinstance(geom, (Part.BSplineCurve, Part.BezierCurve)):
-        try:
-            conv = edge.toNurbs().Edges[0]
-        except Exception as exc:  # OCC refuses some curves (offsets of offsets, ...): name the source edge
-            raise GeometryError(f"Source: this edge's curve ({type(geom).__name__}) has no exact NURBS form: "
-                                f"{exc}") from None
-        geom, rng = conv.Curve, tuple(conv.ParameterRange)
-        periodic = isinstance(geom, Part.BSplineCurve) and geom.isPeriodic()
-    else:
-        rng = tuple(edge.ParameterRange)
-    if not periodic:
-        return shapes.edge_nurbs(edge)
-    g = geom.copy()
-    g.setNotPeriodic()
-    if abs(rng[0] - g.FirstParameter) > 1e-12 or abs(rng[1] - g.LastParameter) > 1e-12:
-        g.segment(rng[0], rng[1])
-    c = from_part(g)
-    return c if isinstance(c, BSplineCurve) else BSplineCurve.from_bezier(c)
-
-
 def core_chain(edges):
     """Kernel B-splines of the edges, ordered and oriented into one chain (end of each = start of the next)."""
-    FreeCAD, Part = _part()
-    from cagd_wb.occ import shapes
-    groups = Part.sortEdges(list(edges))
+    groups = sorted_edge_groups(edges)
     if len(groups) != 1:
         raise GeometryError(f"the edges form {len(groups)} separate chains; offset one connected chain at a time")
     chain, prev_end = [], None
@@ -78,13 +37,13 @@ def core_chain(edges):
         if prev_end is not None:
             start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
             if np.linalg.norm(end - prev_end) < np.linalg.norm(start - prev_end):
-                c = _reverse(c)
+                c = reverse(c)
         elif len(groups[0]) > 1:
             nxt = groups[0][1]
             pts = [np.array([v.X, v.Y, v.Z]) for v in nxt.Vertexes]
             start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
             if min(np.linalg.norm(start - p) for p in pts) < min(np.linalg.norm(end - p) for p in pts):
-                c = _reverse(c)
+                c = reverse(c)
         prev_end = c.evaluate(c.domain[1])
         chain.append(c)
     return chain
@@ -100,14 +59,10 @@ def is_closed_chain(chain):
 def occ_deviation(curve, distance, samples=64, offset=None):
     """Largest distance between our exact offset and ``Part.OffsetCurve`` at ``samples`` parameters
     (``offset``: the ``OffsetCurve(curve, distance)`` when the caller has it already)."""
-    FreeCAD, Part = _part()
-    from cagd_wb.occ import to_part
     oc = OffsetCurve(curve, distance) if offset is None else offset
-    occ = Part.OffsetCurve(to_part(curve, three_d=True), float(distance), FreeCAD.Vector(0, 0, 1))
     t = np.linspace(*oc.domain, samples)
     ours = oc.evaluate(t)[:, :2]
-    theirs = np.array([[v.x, v.y] for v in (occ.value(float(x)) for x in t)])
-    return float(np.abs(ours - theirs).max())
+    return float(np.abs(ours - occ_offset_points(curve, distance, t)).max())
 
 
 class OffsetProxy(ProxyBase):
@@ -136,8 +91,7 @@ class OffsetProxy(ProxyBase):
     ]
 
     def build(self, obj):
-        FreeCAD, Part = _part()
-        from cagd_wb.occ import to_edge
+        FreeCAD, _ = import_freecad()
         d, tol = float(obj.Distance), float(obj.Tolerance)
         if not np.isfinite(tol) or tol <= 0:
             raise ToleranceError(f"Tolerance must be > 0, got {tol}")
@@ -153,7 +107,7 @@ class OffsetProxy(ProxyBase):
                                 ("Status", msg)):
                 self._set(obj, name, value)
             report("warning", f"{obj.Label}: {msg}")
-            return Part.Compound([])
+            return pieces_shape([])
         cusps, bound, dev = [], 0.0, 0.0
         # One OffsetCurve an edge: it keeps its cusps and approximations (an immutable value), which the
         # trimming and the reported bound then reuse instead of recomputing them.
@@ -165,8 +119,7 @@ class OffsetProxy(ProxyBase):
         if len(chain) == 1:
             oc = offsets[0]
             if obj.Trim:
-                pieces = oc.trimmed(tol)
-                bound = tol if d != 0.0 else 0.0
+                pieces, bound = oc.trimmed(tol)   # the proven bound of the approximation they are cut from
             else:
                 spline, bound = oc.approximate(tol)
                 pieces = [spline]
@@ -175,20 +128,13 @@ class OffsetProxy(ProxyBase):
             bound = tol if d != 0.0 else 0.0
         if not pieces:
             raise GeometryError("the trimmed offset is empty (the distance exceeds the profile's size)")
-        if len(chain) == 1 and obj.Trim and d != 0.0:
-            # trimmed() cuts the certified approximation made at tol/2 (cached): report its proven bound.
-            bound = oc.approximate(0.5 * tol)[1]
         self._set(obj, "CuspPoints", [FreeCAD.Vector(float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else z)
                                       for p in cusps])
         self._set(obj, "ErrorBound", float(bound))
         self._set(obj, "DeviationOCC", float(dev))
         self._set(obj, "Poles", int(sum(p.points.shape[0] for p in pieces)))
         self._set(obj, "Status", f"{len(pieces)} piece{'s' if len(pieces) != 1 else ''}")
-        edges = [to_edge(p) for p in pieces]
-        try:
-            return Part.Wire(Part.sortEdges(edges)[0]) if len(Part.sortEdges(edges)) == 1 else Part.Compound(edges)
-        except Exception:  # not one connected wire: a compound of the pieces
-            return Part.Compound(edges)
+        return pieces_shape(pieces)
 
     @staticmethod
     def _set(obj, name, value):
@@ -212,30 +158,3 @@ def make_offset(doc, source, distance=1.0, tolerance=1e-3, join="arc", trim=True
     obj.Join = str(join)
     obj.Trim = bool(trim)
     return obj
-
-
-def dented_sketch(doc, name="OffsetProfile", dent=10.0, radius=30.0):
-    """A sketch holding one closed periodic B-spline with two dents (counter-clockwise), in mm."""
-    FreeCAD, Part = _part()
-    from cagd_wb.checks.offset import dented_profile
-    from cagd_wb.occ import to_part
-    base = dented_profile(dent / radius)
-    pts = base.points * (radius / 3.0)
-    scaled = BSplineCurve(base.degree, base.knots, pts, None, periodic=True)
-    sketch = doc.addObject("Sketcher::SketchObject", name)
-    sketch.addGeometry(to_part(scaled, three_d=True), False)
-    doc.recompute()
-    return sketch
-
-
-def make_offset_demo(doc):
-    """The demo: a dented profile, its inward offset with cusps and loops, and the trimmed offset."""
-    sketch = dented_sketch(doc, "OffsetDemoProfile")
-    loops = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=False, name="OffsetWithLoops")
-    loops.Label = "Offset with loops and cusps"
-    trimmed = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=True, name="OffsetTrimmed")
-    trimmed.Label = "Offset trimmed"
-    outer = make_offset(doc, [(sketch, [])], distance=5.0, tolerance=1e-3, trim=True, name="OffsetOutside")
-    outer.Label = "Offset outside"
-    doc.recompute()
-    return [sketch, loops, trimmed, outer]

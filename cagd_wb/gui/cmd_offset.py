@@ -54,7 +54,7 @@ class OffsetCommand(BaseCommand):
     def prepare_test(cls, doc):
         """A sketch with a dented closed B-spline (its inward offset has cusps and loops), selected."""
         import FreeCADGui as Gui
-        from cagd_wb.features.offset import dented_sketch
+        from cagd_wb.samples.offset import dented_sketch
         sketch = dented_sketch(doc, "OffsetTestProfile")
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(doc.Name, sketch.Name)

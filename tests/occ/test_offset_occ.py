@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from cagd_wb.checks.offset import BENCH_POLES, dented_profile, hausdorff_to_shape
+from cagd_wb.checks.offset import BENCH_POLES, hausdorff_to_shape
+from cagd_wb.samples.offset import dented_profile
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve, offset_wire
@@ -52,12 +53,12 @@ def test_trimmed_matches_makeoffset2d_and_succeeds_where_it_fails():
     base = dented_profile(1.0)
     wire = Part.Wire([to_edge(base)])
     for d in (0.5, -0.5):
-        pieces = OffsetCurve(base, d).trimmed(1e-4)
+        pieces, _ = OffsetCurve(base, d).trimmed(1e-4)
         occ = wire.makeOffset2D(d, 0, False, False, False)
         assert hausdorff_to_shape(pieces, occ) <= 1e-3
     with pytest.raises(Exception):
         wire.makeOffset2D(-1.5, 0, False, False, False)
-    pieces = OffsetCurve(base, -1.5).trimmed(1e-4)
+    pieces, _ = OffsetCurve(base, -1.5).trimmed(1e-4)
     assert pieces
     for pc in pieces:
         for p in pc.evaluate(np.linspace(*pc.domain, 15)):

@@ -3,7 +3,7 @@ for every offset example of issue 11, plus the numeric behaviour the fixes promi
 import numpy as np
 import pytest
 
-from cagd_wb.core import offset as offset_mod
+from cagd_wb.core.offset import fit as offset_mod
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve, erased_by_offset, loop_inradius, offset_wire

@@ -9,7 +9,7 @@ from hypothesis.extra import numpy as hnp
 
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.offset import OffsetCurve, distance_to_curve, offset_wire, self_intersections, subcurve
+from cagd_wb.core.offset import OffsetCurve, chain_crossings, distance_to_curve, offset_wire, subcurve
 from cagd_wb.errors import CagdError, DegreeError, GeometryError, ToleranceError
 from strategies import examples
 
@@ -253,7 +253,8 @@ def test_trimmed_removes_swallowtail_loop():
     base = BezierCurve(BENCH)
     d, tol = 1.0, 1e-4
     oc = OffsetCurve(base, d)
-    pieces = oc.trimmed(tol)
+    pieces, bound = oc.trimmed(tol)
+    assert bound <= 0.5 * tol   # the proven bound of the approximation the pieces are cut from
     assert len(pieces) == 2
     _check_trimmed(pieces, [base], d, tol)
     # The two pieces meet at the loop's crossing point.
@@ -273,7 +274,7 @@ def test_trimmed_closed_curve_inward_with_cusps():
     d = -1.0  # inward (left of travel), beyond the smallest radius of curvature (0.72)
     oc = OffsetCurve(base, d)
     assert oc.cusps().size >= 2
-    pieces = oc.trimmed(1e-3)
+    pieces, _ = oc.trimmed(1e-3)
     _check_trimmed(pieces, [base], d, 1e-3)
     # The kept pieces close up into loops: every end meets some start.
     ends = [p.evaluate(p.domain[1]) for p in pieces]
@@ -288,7 +289,7 @@ def test_subcurve_and_self_intersections():
     t = np.linspace(0.2, 0.7, 33)
     assert np.allclose(part.evaluate(t), spline.evaluate(t), atol=1e-12)
     cusps = OffsetCurve(BezierCurve(BENCH), 1.0).cusps()
-    cross = self_intersections([spline])
+    cross = chain_crossings([spline])
     # One crossing closes the swallowtail; any other is the approximant grazing itself at a cusp.
     far = [c for c in cross if min(abs(c[1] - cusps).min(), abs(c[3] - cusps).min()) > 1e-3]
     assert len(far) == 1

@@ -8,7 +8,8 @@ from hypothesis.extra import numpy as hnp
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.offset import OffsetCurve, _enclose_segments, _offset_box_terms
+from cagd_wb.core.offset import OffsetCurve
+from cagd_wb.core.offset.certify import _enclose_segments, _offset_box_terms
 from cagd_wb.errors import GeometryError
 
 coords = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
@@ -77,7 +78,7 @@ def test_certify_rejects_a_rational_spline():
 def test_box_terms_enclose_the_offset_derivatives(weights, d):
     """The enclosures used by the certificate hold O(m), O'(m), O'(t) and O''(t) of the exact offset
     (derivatives (8.2) evaluated in floating point, compared with a margin of a few ulps)."""
-    from cagd_wb.core.offset import _base_groups
+    from cagd_wb.core.offset.certify import _base_groups
     oc = OffsetCurve(BezierCurve(np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]]), weights), d)
     (g,) = _base_groups(oc)
     t0 = np.linspace(0, 1, 41)[:-1]
