@@ -12,7 +12,6 @@ Public: :func:`chain_crossings`, :func:`trim_chain`.
 """
 import numpy as np
 
-from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.intersect import intersect_batch
 from cagd_wb.core.offset.base import evaluate_extracted, extract_homogeneous, lift_bspline, subcurve
@@ -25,17 +24,18 @@ SHARED_END_SIZE = 1e-4
 
 
 def _spans(elements):
-    """``(element, a, b, points (S, p+1, 2), weights (S, p+1))`` lists of all Bézier spans (§6.3)."""
+    """``[(element, a, b, homogeneous control points (p+1, 3))]`` of all Bézier spans (§6.3), in chain order."""
     spans = []
     for e, el in enumerate(elements):
         H, lo, hi = extract_homogeneous(el)
-        for a, b, h in zip(lo, hi, H):
-            spans.append((e, float(a), float(b), h[:, :2] / h[:, 2:], h[:, 2].copy()))
+        spans.extend((e, float(a), float(b), h) for a, b, h in zip(lo, hi, H))
     return spans
 
 
-def _boxes(points):
-    return np.array([np.concatenate([p.min(axis=0), p.max(axis=0)]) for p in points])
+def _boxes(H):
+    """Control-point boxes ``(N, 4)`` (xmin, ymin, xmax, ymax) of stacked homogeneous pieces (N, n+1, 3)."""
+    pts = H[:, :, :2] / H[:, :, 2:]
+    return np.concatenate([pts.min(axis=1), pts.max(axis=1)], axis=1)
 
 
 def _meet(b1, b2, slack):
@@ -43,46 +43,63 @@ def _meet(b1, b2, slack):
             (b1[..., 1] <= b2[..., 3] + slack) & (b2[..., 1] <= b1[..., 3] + slack))
 
 
-def _monotone_together(p1, p2):
-    """True when the control-polygon edges of both pieces lie in one open half-plane: then the joined curve
-    is strictly monotone in the direction of their mean (a rational piece's tangent lies in the cone of
-    its polygon's edges, weights > 0), so the two pieces meet only at their shared end."""
-    v = np.concatenate([np.diff(p1, axis=0), np.diff(p2, axis=0)])
-    n = np.linalg.norm(v, axis=1)
-    v = v[n > 0] / n[n > 0, None]
-    if not v.size:
-        return False
-    u = v.sum(axis=0)
-    return bool(np.all(v @ u > 1e-12 * max(np.linalg.norm(u), 1e-300)))
+def _halves(H):
+    """De Casteljau halves (§2.4) of stacked homogeneous pieces H (N, n+1, 3): ``(left, right)``."""
+    n = H.shape[1] - 1
+    left, right = np.empty_like(H), np.empty_like(H)
+    pts = H
+    left[:, 0], right[:, n] = pts[:, 0], pts[:, n]
+    for j in range(1, n + 1):
+        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
+        left[:, j], right[:, n - j] = pts[:, 0], pts[:, -1]
+    return left, right
 
 
-def _segment(points, weights, u0, u1):
-    """The piece of a (rational) Bézier span on ``[u0, u1]`` (de Casteljau subdivision, §2.4)."""
-    h = bn.segment(np.hstack([points * weights[:, None], weights[:, None]]), u0, u1)
-    return h[:, :2] / h[:, 2:], h[:, 2]
+def _monotone_together(H1, H2):
+    """(N,) True where the control-polygon edges of both pieces lie in one open half-plane: then the joined
+    curve is strictly monotone in the direction of their mean (a rational piece's tangent lies in the cone
+    of its polygon's edges, weights > 0), so the two pieces meet only at their shared end."""
+    v = np.concatenate([np.diff(H1[:, :, :2] / H1[:, :, 2:], axis=1), np.diff(H2[:, :, :2] / H2[:, :, 2:], axis=1)],
+                       axis=1)
+    n = np.linalg.norm(v, axis=2, keepdims=True)
+    v = np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
+    u = v.sum(axis=1)
+    un = np.linalg.norm(u, axis=1)
+    dots = np.einsum("nkd,nd->nk", v, u)
+    return np.all((dots > 1e-12 * un[:, None]) | (n[..., 0] == 0), axis=1) & (un > 0)
 
 
-def _shared_end_jobs(spans, i, j, at_end, scale):
-    """Sub-pairs of the consecutive spans i, j whose crossings are not the shared end: ``[(i, j, s0, s1, t0,
-    t1)]`` (local ranges). ``at_end``: span i ends where span j starts (else span i starts where j ends)."""
+def _shared_end_jobs(spans, pairs, at_end, scale):
+    """Sub-pairs of consecutive spans ``pairs`` (K, 2), all of one pair of degrees, whose crossings are not the
+    shared end: ``[(i, j, s0, s1, t0, t1, h1, h2)]`` (local ranges, homogeneous pieces). ``at_end``: span i
+    ends where span j starts (else span i starts where span j ends, the seam of a closed chain)."""
     jobs = []
-    si, sj = (1.0, 0.0) if at_end else (0.0, 1.0)     # the shared end on i and on j
-    wi, wj = 1.0, 1.0                                  # widths of the pieces at the shared end
+    idx = np.arange(len(pairs))
+    A = np.stack([spans[i][3] for i, _ in pairs])
+    B = np.stack([spans[j][3] for _, j in pairs])
+    lo_a, lo_b = np.zeros(len(pairs)), np.zeros(len(pairs))     # the near pieces: [lo, lo + w] on both
+    w = 1.0
     for _ in range(MAX_SHARED_END_LEVELS):
-        ri = (min(si, si - wi if at_end else si + wi), max(si, si - wi if at_end else si + wi))
-        rj = (min(sj, sj + wj if at_end else sj - wj), max(sj, sj + wj if at_end else sj - wj))
-        pi = _segment(spans[i][3], spans[i][4], *ri)[0]
-        pj = _segment(spans[j][3], spans[j][4], *rj)[0]
-        if _monotone_together(pi, pj) or max(np.ptp(pi, axis=0).max(), np.ptp(pj, axis=0).max()) < \
-                SHARED_END_SIZE * scale:
+        size = np.maximum(np.ptp(A[:, :, :2] / A[:, :, 2:], axis=1).max(axis=1),
+                          np.ptp(B[:, :, :2] / B[:, :, 2:], axis=1).max(axis=1))
+        live = ~_monotone_together(A, B) & (size >= SHARED_END_SIZE * scale)
+        idx, A, B, lo_a, lo_b = idx[live], A[live], B[live], lo_a[live], lo_b[live]
+        if not idx.size:
             break
-        mi, mj = 0.5 * (ri[0] + ri[1]), 0.5 * (rj[0] + rj[1])
-        far_i = (ri[0], mi) if at_end else (mi, ri[1])
-        near_i = (mi, ri[1]) if at_end else (ri[0], mi)
-        near_j = (rj[0], mj) if at_end else (mj, rj[1])
-        far_j = (mj, rj[1]) if at_end else (rj[0], mj)
-        jobs += [(i, j) + far_i + near_j, (i, j) + far_i + far_j, (i, j) + near_i + far_j]
-        wi, wj = 0.5 * wi, 0.5 * wj
+        a_left, a_right = _halves(A)
+        b_left, b_right = _halves(B)
+        h = 0.5 * w
+        # Span i's near half holds its shared end (the right half at the end, the left at the seam).
+        a_near, a_far, a_near_lo, a_far_lo = ((a_right, a_left, lo_a + h, lo_a) if at_end else
+                                              (a_left, a_right, lo_a, lo_a + h))
+        b_near, b_far, b_near_lo, b_far_lo = ((b_left, b_right, lo_b, lo_b + h) if at_end else
+                                              (b_right, b_left, lo_b + h, lo_b))
+        for k in range(idx.size):
+            i, j = pairs[idx[k]]
+            jobs += [(i, j, a_far_lo[k], a_far_lo[k] + h, b_near_lo[k], b_near_lo[k] + h, a_far[k], b_near[k]),
+                     (i, j, a_far_lo[k], a_far_lo[k] + h, b_far_lo[k], b_far_lo[k] + h, a_far[k], b_far[k]),
+                     (i, j, a_near_lo[k], a_near_lo[k] + h, b_far_lo[k], b_far_lo[k] + h, a_near[k], b_far[k])]
+        A, B, lo_a, lo_b, w = a_near, b_near, a_near_lo, b_near_lo, h
     return jobs
 
 
@@ -95,34 +112,31 @@ def _shared_end(spans, i, j, closed, n, scale):
         p, q = spans[i][3][0], spans[j][3][-1]
     else:
         return False
-    return bool(np.linalg.norm(p - q) <= 1e-9 * scale)
+    return bool(np.linalg.norm(p[:2] / p[2] - q[:2] / q[2]) <= 1e-9 * scale)
 
 
-def _pair_hits(spans, jobs, scale):
-    """``[(i, j, s, t)]``: the crossings of the sub-pairs ``(i, j, s0, s1, t0, t1)`` (local parameters of the
-    spans), by :func:`cagd_wb.core.intersect.intersect_batch`, the sub-pairs grouped by their two degrees."""
+def _pair_hits(jobs, scale):
+    """``[(i, j, s, t)]``: the crossings of the sub-pairs ``(i, j, s0, s1, t0, t1, h1, h2)`` (local parameter
+    ranges of spans i and j, and the homogeneous pieces on them), by
+    :func:`cagd_wb.core.intersect.intersect_batch`, the sub-pairs grouped by their two degrees."""
     groups = {}
     for job in jobs:
-        i, j = job[0], job[1]
-        groups.setdefault((spans[i][3].shape[0], spans[j][3].shape[0]), []).append(job)
+        groups.setdefault((job[6].shape[0], job[7].shape[0]), []).append(job)
     hits = []
     for group in groups.values():
-        P, Q, wP, wQ = [], [], [], []
-        for i, j, s0, s1, t0, t1 in group:
-            p, w = _segment(spans[i][3], spans[i][4], s0, s1) if (s0, s1) != (0.0, 1.0) else spans[i][3:5]
-            q, v = _segment(spans[j][3], spans[j][4], t0, t1) if (t0, t1) != (0.0, 1.0) else spans[j][3:5]
-            P.append(p), Q.append(q), wP.append(w), wQ.append(v)
-        boxes_p, boxes_q = _boxes(P), _boxes(Q)
-        keep = np.flatnonzero(_meet(boxes_p, boxes_q, 1e-12 * scale))
+        H1 = np.stack([job[6] for job in group])
+        H2 = np.stack([job[7] for job in group])
+        keep = np.flatnonzero(_meet(_boxes(H1), _boxes(H2), 1e-12 * scale))
         if not keep.size:
             continue
-        wP, wQ = np.array(wP)[keep], np.array(wQ)[keep]
-        rational = bool(np.ptp(wP, axis=1).max() > 0 or np.ptp(wQ, axis=1).max() > 0)
-        pid, prm = intersect_batch(np.array(P)[keep], np.array(Q)[keep], wP if rational else None,
-                                   wQ if rational else None)
-        for k, (s, t) in zip(pid, prm):
-            i, j, s0, s1, t0, t1 = group[int(keep[k])]
-            hits.append((i, j, s0 + (s1 - s0) * float(s), t0 + (t1 - t0) * float(t)))
+        H1, H2 = H1[keep], H2[keep]
+        w1, w2 = H1[:, :, 2], H2[:, :, 2]
+        rational = bool(np.ptp(w1, axis=1).max() > 0 or np.ptp(w2, axis=1).max() > 0)
+        pid, prm = intersect_batch(H1[:, :, :2] / H1[:, :, 2:], H2[:, :, :2] / H2[:, :, 2:],
+                                   w1 if rational else None, w2 if rational else None)
+        for k, (s, t) in zip(pid.tolist(), prm.tolist()):
+            i, j, s0, s1, t0, t1 = group[int(keep[k])][:6]
+            hits.append((i, j, s0 + (s1 - s0) * s, t0 + (t1 - t0) * t))
     return hits
 
 
@@ -135,18 +149,25 @@ def chain_crossings(elements, closed=False):
     """
     spans = _spans(elements)
     scale = max(1.0, max(np.abs(el.points).max() for el in elements))
-    boxes = _boxes([s[3] for s in spans])
     n = len(spans)
+    by_shape = {}
+    for k, s in enumerate(spans):
+        by_shape.setdefault(s[3].shape, []).append(k)
+    boxes = np.zeros((n, 4))
+    for ks in by_shape.values():
+        boxes[ks] = _boxes(np.stack([spans[k][3] for k in ks]))
     ov = _meet(boxes[:, None], boxes[None, :], 1e-12 * scale)
-    jobs, adjacent = [], set()
+    jobs, adjacent, ends = [], set(), {}
     for i, j in np.argwhere(np.triu(ov, 1)).tolist():
         if _shared_end(spans, i, j, closed, n, scale):
             adjacent.add((i, j))
-            jobs += _shared_end_jobs(spans, i, j, j == i + 1, scale)
+            ends.setdefault((j == i + 1, spans[i][3].shape, spans[j][3].shape), []).append((i, j))
         else:
-            jobs.append((i, j, 0.0, 1.0, 0.0, 1.0))
+            jobs.append((i, j, 0.0, 1.0, 0.0, 1.0, spans[i][3], spans[j][3]))
+    for (at_end, _, _), pairs in ends.items():
+        jobs += _shared_end_jobs(spans, pairs, at_end, scale)
     found = []
-    for i, j, s, t in _pair_hits(spans, jobs, scale):
+    for i, j, s, t in _pair_hits(jobs, scale):
         if (i, j) in adjacent:
             shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
             if shared:
