@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.bspline import BSplineCurve, basis_funs, find_span
+from cagd_wb.core.bspline import BSplineCurve, basis_funs
 from cagd_wb.core.offset.base import lift_bspline, trapezoid
 from cagd_wb.core.offset.certify import certify_runs
 from cagd_wb.errors import CertificationError, ConvergenceError, ResourceError
@@ -41,10 +41,15 @@ def _base_breaks(oc, degree):
     return out
 
 
-def _density(oc, lo, hi, degree, samples=400):
-    """Knot density ``|O^(p+1)|^(1/(p+1))`` on [lo, hi] from finite differences of the exact offset."""
-    t = np.linspace(lo, hi, samples + 1)
-    v = oc.derivatives(t, 0)[0][:, :2]
+def _density_grid(lo, hi, samples):
+    """The parameters of :func:`_density` on [lo, hi]."""
+    return np.linspace(lo, hi, samples + 1)
+
+
+def _density(t, v, degree):
+    """Knot density ``|O^(p+1)|^(1/(p+1))`` on ``t`` (:func:`_density_grid`) from finite differences of the
+    exact offset's points ``v`` there."""
+    lo, hi, samples = t[0], t[-1], t.size - 1
     dv = v
     for _ in range(degree + 1):
         dv = np.diff(dv, axis=0)
@@ -68,15 +73,21 @@ def _equidistribute(tm, rho, lo, hi, count):
 
 
 class _Run:
-    """A stretch of the domain between cusps, with forced span boundaries inside."""
+    """A stretch of the domain between cusps, with forced span boundaries inside; ``start``, ``end``: the exact
+    offset at its ends (the approximant interpolates them)."""
 
-    def __init__(self, oc, lo, hi, forced, degree):
-        self.oc, self.lo, self.hi, self.degree = oc, lo, hi, degree
+    def __init__(self, lo, hi, forced, degree):
+        self.lo, self.hi, self.degree = lo, hi, degree
         self.forced = [(t, m) for t, m in forced if lo < t < hi]
         self.cuts = [lo] + [t for t, _ in self.forced] + [hi]
         # At least 8 density samples between forced knots: with 400 samples over a base of 200 spans, a span
         # held fewer than two samples, got weight 0 and one span whatever n was (the fit stalled at 1e-3).
-        self.tm, self.rho = _density(oc, lo, hi, degree, samples=max(400, 8 * len(self.cuts)))
+        self.grid = _density_grid(lo, hi, max(400, 8 * len(self.cuts)))
+
+    def set_density(self, v, start, end):
+        """The exact offset's points ``v`` on :attr:`grid` and at the ends: the density and span weights."""
+        self.start, self.end = start, end
+        self.tm, self.rho = _density(self.grid, v, self.degree)
         mean = float(np.mean(self.rho)) if self.rho.size else 1.0
         self.weights = []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
@@ -97,36 +108,77 @@ class _Run:
                 interior.extend([self.forced[i][0]] * self.forced[i][1])
         return np.sort(np.array(interior)), sum(counts)
 
-    def fit(self, n):
-        """Least-squares B-spline of ~n spans; ends interpolate the exact offset. Returns (spline, sampled error)."""
+    def clamped_knots(self, n):
         p = self.degree
-        interior, spans = self.knots(n)
-        knots = np.concatenate([[self.lo] * (p + 1), interior, [self.hi] * (p + 1)])
-        count = knots.size - p - 1
-        breaks = np.unique(knots)
-        # Samples: Gauss-Legendre-like interior points in every span, plus the ends.
-        g = np.linspace(0, 1, 2 * p + 4)[1:-1]
-        ts = (breaks[:-1, None] + np.diff(breaks)[:, None] * g[None, :]).ravel()
-        target = self.oc.derivatives(ts, 0)[0][:, :2]
-        ends = self.oc.derivatives(np.array([self.lo, self.hi]), 0)[0][:, :2]
-        span = find_span(knots, p, ts)
-        cols = span[:, None] - p + np.arange(p + 1)[None, :]
-        vals = basis_funs(knots, p, span, ts)
-        # The end poles interpolate the offset: their columns move to the right-hand side.
-        rhs = target - np.where(cols[:, :1] == 0, vals[:, :1], 0.0) * ends[0] \
-            - np.where(cols[:, -1:] == count - 1, vals[:, -1:], 0.0) * ends[1]
-        if count > 2:
-            sol = _banded_lstsq(cols - 1, vals, rhs, count - 2)
-            poles = np.vstack([ends[0], sol, ends[1]])
-        else:
-            poles = ends
-        spline = BSplineCurve(p, knots, poles)
-        check = (breaks[:-1, None] + np.diff(breaks)[:, None] * np.linspace(0, 1, 4 * p + 6)[None, 1:]).ravel()
-        cspan = find_span(knots, p, check)
-        cb = basis_funs(knots, p, cspan, check)
-        vals = np.einsum("ma,mad->md", cb, poles[cspan[:, None] - p + np.arange(p + 1)[None, :]])
-        err = np.linalg.norm(vals - self.oc.derivatives(check, 0)[0][:, :2], axis=1).max()
-        return spline, float(err), spans
+        return np.concatenate([[self.lo] * (p + 1), self.knots(n)[0], [self.hi] * (p + 1)])
+
+
+def _make_runs(oc, bounds, forced, degree):
+    """The runs between consecutive ``bounds``, their densities from one evaluation of the exact offset."""
+    a, b = oc.domain
+    runs = [_Run(lo, hi, forced, degree) for lo, hi in zip(bounds[:-1], bounds[1:])
+            if hi - lo > 1e-14 * max(1.0, b - a)]
+    sizes = [r.grid.size for r in runs]
+    ends = np.array([[r.lo, r.hi] for r in runs]).ravel()
+    v = oc.derivatives(np.concatenate([r.grid for r in runs] + [ends]), 0)[0][:, :2]
+    at = np.cumsum([0] + sizes)
+    for k, r in enumerate(runs):
+        r.set_density(v[at[k]:at[k + 1]], v[at[-1] + 2 * k], v[at[-1] + 2 * k + 1])
+    return runs
+
+
+def _fit_stack(oc, runs, knots):
+    """Least-squares fits of the runs at once (run r with the clamped knot vector ``knots[r]``, its ends
+    interpolating the exact offset). Returns ``([poles_r], errors (R,))``, the sampled error of each fit.
+
+    The runs' knot vectors are stacked into one nondecreasing array and their poles into one column space;
+    the ends of each run are fixed, so the normal equations of different runs share no entry and the banded
+    solve is that of each run alone, in one pass (one evaluation of the exact offset for all samples).
+    """
+    p = runs[0].degree
+    R = len(runs)
+    counts = np.array([k.size - p - 1 for k in knots])
+    koff = np.concatenate([[0], np.cumsum([k.size for k in knots])])
+    poff = np.concatenate([[0], np.cumsum(counts)])
+    foff = np.concatenate([[0], np.cumsum(counts - 2)])
+    K = np.concatenate(knots)
+    breaks = [np.unique(k) for k in knots]
+    # Samples: Gauss-Legendre-like interior points in every span; checks at 4p+5 points a span and its end.
+    g = np.linspace(0, 1, 2 * p + 4)[1:-1]
+    gc = np.linspace(0, 1, 4 * p + 6)[1:]
+    ts = [(br[:-1, None] + np.diff(br)[:, None] * g[None, :]).ravel() for br in breaks]
+    cs = [(br[:-1, None] + np.diff(br)[:, None] * gc[None, :]).ravel() for br in breaks]
+    run_t = np.repeat(np.arange(R), [x.size for x in ts])
+    run_c = np.repeat(np.arange(R), [x.size for x in cs])
+    ts, cs = np.concatenate(ts), np.concatenate(cs)
+    vals = oc.derivatives(np.concatenate([ts, cs]), 0)[0][:, :2]
+    target, exact = vals[:ts.size], vals[ts.size:]
+    start = np.array([r.start for r in runs])
+    end = np.array([r.end for r in runs])
+
+    def spans(t, run):
+        # The span of run ``run`` holding t, as find_span on the run's own knot vector (stacked index).
+        first, last = koff[run] + p, koff[run] + counts[run] - 1
+        return np.clip(np.searchsorted(K, t, side="right") - 1, first, last)
+
+    span = spans(ts, run_t)
+    local = span[:, None] - koff[run_t][:, None] - p + np.arange(p + 1)[None, :]     # local pole columns
+    basis = basis_funs(K, p, span, ts)
+    # The end poles interpolate the offset: their columns move to the right-hand side.
+    rhs = target - np.where(local[:, :1] == 0, basis[:, :1], 0.0) * start[run_t] \
+        - np.where(local[:, -1:] == counts[run_t][:, None] - 1, basis[:, -1:], 0.0) * end[run_t]
+    fixed = (local == 0) | (local == counts[run_t][:, None] - 1)
+    cols = np.where(fixed, -1, local - 1 + foff[run_t][:, None])
+    sol = _banded_lstsq(cols, basis, rhs, int(foff[-1])) if foff[-1] > 0 else np.zeros((0, 2))
+    poles = [np.vstack([start[r], sol[foff[r]:foff[r + 1]], end[r]]) for r in range(R)]
+    P = np.vstack(poles)
+    cspan = spans(cs, run_c)
+    cb = basis_funs(K, p, cspan, cs)
+    glob = cspan[:, None] - koff[run_c][:, None] - p + np.arange(p + 1)[None, :] + poff[run_c][:, None]
+    err = np.linalg.norm(np.einsum("ma,mad->md", cb, P[glob]) - exact, axis=1)
+    worst = np.zeros(R)
+    np.maximum.at(worst, run_c, err)
+    return poles, worst
 
 
 def _banded_lstsq(cols, vals, rhs, n):
@@ -205,22 +257,16 @@ def _band_solve(L, b):
     return out
 
 
-def _fit_run(run, tol, target=0.6):
-    """``(attempt, n)``: the fewest spans n whose sampled error is below ``target * tol`` and the cached fit
-    ``attempt(k) -> (spline, sampled error, spans)``; :func:`_fit_runs` certifies and adds spans."""
+def _span_search(run, tol, target=0.6):
+    """The span count of one run, as a generator: it yields the span counts it needs fitted, is sent their
+    sampled errors, and returns the fewest spans n whose sampled error is below ``target * tol``.
+    :func:`_fit_runs` drives the generators of all runs together (one stacked fit a round)."""
     p = run.degree
     n = max(1, len(run.cuts) - 1)
-    cache = {}
-
-    def attempt(k):
-        if k not in cache:
-            cache[k] = run.fit(k)
-        return cache[k]
-
     # Grow geometrically by the error model err ~ n^-(p+1).
     failed = 0
     for _ in range(60):
-        spline, err, spans = attempt(n)
+        err = yield n
         if err <= target * tol:
             break
         failed = n
@@ -237,39 +283,76 @@ def _fit_run(run, tol, target=0.6):
     lo_n = max(failed, 0)
     while n - lo_n > 1:
         mid = (lo_n + n) // 2
-        if attempt(mid)[1] <= target * tol:
+        if (yield mid) <= target * tol:
             n = mid
         else:
             lo_n = mid
-    return attempt, n
+    return n
 
 
-def _fit_runs(runs, tol):
-    """Fit every run (:func:`_fit_run`: the fewest spans whose sampled error is below 0.6 tol), then certify
-    all of them in one pass of :func:`certify_runs` a round and add spans to the runs whose proven bound
-    exceeds tol (the same per-run decisions as certifying each run alone, in a few batched rounds instead
-    of one certificate a run: a 200-pole base offset with 128 cusps has 129 runs). Returns
-    ``(splines, bound)``."""
-    states = [list(_fit_run(run, tol)) for run in runs]
+class _Fits:
+    """The fits of every run, cached by span count: ``get(requests)`` fits the missing ones in one stack."""
+
+    def __init__(self, oc, runs):
+        self.oc, self.runs = oc, runs
+        self.cache = [{} for _ in runs]     # n -> (knots, poles, sampled error)
+
+    def get(self, requests):
+        """``requests``: ``[(run, n)]``; fits the pairs not in the cache (one :func:`_fit_stack`)."""
+        todo = sorted({(r, n) for r, n in requests if n not in self.cache[r]})
+        if todo:
+            knots = [self.runs[r].clamped_knots(n) for r, n in todo]
+            poles, errs = _fit_stack(self.oc, [self.runs[r] for r, _ in todo], knots)
+            for (r, n), k, pl, er in zip(todo, knots, poles, errs):
+                self.cache[r][n] = (k, pl, float(er))
+        return [self.cache[r][n] for r, n in requests]
+
+
+def _search_all(fits, tol):
+    """Run :func:`_span_search` for every run in lockstep: each round fits every run's next request in one
+    stack. Returns the chosen span count of each run."""
+    runs = fits.runs
+    gens = [_span_search(run, tol) for run in runs]
+    pending = {r: next(g) for r, g in enumerate(gens)}
+    chosen = [None] * len(runs)
+    while pending:
+        results = fits.get(list(pending.items()))
+        nxt = {}
+        for (r, _), (_, _, err) in zip(list(pending.items()), results):
+            try:
+                nxt[r] = gens[r].send(err)
+            except StopIteration as stop:
+                chosen[r] = stop.value
+        pending = nxt
+    return chosen
+
+
+def _fit_runs(oc, runs, tol):
+    """Fit every run (:func:`_span_search`: the fewest spans whose sampled error is below 0.6 tol), then
+    certify all of them in one pass of :func:`certify_runs` a round and add spans to the runs whose proven
+    bound exceeds tol (the same per-run decisions as certifying each run alone, in a few batched rounds
+    instead of one certificate a run: a 200-pole base offset with 128 cusps has 129 runs). Returns
+    ``(knots, poles)`` of each run and the largest bound."""
+    fits = _Fits(oc, runs)
+    ns = _search_all(fits, tol)
     todo = list(range(len(runs)))
-    splines = [None] * len(runs)
+    parts = [None] * len(runs)
     bounds = np.zeros(len(runs))
     for _ in range(40):
-        for r in todo:
-            splines[r] = states[r][0](states[r][1])[0]
-        part = join_clamped([splines[r] for r in todo])
-        got = certify_runs(runs[0].oc, part, tol, [runs[r].lo for r in todo] + [runs[todo[-1]].hi])
+        for r, part in zip(todo, fits.get([(r, ns[r]) for r in todo])):
+            parts[r] = part[:2]
+        joined = join_clamped([parts[r] for r in todo], runs[0].degree)
+        got = certify_runs(oc, joined, tol, [runs[r].lo for r in todo] + [runs[todo[-1]].hi])
         failed = []
         for r, bnd in zip(todo, got):
             bounds[r] = bnd
             if not bnd <= tol:
                 failed.append(r)
-                n = states[r][1]
-                states[r][1] = n + max(1, n // 8)
-                if states[r][1] > MAX_SPANS:
+                ns[r] = ns[r] + max(1, ns[r] // 8)
+                if ns[r] > MAX_SPANS:
                     raise CertificationError(f"could not certify an approximation within {tol:g}")
         if not failed:
-            return splines, float(bounds.max())
+            return parts, float(bounds.max())
         todo = failed
     raise CertificationError(f"could not certify an approximation within {tol:g}")
 
@@ -291,21 +374,15 @@ def approximate_offset(oc, tol, degree):
         else:
             merged.append((t, m))
     bounds = [a] + cusps + [b]
-    runs = [_Run(oc, lo, hi, merged, degree) for lo, hi in zip(bounds[:-1], bounds[1:])
-            if hi - lo > 1e-14 * max(1.0, b - a)]
-    parts, total_bound = _fit_runs(runs, tol)
-    spline = join_clamped(parts)
-    return lift_bspline(spline, oc.plane_z), float(total_bound)
+    runs = _make_runs(oc, bounds, merged, degree)
+    parts, total_bound = _fit_runs(oc, runs, tol)
+    return lift_bspline(join_clamped(parts, degree), oc.plane_z), float(total_bound)
 
 
-def join_clamped(parts):
-    """Join clamped B-splines end to start: C0, knot multiplicity p at the joints (the cusps)."""
-    spline = parts[0]
-    p = spline.degree
-    for s in parts[1:]:
-        knots = np.concatenate([spline.knots[:-1], s.knots[p + 1:]])
-        spline = BSplineCurve(p, knots, np.vstack([spline.points, s.points[1:]]))
-    return spline
-
-
-
+def join_clamped(parts, degree):
+    """Join clamped B-splines ``[(knots, poles)]`` end to start into one BSplineCurve: C0, knot multiplicity
+    p at the joints (the cusps)."""
+    p = degree
+    knots = np.concatenate([parts[0][0][:-1]] + [k[p + 1:-1] for k, _ in parts[1:]] + [parts[-1][0][-1:]])
+    poles = np.vstack([parts[0][1]] + [pl[1:] for _, pl in parts[1:]])
+    return BSplineCurve(p, knots, poles)
