@@ -36,6 +36,97 @@ def roots01(coeffs):
     return np.asarray(bernstein_roots(c, (0.0, 1.0)), dtype=float).ravel()
 
 
+def halves(c):
+    """De Casteljau halves (§2.4) of stacked Bernstein coefficients ``c`` (k, n+1, ...), split along axis 1:
+    ``(left, right)``, the coefficients on [0, 1/2] and [1/2, 1]."""
+    n = c.shape[1] - 1
+    left, right = np.empty_like(c), np.empty_like(c)
+    pts = c
+    left[:, 0], right[:, n] = pts[:, 0], pts[:, n]
+    for j in range(1, n + 1):
+        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
+        left[:, j], right[:, n - j] = pts[:, 0], pts[:, -1]
+    return left, right
+
+
+def de_casteljau_rows(c, u):
+    """Values of the scalar Bernstein polynomials ``c[k]`` (k, n+1) at ``u[k]`` (de Casteljau, (2.4))."""
+    pts = c
+    uu = u[:, None]
+    for _ in range(c.shape[1] - 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    return pts[:, 0]
+
+
+def _sign_variations(c):
+    """Sign changes along each row of ``c``, zeros skipped (Descartes' rule of signs, §9.2)."""
+    s = np.sign(c)
+    idx = np.where(s != 0, np.arange(c.shape[1])[None, :], 0)
+    np.maximum.accumulate(idx, axis=1, out=idx)
+    f = np.take_along_axis(s, idx, axis=1)
+    return np.sum(f[:, 1:] * f[:, :-1] < 0, axis=1)
+
+
+#: Halvings before an interval that still may hold several roots is taken as one (multiple) root.
+ROOT_LEVELS = 52
+
+
+def stacked_roots01(C):
+    """Real roots in [0, 1] of many scalar Bernstein polynomials at once, the rows of ``C`` (S, n+1) (ch. 9,
+    §9.2, vectorized): ``(row, u)`` arrays, sorted by row, then u.
+
+    Halving isolates the roots: an interval whose coefficients keep one sign holds none (convex hull,
+    (12.69)); one sign change with nonzero end coefficients means exactly one (Descartes' rule of signs in
+    the Bernstein basis), found by bisection on the row's own coefficients (de Casteljau, (2.4)) to the
+    last bit. An interval still undecided after :data:`ROOT_LEVELS` halvings (a multiple root or a cluster
+    of roots) gives its midpoint once. Exact zeros at 0, 1 or a halving point are roots.
+    """
+    C = np.asarray(C, dtype=float)
+    S, m = C.shape
+    scale = np.abs(C).max(axis=1)
+    ok = scale > 0
+    # A power-of-two scale a row (exact): the signs and roots do not change.
+    Cn = np.ldexp(C, -np.frexp(np.where(ok, scale, 1.0))[1][:, None])
+    found_r, found_u = [], []
+    for col, u in ((0, 0.0), (m - 1, 1.0)):
+        z = np.flatnonzero(ok & (Cn[:, col] == 0))
+        found_r.append(z), found_u.append(np.full(z.size, u))
+    row = np.flatnonzero(ok)
+    a, w, c = np.zeros(row.size), np.ones(row.size), Cn[row]
+    iso = []
+    for level in range(ROOT_LEVELS + 1):
+        if not row.size:
+            break
+        var = _sign_variations(c)
+        simple = (var == 1) & (c[:, 0] != 0) & (c[:, -1] != 0)
+        iso.append((row[simple], a[simple], a[simple] + w[simple], np.sign(c[simple, 0])))
+        more = (var >= 1) & ~simple
+        row, a, w, c = row[more], a[more], w[more], c[more]
+        if level == ROOT_LEVELS:
+            found_r.append(row), found_u.append(a + 0.5 * w)
+            break
+        left, right = halves(c)
+        mid = left[:, -1] == 0
+        found_r.append(row[mid]), found_u.append(a[mid] + 0.5 * w[mid])
+        row, a, w, c = (np.concatenate([row, row]), np.concatenate([a, a + 0.5 * w]), np.concatenate([w, w]) * 0.5,
+                        np.concatenate([left, right]))
+    if iso:
+        r = np.concatenate([x[0] for x in iso])
+        lo, hi = np.concatenate([x[1] for x in iso]), np.concatenate([x[2] for x in iso])
+        sa = np.concatenate([x[3] for x in iso])
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            fm = np.sign(de_casteljau_rows(Cn[r], mid))
+            same = fm == sa
+            lo, hi = np.where(same, mid, lo), np.where(same | (fm == 0), hi, mid)
+            hi = np.where(fm == 0, mid, hi)
+            lo = np.where(fm == 0, mid, lo)
+        found_r.append(r), found_u.append(0.5 * (lo + hi))
+    r, u = np.concatenate(found_r).astype(int), np.concatenate(found_u)
+    order = np.lexsort((u, r))
+    return r[order], u[order]
+
+
 def elevate_to(c, n):
     c = np.asarray(c, dtype=float)
     m = c.shape[0] - 1
@@ -94,13 +185,17 @@ class BasePiece:
     so that the signed curvature is ``K / |D|^3`` exactly.
     """
 
-    def __init__(self, bez):
+    def __init__(self, bez, polys=None):
         self.bez = bez
         self.a, self.b = bez.interval
         self.rational = bez.is_rational
         h = bez.homogeneous()
         self.h = h
         n = bez.degree
+        if polys is not None:       # ``(D, C, S2)`` computed for many pieces at once (:func:`base_pieces`)
+            self.D, self.C, self.S2 = polys
+            self.K = self.C
+            return
         if not self.rational:
             p = bez.points
             d1 = bn.hodograph(p)
@@ -135,6 +230,49 @@ class BasePiece:
         a = self.K * math.ldexp(d, -e)
         b = self.S2 * 2.0 ** (-2.0 * e / 3.0)
         return poly_sub(mul(a, a), mul(mul(b, b), b))
+
+
+def base_pieces(curve):
+    """The :class:`BasePiece` list of a 2-D base curve. Polynomial pieces of one degree get their hodograph,
+    curvature numerator and ``D.D`` in one pass over the stacked coefficients (the same products, elementwise,
+    as one piece at a time)."""
+    bez = bezier_pieces(curve)
+    if len(bez) < 2 or any(b.is_rational for b in bez) or len({b.degree for b in bez}) != 1 or bez[0].degree < 2:
+        return [BasePiece(b) for b in bez]
+    P = np.stack([b.points for b in bez], axis=1)            # (n+1, S, 2): the coefficient axis first
+    n = P.shape[0] - 1
+    d1 = n * np.diff(P, axis=0)
+    d2 = (n - 1) * np.diff(d1, axis=0)
+    C = mul(d1[..., 0], d2[..., 1]) - mul(d1[..., 1], d2[..., 0])
+    S2 = mul(d1[..., 0], d1[..., 0]) + mul(d1[..., 1], d1[..., 1])
+    return [BasePiece(b, ([d1[:, k, 0], d1[:, k, 1]], C[:, k], S2[:, k])) for k, b in enumerate(bez)]
+
+
+def _by_length(pieces, key):
+    """Indices of ``pieces`` grouped by the length of ``key(piece)`` (stackable Bernstein coefficients)."""
+    groups = {}
+    for i, p in enumerate(pieces):
+        groups.setdefault(len(key(p)), []).append(i)
+    return [np.array(g) for g in groups.values()]
+
+
+def check_hodographs(pieces):
+    """:func:`check_hodograph` for every piece, the roots of all pieces' hodographs found at once
+    (:func:`stacked_roots01`); a failing piece is named by :func:`check_hodograph` itself."""
+    for idx in _by_length(pieces, lambda p: p.D[0]):
+        dx = np.stack([pieces[i].D[0] for i in idx])
+        dy = np.stack([pieces[i].D[1] for i in idx])
+        mx, my = np.abs(dx).max(axis=1), np.abs(dy).max(axis=1)
+        scale = np.maximum(mx, my)
+        if np.any(scale == 0.0):
+            check_hodograph(pieces[idx[int(np.argmax(scale == 0.0))]])
+        use_x = ~(mx <= 1e-14 * scale)
+        first = np.where(use_x[:, None], dx, dy)
+        second = np.where(use_x[:, None], dy, dx)
+        r, u = stacked_roots01(first)
+        bad = np.abs(de_casteljau_rows(second[r], u)) <= 1e-9 * scale[r]
+        for k in np.unique(r[bad]):
+            check_hodograph(pieces[idx[k]])
 
 
 def check_hodograph(piece):

@@ -10,12 +10,13 @@ Cusps are the roots with ``d K < 0`` of the Bernstein polynomial ``d^2 K^2 - (D.
 The class delegates: :mod:`.fit` (the approximation), :mod:`.certify` (its proven bound), :mod:`.trim`
 (loops and self-intersections), :mod:`.series` (the interval-band protocol), :mod:`.loops` (inradius).
 """
+import math
+
 import numpy as np
 
-from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
-from cagd_wb.core.offset.base import (BasePiece, as_2d, as_bspline, bezier_pieces, check_hodograph, dedupe,
-                                      domain_of, is_closed, planar, roots01, spline_in_plane)
+from cagd_wb.core.offset.base import (as_2d, as_bspline, base_pieces, check_hodographs, de_casteljau_rows, dedupe,
+                                      domain_of, is_closed, mul, planar, poly_sub, spline_in_plane, stacked_roots01)
 from cagd_wb.core.offset.certify import certify_bound, group_pieces
 from cagd_wb.core.offset.fit import MAX_FIT_DEGREE, approximate_offset
 from cagd_wb.core.offset.loops import erased_by_offset
@@ -36,6 +37,39 @@ MIN_REL_TOL = 2.0 ** -36
 _MAX_FIT_SIZE = 2.0 ** 500
 
 
+def _stack_groups(pieces, key=lambda p: (len(p.K), len(p.S2))):
+    """Indices of ``pieces`` grouped so that their polynomials stack (equal lengths)."""
+    groups = {}
+    for i, p in enumerate(pieces):
+        groups.setdefault(key(p), []).append(i)
+    return list(groups.values())
+
+
+def _to_global(pieces, r, u):
+    a = np.array([p.a for p in pieces])
+    b = np.array([p.b for p in pieces])
+    return list(a[r] + (b[r] - a[r]) * u)
+
+
+def _cusp_roots(pieces, d):
+    """Cusp parameters of pieces whose polynomials stack: the roots of the cusp polynomials
+    (:meth:`BasePiece.cusp_polynomial`, one scale a piece) with ``d K < 0``, all pieces at once."""
+    K = np.stack([p.K for p in pieces])
+    S2 = np.stack([p.S2 for p in pieces])
+    kmax, smax = np.abs(K).max(axis=1), np.abs(S2).max(axis=1)
+    with np.errstate(divide="ignore"):
+        lk = np.where(kmax > 0, math.log2(abs(d)) + np.log2(kmax), -np.inf)
+        ls = np.where(smax > 0, 1.5 * np.log2(smax), -np.inf)
+    top = np.maximum(lk, ls)
+    e = np.where(np.isfinite(top), np.round(np.where(np.isfinite(top), top, 0.0)), 0.0).astype(int)
+    ka = (K * np.ldexp(d, -e)[:, None]).T
+    sb = (S2 * 2.0 ** (-2.0 * e / 3.0)[:, None]).T
+    f = poly_sub(mul(ka, ka), mul(mul(sb, sb), sb)).T
+    r, u = stacked_roots01(f)
+    keep = d * de_casteljau_rows(K[r], u) < 0
+    return _to_global(pieces, r[keep], u[keep])
+
+
 class OffsetCurve:
     """The exact offset (8.2) of a planar Bézier, rational Bézier or B-spline curve at signed distance d.
 
@@ -48,9 +82,8 @@ class OffsetCurve:
         base2, z = planar(base)
         d = as_real(distance, "distance")
         self._base, self._base2, self._z, self._d = base, base2, z, d
-        self._pieces = [BasePiece(b) for b in bezier_pieces(base2)]
-        for p in self._pieces:
-            check_hodograph(p)
+        self._pieces = base_pieces(base2)
+        check_hodographs(self._pieces)
         self._check_corners()
         self._cusps = None
         self._approx = {}
@@ -197,14 +230,9 @@ class OffsetCurve:
         d = self._d
         found = []
         if d != 0.0:
-            for p in self._pieces:
-                if p.bez.degree < 2 and not p.rational:
-                    continue
-                f = p.cusp_polynomial(d)
-                for r in roots01(f):
-                    kval = bn.de_casteljau(p.K, r)
-                    if d * kval < 0:
-                        found.append(p.to_global(r))
+            curved = [p for p in self._pieces if p.bez.degree >= 2 or p.rational]
+            for idx in _stack_groups(curved):
+                found.extend(_cusp_roots([curved[i] for i in idx], d))
         found = self._polish_cusps(np.array(found, dtype=float))
         self._cusps = dedupe(found, self.domain)
         return self._cusps.copy()
@@ -243,11 +271,11 @@ class OffsetCurve:
     def inflections(self):
         """Sorted parameters where the base's curvature changes sign (roots of ``x'y'' - y'x''``)."""
         found = []
-        for p in self._pieces:
-            if np.abs(p.C).max() <= 1e-14 * max(1.0, np.abs(p.S2).max()):
-                continue  # a straight piece
-            for r in roots01(p.C):
-                found.append(p.to_global(r))
+        curved = [p for p in self._pieces if not np.abs(p.C).max() <= 1e-14 * max(1.0, np.abs(p.S2).max())]
+        for idx in _stack_groups(curved, lambda p: (len(p.C),)):       # (straight pieces are left out)
+            group = [curved[i] for i in idx]
+            r, u = stacked_roots01(np.stack([p.C for p in group]))
+            found.extend(_to_global(group, r, u))
         a, b = self.domain
         found = [t for t in dedupe(found, self.domain) if a < t < b]
         return np.array(found)
