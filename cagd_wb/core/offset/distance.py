@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from cagd_wb.core import bernstein as bn
-from cagd_wb.core.offset.base import BasePiece, bezier_pieces, mul, planar, poly_add, roots01
+from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.offset.base import base_pieces, extract_homogeneous, mul, planar, poly_add, roots01
 from cagd_wb.core.validate import as_array
 from cagd_wb.errors import GeometryError
 
@@ -37,12 +38,12 @@ def distances_to_curve(curve, points):
         raise GeometryError(f"points: expected 2 or 3 coordinates a point, got {q.shape[1]}")
     q = q[:, :2]
     curve = planar(curve)[0]
-    pieces = [BasePiece(b) for b in bezier_pieces(curve)]
-    pts = [bn.project(p.h) for p in pieces]
-    lo = np.array([p.min(axis=0) for p in pts])
-    hi = np.array([p.max(axis=0) for p in pts])
+    H = extract_homogeneous(curve)[0] if isinstance(curve, BSplineCurve) else curve.homogeneous()[None]
+    pts = H[:, :, :2] / H[:, :, 2:]
+    lo, hi = pts.min(axis=1), pts.max(axis=1)
     us = np.linspace(0.0, 1.0, 9)
-    samples = np.concatenate([bn.project(bn.evaluate(p.h, us)) for p in pieces])
+    sh = np.einsum("uk,skd->sud", bn.basis(H.shape[1] - 1, us), H)
+    samples = (sh[:, :, :2] / sh[:, :, 2:]).reshape(-1, 2)
     best = np.empty(len(q))
     for s0 in range(0, len(q), 256):
         qq = q[s0:s0 + 256]
@@ -50,11 +51,12 @@ def distances_to_curve(curve, points):
     gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
     lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
     mm, kk = np.nonzero(lower <= best[:, None])
-    if not any(p.rational for p in pieces) and len({p.bez.degree for p in pieces}) == 1:
+    if curve.weights is None or np.ptp(curve.weights) == 0:
         # All pairs at once (a piece pruned here has distance >= its box's, above the samples' best).
-        dist, ok = _foot_distances(np.stack([p.bez.points for p in pieces]), kk, q[mm])
+        dist, ok = _foot_distances(pts, kk, q[mm])
         np.minimum.at(best, mm[ok], dist[ok])
         mm, kk = mm[~ok], kk[~ok]
+    pieces = base_pieces(curve) if mm.size else []      # the exact piece by piece solve, where still needed
     for m, k in zip(mm, kk):
         best[m] = min(best[m], _piece_distance(pieces[k], q[m]))
     return best

@@ -61,15 +61,12 @@ def _density(t, v, degree):
     return tm, rho
 
 
-def _equidistribute(tm, rho, lo, hi, count):
-    """``count - 1`` interior knots in (lo, hi) with equal integrals of the density between them."""
-    if count <= 1:
-        return np.array([])
+def _cumulative(tm, rho, lo, hi):
+    """``(grid, cum)``: the trapezoid integral of the density from lo along ``[lo, tm, hi]`` (the knots of
+    :meth:`_Run.knots` are equidistributed by it: equal integrals between consecutive knots)."""
     grid = np.concatenate([[lo], tm, [hi]])
     vals = np.concatenate([[rho[0]], rho, [rho[-1]]])
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (vals[1:] + vals[:-1]) * np.diff(grid))])
-    targets = np.linspace(0.0, cum[-1], count + 1)[1:-1]
-    return np.interp(targets, cum, grid)
+    return grid, np.concatenate([[0.0], np.cumsum(0.5 * (vals[1:] + vals[:-1]) * np.diff(grid))])
 
 
 class _Run:
@@ -89,24 +86,25 @@ class _Run:
         self.start, self.end = start, end
         self.tm, self.rho = _density(self.grid, v, self.degree)
         mean = float(np.mean(self.rho)) if self.rho.size else 1.0
-        self.weights = []
+        self.weights, self.cums = [], []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
             sel = (self.tm >= a) & (self.tm <= b)
             w = trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else mean * (b - a)
             self.weights.append(max(w, 1e-300))
+            tm, rho = (self.tm[sel], self.rho[sel]) if sel.sum() > 1 else (np.array([a, b]), np.ones(2))
+            self.cums.append(_cumulative(tm, rho, a, b))
 
     def knots(self, n):
         """Interior knots (with multiplicity) for about n spans."""
         total = sum(self.weights)
         counts = [max(1, int(round(n * w / total))) for w in self.weights]
         interior = []
-        for i, (a, b) in enumerate(zip(self.cuts[:-1], self.cuts[1:])):
-            sel = (self.tm >= a) & (self.tm <= b)
-            tm, rho = (self.tm[sel], self.rho[sel]) if sel.sum() > 1 else (np.array([a, b]), np.ones(2))
-            interior.extend(_equidistribute(tm, rho, a, b, counts[i]))
+        for i, (grid, cum) in enumerate(self.cums):
+            if counts[i] > 1:       # ``counts[i] - 1`` knots with equal integrals of the density between them
+                interior.append(np.interp(np.linspace(0.0, cum[-1], counts[i] + 1)[1:-1], cum, grid))
             if i < len(self.forced):
-                interior.extend([self.forced[i][0]] * self.forced[i][1])
-        return np.sort(np.array(interior)), sum(counts)
+                interior.append(np.full(self.forced[i][1], self.forced[i][0]))
+        return np.sort(np.concatenate(interior)) if interior else np.array([]), sum(counts)
 
     def clamped_knots(self, n):
         p = self.degree
@@ -169,7 +167,7 @@ def _fit_stack(oc, runs, knots):
         - np.where(local[:, -1:] == counts[run_t][:, None] - 1, basis[:, -1:], 0.0) * end[run_t]
     fixed = (local == 0) | (local == counts[run_t][:, None] - 1)
     cols = np.where(fixed, -1, local - 1 + foff[run_t][:, None])
-    sol = _banded_lstsq(cols, basis, rhs, int(foff[-1])) if foff[-1] > 0 else np.zeros((0, 2))
+    sol = _banded_lstsq(cols, basis, rhs, int(foff[-1]), foff) if foff[-1] > 0 else np.zeros((0, 2))
     poles = [np.vstack([start[r], sol[foff[r]:foff[r + 1]], end[r]]) for r in range(R)]
     P = np.vstack(poles)
     cspan = spans(cs, run_c)
@@ -181,14 +179,14 @@ def _fit_stack(oc, runs, knots):
     return poles, worst
 
 
-def _banded_lstsq(cols, vals, rhs, n):
+def _banded_lstsq(cols, vals, rhs, n, blocks=None):
     """Least squares ``min |B x - rhs|`` for a B-spline collocation matrix given by its nonzeros (row m has
     ``vals[m, a]`` in column ``cols[m, a]``, consecutive columns; columns outside ``[0, n)`` are fixed and
     ignored). The normal equations are banded (half-bandwidth p): assembled in band storage, solved by a
     banded Cholesky factorization, then one step of iterative refinement on the true residual (which
     recovers the accuracy that forming ``B^T B`` loses: the B-spline basis is well conditioned, so one
     step suffices). Memory and work are linear in the number of spans, where a dense ``lstsq`` was
-    quadratic in memory and cubic in time."""
+    quadratic in memory and cubic in time. ``blocks``: boundaries of independent diagonal blocks (runs)."""
     p = cols.shape[1] - 1
     ok = (cols >= 0) & (cols < n)
     v = np.where(ok, vals, 0.0)
@@ -196,18 +194,79 @@ def _banded_lstsq(cols, vals, rhs, n):
     band = np.zeros((n, p + 1))            # band[i, j] = (B^T B)[i, i - j]
     for a in range(p + 1):
         for b in range(a + 1):
-            np.add.at(band[:, a - b], c[:, a], v[:, a] * v[:, b])
-    L = _band_cholesky(band)
+            band[:, a - b] += np.bincount(c[:, a], weights=v[:, a] * v[:, b], minlength=n)
+    blocks = np.array([0, n]) if blocks is None else np.asarray(blocks)
+    if blocks.size - 1 >= _LOCKSTEP_BLOCKS:
+        factor = _BlockBand(band, blocks)
+        solve = factor.solve
+    else:
+        L = _band_cholesky(band)
+        solve = lambda b: _band_solve(L, b)  # noqa: E731
 
     def bt(r):
         out = np.zeros((n, r.shape[1]))
         for a in range(p + 1):
-            np.add.at(out, c[:, a], v[:, a, None] * r)
+            for d in range(r.shape[1]):
+                out[:, d] += np.bincount(c[:, a], weights=v[:, a] * r[:, d], minlength=n)
         return out
 
-    x = _band_solve(L, bt(rhs))
+    x = solve(bt(rhs))
     resid = rhs - np.einsum("ma,mad->md", v, x[c])
-    return x + _band_solve(L, bt(resid))
+    return x + solve(bt(resid))
+
+
+#: From this many independent blocks (runs between cusps) on, the band Cholesky runs on all blocks in
+#: lockstep (numpy over the blocks) instead of row by row on Python floats.
+_LOCKSTEP_BLOCKS = 16
+
+
+class _BlockBand:
+    """Cholesky factors of a block-diagonal band matrix (band storage, blocks ``[blocks[r], blocks[r+1])``),
+    every block factored and solved in lockstep: the operations of :func:`_band_cholesky` and
+    :func:`_band_solve` in the same order, on arrays over the blocks (padded with identity rows)."""
+
+    def __init__(self, band, blocks):
+        sizes = np.diff(blocks)
+        R, N, w = sizes.size, int(sizes.max()), band.shape[1]
+        p = w - 1
+        self.idx = blocks[:-1, None] + np.arange(N)[None, :]
+        self.mask = np.arange(N)[None, :] < sizes[:, None]
+        A = np.zeros((R, N, w))
+        A[..., 0] = 1.0
+        A[self.mask] = band[self.idx[self.mask]]
+        L = np.zeros_like(A)
+        for i in range(N):
+            for j in range(max(0, i - p), i + 1):
+                acc = A[:, i, i - j].copy()
+                for k in range(max(0, i - p), j):
+                    acc -= L[:, i, i - k] * L[:, j, j - k]
+                if i == j:
+                    if not np.all(acc > 0):
+                        raise ConvergenceError(f"the least-squares fit is singular at pole {i + 1} (a span "
+                                               "without samples)")
+                    L[:, i, 0] = np.sqrt(acc)
+                else:
+                    L[:, i, i - j] = acc / L[:, j, 0]
+        self.L = L
+
+    def solve(self, b):
+        """``x`` with ``L L^T x = b`` for b (n, d) in the global row order."""
+        L = self.L
+        R, N, w = L.shape
+        p = w - 1
+        y = np.zeros((R, N, b.shape[1]))
+        y[self.mask] = b[self.idx[self.mask]]
+        for i in range(N):
+            acc = y[:, i].copy()
+            for k in range(max(0, i - p), i):
+                acc -= L[:, i, i - k, None] * y[:, k]
+            y[:, i] = acc / L[:, i, 0, None]
+        for i in range(N - 1, -1, -1):
+            acc = y[:, i].copy()
+            for k in range(i + 1, min(N, i + p + 1)):
+                acc -= L[:, k, k - i, None] * y[:, k]
+            y[:, i] = acc / L[:, i, 0, None]
+        return y[self.mask]
 
 
 def _band_cholesky(band):
