@@ -98,14 +98,14 @@ class _BaseGroup:
         self.index = np.asarray(index)
         self.rational = pieces[0].rational
         n = pieces[0].bez.degree
-        hs = [p.h for p in pieces]
-        self.H = np.stack(hs)
-        self.H1 = np.stack([bn.hodograph(h) for h in hs])
-        self.H2 = np.stack([bn.hodograph(h, 2) if n >= 2 else np.zeros((1, 3)) for h in hs])
-        self.S1 = np.stack([_coef_slack(h, 1) for h in hs])
-        self.S2 = np.stack([_coef_slack(h, 2) for h in hs])
-        self.H3 = np.stack([bn.hodograph(h, 3) if n >= 3 else np.zeros((1, 3)) for h in hs])
-        self.S3 = np.stack([_coef_slack(h, 3) for h in hs])
+        self.H = np.stack([p.h for p in pieces])
+        # bn.hodograph and _coef_slack on every piece at once (the coefficient axis is axis 1 here).
+        d = [self.H]
+        for k in range(1, 4):
+            d.append((d[-1].shape[1] - 1) * np.diff(d[-1], axis=1) if n >= k else np.zeros((len(pieces), 1, 3)))
+        self.H1, self.H2, self.H3 = d[1], d[2], d[3]
+        mag = np.abs(self.H).max(axis=1)
+        self.S1, self.S2, self.S3 = ((2 ** k) * math.perm(n, k) * (k + 1) * 2 * EPS * mag for k in (1, 2, 3))
         self.a = np.array([p.a for p in pieces])
         self.h = np.array([p.b - p.a for p in pieces])
         # d/dt = (1/h) d/du with h = b - a enclosed (b - a is rounded to nearest: one ulp each way holds it).
@@ -205,16 +205,23 @@ class _SpanStack:
 
 def _initial_boxes(sp, breaks):
     """Four boxes per span, split at the base's piece boundaries (a box must lie in one base piece)."""
-    edges = [np.linspace(a, b, 5) for a, b in zip(sp.a, sp.b)]
-    t0 = np.concatenate([e[:-1] for e in edges])
-    t1 = np.concatenate([e[1:] for e in edges])
+    e = sp.a[:, None] + np.arange(5)[None, :] * ((sp.b - sp.a) / 4)[:, None]     # np.linspace(a, b, 5)
+    e[:, -1] = sp.b
+    t0, t1 = e[:, :-1].ravel(), e[:, 1:].ravel()
     si = np.repeat(np.arange(sp.a.size), 4)
-    for u in breaks:
-        cut = (t0 < u) & (u < t1)
-        if cut.any():
-            t0, t1, si = (np.concatenate([t0, np.full(int(cut.sum()), u)]), np.concatenate([np.where(cut, u, t1), t1[cut]]),
-                          np.concatenate([si, si[cut]]))
-    return t0, t1, si
+    u = np.asarray(breaks, dtype=float)
+    k = np.clip(np.searchsorted(t0, u, side="right") - 1, 0, max(t0.size - 1, 0))
+    inside = (t0[k] < u) & (u < t1[k]) if t0.size else np.zeros(0, dtype=bool)
+    if not inside.any():
+        return t0, t1, si
+    # Each box cut at the breaks inside it: the parts start at its start and at those breaks.
+    starts = np.concatenate([t0, u[inside]])
+    owner = np.concatenate([np.arange(t0.size), k[inside]])
+    order = np.lexsort((starts, owner))
+    starts, owner = starts[order], owner[order]
+    same = np.concatenate([owner[1:] == owner[:-1], [False]])
+    ends = np.where(same, np.roll(starts, -1), t1[owner])
+    return starts, ends, si[owner]
 
 
 def certify_bound(oc, spline, tol=None, max_boxes=400000):
