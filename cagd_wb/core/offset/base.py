@@ -404,8 +404,8 @@ def subcurve(curve, s, e):
     if not curve.domain[0] <= s < e <= curve.domain[1]:
         raise DomainError(f"s, e: need {curve.domain[0]:g} <= s < e <= {curve.domain[1]:g}, got [{s:g}, {e:g}]")
     p = curve.degree
-    a, b = curve.domain
-    c = curve
+    c = _local_window(curve, s, e)
+    a, b = c.domain
     for u in (s, e):
         if a < u < b:
             m = int(np.sum(c.knots == u))
@@ -422,3 +422,14 @@ def subcurve(curve, s, e):
     return BSplineCurve(p, knots, pts, w)
 
 
+def _local_window(curve, s, e):
+    """The part of a clamped B-spline on the spans from the last one starting before s to the first one
+    ending after e (the same poles and knots there: knot insertion at s and e only changes poles of those
+    spans), so that :func:`subcurve` of a long spline inserts into a few poles instead of all of them."""
+    p, k, n = curve.degree, np.asarray(curve.knots), curve.points.shape[0]
+    lo = max(p, int(np.searchsorted(k, s, side="left")) - 1)
+    hi = min(n - 1, int(np.searchsorted(k, e, side="right")) - 1)
+    if lo == p and hi == n - 1:
+        return curve
+    w = None if curve.weights is None else curve.weights[lo - p:hi + 1]
+    return BSplineCurve(p, k[lo - p:hi + p + 2], curve.points[lo - p:hi + 1], w)
