@@ -174,7 +174,14 @@ def domain_of(curve):
 
 
 def bezier_pieces(curve):
-    return [curve] if isinstance(curve, BezierCurve) else curve.to_bezier()
+    """The Bézier pieces of a curve: itself, or the spans of a B-spline by batched extraction (§6.3, the
+    points of :meth:`BSplineCurve.to_bezier` to rounding, without its knot insertions one by one)."""
+    if isinstance(curve, BezierCurve):
+        return [curve]
+    H, lo, hi = extract_homogeneous(curve)
+    if curve.weights is None:
+        return [BezierCurve(h[:, :-1], None, (a, b)) for h, a, b in zip(H, lo.tolist(), hi.tolist())]
+    return [BezierCurve(h[:, :-1] / h[:, -1:], h[:, -1], (a, b)) for h, a, b in zip(H, lo.tolist(), hi.tolist())]
 
 
 class BasePiece:

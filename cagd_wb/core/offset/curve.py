@@ -91,14 +91,23 @@ class OffsetCurve:
         self._spanprov = None
 
     def _check_corners(self):
-        for left, right in zip(self._pieces[:-1], self._pieces[1:]):
-            t = right.a
-            t1 = left.bez.derivative(left.b)
-            t2 = right.bez.derivative(right.a)
-            n1, n2 = np.linalg.norm(t1), np.linalg.norm(t2)
-            if np.dot(t1, t2) <= 0 or abs(t1[0] * t2[1] - t1[1] * t2[0]) > 1e-9 * n1 * n2:
-                raise GeometryError(f"the base curve has a corner at t = {t:.12g} (tangent not continuous); "
-                                    "offset it as a wire with joins (offset_wire)")
+        """Raise at a joint of two pieces where the tangent is not continuous (checked on all joints at once:
+        end tangents ``n (p_n - p_(n-1)) / h`` of polynomial pieces, ``bez.derivative`` of rational ones)."""
+        pcs = self._pieces
+        if len(pcs) < 2:
+            return
+        if any(p.rational for p in pcs):
+            t1 = np.array([p.bez.derivative(p.b) for p in pcs[:-1]])
+            t2 = np.array([p.bez.derivative(p.a) for p in pcs[1:]])
+        else:
+            t1 = np.array([p.bez.degree * (p.bez.points[-1] - p.bez.points[-2]) / (p.b - p.a) for p in pcs[:-1]])
+            t2 = np.array([p.bez.degree * (p.bez.points[1] - p.bez.points[0]) / (p.b - p.a) for p in pcs[1:]])
+        n1, n2 = np.linalg.norm(t1, axis=1), np.linalg.norm(t2, axis=1)
+        bad = (np.einsum("ij,ij->i", t1, t2) <= 0) | (np.abs(t1[:, 0] * t2[:, 1] - t1[:, 1] * t2[:, 0]) > 1e-9 * n1 * n2)
+        if bad.any():
+            t = pcs[int(np.argmax(bad)) + 1].a
+            raise GeometryError(f"the base curve has a corner at t = {t:.12g} (tangent not continuous); "
+                                "offset it as a wire with joins (offset_wire)")
 
     # --- values --------------------------------------------------------------------------------
     base = property(lambda self: self._base)
