@@ -25,6 +25,16 @@ def source_edges(links):
     return edges
 
 
+def _end(c, which):
+    """The start (``which`` 0) or end (1) point of a kernel B-spline: its end pole where the knots are clamped
+    (evaluating a 200-pole spline first built all its Bézier pieces), else evaluated."""
+    p, k = c.degree, np.asarray(c.knots)
+    ends = k[:p + 1] if which == 0 else k[-p - 1:]
+    if np.all(ends == ends[0]):
+        return np.array(c.points[0 if which == 0 else -1], dtype=float)
+    return c.evaluate(c.domain[which])
+
+
 def core_chain(edges):
     """Kernel B-splines of the edges, ordered and oriented into one chain (end of each = start of the next)."""
     groups = sorted_edge_groups(edges)
@@ -35,23 +45,23 @@ def core_chain(edges):
         # Exact (rational where needed): Curve.toBSpline(first, last) approximates arcs (~4e-8 mm off).
         c = edge_curve(e)
         if prev_end is not None:
-            start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
+            start, end = _end(c, 0), _end(c, 1)
             if np.linalg.norm(end - prev_end) < np.linalg.norm(start - prev_end):
                 c = reverse(c)
         elif len(groups[0]) > 1:
             nxt = groups[0][1]
             pts = [np.array([v.X, v.Y, v.Z]) for v in nxt.Vertexes]
-            start, end = c.evaluate(c.domain[0]), c.evaluate(c.domain[1])
+            start, end = _end(c, 0), _end(c, 1)
             if min(np.linalg.norm(start - p) for p in pts) < min(np.linalg.norm(end - p) for p in pts):
                 c = reverse(c)
-        prev_end = c.evaluate(c.domain[1])
+        prev_end = _end(c, 1)
         chain.append(c)
     return chain
 
 
 def is_closed_chain(chain):
     """Does the chain end where it starts (a closed loop: a circle, a rectangle sketch)?"""
-    start, end = chain[0].evaluate(chain[0].domain[0]), chain[-1].evaluate(chain[-1].domain[1])
+    start, end = _end(chain[0], 0), _end(chain[-1], 1)
     scale = max(1.0, max(float(np.abs(c.points).max()) for c in chain))
     return bool(np.linalg.norm(start - end) <= 1e-7 * scale)
 

@@ -413,11 +413,9 @@ def subcurve(curve, s, e):
     p = curve.degree
     c = _local_window(curve, s, e)
     a, b = c.domain
-    for u in (s, e):
-        if a < u < b:
-            m = int(np.sum(c.knots == u))
-            if m < p:
-                c = c.insert_knot(u, p - m)
+    new = [u for u in (s, e) if a < u < b for _ in range(max(0, p - int(np.sum(c.knots == u))))]
+    if new:
+        c = c.refine(new)   # Boehm insertions one by one, s before e (as insert_knot at s, then at e)
     k = c.knots
     # Pole j is the blossom at k[j+1..j+p]; the one at (s, ..., s) starts the piece.
     first = int(np.searchsorted(k, s, side="right")) - 1 - p

@@ -217,14 +217,21 @@ class OffsetCurve:
 
     def curvature(self, t):
         """Signed curvature of the offset, ``kappa / (1 + d kappa)`` (infinite at a cusp)."""
-        kb = self._base2.curvature(as_params(t, "t")[0])
+        kb = self._base_curvature(as_params(t, "t")[0])
         with np.errstate(divide="ignore", invalid="ignore"):
             k = kb / (1.0 + self._d * kb)
         return k[0] if np.ndim(t) == 0 else k
 
+    def _base_curvature(self, t):
+        """The base's signed curvature ``(x'y'' - y'x'') / |P'|^3`` at t (the hodograph never vanishes: it
+        was checked at construction)."""
+        dd = self._base_ders(t, 2)
+        p1, p2 = dd[1], dd[2]
+        return (p1[:, 0] * p2[:, 1] - p1[:, 1] * p2[:, 0]) / np.einsum("ij,ij->i", p1, p1) ** 1.5
+
     def speed_factor(self, t):
         """``1 + d kappa(t)``: positive where the offset runs along the base, negative between cusps."""
-        kb = self._base2.curvature(as_params(t, "t")[0])
+        kb = self._base_curvature(as_params(t, "t")[0])
         v = 1.0 + self._d * kb
         return v[0] if np.ndim(t) == 0 else v
 
