@@ -20,6 +20,8 @@ from cagd_wb.core.roots import bernstein_roots
 from cagd_wb.core.validate import as_real, as_tolerance
 from cagd_wb.errors import DomainError, GeometryError
 
+EPS = np.finfo(float).eps
+
 # --- polynomials -----------------------------------------------------------------------------------
 
 def trapezoid(y, x):
@@ -58,6 +60,44 @@ def de_casteljau_rows(c, u):
     return pts[:, 0]
 
 
+def _value_slope(c, u):
+    """Values and u-derivatives of the scalar Bernstein polynomials ``c[k]`` at ``u[k]`` (de Casteljau, (2.4);
+    the derivative ``n (b_1 - b_0)`` from the next-to-last level, (2.7))."""
+    n = c.shape[1] - 1
+    pts = c
+    uu = u[:, None]
+    for _ in range(n - 1):
+        pts = pts[:, :-1] + uu * (pts[:, 1:] - pts[:, :-1])
+    if n == 0:
+        return pts[:, 0], np.zeros(u.size)
+    return pts[:, 0] + u * (pts[:, 1] - pts[:, 0]), n * (pts[:, 1] - pts[:, 0])
+
+
+def _bracketed_newton(c, lo, hi, sign_lo, steps=100):
+    """The root in ``(lo, hi)`` of each polynomial ``c[k]``, which has the sign ``sign_lo`` at lo and the other
+    sign at hi: Newton's method kept inside the bracket (a step leaving it is a bisection step), the bracket
+    shrunk at every step, until the step stops moving the iterate (a few ulps) or the bracket is an ulp."""
+    x = 0.5 * (lo + hi)
+    live = np.ones(x.size, dtype=bool)
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            k = np.flatnonzero(live)
+            if not k.size:
+                break
+            f, df = _value_slope(c[k], x[k])
+            s = np.sign(f)
+            lo[k] = np.where(s == sign_lo[k], x[k], lo[k])
+            hi[k] = np.where((s != sign_lo[k]) & (s != 0), x[k], hi[k])
+            newton = x[k] - f / df
+            inside = np.isfinite(newton) & (newton > lo[k]) & (newton < hi[k])
+            nx = np.where(inside, newton, 0.5 * (lo[k] + hi[k]))
+            tiny = 2 * EPS * np.maximum(np.abs(x[k]), 1e-300)
+            stop = (s == 0) | (np.abs(nx - x[k]) <= tiny) | (hi[k] - lo[k] <= tiny)
+            x[k] = np.where(s == 0, x[k], nx)
+            live[k[stop]] = False
+    return x
+
+
 def _sign_variations(c):
     """Sign changes along each row of ``c``, zeros skipped (Descartes' rule of signs, §9.2)."""
     s = np.sign(c)
@@ -77,9 +117,9 @@ def stacked_roots01(C):
 
     Halving isolates the roots: an interval whose coefficients keep one sign holds none (convex hull,
     (12.69)); one sign change with nonzero end coefficients means exactly one (Descartes' rule of signs in
-    the Bernstein basis), found by bisection on the row's own coefficients (de Casteljau, (2.4)) to the
-    last bit. An interval still undecided after :data:`ROOT_LEVELS` halvings (a multiple root or a cluster
-    of roots) gives its midpoint once. Exact zeros at 0, 1 or a halving point are roots.
+    the Bernstein basis), found by Newton's method kept inside the bracket, on the row's own coefficients
+    (de Casteljau, (2.4)), to a few ulps. An interval still undecided after :data:`ROOT_LEVELS` halvings (a
+    multiple root or a cluster of roots) gives its midpoint once. Exact zeros at 0, 1 or a halving point are roots.
     """
     C = np.asarray(C, dtype=float)
     S, m = C.shape
@@ -114,14 +154,7 @@ def stacked_roots01(C):
         r = np.concatenate([x[0] for x in iso])
         lo, hi = np.concatenate([x[1] for x in iso]), np.concatenate([x[2] for x in iso])
         sa = np.concatenate([x[3] for x in iso])
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            fm = np.sign(de_casteljau_rows(Cn[r], mid))
-            same = fm == sa
-            lo, hi = np.where(same, mid, lo), np.where(same | (fm == 0), hi, mid)
-            hi = np.where(fm == 0, mid, hi)
-            lo = np.where(fm == 0, mid, lo)
-        found_r.append(r), found_u.append(0.5 * (lo + hi))
+        found_r.append(r), found_u.append(_bracketed_newton(Cn[r], lo, hi, sa))
     r, u = np.concatenate(found_r).astype(int), np.concatenate(found_u)
     order = np.lexsort((u, r))
     return r[order], u[order]
