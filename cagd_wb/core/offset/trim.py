@@ -14,7 +14,7 @@ import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.intersect import intersect_batch
-from cagd_wb.core.offset.base import evaluate_extracted, extract_homogeneous, lift_bspline, subcurve
+from cagd_wb.core.offset.base import evaluate_extracted, extract_homogeneous, halves, lift_bspline, subcurve
 from cagd_wb.core.offset.distance import distances_to_curve
 
 #: Most halvings of a pair of consecutive spans towards their shared end (a cusp of the approximant).
@@ -41,18 +41,6 @@ def _boxes(H):
 def _meet(b1, b2, slack):
     return ((b1[..., 0] <= b2[..., 2] + slack) & (b2[..., 0] <= b1[..., 2] + slack) &
             (b1[..., 1] <= b2[..., 3] + slack) & (b2[..., 1] <= b1[..., 3] + slack))
-
-
-def _halves(H):
-    """De Casteljau halves (§2.4) of stacked homogeneous pieces H (N, n+1, 3): ``(left, right)``."""
-    n = H.shape[1] - 1
-    left, right = np.empty_like(H), np.empty_like(H)
-    pts = H
-    left[:, 0], right[:, n] = pts[:, 0], pts[:, n]
-    for j in range(1, n + 1):
-        pts = 0.5 * (pts[:, :-1] + pts[:, 1:])
-        left[:, j], right[:, n - j] = pts[:, 0], pts[:, -1]
-    return left, right
 
 
 def _monotone_together(H1, H2):
@@ -86,8 +74,8 @@ def _shared_end_jobs(spans, pairs, at_end, scale):
         idx, A, B, lo_a, lo_b = idx[live], A[live], B[live], lo_a[live], lo_b[live]
         if not idx.size:
             break
-        a_left, a_right = _halves(A)
-        b_left, b_right = _halves(B)
+        a_left, a_right = halves(A)
+        b_left, b_right = halves(B)
         h = 0.5 * w
         # Span i's near half holds its shared end (the right half at the end, the left at the seam).
         a_near, a_far, a_near_lo, a_far_lo = ((a_right, a_left, lo_a + h, lo_a) if at_end else
