@@ -6,6 +6,8 @@ approximation with its loops when ``Trim`` is off), several edges in a chain giv
 chosen ``Join``. Results written back: the cusp points (drawn by the view provider), the proven error bound,
 the largest deviation of the exact offset from ``Part.OffsetCurve`` and the pole count.
 Offsets are planar: the edges must lie in a plane z = const (the XY plane of a sketch without rotation).
+Every Part call (ordering edges, converting them, ``Part.OffsetCurve``, the result shape) goes through
+:mod:`cagd_wb.occ.offset`; the demo geometry is in :mod:`cagd_wb.samples.offset`.
 """
 import numpy as np
 

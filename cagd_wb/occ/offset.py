@@ -1,5 +1,6 @@
-"""The Part side of offsets (the only place the offset feature meets Part): ordering edges into chains,
-``Part.OffsetCurve`` for the deviation check, and the result shape of pieces."""
+"""The Part side of offsets (the only place the offset feature meets Part): ordering edges into chains, the
+exact conversion of an edge to a kernel B-spline (periodic ones made non-periodic first), ``Part.OffsetCurve``
+for the deviation check, and the result shape of pieces."""
 import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve
