@@ -25,11 +25,14 @@ import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve, basis_funs, basis_matrix, ders_basis_funs, find_span
 from cagd_wb.core.interval import Interval
+from cagd_wb.core.progress import current
 from cagd_wb.core.validate import (as_count, as_degree, as_params, as_points, as_real, as_tolerance,
                                    check_array_size)
 from cagd_wb.errors import ConvergenceError, DegreeError, DomainError, GeometryError
 
 PARAMETRIZATIONS = ("uniform", "chord", "centripetal")
+#: :func:`fair` with ``tol`` halves the weight at most this often (2^-60 of it is no fairing at all)
+FAIR_HALVINGS = 60
 
 
 # --- input ----------------------------------------------------------------------------------------
@@ -339,7 +342,8 @@ def distance_bound(curve, points, params):
 
 
 # --- approximation --------------------------------------------------------------------------------
-def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, corrections=3, feet=False):
+def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, corrections=3, feet=False,
+                progress=None):
     """A clamped B-spline of ``degree`` within ``tol`` of every point, and a proven bound: ``(curve, bound)``.
 
     Least squares (11.1)-(11.3), the ends interpolated, in two stages.
@@ -359,7 +363,11 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
     proven. Raises :class:`ConvergenceError` when ``max_poles`` (default: the number of points) control
     points do not reach ``tol``. With ``feet=True`` the result is ``(curve, bound, t)``, ``t`` the parameters
     at which the bound was proven (``|Q_k - C(t_k)| <= bound``).
+
+    ``progress`` (default :func:`cagd_wb.core.progress.current`) gets a step before every refit of the three
+    stages; a cancelled one raises :class:`cagd_wb.errors.CancelledError` and nothing is returned.
     """
+    progress = progress or current()
     p = as_degree(degree, "degree", minimum=1)
     check_parametrization(parametrization)
     q = check_fit_points(points, p)
@@ -370,10 +378,10 @@ def approximate(points, tol, degree=3, parametrization="chord", max_poles=None, 
     m = q.shape[0]
     limit = min(m, m if max_poles is None else as_count(max_poles, "max_poles", minimum=p + 1))
     corrections = as_count(corrections, "corrections", minimum=0, maximum=50)
-    best = _refine(q, tol, p, parametrization, limit, corrections)
+    best = _refine(q, tol, p, parametrization, limit, corrections, progress)
     if best[0].points.shape[0] > p + 2:
-        best = _redistribute(q, tol, p, best, corrections, parameters(q, parametrization))
-        best = _prune(q, tol, p, best, corrections)
+        best = _redistribute(q, tol, p, best, corrections, parameters(q, parametrization), progress)
+        best = _prune(q, tol, p, best, corrections, progress)
     curve, bound, t = best
     return (curve, bound, t) if feet else (curve, bound)
 
@@ -386,11 +394,13 @@ def _certified(curve, q, t, dist, tol):
     return (curve, bound, t) if bound <= tol else None
 
 
-def _refine(q, tol, p, parametrization, limit, corrections):
+def _refine(q, tol, p, parametrization, limit, corrections, progress):
     """Stage 1 of :func:`approximate`: residual-driven knot insertion until tol is met (proven)."""
     u = parameters(q, parametrization)
     knots = np.concatenate([np.zeros(p + 1), np.ones(p + 1)])
     while True:
+        # the pole count grows towards ``limit``: the fraction of the room used so far
+        progress.step(knots.size - p - 1, limit)
         curve, t, dist = _fit_round(q, u, knots, p, corrections)
         done = _certified(curve, q, t, dist, tol)
         if done:
@@ -411,7 +421,7 @@ def _refine(q, tol, p, parametrization, limit, corrections):
         u = t
 
 
-def _redistribute(q, tol, p, best, corrections, u0):
+def _redistribute(q, tol, p, best, corrections, u0, progress):
     """Stage 2 of :func:`approximate`: the fewest equidistributed knots that still reach tol (bisection)."""
     curve, _, t_best = best
     k = curve.knots
@@ -427,6 +437,7 @@ def _redistribute(q, tol, p, best, corrections, u0):
     mass = np.concatenate([[0.0], np.cumsum(rho * h)])
     lo, hi = 1, breaks.size - 2  # spans: known to fail below lo (none tried yet), known to work at hi + 1
     while lo <= hi:
+        progress.step(breaks.size - 2 - (hi - lo), breaks.size - 2)
         n = (lo + hi) // 2
         done = None
         # Equidistributed knots, then uniform ones (what OCC uses; better when stage 1 was misled).
@@ -444,12 +455,13 @@ def _redistribute(q, tol, p, best, corrections, u0):
     return best
 
 
-def _prune(q, tol, p, best, corrections):
+def _prune(q, tol, p, best, corrections, progress):
     """Stage 3 of :func:`approximate`: drop interior knots one at a time while the refit stays proven."""
     curve, _, t = best
     knots = curve.knots
     i = p + 1
     while i < knots.size - p - 1:
+        progress.step(i, knots.size - p - 1)
         trial = np.delete(knots, i)
         done = None
         if schoenberg_whitney(trial, p, t):
@@ -537,7 +549,8 @@ def _new_knots(knots, p, t, dist, tol, room):
 
 
 # --- fairing (§11.4) ------------------------------------------------------------------------------
-def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None, interior=None, order=2):
+def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None, interior=None, order=2,
+         progress=None):
     """Faired fit (11.7): minimize (11.1) + ``weight * integral |C^(order)|^2`` with the ends and end tangents fixed.
 
     ``order=2`` is the bending energy of (11.6); ``order=3`` penalizes the variation of curvature (for an
@@ -549,7 +562,9 @@ def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None
     unfaired fit (:func:`interpolate`, or the least-squares fit on the same knots). ``knots`` default to
     uniform with ``interior`` interior knots (``2 * len(points)`` when interpolating, so there are free
     control points to fair). Returns ``(curve, bound)`` with ``bound`` the proven largest point distance.
+    ``progress`` (default :func:`cagd_wb.core.progress.current`) gets a step before each halving of the weight.
     """
+    progress = progress or current()
     p = as_degree(degree, "degree", minimum=2)
     check_parametrization(parametrization)
     q = check_fit_points(points, p)
@@ -572,7 +587,8 @@ def fair(points, weight, degree=3, parametrization="chord", tol=None, knots=None
     ref = BSplineCurve(p, knots, least_squares(q, u, knots, p))
     d0 = ref.derivative(np.array([0.0, 1.0]))
     w = c
-    for _ in range(60):
+    for halvings in range(FAIR_HALVINGS):
+        progress.step(halvings, FAIR_HALVINGS)
         ctrl = _fair_constrained(q, u, knots, p, w, d0, q[[0, -1]], u[[0, -1]], lsq=True, order=order)
         curve = BSplineCurve(p, knots, ctrl)
         t, _ = project(curve, q, u)

@@ -24,6 +24,11 @@ Rules this class enforces, so features need not repeat them:
   (schema N)" and ``execute`` refuses to recompute it. An enumeration whose stored index is out of range of
   its choices is reported the same way.
 - ``onChanged`` ignores changes while the document restores (``'Restore' in obj.State``).
+- ``execute`` runs ``build`` under a progress (:meth:`ProxyBase.progress`, FreeCAD's progress bar once the
+  recompute lasts a second; see :mod:`cagd_wb.core.progress`): kernel loops that take ``progress=`` pick it up
+  as :func:`cagd_wb.core.progress.current`. A cancelled recompute keeps the previous shape, writes one warning
+  ``<Label>: recompute cancelled; the last good shape is kept`` and raises CancelledError (the object stays
+  marked for a recompute).
 - ``execute`` first checks what every feature needs (:meth:`ProxyBase.check_inputs`): the stored schema is
   not newer than this code's, every enumeration holds one of its choices, every editable number is finite
   and within its ``Prop(lo=, hi=)`` bounds, and no link property closes a cycle (a link to the object itself,
@@ -37,7 +42,9 @@ import importlib
 import math
 import traceback
 
-from cagd_wb.errors import CagdError, FormatError, GeometryError, ResourceError, SelectionError
+from cagd_wb.compat import FreeCADProgress
+from cagd_wb.core.progress import running
+from cagd_wb.errors import CagdError, CancelledError, FormatError, GeometryError, ResourceError, SelectionError
 
 
 class Prop:
@@ -60,6 +67,24 @@ class Prop:
         self.default, self.mode = default, mode
         self.choices = None if choices is None else [str(c) for c in choices]
         self.lo, self.hi, self.error = lo, hi, error
+
+
+def add_missing_properties(container, props):
+    """Add each :class:`Prop` of ``props`` that ``container`` (a document object or a view object) lacks,
+    with its choices, default and editor mode; returns the names added. Present ones keep their values."""
+    added = []
+    for p in props:
+        if p.name in container.PropertiesList:
+            continue
+        container.addProperty(p.type, p.name, p.group, p.tooltip)
+        if p.choices is not None:
+            setattr(container, p.name, list(p.choices))
+        if p.default is not None:
+            setattr(container, p.name, p.default)
+        if p.mode:
+            container.setEditorMode(p.name, p.mode)
+        added.append(p.name)
+    return added
 
 
 def _freecad():
@@ -122,19 +147,7 @@ class ProxyBase:
 
     def ensure_properties(self, obj):
         """Add every declared property that ``obj`` lacks (with its default); returns the names added."""
-        added = []
-        for p in self.all_properties():
-            if p.name in obj.PropertiesList:
-                continue
-            obj.addProperty(p.type, p.name, p.group, p.tooltip)
-            if p.choices is not None:
-                setattr(obj, p.name, list(p.choices))
-            if p.default is not None:
-                setattr(obj, p.name, p.default)
-            if p.mode:
-                obj.setEditorMode(p.name, p.mode)
-            added.append(p.name)
-        return added
+        return add_missing_properties(obj, self.all_properties())
 
     # --- state (JSON, never pickles) -------------------------------------------------------------
     def dumps(self):
@@ -196,10 +209,19 @@ class ProxyBase:
     def changed(self, obj, prop):
         """Override instead of ``onChanged``: called for user changes only (not during restore)."""
 
+    def progress(self, obj):
+        """The progress of a recompute of ``obj``: FreeCAD's progress bar once it lasts (Esc cancels)."""
+        return FreeCADProgress(f"{obj.Label}: recompute")
+
     def execute(self, obj):
         try:
             self.check_inputs(obj)
-            shape = self.build(obj)
+            with running(self.progress(obj)):
+                shape = self.build(obj)
+        except CancelledError as exc:
+            # The user stopped it: the last good shape stays, one line says so, no traceback in the log.
+            report("warning", f"{obj.Label}: recompute cancelled; the last good shape is kept")
+            raise exc.with_traceback(None) from None
         except Exception as exc:
             # Keep the previous shape: the user sees the last good result and the failed mark. One line for
             # the Report view, the traceback for the log; FreeCAD gets the error without the inner frames.

@@ -7,7 +7,7 @@ opens the panel: OK commits, Cancel removes the object. With nothing suitable se
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD shapes")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Areas")]
@@ -16,15 +16,16 @@ ORDER = 64
 WHAT = "select a planar face or a closed sketch"
 
 
-class AreasCommand(BaseCommand):
+class AreasCommand(CreateCommand):
     NAME = "CAGD_Areas"
-    ICON = "CAGD_Areas"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Areas", "Area and moments")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Areas",
                                 "Area, centroid and second moments of the selected planar face or closed sketch\n"
                                 "with proven error bounds, beside OCC's Area, CenterOfMass and MatrixOfInertia.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.areas", "make_region", "Area and moments"
+
+    def arguments(self, doc):
         picked = complete_selection()
         if len(picked) != 1:
             raise SelectionError(WHAT)
@@ -34,20 +35,18 @@ class AreasCommand(BaseCommand):
         shape = getattr(obj, "Shape", None)
         if shape is None or shape.isNull() or not (shape.Faces or shape.Edges):
             raise SelectionError(f"{obj.Label} has no faces or edges; {WHAT}")
-        code = (f"cagd_wb.features.areas.make_region({doc_expr(doc)}, ({doc_expr(doc)}.getObject({obj.Name!r}), "
-                f"{sub!r}))")
-        made = commands.create_in_transaction(doc, "Area and moments", "cagd_wb.features.areas", code)[0]
+        return commands.link_expr(obj, sub)
+
+    def run(self, doc):
+        made = super().run(doc)
         commands.tell_user(f"{made.Label}: area {made.Area:.10g} ± {made.AreaBound:.2g} "
                            f"(OCC {made.OccArea:.10g})", "message")
         return made
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features.areas import demo_sketch
-        sk = demo_sketch(doc, "AreasTestProfile")
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, sk.Name)
+        commands.select(doc, demo_sketch(doc, "AreasTestProfile"))
 
 
 COMMANDS = [AreasCommand]

@@ -7,7 +7,7 @@ and the document is as it was. With the wrong selection it says what to select a
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand, links_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD curves")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Curves")]
@@ -53,105 +53,81 @@ def selected_edge():
                          "CAGD curve)")
 
 
-def _links_expr(doc, links):
-    items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {s!r})" for o, s in links)
-    return f"[{items}]"
-
-
-def create_and_edit(doc, title, code):
-    """Run ``code`` (a make_* call) in a new transaction, recompute, and open the new object's task panel."""
-    return commands.create_in_transaction(doc, title, "cagd_wb.features.curves", code)[0]
-
-
-def _prepare_points(doc, coords, prefix):
-    """Point objects at ``coords``, selected in order (test set-up)."""
-    import FreeCAD
-    import FreeCADGui as Gui
+def prepare_points(doc, coords, prefix):
+    """Point objects ``<prefix><i>`` at ``coords``, selected in order (test set-up)."""
     made = []
     for i, (x, y, z) in enumerate(coords):
         p = doc.addObject("Part::Vertex", f"{prefix}{i}")
-        p.X, p.Y, p.Z = x, y, z
+        p.X, p.Y, p.Z = float(x), float(y), float(z)
         made.append(p)
-    doc.recompute()
-    Gui.Selection.clearSelection()
-    for p in made:
-        Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
-    FreeCAD.Console.PrintLog(f"prepared {len(made)} points\n")
+    commands.select(doc, *[(p, "Vertex1") for p in made])
     return made
 
 
-class BezierCurveCommand(BaseCommand):
+class BezierCurveCommand(CreateCommand):
     NAME = "CAGD_BezierCurve"
-    ICON = "CAGD_BezierCurve"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Bézier curve")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BezierCurve",
                                 "Bézier curve whose control points are the selected vertices, in pick order.\n"
                                 "The control polygon is drawn; the points stay linked to the vertices.")
 
-    def run(self, doc):
-        links = selected_vertices(2)
-        code = f"cagd_wb.features.curves.make_bezier({doc_expr(doc)}, vertices={_links_expr(doc, links)})"
-        create_and_edit(doc, "Bézier curve", code)
+    MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_bezier", "Bézier curve"
+
+    def arguments(self, doc):
+        return f"vertices={links_expr(selected_vertices(2))}"
 
     @classmethod
     def prepare_test(cls, doc):
-        _prepare_points(doc, [(0, 0, 0), (10, 25, 0), (35, 25, 0), (45, 0, 0)], "BezierPoint")
+        prepare_points(doc, [(0, 0, 0), (10, 25, 0), (35, 25, 0), (45, 0, 0)], "BezierPoint")
 
 
-class BSplineCurveCommand(BaseCommand):
+class BSplineCurveCommand(CreateCommand):
     NAME = "CAGD_BSplineCurve"
-    ICON = "CAGD_BSplineCurve"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BSplineCurve", "B-spline curve")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BSplineCurve",
                                 "Clamped cubic B-spline (lower degree for fewer points) whose control points are\n"
                                 "the selected vertices, in pick order. Degree and knots are properties.")
 
-    def run(self, doc):
-        links = selected_vertices(2)
-        code = f"cagd_wb.features.curves.make_bspline({doc_expr(doc)}, vertices={_links_expr(doc, links)})"
-        create_and_edit(doc, "B-spline curve", code)
+    MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_bspline", "B-spline curve"
+
+    def arguments(self, doc):
+        return f"vertices={links_expr(selected_vertices(2))}"
 
     @classmethod
     def prepare_test(cls, doc):
         """Vertices of a sketch (a Sketcher polyline), selected in order."""
         import FreeCAD
-        import FreeCADGui as Gui
         import Part
         sketch = doc.addObject("Sketcher::SketchObject", "BSplineSketch")
         pts = [FreeCAD.Vector(x, y, 0) for x, y in [(0, 0), (10, 20), (25, -5), (40, 20), (50, 0)]]
         for a, b in zip(pts[:-1], pts[1:]):
             sketch.addGeometry(Part.LineSegment(a, b), False)
         doc.recompute()
-        Gui.Selection.clearSelection()
         order = []
         for p in pts:  # the sketch's vertex numbering is topological: find each point's vertex
             for i, v in enumerate(sketch.Shape.Vertexes):
                 if (v.Point - p).Length < 1e-9:
-                    order.append(f"Vertex{i + 1}")
+                    order.append((sketch, f"Vertex{i + 1}"))
                     break
-        for sub in order:
-            Gui.Selection.addSelection(doc.Name, sketch.Name, sub)
+        commands.select(doc, *order)
 
 
-class CurvatureCombCommand(BaseCommand):
+class CurvatureCombCommand(CreateCommand):
     NAME = "CAGD_CurvatureComb"
-    ICON = "CAGD_CurvatureComb"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_CurvatureComb", "Curvature comb")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_CurvatureComb",
                                 "Curvature comb of the selected edge (any Part or Sketcher edge, or a CAGD curve):\n"
                                 "teeth proportional to the curvature, redrawn when the edge changes.")
 
-    def run(self, doc):
-        obj, sub = selected_edge()
-        code = (f"cagd_wb.features.curves.make_comb({doc_expr(doc)}, "
-                f"({doc_expr(doc)}.getObject({obj.Name!r}), {sub!r}))")
-        create_and_edit(doc, "Curvature comb", code)
+    MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_comb", "Curvature comb"
+
+    def arguments(self, doc):
+        return commands.link_expr(*selected_edge())
 
     @classmethod
     def prepare_test(cls, doc):
         """An arc and a Bézier edge in a sketch; the Bézier edge is selected."""
         import FreeCAD
-        import FreeCADGui as Gui
         import Part
         sketch = doc.addObject("Sketcher::SketchObject", "CombSketch")
         arc = Part.ArcOfCircle(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 20), 0.0, 2.0)
@@ -160,9 +136,7 @@ class CurvatureCombCommand(BaseCommand):
         spline.buildFromPoles([FreeCAD.Vector(30, 0, 0), FreeCAD.Vector(40, 30, 0), FreeCAD.Vector(60, -20, 0),
                                FreeCAD.Vector(70, 10, 0)])
         sketch.addGeometry(spline, False)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge2")
+        commands.select(doc, (sketch, "Edge2"))
 
 
 COMMANDS = [BezierCurveCommand, BSplineCurveCommand, CurvatureCombCommand]

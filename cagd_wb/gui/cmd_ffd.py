@@ -7,22 +7,23 @@ removes the lattice. With nothing suitable selected it says what to select.
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD shapes")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Deformation")]
 ORDER = 62
 
 
-class FFDCommand(BaseCommand):
+class FFDCommand(CreateCommand):
     NAME = "CAGD_FFD"
-    ICON = "CAGD_FFD"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_FFD", "Free-form deformation")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_FFD",
                                 "A Bézier lattice around the selected shape: move or drag its points and the\n"
                                 "shape deforms exactly (its faces and edges become B-splines of higher degree).")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.ffd", "make_ffd", "Free-form deformation"
+
+    def arguments(self, doc):
         picked = complete_selection()
         objs = []
         for obj, _ in picked:
@@ -33,17 +34,13 @@ class FFDCommand(BaseCommand):
                 objs.append(obj)
         if len(objs) != 1:
             raise SelectionError("select one Part object (a solid, a face, a sketch) to deform")
-        code = f"cagd_wb.features.ffd.make_ffd({doc_expr(doc)}, {doc_expr(doc)}.getObject({objs[0].Name!r}))"
-        return commands.create_in_transaction(doc, "Free-form deformation", "cagd_wb.features.ffd", code)[0]
+        return commands.obj_expr(objs[0])
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         cyl = doc.addObject("Part::Cylinder", "FFDTestCylinder")
         cyl.Radius, cyl.Height = 10.0, 30.0
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, cyl.Name)
+        commands.select(doc, cyl)
 
 
 COMMANDS = [FFDCommand]

@@ -8,7 +8,7 @@ commits, Cancel removes the new object. With nothing suitable selected it says w
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD fitting")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Fitting")]
@@ -35,22 +35,17 @@ def selected_sources():
     return out
 
 
-def _sources_expr(doc, sources):
-    return "[" + ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {s!r})" for o, s in sources) + "]"
+class FitCommand(CreateCommand):
+    """The points of the selection, then the options of :meth:`options`."""
 
+    MODULE = "cagd_wb.features.fit"
 
-class _FitCommand(BaseCommand):
-    MAKE = None
-    TITLE = None
-
-    def arguments(self, doc, sources):
+    def options(self, sources):
         return ""
 
-    def run(self, doc):
+    def arguments(self, doc):
         sources = selected_sources()
-        code = (f"cagd_wb.features.fit.{self.MAKE}({doc_expr(doc)}, {_sources_expr(doc, sources)}"
-                f"{self.arguments(doc, sources)})")
-        return commands.create_in_transaction(doc, self.TITLE, "cagd_wb.features.fit", code)[0]
+        return f"{commands.links_expr(sources)}{self.options(sources)}"
 
 
 def _tolerance(sources):
@@ -58,9 +53,8 @@ def _tolerance(sources):
     return default_tolerance(sources)
 
 
-class InterpolateCommand(_FitCommand):
+class InterpolateCommand(FitCommand):
     NAME = "CAGD_Interpolate"
-    ICON = "CAGD_Interpolate"
     MAKE = "make_interpolate"
     TITLE = "Interpolate"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Interpolate", "Interpolate points")
@@ -71,18 +65,12 @@ class InterpolateCommand(_FitCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features.fit import demo_vertices
-        links = demo_vertices(doc, "InterpTestV")
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        for obj, sub in links:
-            Gui.Selection.addSelection(doc.Name, obj.Name, sub)
+        commands.select(doc, *demo_vertices(doc, "InterpTestV"))
 
 
-class ApproximateCommand(_FitCommand):
+class ApproximateCommand(FitCommand):
     NAME = "CAGD_Approximate"
-    ICON = "CAGD_Approximate"
     MAKE = "make_approximate"
     TITLE = "Approximate"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Approximate", "Approximate points")
@@ -91,22 +79,17 @@ class ApproximateCommand(_FitCommand):
                                 "proven bound on the largest distance; beside it OCC's approximate (same\n"
                                 "degree and tolerance): its pole count and measured distance.")
 
-    def arguments(self, doc, sources):
+    def options(self, sources):
         return f", tolerance={_tolerance(sources)!r}"
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features.fit import demo_points
-        cloud = demo_points(doc, "ApproxTestCloud", count=150, noise=0.05)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, cloud.Name)
+        commands.select(doc, demo_points(doc, "ApproxTestCloud", count=150, noise=0.05))
 
 
-class FairCommand(_FitCommand):
+class FairCommand(FitCommand):
     NAME = "CAGD_Fair"
-    ICON = "CAGD_Fair"
     MAKE = "make_fair"
     TITLE = "Fair"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Fair", "Fair points")
@@ -115,18 +98,14 @@ class FairCommand(_FitCommand):
                                 "minimized while the curve interpolates the points (tolerance 0) or stays\n"
                                 "within the tolerance; the curvature combs before and after are shown.")
 
-    def arguments(self, doc, sources):
+    def options(self, sources):
         # a tolerance of 2 % of the points' extent: the energy can smooth the points' wiggles
         return f", weight=1e-2, tolerance={float(f'{20 * _tolerance(sources):.2g}')!r}"
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features.fit import demo_point_sketch
-        sk = demo_point_sketch(doc, "FairTestSketch")
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, sk.Name)
+        commands.select(doc, demo_point_sketch(doc, "FairTestSketch"))
 
 
 COMMANDS = [InterpolateCommand, ApproximateCommand, FairCommand]

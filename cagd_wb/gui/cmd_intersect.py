@@ -7,7 +7,7 @@ nothing suitable selected it says what to select and changes nothing.
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD intersections")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Intersections")]
@@ -33,48 +33,37 @@ def selected_source():
         if _edge_count(obj) < 2:
             raise SelectionError(f"{obj.Label} has {_edge_count(obj)} edge(s); {WHAT}")
         return [(obj, [])]
-    groups, order = {}, []
+    edges = []
     for obj, sub in picked:
         if sub and not sub.startswith("Edge"):
             raise SelectionError(f"{obj.Label}.{sub} is not an edge; {WHAT}")
-        if not sub:
-            if _edge_count(obj) != 1:
-                raise SelectionError(f"{obj.Label} has {_edge_count(obj)} edges; pick the edges themselves: {WHAT}")
-            sub = "Edge1"
-        if obj.Name not in groups:
-            groups[obj.Name] = (obj, [])
-            order.append(obj.Name)
-        groups[obj.Name][1].append(sub)
-    count = sum(len(subs) for _, subs in groups.values())
-    if count != 2:
-        raise SelectionError(f"{count} edges selected; {WHAT}")
-    return [groups[n] for n in order]
+        if not sub and _edge_count(obj) != 1:
+            raise SelectionError(f"{obj.Label} has {_edge_count(obj)} edges; pick the edges themselves: {WHAT}")
+        edges.append((obj, sub or "Edge1"))
+    if len(edges) != 2:
+        raise SelectionError(f"{len(edges)} edges selected; {WHAT}")
+    return commands.group_by_object(edges)
 
 
-class IntersectCommand(BaseCommand):
+class IntersectCommand(CreateCommand):
     NAME = "CAGD_Intersect"
-    ICON = "CAGD_Intersect"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Intersect", "Curve intersection")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Intersect",
                                 "Intersection points of two selected edges, or of every pair of a sketch's edges\n"
                                 "(Bézier clipping and three other methods): both parameters of every point,\n"
                                 "tangencies marked and reported once, checked against OCC's intersectCC.")
 
-    def run(self, doc):
-        source = selected_source()
-        items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in source)
-        code = f"cagd_wb.features.intersect.make_intersect({doc_expr(doc)}, [{items}])"
-        return commands.create_in_transaction(doc, "Intersection", "cagd_wb.features.intersect", code)[0]
+    MODULE, MAKE, TITLE = "cagd_wb.features.intersect", "make_intersect", "Intersection"
+
+    def arguments(self, doc):
+        return commands.links_expr(selected_source())
 
     @classmethod
     def prepare_test(cls, doc):
         """A sketch with two B-spline curves crossing five times; its first two edges are selected."""
-        import FreeCADGui as Gui
         from cagd_wb.features.intersect import crossing_sketch
         sketch = crossing_sketch(doc, "IntersectTestSketch", tangent=False)
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge1")
-        Gui.Selection.addSelection(doc.Name, sketch.Name, "Edge2")
+        commands.select(doc, (sketch, "Edge1"), (sketch, "Edge2"))
 
 
 COMMANDS = [IntersectCommand]

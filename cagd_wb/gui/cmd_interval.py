@@ -37,7 +37,6 @@ def _default_tolerance(obj, sub):
 
 class ToleranceBandCommand(BaseCommand):
     NAME = "CAGD_ToleranceBand"
-    ICON = "CAGD_ToleranceBand"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_ToleranceBand", "Tolerance band")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_ToleranceBand",
                                 "A certified band around the selected edge: interval Bézier pieces whose boxes\n"
@@ -52,23 +51,19 @@ class ToleranceBandCommand(BaseCommand):
         for item in picked:
             obj, sub = _edge_of(*item)
             tol = _default_tolerance(obj, sub)
-            lines.append(f"cagd_wb.features.interval.make_band({doc_expr(doc)}, ({doc_expr(doc)}.getObject("
-                         f"{obj.Name!r}), {sub!r}), tolerance={tol!r}, zone={10 * tol!r})")
+            lines.append(f"cagd_wb.features.interval.make_band({doc_expr(doc)}, {commands.link_expr(obj, sub)}, "
+                         f"tolerance={tol!r}, zone={10 * tol!r})")
         return _create(doc, "Tolerance band", lines)
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features.interval import demo_edges
         src, _ = demo_edges(doc, "BandTest")
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, src.Name, "Edge1")
+        commands.select(doc, (src, "Edge1"))
 
 
 class CheckInBandCommand(BaseCommand):
     NAME = "CAGD_CheckInBand"
-    ICON = "CAGD_CheckInBand"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_CheckInBand", "Check in band")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_CheckInBand",
                                 "Select a tolerance band and another edge: does the edge lie inside the band?\n"
@@ -82,23 +77,19 @@ class CheckInBandCommand(BaseCommand):
             raise SelectionError("select one tolerance band and one edge to check against it")
         band = bands[0]
         obj, sub = _edge_of(*others[0])
-        code = (f"cagd_wb.features.interval.make_check({doc_expr(doc)}, {doc_expr(doc)}.getObject({band.Name!r}), "
-                f"({doc_expr(doc)}.getObject({obj.Name!r}), {sub!r}))")
+        code = (f"cagd_wb.features.interval.make_check({doc_expr(doc)}, {commands.obj_expr(band)}, "
+                f"{commands.link_expr(obj, sub)})")
         made = _create(doc, "Check in band", code)
         commands.tell_user(f"{made.Label}: {made.Verdict}", "message" if made.Inside else "warning")
         return made
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features import interval as fi
         src, probe = fi.demo_edges(doc, "CheckTest")
         doc.recompute()
         band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, band.Name)
-        Gui.Selection.addSelection(doc.Name, probe.Name, "Edge1")
+        commands.select(doc, band, (probe, "Edge1"))
 
 
 COMMANDS = [ToleranceBandCommand, CheckInBandCommand]

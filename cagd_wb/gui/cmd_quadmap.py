@@ -9,15 +9,12 @@ With the wrong selection it says what to select and changes nothing.
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.cmd_curves import prepare_points
+from cagd_wb.gui.commands import BaseCommand, doc_expr, links_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD quad maps")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Quad maps")]
 ORDER = 50
-
-
-def _obj(doc, o):
-    return f"{doc_expr(doc)}.getObject({o.Name!r})"
 
 
 def create(doc, title, code):
@@ -32,7 +29,6 @@ def _is_quad(obj):
 
 class BirationalQuadCommand(BaseCommand):
     NAME = "CAGD_BirationalQuad"
-    ICON = "CAGD_BirationalQuad"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BirationalQuad", "Birational quad")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BirationalQuad",
                                 "Select four vertices in the order Q00, Q10, Q01, Q11 (or one quad face).\n"
@@ -45,10 +41,9 @@ class BirationalQuadCommand(BaseCommand):
         verts = [(o, s) for o, s in picked if s.startswith("Vertex")]
         if len(faces) == 1 and not verts:
             o, s = faces[0]
-            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, face=({_obj(doc, o)}, {s!r}))"
+            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, face={commands.link_expr(o, s)})"
         elif len(verts) == 4 and not faces:
-            items = ", ".join(f"({_obj(doc, o)}, {s!r})" for o, s in verts)
-            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, vertices=[{items}])"
+            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, vertices={links_expr(verts)})"
         else:
             raise SelectionError("select four vertices in the order Q00, Q10, Q01, Q11, or one quad face "
                                  f"({len(verts)} vertices and {len(faces)} faces selected)")
@@ -57,21 +52,11 @@ class BirationalQuadCommand(BaseCommand):
     @classmethod
     def prepare_test(cls, doc):
         """The seed's Fig. 21.1 quad as four point objects, selected in order."""
-        import FreeCADGui as Gui
-        made = []
-        for i, (x, y) in enumerate([(0, 0), (12, 0), (8, 6), (12, 4)]):
-            p = doc.addObject("Part::Vertex", f"QuadCorner{i}")
-            p.X, p.Y = float(x) * 5, float(y) * 5
-            made.append(p)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        for p in made:
-            Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
+        prepare_points(doc, [(5.0 * x, 5.0 * y, 0.0) for x, y in [(0, 0), (12, 0), (8, 6), (12, 4)]], "QuadCorner")
 
 
 class MapPointsCommand(BaseCommand):
     NAME = "CAGD_MapPoints"
-    ICON = "CAGD_MapPoints"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_MapPoints", "Map points through a quad")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_MapPoints",
                                 "Select a birational quad, then vertices or a sketch: they are mapped into the\n"
@@ -84,15 +69,14 @@ class MapPointsCommand(BaseCommand):
         if len(quads) != 1 or not others:
             raise SelectionError("select one birational quad and the vertices or sketch to map "
                                  f"({len(quads)} quads and {len(others)} other items selected)")
-        items = ", ".join(f"({_obj(doc, o)}, {s!r})" for o, s in others)
-        code = f"cagd_wb.features.quadmap.make_map_points({doc_expr(doc)}, {_obj(doc, quads[0])}, [{items}])"
+        code = (f"cagd_wb.features.quadmap.make_map_points({doc_expr(doc)}, {obj_expr(quads[0])}, "
+                f"{links_expr(others)})")
         create(doc, "Map points", code)
 
     @classmethod
     def prepare_test(cls, doc):
         """A birational quad and a sketch (a triangle inside it), both selected."""
         import FreeCAD
-        import FreeCADGui as Gui
         import Part
         from cagd_wb.features import quadmap
         quad = quadmap.make_quad(doc, corners=[(0, 0), (60, 0), (40, 30), (60, 20)], name="MapQuad")
@@ -100,10 +84,7 @@ class MapPointsCommand(BaseCommand):
         pts = [FreeCAD.Vector(x, y, 0) for x, y in [(10, 3), (50, 5), (45, 18), (10, 3)]]
         for a, b in zip(pts[:-1], pts[1:]):
             sketch.addGeometry(Part.LineSegment(a, b), False)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, quad.Name)
-        Gui.Selection.addSelection(doc.Name, sketch.Name)
+        commands.select(doc, quad, sketch)
 
 
 COMMANDS = [BirationalQuadCommand, MapPointsCommand]

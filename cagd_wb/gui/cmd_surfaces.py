@@ -7,7 +7,8 @@ Each command reads the selection, echoes one ``cagd_wb.features.surface_analysis
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr, obj_expr
+from cagd_wb.gui.cmd_curves import prepare_points, selected_vertices
+from cagd_wb.gui.commands import BaseCommand, CreateCommand, doc_expr, link_expr, links_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD surfaces")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Surfaces")]
@@ -28,22 +29,12 @@ def grouped_selection(prefix, kind, what):
     picked = complete_selection()
     if not picked:
         raise SelectionError(f"select {what}")
-    groups, order = {}, []
     for obj, sub in picked:
         if sub and not sub.startswith(prefix):
             raise SelectionError(f"{obj.Label}.{sub} is not a {prefix.lower()}; select {what}")
         if not sub and not _has(obj, kind):
             raise SelectionError(f"{obj.Label} has no {kind.lower()}; select {what}")
-        if obj.Name not in groups:
-            groups[obj.Name] = (obj, [])
-            order.append(obj.Name)
-        if sub:
-            groups[obj.Name][1].append(sub)
-    return [groups[n] for n in order]
-
-
-def _links_expr(doc, groups):
-    return "[" + ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {subs!r})" for o, subs in groups) + "]"
+    return commands.group_by_object(picked)
 
 
 def _part_feature(doc, name, shape):
@@ -65,27 +56,30 @@ def wavy_surface(doc, name="AnalysisSurface"):
     return _part_feature(doc, name, s.toShape())
 
 
-class SurfaceAnalysisCommand(BaseCommand):
+class SurfaceCommand(CreateCommand):
+    """A surface tool: no task panel (the properties say everything)."""
+
+    MODULE = TOOLS
+    EDIT = False
+
+
+class SurfaceAnalysisCommand(SurfaceCommand):
     NAME = "CAGD_SurfaceAnalysis"
-    ICON = "CAGD_SurfaceAnalysis"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_SurfaceAnalysis", "Surface analysis")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_SurfaceAnalysis",
                                 "Curvature map (Gaussian, mean, absolute) with a legend, zebra stripes or isophotes\n"
                                 "on the selected faces (Part, PartDesign, STEP import, T-spline); Mode, Direction\n"
                                 "and StripeWidth are properties.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = ANALYSIS, "make_analysis", "Surface analysis"
+
+    def arguments(self, doc):
         faces = grouped_selection("Face", "Faces", "faces (or objects with faces) to analyse")
-        code = f"{ANALYSIS}.make_analysis({doc_expr(doc)}, {_links_expr(doc, faces)}, mode='Gaussian')"
-        return commands.create_in_transaction(doc, "Surface analysis", ANALYSIS, code, edit=False)[0]
+        return f"{links_expr(faces)}, mode='Gaussian'"
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
-        face = wavy_surface(doc)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, face.Name, "Face1")
+        commands.select(doc, (wavy_surface(doc), "Face1"))
 
 
 def triangular_points(n=3):
@@ -100,17 +94,17 @@ def triangular_points(n=3):
     return out
 
 
-class TriangularPatchCommand(BaseCommand):
+class TriangularPatchCommand(SurfaceCommand):
     NAME = "CAGD_TriangularPatch"
-    ICON = "CAGD_TriangularPatch"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TriangularPatch", "Triangular Bézier patch")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TriangularPatch",
                                 "Triangular Bézier patch whose control points are the selected vertices: 3, 6, 10,\n"
                                 "15 ... of them, in the order (i, j, n-i-j) for i = 0..n, j = 0..n-i. The control\n"
                                 "net is drawn; the points stay linked to the vertices.")
 
-    def run(self, doc):
-        from cagd_wb.gui.cmd_curves import selected_vertices
+    MAKE, TITLE = "make_triangular", "Triangular patch"
+
+    def arguments(self, doc):
         links = selected_vertices(3)
         count, n = len(links), 1
         while (n + 1) * (n + 2) // 2 < count:
@@ -118,22 +112,11 @@ class TriangularPatchCommand(BaseCommand):
         if (n + 1) * (n + 2) // 2 != count:
             raise SelectionError(f"select a triangular number of vertices (3, 6, 10, 15, ...) for a patch of "
                                  f"degree n ((n+1)(n+2)/2 points); {count} selected")
-        items = ", ".join(f"({doc_expr(doc)}.getObject({o.Name!r}), {s!r})" for o, s in links)
-        code = f"{TOOLS}.make_triangular({doc_expr(doc)}, vertices=[{items}])"
-        return commands.create_in_transaction(doc, "Triangular patch", TOOLS, code, edit=False)[0]
+        return f"vertices={links_expr(links)}"
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
-        made = []
-        for k, (x, y, z) in enumerate(triangular_points()):
-            p = doc.addObject("Part::Vertex", f"TriPoint{k}")
-            p.X, p.Y, p.Z = x, y, z
-            made.append(p)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        for p in made:
-            Gui.Selection.addSelection(doc.Name, p.Name, "Vertex1")
+        prepare_points(doc, triangular_points(), "TriPoint")
 
 
 def selected_mesh():
@@ -146,7 +129,6 @@ def selected_mesh():
 
 class LoopSubdivideCommand(BaseCommand):
     NAME = "CAGD_LoopSubdivide"
-    ICON = "CAGD_LoopSubdivide"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide", "Loop subdivision")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide",
                                 "Loop subdivision of the selected triangle mesh (Levels steps, boundary edges kept\n"
@@ -154,19 +136,16 @@ class LoopSubdivideCommand(BaseCommand):
 
     def run(self, doc):
         mesh = selected_mesh()
-        src = f"{doc_expr(doc)}.getObject({mesh.Name!r})"
+        src = obj_expr(mesh)
         code = [f"{TOOLS}.make_loop({doc_expr(doc)}, {src}, levels=2)", f"{src}.Visibility = False"]
         return commands.create_in_transaction(doc, "Loop subdivision", TOOLS, code, edit=False)[0]
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.occ.surfaces import box_mesh
         m = doc.addObject("Mesh::Feature", "LoopCube")
         m.Mesh = box_mesh(20.0)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, m.Name)
+        commands.select(doc, m)
 
 
 def network_edges(doc, name="GordonNetwork", z_scale=1.0):
@@ -190,28 +169,24 @@ def network_edges(doc, name="GordonNetwork", z_scale=1.0):
     return _part_feature(doc, name, Part.Compound(edges))
 
 
-class GordonCommand(BaseCommand):
+class GordonCommand(SurfaceCommand):
     NAME = "CAGD_Gordon"
-    ICON = "CAGD_Gordon"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Gordon", "Gordon surface")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Gordon",
                                 "B-spline surface through a network of curves: select its edges or sketches (both\n"
                                 "directions, any order). The intersection tolerance used is a read-only property.")
 
-    def run(self, doc):
-        curves = grouped_selection("Edge", "Edges", "the edges (or sketches) of a curve network: at least 2 "
-                                   "curves in each direction")
-        code = f"{TOOLS}.make_gordon({doc_expr(doc)}, {_links_expr(doc, curves)})"
-        return commands.create_in_transaction(doc, "Gordon surface", TOOLS, code, edit=False)[0]
+    MAKE, TITLE = "make_gordon", "Gordon surface"
+
+    def arguments(self, doc):
+        return links_expr(grouped_selection("Edge", "Edges", "the edges (or sketches) of a curve network: at "
+                                            "least 2 curves in each direction"))
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         net = network_edges(doc, z_scale=0.5)
         doc.recompute()
-        Gui.Selection.clearSelection()
-        for k in range(len(net.Shape.Edges)):
-            Gui.Selection.addSelection(doc.Name, net.Name, f"Edge{k + 1}")
+        commands.select(doc, *[(net, f"Edge{k + 1}") for k in range(len(net.Shape.Edges))])
 
 
 def c1_faces(doc, prefix="Join"):
@@ -254,55 +229,45 @@ def selected_two_faces():
     return faces
 
 
-class ContinuityCommand(BaseCommand):
+class ContinuityCommand(SurfaceCommand):
     NAME = "CAGD_Continuity"
-    ICON = "CAGD_Continuity"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Continuity", "Continuity of a join")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Continuity",
                                 "C^n order of two selected faces across their common edge (§15.5): the edge is\n"
                                 "drawn in the colour of the order (C0 red, C1 orange, C2 green, C3+ blue).")
 
-    def run(self, doc):
+    MAKE, TITLE = "make_continuity", "Continuity"
+
+    def arguments(self, doc):
         (a, sa), (b, sb) = selected_two_faces()
-        code = (f"{TOOLS}.make_continuity({doc_expr(doc)}, ({doc_expr(doc)}.getObject({a.Name!r}), {sa!r}), "
-                f"({doc_expr(doc)}.getObject({b.Name!r}), {sb!r}))")
-        return commands.create_in_transaction(doc, "Continuity", TOOLS, code, edit=False)[0]
+        return f"{link_expr(a, sa)}, {link_expr(b, sb)}"
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         a, b = c1_faces(doc)
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, a.Name, "Face1")
-        Gui.Selection.addSelection(doc.Name, b.Name, "Face1")
+        commands.select(doc, (a, "Face1"), (b, "Face1"))
 
 
-class IsocurvesCommand(BaseCommand):
+class IsocurvesCommand(SurfaceCommand):
     NAME = "CAGD_Isocurves"
-    ICON = "CAGD_Isocurves"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Isocurves", "Isocurves")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Isocurves",
                                 "Exact isocurves of the selected face's surface as edges; Direction (u, v, both)\n"
                                 "and Count are properties.")
 
-    def run(self, doc):
+    MAKE, TITLE = "make_isocurves", "Isocurves"
+
+    def arguments(self, doc):
         picked = [(o, s) for o, s in complete_selection()]
         faces = [(o, s) for o, s in picked if s.startswith("Face")]
         faces += [(o, "Face1") for o, s in picked if not s and _has(o, "Faces") and len(o.Shape.Faces) == 1]
         if len(faces) != 1:
             raise SelectionError(f"select one face to draw its isocurves; {len(faces)} selected")
-        (obj, sub), = faces
-        code = f"{TOOLS}.make_isocurves({doc_expr(doc)}, ({obj_expr(obj)}, {sub!r}))"
-        return commands.create_in_transaction(doc, "Isocurves", TOOLS, code, edit=False)[0]
+        return link_expr(*faces[0])
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
-        face = wavy_surface(doc, "IsocurveSurface")
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, face.Name, "Face1")
+        commands.select(doc, (wavy_surface(doc, "IsocurveSurface"), "Face1"))
 
 
 COMMANDS = [SurfaceAnalysisCommand, TriangularPatchCommand, LoopSubdivideCommand, GordonCommand, ContinuityCommand,

@@ -19,15 +19,11 @@ import tempfile
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import BaseCommand, doc_expr, link_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD T-splines")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "T-splines")]
 ORDER = 60
-
-
-def _obj(doc, o):
-    return f"{doc_expr(doc)}.getObject({o.Name!r})"
 
 
 def _is_tspline(obj):
@@ -42,7 +38,6 @@ def create(doc, title, code, edit=False):
 
 class TSplineCommand(BaseCommand):
     NAME = "CAGD_TSpline"
-    ICON = "CAGD_TSpline"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSpline", "T-spline")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSpline",
                                 "T-spline from the selected B-spline face (odd degrees), or a default bicubic\n"
@@ -56,7 +51,7 @@ class TSplineCommand(BaseCommand):
             code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)})"
         elif len(faces) == 1 and len(picked) == 1:
             o, s = faces[0]
-            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, face=({_obj(doc, o)}, {s!r}))"
+            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, face={link_expr(o, s)})"
         else:
             raise SelectionError("select one B-spline face (or nothing, for a default patch); "
                                  f"{len(picked)} items selected")
@@ -66,21 +61,17 @@ class TSplineCommand(BaseCommand):
     def prepare_test(cls, doc):
         """A cubic B-spline face (Part feature), selected."""
         import FreeCAD
-        import FreeCADGui as Gui
         import Part
         surf = Part.BSplineSurface()
         poles = [[FreeCAD.Vector(10 * i, 10 * j, 3.0 * ((i + j) % 3)) for j in range(5)] for i in range(5)]
         surf.buildFromPolesMultsKnots(poles, [4, 1, 4], [4, 1, 4], [0, 0.5, 1], [0, 0.5, 1], False, False, 3, 3)
         feat = doc.addObject("Part::Feature", "TSplineSourceFace")
         feat.Shape = surf.toShape()
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, feat.Name, "Face1")
+        commands.select(doc, (feat, "Face1"))
 
 
 class TSplineToBSplineCommand(BaseCommand):
     NAME = "CAGD_TSplineToBSpline"
-    ICON = "CAGD_TSplineToBSpline"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline", "T-spline to B-spline faces")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline",
                                 "Select a T-spline: makes a Part shell of B-spline faces equal to it (exact,\n"
@@ -92,22 +83,18 @@ class TSplineToBSplineCommand(BaseCommand):
         if len(ts) != 1 or len(picked) != 1:
             raise SelectionError(f"select one T-spline ({len(ts)} T-splines among {len(picked)} items selected)")
         create(doc, "T-spline to B-spline faces",
-               f"cagd_wb.features.tspline.make_bspline_faces({doc_expr(doc)}, {_obj(doc, ts[0])})")
+               f"cagd_wb.features.tspline.make_bspline_faces({doc_expr(doc)}, {obj_expr(ts[0])})")
 
     @classmethod
     def prepare_test(cls, doc):
-        import FreeCADGui as Gui
         from cagd_wb.features import tspline
         obj = tspline.make_tspline(doc, name="TSplineToConvert")
         tspline.insert_points(obj, [(0.25, 0.5)])
-        doc.recompute()
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(doc.Name, obj.Name)
+        commands.select(doc, obj)
 
 
 class TSplineImportCommand(BaseCommand):
     NAME = "CAGD_TSplineImport"
-    ICON = "CAGD_TSplineImport"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineImport", "Import T-spline (.tsm, .json)")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineImport",
                                 "Read a T-spline: Rhino / Fusion T-Splines .tsm (TS0200, any domain: holes,\n"

@@ -25,6 +25,9 @@ Every module ``cagd_wb/gui/cmd_<name>.py`` declares its own commands::
 
     COMMANDS = [BezierCurveCommand]                                 # the module's commands, in toolbar order
 
+A command that only echoes one ``make_*`` call subclasses :class:`CreateCommand` and says which (``MODULE``,
+``MAKE``, ``TITLE``) and with what ``arguments(doc)``.
+
 ``InitGui.py`` calls :func:`register_all`, then :func:`toolbars` and :func:`menus`. The GUI test runs every
 command of every discovered module after its ``prepare_test``; a command that opens a task panel registers it
 with :func:`show_panel`, so the test (and any script) can reach it through :func:`active_panel`.
@@ -108,6 +111,38 @@ def doc_expr(doc):
 
 def obj_expr(obj):
     return f"{doc_expr(obj.Document)}.getObject({obj.Name!r})"
+
+
+def link_expr(obj, subs):
+    """The expression of a link ``(obj, subs)`` (``subs`` a name or a list of names)."""
+    return f"({obj_expr(obj)}, {subs!r})"
+
+
+def links_expr(links):
+    """The expression of a list of links ``[(obj, subs)]``."""
+    return "[" + ", ".join(link_expr(o, s) for o, s in links) + "]"
+
+
+def group_by_object(picked):
+    """``[(obj, [subs])]`` of picked ``(obj, sub)`` pairs, in pick order (an empty sub adds no name)."""
+    groups, order = {}, []
+    for obj, sub in picked:
+        if obj.Name not in groups:
+            groups[obj.Name] = (obj, [])
+            order.append(obj.Name)
+        if sub:
+            groups[obj.Name][1].append(sub)
+    return [groups[n] for n in order]
+
+
+def select(doc, *items):
+    """Recompute ``doc`` and select ``items`` in order: objects, or ``(obj, sub)`` pairs (test set-up)."""
+    import FreeCADGui as Gui
+    doc.recompute()
+    Gui.Selection.clearSelection()
+    for item in items:
+        obj, sub = item if isinstance(item, tuple) else (item, "")
+        Gui.Selection.addSelection(doc.Name, obj.Name, sub)
 
 
 @contextlib.contextmanager
@@ -202,7 +237,7 @@ class BaseCommand:
     """A FreeCAD command; subclasses set ``NAME``, ``ICON``, ``MENU_TEXT``, ``TOOLTIP`` and implement ``run``."""
 
     NAME = None
-    ICON = None
+    ICON = None  # resources/icons/<ICON>.svg; None: the icon named like the command
     MENU_TEXT = ""
     TOOLTIP = ""
     ACCEL = None
@@ -244,3 +279,21 @@ class BaseCommand:
     @classmethod
     def prepare_test(cls, doc):
         """Build in ``doc`` what the command needs and select it (GUI tests call this before the command)."""
+
+
+class CreateCommand(BaseCommand):
+    """A command that echoes one ``MODULE.MAKE(doc, <arguments>)`` call in a new transaction, recomputes and,
+    with ``EDIT``, opens the new object's task panel (OK commits, Cancel removes it)."""
+
+    MODULE = None  # e.g. "cagd_wb.features.curves"
+    MAKE = None    # e.g. "make_bezier"
+    TITLE = None   # the transaction's name (the undo menu shows it)
+    EDIT = True
+
+    def arguments(self, doc):
+        """The call's arguments after the document, as source; reads the selection (SelectionError when wrong)."""
+        raise NotImplementedError
+
+    def run(self, doc):
+        code = f"{self.MODULE}.{self.MAKE}({doc_expr(doc)}, {self.arguments(doc)})"
+        return create_in_transaction(doc, self.TITLE, self.MODULE, code, edit=self.EDIT)[0]

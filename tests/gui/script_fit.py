@@ -6,7 +6,8 @@
 3. CAGD_FFD on a cylinder: lattice net drawn, the table edits a point (live preview), a dragged point dropped
    moves the shape; OK is one undo step
 4. CAGD_Areas on a closed sketch: figures beside OCC's in the Report view and the panel
-5. nothing selected: each command says what to select and changes nothing; a zero tolerance is reported
+5. nothing selected: each command says what to select and changes nothing; a zero tolerance is reported;
+   a recompute under FreeCAD's progress bar, and one cancelled (the last shape stays, one Report line)
 6. save, reopen, recompute: the same figures, view providers rebuilt
 7. screenshots into $CAGD_SCREENSHOTS (docs/images): fit_whiskers.png, fit_fair.png, fit_ffd.png, fit_areas.png,
    and the five icons side by side (fit_icons.png)
@@ -213,6 +214,8 @@ def main():
         checks.expect("shape kept", abs(a.Shape.Length - length) < 1e-9)
         a.Tolerance = 0.05
         doc.recompute()
+    with checks.step("progress and cancel"):
+        check_progress(doc, objs["approx"])
     with checks.step("screenshots"):
         a, i, f, d, r = (objs[k] for k in ("approx", "interp", "fair", "ffd", "areas"))
         a.ViewObject.WhiskerScale = 0.0
@@ -256,6 +259,45 @@ def main():
                                                         "whiskers") and
                       hasattr(doc2.getObject(names["ffd"]).ViewObject.Proxy, "lines"))
     return checks.results()
+
+
+def check_progress(doc, a):
+    """A recompute under FreeCAD's progress bar (shown at once: delay 0) ends valid; one cancelled by the user
+    keeps the last shape, marks the object and says "cancelled" in the Report view."""
+    from cagd_wb import compat
+    from cagd_wb.core.progress import Cancellation
+    from cagd_wb.features import base
+    original = base.ProxyBase.progress
+    shown = []
+
+    class Watched(compat.FreeCADProgress):
+        def report(self, done, total):
+            super().report(done, total)
+            shown.append(self.indicator is not None or self.status_bar is not None)
+
+    try:
+        base.ProxyBase.progress = lambda self, obj: Watched(f"{obj.Label}: recompute", delay=0.0)
+        a.Tolerance = 0.04
+        doc.recompute()
+        testing.settle()
+        checks.expect("recompute under the progress bar is valid", "Invalid" not in a.State, a.State)
+        checks.expect("the fit's rounds drove the progress bar", shown and all(shown), shown)
+        length, bound = a.Shape.Length, a.Bound
+        msg = checks.provoke(f"{a.Label}: recompute: cancelled")
+        base.ProxyBase.progress = lambda self, obj: Cancellation(f"{obj.Label}: recompute", cancel_after=2)
+        a.Tolerance = 0.03
+        doc.recompute()
+        testing.settle()
+        checks.expect("cancelled: marked", "Invalid" in a.State or "Error" in a.State, a.State)
+        checks.expect("cancelled: the last shape stays", a.Shape.Length == length and a.Bound == bound)
+        checks.expect("cancelled: one Report line", testing.report_text().count(
+            f"{a.Label}: recompute cancelled; the last good shape is kept") == 1)
+        checks.expect("cancelled: the error names it", msg in a.getStatusString(), a.getStatusString())
+    finally:
+        base.ProxyBase.progress = original
+    a.Tolerance = 0.05
+    doc.recompute()
+    checks.expect("recomputes again after a cancel", "Invalid" not in a.State, a.State)
 
 
 def _figures(o):

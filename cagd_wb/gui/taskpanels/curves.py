@@ -1,12 +1,8 @@
 """Task panels of the curve features: control points in a table (Bézier, B-spline), comb scale and density."""
 from cagd_wb import compat
-from cagd_wb.gui.taskpanels import TransactionPanel
+from cagd_wb.gui.taskpanels.base import TransactionPanel, form_layout, link_text, status_label, table, tr
 
 COLUMNS = ("X", "Y", "Z", "Weight")
-
-
-def _tr(text):
-    return compat.translate("CAGD", text)
 
 
 class ControlPointsPanel(TransactionPanel):
@@ -20,22 +16,20 @@ class ControlPointsPanel(TransactionPanel):
         self.links = list(self.obj.Vertices)
         form = QtWidgets.QWidget()
         layout = QtWidgets.QVBoxLayout(form)
-        layout.addWidget(QtWidgets.QLabel(_tr("Control points of") + f" <b>{self.obj.Label}</b>"))
-        self.follow = QtWidgets.QCheckBox(_tr("Follow the linked vertices"))
-        self.follow.setToolTip(_tr("While checked, the control points are the positions of the selected "
+        layout.addWidget(QtWidgets.QLabel(tr("Control points of") + f" <b>{self.obj.Label}</b>"))
+        self.follow = QtWidgets.QCheckBox(tr("Follow the linked vertices"))
+        self.follow.setToolTip(tr("While checked, the control points are the positions of the selected "
                                    "vertices; editing a point in the table unlinks them."))
         self.follow.setChecked(bool(self.links))
         self.follow.setEnabled(bool(self.links))
         self.follow.toggled.connect(self.on_follow)
         layout.addWidget(self.follow)
-        self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
-        self.table.setHorizontalHeaderLabels([_tr(c) for c in COLUMNS])
-        self.table.setMinimumHeight(180)
+        self.table = table(COLUMNS, 180)
         self.table.horizontalHeader().setSectionResizeMode(QtWidgets.QHeaderView.Stretch)
         layout.addWidget(self.table)
         buttons = QtWidgets.QHBoxLayout()
-        self.add_button = QtWidgets.QPushButton(_tr("Add point"))
-        self.remove_button = QtWidgets.QPushButton(_tr("Remove point"))
+        self.add_button = QtWidgets.QPushButton(tr("Add point"))
+        self.remove_button = QtWidgets.QPushButton(tr("Remove point"))
         self.add_button.clicked.connect(self.on_add)
         self.remove_button.clicked.connect(self.on_remove)
         buttons.addWidget(self.add_button)
@@ -44,17 +38,14 @@ class ControlPointsPanel(TransactionPanel):
         self.degree = None
         if "Degree" in self.obj.PropertiesList:
             row = QtWidgets.QHBoxLayout()
-            row.addWidget(QtWidgets.QLabel(_tr("Degree")))
+            row.addWidget(QtWidgets.QLabel(tr("Degree")))
             self.degree = QtWidgets.QSpinBox()
             self.degree.setRange(1, 25)
             self.degree.setValue(int(self.obj.Degree))
             self.degree.valueChanged.connect(self.on_degree)
             row.addWidget(self.degree)
             layout.addLayout(row)
-        self.status = QtWidgets.QLabel("")
-        self.status.setStyleSheet("color: #c00000")
-        self.status.setWordWrap(True)
-        self.status.setVisible(False)
+        self.status = status_label()
         layout.addWidget(self.status)
         self.fill_table()
         self.table.cellChanged.connect(self.on_cell)
@@ -158,27 +149,12 @@ class CombPanel(TransactionPanel):
     ICON = "CAGD_CurvatureComb"
 
     def build_form(self):
-        _, _, QtWidgets = compat.qt()
-        form = QtWidgets.QWidget()
-        layout = QtWidgets.QFormLayout(form)
-        src, subs = self.obj.Edge if self.obj.Edge else (None, [])
-        where = f"{src.Label} {', '.join(subs)}" if src is not None else _tr("(no edge)")
-        layout.addRow(_tr("Edge"), QtWidgets.QLabel(where))
-        self.scale = QtWidgets.QDoubleSpinBox()
-        self.scale.setDecimals(4)
-        self.scale.setRange(0.0, 1e9)  # Scale >= 0 (execute refuses a negative one); 0: automatic
-        self.scale.setValue(float(self.obj.Scale))
-        self.scale.setToolTip(_tr("tooth length per unit curvature (>= 0; 0: automatic)"))
-        self.scale.valueChanged.connect(lambda v: self.set_property("Scale", float(v)))
-        layout.addRow(_tr("Scale"), self.scale)
-        self.density = QtWidgets.QSpinBox()
-        self.density.setRange(2, 5000)
-        self.density.setValue(int(self.obj.Density))
-        self.density.setToolTip(_tr("number of teeth"))
-        self.density.valueChanged.connect(lambda v: self.set_property("Density", int(v)))
-        layout.addRow(_tr("Density"), self.density)
-        self.status = QtWidgets.QLabel("")
-        self.status.setStyleSheet("color: #c00000")
-        self.status.setVisible(False)
+        form, layout = form_layout()
+        self.text_row(layout, "Edge", link_text(self.obj.Edge, "(no edge)"))
+        # Scale >= 0 (execute refuses a negative one); 0: automatic
+        self.scale = self.float_row(layout, "Scale", 0.0, 1e9, 4,
+                                    "tooth length per unit curvature (>= 0; 0: automatic)")
+        self.density = self.int_row(layout, "Density", 2, 5000, "number of teeth")
+        self.status = status_label()
         layout.addRow(self.status)
         return form

@@ -2,13 +2,9 @@
 the current row carries a dragger in the 3D view (drop it and the shape follows). OK is one undoable
 transaction, Cancel restores the lattice."""
 from cagd_wb import compat
-from cagd_wb.gui.taskpanels import TransactionPanel
+from cagd_wb.gui.taskpanels.base import TransactionPanel, spin_box, table, tr
 
 COLUMNS = ("i", "j", "k", "X", "Y", "Z")
-
-
-def _tr(text):
-    return compat.translate("CAGD", text)
 
 
 class FFDPanel(TransactionPanel):
@@ -20,27 +16,21 @@ class FFDPanel(TransactionPanel):
         o = self.obj
         form = QtWidgets.QWidget()
         layout = QtWidgets.QVBoxLayout(form)
-        src = o.Source.Label if o.Source is not None else _tr("(nothing)")
-        layout.addWidget(QtWidgets.QLabel(_tr("Deforms") + f" <b>{src}</b>"))
+        src = o.Source.Label if o.Source is not None else tr("(nothing)")
+        layout.addWidget(QtWidgets.QLabel(tr("Deforms") + f" <b>{src}</b>"))
         row = QtWidgets.QHBoxLayout()
         self.degrees = []
-        for name in ("DegreeU", "DegreeV", "DegreeW"):
-            box = QtWidgets.QSpinBox()
-            box.setRange(1, 6)
-            box.setValue(int(getattr(o, name)))
-            box.setToolTip(_tr("lattice degree along") + " " + name[-1].replace("U", "X").replace("V", "Y")
-                           .replace("W", "Z"))
+        for name, axis in (("DegreeU", "X"), ("DegreeV", "Y"), ("DegreeW", "Z")):
+            box = spin_box(1, 6, None, int(getattr(o, name)), tr("lattice degree along") + " " + axis)
             box.valueChanged.connect(lambda v, n=name: self.on_degree(n, int(v)))
             row.addWidget(QtWidgets.QLabel(name[-1]))
             row.addWidget(box)
             self.degrees.append(box)
         layout.addLayout(row)
-        self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
-        self.table.setHorizontalHeaderLabels(list(COLUMNS))
-        self.table.setMinimumHeight(220)
+        self.table = table(COLUMNS, 220)
         self.table.horizontalHeader().setSectionResizeMode(QtWidgets.QHeaderView.Stretch)
         layout.addWidget(self.table)
-        hint = QtWidgets.QLabel(_tr("Edit a point, or drag the dragger on the current row's point."))
+        hint = QtWidgets.QLabel(tr("Edit a point, or drag the dragger on the current row's point."))
         hint.setWordWrap(True)
         layout.addWidget(hint)
         inner = QtWidgets.QFormLayout()
@@ -122,8 +112,8 @@ class FFDPanel(TransactionPanel):
 
     def info_text(self):
         o = self.obj
-        return (f"{o.DeformedFaces} {_tr('faces')}, {o.DeformedEdges} {_tr('free edges')} "
-                f"{_tr('deformed exactly')}; {_tr('face degrees')} {o.Degrees or '-'}")
+        return (f"{o.DeformedFaces} {tr('faces')}, {o.DeformedEdges} {tr('free edges')} "
+                f"{tr('deformed exactly')}; {tr('face degrees')} {o.Degrees or '-'}")
 
     def reject(self):
         """Cancel; a lattice created by the command also gives its source back its visibility (a view property,

@@ -10,39 +10,18 @@
 The pencil toggles are view properties (not part of the document's transaction): Cancel restores them by hand.
 """
 from cagd_wb import compat
+from cagd_wb.core import quadmap as qm
+from cagd_wb.errors import CagdError
 from cagd_wb.features.quadmap import MAX_ISOLINES, MAX_SAMPLES
-from cagd_wb.gui.taskpanels import TransactionPanel
+from cagd_wb.gui.taskpanels.base import TransactionPanel, link_text, spin_box, tr
 
 CORNER_NAMES = ["Q00", "Q10", "Q01", "Q11"]
-
-
-def _tr(text):
-    return compat.translate("CAGD", text)
-
-
-def _source_text(links):
-    names = []
-    for obj, subs in links:
-        names.append(f"{obj.Label} {', '.join(subs)}".strip())
-    return "; ".join(names)
-
-
-def _spin(lo, hi, decimals, value, tooltip):
-    _, _, QtWidgets = compat.qt()
-    box = QtWidgets.QDoubleSpinBox()
-    box.setDecimals(decimals)
-    box.setRange(lo, hi)
-    box.setValue(float(value))
-    box.setToolTip(tooltip)
-    return box
 
 
 def solved_corner(obj):
     """Index (0..3, order Q00, Q10, Q01, Q11) of the corner whose weight (21.6) solves, or None if unknown."""
     if obj.FreeCorner != "auto":
         return CORNER_NAMES.index(obj.FreeCorner)
-    from cagd_wb.core import quadmap as qm
-    from cagd_wb.errors import CagdError
     try:
         pts, frame = obj.Proxy.frame(obj)
         return int(qm.default_free_corner(frame.to_local(pts)))
@@ -62,46 +41,29 @@ class QuadPanel(TransactionPanel):
     ICON = "CAGD_BirationalQuad"
     VIEW_PROPS = ("ShowPencils", "ShowExtensions")
 
-    def build_form(self):
+    def add_rows(self, layout):
         _, _, QtWidgets = compat.qt()
         vobj = self.obj.ViewObject
         self.view_before = {p: getattr(vobj, p) for p in self.VIEW_PROPS if vobj is not None and hasattr(vobj, p)}
-        form = QtWidgets.QWidget()
-        layout = QtWidgets.QFormLayout(form)
-        source = _source_text(self.obj.Source) or _tr("(stored corners)")
-        layout.addRow(_tr("Corners"), QtWidgets.QLabel(source))
-        self.free = QtWidgets.QComboBox()
-        choices = list(self.obj.getEnumerationsOfProperty("FreeCorner"))
-        self.free.addItems(choices)
-        self.free.setCurrentIndex(choices.index(self.obj.FreeCorner))
-        self.free.setToolTip(_tr("the corner whose weight is solved from (21.6); auto: a collinear middle "
-                                 "corner, else the concave one, else Q01"))
-        self.free.currentIndexChanged.connect(lambda i: self.on_change("FreeCorner", choices[i]))
-        layout.addRow(_tr("Solved corner"), self.free)
+        self.text_row(layout, "Corners", link_text(self.obj.Source, "(stored corners)"))
+        self.free = self.choice_row(layout, "FreeCorner", "the corner whose weight is solved from (21.6); auto: a "
+                                    "collinear middle corner, else the concave one, else Q01", label="Solved corner")
         self.weights = []
         chosen = list(self.obj.ChosenWeights) or [1.0] * 4
         for i, name in enumerate(CORNER_NAMES):
-            box = _spin(-1e6, 1e6, 6, chosen[i], _tr(f"weight w{name[1:]} of corner {name}"))
+            box = spin_box(-1e6, 1e6, 6, float(chosen[i]), tr(f"weight w{name[1:]} of corner {name}"))
             box.valueChanged.connect(lambda v, i=i: self.set_weight(i, float(v)))
             layout.addRow(f"w{name[1:]}", box)
             self.weights.append(box)
-        self.isolines = QtWidgets.QSpinBox()
-        self.isolines.setRange(2, MAX_ISOLINES)
-        self.isolines.setValue(min(max(2, int(self.obj.Isolines)), MAX_ISOLINES))
-        self.isolines.setToolTip(_tr("isoparameter lines drawn per family"))
-        self.isolines.valueChanged.connect(lambda n: self.on_change("Isolines", int(n)))
-        layout.addRow(_tr("Isolines"), self.isolines)
-        self.pencils = QtWidgets.QCheckBox(_tr("Show the pencils and axis points"))
+        self.isolines = self.int_row(layout, "Isolines", 2, MAX_ISOLINES, "isoparameter lines drawn per family")
+        self.pencils = QtWidgets.QCheckBox(tr("Show the pencils and axis points"))
         self.pencils.setChecked(bool(self.view_before.get("ShowPencils", True)))
         self.pencils.toggled.connect(lambda b: self.set_view("ShowPencils", bool(b)))
         layout.addRow(self.pencils)
-        self.extensions = QtWidgets.QCheckBox(_tr("Extend the isolines to the axis points"))
+        self.extensions = QtWidgets.QCheckBox(tr("Extend the isolines to the axis points"))
         self.extensions.setChecked(bool(self.view_before.get("ShowExtensions", True)))
         self.extensions.toggled.connect(lambda b: self.set_view("ShowExtensions", bool(b)))
         layout.addRow(self.extensions)
-        self.add_info_rows(layout)
-        self.show_info()
-        return form
 
     def set_weight(self, i, value):
         chosen = list(self.obj.ChosenWeights) or [1.0] * 4
@@ -136,11 +98,11 @@ class QuadPanel(TransactionPanel):
         o = self.obj
         w = ", ".join(f"{x:.6g}" for x in o.Weights)
         finite = list(o.AxisFinite) or [False, False]
-        axes = [(_vec_text(v) if ok else _tr("at infinity")) for v, ok in zip((o.AxisS, o.AxisT), finite)]
+        axes = [(_vec_text(v) if ok else tr("at infinity")) for v, ok in zip((o.AxisS, o.AxisT), finite)]
         free = solved_corner(o)
         solved = CORNER_NAMES[free] if free is not None else "?"
-        return (f"{_tr('Weights')} (w00, w10, w01, w11): {w}    {_tr('solved')}: {solved}\n"
-                f"{_tr('Kind')}: {o.Kind}    rho: {o.Rho:.6g}\n"
+        return (f"{tr('Weights')} (w00, w10, w01, w11): {w}    {tr('solved')}: {solved}\n"
+                f"{tr('Kind')}: {o.Kind}    rho: {o.Rho:.6g}\n"
                 f"A_s: {axes[0]}\nA_t: {axes[1]}")
 
     def reject(self):
@@ -159,40 +121,25 @@ class MapPointsPanel(TransactionPanel):
     TITLE = "Map points"
     ICON = "CAGD_MapPoints"
 
-    def build_form(self):
-        _, _, QtWidgets = compat.qt()
+    def add_rows(self, layout):
         o = self.obj
-        form = QtWidgets.QWidget()
-        layout = QtWidgets.QFormLayout(form)
-        layout.addRow(_tr("Quad"), QtWidgets.QLabel(o.Quad.Label if o.Quad is not None else _tr("(none)")))
-        mapped = "; ".join(s for s in (_source_text(o.Points), ", ".join(x.Label for x in o.Objects)) if s)
-        layout.addRow(_tr("Mapped"), QtWidgets.QLabel(mapped or _tr("(nothing)")))
-        self.samples = QtWidgets.QSpinBox()
-        self.samples.setRange(2, MAX_SAMPLES)
-        self.samples.setValue(min(max(2, int(o.Samples)), MAX_SAMPLES))
-        self.samples.setToolTip(_tr("samples per edge"))
-        self.samples.valueChanged.connect(lambda n: self.on_change("Samples", int(n)))
-        layout.addRow(_tr("Samples"), self.samples)
-        self.size = _spin(0.0, 1e6, 4, o.SquareSize, _tr("edge length of the drawn unit square (0: the quad's size)"))
-        self.size.valueChanged.connect(lambda v: self.on_change("SquareSize", float(v)))
-        layout.addRow(_tr("Square size"), self.size)
-        self.placed = QtWidgets.QCheckBox(_tr("Place the square at"))
-        self.placed.setChecked(bool(o.SquarePlaced))
-        self.placed.setToolTip(_tr("off: the square is drawn beside the quad"))
-        self.placed.toggled.connect(lambda b: self.on_change("SquarePlaced", bool(b)))
-        layout.addRow(self.placed)
+        self.text_row(layout, "Quad", link_text(o.Quad, "(none)"))
+        mapped = "; ".join(s for s in (link_text(o.Points, ""), ", ".join(x.Label for x in o.Objects)) if s)
+        self.text_row(layout, "Mapped", mapped or tr("(nothing)"))
+        self.samples = self.int_row(layout, "Samples", 2, MAX_SAMPLES, "samples per edge")
+        self.size = self.float_row(layout, "SquareSize", 0.0, 1e6, 4,
+                                   "edge length of the drawn unit square (0: the quad's size)", label="Square size")
+        self.placed = self.check_row(layout, "SquarePlaced", "Place the square at",
+                                     "off: the square is drawn beside the quad")
         self.origin = []
         for k, axis in enumerate("xy"):
-            box = _spin(-1e6, 1e6, 4, getattr(o.SquareOrigin, axis),
-                        _tr(f"{axis} of the square's lower left corner in the quad's plane coordinates"))
+            box = spin_box(-1e6, 1e6, 4, float(getattr(o.SquareOrigin, axis)),
+                           tr(f"{axis} of the square's lower left corner in the quad's plane coordinates"))
             box.valueChanged.connect(lambda v: self.set_origin())
             box.setEnabled(bool(o.SquarePlaced))
             self.placed.toggled.connect(box.setEnabled)
-            layout.addRow(_tr(f"Origin {axis}"), box)
+            layout.addRow(tr(f"Origin {axis}"), box)
             self.origin.append(box)
-        self.add_info_rows(layout)
-        self.show_info()
-        return form
 
     def set_origin(self):
         import FreeCAD
@@ -205,5 +152,5 @@ class MapPointsPanel(TransactionPanel):
 
     def info_text(self):
         o = self.obj
-        return (f"{_tr('Mapped points')}: {len(o.Parameters)}    {_tr('on the singular line')}: {o.Singular}\n"
-                f"{_tr('Round trip')} max |forward(inverse(P)) - P|: {o.RoundTrip:.3g} mm")
+        return (f"{tr('Mapped points')}: {len(o.Parameters)}    {tr('on the singular line')}: {o.Singular}\n"
+                f"{tr('Round trip')} max |forward(inverse(P)) - P|: {o.RoundTrip:.3g} mm")

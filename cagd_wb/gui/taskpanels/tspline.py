@@ -13,13 +13,10 @@ OK commits everything as one undoable transaction (echoed as a macro); Cancel re
 """
 from cagd_wb import compat
 from cagd_wb.features.base import message_of
-from cagd_wb.gui.taskpanels import TransactionPanel
+from cagd_wb.features.tspline import export_json, set_tspline
+from cagd_wb.gui.taskpanels.base import TransactionPanel, spin_box, status_label, table, tr
 
 COLUMNS = ("i", "j", "s", "t", "X", "Y", "Z", "Weight")
-
-
-def _tr(text):
-    return compat.translate("CAGD", text)
 
 
 class TSplinePanel(TransactionPanel):
@@ -33,35 +30,27 @@ class TSplinePanel(TransactionPanel):
         self.info = QtWidgets.QLabel("")
         self.info.setWordWrap(True)
         layout.addWidget(self.info)
-        self.table = QtWidgets.QTableWidget(0, len(COLUMNS))
-        self.table.setHorizontalHeaderLabels([_tr(c) for c in COLUMNS])
-        self.table.setMinimumHeight(220)
+        self.table = table(COLUMNS, 220)
         self.table.setSelectionBehavior(QtWidgets.QAbstractItemView.SelectRows)
         layout.addWidget(self.table)
-        box = QtWidgets.QGroupBox(_tr("Insert control point"))
+        box = QtWidgets.QGroupBox(tr("Insert control point"))
         row = QtWidgets.QFormLayout(box)
         self.edge = QtWidgets.QComboBox()
-        self.edge.setToolTip(_tr("the T-mesh edge to insert on (knot coordinates of its ends)"))
-        row.addRow(_tr("Edge"), self.edge)
-        self.fraction = QtWidgets.QDoubleSpinBox()
-        self.fraction.setRange(0.0, 1.0)
+        self.edge.setToolTip(tr("the T-mesh edge to insert on (knot coordinates of its ends)"))
+        row.addRow(tr("Edge"), self.edge)
+        self.fraction = spin_box(0.0, 1.0, 4, 0.5,
+                                 tr("position along the edge in its knot interval (0: first end, 1: second)"))
         self.fraction.setSingleStep(0.05)
-        self.fraction.setDecimals(4)
-        self.fraction.setValue(0.5)
-        self.fraction.setToolTip(_tr("position along the edge in its knot interval (0: first end, 1: second)"))
-        row.addRow(_tr("Position"), self.fraction)
-        self.insert_button = QtWidgets.QPushButton(_tr("Insert"))
-        self.insert_button.setToolTip(_tr("local refinement (§15.7.5): the surface does not change"))
+        row.addRow(tr("Position"), self.fraction)
+        self.insert_button = QtWidgets.QPushButton(tr("Insert"))
+        self.insert_button.setToolTip(tr("local refinement (§15.7.5): the surface does not change"))
         self.insert_button.clicked.connect(self.on_insert)
         row.addRow(self.insert_button)
         layout.addWidget(box)
-        self.export_button = QtWidgets.QPushButton(_tr("Export .json…"))
+        self.export_button = QtWidgets.QPushButton(tr("Export .json…"))
         self.export_button.clicked.connect(self.on_export)
         layout.addWidget(self.export_button)
-        self.status = QtWidgets.QLabel("")
-        self.status.setStyleSheet("color: #c00000")
-        self.status.setWordWrap(True)
-        self.status.setVisible(False)
+        self.status = status_label()
         layout.addWidget(self.status)
         self.fill()
         self.table.cellChanged.connect(self.on_cell)
@@ -95,8 +84,8 @@ class TSplinePanel(TransactionPanel):
         self.edge.clear()
         for a, b in self.edges:
             self.edge.addItem(f"{a}–{b}: ({st[a, 0]:.4g}, {st[a, 1]:.4g}) – ({st[b, 0]:.4g}, {st[b, 1]:.4g})")
-        self.info.setText(f"<b>{self.obj.Label}</b>: {ts.count} " + _tr("control points") + ", "
-                          f"{ts.mesh.t_junctions().size} " + _tr("T-junctions") + f", {ts.classify()}")
+        self.info.setText(f"<b>{self.obj.Label}</b>: {ts.count} " + tr("control points") + ", "
+                          f"{ts.mesh.t_junctions().size} " + tr("T-junctions") + f", {ts.classify()}")
 
     def row_values(self, k):
         vals = []
@@ -151,7 +140,6 @@ class TSplinePanel(TransactionPanel):
         ts = self.tspline().insert([(float(s), float(t))])
         for name, value in _properties(ts).items():
             self.set_property(name, value, preview=False)
-        from cagd_wb.features.tspline import set_tspline
         set_tspline(self.obj, ts)
         ok = self.preview()
         self.fill()
@@ -160,7 +148,7 @@ class TSplinePanel(TransactionPanel):
     def on_insert(self):
         k = self.edge.currentIndex()
         if not 0 <= k < len(self.edges):
-            self.show_status(_tr("pick an edge first"))
+            self.show_status(tr("pick an edge first"))
             return
         a, b = self.edges[k]
         st = self.tspline().anchor_values()
@@ -173,9 +161,8 @@ class TSplinePanel(TransactionPanel):
 
     def on_export(self):
         _, _, QtWidgets = compat.qt()
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(self.form, _tr("Export T-mesh"), "", "cagd-tmesh (*.json)")
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(self.form, tr("Export T-mesh"), "", "cagd-tmesh (*.json)")
         if path:
-            from cagd_wb.features.tspline import export_json
             export_json(self.obj, path)
 
     def hide_dragger(self):
