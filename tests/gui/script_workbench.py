@@ -17,6 +17,7 @@
 import base64
 import json
 import os
+import re
 import tempfile
 import zipfile
 
@@ -359,7 +360,41 @@ def check_save_reopen(doc):
         checks.expect("control polygon rebuilt by attach()", all(
             o.ViewObject.Proxy.coords.point.getNum() == len(o.Points) for o in doc.Objects
             if o.Name in kinds and getattr(o.Proxy, "TYPE", "") in curve_types))
+    with checks.step("reopen a file saved before the view providers moved"):
+        check_old_module_paths(path, kinds)
+        FreeCAD.setActiveDocument(doc.Name)
+        Gui.setActiveDocument(doc.Name)
     return FreeCAD.ActiveDocument
+
+
+NEW_MODULE = r'module="cagd_wb\.gui\.viewproviders\.([a-z_]+)"'
+
+
+def old_module(match):
+    """The module a view provider had before ``cagd_wb/gui/viewproviders/`` became a package."""
+    name = match.group(1)
+    return 'module="cagd_wb.gui.viewproviders"' if name == "curves" else f'module="cagd_wb.gui.vp_{name}"'
+
+
+def check_old_module_paths(path, kinds):
+    """``path`` with GuiDocument.xml naming the old modules (``cagd_wb.gui.viewproviders``, ``cagd_wb.gui.vp_*``)
+    opens with the same view providers, their Coin nodes rebuilt."""
+    old = path.replace(".FCStd", "-old-paths.FCStd")
+    with zipfile.ZipFile(path) as src, zipfile.ZipFile(old, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "GuiDocument.xml":
+                text, count = re.subn(NEW_MODULE, old_module, data.decode())
+                checks.expect("the file names the new modules", count >= len(kinds), count)
+                data = text.encode()
+            dst.writestr(item, data)
+    doc = FreeCAD.openDocument(old)
+    again = {o.Name: (type(getattr(o, "Proxy", None)).__name__, type(getattr(o.ViewObject, "Proxy", None)).__name__)
+             for o in doc.Objects if o.Name in kinds}
+    checks.expect("same view providers from the old module paths", again == kinds, (kinds, again))
+    checks.expect("their Coin nodes rebuilt", all(getattr(doc.getObject(n).ViewObject.Proxy, "built", False)
+                                                  for n in kinds))
+    FreeCAD.closeDocument(doc.Name)
 
 
 def _composite(path, size=(1400, 860)):
