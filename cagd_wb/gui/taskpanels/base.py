@@ -6,9 +6,9 @@ commits; Cancel aborts the transaction, which restores every property (and remov
 command that opened the panel: the command opens the transaction before it creates the object and passes
 ``creating=True``).
 
-The form rows that bind a widget to a property (:meth:`TransactionPanel.float_row`, :meth:`~TransactionPanel.
-int_row`, :meth:`~TransactionPanel.choice_row`, :meth:`~TransactionPanel.check_row`) read the property's value
-and preview every change; :func:`tr` translates a panel's text (context "CAGD").
+The form rows that bind a widget to a property (``float_row``, ``int_row``, ``choice_row``, ``check_row`` of
+:class:`TransactionPanel`) read the property's value and preview every change; ``text_row`` shows a label.
+:func:`tr` translates a panel's texts (context "CAGD"); the module's functions build the usual widgets.
 """
 import cagd_wb
 from cagd_wb import compat
@@ -116,7 +116,7 @@ class TransactionPanel:
             self.doc.openTransaction(f"Edit {obj.Label}")
         self.form = self.build_form()
         _, QtGui, _ = compat.qt()
-        self.form.setWindowTitle(compat.translate("CAGD", self.TITLE))
+        self.form.setWindowTitle(tr(self.TITLE))
         self.form.setWindowIcon(QtGui.QIcon(cagd_wb.icon(self.ICON)))
 
     # --- subclass interface -------------------------------------------------------------------------
