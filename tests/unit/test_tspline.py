@@ -9,7 +9,7 @@ from hypothesis import given, strategies as st
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline import TSpline
 from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients, refine_1d
-from cagd_wb.core.tspline.convert import merge_bsplines
+from cagd_wb.core.tspline.merge import merge_bsplines
 from cagd_wb.core.tspline.samples import default_patch, random_bspline, random_tspline
 from cagd_wb.errors import CagdError, DegreeError, DomainError, GeometryError, KnotVectorError, TopologyError
 from strategies import examples

@@ -5,5 +5,6 @@
 ``GeneralTSpline`` (:mod:`.general`), a ``TSpline`` on any union of faces.
 """
 from cagd_wb.core.tspline.surface import TSpline
+from cagd_wb.core.tspline import general  # noqa: F401  (registers GeneralTSpline for .tsm with TSpline.load)
 
 __all__ = ["TSpline"]

@@ -45,7 +45,7 @@ def bspline_matrix(ts):
     The B-spline space has every used knot line extended across the domain; its function ``(c, r)``
     lives on ``U[c .. c+p+1]`` x ``V[r .. r+q+1]``. Cached per topology.
     """
-    topo = ts._topo
+    topo = ts.topology_cache
     if "M" in topo:
         return topo["M"]
     sv, tv = ts.index_vectors
@@ -81,9 +81,9 @@ def to_bspline(ts):
     return BSplineSurface(p, q, np.array(ku), np.array(kv), pts, w if rational else None)
 
 
-def from_bspline(surface):
-    """The T-spline whose T-mesh is the full grid of a (non-periodic, odd-degree) B-spline surface."""
-    from cagd_wb.core.tspline.surface import TSpline
+def from_bspline(surface, cls):
+    """The T-spline (of class ``cls``, a :class:`.surface.TSpline`) whose T-mesh is the full grid of a
+    (non-periodic, odd-degree) B-spline surface."""
     p, q = surface.degree_u, surface.degree_v
     if p % 2 == 0 or q % 2 == 0:
         raise DegreeError(f"B-spline degrees ({p}, {q}): T-splines here need odd degrees")
@@ -100,7 +100,7 @@ def from_bspline(surface):
     edges = np.concatenate([np.stack([vid[:-1].ravel(), vid[1:].ravel()], 1),
                             np.stack([vid[:, :-1].ravel(), vid[:, 1:].ravel()], 1)])
     w = None if surface.weights is None else np.asarray(surface.weights, dtype=float).ravel()
-    return TSpline((p, q), surface.knots_u, surface.knots_v, anchors, pts.reshape(-1, 3), w, edges)
+    return cls((p, q), surface.knots_u, surface.knots_v, anchors, pts.reshape(-1, 3), w, edges)
 
 
 def to_bezier_patches(ts):
@@ -197,104 +197,3 @@ def is_analysis_suitable(ts):
     hit = ((h[:, None, 1] <= v[None, :, 0]) & (v[None, :, 0] <= h[:, None, 2]) &
            (v[None, :, 1] <= h[:, None, 0]) & (h[:, None, 0] <= v[None, :, 2]))
     return not bool(hit.any())
-
-
-def _mults(knots):
-    vals, counts = np.unique(np.asarray(knots, dtype=float), return_counts=True)
-    return dict(zip(vals.tolist(), counts.tolist()))
-
-
-def _occurrence_map(knots, merged):
-    """Index in ``merged`` of each position of ``knots`` (the o-th copy of a value goes to its o-th copy)."""
-    out, seen = [], {}
-    merged = np.asarray(merged)
-    for x in np.asarray(knots, dtype=float).tolist():
-        o = seen.get(x, 0)
-        seen[x] = o + 1
-        out.append(int(np.searchsorted(merged, x, "left")) + o)
-    return out
-
-
-def merge_bsplines(a, b, tol=1e-9):
-    """One gap-free T-spline from two B-spline surfaces that share an edge (Fig. 15.13).
-
-    ``a``'s boundary ``s = end`` must be ``b``'s boundary ``s = start`` (the same curve, possibly with
-    different t knot vectors); both clamped, of the same odd degrees and t range. ``b``'s s parameter is
-    shifted to continue ``a``'s. The seam column carries the union of both t knot vectors, so its rows
-    from ``b`` end in T-junctions on ``a``'s side and vice versa. The T-spline equals ``a`` and ``b`` on
-    their parts of the domain (p-fold seam knot: C0 there, as the two surfaces are).
-    """
-    from cagd_wb.core.bspline import BSplineCurve
-    from cagd_wb.core.tspline.surface import TSpline
-    p, q = a.degree_u, a.degree_v
-    if (b.degree_u, b.degree_v) != (p, q):
-        raise DegreeError(f"degrees differ: ({p}, {q}) and ({b.degree_u}, {b.degree_v})")
-    if p % 2 == 0 or q % 2 == 0:
-        raise DegreeError(f"degrees ({p}, {q}): T-splines here need odd degrees")
-    for srf, name in ((a, "first"), (b, "second")):
-        for k, d in ((srf.knots_u, p), (srf.knots_v, q)):
-            if not (np.all(k[:d + 1] == k[0]) and np.all(k[-d - 1:] == k[-1])):
-                raise GeometryError(f"the {name} surface must have clamped knot vectors")
-    va, vb = np.asarray(a.knots_v, float), np.asarray(b.knots_v, float)
-    if va[0] != vb[0] or va[-1] != vb[-1]:
-        raise GeometryError(f"t ranges differ: [{va[0]:g}, {va[-1]:g}] and [{vb[0]:g}, {vb[-1]:g}]")
-    ma, mb = _mults(va), _mults(vb)
-    vals = sorted(set(ma) | set(mb))
-    V = np.array([x for x in vals for _ in range(max(ma.get(x, 0), mb.get(x, 0)))])
-    ua = np.asarray(a.knots_u, float)
-    ub = np.asarray(b.knots_u, float) - float(b.knots_u[0]) + float(ua[-1])
-    sigma = float(ua[-1])
-    U = np.concatenate([ua[:-(p + 1)], [sigma] * p, ub[p + 1:]])
-    na, nb = a.points.shape[0], b.points.shape[0]
-    hs, ht = (p + 1) // 2, (q + 1) // 2
-
-    def seam_curve(srf, col):
-        w = None if srf.weights is None else srf.weights[col]
-        c = BSplineCurve(q, srf.knots_v, srf.points[col], w)
-        extra = []
-        m = _mults(srf.knots_v)
-        for x in vals:
-            extra += [x] * (max(ma.get(x, 0), mb.get(x, 0)) - m.get(x, 0))
-        return c.refine(extra) if extra else c
-
-    ca, cb = seam_curve(a, -1), seam_curve(b, 0)
-    gap = float(np.abs(ca.points - cb.points).max())
-    wa = np.ones(ca.points.shape[0]) if ca.weights is None else ca.weights
-    wb = np.ones(cb.points.shape[0]) if cb.weights is None else cb.weights
-    if gap > tol * max(1.0, float(np.abs(ca.points).max())) or np.abs(wa - wb).max() > tol:
-        raise GeometryError(f"the surfaces do not share the seam: their boundary curves differ by {gap:.3g}")
-    anchors, pts, wts = [], [], []
-    vid = {}
-
-    def add(i, j, x, w):
-        vid[(i, j)] = len(anchors)
-        anchors.append((i, j))
-        pts.append(x)
-        wts.append(w)
-
-    rows_a = [r + ht for r in range(a.points.shape[1])]
-    rows_a = [_occurrence_map(va, V)[r] for r in rows_a]
-    rows_b = [_occurrence_map(vb, V)[r + ht] for r in range(b.points.shape[1])]
-    aw = np.ones(a.points.shape[:2]) if a.weights is None else a.weights
-    bw = np.ones(b.points.shape[:2]) if b.weights is None else b.weights
-    for k in range(na - 1):
-        for l, r in enumerate(rows_a):
-            add(k + hs, r, a.points[k, l], aw[k, l])
-    seam = na - 1 + hs
-    for l in range(ca.points.shape[0]):
-        add(seam, l + ht, ca.points[l], wa[l])
-    for k in range(1, nb):
-        for l, r in enumerate(rows_b):
-            add(seam + k, r, b.points[k, l], bw[k, l])
-    edges = []
-    cols_a = list(range(hs, seam + 1))
-    cols_b = list(range(seam, seam + nb))
-    for cols, rows in ((cols_a, rows_a), (cols_b, rows_b)):
-        for r in rows:
-            edges += [(vid[(c, r)], vid[(c2, r)]) for c, c2 in zip(cols[:-1], cols[1:])]
-        for c in cols:
-            if c != seam:
-                edges += [(vid[(c, r)], vid[(c, r2)]) for r, r2 in zip(rows[:-1], rows[1:])]
-    srows = list(range(ht, ht + ca.points.shape[0]))
-    edges += [(vid[(seam, r)], vid[(seam, r2)]) for r, r2 in zip(srows[:-1], srows[1:])]
-    return TSpline((p, q), U, V, np.array(anchors), np.array(pts), np.array(wts), np.array(edges))

@@ -7,6 +7,7 @@ the knot lines of the blending functions over it into elements, and on each elem
 coefficients of every ``B_i`` (blossoms, :func:`.blend.bezier_coefficients`) give one rational Bézier net.
 """
 import bisect
+import json
 from math import comb
 
 import numpy as np
@@ -14,10 +15,10 @@ import numpy as np
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.tspline import tsm as tsmio
-from cagd_wb.core.tspline.blend import bezier_coefficients
-from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
+from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients
+from cagd_wb.core.tspline.halfedge import HalfEdgeMesh, facing_t_junctions
 from cagd_wb.core.tspline.surface import TSpline
-from cagd_wb.errors import ConvergenceError, DomainError, FormatError, GeometryError
+from cagd_wb.errors import CagdError, ConvergenceError, DomainError, FormatError, GeometryError
 
 MAX_SPLITS = 40  # knot insertions per face to make the weights positive (each halves an element)
 
@@ -101,7 +102,6 @@ class Rule1:
         that edge; TS0200 files leave it implied). In a face with crossing pairs the pair along t is joined
         first; a pair crossing an edge already added then faces that edge, not its partner, and stays apart.
         Returns the joined vertex pairs."""
-        from cagd_wb.core.tspline.halfedge import facing_t_junctions
         st = self.mesh.st
         prime = {}
         for v, blk in self.block.items():
@@ -199,7 +199,7 @@ class Rule1:
         return out
 
 
-class GeneralTSpline(TSpline):
+class GeneralTSpline(TSpline, suffix=".tsm"):
     """A T-spline read from a TS0200 ``.tsm`` file, on any union of faces in the parameter plane.
 
     Names shared with :class:`TSpline`: ``control_points``, ``weights``, ``degree``, ``count``,
@@ -232,6 +232,11 @@ class GeneralTSpline(TSpline):
         self.rule1 = Rule1(self.mesh, grips)
         self._vectors = self.rule1.vectors()
         self._cache = {}
+
+    @classmethod
+    def from_bytes(cls, data, name="<tsm>"):
+        """A T-spline from the bytes of a TS0200 file (:func:`.tsm.parse`)."""
+        return cls(tsmio.parse(data, name))
 
     # --- data ------------------------------------------------------------------------------------
     mesh = property(lambda self: self._hm)
@@ -285,7 +290,6 @@ class GeneralTSpline(TSpline):
     def is_analysis_suitable(self):
         """False when T-junctions face each other across a face unjoined (then extensions meet); True is not
         claimed for TS0200 models (their zero-interval corner blocks are not checked)."""
-        from cagd_wb.core.tspline.halfedge import facing_t_junctions
         return False if facing_t_junctions(self.mesh) else None
 
     def faces(self):
@@ -431,7 +435,6 @@ class GeneralTSpline(TSpline):
 
     def evaluate_direct(self, s, t):
         """(15.7) summed over every blending function (15.9) without extraction: slow, for checks."""
-        from cagd_wb.core.tspline.blend import basis_function
         s, t = self._params(s, t)
         self._locate(s, t)
         hp = self.homogeneous()
@@ -442,7 +445,6 @@ class GeneralTSpline(TSpline):
 
     def blending_sum(self, s, t):
         """``sum_i B_i(s, t)`` (weights left out): 1 on the domain for a T-spline with partition of unity."""
-        from cagd_wb.core.tspline.blend import basis_function
         s, t = self._params(s, t)
         out = np.zeros(s.size)
         for g, (ks, kt) in self._vectors.items():
@@ -535,12 +537,10 @@ class GeneralTSpline(TSpline):
         points, every other record byte for byte) or cagd-tmesh v2 (``.json``)."""
         low = str(path).lower()
         if low.endswith(".json"):
-            import json
             with open(path, "w") as fh:
                 json.dump(self.to_dict(), fh)
             return
         if not low.endswith(".tsm"):
-            from cagd_wb.errors import CagdError
             raise CagdError(f"a T-spline read from TS0200 saves as .tsm or .json, not {path!r}")
         with open(path, "wb") as fh:
             fh.write(self.to_tsm_bytes())
@@ -654,4 +654,5 @@ def load(path):
 
 
 def from_bytes(data, name="<tsm>"):
-    return GeneralTSpline(tsmio.parse(data, name))
+    """A :class:`GeneralTSpline` from the bytes of a TS0200 file."""
+    return GeneralTSpline.from_bytes(data, name)

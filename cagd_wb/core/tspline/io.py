@@ -19,6 +19,8 @@ import os
 
 import numpy as np
 
+from cagd_wb.core.tspline import ctsm, tsm
+from cagd_wb.core.tspline.to_tsm import tsm_bytes
 from cagd_wb.core.validate import as_degree
 from cagd_wb.errors import CagdError, FormatError, GeometryError, TopologyError
 
@@ -36,8 +38,9 @@ def to_dict(ts):
             "vertices": verts, "edges": [[int(a), int(b)] for a, b in ts.edges.tolist()]}
 
 
-def from_dict(d):
-    from cagd_wb.core.tspline.surface import TSpline
+def from_dict(d, cls, formats):
+    """A T-spline of class ``cls`` from a cagd-tmesh document; version 2 goes to ``formats[".tsm"]`` (the
+    TS0200 class, :attr:`.surface.TSpline.file_formats`)."""
     if not isinstance(d, dict):
         raise GeometryError(f"a cagd-tmesh document must be a JSON object, got {type(d).__name__}")
     if d.get("format") != FORMAT:
@@ -46,7 +49,6 @@ def from_dict(d):
         raise GeometryError(f"cagd-tmesh version {d.get('version')!r} is not supported (this reader knows "
                             f"{', '.join(map(str, VERSIONS))})")
     if d["version"] == 2:
-        from cagd_wb.core.tspline import general
         text = d.get("tsm")
         if not isinstance(text, str):
             raise GeometryError("cagd-tmesh version 2 needs the key 'tsm' holding the TS0200 text")
@@ -54,7 +56,7 @@ def from_dict(d):
             data = text.encode("latin-1")
         except UnicodeEncodeError:
             raise GeometryError("cagd-tmesh version 2: 'tsm' must hold the file's bytes as Latin-1") from None
-        return general.from_bytes(data, "<cagd-tmesh v2>")
+        return formats[".tsm"].from_bytes(data, "<cagd-tmesh v2>")
     for key in ("degree", "knots_s", "knots_t", "vertices"):
         if key not in d:
             raise GeometryError(f"cagd-tmesh document lacks the key {key!r}")
@@ -90,7 +92,7 @@ def from_dict(d):
         raise TopologyError("edges must be a list of [a, b] vertex pairs") from None
     if not np.all(np.isfinite(e)) or np.any(e != np.round(e)) or np.any(np.abs(e) > MAX_INDEX):
         raise TopologyError("edges must hold integer vertex numbers")
-    return TSpline(deg, d["knots_s"], d["knots_t"], arr[:, :2], arr[:, 2:5], arr[:, 5], e.astype(np.int64))
+    return cls(deg, d["knots_s"], d["knots_t"], arr[:, :2], arr[:, 2:5], arr[:, 5], e.astype(np.int64))
 
 
 def save(ts, path):
@@ -107,7 +109,6 @@ def save(ts, path):
         with open(path, "w") as fh:
             fh.write(write_tsm(ts))
     elif ext == ".tsm":
-        from cagd_wb.core.tspline.to_tsm import tsm_bytes
         data, _ = tsm_bytes(ts)  # clamped bicubic index-space T-splines (CagdError says why otherwise)
         with open(path, "wb") as fh:
             fh.write(data)
@@ -129,12 +130,12 @@ def _read_bytes(path, limit):
     return data
 
 
-def load(path):
-    """A T-spline from ``.json`` (cagd-tmesh v1/v2), ``.tsm`` (TS0200) or ``.ctsm`` (face-loop subset)."""
-    from cagd_wb.core.tspline import general, tsm
+def load(path, cls, formats):
+    """A T-spline (of class ``cls``) from ``.json`` (cagd-tmesh v1/v2), ``.ctsm`` (face-loop subset) or a
+    suffix in ``formats`` (``.tsm``, TS0200: ``formats[".tsm"].from_bytes``)."""
     ext = os.path.splitext(str(path))[1].lower()
-    if ext == ".tsm":
-        return general.from_bytes(_read_bytes(path, tsm.MAX_FILE_BYTES), str(path))
+    if ext in formats:
+        return formats[ext].from_bytes(_read_bytes(path, tsm.MAX_FILE_BYTES), str(path))
     if ext == ".json":
         data = _read_bytes(path, MAX_JSON_BYTES)
         if tsm.looks_binary(data):
@@ -149,7 +150,7 @@ def load(path):
             raise FormatError(f"{path} line {exc.lineno}: not valid JSON: {exc.msg}") from None
         except RecursionError:
             raise FormatError(f"{path}: JSON nested too deeply (a cagd-tmesh document is 3 levels deep)") from None
-        return from_dict(d)
+        return from_dict(d, cls, formats)
     if ext == ".ctsm":
         data = _read_bytes(path, tsm.MAX_FILE_BYTES)
         if tsm.looks_binary(data):
@@ -159,7 +160,7 @@ def load(path):
         except UnicodeDecodeError as exc:
             line = data[:exc.start].count(b"\n") + 1
             raise FormatError(f"{path} line {line}: byte {data[exc.start]:#04x} is not UTF-8") from None
-        return read_tsm(text, str(path))
+        return read_tsm(text, str(path), cls)
     raise CagdError(f"cannot load a T-spline from {ext!r}: use .json, .tsm or .ctsm")
 
 
@@ -217,250 +218,13 @@ def read_bext(d):
     return out
 
 
-# --- .ctsm (this workbench's own T-mesh as faces with knot intervals; not Rhino's .tsm) ---------------
-# The subset read here (docs/formats.md): ``v x y z [w]`` control points (numbered from 1), ``f a b c ...``
-# faces as counter-clockwise vertex loops in which a vertex that is not a corner of that face (a T-junction
-# on its side) carries the flag ``t`` (``7t``), ``ki a b d`` the knot interval d of edge a-b (default 1),
-# ``deg p q`` (default 3 3), ``star a`` a star point. Comments start with ``#``.
-
-_DIRS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # +s, +t, -s, -t
-
-
-def read_tsm(text, name="<tsm>"):
-    """A TSpline from ``.tsm`` text; star points (extraordinary vertices) are refused by name."""
-    from cagd_wb.core.tspline.surface import TSpline
-    verts, faces, intervals, stars, degree = [], [], {}, [], (3, 3)
-    for lineno, raw in enumerate(text.splitlines(), 1):
-        line = raw.split("#", 1)[0].split()
-        if not line:
-            continue
-        key, args = line[0].lower(), line[1:]
-        try:
-            if key == "v":
-                x = [float(a) for a in args]
-                if len(x) not in (3, 4):
-                    raise ValueError("v needs x y z [w]")
-                verts.append(x + [1.0] * (4 - len(x)))
-            elif key == "f":
-                loop = [(int(a.rstrip("tT")) - 1, a[-1] in "tT") for a in args]
-                faces.append((lineno, loop))
-            elif key == "ki":
-                a, b, d = int(args[0]) - 1, int(args[1]) - 1, float(args[2])
-                if d < 0:
-                    raise ValueError(f"knot interval {d:g} is negative")
-                intervals[frozenset((a, b))] = d
-            elif key == "deg":
-                if len(args) != 2:
-                    raise ValueError("deg needs two degrees p q")
-                degree = (as_degree(int(args[0]), "deg p", 1), as_degree(int(args[1]), "deg q", 1))
-            elif key == "star":
-                stars.append(int(args[0]))
-            else:
-                raise ValueError(f"unknown record {key!r}")
-        except (ValueError, IndexError) as exc:
-            raise GeometryError(f"{name} line {lineno}: {exc}") from None
-    if stars:
-        raise TopologyError(f"{name}: vertex {stars[0]} is a star point; T-meshes with star points (extraordinary "
-                            "vertices) are not supported")
-    n = len(verts)
-    if not faces:
-        raise TopologyError(f"{name}: no faces")
-    corner_count = [0] * n
-    side_count = [0] * n
-    edge_faces = {}
-    for fi, (lineno, loop) in enumerate(faces):
-        if any(not 0 <= v < n for v, _ in loop):
-            raise TopologyError(f"{name} line {lineno}: a face names a vertex that does not exist (1..{n})")
-        corners = [k for k, (_, flag) in enumerate(loop) if not flag]
-        if len(corners) != 4:
-            raise TopologyError(f"{name} line {lineno}: face {fi + 1} has {len(corners)} corners; a T-mesh face is "
-                                "a rectangle (mark T-junctions on its sides with 't')")
-        for k, (v, flag) in enumerate(loop):
-            (side_count if flag else corner_count)[v] += 1
-            a, b = v, loop[(k + 1) % len(loop)][0]
-            edge_faces.setdefault(frozenset((a, b)), []).append((fi, a, b))
-    boundary = set()
-    for e, fs in edge_faces.items():
-        if len(fs) > 2:
-            raise TopologyError(f"{name}: edge {'-'.join(str(v + 1) for v in sorted(e))} has {len(fs)} faces")
-        if len(fs) == 1:
-            boundary |= set(e)
-    for v in range(n):
-        c, s = corner_count[v], side_count[v]
-        ok = (c, s) in ((4, 0), (2, 1), (0, 2)) if v not in boundary else (c, s) in ((1, 0), (2, 0), (1, 1), (0, 1))
-        if c + s == 0:
-            raise TopologyError(f"{name}: vertex {v + 1} is in no face")
-        if not ok:
-            raise TopologyError(f"{name}: vertex {v + 1} is a star point (corner of {c} faces, on the side of "
-                                f"{s}); T-meshes with star points are not supported")
-    # orientation of every face: side m of face f runs along _DIRS[(m + rot[f]) % 4]
-    sides = []
-    for fi, (_, loop) in enumerate(faces):
-        corners = [k for k, (_, flag) in enumerate(loop) if not flag]
-        side_of = {}
-        for m in range(4):
-            k = corners[m]
-            while True:
-                a, b = loop[k][0], loop[(k + 1) % len(loop)][0]
-                side_of[(a, b)] = m
-                k = (k + 1) % len(loop)
-                if k == corners[(m + 1) % 4]:
-                    break
-        sides.append(side_of)
-    rot = [None] * len(faces)
-    rot[0] = 0
-    todo = [0]
-    while todo:
-        fi = todo.pop()
-        for (a, b), m in sides[fi].items():
-            d = (m + rot[fi]) % 4
-            for fj, a2, b2 in edge_faces[frozenset((a, b))]:
-                if fj == fi:
-                    continue
-                m2 = sides[fj][(a2, b2)]
-                want = (((d + 2) % 4) - m2) % 4  # the neighbour runs the edge the other way
-                if rot[fj] is None:
-                    rot[fj] = want
-                    todo.append(fj)
-                elif rot[fj] != want:
-                    raise TopologyError(f"{name}: faces {fi + 1} and {fj + 1} cannot both be rectangles of one "
-                                        "T-mesh (their sides disagree)")
-    if any(r is None for r in rot):
-        raise TopologyError(f"{name}: the faces do not form one connected mesh")
-    # knot coordinates from the intervals (origin at the first vertex)
-    step = {}
-    for fi, side_of in enumerate(sides):
-        for (a, b), m in side_of.items():
-            step[(a, b)] = _DIRS[(m + rot[fi]) % 4]
-            step[(b, a)] = tuple(-x for x in step[(a, b)])
-    nbrs = {}
-    for a, b in step:
-        nbrs.setdefault(a, []).append(b)
-    coord = {faces[0][1][0][0]: (0.0, 0.0)}
-    todo = list(coord)
-    while todo:
-        a = todo.pop()
-        for b in nbrs.get(a, []):
-            d = intervals.get(frozenset((a, b)), 1.0)
-            ds, dt = step[(a, b)]
-            c = (coord[a][0] + ds * d, coord[a][1] + dt * d)
-            if b not in coord:
-                coord[b] = c
-                todo.append(b)
-            elif max(abs(c[0] - coord[b][0]), abs(c[1] - coord[b][1])) > 1e-9 * (1 + abs(c[0]) + abs(c[1])):
-                raise TopologyError(f"{name}: knot intervals disagree at vertex {b + 1}: the sums on opposite "
-                                    "sides of a face differ (the first rule of §15.7.1)")
-    p, q = degree
-    idx = []
-    for axis, deg in ((0, p), (1, q)):
-        idx.append(_index_lines(n, coord, step, axis, (deg + 1) // 2))
-    (ci, ks), (cj, kt) = idx
-    hs, ht = (p + 1) // 2, (q + 1) // 2
-    anchors = np.array([[ci[v], cj[v]] for v in range(n)])
-    edges = [(a, b) for (a, b) in step if a < b]
-    arr = np.asarray(verts, dtype=float)
-    del hs, ht
-    return TSpline(degree, ks, kt, anchors, arr[:, :3], arr[:, 3], np.array(edges))
-
-
-def _index_lines(n, coord, step, axis, h):
-    """Index line of every vertex along ``axis`` and the knot vector: lines are the classes of vertices
-    joined by edges across ``axis``; lines with equal knots (zero intervals) are ordered by the zero-length
-    edges between them."""
-    parent = list(range(n))
-
-    def find(x):
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
-    other = 1 - axis
-    for (a, b), d in step.items():
-        if d[axis] == 0:  # an edge along the other direction keeps the line
-            parent[find(a)] = find(b)
-    val = {}
-    for v in range(n):
-        val.setdefault(find(v), coord[v][axis])
-    after = {}
-    for (a, b), d in step.items():
-        if d[axis] == 1 and coord[a][axis] == coord[b][axis]:  # zero interval: b's line after a's
-            after.setdefault(find(a), set()).add(find(b))
-    rank = {}
-
-    def depth(r, seen=()):
-        if r in rank:
-            return rank[r]
-        if r in seen:
-            raise TopologyError("zero knot intervals form a cycle")
-        preds = [x for x, s in after.items() if r in s]
-        rank[r] = 0 if not preds else 1 + max(depth(x, seen + (r,)) for x in preds)
-        return rank[r]
-
-    keys = sorted({(val[r], depth(r)) for r in val})
-    pos = {k: i + h for i, k in enumerate(keys)}
-    del other
-    line = [pos[(val[find(v)], depth(find(v)))] for v in range(n)]
-    lo, hi = keys[0][0], keys[-1][0]
-    knots = [lo] * h + [k[0] for k in keys] + [hi] * h
-    return line, knots
+def read_tsm(text, name="<tsm>", cls=None):
+    """A T-spline of class ``cls`` from ``.ctsm`` text (:func:`.ctsm.read`); with ``cls`` None, its
+    :class:`.ctsm.Parts` (the constructor arguments). Star points (extraordinary vertices) are refused by name."""
+    parts = ctsm.read(text, name)
+    return parts if cls is None else cls(*parts)
 
 
 def write_tsm(ts):
-    """``.tsm`` text of a T-spline (faces walked in index space; knot intervals on every edge)."""
-    from cagd_wb.core.tspline.tmesh import LEFT, RIGHT, UP
-    m = ts.mesh
-    flags = m.all_flags()
-    st = ts.anchor_values()
-    lines = [f"deg {ts.degree[0]} {ts.degree[1]}"]
-    for (x, y, z), w in zip(ts.control_points.tolist(), ts.weights.tolist()):
-        lines.append(f"v {x!r} {y!r} {z!r} {w!r}")
-    for a, b in ts.edges.tolist():
-        d = float(np.abs(st[a] - st[b]).sum())
-        lines.append(f"ki {a + 1} {b + 1} {d!r}")
-    import bisect
-    for k in range(ts.count):
-        if not (flags[k] & RIGHT and flags[k] & UP):
-            continue
-        loop = [(k, False)]
-        i, j = (int(x) for x in m.kij[k])  # line keys, as the line structures use
-        # bottom side: right until a vertex with an UP edge
-        row, ids = m.rows[j], m.row_ids[j]
-        c = bisect.bisect_left(row, i)
-        while True:
-            c += 1
-            v = ids[c]
-            if flags[v] & UP:
-                break
-            loop.append((v, True))
-        i1 = row[c]
-        loop.append((v, False))
-        col, cids = m.cols[i1], m.col_ids[i1]
-        r = bisect.bisect_left(col, j)
-        while True:
-            r += 1
-            v = cids[r]
-            if flags[v] & LEFT:
-                break
-            loop.append((v, True))
-        j1 = col[r]
-        loop.append((v, False))
-        row, ids = m.rows[j1], m.row_ids[j1]
-        c = bisect.bisect_left(row, i1)
-        while True:
-            c -= 1
-            v = ids[c]
-            if row[c] == i:
-                break
-            loop.append((v, True))
-        loop.append((v, False))
-        col, cids = m.cols[i], m.col_ids[i]
-        r = bisect.bisect_left(col, j1)
-        while True:
-            r -= 1
-            v = cids[r]
-            if col[r] == j:
-                break
-            loop.append((v, True))
-        lines.append("f " + " ".join(f"{v + 1}{'t' if flag else ''}" for v, flag in loop))
-    return "\n".join(lines) + "\n"
+    """``.ctsm`` text of an index-space T-spline (:func:`.ctsm.write`)."""
+    return ctsm.write(ts)

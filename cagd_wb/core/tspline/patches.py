@@ -25,6 +25,7 @@ from cagd_wb.core.tspline.positive import positive_weights
 
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline.blend import bezier_coefficients
+from cagd_wb.core.tspline.convert import bspline_matrix
 from cagd_wb.errors import GeometryError
 
 
@@ -111,7 +112,7 @@ def _sandwich(L, X, R):
 def patch_plan(ts):
     """The rectangles ``(a0, a1, b0, b1)`` of elements and, per rectangle, its knot vectors and the left
     inverses that give its poles from the Bézier nets. Depends on the topology only (cached)."""
-    topo = ts._topo
+    topo = ts.topology_cache
     if "patches" in topo:
         return topo["patches"]
     ext = ts.extraction
@@ -166,7 +167,6 @@ def to_bspline_patches(ts, check=True):
 def pole_counts(ts):
     """Control points: ``{"tspline": n, "bspline": all-lines-extended count, "patches": sum over patches,
     "faces": number of patches}`` (the seed's head-model comparison, §15.7)."""
-    from cagd_wb.core.tspline.convert import bspline_matrix
     _, (nu, nv), _ = bspline_matrix(ts)
     plan = patch_plan(ts)
     return {"tspline": int(ts.count), "bspline": int(nu * nv),

@@ -22,7 +22,7 @@ import numpy as np
 
 from cagd_wb.core.tspline.blend import split
 from cagd_wb.core.tspline.rows import Rows
-from cagd_wb.core.tspline.tmesh import TMesh, _between
+from cagd_wb.core.tspline.tmesh import TMesh, between
 from cagd_wb.errors import ConvergenceError, DomainError, TopologyError
 
 
@@ -72,8 +72,8 @@ class _Mesh:
             owned.add(key)
         return d[key]
 
-    s_vector = lambda self, a, b: TMesh._ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)  # noqa: E731
-    t_vector = lambda self, a, b: TMesh._ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)  # noqa: E731
+    s_vector = lambda self, a, b: TMesh.rule1_ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)  # noqa: E731
+    t_vector = lambda self, a, b: TMesh.rule1_ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)  # noqa: E731
 
     @staticmethod
     def _on(line, link, x):
@@ -106,7 +106,7 @@ class _Mesh:
             return True
         return False
 
-    def _place(self, a, b, changed):
+    def place(self, a, b, changed):
         """Put a vertex at (a, b) splitting whatever edges pass there (no new edges)."""
         k = self.n0 + len(self.new)
         self.version += 1
@@ -125,7 +125,7 @@ class _Mesh:
         m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
         for m in range(m0, m1):
             link[m] = True
-        for r in _between(self.keys_t, r0, r1):
+        for r in between(self.keys_t, r0, r1):
             if self._add_cross("row_cross", r, a):
                 changed.append(("row", r, a))
 
@@ -135,13 +135,13 @@ class _Mesh:
         m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
         for m in range(m0, m1):
             link[m] = True
-        for c in _between(self.keys_s, c0, c1):
+        for c in between(self.keys_s, c0, c1):
             if self._add_cross("col_cross", c, b):
                 changed.append(("col", c, b))
 
     def mesh(self, parent, kij):
         """The refined :class:`TMesh` sharing every unchanged line with ``parent``."""
-        return TMesh._from_parts(parent, kij, {name: getattr(self, name) for name in self._owned})
+        return TMesh.from_parts(parent, kij, {name: getattr(self, name) for name in self._owned})
 
     def add_vertex(self, a, b, along, changed):
         """Add a control point at (a, b); ``along`` ('s' or 't') is the ray direction that needs it, used
@@ -149,7 +149,7 @@ class _Mesh:
         if (a, b) in self.verts:
             return
         if self.on_hedge(a, b) or self.on_vedge(a, b):
-            self._place(a, b, changed)
+            self.place(a, b, changed)
         elif along == "t":  # join along column a between the crossings below and above
             cr = self.col_cross.get(a, [])
             m = bisect.bisect_left(cr, b)
@@ -158,8 +158,8 @@ class _Mesh:
             lo, hi = cr[m - 1], cr[m]
             for r in (lo, hi):
                 if (a, r) not in self.verts:
-                    self._place(a, r, changed)
-            self._place(a, b, changed)
+                    self.place(a, r, changed)
+            self.place(a, b, changed)
             self._link_v(a, lo, hi, changed)
         else:
             cr = self.row_cross.get(b, [])
@@ -169,8 +169,8 @@ class _Mesh:
             lo, hi = cr[m - 1], cr[m]
             for c in (lo, hi):
                 if (c, b) not in self.verts:
-                    self._place(c, b, changed)
-            self._place(a, b, changed)
+                    self.place(c, b, changed)
+            self.place(a, b, changed)
             self._link_h(b, lo, hi, changed)
 
     def _has(self, line, link, x, side):
@@ -237,179 +237,241 @@ def _value(keys, knots, key):
     return knots[bisect.bisect_left(keys, key)]
 
 
-def insert(ts, points, max_steps=100000, validate=False):
-    """Refine ``ts`` so that it holds control points at the knot coordinates ``points`` ``[(s, t), ...]``
-    (each on an existing edge), with the surface unchanged. Returns a new TSpline.
-
-    The refined mesh shares every line the refinement did not touch with ``ts``'s, and Rule 1 is
-    recomputed only for the anchors whose rays the new points cross, so the cost follows the change,
-    not the mesh size (apart from index shifts when a new knot value opens a new index line).
-    ``validate=True`` re-checks the whole refined mesh (the tests do; by construction it holds).
-    """
-    from cagd_wb.core.tspline.surface import TSpline
+def _snapped(ts, points):
+    """``points`` as an ``(n, 2)`` array inside the domain, values within rounding of a knot set to it."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     (s0, s1), (t0, t1) = ts.domain()
     for s, t in pts:
         if not (s0 <= s <= s1 and t0 <= t <= t1):
             raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside the domain [{s0:g}, {s1:g}] x [{t0:g}, {t1:g}]")
     pts = pts.copy()
-    for col, knots in ((0, ts.knots_s), (1, ts.knots_t)):  # snap values within rounding of a knot
+    for col, knots in ((0, ts.knots_s), (1, ts.knots_t)):
         scale = max(1.0, float(np.abs(knots).max()))
         for r in range(pts.shape[0]):
             near = int(np.argmin(np.abs(knots - pts[r, col])))
             if abs(knots[near] - pts[r, col]) <= 1e-12 * scale:
                 pts[r, col] = knots[near]
-    new_s = [s for s in pts[:, 0] if not np.any(ts.knots_s == s)]
-    new_t = [t for t in pts[:, 1] if not np.any(ts.knots_t == t)]
-    mesh, (sv, tv) = ts.mesh, ts._kv_rows  # Rule 1 as line keys, in row blocks (.rows)
-    if new_s or new_t:
-        mesh, (sv, tv) = _with_lines(mesh, (sv, tv), new_s, new_t)
-    keys_s, keys_t = mesh.keys_s, mesh.keys_t
-    work = _Mesh(mesh)
-    changed = []
-    for s, t in pts:
-        cand = [(keys_s[a], keys_t[b]) for a in _index_of(mesh.knots_s, s, "s")
-                for b in _index_of(mesh.knots_t, t, "t")]
-        hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
-        if not hit:
-            raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
-        a, b = hit[0]
-        if (a, b) not in work.verts:
-            work._place(a, b, changed)
-    for v in list(work.new):
-        work.join_facing(*v, changed)
-    pieces = {}
-    materialized = set()
+    return pts
 
-    def materialize(v):
-        k = work.verts.old(v)
-        if k is not None and k not in materialized:
-            materialized.add(k)
-            key = (tuple(sv.row(k).tolist()), tuple(tv.row(k).tolist()))
-            pieces.setdefault(v, {}).setdefault(key, {})[k] = 1.0
-            queue.add(v)
 
-    queue = set()
+class Refinement:
+    """One local refinement of a T-spline (§15.7.5), its state explicit.
 
-    settled = [-1]  # the mesh version at which a round of joins last found nothing to join
+    Topology phase (:meth:`topology`): the requested points are placed on their edges; ``pieces[v]`` holds,
+    per anchor ``v`` (line keys), the scaled blending functions centred there as ``{(s_vector, t_vector):
+    {old vertex: coefficient}}``; ``queue`` the anchors whose functions may disagree with Rule 1 on the
+    current mesh, ``changed`` the crossings added since their anchors were last queued. Each anchor taken
+    from the queue has its functions split (Violation 1, (15.14)-(15.17)) or a control point added
+    (Violation 2) until every function agrees with Rule 1.
 
-    def flush():
-        # join facing T-junctions until none is left; the anchors whose rays a change crosses are queued
-        # (queueing does not change the mesh, so all changes are taken before the next round of joins, and a
-        # round on a mesh that has not changed since a round found nothing is skipped)
+    Geometry phase (:meth:`geometry`): every final function is a scaled sum of old ones (15.21); the new
+    homogeneous control points are ``P~_j = sum_i c_i^j P_i`` (15.23), only for the touched points.
+    """
+
+    def __init__(self, ts, points, max_steps=100000):
+        self.ts, self.max_steps = ts, max_steps
+        self.points = _snapped(ts, points)
+        new_s = [s for s in self.points[:, 0] if not np.any(ts.knots_s == s)]
+        new_t = [t for t in self.points[:, 1] if not np.any(ts.knots_t == t)]
+        mesh, vectors = ts.mesh, ts.key_vector_rows  # Rule 1 as line keys, in row blocks (.rows)
+        if new_s or new_t:
+            mesh, vectors = _with_lines(mesh, vectors, new_s, new_t)
+        self.mesh, (self.sv, self.tv) = mesh, vectors
+        self.work = _Mesh(mesh)
+        self.changed = []  # crossings added to the mesh, their anchors not yet queued
+        self.pieces = {}  # anchor -> {(s_vector, t_vector): {old vertex: coefficient}}
+        self.materialized = set()  # old vertices whose function has been put into ``pieces``
+        self.queue = set()
+        self.settled = -1  # the mesh version at which a round of joins last found nothing to join
+
+    # --- topology phase ------------------------------------------------------------------------
+    def place_requested(self):
+        """Put a vertex at every requested point (each on an edge), then join facing T-junctions."""
+        work, mesh = self.work, self.mesh
+        keys_s, keys_t = mesh.keys_s, mesh.keys_t
+        for s, t in self.points:
+            cand = [(keys_s[a], keys_t[b]) for a in _index_of(mesh.knots_s, s, "s")
+                    for b in _index_of(mesh.knots_t, t, "t")]
+            hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
+            if not hit:
+                raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
+            a, b = hit[0]
+            if (a, b) not in work.verts:
+                work.place(a, b, self.changed)
+        for v in list(work.new):
+            work.join_facing(*v, self.changed)
+
+    def materialize(self, v):
+        """Put the old function of the vertex at anchor v (if any, once) into ``pieces`` and queue v."""
+        k = self.work.verts.old(v)
+        if k is not None and k not in self.materialized:
+            self.materialized.add(k)
+            key = (tuple(self.sv.row(k).tolist()), tuple(self.tv.row(k).tolist()))
+            self.pieces.setdefault(v, {}).setdefault(key, {})[k] = 1.0
+            self.queue.add(v)
+
+    def flush(self):
+        """Join facing T-junctions until none is left and queue the anchors whose rays a change crosses
+        (queueing does not change the mesh, so all changes are taken before the next round of joins, and a
+        round on a mesh that has not changed since a round found nothing is skipped)."""
+        work, changed = self.work, self.changed
         seen = False
         while True:
-            if work.version != settled[0]:
+            if work.version != self.settled:
                 before = work.version
                 for v in work.new:
                     work.join_facing(*v, changed)
                 if work.version == before:
-                    settled[0] = before
+                    self.settled = before
             if not changed:
                 break
             seen = True
             while changed:
                 for v in work.affected(changed.pop()):
-                    materialize(v)
-                    queue.add(v)
+                    self.materialize(v)
+                    self.queue.add(v)
         if seen:
-            queue.update(work.new)
+            self.queue.update(work.new)
 
-    flush()
-    steps = 0
-    while queue:
-        steps += 1
-        if steps > max_steps:
-            raise ConvergenceError(f"T-spline refinement did not settle after {max_steps} steps")
-        v = queue.pop()
-        group = pieces.get(v)
+    def add_vertex(self, v, a, b, along):
+        """Violation 2 (or a function centred where no vertex is yet): add the control point at (a, b)."""
+        self.work.add_vertex(a, b, along, self.changed)
+        self.work.join_facing(a, b, self.changed)
+        self.queue.add(v)
+        self.flush()
+
+    def _empty(self, nsv, ntv):
+        """Whether a function's support is empty (first and last knot equal in s or in t)."""
+        m = self.mesh
+        return (_value(m.keys_s, m.knots_s, nsv[0]) == _value(m.keys_s, m.knots_s, nsv[-1])
+                or _value(m.keys_t, m.knots_t, ntv[0]) == _value(m.keys_t, m.knots_t, ntv[-1]))
+
+    def split(self, v, coef, data):
+        """Violation 1: the function with coefficients ``coef`` becomes the scaled pieces ``data``."""
+        for (nsv, ntv), c in data:
+            if c == 0.0 or self._empty(nsv, ntv):
+                continue  # a zero coefficient, or an empty support: the function is zero
+            anc = (nsv[len(nsv) // 2], ntv[len(ntv) // 2])
+            g = self.pieces.setdefault(anc, {}).setdefault((nsv, ntv), {})
+            for i, x in coef.items():
+                g[i] = g.get(i, 0.0) + c * x
+            self.queue.add(anc)
+            if anc != v:
+                self.materialize(anc)
+
+    def step(self, v):
+        """Bring the functions centred at anchor v one action closer to Rule 1 on the current mesh."""
+        group = self.pieces.get(v)
         if not group:
-            continue
-        if v not in work.verts:
-            work.add_vertex(v[0], v[1], "s", changed)
-            work.join_facing(v[0], v[1], changed)
-            queue.add(v)
-            flush()
-            continue
-        rs, rt = work.s_vector(*v), work.t_vector(*v)
+            return
+        if v not in self.work.verts:
+            self.add_vertex(v, v[0], v[1], "s")
+            return
+        rule = (self.work.s_vector(*v), self.work.t_vector(*v))
         for key in list(group):
-            psv, ptv = key
-            if key == (rs, rt):
+            if key == rule:
                 continue
-            act = _resolve(mesh, psv, ptv, rs, rt)
+            act = _resolve(self.mesh, key[0], key[1], *rule)
             if act is None:
                 continue
             kind, data = act
             if kind == "split":
-                coef = group.pop(key)
-                for (nsv, ntv), c in data:
-                    if c == 0.0:
-                        continue
-                    if (_value(keys_s, mesh.knots_s, nsv[0]) == _value(keys_s, mesh.knots_s, nsv[-1])
-                            or _value(keys_t, mesh.knots_t, ntv[0]) == _value(keys_t, mesh.knots_t, ntv[-1])):
-                        continue  # empty support: the function is zero
-                    anc = (nsv[len(nsv) // 2], ntv[len(ntv) // 2])
-                    g = pieces.setdefault(anc, {}).setdefault((nsv, ntv), {})
-                    for i, x in coef.items():
-                        g[i] = g.get(i, 0.0) + c * x
-                    queue.add(anc)
-                    materialize(anc) if anc != v else None
-            else:  # Violation 2: add the control point Rule 1 must see
-                a, b, along = data
-                work.add_vertex(a, b, along, changed)
-                work.join_facing(a, b, changed)
-                queue.add(v)
-                flush()
+                self.split(v, group.pop(key), data)
+            else:
+                self.add_vertex(v, *data)
                 break
-        flush()
-    # --- geometry phase: (15.21)-(15.23): only the touched control points are recomputed ----------
-    # (the per-point arrays are row blocks, .rows: the new T-spline copies only the blocks it changes)
-    pts_old, w_old = ts._prow, ts._wrow
-    n_old = ts.count
-    new_ij = list(work.new)
-    touched = sorted(set(materialized) | {n_old + k for k in range(len(new_ij))})
-    old_kij = mesh.kij_rows
+        self.flush()
 
-    def anchor(k):
-        return tuple(int(x) for x in old_kij.row(k)) if k < n_old else new_ij[k - n_old]
+    def topology(self):
+        """The topology phase: place the points, then resolve violations until the queue is empty."""
+        self.place_requested()
+        self.flush()
+        steps = 0
+        while self.queue:
+            steps += 1
+            if steps > self.max_steps:
+                raise ConvergenceError(f"T-spline refinement did not settle after {self.max_steps} steps")
+            self.step(self.queue.pop())
 
-    rows, src, coefs = [], [], []
-    for r, k in enumerate(touched):
-        v = anchor(k)
-        group = pieces.get(v)
-        if not group:
-            raise TopologyError(f"refinement left the control point at index {_dense(mesh, v)} without a "
-                                f"blending function (Violation 3)")
-        if len(group) != 1:
-            raise TopologyError(f"refinement left {len(group)} different blending functions at index "
-                                f"{_dense(mesh, v)}")
-        for i, c in next(iter(group.values())).items():
-            rows.append(r)
-            src.append(i)
-            coefs.append(c)
-    src, inv = np.unique(np.asarray(src, dtype=np.int64), return_inverse=True)  # each source once
-    ws = w_old.take(src)
-    hp = np.concatenate([pts_old.take(src) * ws[:, None], ws[:, None]], axis=1)[inv]
-    H = np.zeros((len(touched), 4))
-    np.add.at(H, np.asarray(rows, dtype=np.int64), np.asarray(coefs)[:, None] * hp)
-    w_new = H[:, 3]
-    if np.any(w_new <= 0) or not np.all(np.isfinite(H)):
-        r = int(np.argwhere((w_new <= 0) | ~np.isfinite(H).all(axis=1))[0][0])
-        raise TopologyError(f"refinement gave a control point weight {w_new[r]:g}")
-    m = len(new_ij)
-    points = pts_old.with_rows(touched, H[:, :3] / w_new[:, None], np.zeros((m, 3)))
-    weights = w_old.with_rows(touched, w_new, np.zeros(m))
-    kij = old_kij.with_rows([], np.zeros((0, 2), dtype=np.int64), np.array(new_ij, dtype=np.int64).reshape(-1, 2))
-    new_mesh = work.mesh(mesh, kij)
-    anchors = [anchor(k) for k in touched]  # Rule 1 changed only where the refinement looked
-    ls, lt = sv.shape[1], tv.shape[1]
-    nsv = sv.with_rows(touched, np.array([work.s_vector(a, b) for a, b in anchors], dtype=np.int64).reshape(-1, ls),
-                       np.zeros((m, ls), dtype=np.int64))
-    ntv = tv.with_rows(touched, np.array([work.t_vector(a, b) for a, b in anchors], dtype=np.int64).reshape(-1, lt),
-                       np.zeros((m, lt), dtype=np.int64))
-    if validate:
-        new_mesh.validate()
-    return TSpline._make(new_mesh, points, weights, (nsv, ntv), trusted=True)
+    # --- geometry phase: (15.21)-(15.23), only the touched control points --------------------------
+    def _anchor(self, k):
+        n_old = self.ts.count
+        return tuple(int(x) for x in self.mesh.kij_rows.row(k)) if k < n_old else self.work.new[k - n_old]
+
+    def _coefficients(self, touched):
+        """COO rows of (15.21): ``(row, old vertex, coefficient)`` for every touched control point."""
+        rows, src, coefs = [], [], []
+        for r, k in enumerate(touched):
+            v = self._anchor(k)
+            group = self.pieces.get(v)
+            if not group:
+                raise TopologyError(f"refinement left the control point at index {_dense(self.mesh, v)} without "
+                                    f"a blending function (Violation 3)")
+            if len(group) != 1:
+                raise TopologyError(f"refinement left {len(group)} different blending functions at index "
+                                    f"{_dense(self.mesh, v)}")
+            for i, c in next(iter(group.values())).items():
+                rows.append(r)
+                src.append(i)
+                coefs.append(c)
+        return rows, src, coefs
+
+    def _homogeneous(self, touched):
+        """New homogeneous control points ``(len(touched), 4)`` by (15.23); weights must stay positive."""
+        rows, src, coefs = self._coefficients(touched)
+        src, inv = np.unique(np.asarray(src, dtype=np.int64), return_inverse=True)  # each source once
+        ws = self.ts.weight_rows.take(src)
+        hp = np.concatenate([self.ts.point_rows.take(src) * ws[:, None], ws[:, None]], axis=1)[inv]
+        H = np.zeros((len(touched), 4))
+        np.add.at(H, np.asarray(rows, dtype=np.int64), np.asarray(coefs)[:, None] * hp)
+        w_new = H[:, 3]
+        if np.any(w_new <= 0) or not np.all(np.isfinite(H)):
+            r = int(np.argwhere((w_new <= 0) | ~np.isfinite(H).all(axis=1))[0][0])
+            raise TopologyError(f"refinement gave a control point weight {w_new[r]:g}")
+        return H
+
+    def _vectors(self, touched, m):
+        """Rule-1 vectors (line keys) with the touched rows recomputed on the refined mesh."""
+        anchors = [self._anchor(k) for k in touched]  # Rule 1 changed only where the refinement looked
+        out = []
+        for rows, vector in ((self.sv, self.work.s_vector), (self.tv, self.work.t_vector)):
+            width = rows.shape[1]
+            fresh = np.array([vector(a, b) for a, b in anchors], dtype=np.int64).reshape(-1, width)
+            out.append(rows.with_rows(touched, fresh, np.zeros((m, width), dtype=np.int64)))
+        return tuple(out)
+
+    def geometry(self, validate=False):
+        """The refined T-spline (the per-point arrays are row blocks, :mod:`.rows`: it copies only the blocks
+        it changes)."""
+        ts, work = self.ts, self.work
+        new_ij = list(work.new)
+        m = len(new_ij)
+        touched = sorted(set(self.materialized) | {ts.count + k for k in range(m)})
+        H = self._homogeneous(touched)
+        w_new = H[:, 3]
+        points = ts.point_rows.with_rows(touched, H[:, :3] / w_new[:, None], np.zeros((m, 3)))
+        weights = ts.weight_rows.with_rows(touched, w_new, np.zeros(m))
+        kij = self.mesh.kij_rows.with_rows([], np.zeros((0, 2), dtype=np.int64),
+                                           np.array(new_ij, dtype=np.int64).reshape(-1, 2))
+        new_mesh = work.mesh(self.mesh, kij)
+        vectors = self._vectors(touched, m)
+        if validate:
+            new_mesh.validate()
+        return type(ts).from_mesh(new_mesh, points, weights, vectors, trusted=True)
+
+
+def insert(ts, points, max_steps=100000, validate=False):
+    """Refine ``ts`` so that it holds control points at the knot coordinates ``points`` ``[(s, t), ...]``
+    (each on an existing edge), with the surface unchanged. Returns a new TSpline (:class:`Refinement`).
+
+    The refined mesh shares every line the refinement did not touch with ``ts``'s, and Rule 1 is
+    recomputed only for the anchors whose rays the new points cross, so the cost follows the change,
+    not the mesh size (apart from index shifts when a new knot value opens a new index line).
+    ``validate=True`` re-checks the whole refined mesh (the tests do; by construction it holds).
+    """
+    refinement = Refinement(ts, points, max_steps)
+    refinement.topology()
+    return refinement.geometry(validate)
 
 
 def _dense(mesh, v):

@@ -4,10 +4,19 @@
 basis functions over the local knot vectors that Rule 1 infers from the T-mesh (:mod:`.tmesh`).
 Evaluation goes through Bézier extraction (:mod:`.extract`): the extraction operators depend on the
 topology only and are shared by every T-spline derived from this one by moving control points.
+
+Layering: this module sits above the algorithms it delegates to (:mod:`.convert`, :mod:`.patches`,
+:mod:`.editing`, :mod:`.refine`, :mod:`.io`); none of them imports it. They read a T-spline through its
+public attributes and build new ones through the class they are given (``type(ts).from_mesh``, ``cls``).
+A subclass for a file format (``GeneralTSpline`` for TS0200 ``.tsm``, :mod:`.general`) registers its suffix
+when it is defined (``class GeneralTSpline(TSpline, suffix=".tsm")``), so :meth:`TSpline.load` and
+:meth:`TSpline.from_dict` reach it without this module importing the subclass's (the package's
+``__init__`` imports both, so the registration has happened before any T-spline module is used).
 """
 import numpy as np
 
 from cagd_wb.core.bezier import check_domain
+from cagd_wb.core.tspline import convert, editing, io, patches, refine
 from cagd_wb.core.tspline import extract as ex
 from cagd_wb.core.tspline.blend import basis_function
 from cagd_wb.core.tspline.rows import Rows
@@ -23,6 +32,13 @@ class TSpline:
     positive, ``edges`` pairs of vertex numbers. See ``docs/formats.md`` for the index-space conventions.
     """
 
+    file_formats = {}  # file suffix -> the subclass that reads it (registered by __init_subclass__)
+
+    def __init_subclass__(cls, suffix=None, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if suffix is not None:
+            TSpline.file_formats[suffix] = cls
+
     def __init__(self, degree, knots_s, knots_t, anchors, points, weights=None, edges=(), _mesh=None,
                  _vectors=None):
         mesh = _mesh if _mesh is not None else TMesh(degree, knots_s, knots_t, anchors, edges)
@@ -36,8 +52,8 @@ class TSpline:
         self._topo = {}  # depends on the topology only (extraction, dense Rule 1): shared
 
     @classmethod
-    def _make(cls, mesh, points, weights, vectors=None, topo=None, trusted=False):
-        """``vectors``: Rule 1 as line keys (``mesh.key_vectors()``). ``trusted``: points and weights are
+    def from_mesh(cls, mesh, points, weights, vectors=None, topo=None, trusted=False):
+        """A T-spline on the :class:`TMesh` ``mesh``. ``vectors``: Rule 1 as line keys (``mesh.key_vectors()``). ``trusted``: points and weights are
         fresh float arrays already checked by the caller (refinement), not re-validated."""
         if trusted:
             ts = cls.__new__(cls)
@@ -67,6 +83,13 @@ class TSpline:
     _points = property(lambda self: self._prow.array(), lambda self, a: setattr(self, "_prow", Rows.of(a)))
     _weights = property(lambda self: self._wrow.array(), lambda self, a: setattr(self, "_wrow", Rows.of(a)))
     _kv = property(lambda self: (self._kv_rows[0].array(), self._kv_rows[1].array()))
+    # the same, public for the modules that build refined T-splines (:mod:`.refine`) and cache per topology
+    point_rows = property(lambda self: self._prow, doc="control points as :class:`.rows.Rows` blocks")
+    weight_rows = property(lambda self: self._wrow, doc="weights as :class:`.rows.Rows` blocks")
+    key_vector_rows = property(lambda self: self._kv_rows,
+                               doc="Rule-1 vectors as line keys ``(s, t)``, :class:`.rows.Rows` blocks")
+    topology_cache = property(lambda self: self._topo,
+                              doc="dict of results that depend on the topology only (shared by moved copies)")
 
     # --- data --------------------------------------------------------------------------------
     mesh = property(lambda self: self._mesh)
@@ -215,7 +238,7 @@ class TSpline:
             pts[k] = np.asarray(point, dtype=float)
         if weight is not None:
             w[k] = float(weight)
-        new = TSpline._make(self._mesh, pts, w, self._kv_rows, self._topo)
+        new = TSpline.from_mesh(self._mesh, pts, w, self._kv_rows, self._topo)
         base = self._cache.get("nets")
         pending = self._cache.get("pending") if base is None else (base, [])
         if pending is not None and len(pending[1]) < 256:  # else a fresh multiplication is as cheap
@@ -228,81 +251,67 @@ class TSpline:
         B-spline patches (:func:`cagd_wb.core.tspline.editing.patch_influence`), so that moving control point
         k by the homogeneous change ``d`` moves patch poles ``[i0.., j0..]`` by ``C_k d``. Per topology, cached
         per k (shared by every T-spline on the same mesh)."""
-        from cagd_wb.core.tspline import editing
-        from cagd_wb.core.tspline.patches import patch_plan
         k = int(k)
         if not 0 <= k < self.count:
             raise GeometryError(f"vertex {k} does not exist (0..{self.count - 1})")
         cache = self._topo.setdefault("influence", {})
         if k not in cache:
-            cache[k] = editing.patch_influence(self.extraction, patch_plan(self), self.degree, k)
+            cache[k] = editing.patch_influence(self.extraction, patches.patch_plan(self), self.degree, k)
         return cache[k]
 
     def with_points(self, points, weights=None):
         """A new T-spline on the same T-mesh (same extraction) with all control points replaced."""
-        return TSpline._make(self._mesh, points, self._weights if weights is None else weights,
+        return TSpline.from_mesh(self._mesh, points, self._weights if weights is None else weights,
                              self._kv_rows, self._topo)
 
     # --- conversions and i/o (implemented in sibling modules) --------------------------------
     def to_dict(self):
-        from cagd_wb.core.tspline import io
         return io.to_dict(self)
 
     @classmethod
     def from_dict(cls, d):
-        from cagd_wb.core.tspline import io
-        return io.from_dict(d)
+        return io.from_dict(d, cls, TSpline.file_formats)
 
     def save(self, path):
-        from cagd_wb.core.tspline import io
         io.save(self, path)
 
     @classmethod
     def load(cls, path):
-        from cagd_wb.core.tspline import io
-        return io.load(path)
+        return io.load(path, cls, TSpline.file_formats)
 
     def to_bspline(self):
-        from cagd_wb.core.tspline import convert
         return convert.to_bspline(self)
 
     @classmethod
     def from_bspline(cls, surface):
-        from cagd_wb.core.tspline import convert
-        return convert.from_bspline(surface)
+        return convert.from_bspline(surface, cls)
 
     def to_bezier_patches(self):
-        from cagd_wb.core.tspline import convert
         return convert.to_bezier_patches(self)
 
     def to_bspline_patches(self, check=True):
         """``[(BSplineSurface, (s0, s1), (t0, t1))]``: exact B-spline patches tiling the domain."""
-        from cagd_wb.core.tspline import patches
         return patches.to_bspline_patches(self, check)
 
     def classify(self):
         """Standard / semi-standard / non-standard (§15.7.6): a property of ``M_(1,n)``, so of the topology
         only (cached per topology)."""
-        from cagd_wb.core.tspline import convert
         if "classify" not in self._topo:
             self._topo["classify"] = convert.classify(self)
         return self._topo["classify"]
 
     def is_analysis_suitable(self):
         """No horizontal T-junction extension meets a vertical one (topology only, cached)."""
-        from cagd_wb.core.tspline import convert
         if "suitable" not in self._topo:
             self._topo["suitable"] = convert.is_analysis_suitable(self)
         return self._topo["suitable"]
 
     def is_linearly_independent(self):
-        from cagd_wb.core.tspline import convert
         return convert.is_linearly_independent(self)
 
     def insert(self, points):
         """A refined T-spline with the same surface holding control points at the given knot coordinates
         ``[(s, t), ...]`` (each on an existing edge), by the local refinement of §15.7.5."""
-        from cagd_wb.core.tspline import refine
         return refine.insert(self, points)
 
     def __repr__(self):
@@ -312,5 +321,7 @@ class TSpline:
     def simplify(surface, tol, norm="max"):
         """A T-spline with proven ``max |S - T| <= tol`` and few control points, from a B-spline surface or
         a T-spline ``surface`` (seed §15.7, Figs. 15.10-15.12; :mod:`.simplify`)."""
+        # simplify.py (another engineer's module) builds T-splines itself, so it sits above this module;
+        # this convenience entry imports it on use (the one function-level import left in the package).
         from cagd_wb.core.tspline import simplify
         return simplify.simplify(surface, tol, norm)

@@ -26,7 +26,7 @@ LEFT, RIGHT, DOWN, UP = 1, 2, 4, 8
 _GAP = 1 << 32  # spacing of fresh line keys: room for 32 bisections between two lines before a renumbering
 
 
-def _between(keys, a, b):
+def between(keys, a, b):
     """The line keys strictly between keys a < b (``keys`` sorted)."""
     return keys[bisect.bisect_right(keys, a):bisect.bisect_left(keys, b)]
 
@@ -90,7 +90,7 @@ class TMesh:
         self._build(edges, validate)
 
     @classmethod
-    def _from_parts(cls, parent, kij, parts):
+    def from_parts(cls, parent, kij, parts):
         """A mesh of ``parent``'s degrees, knots and line keys with the given anchors (as keys) and line
         structures (shared with the parent where unchanged; nothing is re-validated)."""
         m = cls.__new__(cls)
@@ -171,7 +171,7 @@ class TMesh:
         parts = {n: getattr(self, n) for n in ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink",
                                                 "row_cross", "col_cross")}
         parts[name] = crossings
-        m = TMesh._from_parts(self, self.kij_rows, parts)
+        m = TMesh.from_parts(self, self.kij_rows, parts)
         old = self.knots_s if axis == 0 else self.knots_t
         if not (pos > 0 and old[pos - 1] <= value) or not (pos < old.size and value <= old[pos]):
             raise KnotVectorError(f"knot value {value:g} does not belong at index {pos} of knots_{'st'[axis]}")
@@ -266,7 +266,7 @@ class TMesh:
             for k, r in enumerate(line):
                 row_cross.setdefault(r, []).append(i)
                 if k < len(link) and link[k]:
-                    for rr in _between(self.keys_t, r, line[k + 1]):
+                    for rr in between(self.keys_t, r, line[k + 1]):
                         row_cross.setdefault(rr, []).append(i)
         col_cross = {}
         for j, line in self.rows.items():
@@ -274,7 +274,7 @@ class TMesh:
             for k, c in enumerate(line):
                 col_cross.setdefault(c, []).append(j)
                 if k < len(link) and link[k]:
-                    for cc in _between(self.keys_s, c, line[k + 1]):
+                    for cc in between(self.keys_s, c, line[k + 1]):
                         col_cross.setdefault(cc, []).append(j)
         self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
         self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
@@ -387,7 +387,7 @@ class TMesh:
 
     # --- Rule 1 ------------------------------------------------------------------------------
     @staticmethod
-    def _ray(cr, a, h, keys):
+    def rule1_ray(cr, a, h, keys):
         """Rule 1 along one line: the ``h`` crossings before and after ``a`` (implicit end lines, the first
         and last ``h`` of ``keys``, added)."""
         m = bisect.bisect_left(cr, a)
@@ -398,11 +398,11 @@ class TMesh:
 
     def s_vector(self, a, b):
         """Knot vector in s (length p+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
-        return self._ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)
+        return self.rule1_ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)
 
     def t_vector(self, a, b):
         """Knot vector in t (length q+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
-        return self._ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)
+        return self.rule1_ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)
 
     def index_vectors(self):
         """Rule 1 for every anchor: integer arrays ``(n, p+2)`` and ``(n, q+2)`` of index lines."""

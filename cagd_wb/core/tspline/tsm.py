@@ -18,6 +18,7 @@ Text after ``#`` is a comment (``mouse.tsm`` has GBK comments): comments are kep
 """
 import math
 
+from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
 from cagd_wb.core.validate import MAX_DEGREE
 from cagd_wb.errors import FormatError
 
@@ -349,7 +350,6 @@ def from_quads(points, quads, intervals=None, degree=3, weights=None, corners=No
 
 def _link_directions(head, links, edges, pts):
     """Direction of every link in the plane (laid out by :mod:`.halfedge` from the records so far)."""
-    from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
     del edges  # the 'f' and 'e' records are in ``head`` already
     text = list(head)
     text += [f"v {next(k for k, r in enumerate(links) if r[3] == v)} EAST" for v in range(len(pts))]
