@@ -334,3 +334,35 @@ def test_concave_corners_convert_exactly(tmp_path):
         ts.evaluate([4.5], [4.5])
     ts.save(tmp_path / "L.tsm")
     assert (tmp_path / "L.tsm").read_bytes() == data
+
+
+def test_analysis_suitability_in_the_extended_mesh(loaded):
+    """T-junction extensions (face: h crossings, edge: h - 1) in the extended mesh, where the zero-interval
+    lines of the grip blocks are knot lines too. simple.tsm is analysis-suitable; in mouse.tsm the stubs of
+    the two concave-corner blocks (grips off the prime grid, at offset -1 in t) are T-junctions whose
+    extensions meet those of the legs' T-junctions; in face.tsm the crossing facing pairs meet."""
+    name, ts = loaded
+    meets = ts.rule1.meeting_extensions()
+    assert ts.is_analysis_suitable() == (not meets)
+    tj = set(ts.t_junctions().tolist())
+    prime = {g for g, (_, is_prime) in enumerate(ts.tsm.grip_map) if is_prime}
+    if name == "simple":
+        assert not meets
+    elif name == "mouse":
+        assert len(meets) == 2
+        for gh, gv, _ in meets:
+            assert gh not in prime and gv in tj
+            assert ts.rule1.coords[gh][1][1] == -1  # the t = 1 stub on the leg's side of the corner
+    else:
+        assert meets and all(gh in tj and gv in tj for gh, gv, _ in meets)
+
+
+def test_analysis_suitable_grids_sum_to_one():
+    """Where the check says analysis-suitable and the domain is a rectangle, the blending functions sum to 1
+    (Li, Zheng, Sederberg, Hughes, Scott 2012): a grid with Bézier ends and the merged 2 x 2 face."""
+    pts, loops, corners = grid_loops(8, merged=[(3, 3)])
+    for data in (tsm.from_quads(*grid_loops(6)[:2], bezier_ends=True),
+                 tsm.from_quads(pts, loops, corners=corners, bezier_ends=True)):
+        ts = general.from_bytes(data, "grid.tsm")
+        assert ts.is_analysis_suitable()
+        assert ts.partition_of_unity() <= 64 * EPS  # as in test_partition_of_unity

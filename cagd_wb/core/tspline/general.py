@@ -158,10 +158,9 @@ class Rule1:
             spans.append(([y0 for y0, _ in seg], run))
         return xs, spans
 
-    def _ray(self, index, pos, line, sign, axis):
-        """The ``h`` knot values met from ``pos`` (extended coordinate along the ray) in direction ``sign``
-        on ``line``, stopping at the domain boundary and padding there (clamped ends: the boundary value;
-        without Bézier end conditions: phantom knots at the last interval)."""
+    def _crossings(self, index, pos, line, sign, axis):
+        """Extended coordinates of the (at most ``h``) perpendicular features met from ``pos`` (extended
+        coordinate along the ray) in direction ``sign`` on ``line``, stopping at the domain boundary."""
         xs, spans = index
         k = bisect.bisect_right(xs, pos) if sign > 0 else bisect.bisect_left(xs, pos) - 1
         out = []
@@ -174,9 +173,16 @@ class Rule1:
                 probe = cur[0] + sign * self.eps
                 if not (self.inside(probe, side) if axis == 0 else self.inside(side, probe)):
                     break
-                out.append(xs[k][0])
+                out.append(xs[k])
                 cur = xs[k]
             k += 1 if sign > 0 else -1
+        return out
+
+    def _ray(self, index, pos, line, sign, axis):
+        """The ``h`` knot values met from ``pos`` (extended coordinate along the ray) in direction ``sign``
+        on ``line``, stopping at the domain boundary and padding there (clamped ends: the boundary value;
+        without Bézier end conditions: phantom knots at the last interval)."""
+        out = [x[0] for x in self._crossings(index, pos, line, sign, axis)]
         last = out[-1] if out else pos[0]
         if self.clamped or len(out) == self.h:
             return out + [last] * (self.h - len(out))
@@ -185,6 +191,55 @@ class Rule1:
         prev = out[-2] if len(out) > 1 else pos[0]
         step = abs(last - prev) or self.unit
         return out + [last + sign * step * (k + 1) for k in range(self.h - len(out))]
+
+    @staticmethod
+    def _has_edge(index, line, pos, sign):
+        """Whether a feature on ``line`` of ``index`` leaves ``pos`` in direction ``sign`` (a positive length)."""
+        xs, spans = index
+        k = bisect.bisect_left(xs, line)
+        if k == len(xs) or xs[k] != line:
+            return False
+        y0s, top = spans[k]
+        if sign > 0:  # a feature [y0 <= pos, y1 > pos]
+            m = bisect.bisect_right(y0s, pos) - 1
+            return m >= 0 and top[m] > pos
+        m = bisect.bisect_left(y0s, pos) - 1  # a feature [y0 < pos, y1 >= pos]
+        return m >= 0 and top[m] >= pos
+
+    def extensions(self):
+        """T-junction extensions of the extended mesh (grip blocks' zero-interval lines included):
+        ``(horizontal, vertical)`` lists of ``(grip, line, lo, hi)`` in extended coordinates. A grip whose
+        edge is missing in exactly one direction that points into the domain is a T-junction; its extension
+        runs ``h`` crossings that way (face extension) and ``h - 1`` the other way (edge extension), the
+        definition of analysis suitability (Li, Zheng, Sederberg, Hughes, Scott 2012) in the extended mesh."""
+        vert, horiz = self._index(self.vert), self._index(self.horiz)
+        hor, ver = [], []
+        for g, (S, T) in self.coords.items():
+            missing = []
+            for axis, along, pos, line in ((0, horiz, S, T), (1, vert, T, S)):
+                for sign in (1, -1):
+                    if self._has_edge(along, line, pos, sign):
+                        continue
+                    probe = pos[0] + sign * self.eps
+                    side = line[0] + np.sign(line[1]) * self.eps
+                    if self.inside(probe, side) if axis == 0 else self.inside(side, probe):
+                        missing.append((axis, sign))
+            if len(missing) != 1:
+                continue
+            axis, sign = missing[0]
+            pos, line, cross = (S, T, vert) if axis == 0 else (T, S, horiz)
+            ahead = self._crossings(cross, pos, line, sign, axis)
+            back = self._crossings(cross, pos, line, -sign, axis)[:self.h - 1]
+            ends = sorted([ahead[-1] if ahead else pos, back[-1] if back else pos])
+            (hor if axis == 0 else ver).append((g, line, ends[0], ends[1]))
+        return hor, ver
+
+    def meeting_extensions(self):
+        """``[(grip_h, grip_v, (S, T))]``: pairs of a horizontal and a vertical T-junction extension that meet
+        (closed segments, extended coordinates); empty when the mesh is analysis-suitable."""
+        hor, ver = self.extensions()
+        return [(gh, gv, (S, T)) for gh, T, s0, s1 in hor for gv, S, t0, t1 in ver
+                if s0 <= S <= s1 and t0 <= T <= t1]
 
     def vectors(self):
         """Local knot vectors ``{grip: (s_vector, t_vector)}`` of length p + 2 each (15.10), (15.11)."""
@@ -288,9 +343,11 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
         return "standard" if np.all(self._weights[self.used] == 1) else "semi-standard"
 
     def is_analysis_suitable(self):
-        """False when T-junctions face each other across a face unjoined (then extensions meet); True is not
-        claimed for TS0200 models (their zero-interval corner blocks are not checked)."""
-        return False if facing_t_junctions(self.mesh) else None
+        """True when no horizontal T-junction extension meets a vertical one in the extended mesh (the grip
+        blocks' zero-interval lines are knot lines too: :meth:`Rule1.extensions`); topology only, cached."""
+        if "suitable" not in self._cache:
+            self._cache["suitable"] = not self.rule1.meeting_extensions()
+        return self._cache["suitable"]
 
     def faces(self):
         """Face rectangles ``(F, 4)`` of ``[s0, s1, t0, t1]`` (knot coordinates)."""
@@ -568,7 +625,7 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
         pts.flags.writeable = False
         w.flags.writeable = False
         new._points, new._weights = pts, w
-        new._cache = {k: v for k, v in self._cache.items() if k in ("funcs", "elements", "boxes")}
+        new._cache = {k: v for k, v in self._cache.items() if k in ("funcs", "elements", "boxes", "suitable")}
         return new
 
     def with_point(self, k, point=None, weight=None):
