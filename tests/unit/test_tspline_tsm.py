@@ -366,3 +366,24 @@ def test_analysis_suitable_grids_sum_to_one():
         ts = general.from_bytes(data, "grid.tsm")
         assert ts.is_analysis_suitable()
         assert ts.partition_of_unity() <= 64 * EPS  # as in test_partition_of_unity
+
+
+def surface_gap(a, b, n, seed):
+    """Largest distance between two T-splines on the same domain at n points inside a's faces, relative to
+    the largest control-point coordinate."""
+    s, t = inner_points(a, n, seed)
+    return np.abs(a.evaluate(s, t) - b.evaluate(s, t)).max() / np.abs(a.control_points).max()
+
+
+def test_insert_on_an_edge_of_a_grid_keeps_the_surface():
+    """TS0200 refinement: the edge is split in the file's records and the file read again; the new grips
+    solve (15.23) exactly. The gap is rounding: a point is a sum of 16 products in each surface and the
+    grips come from a least-squares solve of a well-conditioned system (64 eps per product, 1e-12 overall)."""
+    pts, loops, _ = grid_loops(6)
+    ts = general.from_bytes(tsm.from_quads(pts, loops, bezier_ends=True), "grid.tsm")
+    new = ts.insert([(2.5, 3.0)])
+    assert new.count == ts.count + 1 and isinstance(new, general.GeneralTSpline)
+    assert (2.5, 3.0) in {tuple(x) for x in new.anchor_values().tolist()}
+    assert surface_gap(ts, new, 2000, 4) <= 1e-12
+    back = general.from_bytes(new.to_tsm_bytes(), "again.tsm")
+    assert back.count == new.count and surface_gap(new, back, 500, 5) <= 1e-12

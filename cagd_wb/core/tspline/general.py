@@ -16,6 +16,7 @@ from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.tspline import tsm as tsmio
 from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients
 from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
+from cagd_wb.core.tspline import tsm_refine
 from cagd_wb.core.tspline.rule1 import Rule1
 from cagd_wb.core.tspline.surface import TSpline
 from cagd_wb.errors import CagdError, ConvergenceError, DomainError, FormatError, GeometryError
@@ -444,7 +445,9 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
         return P.reshape(shape), Ps.reshape(shape), Pt.reshape(shape)
 
     def insert(self, points):
-        self._unsupported("insert (local refinement)")
+        """A refined T-spline with the same surface holding control points at the knot coordinates
+        ``[(s, t), ...]``, each on an interior edge (:func:`.tsm_refine.insert`)."""
+        return tsm_refine.insert(self, points)
 
 
 def _bernstein_ders(n, u, order):
