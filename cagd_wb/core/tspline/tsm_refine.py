@@ -134,32 +134,102 @@ def _solve(old, new, s, t):
     return H, float(np.abs(A @ X - rhs).max()) / scale
 
 
-def insert(ts, points):
-    """``ts`` refined to hold a control point at each knot coordinate ``(s, t)`` (each on an interior edge),
-    with the surface unchanged; raises :class:`GeometryError` when the refined space does not contain the
-    old surface (the residual bound: ``64 * n * eps`` relative, for n functions a point)."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    for s, t in pts:
-        ts.rule1.inside(s, t) or _outside(ts, s, t)
+def _missing(vec, rule):
+    """Knots of ``rule`` strictly inside ``vec``'s span that ``vec`` lacks (counted with multiplicity)."""
+    rest = list(vec)
+    out = []
+    for x in rule:
+        if vec[0] < x < vec[-1]:
+            if x in rest:
+                rest.remove(x)
+            else:
+                out.append(x)
+    return out
+
+
+def _pieces(vec, extra):
+    """The knot vectors (length ``len(vec)``) of the pieces of a B-spline over ``vec`` refined by ``extra``
+    ((15.14)-(15.17): each piece a window of the refined vector)."""
+    full = sorted(list(vec) + list(extra))
+    n = len(vec)
+    return [tuple(full[i:i + n]) for i in range(len(full) - n + 1)]
+
+
+def _grip_at(anchors, c, tol):
+    hit = np.nonzero(np.abs(anchors - c).max(axis=1) <= tol)[0]
+    return int(hit[0]) if hit.size else None
+
+
+def _needed(old, new, tol):
+    """Points that the refinement still needs (§15.7.5): the centres of the pieces that old functions split
+    into where Rule 1 on the new mesh gives them knots they lack (Violation 1), when no grip is there, and the
+    knots of a piece that Rule 1 at its grip does not see (Violation 2)."""
+    h = new.degree[0] // 2 + 1
+    anchors = new.anchor_values()
+    anchors[~new.used] = np.inf
+    out = set()
+    for g in np.nonzero(old.used)[0]:
+        ks, kt = (tuple(x.tolist()) for x in old.local_knots(g))
+        rs, rt = (tuple(x.tolist()) for x in new.local_knots(g))
+        if (ks, kt) == (rs, rt):
+            continue
+        for ps in _pieces(ks, _missing(ks, rs)):
+            for pt in _pieces(kt, _missing(kt, rt)):
+                c = (ps[h - 1], pt[h - 1])
+                k = _grip_at(anchors, c, tol)
+                if k is None:
+                    out.add(c)
+                    continue
+                qs, qt = (tuple(x.tolist()) for x in new.local_knots(k))
+                out.update((x, c[1]) for x in _missing(qs, ps))
+                out.update((c[0], y) for y in _missing(qt, pt))
+    return out
+
+
+def _grown(ts, points):
+    """``ts`` with every point (on an interior edge) inserted as a vertex; new grips at the origin."""
     new = ts
-    for s, t in pts:
+    for s, t in points:
         k, d1 = _edge_at(new, float(s), float(t))
-        data = split_edge(new.tsm, k, d1, new.mesh.direction[k])
-        grown = type(ts)(tsmio.parse(data, new.tsm.name))
-        S, T = _samples(new, grown)
-        H, res = _solve(new, grown, S, T)
-        n = (new.degree[0] + 1) * (new.degree[1] + 1)
-        bound = 64 * 2 * n * np.finfo(float).eps  # two sums of n products each (old and new surface), rounded
-        if not res <= bound:
-            raise GeometryError(f"inserting a control point at ({s:g}, {t:g}) would change the surface (residual "
-                                f"{res:.3g} > {bound:.3g}): the refined T-spline space does not contain the old one")
-        w = H[:, 3].copy()
-        w[~grown.used] = 1.0
-        if np.any(w[grown.used] <= 0):
-            raise GeometryError(f"inserting a control point at ({s:g}, {t:g}) gives a weight <= 0")
-        new = grown.with_points(np.where(grown.used[:, None], H[:, :3] / w[:, None], grown.control_points), w)
+        new = type(ts)(tsmio.parse(split_edge(new.tsm, k, d1, new.mesh.direction[k]), ts.tsm.name))
     return new
 
 
-def _outside(ts, s, t):
-    raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside every face")
+MAX_ROUNDS = 32  # rounds of added points before the refinement gives up
+
+
+def insert(ts, points):
+    """``ts`` refined to hold a control point at each knot coordinate ``(s, t)`` (each on an interior edge),
+    with the surface unchanged. Rounds of §15.7.5: the points are inserted and the new grips solved by
+    (15.23); while the residual says the refined space does not hold the old surface, the points that the
+    violations name (:func:`_needed`) are added too. :class:`GeometryError` when a needed point is on no
+    interior edge (it would need a new edge across a face) or after ``MAX_ROUNDS`` rounds. Residual bound:
+    ``64 * 2n`` roundings relative (two sums of n = (p+1)(q+1) products each, old and new surface)."""
+    pts = [tuple(float(x) for x in p) for p in np.asarray(points, dtype=float).reshape(-1, 2)]
+    for s, t in pts:
+        if not ts.rule1.inside(s, t):
+            raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside every face")
+    n = (ts.degree[0] + 1) * (ts.degree[1] + 1)
+    bound = 64 * 2 * n * np.finfo(float).eps
+    (s0, s1), (t0, t1) = ts.domain()
+    tol = 1e-12 * max(1.0, abs(s0), abs(s1), abs(t0), abs(t1))
+    for _ in range(MAX_ROUNDS):
+        grown = _grown(ts, pts)
+        S, T = _samples(ts, grown)
+        H, res = _solve(ts, grown, S, T)
+        if res <= bound:
+            return _with_grips(grown, H)
+        more = sorted(_needed(ts, grown, tol) - set(pts))
+        if not more:
+            break
+        pts += more
+    raise GeometryError(f"inserting {pts[0]} would change the surface (residual {res:.3g} > {bound:.3g}): the "
+                        f"refined T-spline space does not contain the old one after adding {len(pts) - 1} points")
+
+
+def _with_grips(grown, H):
+    w = H[:, 3].copy()
+    w[~grown.used] = 1.0
+    if np.any(w[grown.used] <= 0):
+        raise GeometryError("the refinement gives a grip weight <= 0")
+    return grown.with_points(np.where(grown.used[:, None], H[:, :3] / w[:, None], grown.control_points), w)
