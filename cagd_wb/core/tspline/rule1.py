@@ -241,3 +241,25 @@ class Rule1:
             south = self._ray(horiz, T, S, -1, 1)
             out[g] = (np.array(west[::-1] + [S[0]] + east), np.array(south[::-1] + [T[0]] + north))
         return out
+
+    def extended_vectors(self):
+        """Rule-1 vectors in extended coordinates ``{grip: (s_vector, t_vector)}``, tuples of ``(value,
+        offset)``: the crossings of :meth:`vectors` before their values are taken, the padding at the domain
+        boundary the last crossing repeated (phantom knots, without Bézier end conditions, at offset 0). Local
+        refinement compares these: two grips of one block share values but not offsets."""
+        out = {}
+        vert, horiz = self._index(self.vert), self._index(self.horiz)
+        for g, (S, T) in self.coords.items():
+            sides = []
+            for index, pos, line, axis in ((vert, S, T, 0), (horiz, T, S, 1)):
+                half = []
+                for sign in (-1, 1):
+                    met = self._crossings(index, pos, line, sign, axis)
+                    values = self._ray(index, pos, line, sign, axis)
+                    last = met[-1] if met else pos
+                    pad = [last if self.clamped else (x, 0) for x in values[len(met):]]
+                    half.append(met + pad)
+                sides.append(tuple(half[0][::-1]) + (pos,) + tuple(half[1]))
+            out[g] = tuple(sides)
+        return out
+

@@ -155,35 +155,40 @@ def _pieces(vec, extra):
     return [tuple(full[i:i + n]) for i in range(len(full) - n + 1)]
 
 
-def _grip_at(anchors, c, tol):
-    hit = np.nonzero(np.abs(anchors - c).max(axis=1) <= tol)[0]
-    return int(hit[0]) if hit.size else None
+def _resolve(piece, rule, at, out, depth=0):
+    """Follow one piece ``(s_vector, t_vector)`` (extended coordinates) of an old function down to the new
+    mesh: split it where Rule 1 at its centre has knots it lacks (Violation 1, (15.14)-(15.17)); a centre
+    without a grip, or a knot of the piece that Rule 1 there lacks (Violation 2), names a point to add."""
+    h = len(piece[0]) // 2
+    c = (piece[0][h], piece[1][h])
+    g = at.get(c)
+    if g is None:
+        out.add(c)
+        return
+    rs, rt = rule[g]
+    if (rs, rt) == piece or depth > 8:
+        return
+    ms, mt = _missing(piece[0], rs), _missing(piece[1], rt)
+    if ms or mt:
+        for ps in _pieces(piece[0], ms):
+            for pt in _pieces(piece[1], mt):
+                _resolve((ps, pt), rule, at, out, depth + 1)
+        return
+    out.update((x, c[1]) for x in _missing(rs, piece[0]))
+    out.update((c[0], y) for y in _missing(rt, piece[1]))
 
 
-def _needed(old, new, tol):
-    """Points that the refinement still needs (§15.7.5): the centres of the pieces that old functions split
-    into where Rule 1 on the new mesh gives them knots they lack (Violation 1), when no grip is there, and the
-    knots of a piece that Rule 1 at its grip does not see (Violation 2)."""
-    h = new.degree[0] // 2 + 1
-    anchors = new.anchor_values()
-    anchors[~new.used] = np.inf
+def _needed(old, new):
+    """Points (knot values) that the refinement still needs (§15.7.5): every old function whose Rule-1
+    vectors changed is followed down the new mesh (:func:`_resolve`); points inside a zero-interval block
+    (offset not 0) cannot be added and are left out."""
+    rule_old, rule = old.rule1.extended_vectors(), new.rule1.extended_vectors()
+    at = {c: g for g, c in new.rule1.coords.items()}
     out = set()
-    for g in np.nonzero(old.used)[0]:
-        ks, kt = (tuple(x.tolist()) for x in old.local_knots(g))
-        rs, rt = (tuple(x.tolist()) for x in new.local_knots(g))
-        if (ks, kt) == (rs, rt):
-            continue
-        for ps in _pieces(ks, _missing(ks, rs)):
-            for pt in _pieces(kt, _missing(kt, rt)):
-                c = (ps[h - 1], pt[h - 1])
-                k = _grip_at(anchors, c, tol)
-                if k is None:
-                    out.add(c)
-                    continue
-                qs, qt = (tuple(x.tolist()) for x in new.local_knots(k))
-                out.update((x, c[1]) for x in _missing(qs, ps))
-                out.update((c[0], y) for y in _missing(qt, pt))
-    return out
+    for g, piece in rule_old.items():
+        if rule.get(g) != piece:
+            _resolve(piece, rule, at, out)
+    return {(S[0], T[0]) for S, T in out if S[1] == 0 and T[1] == 0}
 
 
 def _grown(ts, points):
@@ -211,15 +216,13 @@ def insert(ts, points):
             raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside every face")
     n = (ts.degree[0] + 1) * (ts.degree[1] + 1)
     bound = 64 * 2 * n * np.finfo(float).eps
-    (s0, s1), (t0, t1) = ts.domain()
-    tol = 1e-12 * max(1.0, abs(s0), abs(s1), abs(t0), abs(t1))
     for _ in range(MAX_ROUNDS):
         grown = _grown(ts, pts)
         S, T = _samples(ts, grown)
         H, res = _solve(ts, grown, S, T)
         if res <= bound:
             return _with_grips(grown, H)
-        more = sorted(_needed(ts, grown, tol) - set(pts))
+        more = sorted(_needed(ts, grown) - set(pts))
         if not more:
             break
         pts += more
