@@ -25,10 +25,14 @@ import json
 
 import numpy as np
 
-from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.bspline import BSplineSurface
+from cagd_wb.core.tspline import TSpline, general, tsm
+from cagd_wb.core.tspline.general import GeneralTSpline
+from cagd_wb.core.tspline.patches import pole_counts
+from cagd_wb.core.tspline.samples import default_patch
 from cagd_wb.errors import FormatError, GeometryError, SelectionError
 from cagd_wb.features.base import (Prop, ProxyBase, check_links, check_number, enumeration_problem,
-                                   newer_schema_message)
+                                   newer_schema_message, report)
 from cagd_wb.occ.tspline import PatchShell, sewn_shape, tspline_shell  # noqa: F401  (re-exported)
 
 TYPE = "CAGD::TSpline"
@@ -156,7 +160,6 @@ class TSplineProxy(ProxyBase):
         return ts
 
     def _general(self, obj, pts, weights):
-        from cagd_wb.core.tspline import general
         key = ("tsm", obj.TsmData)
         cache = getattr(self, "_cache", None)
         if cache is None or cache[0] != key:
@@ -171,7 +174,6 @@ class TSplineProxy(ProxyBase):
         return base.with_points(pts, weights)
 
     def build(self, obj):
-        from cagd_wb.core.tspline.patches import pole_counts
         ts = self.tspline(obj)
         if getattr(obj, "TsmData", ""):
             return self._build_general(obj, ts)
@@ -214,7 +216,6 @@ class TSplineProxy(ProxyBase):
         for name, value in info.items():
             if hasattr(obj, name) and getattr(obj, name) != value:
                 setattr(obj, name, value)
-        from cagd_wb.features.base import report
         for line in ts.left_out:
             report("warning", f"{obj.Label}: {line}")
         return shape
@@ -222,7 +223,6 @@ class TSplineProxy(ProxyBase):
 
 def set_tspline(obj, ts):
     """Write the T-spline ``ts`` into ``obj``'s properties (the cagd-tmesh document, property by property)."""
-    from cagd_wb.core.tspline.general import GeneralTSpline
     if isinstance(ts, GeneralTSpline):
         set_general(obj, ts)
         return
@@ -243,7 +243,6 @@ def set_tspline(obj, ts):
 
 def set_general(obj, ts):
     """Write a T-spline read from TS0200 into ``obj``: the records, the grips, the net for drawing."""
-    from cagd_wb.core.tspline import tsm
     obj.TsmData = tsm.render(ts.tsm).decode("latin-1")
     obj.UnitScale = float(ts.units[0]) / 0.001
     obj.Degree = [int(d) for d in ts.degree]
@@ -264,7 +263,6 @@ def tspline_of(obj):
 def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
     """A T-spline object from a kernel ``TSpline``, a B-spline face ``(obj, "FaceN")``, a file, or (none of
     them) the default domed bicubic patch."""
-    from cagd_wb.core.tspline.samples import default_patch
     if tspline is None and face is not None:
         tspline = tspline_from_face(*face)
         face[0].Visibility = False  # the T-spline replaces the face: no two surfaces on top of each other
@@ -279,7 +277,6 @@ def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
 
 def tspline_from_face(obj, sub):
     """The T-spline equal to a B-spline face's surface (placement applied; odd degrees)."""
-    from cagd_wb.core.bspline import BSplineSurface
     from cagd_wb.occ import from_part
     from cagd_wb.occ.shapes import sub_shape
     face = sub_shape(obj, sub)

@@ -14,6 +14,7 @@ needed the positive-weight knot insertion, more than ``MAX_MOVED`` moved points)
 """
 import numpy as np
 
+from cagd_wb.core.tspline.patches import patch_plan
 from cagd_wb.occ import to_part
 from cagd_wb.occ.freecad import import_freecad
 
@@ -52,7 +53,6 @@ class PatchShell:
     """The shape of an index-space T-spline, with what it needs to follow moved control points (see module)."""
 
     def __init__(self, ts):
-        from cagd_wb.core.tspline.patches import patch_plan
         _, Part = import_freecad()
         self.ts = ts
         patches = ts.to_bspline_patches()

@@ -412,3 +412,17 @@ def test_insert_refuses_what_it_cannot_refine():
         ts.insert([(3.25, 0.0)])
     with pytest.raises(GeometryError, match="would change the surface"):
         ts.insert([(3.5, 1.0)])
+
+
+def test_insert_into_face_tsm_is_refused_where_the_space_is_not_nested():
+    """face.tsm: on the stem of a T-junction (the edge that ends in it) the refined space does not hold the
+    old surface (its extensions meet; docs/tspline.md), so the insertion is refused, naming the point."""
+    ts = TSpline.load(sample("face"))
+    m = ts.mesh
+    tj = {ts.tsm.grip_map[g][0] for g in ts.t_junctions()}
+    L = ts.tsm.links
+    k = next(k for k, r in enumerate(L) if r is not None and m.direction[k] in (0, 1) and r[4] != -1
+             and L[r[2]][4] != -1 and L[r[1]][3] in tj)
+    point = tuple((m.st[L[k][3]] + m.st[L[L[k][1]][3]]) / 2)
+    with pytest.raises(GeometryError, match="would change the surface"):
+        ts.insert([point])
