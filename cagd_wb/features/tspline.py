@@ -97,6 +97,10 @@ class TSplineProxy(ProxyBase):
         self._cache = None
         self._shell = None
 
+    def remember(self, key, ts):
+        """Keep ``ts`` as the T-spline of the properties summed up by ``key`` (set by set_tspline)."""
+        self._cache = (key, ts)
+
     def loads(self, state):
         self._cache = None
         self._shell = None
@@ -228,32 +232,32 @@ def set_tspline(obj, ts):
         return
     if getattr(obj, "TsmData", ""):
         obj.TsmData = ""
+    _write_net(obj, ts, ts.knots_s, ts.knots_t)
+    proxy = getattr(obj, "Proxy", None)
+    if isinstance(proxy, TSplineProxy):
+        proxy.remember((tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors),
+                        tuple(obj.Edges)), ts)
+
+
+def _write_net(obj, ts, knots_s, knots_t):
+    """Degrees, knots, anchors, edges, points and weights of ``ts`` into ``obj``'s properties."""
     obj.Degree = [int(d) for d in ts.degree]
-    obj.KnotsS = [float(x) for x in ts.knots_s]
-    obj.KnotsT = [float(x) for x in ts.knots_t]
+    obj.KnotsS = [float(x) for x in knots_s]
+    obj.KnotsT = [float(x) for x in knots_t]
     obj.Anchors = [int(x) for x in ts.anchors.ravel()]
     obj.Edges = [int(x) for x in ts.edges.ravel()]
     obj.Points = _vectors(ts.control_points)
     obj.Weights = [float(w) for w in ts.weights]
-    proxy = getattr(obj, "Proxy", None)
-    if isinstance(proxy, TSplineProxy):
-        key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
-        proxy._cache = (key, ts)
 
 
 def set_general(obj, ts):
     """Write a T-spline read from TS0200 into ``obj``: the records, the grips, the net for drawing."""
     obj.TsmData = tsm.render(ts.tsm).decode("latin-1")
     obj.UnitScale = float(ts.units[0]) / 0.001
-    obj.Degree = [int(d) for d in ts.degree]
-    obj.KnotsS, obj.KnotsT = [], []
-    obj.Anchors = [int(x) for x in ts.anchors.ravel()]
-    obj.Edges = [int(x) for x in ts.edges.ravel()]
-    obj.Points = _vectors(ts.control_points)
-    obj.Weights = [float(w) for w in ts.weights]
+    _write_net(obj, ts, [], [])
     proxy = getattr(obj, "Proxy", None)
     if isinstance(proxy, TSplineProxy):
-        proxy._cache = (("tsm", obj.TsmData), ts)
+        proxy.remember(("tsm", obj.TsmData), ts)
 
 
 def tspline_of(obj):

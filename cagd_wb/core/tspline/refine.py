@@ -119,25 +119,22 @@ class _Mesh:
         if self._add_cross("col_cross", a, b):
             changed.append(("col", a, b))
 
-    def _link_v(self, a, r0, r1, changed):
+    def _link(self, lines, links, keys, cross, kind, key, lo, hi, changed):
+        """Join the vertices of one line (``lines[key]``) between keys lo and hi by edges; the crossed
+        perpendicular lines record the crossing."""
         self.version += 1
-        line, link = self.cols[a], self.own("vlink", a)
-        m0, m1 = bisect.bisect_left(line, r0), bisect.bisect_left(line, r1)
-        for m in range(m0, m1):
+        line, link = lines[key], self.own(links, key)
+        for m in range(bisect.bisect_left(line, lo), bisect.bisect_left(line, hi)):
             link[m] = True
-        for r in between(self.keys_t, r0, r1):
-            if self._add_cross("row_cross", r, a):
-                changed.append(("row", r, a))
+        for x in between(keys, lo, hi):
+            if self._add_cross(cross, x, key):
+                changed.append((kind, x, key))
+
+    def _link_v(self, a, r0, r1, changed):
+        self._link(self.cols, "vlink", self.keys_t, "row_cross", "row", a, r0, r1, changed)
 
     def _link_h(self, b, c0, c1, changed):
-        self.version += 1
-        line, link = self.rows[b], self.own("hlink", b)
-        m0, m1 = bisect.bisect_left(line, c0), bisect.bisect_left(line, c1)
-        for m in range(m0, m1):
-            link[m] = True
-        for c in between(self.keys_s, c0, c1):
-            if self._add_cross("col_cross", c, b):
-                changed.append(("col", c, b))
+        self._link(self.rows, "hlink", self.keys_s, "col_cross", "col", b, c0, c1, changed)
 
     def mesh(self, parent, kij):
         """The refined :class:`TMesh` sharing every unchanged line with ``parent``."""

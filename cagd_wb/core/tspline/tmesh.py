@@ -259,23 +259,22 @@ class TMesh:
         if validate:
             self.validate()
 
-    def _crossings(self):
-        row_cross = {}
-        for i, line in self.cols.items():
-            link = self.vlink[i]
+    @staticmethod
+    def _cross(lines, links, keys):
+        """For every perpendicular line key: the keys of the lines of ``lines`` that cross or touch it."""
+        out = {}
+        for i, line in lines.items():
+            link = links[i]
             for k, r in enumerate(line):
-                row_cross.setdefault(r, []).append(i)
+                out.setdefault(r, []).append(i)
                 if k < len(link) and link[k]:
-                    for rr in between(self.keys_t, r, line[k + 1]):
-                        row_cross.setdefault(rr, []).append(i)
-        col_cross = {}
-        for j, line in self.rows.items():
-            link = self.hlink[j]
-            for k, c in enumerate(line):
-                col_cross.setdefault(c, []).append(j)
-                if k < len(link) and link[k]:
-                    for cc in between(self.keys_s, c, line[k + 1]):
-                        col_cross.setdefault(cc, []).append(j)
+                    for rr in between(keys, r, line[k + 1]):
+                        out.setdefault(rr, []).append(i)
+        return out
+
+    def _crossings(self):
+        row_cross = self._cross(self.cols, self.vlink, self.keys_t)
+        col_cross = self._cross(self.rows, self.hlink, self.keys_s)
         self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
         self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
 
