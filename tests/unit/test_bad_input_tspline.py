@@ -209,3 +209,11 @@ def test_mutated_files_give_cagd_errors_only(simple_lines):
         except CagdError:
             refused += 1
     assert loaded + refused == 60 and refused > 0
+
+
+@pytest.mark.parametrize("point", [(float("nan"), 0.5), (0.5, float("inf")), (-1.0, 0.5)])
+def test_insert_into_a_tsm_model_outside_its_faces(simple_lines, tmp_path, point):
+    from cagd_wb.errors import DomainError
+    ts = TSpline.load(write(tmp_path, simple_lines))
+    with pytest.raises(DomainError, match=r"inserted point \(" + str(point[0])[:3]):
+        ts.insert([point])

@@ -148,27 +148,27 @@ class _Mesh:
         if self.on_hedge(a, b) or self.on_vedge(a, b):
             self.place(a, b, changed)
         elif along == "t":  # join along column a between the crossings below and above
-            cr = self.col_cross.get(a, [])
-            m = bisect.bisect_left(cr, b)
-            if m == 0 or m == len(cr):
-                raise TopologyError(f"cannot join a control point at index ({a}, {b}) to the mesh")
-            lo, hi = cr[m - 1], cr[m]
-            for r in (lo, hi):
-                if (a, r) not in self.verts:
-                    self.place(a, r, changed)
-            self.place(a, b, changed)
-            self._link_v(a, lo, hi, changed)
-        else:
-            cr = self.row_cross.get(b, [])
-            m = bisect.bisect_left(cr, a)
-            if m == 0 or m == len(cr):
-                raise TopologyError(f"cannot join a control point at index ({a}, {b}) to the mesh")
-            lo, hi = cr[m - 1], cr[m]
-            for c in (lo, hi):
-                if (c, b) not in self.verts:
-                    self.place(c, b, changed)
-            self.place(a, b, changed)
-            self._link_h(b, lo, hi, changed)
+            lo, hi = self._around(self.col_cross.get(a, []), b, (a, b))
+            self._join(a, b, [(a, lo), (a, hi)], lambda: self._link_v(a, lo, hi, changed), changed)
+        else:  # join along row b between the crossings left and right
+            lo, hi = self._around(self.row_cross.get(b, []), a, (a, b))
+            self._join(a, b, [(lo, b), (hi, b)], lambda: self._link_h(b, lo, hi, changed), changed)
+
+    @staticmethod
+    def _around(cr, x, v):
+        """The crossings of a line just before and after x."""
+        m = bisect.bisect_left(cr, x)
+        if m == 0 or m == len(cr):
+            raise TopologyError(f"cannot join a control point at index {v} to the mesh")
+        return cr[m - 1], cr[m]
+
+    def _join(self, a, b, ends, link, changed):
+        """Place the ends (where no vertex is), the vertex (a, b), then the edge ``link()`` between the ends."""
+        for v in ends:
+            if v not in self.verts:
+                self.place(*v, changed)
+        self.place(a, b, changed)
+        link()
 
     def _has(self, line, link, x, side):
         m = bisect.bisect_left(line, x)

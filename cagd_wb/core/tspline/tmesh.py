@@ -458,7 +458,22 @@ class TMesh:
         return out
 
 
-class AnchorMap:
+class _Mapping:
+    """``in`` and ``[]`` from ``get`` (the two anchor maps below)."""
+
+    __slots__ = ()
+
+    def __contains__(self, v):
+        return self.get(v) is not None
+
+    def __getitem__(self, v):
+        k = self.get(v)
+        if k is None:
+            raise KeyError(v)
+        return k
+
+
+class AnchorMap(_Mapping):
     """Read-only mapping ``(i, j) -> vertex number`` over a mesh's sorted rows."""
 
     __slots__ = ("rows", "ids")
@@ -473,17 +488,8 @@ class AnchorMap:
         m = bisect.bisect_left(line, v[0])
         return self.ids[v[1]][m] if m < len(line) and line[m] == v[0] else default
 
-    def __contains__(self, v):
-        return self.get(v) is not None
 
-    def __getitem__(self, v):
-        k = self.get(v)
-        if k is None:
-            raise KeyError(v)
-        return k
-
-
-class DenseAnchorMap:
+class DenseAnchorMap(_Mapping):
     """Read-only mapping ``(i, j) -> vertex number`` in dense indices over a mesh's keyed rows."""
 
     __slots__ = ("mesh",)
@@ -497,15 +503,6 @@ class DenseAnchorMap:
         if not (0 <= i < len(m.keys_s) and 0 <= j < len(m.keys_t)):
             return default
         return m.kvid.get((m.keys_s[i], m.keys_t[j]), default)
-
-    def __contains__(self, v):
-        return self.get(v) is not None
-
-    def __getitem__(self, v):
-        k = self.get(v)
-        if k is None:
-            raise KeyError(v)
-        return k
 
 
 def check_points(points, weights, n):
