@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cagd_wb.core.tspline import TSpline, general, halfedge, tsm
-from cagd_wb.errors import DomainError, GeometryError, TopologyError
+from cagd_wb.errors import DomainError, GeometryError
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "tsm"
 EPS = np.finfo(float).eps
@@ -389,27 +389,34 @@ def test_insert_on_an_edge_of_a_grid_keeps_the_surface():
     assert back.count == new.count and surface_gap(new, back, 500, 5) <= 1e-12
 
 
-@pytest.mark.parametrize("name, point", [("simple", (0.25, 0.5)), ("mouse", (3.5, 0.25))])
-def test_insert_into_a_sample_keeps_the_surface(name, point):
-    """A control point inserted on an interior edge of a Rhino model (mouse.tsm: below the T-junction of the
-    right leg). Gap bound as in test_insert_on_an_edge_of_a_grid_keeps_the_surface."""
+@pytest.mark.parametrize("name, point, added", [
+    ("simple", (0.25, 0.5), 1),  # on an interior edge
+    ("simple", (0.5, 0.75), 5),  # inside a face: the face is cut by t = 0.75 first
+    ("mouse", (3.5, 0.25), 1),  # on the edge below the right leg's T-junction
+    ("mouse", (3.75, 0.25), 4),  # inside the face at the leg's outer corner (line ends on the boundary)
+    ("mouse", (3.25, 0.0), 2),  # on a boundary edge: a boundary vertex and its Bézier end-condition grip
+])
+def test_insert_into_a_sample_keeps_the_surface(name, point, added):
+    """A control point inserted into a Rhino model; ``added`` counts the grips the refinement needs (the
+    point, the ends of a cut, Bézier end-condition grips at the boundary). Gap bound as in
+    test_insert_on_an_edge_of_a_grid_keeps_the_surface."""
     ts = TSpline.load(sample(name))
     new = ts.insert([point])
-    assert new.count == ts.count + 1
+    assert new.count == ts.count + added
+    assert point in {tuple(x) for x in new.anchor_values().tolist()}
     assert surface_gap(ts, new, 2000, 6) <= 1e-12
-    assert new.is_analysis_suitable() == ts.is_analysis_suitable()
+    back = general.from_bytes(new.to_tsm_bytes(), "again.tsm")
+    assert back.count == new.count and surface_gap(new, back, 500, 7) <= 1e-12
 
 
 def test_insert_refuses_what_it_cannot_refine():
-    """Outside the faces: DomainError; on no edge: TopologyError; on a boundary edge (it would need Bézier
-    end-condition grips) or where the refined space would not hold the surface: GeometryError."""
+    """Outside the faces: DomainError; where the refined space would not hold the surface (beside mouse's
+    concave corners): GeometryError. A point that is a vertex already changes nothing."""
     ts = TSpline.load(sample("mouse"))
     with pytest.raises(DomainError, match=r"\(2, 0.5\)"):
         ts.insert([(2.0, 0.5)])  # between the legs
-    with pytest.raises(TopologyError, match="not on an edge"):
-        ts.insert([(3.3, 0.3)])
-    with pytest.raises(GeometryError, match="boundary edge"):
-        ts.insert([(3.25, 0.0)])
+    same = ts.insert([(3.5, 0.5)])  # the right leg's T-junction
+    assert same.count == ts.count and surface_gap(ts, same, 200, 8) <= 1e-12
     with pytest.raises(GeometryError, match="would change the surface"):
         ts.insert([(3.5, 1.0)])
 
