@@ -206,7 +206,7 @@ class _Mesh:
         return out
 
 
-def _index_of(values, x, what):
+def _index_of(values, x):
     """Index lines whose knot equals x (several when knot intervals are zero)."""
     lo, hi = np.searchsorted(values, x, "left"), np.searchsorted(values, x, "right")
     return list(range(int(lo), int(hi)))
@@ -287,8 +287,8 @@ class Refinement:
         work, mesh = self.work, self.mesh
         keys_s, keys_t = mesh.keys_s, mesh.keys_t
         for s, t in self.points:
-            cand = [(keys_s[a], keys_t[b]) for a in _index_of(mesh.knots_s, s, "s")
-                    for b in _index_of(mesh.knots_t, t, "t")]
+            cand = [(keys_s[a], keys_t[b]) for a in _index_of(mesh.knots_s, s)
+                    for b in _index_of(mesh.knots_t, t)]
             hit = [c for c in cand if c in work.verts or work.on_hedge(*c) or work.on_vedge(*c)]
             if not hit:
                 raise TopologyError(f"inserted point ({s:g}, {t:g}) is not on an edge of the T-mesh")
