@@ -433,3 +433,53 @@ def test_insert_into_face_tsm_is_refused_where_the_space_is_not_nested():
     point = tuple((m.st[L[k][3]] + m.st[L[L[k][1]][3]]) / 2)
     with pytest.raises(GeometryError, match="would change the surface"):
         ts.insert([point])
+
+
+def face_rows(X):
+    return [X[0, :], X[-1, :], X[:, 0], X[:, -1]]
+
+
+def test_catmull_clark_limit_of_a_regular_face_is_the_bicubic_bspline():
+    """On a uniform quad grid the limit of Catmull-Clark subdivision is the uniform bicubic B-spline, so the
+    limit points of an inner face equal the T-spline at the face's dyadic parameters (rounding: a few dozen
+    operations a point, 64 eps of the coordinates)."""
+    n = 7
+    pts = [(i, j, np.sin(0.3 * i * j) + 0.1 * i * i) for j in range(n + 1) for i in range(n + 1)]
+    quads = [(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i)
+             for j in range(n) for i in range(n)]
+    ts = general.from_bytes(tsm.from_quads(pts, quads), "grid.tsm")
+    f = 3 * n + 3
+    v0, v1, _, v3 = (ts.tsm.links[k][3] for k in ts.mesh.loops[f])
+    st = ts.mesh.st
+    for level in (1, 3):
+        X = ts.star_face_points(f, level)
+        u = np.arange(2 ** level + 1) / 2 ** level
+        S = st[v0][0] + u[:, None] * (st[v1][0] - st[v0][0]) + u[None, :] * (st[v3][0] - st[v0][0])
+        T = st[v0][1] + u[:, None] * (st[v1][1] - st[v0][1]) + u[None, :] * (st[v3][1] - st[v0][1])
+        want = ts.evaluate(S.ravel(), T.ravel()).reshape(X.shape)
+        assert np.abs(want - X).max() <= 64 * EPS * np.abs(ts.control_points).max()
+
+
+def test_catmull_clark_faces_around_star_points_meet():
+    """The faces left out around the valence-5 and valence-3 star points: each face's limit comes from its own
+    ring, and faces sharing an edge give the same limit points along it (the subdivision surface is one
+    continuous surface). A face whose ring reaches the boundary is refused by name."""
+    data, centre, m4, _ = star_mesh()
+    ts = general.from_bytes(data, "star.tsm")
+    L = ts.tsm.links
+    scale = np.abs(ts.control_points).max()
+    verts = {f: {L[k][3] for k in ts.mesh.loops[f]} for f in ts.mesh.left_out}
+    limits, refused = {}, []
+    for f in ts.mesh.left_out:
+        try:
+            limits[f] = ts.star_face_points(f, 3)
+        except GeometryError as exc:
+            assert f"face {f} touches the boundary" in str(exc)
+            refused.append(f)
+    assert len(limits) >= 6 and any(centre in verts[f] for f in limits) and any(m4 in verts[f] for f in limits)
+    pairs = [(f, g) for f in limits for g in limits if f < g and len(verts[f] & verts[g]) == 2]
+    assert len(pairs) >= 6
+    for f, g in pairs:
+        gap = min(min(np.abs(r - q).max(), np.abs(r - q[::-1]).max())
+                  for r in face_rows(limits[f]) for q in face_rows(limits[g]))
+        assert gap <= 64 * EPS * scale  # the same subdivision steps from two rings: rounding only

@@ -16,7 +16,7 @@ from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.tspline import tsm as tsmio
 from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients
 from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
-from cagd_wb.core.tspline import tsm_refine
+from cagd_wb.core.tspline import catmull_clark, tsm_refine
 from cagd_wb.core.tspline.rule1 import Rule1
 from cagd_wb.core.tspline.surface import TSpline
 from cagd_wb.errors import CagdError, ConvergenceError, DomainError, FormatError, GeometryError
@@ -80,7 +80,7 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
     def left_out(self):
         """One message a face left out of the domain (around star points), naming vertex and valence; empty
         when the whole model converts."""
-        return [f"face {f} left out: {why} (no Catmull-Clark limit here)"
+        return [f"face {f} left out: {why} (not converted; star_face_points gives its Catmull-Clark limit points)"
                 for f, why in sorted(self.mesh.left_out.items())]
 
     @property
@@ -443,6 +443,11 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
             return self.evaluate(S.ravel(), T.ravel()).reshape(shape)
         P, Ps, Pt = self.derivatives(S.ravel(), T.ravel())
         return P.reshape(shape), Ps.reshape(shape), Pt.reshape(shape)
+
+    def star_face_points(self, face, level=3):
+        """Catmull-Clark limit points ``(2^level + 1, 2^level + 1, 3)`` of a face left out around a star point
+        (or any face with a uniform quad ring; :func:`.catmull_clark.face_limit_points`)."""
+        return catmull_clark.face_limit_points(self, int(face), level)
 
     def insert(self, points):
         """A refined T-spline with the same surface holding control points at the knot coordinates
