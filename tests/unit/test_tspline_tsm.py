@@ -85,7 +85,9 @@ def test_partition_of_unity(loaded):
         assert np.abs(ts.blending_sum(s, t) - 1).max() <= 64 * EPS
     else:
         # these Rhino meshes leave T-junctions facing each other across one face unjoined (Sederberg's second
-        # rule, §15.7.1): there the blends need not sum to 1, and (15.7) divides by their weighted sum
+        # rule, §15.7.1; the reader joins them), and their concave-corner blocks and meeting T-junction
+        # extensions keep the blends from summing to 1 whatever Rule 2 joins (docs/tspline.md, "Knot
+        # inference"): (15.7) divides by their weighted sum
         assert facing
         assert ts.partition_of_unity() > 0
 
