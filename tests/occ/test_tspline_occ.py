@@ -185,3 +185,39 @@ def test_feature_follows_moved_points_and_names_a_bad_point():
         assert obj.Shape.Area == area
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_imported_tsm_feature_takes_an_insertion(tmp_path):
+    """A TS0200 model in the document (mouse.tsm) refined through the feature: the records and grips are
+    written back (TsmData, Points), the recomputed shell has one face per laid-out face and the surface of
+    the file (1e-12 relative, as test_feature_follows_moved_points_and_names_a_bad_point)."""
+    from cagd_wb.features import tspline as feature
+    path = TSM / "mouse.tsm"
+    if not path.exists():
+        pytest.skip(f"sample data {path} not present")
+    FreeCAD, _ = import_freecad()
+    doc = FreeCAD.newDocument("TSplineTsmInsert")
+    try:
+        obj = feature.make_tspline(doc, path=str(path))
+        doc.recompute()
+        before = feature.tspline_of(obj)
+        feature.insert_points(obj, [(3.75, 0.25)])
+        doc.recompute()
+        assert "Invalid" not in obj.State
+        ts = feature.tspline_of(obj)
+        assert ts.count == before.count + 4 and len(obj.Points) == ts.count
+        assert len(obj.Shape.Faces) == len(ts.faces())
+        rng = np.random.default_rng(11)
+        size = float(np.abs(before.control_points).max())
+        F = before.faces()
+        k = rng.integers(0, len(F), 400)
+        s, t = F[k, 0] + rng.random(400) * (F[k, 1] - F[k, 0]), F[k, 2] + rng.random(400) * (F[k, 3] - F[k, 2])
+        assert np.abs(ts.evaluate(s, t) - before.evaluate(s, t)).max() <= 1e-12 * size
+        for face in obj.Shape.Faces:
+            surf = face.Surface
+            u0, u1, v0, v1 = surf.bounds()
+            a, b = rng.uniform(u0, u1, 20), rng.uniform(v0, v1, 20)
+            got = np.array([[*surf.value(float(x), float(y))] for x, y in zip(a, b)])
+            assert np.abs(got - before.evaluate(a, b)).max() <= 1e-12 * size
+    finally:
+        FreeCAD.closeDocument(doc.Name)
