@@ -25,10 +25,14 @@ import json
 
 import numpy as np
 
-from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.bspline import BSplineSurface
+from cagd_wb.core.tspline import TSpline, general, tsm
+from cagd_wb.core.tspline.general import GeneralTSpline
+from cagd_wb.core.tspline.patches import pole_counts
+from cagd_wb.core.tspline.samples import default_patch
 from cagd_wb.errors import FormatError, GeometryError, SelectionError
 from cagd_wb.features.base import (Prop, ProxyBase, check_links, check_number, enumeration_problem,
-                                   newer_schema_message)
+                                   newer_schema_message, report)
 from cagd_wb.occ.tspline import PatchShell, sewn_shape, tspline_shell  # noqa: F401  (re-exported)
 
 TYPE = "CAGD::TSpline"
@@ -93,6 +97,10 @@ class TSplineProxy(ProxyBase):
         self._cache = None
         self._shell = None
 
+    def remember(self, key, ts):
+        """Keep ``ts`` as the T-spline of the properties summed up by ``key`` (set by set_tspline)."""
+        self._cache = (key, ts)
+
     def loads(self, state):
         self._cache = None
         self._shell = None
@@ -156,7 +164,6 @@ class TSplineProxy(ProxyBase):
         return ts
 
     def _general(self, obj, pts, weights):
-        from cagd_wb.core.tspline import general
         key = ("tsm", obj.TsmData)
         cache = getattr(self, "_cache", None)
         if cache is None or cache[0] != key:
@@ -171,7 +178,6 @@ class TSplineProxy(ProxyBase):
         return base.with_points(pts, weights)
 
     def build(self, obj):
-        from cagd_wb.core.tspline.patches import pole_counts
         ts = self.tspline(obj)
         if getattr(obj, "TsmData", ""):
             return self._build_general(obj, ts)
@@ -214,7 +220,6 @@ class TSplineProxy(ProxyBase):
         for name, value in info.items():
             if hasattr(obj, name) and getattr(obj, name) != value:
                 setattr(obj, name, value)
-        from cagd_wb.features.base import report
         for line in ts.left_out:
             report("warning", f"{obj.Label}: {line}")
         return shape
@@ -222,39 +227,37 @@ class TSplineProxy(ProxyBase):
 
 def set_tspline(obj, ts):
     """Write the T-spline ``ts`` into ``obj``'s properties (the cagd-tmesh document, property by property)."""
-    from cagd_wb.core.tspline.general import GeneralTSpline
     if isinstance(ts, GeneralTSpline):
         set_general(obj, ts)
         return
     if getattr(obj, "TsmData", ""):
         obj.TsmData = ""
+    _write_net(obj, ts, ts.knots_s, ts.knots_t)
+    proxy = getattr(obj, "Proxy", None)
+    if isinstance(proxy, TSplineProxy):
+        proxy.remember((tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors),
+                        tuple(obj.Edges)), ts)
+
+
+def _write_net(obj, ts, knots_s, knots_t):
+    """Degrees, knots, anchors, edges, points and weights of ``ts`` into ``obj``'s properties."""
     obj.Degree = [int(d) for d in ts.degree]
-    obj.KnotsS = [float(x) for x in ts.knots_s]
-    obj.KnotsT = [float(x) for x in ts.knots_t]
+    obj.KnotsS = [float(x) for x in knots_s]
+    obj.KnotsT = [float(x) for x in knots_t]
     obj.Anchors = [int(x) for x in ts.anchors.ravel()]
     obj.Edges = [int(x) for x in ts.edges.ravel()]
     obj.Points = _vectors(ts.control_points)
     obj.Weights = [float(w) for w in ts.weights]
-    proxy = getattr(obj, "Proxy", None)
-    if isinstance(proxy, TSplineProxy):
-        key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
-        proxy._cache = (key, ts)
 
 
 def set_general(obj, ts):
     """Write a T-spline read from TS0200 into ``obj``: the records, the grips, the net for drawing."""
-    from cagd_wb.core.tspline import tsm
     obj.TsmData = tsm.render(ts.tsm).decode("latin-1")
     obj.UnitScale = float(ts.units[0]) / 0.001
-    obj.Degree = [int(d) for d in ts.degree]
-    obj.KnotsS, obj.KnotsT = [], []
-    obj.Anchors = [int(x) for x in ts.anchors.ravel()]
-    obj.Edges = [int(x) for x in ts.edges.ravel()]
-    obj.Points = _vectors(ts.control_points)
-    obj.Weights = [float(w) for w in ts.weights]
+    _write_net(obj, ts, [], [])
     proxy = getattr(obj, "Proxy", None)
     if isinstance(proxy, TSplineProxy):
-        proxy._cache = (("tsm", obj.TsmData), ts)
+        proxy.remember(("tsm", obj.TsmData), ts)
 
 
 def tspline_of(obj):
@@ -264,7 +267,6 @@ def tspline_of(obj):
 def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
     """A T-spline object from a kernel ``TSpline``, a B-spline face ``(obj, "FaceN")``, a file, or (none of
     them) the default domed bicubic patch."""
-    from cagd_wb.core.tspline.samples import default_patch
     if tspline is None and face is not None:
         tspline = tspline_from_face(*face)
         face[0].Visibility = False  # the T-spline replaces the face: no two surfaces on top of each other
@@ -279,7 +281,6 @@ def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
 
 def tspline_from_face(obj, sub):
     """The T-spline equal to a B-spline face's surface (placement applied; odd degrees)."""
-    from cagd_wb.core.bspline import BSplineSurface
     from cagd_wb.occ import from_part
     from cagd_wb.occ.shapes import sub_shape
     face = sub_shape(obj, sub)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cagd_wb.core.tspline import TSpline, general, halfedge, tsm
-from cagd_wb.errors import DomainError
+from cagd_wb.errors import DomainError, GeometryError
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "tsm"
 EPS = np.finfo(float).eps
@@ -85,7 +85,9 @@ def test_partition_of_unity(loaded):
         assert np.abs(ts.blending_sum(s, t) - 1).max() <= 64 * EPS
     else:
         # these Rhino meshes leave T-junctions facing each other across one face unjoined (Sederberg's second
-        # rule, §15.7.1): there the blends need not sum to 1, and (15.7) divides by their weighted sum
+        # rule, §15.7.1; the reader joins them), and their concave-corner blocks and meeting T-junction
+        # extensions keep the blends from summing to 1 whatever Rule 2 joins (docs/tspline.md, "Knot
+        # inference"): (15.7) divides by their weighted sum
         assert facing
         assert ts.partition_of_unity() > 0
 
@@ -334,3 +336,152 @@ def test_concave_corners_convert_exactly(tmp_path):
         ts.evaluate([4.5], [4.5])
     ts.save(tmp_path / "L.tsm")
     assert (tmp_path / "L.tsm").read_bytes() == data
+
+
+def test_analysis_suitability_in_the_extended_mesh(loaded):
+    """T-junction extensions (face: h crossings, edge: h - 1) in the extended mesh, where the zero-interval
+    lines of the grip blocks are knot lines too. simple.tsm is analysis-suitable; in mouse.tsm the stubs of
+    the two concave-corner blocks (grips off the prime grid, at offset -1 in t) are T-junctions whose
+    extensions meet those of the legs' T-junctions; in face.tsm the crossing facing pairs meet."""
+    name, ts = loaded
+    meets = ts.rule1.meeting_extensions()
+    assert ts.is_analysis_suitable() == (not meets)
+    tj = set(ts.t_junctions().tolist())
+    prime = {g for g, (_, is_prime) in enumerate(ts.tsm.grip_map) if is_prime}
+    if name == "simple":
+        assert not meets
+    elif name == "mouse":
+        assert len(meets) == 2
+        for gh, gv, _ in meets:
+            assert gh not in prime and gv in tj
+            assert ts.rule1.coords[gh][1][1] == -1  # the t = 1 stub on the leg's side of the corner
+    else:
+        assert meets and all(gh in tj and gv in tj for gh, gv, _ in meets)
+
+
+def test_analysis_suitable_grids_sum_to_one():
+    """Where the check says analysis-suitable and the domain is a rectangle, the blending functions sum to 1
+    (Li, Zheng, Sederberg, Hughes, Scott 2012): a grid with Bézier ends and the merged 2 x 2 face."""
+    pts, loops, corners = grid_loops(8, merged=[(3, 3)])
+    for data in (tsm.from_quads(*grid_loops(6)[:2], bezier_ends=True),
+                 tsm.from_quads(pts, loops, corners=corners, bezier_ends=True)):
+        ts = general.from_bytes(data, "grid.tsm")
+        assert ts.is_analysis_suitable()
+        assert ts.partition_of_unity() <= 64 * EPS  # as in test_partition_of_unity
+
+
+def surface_gap(a, b, n, seed):
+    """Largest distance between two T-splines on the same domain at n points inside a's faces, relative to
+    the largest control-point coordinate."""
+    s, t = inner_points(a, n, seed)
+    return np.abs(a.evaluate(s, t) - b.evaluate(s, t)).max() / np.abs(a.control_points).max()
+
+
+def test_insert_on_an_edge_of_a_grid_keeps_the_surface():
+    """TS0200 refinement: the edge is split in the file's records and the file read again; the new grips
+    solve (15.23) exactly. The gap is rounding: a point is a sum of 16 products in each surface and the
+    grips come from a least-squares solve of a well-conditioned system (64 eps per product, 1e-12 overall)."""
+    pts, loops, _ = grid_loops(6)
+    ts = general.from_bytes(tsm.from_quads(pts, loops, bezier_ends=True), "grid.tsm")
+    new = ts.insert([(2.5, 3.0)])
+    assert new.count == ts.count + 1 and isinstance(new, general.GeneralTSpline)
+    assert (2.5, 3.0) in {tuple(x) for x in new.anchor_values().tolist()}
+    assert surface_gap(ts, new, 2000, 4) <= 1e-12
+    back = general.from_bytes(new.to_tsm_bytes(), "again.tsm")
+    assert back.count == new.count and surface_gap(new, back, 500, 5) <= 1e-12
+
+
+@pytest.mark.parametrize("name, point, added", [
+    ("simple", (0.25, 0.5), 1),  # on an interior edge
+    ("simple", (0.5, 0.75), 5),  # inside a face: the face is cut by t = 0.75 first
+    ("mouse", (3.5, 0.25), 1),  # on the edge below the right leg's T-junction
+    ("mouse", (3.75, 0.25), 4),  # inside the face at the leg's outer corner (line ends on the boundary)
+    ("mouse", (3.25, 0.0), 2),  # on a boundary edge: a boundary vertex and its Bézier end-condition grip
+])
+def test_insert_into_a_sample_keeps_the_surface(name, point, added):
+    """A control point inserted into a Rhino model; ``added`` counts the grips the refinement needs (the
+    point, the ends of a cut, Bézier end-condition grips at the boundary). Gap bound as in
+    test_insert_on_an_edge_of_a_grid_keeps_the_surface."""
+    ts = TSpline.load(sample(name))
+    new = ts.insert([point])
+    assert new.count == ts.count + added
+    assert point in {tuple(x) for x in new.anchor_values().tolist()}
+    assert surface_gap(ts, new, 2000, 6) <= 1e-12
+    back = general.from_bytes(new.to_tsm_bytes(), "again.tsm")
+    assert back.count == new.count and surface_gap(new, back, 500, 7) <= 1e-12
+
+
+def test_insert_refuses_what_it_cannot_refine():
+    """Outside the faces: DomainError; where the refined space would not hold the surface (beside mouse's
+    concave corners): GeometryError. A point that is a vertex already changes nothing."""
+    ts = TSpline.load(sample("mouse"))
+    with pytest.raises(DomainError, match=r"\(2, 0.5\)"):
+        ts.insert([(2.0, 0.5)])  # between the legs
+    same = ts.insert([(3.5, 0.5)])  # the right leg's T-junction
+    assert same.count == ts.count and surface_gap(ts, same, 200, 8) <= 1e-12
+    with pytest.raises(GeometryError, match="would change the surface"):
+        ts.insert([(3.5, 1.0)])
+
+
+def test_insert_into_face_tsm_is_refused_where_the_space_is_not_nested():
+    """face.tsm: on the stem of a T-junction (the edge that ends in it) the refined space does not hold the
+    old surface (its extensions meet; docs/tspline.md), so the insertion is refused, naming the point."""
+    ts = TSpline.load(sample("face"))
+    m = ts.mesh
+    tj = {ts.tsm.grip_map[g][0] for g in ts.t_junctions()}
+    L = ts.tsm.links
+    k = next(k for k, r in enumerate(L) if r is not None and m.direction[k] in (0, 1) and r[4] != -1
+             and L[r[2]][4] != -1 and L[r[1]][3] in tj)
+    point = tuple((m.st[L[k][3]] + m.st[L[L[k][1]][3]]) / 2)
+    with pytest.raises(GeometryError, match="would change the surface"):
+        ts.insert([point])
+
+
+def face_rows(X):
+    return [X[0, :], X[-1, :], X[:, 0], X[:, -1]]
+
+
+def test_catmull_clark_limit_of_a_regular_face_is_the_bicubic_bspline():
+    """On a uniform quad grid the limit of Catmull-Clark subdivision is the uniform bicubic B-spline, so the
+    limit points of an inner face equal the T-spline at the face's dyadic parameters (rounding: a few dozen
+    operations a point, 64 eps of the coordinates)."""
+    n = 7
+    pts = [(i, j, np.sin(0.3 * i * j) + 0.1 * i * i) for j in range(n + 1) for i in range(n + 1)]
+    quads = [(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i)
+             for j in range(n) for i in range(n)]
+    ts = general.from_bytes(tsm.from_quads(pts, quads), "grid.tsm")
+    f = 3 * n + 3
+    v0, v1, _, v3 = (ts.tsm.links[k][3] for k in ts.mesh.loops[f])
+    st = ts.mesh.st
+    for level in (1, 3):
+        X = ts.star_face_points(f, level)
+        u = np.arange(2 ** level + 1) / 2 ** level
+        S = st[v0][0] + u[:, None] * (st[v1][0] - st[v0][0]) + u[None, :] * (st[v3][0] - st[v0][0])
+        T = st[v0][1] + u[:, None] * (st[v1][1] - st[v0][1]) + u[None, :] * (st[v3][1] - st[v0][1])
+        want = ts.evaluate(S.ravel(), T.ravel()).reshape(X.shape)
+        assert np.abs(want - X).max() <= 64 * EPS * np.abs(ts.control_points).max()
+
+
+def test_catmull_clark_faces_around_star_points_meet():
+    """The faces left out around the valence-5 and valence-3 star points: each face's limit comes from its own
+    ring, and faces sharing an edge give the same limit points along it (the subdivision surface is one
+    continuous surface). A face whose ring reaches the boundary is refused by name."""
+    data, centre, m4, _ = star_mesh()
+    ts = general.from_bytes(data, "star.tsm")
+    L = ts.tsm.links
+    scale = np.abs(ts.control_points).max()
+    verts = {f: {L[k][3] for k in ts.mesh.loops[f]} for f in ts.mesh.left_out}
+    limits, refused = {}, []
+    for f in ts.mesh.left_out:
+        try:
+            limits[f] = ts.star_face_points(f, 3)
+        except GeometryError as exc:
+            assert f"face {f} touches the boundary" in str(exc)
+            refused.append(f)
+    assert len(limits) >= 6 and any(centre in verts[f] for f in limits) and any(m4 in verts[f] for f in limits)
+    pairs = [(f, g) for f in limits for g in limits if f < g and len(verts[f] & verts[g]) == 2]
+    assert len(pairs) >= 6
+    for f, g in pairs:
+        gap = min(min(np.abs(r - q).max(), np.abs(r - q[::-1]).max())
+                  for r in face_rows(limits[f]) for q in face_rows(limits[g]))
+        assert gap <= 64 * EPS * scale  # the same subdivision steps from two rings: rounding only

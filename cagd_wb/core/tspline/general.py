@@ -6,7 +6,7 @@ extended mesh of :mod:`.halfedge`. Evaluation goes through Bézier extraction (�
 the knot lines of the blending functions over it into elements, and on each element the Bernstein
 coefficients of every ``B_i`` (blossoms, :func:`.blend.bezier_coefficients`) give one rational Bézier net.
 """
-import bisect
+import json
 from math import comb
 
 import numpy as np
@@ -14,192 +14,17 @@ import numpy as np
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.tspline import tsm as tsmio
-from cagd_wb.core.tspline.blend import bezier_coefficients
+from cagd_wb.core.tspline.blend import basis_function, bezier_coefficients
 from cagd_wb.core.tspline.halfedge import HalfEdgeMesh
+from cagd_wb.core.tspline import catmull_clark, tsm_refine
+from cagd_wb.core.tspline.rule1 import Rule1
 from cagd_wb.core.tspline.surface import TSpline
-from cagd_wb.errors import ConvergenceError, DomainError, FormatError, GeometryError
+from cagd_wb.errors import CagdError, ConvergenceError, DomainError, FormatError, GeometryError
 
 MAX_SPLITS = 40  # knot insertions per face to make the weights positive (each halves an element)
 
 
-class Rule1:
-    """Rule 1 rays through the extended mesh (grips at ``((s, i), (t, j))``, see :mod:`.halfedge`)."""
-
-    def __init__(self, mesh, grips):
-        self.mesh = mesh
-        self.h = mesh.h
-        self.boxes = mesh.face_boxes
-        ext = float(max(self.boxes[:, 1].max() - self.boxes[:, 0].min(), self.boxes[:, 3].max() - self.boxes[:, 2].min()))
-        iv = [e[1] for e in mesh.tsm.edges if e is not None and e[1] > 0]
-        self.eps = min(min(iv) * 1e-3, ext * 1e-9) if iv else ext * 1e-9
-        self.tol = ext * 1e-12
-        self.clamped = mesh.tsm.bezier_ends
-        self.unit = float(np.median(iv)) if iv else 1.0
-        self.coords = {}  # grip -> (S, T)
-        self.block = {}  # vertex -> {(i, j): grip}
-        for g, x in enumerate(grips):
-            if x is None:
-                continue
-            v, i, j = x
-            s, t = mesh.st[v]
-            self.coords[g] = ((float(s), i), (float(t), j))
-            self.block.setdefault(v, {})[(i, j)] = g
-        self._edges()
-
-    def _edges(self):
-        """Vertical features ``(S, T0, T1)`` (for rays along rows) and horizontal ``(T, S0, S1)``."""
-        vert, horiz = [], []
-        pairs = []  # grip pairs joined by an edge of the extended mesh (the control net)
-        for g, (S, T) in self.coords.items():
-            vert.append((S, T, T))  # a vertex counts as a zero-length perpendicular edge
-            horiz.append((T, S, S))
-        for v, blk in self.block.items():
-            for (i, j), g in blk.items():
-                S, T = self.coords[g]
-                if (i + 1, j) in blk:
-                    horiz.append((T, S, self.coords[blk[(i + 1, j)]][0]))
-                    pairs.append((g, blk[(i + 1, j)]))
-                if (i, j + 1) in blk:
-                    vert.append((S, T, self.coords[blk[(i, j + 1)]][1]))
-                    pairs.append((g, blk[(i, j + 1)]))
-        t = self.mesh.tsm
-        L, d = t.links, self.mesh.direction
-        for e, rec in enumerate(t.edges):
-            if rec is None:
-                continue
-            k = rec[0]
-            if d[k] is None:
-                continue
-            u, w = L[k][3], L[L[k][1]][3]
-            if u not in self.block or w not in self.block:
-                continue
-            bu, bw = self.block[u], self.block[w]
-            dk = d[k]
-            if dk in (2, 3):  # run every edge east or north
-                u, w, bu, bw, dk = w, u, bw, bu, dk - 2
-            (su, tu), (sw, tw) = self.mesh.st[u], self.mesh.st[w]
-            if dk == 0:
-                for j in self._offsets(bu, bw, 1):
-                    a = max((i for i, jj in bu if jj == j), default=0)
-                    b = min((i for i, jj in bw if jj == j), default=0)
-                    horiz.append(((float(tu), j), (float(su), a), (float(sw), b)))
-                    if (a, j) in bu and (b, j) in bw:
-                        pairs.append((bu[a, j], bw[b, j]))
-            else:
-                for i in self._offsets(bu, bw, 0):
-                    a = max((j for ii, j in bu if ii == i), default=0)
-                    b = min((j for ii, j in bw if ii == i), default=0)
-                    vert.append(((float(su), i), (float(tu), a), (float(tw), b)))
-                    if (i, a) in bu and (i, b) in bw:
-                        pairs.append((bu[i, a], bw[i, b]))
-        self.joined = self._rule2(vert, horiz, pairs)
-        self.vert, self.horiz = vert, horiz
-        self.pairs = np.array(sorted(set(pairs)), dtype=np.int64).reshape(-1, 2)
-
-    def _rule2(self, vert, horiz, pairs):
-        """Join T-junctions that face each other across one face (Sederberg's second rule, §15.7.1, asks for
-        that edge; TS0200 files leave it implied). In a face with crossing pairs the pair along t is joined
-        first; a pair crossing an edge already added then faces that edge, not its partner, and stays apart.
-        Returns the joined vertex pairs."""
-        from cagd_wb.core.tspline.halfedge import facing_t_junctions
-        st = self.mesh.st
-        prime = {}
-        for v, blk in self.block.items():
-            if (0, 0) in blk:
-                prime[v] = blk[(0, 0)]
-        found = facing_t_junctions(self.mesh)
-        along_t = [(f, v, w) for f, v, w in found if st[v][0] == st[w][0]]
-        along_s = [(f, v, w) for f, v, w in found if st[v][0] != st[w][0]]
-        added, joined = [], []
-        for f, v, w in along_t + along_s:
-            (sv, tv), (sw, tw) = st[v], st[w]
-            vertical = sv == sw
-            lo, hi = sorted((tv, tw)) if vertical else sorted((sv, sw))
-            fixed = sv if vertical else tv
-            crosses = any(g == f and vert_g != vertical and a < fixed < b and lo < x < hi
-                          for g, vert_g, x, a, b in added)
-            if crosses:
-                continue
-            added.append((f, vertical, fixed, lo, hi))
-            if vertical:
-                vert.append(((float(sv), 0), (float(lo), 0), (float(hi), 0)))
-            else:
-                horiz.append(((float(tv), 0), (float(lo), 0), (float(hi), 0)))
-            if v in prime and w in prime:
-                pairs.append(tuple(sorted((prime[v], prime[w]))))
-            joined.append((v, w))
-        return joined
-
-    @staticmethod
-    def _offsets(bu, bw, axis):
-        """Offsets of the zero-interval lines that run along a mesh edge between the grip blocks bu and bw:
-        those present at both ends (a line of one block only ends there, a zero-width T-junction)."""
-        return {x[axis] for x in bu} & {x[axis] for x in bw}
-
-    def inside(self, s, t):
-        b, tol = self.boxes, self.tol
-        return bool(np.any((b[:, 0] - tol <= s) & (s <= b[:, 1] + tol) & (b[:, 2] - tol <= t) & (t <= b[:, 3] + tol)))
-
-    @staticmethod
-    def _index(feats):
-        """Features ``(x, y0, y1)`` by line: sorted distinct x, and per x the sorted y0 with the running
-        maximum of y1 (so "some feature at x contains y" is one bisection)."""
-        by = {}
-        for x, y0, y1 in feats:
-            by.setdefault(x, []).append((y0, y1))
-        xs = sorted(by)
-        spans = []
-        for x in xs:
-            seg = sorted(by[x])
-            top, run = None, []
-            for _, y1 in seg:
-                top = y1 if top is None or y1 > top else top
-                run.append(top)
-            spans.append(([y0 for y0, _ in seg], run))
-        return xs, spans
-
-    def _ray(self, index, pos, line, sign, axis):
-        """The ``h`` knot values met from ``pos`` (extended coordinate along the ray) in direction ``sign``
-        on ``line``, stopping at the domain boundary and padding there (clamped ends: the boundary value;
-        without Bézier end conditions: phantom knots at the last interval)."""
-        xs, spans = index
-        k = bisect.bisect_right(xs, pos) if sign > 0 else bisect.bisect_left(xs, pos) - 1
-        out = []
-        cur = pos
-        side = line[0] + np.sign(line[1]) * self.eps  # a zero-interval line lies on its offset's side
-        while 0 <= k < len(xs) and len(out) < self.h:
-            y0s, top = spans[k]
-            m = bisect.bisect_right(y0s, line) - 1
-            if m >= 0 and top[m] >= line:  # a perpendicular edge (or a grip) at xs[k] meets the ray
-                probe = cur[0] + sign * self.eps
-                if not (self.inside(probe, side) if axis == 0 else self.inside(side, probe)):
-                    break
-                out.append(xs[k][0])
-                cur = xs[k]
-            k += 1 if sign > 0 else -1
-        last = out[-1] if out else pos[0]
-        if self.clamped or len(out) == self.h:
-            return out + [last] * (self.h - len(out))
-        # no Bézier end conditions: continue with phantom knots at the last interval (uniform extension),
-        # so that the denominator of (15.7) stays positive up to the boundary
-        prev = out[-2] if len(out) > 1 else pos[0]
-        step = abs(last - prev) or self.unit
-        return out + [last + sign * step * (k + 1) for k in range(self.h - len(out))]
-
-    def vectors(self):
-        """Local knot vectors ``{grip: (s_vector, t_vector)}`` of length p + 2 each (15.10), (15.11)."""
-        out = {}
-        vert, horiz = self._index(self.vert), self._index(self.horiz)
-        for g, (S, T) in self.coords.items():
-            east = self._ray(vert, S, T, +1, 0)
-            west = self._ray(vert, S, T, -1, 0)
-            north = self._ray(horiz, T, S, +1, 1)
-            south = self._ray(horiz, T, S, -1, 1)
-            out[g] = (np.array(west[::-1] + [S[0]] + east), np.array(south[::-1] + [T[0]] + north))
-        return out
-
-
-class GeneralTSpline(TSpline):
+class GeneralTSpline(TSpline, suffix=".tsm"):
     """A T-spline read from a TS0200 ``.tsm`` file, on any union of faces in the parameter plane.
 
     Names shared with :class:`TSpline`: ``control_points``, ``weights``, ``degree``, ``count``,
@@ -233,6 +58,11 @@ class GeneralTSpline(TSpline):
         self._vectors = self.rule1.vectors()
         self._cache = {}
 
+    @classmethod
+    def from_bytes(cls, data, name="<tsm>"):
+        """A T-spline from the bytes of a TS0200 file (:func:`.tsm.parse`)."""
+        return cls(tsmio.parse(data, name))
+
     # --- data ------------------------------------------------------------------------------------
     mesh = property(lambda self: self._hm)
     degree = property(lambda self: self._degree)
@@ -250,7 +80,7 @@ class GeneralTSpline(TSpline):
     def left_out(self):
         """One message a face left out of the domain (around star points), naming vertex and valence; empty
         when the whole model converts."""
-        return [f"face {f} left out: {why} (no Catmull-Clark limit here)"
+        return [f"face {f} left out: {why} (not converted; star_face_points gives its Catmull-Clark limit points)"
                 for f, why in sorted(self.mesh.left_out.items())]
 
     @property
@@ -283,10 +113,11 @@ class GeneralTSpline(TSpline):
         return "standard" if np.all(self._weights[self.used] == 1) else "semi-standard"
 
     def is_analysis_suitable(self):
-        """False when T-junctions face each other across a face unjoined (then extensions meet); True is not
-        claimed for TS0200 models (their zero-interval corner blocks are not checked)."""
-        from cagd_wb.core.tspline.halfedge import facing_t_junctions
-        return False if facing_t_junctions(self.mesh) else None
+        """True when no horizontal T-junction extension meets a vertical one in the extended mesh (the grip
+        blocks' zero-interval lines are knot lines too: :meth:`Rule1.extensions`); topology only, cached."""
+        if "suitable" not in self._cache:
+            self._cache["suitable"] = not self.rule1.meeting_extensions()
+        return self._cache["suitable"]
 
     def faces(self):
         """Face rectangles ``(F, 4)`` of ``[s0, s1, t0, t1]`` (knot coordinates)."""
@@ -431,7 +262,6 @@ class GeneralTSpline(TSpline):
 
     def evaluate_direct(self, s, t):
         """(15.7) summed over every blending function (15.9) without extraction: slow, for checks."""
-        from cagd_wb.core.tspline.blend import basis_function
         s, t = self._params(s, t)
         self._locate(s, t)
         hp = self.homogeneous()
@@ -442,7 +272,6 @@ class GeneralTSpline(TSpline):
 
     def blending_sum(self, s, t):
         """``sum_i B_i(s, t)`` (weights left out): 1 on the domain for a T-spline with partition of unity."""
-        from cagd_wb.core.tspline.blend import basis_function
         s, t = self._params(s, t)
         out = np.zeros(s.size)
         for g, (ks, kt) in self._vectors.items():
@@ -535,12 +364,10 @@ class GeneralTSpline(TSpline):
         points, every other record byte for byte) or cagd-tmesh v2 (``.json``)."""
         low = str(path).lower()
         if low.endswith(".json"):
-            import json
             with open(path, "w") as fh:
                 json.dump(self.to_dict(), fh)
             return
         if not low.endswith(".tsm"):
-            from cagd_wb.errors import CagdError
             raise CagdError(f"a T-spline read from TS0200 saves as .tsm or .json, not {path!r}")
         with open(path, "wb") as fh:
             fh.write(self.to_tsm_bytes())
@@ -568,7 +395,7 @@ class GeneralTSpline(TSpline):
         pts.flags.writeable = False
         w.flags.writeable = False
         new._points, new._weights = pts, w
-        new._cache = {k: v for k, v in self._cache.items() if k in ("funcs", "elements", "boxes")}
+        new._cache = {k: v for k, v in self._cache.items() if k in ("funcs", "elements", "boxes", "suitable")}
         return new
 
     def with_point(self, k, point=None, weight=None):
@@ -617,8 +444,15 @@ class GeneralTSpline(TSpline):
         P, Ps, Pt = self.derivatives(S.ravel(), T.ravel())
         return P.reshape(shape), Ps.reshape(shape), Pt.reshape(shape)
 
+    def star_face_points(self, face, level=3):
+        """Catmull-Clark limit points ``(2^level + 1, 2^level + 1, 3)`` of a face left out around a star point
+        (or any face with a uniform quad ring; :func:`.catmull_clark.face_limit_points`)."""
+        return catmull_clark.face_limit_points(self, int(face), level)
+
     def insert(self, points):
-        self._unsupported("insert (local refinement)")
+        """A refined T-spline with the same surface holding control points at the knot coordinates
+        ``[(s, t), ...]``, each on an interior edge (:func:`.tsm_refine.insert`)."""
+        return tsm_refine.insert(self, points)
 
 
 def _bernstein_ders(n, u, order):
@@ -654,4 +488,5 @@ def load(path):
 
 
 def from_bytes(data, name="<tsm>"):
-    return GeneralTSpline(tsmio.parse(data, name))
+    """A :class:`GeneralTSpline` from the bytes of a TS0200 file."""
+    return GeneralTSpline.from_bytes(data, name)

@@ -26,7 +26,7 @@ LEFT, RIGHT, DOWN, UP = 1, 2, 4, 8
 _GAP = 1 << 32  # spacing of fresh line keys: room for 32 bisections between two lines before a renumbering
 
 
-def _between(keys, a, b):
+def between(keys, a, b):
     """The line keys strictly between keys a < b (``keys`` sorted)."""
     return keys[bisect.bisect_right(keys, a):bisect.bisect_left(keys, b)]
 
@@ -90,7 +90,7 @@ class TMesh:
         self._build(edges, validate)
 
     @classmethod
-    def _from_parts(cls, parent, kij, parts):
+    def from_parts(cls, parent, kij, parts):
         """A mesh of ``parent``'s degrees, knots and line keys with the given anchors (as keys) and line
         structures (shared with the parent where unchanged; nothing is re-validated)."""
         m = cls.__new__(cls)
@@ -171,7 +171,7 @@ class TMesh:
         parts = {n: getattr(self, n) for n in ("rows", "row_ids", "cols", "col_ids", "hlink", "vlink",
                                                 "row_cross", "col_cross")}
         parts[name] = crossings
-        m = TMesh._from_parts(self, self.kij_rows, parts)
+        m = TMesh.from_parts(self, self.kij_rows, parts)
         old = self.knots_s if axis == 0 else self.knots_t
         if not (pos > 0 and old[pos - 1] <= value) or not (pos < old.size and value <= old[pos]):
             raise KnotVectorError(f"knot value {value:g} does not belong at index {pos} of knots_{'st'[axis]}")
@@ -259,23 +259,22 @@ class TMesh:
         if validate:
             self.validate()
 
-    def _crossings(self):
-        row_cross = {}
-        for i, line in self.cols.items():
-            link = self.vlink[i]
+    @staticmethod
+    def _cross(lines, links, keys):
+        """For every perpendicular line key: the keys of the lines of ``lines`` that cross or touch it."""
+        out = {}
+        for i, line in lines.items():
+            link = links[i]
             for k, r in enumerate(line):
-                row_cross.setdefault(r, []).append(i)
+                out.setdefault(r, []).append(i)
                 if k < len(link) and link[k]:
-                    for rr in _between(self.keys_t, r, line[k + 1]):
-                        row_cross.setdefault(rr, []).append(i)
-        col_cross = {}
-        for j, line in self.rows.items():
-            link = self.hlink[j]
-            for k, c in enumerate(line):
-                col_cross.setdefault(c, []).append(j)
-                if k < len(link) and link[k]:
-                    for cc in _between(self.keys_s, c, line[k + 1]):
-                        col_cross.setdefault(cc, []).append(j)
+                    for rr in between(keys, r, line[k + 1]):
+                        out.setdefault(rr, []).append(i)
+        return out
+
+    def _crossings(self):
+        row_cross = self._cross(self.cols, self.vlink, self.keys_t)
+        col_cross = self._cross(self.rows, self.hlink, self.keys_s)
         self.row_cross = {j: sorted(v) for j, v in row_cross.items()}
         self.col_cross = {i: sorted(v) for i, v in col_cross.items()}
 
@@ -387,7 +386,7 @@ class TMesh:
 
     # --- Rule 1 ------------------------------------------------------------------------------
     @staticmethod
-    def _ray(cr, a, h, keys):
+    def rule1_ray(cr, a, h, keys):
         """Rule 1 along one line: the ``h`` crossings before and after ``a`` (implicit end lines, the first
         and last ``h`` of ``keys``, added)."""
         m = bisect.bisect_left(cr, a)
@@ -398,11 +397,11 @@ class TMesh:
 
     def s_vector(self, a, b):
         """Knot vector in s (length p+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
-        return self._ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)
+        return self.rule1_ray(self.row_cross.get(b, []), a, self.h[0], self.keys_s)
 
     def t_vector(self, a, b):
         """Knot vector in t (length q+2, line keys) of an anchor at keys ``(a, b)`` by Rule 1."""
-        return self._ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)
+        return self.rule1_ray(self.col_cross.get(a, []), b, self.h[1], self.keys_t)
 
     def index_vectors(self):
         """Rule 1 for every anchor: integer arrays ``(n, p+2)`` and ``(n, q+2)`` of index lines."""
@@ -459,7 +458,22 @@ class TMesh:
         return out
 
 
-class AnchorMap:
+class _Mapping:
+    """``in`` and ``[]`` from ``get`` (the two anchor maps below)."""
+
+    __slots__ = ()
+
+    def __contains__(self, v):
+        return self.get(v) is not None
+
+    def __getitem__(self, v):
+        k = self.get(v)
+        if k is None:
+            raise KeyError(v)
+        return k
+
+
+class AnchorMap(_Mapping):
     """Read-only mapping ``(i, j) -> vertex number`` over a mesh's sorted rows."""
 
     __slots__ = ("rows", "ids")
@@ -474,17 +488,8 @@ class AnchorMap:
         m = bisect.bisect_left(line, v[0])
         return self.ids[v[1]][m] if m < len(line) and line[m] == v[0] else default
 
-    def __contains__(self, v):
-        return self.get(v) is not None
 
-    def __getitem__(self, v):
-        k = self.get(v)
-        if k is None:
-            raise KeyError(v)
-        return k
-
-
-class DenseAnchorMap:
+class DenseAnchorMap(_Mapping):
     """Read-only mapping ``(i, j) -> vertex number`` in dense indices over a mesh's keyed rows."""
 
     __slots__ = ("mesh",)
@@ -498,15 +503,6 @@ class DenseAnchorMap:
         if not (0 <= i < len(m.keys_s) and 0 <= j < len(m.keys_t)):
             return default
         return m.kvid.get((m.keys_s[i], m.keys_t[j]), default)
-
-    def __contains__(self, v):
-        return self.get(v) is not None
-
-    def __getitem__(self, v):
-        k = self.get(v)
-        if k is None:
-            raise KeyError(v)
-        return k
 
 
 def check_points(points, weights, n):
