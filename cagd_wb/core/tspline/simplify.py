@@ -370,7 +370,7 @@ def _refine(cells, bad, h, extra, log=None):
 def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
     """Coarsen after the bound holds: undo the last splits whose halves are still cells and lie well below
     ``tol`` (all at once, then the better half of them, ...), keeping a merge only when the refitted
-    T-spline has fewer points and its proven bound still holds. Returns ``(ts, bound)``."""
+    T-spline has fewer points and its proven bound still holds. Returns ``(ts, element bounds)``."""
     from cagd_wb.errors import TopologyError
     ts, err = fitted
     ext = ref.extraction
@@ -427,9 +427,127 @@ def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries
         if e2 is not None and e2.max() <= tol and t2.count < ts.count:
             extra[0].clear(), extra[0].update(new_extra[0])
             extra[1].clear(), extra[1].update(new_extra[1])
-            return t2, float(e2.max())
+            return t2, e2
         recs = recs[:len(recs) // 2]
-    return ts, float(err.max())
+    return ts, err
+
+
+# --- coarsening per knot segment ---------------------------------------------------------------------
+def _adjacent_pairs(cells, ce, limit):
+    """Pairs of cells that share a whole side (so their union is a rectangle), both with a bound at most
+    ``limit``, as a matching (each cell in one pair at most), lowest bound first: candidates
+    ``("pair", a, b, axis)`` where ``axis`` 1 means the shared side is vertical (a knot segment of a column)."""
+    low = [c for c in cells if ce[c] <= limit]
+    left = {(c[1], c[2], c[3]): c for c in low}
+    below = {(c[3], c[0], c[1]): c for c in low}
+    pairs = []
+    for c in low:
+        if (c[0], c[2], c[3]) in left:
+            pairs.append((left[(c[0], c[2], c[3])], c, 1))
+        if (c[2], c[0], c[1]) in below:
+            pairs.append((below[(c[2], c[0], c[1])], c, 0))
+    pairs.sort(key=lambda pr: max(ce[pr[0]], ce[pr[1]]))
+    used, out = set(), []
+    for a, b, axis in pairs:
+        if a not in used and b not in used:
+            used |= {a, b}
+            out.append(("pair", a, b, axis))
+    return out
+
+
+def _inner_pieces(cells, ce, limit, extra):
+    """The pieces of the extra segments (overhangs, joins) that cross the inside of a cell with a bound at
+    most ``limit``: candidates ``("inner", axis, line, lo, hi, cell)``."""
+    out = []
+    for c in cells:
+        if ce[c] > limit:
+            continue
+        a0, a1, b0, b1 = c
+        for x, y0, y1 in extra[1]:
+            if a0 < x < a1 and y0 < b1 and b0 < y1:
+                out.append(("inner", 1, x, max(y0, b0), min(y1, b1), c))
+        for y, x0, x1 in extra[0]:
+            if b0 < y < b1 and x0 < a1 and a0 < x1:
+                out.append(("inner", 0, y, max(x0, a0), min(x1, a1), c))
+    return out
+
+
+def _region(cand):
+    if cand[0] == "pair":
+        a, b = cand[1], cand[2]
+        return (a[0], b[1], a[2], b[3])
+    return cand[5]
+
+
+def _clip(segs, line, lo, hi):
+    """The segments ``segs`` with the part of line ``line`` strictly between ``lo`` and ``hi`` removed."""
+    out = set()
+    for seg in segs:
+        ln, x0, x1 = seg
+        if ln != line or x1 <= lo or hi <= x0:
+            out.add(seg)
+            continue
+        if x0 < lo:
+            out.add((ln, x0, lo))
+        if hi < x1:
+            out.add((ln, hi, x1))
+    return out
+
+
+def _coarsened(cells, extra, cands):
+    """Cells and extra segments after the candidates: a pair's union cell replaces the two (overhangs and
+    joins on the removed knot segment go with it); an inner piece is cut out of its segment."""
+    gone = {c for cd in cands if cd[0] == "pair" for c in cd[1:3]}
+    cells = [c for c in cells if c not in gone]
+    extra = [set(extra[0]), set(extra[1])]
+    for cd in cands:
+        if cd[0] == "pair":
+            _, a, b, axis = cd
+            cells.append(_region(cd))
+            line, lo, hi = (b[0], a[2], a[3]) if axis == 1 else (b[2], a[0], a[1])
+        else:
+            _, axis, line, lo, hi, _ = cd
+        extra[axis] = _clip(extra[axis], line, lo, hi)
+    return cells, tuple(extra)
+
+
+def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
+    """Remove knot segments (Sederberg et al. 2004) where the bound is low: join two adjacent cells that
+    share a whole side, and cut the overhangs out of cells, when the cells lie below ``MERGE * tol``, all
+    such candidates at once; a trial whose proven bound fails keeps the candidates whose region still met
+    ``tol`` in it and tries again. A trial is kept only when the refitted T-spline has fewer points and its
+    bound holds everywhere. Returns ``(ts, err)``."""
+    from cagd_wb.errors import TopologyError
+    ts, err = fitted
+    ext = ref.extraction
+    cands = None
+    for _ in range(tries):
+        if cands is None:
+            ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
+            cands = _adjacent_pairs(cells, ce, tol * MERGE) + _inner_pieces(cells, ce, tol * MERGE, extra)
+        if not cands:
+            break
+        new_cells, new_extra = _coarsened(cells, extra, cands)
+        try:
+            t2 = fit(lay.tspline(new_cells, new_extra), targets)
+            e2 = element_bounds(t2, ref, rn)
+        except TopologyError:
+            t2, e2 = None, None
+        if e2 is not None and e2.max() <= tol and t2.count < ts.count:
+            cells[:] = new_cells
+            extra[0].clear(), extra[0].update(new_extra[0])
+            extra[1].clear(), extra[1].update(new_extra[1])
+            ts, err, cands = t2, e2, None
+            continue
+        if e2 is None:
+            cands = cands[:len(cands) // 2]
+            continue
+        ue = _cell_errors([_region(cd) for cd in cands], e2.reshape(ext.shape), ext, lay.knots)
+        order = np.argsort(ue, kind="stable")  # the candidates that hurt least in this trial first
+        keep = max(int(np.count_nonzero(ue <= tol)), len(cands) // 2)
+        keep = keep if keep < len(cands) else len(cands) // 2
+        cands = [cands[k] for k in order[:keep].tolist()]
+    return ts, err
 
 
 def simplify_report(surface, tol, norm="max", max_rounds=64):
@@ -456,7 +574,9 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         err = element_bounds(ts, ref, rn)
         bound = float(err.max())
         if bound <= tol:
-            ts, bound = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+            ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+            ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets)
+            bound = float(err.max())
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
         ce = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots)
