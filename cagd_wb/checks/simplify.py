@@ -1,7 +1,7 @@
 """T-spline simplification entries (issue 16): points kept against OCC's tensor-product knot removal.
 
-- ``bump_surface(rng, n)``: a smooth ``n x n`` bicubic base (linear parametrization: control points at
-  the Greville abscissae) with two small random Gaussian bumps; the bench and the tests use it.
+- ``bump_surface(rng, n)`` (from :mod:`cagd_wb.samples.simplify`): a smooth ``n x n`` bicubic base (linear
+  parametrization: control points at the Greville abscissae) with two small random Gaussian bumps.
 - ``occ_knot_removal(surface, tol)``: OCC's peer, greedy ``removeUKnot``/``removeVKnot`` (multiplicity 0,
   the same tolerance) on the ``Part.BSplineSurface``, until no knot can go; returns the Part surface.
 - ``bench_simplify``: per case, control points kept (ours / OCC / input), the proven bound against the
@@ -13,21 +13,7 @@ import time
 import numpy as np
 
 from cagd_wb.occ.freecad import import_freecad
-
-
-def bump_surface(rng, n=40, bumps=2, amplitude=0.05, radius=0.03):
-    """A clamped uniform bicubic ``BSplineSurface`` on [0, 1]^2 with ``n x n`` control points: the graph of
-    ``0.2 sin(2x) cos(1.5y)`` plus ``bumps`` Gaussians ``amplitude exp(-d^2 / radius^2)`` at random centres,
-    sampled at the Greville abscissae (so x and y are linear in the parameters)."""
-    from cagd_wb.core.bspline import BSplineSurface
-    knots = np.r_[[0.0] * 3, np.linspace(0.0, 1.0, n - 2), [1.0] * 3]
-    g = np.array([knots[i + 1:i + 4].mean() for i in range(n)])
-    X, Y = np.meshgrid(g, g, indexing="ij")
-    Z = 0.2 * np.sin(2 * X) * np.cos(1.5 * Y)
-    for _ in range(bumps):
-        cx, cy = rng.uniform(0.2, 0.8, 2)
-        Z = Z + amplitude * np.exp(-((X - cx) ** 2 + (Y - cy) ** 2) / radius ** 2)
-    return BSplineSurface(3, 3, knots, knots, np.stack([X, Y, Z], axis=-1))
+from cagd_wb.samples.simplify import bump_surface  # noqa: F401  (re-exported: the tests use it from here)
 
 
 def occ_knot_removal(surface, tol):
