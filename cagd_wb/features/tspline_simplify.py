@@ -21,9 +21,12 @@ import hashlib
 
 import numpy as np
 
+from cagd_wb.core.tspline import TSpline
 from cagd_wb.errors import GeometryError, SelectionError
 from cagd_wb.features.base import Prop, report
-from cagd_wb.features.tspline import TSplineProxy, set_tspline, tspline_from_face
+from cagd_wb.features.tspline import TSplineProxy, set_tspline
+from cagd_wb.occ import from_part
+from cagd_wb.occ.shapes import sub_shape
 
 TYPE = "CAGD::TSplineSimplify"
 
@@ -43,37 +46,33 @@ def source_surface(obj):
         return ts
     if not sub.startswith("Face"):
         raise SelectionError(f"Source: {src.Label}.{sub or '(whole object)'} is not a face; link a B-spline face")
+    face = sub_shape(src, sub, "Source")
     if obj.ConvertToBSpline:
-        return tspline_from_face(converted_face(src, sub), "Face1")
-    try:
-        return tspline_from_face(src, sub)
-    except SelectionError as exc:
-        raise SelectionError(f"Source: {exc}; set ConvertToBSpline to convert it with toBSpline() "
-                             "(toNurbs, odd degrees)") from None
+        return TSpline.from_bspline(from_part(odd_degree_surface(face)))
+    kind = face.Surface.TypeId
+    if kind not in ("Part::GeomBSplineSurface", "Part::GeomBezierSurface"):
+        raise SelectionError(f"Source: {src.Label}.{sub} is a {kind.split('::')[-1].replace('Geom', '')}, not a "
+                             "B-spline face; set ConvertToBSpline to convert it with toBSpline() (toNurbs, odd "
+                             "degrees)")
+    surf = face.Surface if kind == "Part::GeomBSplineSurface" else face.Surface.toBSpline()
+    core = from_part(surf)
+    if core.degree_u % 2 == 0 or core.degree_v % 2 == 0:
+        raise SelectionError(f"Source: {src.Label}.{sub} has degrees ({core.degree_u}, {core.degree_v}); "
+                             "T-splines here need odd degrees: set ConvertToBSpline to raise them")
+    return TSpline.from_bspline(core)
 
 
-class _FaceHolder:
-    """A stand-in for a document object holding one converted face (what ``tspline_from_face`` reads)."""
-
-    def __init__(self, face, label):
-        self.Shape = face
-        self.Label = label
-
-    def getSubObject(self, sub):
-        return self.Shape if sub == "Face1" else None
-
-
-def converted_face(src, sub):
-    """The face ``sub`` of ``src`` as a B-spline face of odd degrees (``toNurbs``, then ``increaseDegree``)."""
-    from cagd_wb.occ.shapes import sub_shape
-    face = sub_shape(src, sub, "Source").toNurbs().Faces[0]
-    surf = face.Surface
+def odd_degree_surface(face):
+    """The surface of ``face`` as a ``Part.BSplineSurface`` of odd degrees (``toNurbs``, then
+    ``increaseDegree``), restricted to the face's parameter range. The face's surface is already placed:
+    ``Face.Surface`` includes its location."""
+    surf = face.toNurbs().Faces[0].Surface
     if surf.TypeId != "Part::GeomBSplineSurface":
         surf = surf.toBSpline()
     du, dv = surf.UDegree + (surf.UDegree % 2 == 0), surf.VDegree + (surf.VDegree % 2 == 0)
     if (du, dv) != (surf.UDegree, surf.VDegree):
         surf.increaseDegree(du, dv)
-    return _FaceHolder(surf.toShape(), f"{src.Label}.{sub}")
+    return surf
 
 
 def fingerprint(ts, tol):

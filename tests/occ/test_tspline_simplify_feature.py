@@ -106,3 +106,18 @@ def test_save_and_reopen_keeps_the_tspline(doc):
         assert o2.Source[0].Name == source
     finally:
         FreeCAD.closeDocument(d2.Name)
+
+
+def test_a_placed_face_is_read_where_it_is(doc):
+    """``Face.Surface`` of a placed object already includes the placement: the T-spline lies on the face."""
+    feat, _ = face_feature(doc, 10)
+    feat.Placement.Base = FreeCAD.Vector(3.0, -2.0, 5.0)
+    doc.recompute()
+    obj = tss.make_simplified(doc, (feat, "Face1"))
+    doc.recompute()
+    a, b = obj.Shape.BoundBox, feat.Shape.BoundBox
+    # the simplified surface is within Bound of the face, so are the boxes' sides; both boxes come from OCC's
+    # BRepBndLib on B-spline faces enlarged by the same face tolerance, which cancels; 1e-9 of the size covers
+    # the rounding of the placement (a few roundings of coordinates <= 50 mm)
+    for lo, hi in ((a.XMin, b.XMin), (a.YMin, b.YMin), (a.ZMin, b.ZMin), (a.XMax, b.XMax), (a.ZMax, b.ZMax)):
+        assert abs(lo - hi) <= obj.Bound + 1e-9 * 50
