@@ -10,13 +10,16 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
    (index rectangles) that tile the domain, plus the boundary band of ``(p-1)/2`` lines that odd degree
    needs (:mod:`.tmesh`). Start with one cell (a single Bézier patch).
 2. Fit ``T``'s control points by least squares to ``S`` at ``(p+1) x (q+1)`` points inside every element
-   (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear).
+   (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear); a fit that
+   misses ``tol`` by a little is refitted with its worst elements weighted up (:func:`checked_fit`).
 3. Bound the error on every element (:func:`error_bound`) and split the worst cells (above
    ``max(tol, worst / WORST_FIRST)``) across their longer side at the middle index line, the new line
    overhanging into the next cell; T-junctions that end up facing each other across a face are joined
    (second rule of §15.7.1). Repeat until the bound holds everywhere.
-4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs, each kept only when
-   the refit has fewer points and its proven bound still holds.
+4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs; then remove knot
+   *segments* (Sederberg et al.'s per-segment removal, not whole rows): join adjacent cells that share a
+   whole side and cut overhangs out of cells where the bound is low (:func:`_merge_segments`). Each step is
+   kept only when the refit has fewer points and its proven bound still holds.
 
 The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
 from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
@@ -42,6 +45,11 @@ U = np.finfo(float).eps / 2  # unit roundoff
 WORST_FIRST = 4.0
 #: The merge pass tries to undo the splits whose two halves are both below ``MERGE * tol``.
 MERGE = 0.5
+#: A fit whose bound misses tol by less than ``RESCUE_RANGE`` times is refitted ``RESCUE`` times with the
+#: worst elements weighted up (:func:`checked_fit`); on the 40 x 40 bench bumps this took the points kept
+#: from 169 / 182 / 159 to 141 / 138 / 158 (more rescues, or a wider range, kept more points).
+RESCUE = 2
+RESCUE_RANGE = 3.0
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -280,9 +288,10 @@ def reference_samples(ref):
     return h[..., :3] / h[..., 3:]
 
 
-def fit(ts, targets):
+def fit(ts, targets, weights=None):
     """Least-squares control points of ``ts`` (unit weights: the basis ``B_i / sum B_j`` of (15.7)) to the
-    ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element; a new T-spline."""
+    ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element, each element's squares weighted
+    by ``weights`` ``(E,)`` (default 1); a new T-spline."""
     ext = ts.extraction
     p, q = ts.degree
     n = ts.count
@@ -293,9 +302,11 @@ def fit(ts, targets):
     R = R / R.sum(axis=1, keepdims=True)  # the basis B_i / sum B_j of (15.7) with unit weights
     tgt = targets.reshape(A.shape[0], -1, 3)
     G = np.matmul(R, R.transpose(0, 2, 1))
+    rl = np.matmul(R, tgt)
+    if weights is not None:
+        G, rl = G * weights[:, None, None], rl * weights[:, None, None]
     idx = (F[:, :, None] * (n + 1) + F[:, None, :]).ravel()
     gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
-    rl = np.matmul(R, tgt)
     rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
                     for d in range(3)], axis=1)
     try:
@@ -304,6 +315,26 @@ def fit(ts, targets):
     except np.linalg.LinAlgError:  # linearly dependent blending functions: the minimum-norm solution
         pts = np.linalg.lstsq(gram, rhs, rcond=None)[0]
     return ts.with_points(pts, np.ones(n))
+
+
+def checked_fit(mesh, targets, ref, rn, tol, rescue=RESCUE):
+    """:func:`fit` and its proven element bounds ``(ts, err)``; when the bound misses ``tol`` by less than
+    ``RESCUE_RANGE`` times, refit with the squares of the elements above ``tol / 2`` weighted up by
+    ``(err / (tol / 2))^2`` (Lawson's iteration towards the minimax fit, which the max-norm bound rewards),
+    at most ``rescue`` times, keeping the best."""
+    ts = fit(mesh, targets)
+    err = element_bounds(ts, ref, rn)
+    w = np.ones(err.size)
+    for _ in range(rescue):
+        worst = float(err.max())
+        if worst <= tol or worst > RESCUE_RANGE * tol:
+            break
+        w = w * np.maximum(1.0, err / (0.5 * tol)) ** 2
+        t2 = fit(mesh, targets, w)
+        e2 = element_bounds(t2, ref, rn)
+        if e2.max() < worst:
+            ts, err = t2, e2
+    return ts, err
 
 
 # --- refinement ----------------------------------------------------------------------------------
@@ -387,8 +418,7 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
                 if rec[3] is not None:
                     new_extra[rec[2]].discard(rec[3])
             try:
-                t2 = fit(lay.tspline(new_cells, new_extra), targets)
-                e2 = element_bounds(t2, ref, rn)
+                t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
             except TopologyError:  # a join left behind by an undone split: not this merge
                 e2 = None
             if e2 is not None and e2.max() <= tol and t2.count < ts.count:
@@ -420,8 +450,7 @@ def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries
         for rec in recs:
             new_extra[rec[2]].discard(rec[3])
         try:
-            t2 = fit(lay.tspline(cells, new_extra), targets)
-            e2 = element_bounds(t2, ref, rn)
+            t2, e2 = checked_fit(lay.tspline(cells, new_extra), targets, ref, rn, tol)
         except TopologyError:
             e2 = None
         if e2 is not None and e2.max() <= tol and t2.count < ts.count:
@@ -529,8 +558,7 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
             break
         new_cells, new_extra = _coarsened(cells, extra, cands)
         try:
-            t2 = fit(lay.tspline(new_cells, new_extra), targets)
-            e2 = element_bounds(t2, ref, rn)
+            t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
         except TopologyError:
             t2, e2 = None, None
         if e2 is not None and e2.max() <= tol and t2.count < ts.count:
@@ -568,10 +596,10 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
     log = []
     ext = ref.extraction
     for rounds in range(1, max_rounds + 1):
-        ts = fit(lay.tspline(cells, extra), targets)
-        if ts.count >= ref.count:
+        mesh = lay.tspline(cells, extra)
+        if mesh.count >= ref.count:
             break
-        err = element_bounds(ts, ref, rn)
+        ts, err = checked_fit(mesh, targets, ref, rn, tol)
         bound = float(err.max())
         if bound <= tol:
             ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
