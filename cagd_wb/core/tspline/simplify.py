@@ -288,19 +288,24 @@ def reference_samples(ref):
     return h[..., :3] / h[..., 3:]
 
 
-def fit(ts, targets, weights=None):
+def fit_system(ts):
+    """``(R, F)`` of :func:`fit`: each blending function of every element at its fitting points (the basis
+    ``B_i / sum B_j`` of (15.7) with unit weights) ``(E, k, samples)``, and their numbers ``(E, k)`` (``n`` in
+    the padding). A refit of the same T-mesh with other weights reuses them."""
+    p, q = ts.degree
+    A, F = padded(ts.extraction)
+    F = np.where(F < 0, ts.count, F)
+    R = np.matmul(A, np.kron(_samples(p), _samples(q)).T)
+    return R / R.sum(axis=1, keepdims=True), F
+
+
+def fit(ts, targets, weights=None, system=None):
     """Least-squares control points of ``ts`` (unit weights: the basis ``B_i / sum B_j`` of (15.7)) to the
     ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element, each element's squares weighted
-    by ``weights`` ``(E,)`` (default 1); a new T-spline."""
-    ext = ts.extraction
-    p, q = ts.degree
+    by ``weights`` ``(E,)`` (default 1); a new T-spline. ``system``: :func:`fit_system` of ``ts``."""
     n = ts.count
-    bs, bt = _samples(p), _samples(q)
-    A, F = padded(ext)
-    F = np.where(F < 0, n, F)
-    R = np.matmul(A, np.kron(bs, bt).T)  # (E, k, samples): each function at the element's fitting points
-    R = R / R.sum(axis=1, keepdims=True)  # the basis B_i / sum B_j of (15.7) with unit weights
-    tgt = targets.reshape(A.shape[0], -1, 3)
+    R, F = fit_system(ts) if system is None else system
+    tgt = targets.reshape(R.shape[0], -1, 3)
     G = np.matmul(R, R.transpose(0, 2, 1))
     rl = np.matmul(R, tgt)
     if weights is not None:
@@ -322,7 +327,8 @@ def checked_fit(mesh, targets, ref, rn, tol, rescue=RESCUE):
     ``RESCUE_RANGE`` times, refit with the squares of the elements above ``tol / 2`` weighted up by
     ``(err / (tol / 2))^2`` (Lawson's iteration towards the minimax fit, which the max-norm bound rewards),
     at most ``rescue`` times, keeping the best."""
-    ts = fit(mesh, targets)
+    system = fit_system(mesh)
+    ts = fit(mesh, targets, system=system)
     err = element_bounds(ts, ref, rn)
     w = np.ones(err.size)
     for _ in range(rescue):
@@ -330,7 +336,7 @@ def checked_fit(mesh, targets, ref, rn, tol, rescue=RESCUE):
         if worst <= tol or worst > RESCUE_RANGE * tol:
             break
         w = w * np.maximum(1.0, err / (0.5 * tol)) ** 2
-        t2 = fit(mesh, targets, w)
+        t2 = fit(mesh, targets, w, system)
         e2 = element_bounds(t2, ref, rn)
         if e2.max() < worst:
             ts, err = t2, e2
