@@ -97,7 +97,8 @@ def create(doc, face):
                   (vp.tj_markers.numPoints.getValue(), obj.TJunctionCount))
     checks.expect("source face hidden", not face.Visibility)
     checks.extra["counts"] = {"input": obj.InputCount, "ours": obj.ControlPointCount, "bound": obj.Bound,
-                              "measured": err, "tolerance": obj.Tolerance}
+                              "measured": err, "tolerance": obj.Tolerance, "t_junctions": obj.TJunctionCount}
+    print(f"[simplify] {checks.extra['counts']}", flush=True)
     return obj
 
 
