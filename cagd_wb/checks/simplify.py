@@ -68,8 +68,8 @@ def bench_simplify(quick):
         measured = measured_error(r.tspline, srf)
         note = (f"input {n * n} points; ours {r.tspline.count} ({r.tspline.count / (n * n):.1%}), OCC "
                 f"{occ_points}; proven bound {r.bound:.3g} >= measured {measured:.3g} (tol {tol:.3g}); OCC's "
-                f"measured error {_occ_error(srf, geom):.3g}; ours {ours_time:.2f} s ({ours_cpu:.2f} s CPU: the machine "
-                f"is shared), OCC {occ_time:.2f} s")
+                f"measured error {_occ_error(srf, geom):.3g}; ours {ours_time:.2f} s ({ours_cpu:.2f} s CPU: the "
+                f"machine is shared), OCC {occ_time:.2f} s")
         case = f"{n}x{n} bicubic, 2 bumps, seed {seed}"
         rows.append({"benchmark": f"simplify points kept, {case} (ours / OCC knot removal)",
                      "ours": float(r.tspline.count), "peer": float(occ_points), "peer_name": "OCC removeU/VKnot",

@@ -96,12 +96,11 @@ class ViewProviderTSplineSimplify(ViewProviderTSpline):
 
     def setupContextMenu(self, vobj, menu):
         import FreeCADGui as Gui
-        edit = menu.addAction(compat.translate("CAGD", "Simplify: tolerance…"))
-        edit.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object, 0))
-        net = menu.addAction(compat.translate("CAGD", "Edit control net / insert control points"))
-        net.triggered.connect(lambda: self.edit_net(vobj.Object))
-        export = menu.addAction(compat.translate("CAGD", "Export T-mesh (.json)…"))
-        export.triggered.connect(lambda: self.export_dialog(vobj.Object))
+        obj = vobj.Object
+        for text, slot in (("Simplify: tolerance…", lambda: Gui.ActiveDocument.setEdit(obj, 0)),
+                           ("Edit control net / insert control points", lambda: self.edit_net(obj)),
+                           ("Export T-mesh (.json)…", lambda: self.export_dialog(obj))):
+            menu.addAction(compat.translate("CAGD", text)).triggered.connect(slot)
 
     def edit_net(self, obj):
         """The control-net panel of T-splines on this object (its own transaction)."""

@@ -113,7 +113,8 @@ def edit_and_cancel(doc, obj):
         return
     panel.tolerance.setValue(4 * tol)
     testing.settle()
-    checks.expect("larger tolerance previews fewer points", obj.ControlPointCount < count, (count, obj.ControlPointCount))
+    checks.expect("larger tolerance previews fewer points", obj.ControlPointCount < count,
+                  (count, obj.ControlPointCount))
     checks.expect("panel info follows", f"\u2192 {obj.ControlPointCount} " in panel.info.text(), panel.info.text())
     checks.expect("cancel", panel.reject() is True)
     doc.recompute()

@@ -121,3 +121,16 @@ def test_a_placed_face_is_read_where_it_is(doc):
     # the rounding of the placement (a few roundings of coordinates <= 50 mm)
     for lo, hi in ((a.XMin, b.XMin), (a.YMin, b.YMin), (a.ZMin, b.ZMin), (a.XMax, b.XMax), (a.ZMax, b.ZMax)):
         assert abs(lo - hi) <= obj.Bound + 1e-9 * 50
+
+
+def test_a_tspline_feature_as_the_source(doc):
+    """``CAGD_TSpline`` of the face, then simplified: the same counts as simplifying the face itself."""
+    from cagd_wb.features import tspline
+    feat, srf = face_feature(doc, 10)
+    ts_obj = tspline.make_tspline(doc, face=(feat, "Face1"))
+    doc.recompute()
+    obj = tss.make_simplified(doc, ts_obj, tolerance=0.05)
+    doc.recompute()
+    assert obj.isValid(), obj.getStatusString()
+    assert obj.InputCount == 100 and obj.ControlPointCount < 100 and 0 <= obj.Bound <= 0.05
+    assert obj.ControlPointCount == sm.simplify_report(srf, 0.05).tspline.count

@@ -163,3 +163,59 @@ def test_degrees_and_knot_layouts(srf):
     s, t = (x.ravel() for x in np.meshgrid(u, v, indexing="ij"))
     d = float(np.linalg.norm(r.tspline.evaluate(s, t) - srf.evaluate(s, t), axis=1).max())
     assert d <= r.bound + eval_slack(srf)
+
+
+# --- the coarsening per knot segment and the reweighted refit ----------------------------------------
+def test_clip_removes_only_the_part_of_its_line_between_lo_and_hi():
+    segs = {(5, 0, 10), (5, 12, 20), (6, 0, 10)}
+    out = sm._clip(segs, 5, 3, 15)
+    assert out == {(5, 0, 3), (5, 15, 20), (6, 0, 10)}
+    assert sm._clip(segs, 5, 0, 20) == {(6, 0, 10)}
+    assert sm._clip(segs, 7, 0, 20) == segs
+
+
+def test_adjacent_pairs_are_a_matching_of_rectangles():
+    cells = [(0, 2, 0, 4), (2, 4, 0, 4), (4, 6, 0, 4), (0, 6, 4, 6), (0, 6, 6, 8)]
+    ce = {c: 0.1 for c in cells}
+    ce[(4, 6, 0, 4)] = 1.0  # above the limit: not joined
+    pairs = sm._adjacent_pairs(cells, ce, 0.5)
+    used = [c for _, a, b, _ in pairs for c in (a, b)]
+    assert len(used) == len(set(used))
+    assert (4, 6, 0, 4) not in used
+    for kind, a, b, axis in pairs:
+        assert kind == "pair"
+        if axis == 1:  # a vertical knot segment between a (left) and b (right)
+            assert a[1] == b[0] and a[2:] == b[2:]
+        else:
+            assert a[3] == b[2] and a[:2] == b[:2]
+    assert {sm._region(cd) for cd in pairs} == {(0, 4, 0, 4), (0, 6, 4, 8)}
+
+
+def test_coarsened_joins_cells_and_cuts_their_overhangs():
+    cells = [(0, 2, 0, 4), (2, 4, 0, 4), (4, 6, 0, 4)]
+    extra = ({(2, 0, 6)}, {(2, 0, 6), (3, 0, 4)})  # a vertical overhang on the shared side, one inside a cell
+    pair = ("pair", (0, 2, 0, 4), (2, 4, 0, 4), 1)
+    inner = ("inner", 1, 5, 0, 4, (4, 6, 0, 4))
+    new_cells, new_extra = sm._coarsened(cells, extra, [pair])
+    assert sorted(new_cells) == [(0, 4, 0, 4), (4, 6, 0, 4)]
+    assert new_extra == ({(2, 0, 6)}, {(2, 4, 6), (3, 0, 4)})
+    assert sm._coarsened(cells, ({(2, 0, 6)}, {(5, 0, 4)}), [inner])[1] == ({(2, 0, 6)}, set())
+    assert extra == ({(2, 0, 6)}, {(2, 0, 6), (3, 0, 4)})  # the input is not changed
+
+
+def test_unit_weights_are_the_plain_fit_and_the_checked_fit_is_never_worse():
+    srf = bumps(np.random.default_rng(17), 12)
+    ref = sm.as_reference(srf)
+    rn, targets = sm.net_pair(ref), sm.reference_samples(ref)
+    lay = sm._Layout(ref)
+    p, q = ref.degree
+    mesh = lay.tspline([(p, lay.ns - 1 - p, q, lay.nt - 1 - q)], (set(), set()))
+    plain = sm.fit(mesh, targets)
+    # weights of 1: every product is multiplied by 1.0, which is exact, so the solution is the same bits
+    ones = sm.fit(mesh, targets, np.ones(targets.shape[0]))
+    assert np.array_equal(plain.control_points, ones.control_points)
+    bound = sm.error_bound(plain, ref, rn)
+    for tol in (bound / 1.5, bound / 2.5):  # misses by less than RESCUE_RANGE: the rescue runs
+        ts, err = sm.checked_fit(mesh, targets, ref, rn, tol)
+        assert float(err.max()) <= bound
+        assert float(err.max()) == sm.error_bound(ts, ref, rn)
