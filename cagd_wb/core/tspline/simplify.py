@@ -36,7 +36,7 @@ from collections import namedtuple
 import numpy as np
 
 from cagd_wb.core.validate import as_count, as_tolerance
-from cagd_wb.errors import ConvergenceError, GeometryError
+from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
 U = np.finfo(float).eps / 2  # unit roundoff
 #: A round splits only the cells whose bound exceeds ``max(tol, worst / WORST_FIRST)``: the error is driven
@@ -49,6 +49,10 @@ MERGE = 0.5
 #: worst elements weighted up (:func:`checked_fit`); on the 40 x 40 bench bumps this took the points kept
 #: from 169 / 182 / 159 to 141 / 138 / 158 (more rescues, or a wider range, kept more points).
 RESCUE = 2
+#: The knot-segment pass (:func:`_merge_segments`) tries cells whose bound is below ``SEGMENT_MERGE * tol``.
+#: Measured on the 40 x 40 bench bumps (seeds 1-3; 5-7 beside them): 0.5 kept 141 / 138 / 158 (260 / 154 /
+#: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
+SEGMENT_MERGE = 0.6
 RESCUE_RANGE = 3.0
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
@@ -408,7 +412,6 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
     """Coarsen after the bound holds: undo the last splits whose halves are still cells and lie well below
     ``tol`` (all at once, then the better half of them, ...), keeping a merge only when the refitted
     T-spline has fewer points and its proven bound still holds. Returns ``(ts, element bounds)``."""
-    from cagd_wb.errors import TopologyError
     ts, err = fitted
     ext = ref.extraction
     for _ in range(tries):
@@ -443,7 +446,6 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
 
 def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=6):
     """Then try to drop overhangs (all, then halves of them, lowest error first) under the same rule."""
-    from cagd_wb.errors import TopologyError
     ts, err = fitted
     ext = ref.extraction
     ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
@@ -548,18 +550,17 @@ def _coarsened(cells, extra, cands):
 
 def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
     """Remove knot segments (Sederberg et al. 2004) where the bound is low: join two adjacent cells that
-    share a whole side, and cut the overhangs out of cells, when the cells lie below ``MERGE * tol``, all
-    such candidates at once; a trial whose proven bound fails keeps the candidates whose region still met
-    ``tol`` in it and tries again. A trial is kept only when the refitted T-spline has fewer points and its
+    share a whole side, and cut the overhangs out of cells, when the cells lie below ``SEGMENT_MERGE * tol``,
+    all such candidates at once; a trial whose proven bound fails keeps the candidates whose region still
+    met ``tol`` in it (or the half that hurt least) and tries again. A trial is kept only when the refitted T-spline has fewer points and its
     bound holds everywhere. Returns ``(ts, err)``."""
-    from cagd_wb.errors import TopologyError
     ts, err = fitted
     ext = ref.extraction
     cands = None
     for _ in range(tries):
         if cands is None:
             ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
-            cands = _adjacent_pairs(cells, ce, tol * MERGE) + _inner_pieces(cells, ce, tol * MERGE, extra)
+            cands = _adjacent_pairs(cells, ce, tol * SEGMENT_MERGE) + _inner_pieces(cells, ce, tol * SEGMENT_MERGE, extra)
         if not cands:
             break
         new_cells, new_extra = _coarsened(cells, extra, cands)
