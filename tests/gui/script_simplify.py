@@ -222,6 +222,7 @@ def picture(doc, obj):
     doc.recompute()
     for o in (before, obj):
         o.ViewObject.ControlPointSize = 5
+        o.ViewObject.DisplayMode = "Shaded"  # no face edges: the seams of the exact patches are not T-mesh lines
     Gui.Selection.clearSelection()
     for o in doc.Objects:
         o.ViewObject.Visibility = o.Name in (before.Name, obj.Name)
