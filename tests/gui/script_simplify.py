@@ -1,7 +1,7 @@
 """GUI script of tests/gui/test_simplify_gui.py: CAGD_TSplineSimplify on a STEP model's dense bump face.
 
 1. a 40 x 40 bicubic B-spline face with two bumps, written to STEP and read back (a STEP model's face)
-2. CAGD_TSplineSimplify on it: the panel shows before/after counts and the proven bound; OK: one object, one
+2. CAGD_TSplineSimplify on it, Cancel: nothing left, the face shown again; then again, OK: the panel shows before/after counts and the proven bound; OK: one object, one
    undo step, fewer than 1/4 of the points, bound <= tolerance and >= the error measured on a grid, the net
    drawn with its T-junctions marked; the source face hidden
 3. the panel again (double-click): a larger tolerance previews fewer points; Cancel restores the object
@@ -62,6 +62,20 @@ def run_simplify(doc, select):
     Gui.runCommand(TSplineSimplifyCommand.NAME)
     testing.settle()
     return commands.active_panel(), before
+
+
+def cancel_creation(doc, face):
+    from cagd_wb.gui import commands
+    undo = doc.UndoCount
+    panel, before = run_simplify(doc, (face.Name, "Face1"))
+    checks.expect("panel opened", panel is not None)
+    checks.expect("source hidden under the preview", not face.Visibility)
+    checks.expect("cancel", panel is not None and panel.reject() is True)
+    testing.settle()
+    checks.expect("cancel removes the new object", not commands.new_objects(doc, before),
+                  [o.Name for o in commands.new_objects(doc, before)])
+    checks.expect("cancel shows the face again", face.Visibility)
+    checks.expect("cancel leaves no undo step", doc.UndoCount == undo, f"{undo} -> {doc.UndoCount}")
 
 
 def create(doc, face):
@@ -245,6 +259,8 @@ def main():
     doc.UndoMode = 1
     face = step_face(doc)
     obj = None
+    with checks.step("cancel a new simplification"):
+        cancel_creation(doc, face)
     with checks.step("simplify a STEP face"):
         obj = create(doc, face)
     with checks.step("undo and redo"):
