@@ -37,7 +37,8 @@ def ask_conversion(label, kind, answer=None):
     box = QtWidgets.QMessageBox
     text = compat.translate("CAGD", f"{label} is a {kind} face, not a B-spline.\nConvert it with toBSpline() "
                                     "(exact for planes, cylinders, cones, ...) and simplify that?")
-    return box.question(Gui.getMainWindow(), "Simplify T-spline", text, box.Yes | box.No) == box.Yes
+    buttons = getattr(box, "StandardButton", box)  # PySide6 keeps them there; PySide2 also on the class
+    return box.question(Gui.getMainWindow(), "Simplify T-spline", text, buttons.Yes | buttons.No) == buttons.Yes
 
 
 class TSplineSimplifyCommand(BaseCommand):
