@@ -22,6 +22,7 @@ import hashlib
 import numpy as np
 
 from cagd_wb.core.tspline import TSpline
+from cagd_wb.core.tspline.simplify import error_bound, simplify_report
 from cagd_wb.errors import GeometryError, SelectionError
 from cagd_wb.features.base import Prop, report
 from cagd_wb.features.tspline import TSplineProxy, set_tspline
@@ -111,7 +112,6 @@ class TSplineSimplifyProxy(TSplineProxy):
     ]
 
     def build(self, obj):
-        from cagd_wb.core.tspline.simplify import error_bound, simplify_report
         ref = source_surface(obj)
         key = fingerprint(ref, obj.Tolerance)
         if key != obj.SourceKey:
