@@ -10,13 +10,16 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
    (index rectangles) that tile the domain, plus the boundary band of ``(p-1)/2`` lines that odd degree
    needs (:mod:`.tmesh`). Start with one cell (a single Bézier patch).
 2. Fit ``T``'s control points by least squares to ``S`` at ``(p+1) x (q+1)`` points inside every element
-   (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear).
+   (the rational basis ``B_i / sum B_j`` of (15.7) with unit weights, so the fit is linear); a fit that
+   misses ``tol`` by a little is refitted with its worst elements weighted up (:func:`checked_fit`).
 3. Bound the error on every element (:func:`error_bound`) and split the worst cells (above
    ``max(tol, worst / WORST_FIRST)``) across their longer side at the middle index line, the new line
    overhanging into the next cell; T-junctions that end up facing each other across a face are joined
    (second rule of §15.7.1). Repeat until the bound holds everywhere.
-4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs, each kept only when
-   the refit has fewer points and its proven bound still holds.
+4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs; then remove knot
+   *segments* (Sederberg et al.'s per-segment removal, not whole rows): join adjacent cells that share a
+   whole side and cut overhangs out of cells where the bound is low (:func:`_merge_segments`). Each step is
+   kept only when the refit has fewer points and its proven bound still holds.
 
 The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
 from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
@@ -33,7 +36,7 @@ from collections import namedtuple
 import numpy as np
 
 from cagd_wb.core.validate import as_count, as_tolerance
-from cagd_wb.errors import ConvergenceError, GeometryError
+from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
 U = np.finfo(float).eps / 2  # unit roundoff
 #: A round splits only the cells whose bound exceeds ``max(tol, worst / WORST_FIRST)``: the error is driven
@@ -42,6 +45,15 @@ U = np.finfo(float).eps / 2  # unit roundoff
 WORST_FIRST = 4.0
 #: The merge pass tries to undo the splits whose two halves are both below ``MERGE * tol``.
 MERGE = 0.5
+#: A fit whose bound misses tol by less than ``RESCUE_RANGE`` times is refitted ``RESCUE`` times with the
+#: worst elements weighted up (:func:`checked_fit`); on the 40 x 40 bench bumps this took the points kept
+#: from 169 / 182 / 159 to 141 / 138 / 158 (more rescues, or a wider range, kept more points).
+RESCUE = 2
+#: The knot-segment pass (:func:`_merge_segments`) tries cells whose bound is below ``SEGMENT_MERGE * tol``.
+#: Measured on the 40 x 40 bench bumps (seeds 1-3; 5-7 beside them): 0.5 kept 141 / 138 / 158 (260 / 154 /
+#: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
+SEGMENT_MERGE = 0.6
+RESCUE_RANGE = 3.0
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -280,22 +292,30 @@ def reference_samples(ref):
     return h[..., :3] / h[..., 3:]
 
 
-def fit(ts, targets):
-    """Least-squares control points of ``ts`` (unit weights: the basis ``B_i / sum B_j`` of (15.7)) to the
-    ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element; a new T-spline."""
-    ext = ts.extraction
+def fit_system(ts):
+    """``(R, F)`` of :func:`fit`: each blending function of every element at its fitting points (the basis
+    ``B_i / sum B_j`` of (15.7) with unit weights) ``(E, k, samples)``, and their numbers ``(E, k)`` (``n`` in
+    the padding). A refit of the same T-mesh with other weights reuses them."""
     p, q = ts.degree
+    A, F = padded(ts.extraction)
+    F = np.where(F < 0, ts.count, F)
+    R = np.matmul(A, np.kron(_samples(p), _samples(q)).T)
+    return R / R.sum(axis=1, keepdims=True), F
+
+
+def fit(ts, targets, weights=None, system=None):
+    """Least-squares control points of ``ts`` (unit weights: the basis ``B_i / sum B_j`` of (15.7)) to the
+    ``targets`` ``(E, p+1, q+1, 3)`` at the fitting points of every element, each element's squares weighted
+    by ``weights`` ``(E,)`` (default 1); a new T-spline. ``system``: :func:`fit_system` of ``ts``."""
     n = ts.count
-    bs, bt = _samples(p), _samples(q)
-    A, F = padded(ext)
-    F = np.where(F < 0, n, F)
-    R = np.matmul(A, np.kron(bs, bt).T)  # (E, k, samples): each function at the element's fitting points
-    R = R / R.sum(axis=1, keepdims=True)  # the basis B_i / sum B_j of (15.7) with unit weights
-    tgt = targets.reshape(A.shape[0], -1, 3)
+    R, F = fit_system(ts) if system is None else system
+    tgt = targets.reshape(R.shape[0], -1, 3)
     G = np.matmul(R, R.transpose(0, 2, 1))
+    rl = np.matmul(R, tgt)
+    if weights is not None:
+        G, rl = G * weights[:, None, None], rl * weights[:, None, None]
     idx = (F[:, :, None] * (n + 1) + F[:, None, :]).ravel()
     gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
-    rl = np.matmul(R, tgt)
     rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
                     for d in range(3)], axis=1)
     try:
@@ -304,6 +324,27 @@ def fit(ts, targets):
     except np.linalg.LinAlgError:  # linearly dependent blending functions: the minimum-norm solution
         pts = np.linalg.lstsq(gram, rhs, rcond=None)[0]
     return ts.with_points(pts, np.ones(n))
+
+
+def checked_fit(mesh, targets, ref, rn, tol, rescue=RESCUE):
+    """:func:`fit` and its proven element bounds ``(ts, err)``; when the bound misses ``tol`` by less than
+    ``RESCUE_RANGE`` times, refit with the squares of the elements above ``tol / 2`` weighted up by
+    ``(err / (tol / 2))^2`` (Lawson's iteration towards the minimax fit, which the max-norm bound rewards),
+    at most ``rescue`` times, keeping the best."""
+    system = fit_system(mesh)
+    ts = fit(mesh, targets, system=system)
+    err = element_bounds(ts, ref, rn)
+    w = np.ones(err.size)
+    for _ in range(rescue):
+        worst = float(err.max())
+        if worst <= tol or worst > RESCUE_RANGE * tol:
+            break
+        w = w * np.maximum(1.0, err / (0.5 * tol)) ** 2
+        t2 = fit(mesh, targets, w, system)
+        e2 = element_bounds(t2, ref, rn)
+        if e2.max() < worst:
+            ts, err = t2, e2
+    return ts, err
 
 
 # --- refinement ----------------------------------------------------------------------------------
@@ -370,8 +411,7 @@ def _refine(cells, bad, h, extra, log=None):
 def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
     """Coarsen after the bound holds: undo the last splits whose halves are still cells and lie well below
     ``tol`` (all at once, then the better half of them, ...), keeping a merge only when the refitted
-    T-spline has fewer points and its proven bound still holds. Returns ``(ts, bound)``."""
-    from cagd_wb.errors import TopologyError
+    T-spline has fewer points and its proven bound still holds. Returns ``(ts, element bounds)``."""
     ts, err = fitted
     ext = ref.extraction
     for _ in range(tries):
@@ -387,8 +427,7 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
                 if rec[3] is not None:
                     new_extra[rec[2]].discard(rec[3])
             try:
-                t2 = fit(lay.tspline(new_cells, new_extra), targets)
-                e2 = element_bounds(t2, ref, rn)
+                t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
             except TopologyError:  # a join left behind by an undone split: not this merge
                 e2 = None
             if e2 is not None and e2.max() <= tol and t2.count < ts.count:
@@ -407,7 +446,6 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
 
 def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=6):
     """Then try to drop overhangs (all, then halves of them, lowest error first) under the same rule."""
-    from cagd_wb.errors import TopologyError
     ts, err = fitted
     ext = ref.extraction
     ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
@@ -420,16 +458,131 @@ def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries
         for rec in recs:
             new_extra[rec[2]].discard(rec[3])
         try:
-            t2 = fit(lay.tspline(cells, new_extra), targets)
-            e2 = element_bounds(t2, ref, rn)
+            t2, e2 = checked_fit(lay.tspline(cells, new_extra), targets, ref, rn, tol)
         except TopologyError:
             e2 = None
         if e2 is not None and e2.max() <= tol and t2.count < ts.count:
             extra[0].clear(), extra[0].update(new_extra[0])
             extra[1].clear(), extra[1].update(new_extra[1])
-            return t2, float(e2.max())
+            return t2, e2
         recs = recs[:len(recs) // 2]
-    return ts, float(err.max())
+    return ts, err
+
+
+# --- coarsening per knot segment ---------------------------------------------------------------------
+def _adjacent_pairs(cells, ce, limit):
+    """Pairs of cells that share a whole side (so their union is a rectangle), both with a bound at most
+    ``limit``, as a matching (each cell in one pair at most), lowest bound first: candidates
+    ``("pair", a, b, axis)`` where ``axis`` 1 means the shared side is vertical (a knot segment of a column)."""
+    low = [c for c in cells if ce[c] <= limit]
+    left = {(c[1], c[2], c[3]): c for c in low}
+    below = {(c[3], c[0], c[1]): c for c in low}
+    pairs = []
+    for c in low:
+        if (c[0], c[2], c[3]) in left:
+            pairs.append((left[(c[0], c[2], c[3])], c, 1))
+        if (c[2], c[0], c[1]) in below:
+            pairs.append((below[(c[2], c[0], c[1])], c, 0))
+    pairs.sort(key=lambda pr: max(ce[pr[0]], ce[pr[1]]))
+    used, out = set(), []
+    for a, b, axis in pairs:
+        if a not in used and b not in used:
+            used |= {a, b}
+            out.append(("pair", a, b, axis))
+    return out
+
+
+def _inner_pieces(cells, ce, limit, extra):
+    """The pieces of the extra segments (overhangs, joins) that cross the inside of a cell with a bound at
+    most ``limit``: candidates ``("inner", axis, line, lo, hi, cell)``."""
+    out = []
+    for c in cells:
+        if ce[c] > limit:
+            continue
+        a0, a1, b0, b1 = c
+        for x, y0, y1 in extra[1]:
+            if a0 < x < a1 and y0 < b1 and b0 < y1:
+                out.append(("inner", 1, x, max(y0, b0), min(y1, b1), c))
+        for y, x0, x1 in extra[0]:
+            if b0 < y < b1 and x0 < a1 and a0 < x1:
+                out.append(("inner", 0, y, max(x0, a0), min(x1, a1), c))
+    return out
+
+
+def _region(cand):
+    if cand[0] == "pair":
+        a, b = cand[1], cand[2]
+        return (a[0], b[1], a[2], b[3])
+    return cand[5]
+
+
+def _clip(segs, line, lo, hi):
+    """The segments ``segs`` with the part of line ``line`` strictly between ``lo`` and ``hi`` removed."""
+    out = set()
+    for seg in segs:
+        ln, x0, x1 = seg
+        if ln != line or x1 <= lo or hi <= x0:
+            out.add(seg)
+            continue
+        if x0 < lo:
+            out.add((ln, x0, lo))
+        if hi < x1:
+            out.add((ln, hi, x1))
+    return out
+
+
+def _coarsened(cells, extra, cands):
+    """Cells and extra segments after the candidates: a pair's union cell replaces the two (overhangs and
+    joins on the removed knot segment go with it); an inner piece is cut out of its segment."""
+    gone = {c for cd in cands if cd[0] == "pair" for c in cd[1:3]}
+    cells = [c for c in cells if c not in gone]
+    extra = [set(extra[0]), set(extra[1])]
+    for cd in cands:
+        if cd[0] == "pair":
+            _, a, b, axis = cd
+            cells.append(_region(cd))
+            line, lo, hi = (b[0], a[2], a[3]) if axis == 1 else (b[2], a[0], a[1])
+        else:
+            _, axis, line, lo, hi, _ = cd
+        extra[axis] = _clip(extra[axis], line, lo, hi)
+    return cells, tuple(extra)
+
+
+def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
+    """Remove knot segments (Sederberg et al. 2004) where the bound is low: join two adjacent cells that
+    share a whole side, and cut the overhangs out of cells, when the cells lie below ``SEGMENT_MERGE * tol``,
+    all such candidates at once; a trial whose proven bound fails keeps the candidates whose region still
+    met ``tol`` in it (or the half that hurt least) and tries again. A trial is kept only when the refitted T-spline has fewer points and its
+    bound holds everywhere. Returns ``(ts, err)``."""
+    ts, err = fitted
+    ext = ref.extraction
+    cands = None
+    for _ in range(tries):
+        if cands is None:
+            ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
+            cands = _adjacent_pairs(cells, ce, tol * SEGMENT_MERGE) + _inner_pieces(cells, ce, tol * SEGMENT_MERGE, extra)
+        if not cands:
+            break
+        new_cells, new_extra = _coarsened(cells, extra, cands)
+        try:
+            t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
+        except TopologyError:
+            t2, e2 = None, None
+        if e2 is not None and e2.max() <= tol and t2.count < ts.count:
+            cells[:] = new_cells
+            extra[0].clear(), extra[0].update(new_extra[0])
+            extra[1].clear(), extra[1].update(new_extra[1])
+            ts, err, cands = t2, e2, None
+            continue
+        if e2 is None:
+            cands = cands[:len(cands) // 2]
+            continue
+        ue = _cell_errors([_region(cd) for cd in cands], e2.reshape(ext.shape), ext, lay.knots)
+        order = np.argsort(ue, kind="stable")  # the candidates that hurt least in this trial first
+        keep = max(int(np.count_nonzero(ue <= tol)), len(cands) // 2)
+        keep = keep if keep < len(cands) else len(cands) // 2
+        cands = [cands[k] for k in order[:keep].tolist()]
+    return ts, err
 
 
 def simplify_report(surface, tol, norm="max", max_rounds=64):
@@ -450,13 +603,15 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
     log = []
     ext = ref.extraction
     for rounds in range(1, max_rounds + 1):
-        ts = fit(lay.tspline(cells, extra), targets)
-        if ts.count >= ref.count:
+        mesh = lay.tspline(cells, extra)
+        if mesh.count >= ref.count:
             break
-        err = element_bounds(ts, ref, rn)
+        ts, err = checked_fit(mesh, targets, ref, rn, tol)
         bound = float(err.max())
         if bound <= tol:
-            ts, bound = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+            ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+            ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets)
+            bound = float(err.max())
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
         ce = _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots)
