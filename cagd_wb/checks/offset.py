@@ -6,7 +6,6 @@
 - bench: poles per tolerance against OCC's ``approximateBSpline(tol, 200, 3, 'C2')`` on the issue's cubic,
   time per output segment, certified bound against measured error.
 """
-import time
 
 import numpy as np
 

@@ -158,7 +158,8 @@ def evaluate_pieces(breaks, nets, t, order=0, locator=None, slab=65536):
     for i0 in range(0, n, slab):
         sl = slice(i0, i0 + slab)
         a = loc(t[sl])
-        u = (t[sl] - np.take(breaks, a)) / np.take(width, a)  # a division, not a multiplication by 1/w: 1/w overflows on subnormal widths
+        # a division, not a multiplication by 1/w: 1/w overflows on subnormal widths
+        u = (t[sl] - np.take(breaks, a)) / np.take(width, a)
         for k, table in enumerate(tables):
             rows = bernstein_rows(p - k, u)
             dst = out[k, :, sl]

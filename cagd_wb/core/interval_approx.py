@@ -11,8 +11,5 @@ from cagd_wb.core.interval.band import MAX_PIECES, MIN_REL_TOL, PAD, approximate
 from cagd_wb.core.interval.providers import Arc, CallableCurve, LineProvider, Spans, provider_for
 from cagd_wb.core.interval.spline import IntervalSpline
 
-#: The former private name of :class:`Spans`: ``cagd_wb.core.offset`` still imports it (until it swaps to ``Spans``).
-_Spans = Spans
-
 __all__ = ["approximate", "certifiable_tol", "IntervalSpline", "Arc", "CallableCurve", "Spans", "LineProvider",
            "provider_for", "MAX_PIECES", "MIN_REL_TOL", "PAD"]

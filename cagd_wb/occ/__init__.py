@@ -14,7 +14,8 @@ BSplineSurface                      Part.BSplineSurface
 ==================================  =====================================================
 
 Weights are read whether or not OCC calls the geometry rational (OCC drops the flag when all weights are
-equal); all-unit weights come back as ``None`` (the same curve, polynomial). A periodic core B-spline stores its first p control points again at the end and OCC's flat
+equal); all-unit weights come back as ``None`` (the same curve, polynomial). A periodic core B-spline stores
+its first p control points again at the end and OCC's flat
 ``KnotSequence``; OCC stores the distinct poles of one period. FreeCAD is imported lazily, through
 :mod:`cagd_wb.occ.freecad`, so this module can be imported where FreeCAD is missing.
 """

@@ -1,7 +1,8 @@
 """GUI script of tests/gui/test_simplify_gui.py: CAGD_TSplineSimplify on a STEP model's dense bump face.
 
 1. a 40 x 40 bicubic B-spline face with two bumps, written to STEP and read back (a STEP model's face)
-2. CAGD_TSplineSimplify on it, Cancel: nothing left, the face shown again; then again, OK: the panel shows before/after counts and the proven bound; OK: one object, one
+2. CAGD_TSplineSimplify on it, Cancel: nothing left, the face shown again; then again, OK: the panel shows
+   before/after counts and the proven bound; OK: one object, one
    undo step, fewer than 1/4 of the points, bound <= tolerance and >= the error measured on a grid, the net
    drawn with its T-junctions marked; the source face hidden
 3. the panel again (double-click): a larger tolerance previews fewer points; Cancel restores the object
@@ -147,7 +148,7 @@ def parametric(doc, face, obj):
     checks.expect("moving the face simplifies again", obj.SourceKey != key)
     checks.expect("the T-spline follows", abs(obj.Shape.BoundBox.ZMin - face.Shape.BoundBox.ZMin) < 1.0 and
                   abs(obj.Shape.BoundBox.XMin - x0) < 1e-6, (obj.Shape.BoundBox, face.Shape.BoundBox))
-    checks.expect("still within the bound", not ("Invalid" in obj.State) and obj.Bound <= obj.Tolerance)
+    checks.expect("still within the bound", "Invalid" not in obj.State and obj.Bound <= obj.Tolerance)
     doc.undo()
     doc.recompute()
     checks.expect("undo puts it back", obj.SourceKey == key, obj.SourceKey)

@@ -219,7 +219,8 @@ def check_undo_redo(doc, made):
             doc.redo()
         doc.recompute()
         back = doc.getObject(name)
-        checks.expect("redo restores it", back is not None and "Invalid" not in back.State and len(back.Shape.Edges) > 0)
+        checks.expect("redo restores it",
+                      back is not None and "Invalid" not in back.State and len(back.Shape.Edges) > 0)
         checks.expect("restored proxy is ours", back is not None and type(back.Proxy).__name__ == "CurvatureCombProxy")
 
 

@@ -213,7 +213,8 @@ def test_knot_insertion_matches_occ(c, x):
 
 @given(bspline_curves())
 def test_degree_elevation_matches_occ(c):
-    if not occ_holds(c.knots) or c.periodic or c.degree > 5 or c.knots[0] != c.knots[c.degree] or c.knots[-1] != c.knots[-1 - c.degree]:
+    clamped = c.knots[0] == c.knots[c.degree] and c.knots[-1] == c.knots[-1 - c.degree]
+    if not occ_holds(c.knots) or c.periodic or c.degree > 5 or not clamped:
         return  # OCC elevates clamped non-periodic curves in this form
     ours = c.elevate(1)
     g = to_part(c)

@@ -2,7 +2,8 @@
 
 The issue's target is 1e-10 relative. Relative to what: curvatures are eigenvalues of the shape operator,
 so every error is a multiple of its size max(|k1|, |k2|) (squared for K), plus the size of the terms that
-cancel in L, M, N / (EG - F^2) on a nearly flat spot (second partials over |S_u|^2). Directions are eigenvectors: the same perturbation
+cancel in L, M, N / (EG - F^2) on a nearly flat spot (second partials over |S_u|^2). Directions are
+eigenvectors: the same perturbation
 tilts them by at most (perturbation)/(k1 - k2) (Davis-Kahan), so they are compared where the eigen-gap
 is not tiny against that scale.
 """

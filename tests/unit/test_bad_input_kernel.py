@@ -167,7 +167,8 @@ CASES = [
     ("illinois brackets", lambda: roots.illinois([1.0, -1.0], [0.0, 0.1], [1.0]), GeometryError, r"v:"),
     ("real_roots_in", lambda: roots.real_roots_in([[1, 2]]), GeometryError, r"coeffs: scalar"),
     # --- BSplineCurve --------------------------------------------------------------------------------
-    ("spline degree 0", lambda: BSplineCurve(0, [0, 1, 2, 3, 4], np.zeros((4, 2))), DegreeError, r"degree: must be >= 1"),
+    ("spline degree 0", lambda: BSplineCurve(0, [0, 1, 2, 3, 4], np.zeros((4, 2))), DegreeError,
+     r"degree: must be >= 1"),
     ("spline degree 2.5", lambda: BSplineCurve(2.5, KNOTS, np.zeros((4, 2))), DegreeError, r"degree: expected"),
     ("spline degree None", lambda: BSplineCurve(None, KNOTS, np.zeros((4, 2))), DegreeError, r"degree: expected"),
     ("spline knots string", lambda: BSplineCurve(3, "abc", np.zeros((4, 2))), GeometryError, r"knots: got a string"),
@@ -223,7 +224,8 @@ CASES = [
     ("surface evaluate nan", lambda: SURF.evaluate(NAN, 0.5), DomainError, r"u: parameter nan"),
     ("surface grid nan", lambda: SURF.evaluate_grid([0.5], [NAN]), DomainError, r"v: parameter nan"),
     ("surface derivatives order", lambda: SURF.derivatives(0.5, 0.5, order=-1), DegreeError, r"order: must be >= 0"),
-    ("surface derivatives memory", lambda: SURF.derivatives(0.5, 0.5, order=10 ** 5), DegreeError, r"order: must be <="),
+    ("surface derivatives memory", lambda: SURF.derivatives(0.5, 0.5, order=10 ** 5), DegreeError,
+     r"order: must be <="),
     ("surface derivatives rational", lambda: BSplineSurface(1, 1, [0, 0, 1, 1], [0, 0, 1, 1], np.zeros((2, 2, 3)),
                                                             np.ones((2, 2))).derivatives(0.5, 0.5, 21),
      DegreeError, r"order: must be <= 20"),
@@ -349,7 +351,8 @@ def test_bad_orders_are_degree_errors_naming_the_argument(k):
             call()
 
 
-@given(st.one_of(st.floats(max_value=0.0), st.just(float("nan")), st.just(float("inf")), st.none(), st.text(max_size=2)))
+@given(st.one_of(st.floats(max_value=0.0), st.just(float("nan")), st.just(float("inf")), st.none(),
+                 st.text(max_size=2)))
 @examples(30)
 def test_bad_tolerances_are_tolerance_errors(tol):
     with pytest.raises(ToleranceError, match="^tol: "):

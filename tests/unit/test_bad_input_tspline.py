@@ -90,7 +90,7 @@ def test_grip_map_not_covering_the_grips(simple_lines, tmp_path):
     with pytest.raises(FormatError, match=r"grip map .* 22 grips but there are 23"):
         TSpline.load(write(tmp_path, simple_lines[:k] + simple_lines[k + 1:]))
     lines, n = edit(simple_lines, b"0m gv 0", b"0m gv 3")  # grip 1 mapped to vertex 3; cg 0 lists it
-    with pytest.raises(FormatError, match=rf"\('0m' record\): grip 1 is mapped to vertex 3 by the grip map, not 0"):
+    with pytest.raises(FormatError, match=r"\('0m' record\): grip 1 is mapped to vertex 3 by the grip map, not 0"):
         TSpline.load(write(tmp_path, lines))
     lines, n = edit(simple_lines, b"0m cg 1 4", b"0m cg 1 4 1 0 0 0")  # cg without its grip
     with pytest.raises(FormatError, match=rf"line {n} \('0m' record\): dimensions \[1, 0, 0, 0\] need 1 grips"):
@@ -188,7 +188,8 @@ def mutations(lines, rng, count):
             elif op == 3:
                 out.insert(k, out[int(rng.integers(1, len(out)))])
             elif op == 4 and len(toks) > 1:
-                toks[int(rng.integers(1, len(toks)))] = [b"nan", b"inf", b"1e400", b"x", b"9" * 25][int(rng.integers(5))]
+                bad = [b"nan", b"inf", b"1e400", b"x", b"9" * 25][int(rng.integers(5))]
+                toks[int(rng.integers(1, len(toks)))] = bad
                 out[k] = b" ".join(toks)
             elif op == 5:
                 out = out[:k]

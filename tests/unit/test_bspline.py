@@ -152,7 +152,8 @@ def test_surface_grid_equals_scattered(s):
     u, v = surface_params(s)
     grid = s.evaluate_grid(u, v)
     uu, vv = np.meshgrid(u, v, indexing="ij")
-    assert np.allclose(grid.reshape(-1, 3), s.evaluate(uu.ravel(), vv.ravel()), atol=1e-10 * (1 + np.abs(s.points).max()))
+    assert np.allclose(grid.reshape(-1, 3), s.evaluate(uu.ravel(), vv.ravel()),
+                       atol=1e-10 * (1 + np.abs(s.points).max()))
 
 
 @given(surfaces(), st.floats(0.1, 0.9), st.floats(0.1, 0.9))
@@ -183,7 +184,8 @@ def test_surface_derivatives(s):
     (a, b), (c, d) = s.domain
     u = a + (b - a) * np.array([0.31, 0.62])
     v = c + (d - c) * np.array([0.27, 0.58])
-    keep = (np.min(np.abs(u[:, None] - s.knots_u), axis=1) > 1e-3) & (np.min(np.abs(v[:, None] - s.knots_v), axis=1) > 1e-3)
+    keep = ((np.min(np.abs(u[:, None] - s.knots_u), axis=1) > 1e-3)
+            & (np.min(np.abs(v[:, None] - s.knots_v), axis=1) > 1e-3))
     u, v = u[keep], v[keep]
     if u.size == 0:
         return

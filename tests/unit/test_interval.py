@@ -11,7 +11,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.interval import (Interval, IntervalBezier, bernstein_derivative_bounds, hermite_interval,
                                    hermite_quartic, interval_basis, iv_e, iv_pi, lagrange_interval,
                                    linear_interval)
-from cagd_wb.errors import CertificationError, DomainError, GeometryError
+from cagd_wb.errors import DomainError, GeometryError
 
 fl = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 small = st.floats(-10, 10, allow_nan=False, allow_infinity=False)

@@ -36,7 +36,8 @@ def _rho_min(curve):
 
 
 # --- exact offset (8.2) ------------------------------------------------------------------------------
-@given(cubics(), st.floats(-2, 2).filter(lambda d: abs(d) > 1e-3), hnp.arrays(np.float64, (7,), elements=st.floats(0, 1)))
+@given(cubics(), st.floats(-2, 2).filter(lambda d: abs(d) > 1e-3),
+       hnp.arrays(np.float64, (7,), elements=st.floats(0, 1)))
 def test_exact_offset_distance_normal_and_side(pts, d, t):
     assume(_usable(pts))
     base = BezierCurve(pts)

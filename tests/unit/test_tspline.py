@@ -224,7 +224,8 @@ def test_merge_two_bsplines_without_gap():
     ka, kb = np.r_[k[:idx + 3], 0.5], np.r_[0.5, k[idx:]]
     na, nb = len(ka) - 4, len(kb) - 4
     A = BSplineSurface(3, 3, ka, S.knots_v, S.points[:na], S.weights[:na])
-    B = BSplineSurface(3, 3, kb, S.knots_v, S.points[n - nb:], S.weights[n - nb:]).insert_knot_v(0.37).insert_knot_v(0.81)
+    B = (BSplineSurface(3, 3, kb, S.knots_v, S.points[n - nb:], S.weights[n - nb:])
+         .insert_knot_v(0.37).insert_knot_v(0.81))
     ts = merge_bsplines(A, B)
     assert ts.mesh.t_junctions().size == 2
     t = rng.uniform(0, 1, 200)

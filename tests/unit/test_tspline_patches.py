@@ -56,7 +56,8 @@ def test_local_refinement_gives_fewer_poles_than_the_global_extension():
     assert ms.shape == (ts.extraction.shape[0] + 1, ts.extraction.shape[1])
     fine = [srf for srf, (a, b), (c0, d) in to_bspline_patches(ts) if a == 0.0 and c0 == 0.0][0]
     coarse = [srf for srf, (a, b), (c0, d) in to_bspline_patches(ts) if c0 > 0.0]
-    assert coarse and all(np.unique(srf.knots_u[srf.knots_u < 0.3]).size < np.unique(fine.knots_u[fine.knots_u < 0.3]).size
+    assert coarse and all(np.unique(srf.knots_u[srf.knots_u < 0.3]).size
+                          < np.unique(fine.knots_u[fine.knots_u < 0.3]).size
                           for srf in coarse if srf.knots_u[0] == 0.0)
 
 

@@ -129,9 +129,6 @@ class Interval:
         obj.hi = hi
         return obj
 
-    #: The former name of :meth:`trusted`, still called by :mod:`cagd_wb.core.offset` (to be swapped there).
-    _raw = trusted
-
     @classmethod
     def centered(cls, center, error):
         """``c + e [i]`` with ``[i] = [-1, 1]`` (12.21), rounded outward."""

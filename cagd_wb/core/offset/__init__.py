@@ -41,8 +41,8 @@ Modules (one step a module; the names below are re-exported here):
 - :mod:`.certify`: its proven bound (mean value and second-order forms on parameter boxes);
 - :mod:`.trim`: :func:`chain_crossings` and the trimming of a chain;
 - :mod:`.wire`: :func:`offset_wire` with :data:`JOINS`;
-- helpers: :mod:`.base` (the low-level API: base pieces, curve helpers, :func:`subcurve`), :mod:`.rounded`
-  (outward-rounded intervals), :mod:`.series` (interval Taylor series), :mod:`.distance`
+- helpers: :mod:`.base` (the low-level API: base pieces, curve helpers, :func:`subcurve`),
+  :mod:`.series` (interval Taylor series), :mod:`.distance`
   (:func:`distance_to_curve`, :func:`distances_to_curve`), :mod:`.loops` (:func:`loop_inradius`,
   :func:`erased_by_offset`).
 """

@@ -20,7 +20,8 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.offset.base import extract_homogeneous
-from cagd_wb.core.offset.rounded import EPS, RoundedInterval, round_down, round_up
+from cagd_wb.core.interval import FastInterval, round_down, round_up
+from cagd_wb.core.interval.rounding import EPS
 from cagd_wb.errors import DomainError, GeometryError
 
 def _enclose_segments(c, u0, u1):
@@ -38,7 +39,7 @@ def _enclose_segments(c, u0, u1):
     slack = (8 * n + 16) * EPS * mag + 1e-300
     if n == 0:
         v = c[:, 0]
-        return RoundedInterval(round_down(v - slack), round_up(v + slack))
+        return FastInterval(round_down(v - slack), round_up(v + slack))
     s = u1[:, None, None]
     q = 1.0 - s
     pts, left = c, [c[:, :1]]
@@ -55,7 +56,7 @@ def _enclose_segments(c, u0, u1):
         pts = q * pts[:, :-1] + s * pts[:, 1:]
         right.append(pts[:, -1:])
     seg = np.concatenate(right, axis=1)
-    return RoundedInterval(round_down(seg.min(axis=1) - slack), round_up(seg.max(axis=1) + slack))
+    return FastInterval(round_down(seg.min(axis=1) - slack), round_up(seg.max(axis=1) + slack))
 
 
 def _coef_slack(c, order):
@@ -66,7 +67,7 @@ def _coef_slack(c, order):
 
 def _cols(iv):
     """The columns of an (M, dim) interval as a list of (M,) intervals."""
-    return [RoundedInterval(iv.lo[:, j], iv.hi[:, j]) for j in range(iv.lo.shape[1])]
+    return [FastInterval(iv.lo[:, j], iv.hi[:, j]) for j in range(iv.lo.shape[1])]
 
 
 def _recip_masked(iv, bad):
@@ -75,7 +76,7 @@ def _recip_masked(iv, bad):
     bad |= ~ok
     lo = np.where(ok, iv.lo, 1.0)
     hi = np.where(ok, iv.hi, 1.0)
-    return RoundedInterval(round_down(1.0 / hi), round_up(1.0 / lo))
+    return FastInterval(round_down(1.0 / hi), round_up(1.0 / lo))
 
 
 def _to_unit(t, a, h, down):
@@ -128,7 +129,7 @@ def _base_groups(oc):
 
 def _enclose_widened(c, slack, u0, u1):
     iv = _enclose_segments(c, u0, u1)
-    return RoundedInterval(round_down(iv.lo - slack), round_up(iv.hi + slack))
+    return FastInterval(round_down(iv.lo - slack), round_up(iv.hi + slack))
 
 
 def _offset_box_terms(g, loc, d, t0, t1, m):
@@ -168,7 +169,7 @@ def _offset_box_terms(g, loc, d, t0, t1, m):
     rs2 = rs.sqr()
     c = x1 * y2 - y1 * x2
     fac = 1.0 + d * (c * (rs * rs2))
-    inv = RoundedInterval(g.inv_lo[loc2], g.inv_hi[loc2])
+    inv = FastInterval(g.inv_lo[loc2], g.inv_hi[loc2])
     o1 = [(x1 * fac) * inv, (y1 * fac) * inv]
     pt, bx = slice(None, M), slice(M, None)
     o0 = ((p0[0] + d * (y1 * rs))[pt], (p0[1] - d * (x1 * rs))[pt])
@@ -332,13 +333,13 @@ def _round_bounds(groups, starts, sp, d, t0, t1, si):
         u1 = np.concatenate([_to_unit(m, a, h, False), _to_unit(t1, a, h, False)])
         pt, bx = slice(None, M), slice(M, None)
         a0 = _cols(_enclose_segments(sp.C[si], u0[pt], u1[pt]))
-        inv = RoundedInterval(sp.inv_lo[si2], sp.inv_hi[si2])
+        inv = FastInterval(sp.inv_lo[si2], sp.inv_hi[si2])
         a1 = [v * inv for v in _cols(_enclose_widened(sp.C1[si2], sp.S1[si2], u0, u1))]
         inv2 = inv[bx].sqr()
         a2 = [v * inv2 for v in _cols(_enclose_widened(sp.C2[si], sp.S2[si], u0[bx], u1[bx]))]
         r = np.maximum(round_up(m - t0), round_up(t1 - m))
-        rad = RoundedInterval(-r, r)
-        rad2 = RoundedInterval(np.zeros_like(r), round_up(r * r))
+        rad = FastInterval(-r, r)
+        rad2 = FastInterval(np.zeros_like(r), round_up(r * r))
         pidx = np.clip(np.searchsorted(starts, m, side="right") - 1, 0, starts.size - 1)
         bnd = np.empty(M)
         for g in groups:
@@ -353,7 +354,7 @@ def _round_bounds(groups, starts, sp, d, t0, t1, si):
                 e0 = a0[j][sel] - o0[j]
                 first = e0 + (a1[j][bx][sel] - o1[j]) * rad[sel]
                 second = e0 + (a1[j][pt][sel] - o1m[j]) * rad[sel] + (0.5 * (a2[j][sel] - o2[j])) * rad2[sel]
-                e = RoundedInterval(np.maximum(first.lo, second.lo), np.minimum(first.hi, second.hi))
+                e = FastInterval(np.maximum(first.lo, second.lo), np.minimum(first.hi, second.hi))
                 mag2 = e.sqr() if mag2 is None else mag2 + e.sqr()
             b = round_up(np.sqrt(mag2.hi))
             b[bad] = np.inf

@@ -103,7 +103,8 @@ class OffsetCurve:
             t1 = np.array([p.bez.degree * (p.bez.points[-1] - p.bez.points[-2]) / (p.b - p.a) for p in pcs[:-1]])
             t2 = np.array([p.bez.degree * (p.bez.points[1] - p.bez.points[0]) / (p.b - p.a) for p in pcs[1:]])
         n1, n2 = np.linalg.norm(t1, axis=1), np.linalg.norm(t2, axis=1)
-        bad = (np.einsum("ij,ij->i", t1, t2) <= 0) | (np.abs(t1[:, 0] * t2[:, 1] - t1[:, 1] * t2[:, 0]) > 1e-9 * n1 * n2)
+        bad = ((np.einsum("ij,ij->i", t1, t2) <= 0)
+               | (np.abs(t1[:, 0] * t2[:, 1] - t1[:, 1] * t2[:, 0]) > 1e-9 * n1 * n2))
         if bad.any():
             t = pcs[int(np.argmax(bad)) + 1].a
             raise GeometryError(f"the base curve has a corner at t = {t:.12g} (tangent not continuous); "

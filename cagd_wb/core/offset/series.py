@@ -9,10 +9,7 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.interval import Interval
-# TODO(merge): interval.spline.Spans — the one import of the interval package's private span provider.
-from cagd_wb.core.interval_approx import _Spans, provider_for
-from cagd_wb.core.offset.rounded import round_up
+from cagd_wb.core.interval import Interval, Spans, provider_for, round_up
 from cagd_wb.errors import CertificationError
 
 
@@ -22,7 +19,7 @@ def span_providers(base2):
     # The provider works on the curve divided by ``unit`` (a power of two): undo it exactly here.
     u = float(getattr(whole, "unit", 1.0))
     scale = np.concatenate([np.full(whole.dim, u), [1.0]])
-    return [(T0, T1, _Spans([(T0, T1, Interval._raw(H.lo * scale, H.hi * scale))], whole.rational, [T0, T1]))
+    return [(T0, T1, Spans([(T0, T1, Interval.trusted(H.lo * scale, H.hi * scale))], whole.rational, [T0, T1]))
             for T0, T1, H in whole.spans]
 
 
@@ -46,7 +43,7 @@ def _offset_series(enc, K, d):
             acc = sq if acc is None else acc + sq
         s.append(acc)
     ok = s[0].lo > 0
-    s0 = Interval._raw(np.where(ok, s[0].lo, 1.0), np.where(ok, s[0].hi, 1.0))
+    s0 = Interval.trusted(np.where(ok, s[0].lo, 1.0), np.where(ok, s[0].hi, 1.0))
     r = [s0.sqrt().reciprocal()]                 # R = S^(-1/2): n s_0 r_n = sum_j (j/2 - n) s_j r_(n-j)
     for n in range(1, K + 1):
         acc = None
@@ -95,8 +92,8 @@ def offset_series_bounds(prov, ua, ub, k, d):
                 rad = round_up(np.maximum(round_up(mid - ua[w]), round_up(ub[w] - mid)))
                 penc = [prov.cell_bounds(mid, mid, j) for j in range(k + 2)]
                 plo, phi, pok = _offset_series(penc, k, d)
-                der = Interval._raw(lo_all[k + 1][w], hi_all[k + 1][w])
-                mv = Interval._raw(plo[k], phi[k]) + der * Interval._raw(-rad[:, None], rad[:, None])
+                der = Interval.trusted(lo_all[k + 1][w], hi_all[k + 1][w])
+                mv = Interval.trusted(plo[k], phi[k]) + der * Interval.trusted(-rad[:, None], rad[:, None])
                 good = pok & ok[w]
                 g = w[good]
                 lo[g] = np.maximum(lo[g], mv.lo[good])

@@ -49,7 +49,8 @@ def offset_wire(curves, distance, tol, join="arc", closed=None):
     for i in range(len(bases) - 1):
         if np.linalg.norm(ends[i][1] - ends[i + 1][0]) > 1e-7 * scale:
             raise GeometryError(f"curve {i + 1} does not start where curve {i} ends (gap "
-                                f"{np.linalg.norm(ends[i][1] - ends[i + 1][0]):.3g}); orient the wire's curves in order")
+                                f"{np.linalg.norm(ends[i][1] - ends[i + 1][0]):.3g}); "
+                                "orient the wire's curves in order")
     if closed is None:
         closed = bool(np.linalg.norm(ends[-1][1] - ends[0][0]) <= 1e-7 * scale)
     if d == 0.0:

@@ -229,8 +229,9 @@ class GeneralTSpline(TSpline, suffix=".tsm"):
         u = np.clip((s - boxes[:, 0]) / (boxes[:, 1] - boxes[:, 0]), 0.0, 1.0)
         v = np.clip((t - boxes[:, 2]) / (boxes[:, 3] - boxes[:, 2]), 0.0, 1.0)
         p, q = self.degree
-        bu = _bernstein_ders(p, u, order) / ((boxes[:, 1] - boxes[:, 0])[None, :, None] ** np.arange(order + 1)[:, None, None])
-        bv = _bernstein_ders(q, v, order) / ((boxes[:, 3] - boxes[:, 2])[None, :, None] ** np.arange(order + 1)[:, None, None])
+        powers = np.arange(order + 1)[:, None, None]
+        bu = _bernstein_ders(p, u, order) / ((boxes[:, 1] - boxes[:, 0])[None, :, None] ** powers)
+        bv = _bernstein_ders(q, v, order) / ((boxes[:, 3] - boxes[:, 2])[None, :, None] ** powers)
         nets = self.nets[el]  # (N, p+1, q+1, 4)
         out = np.zeros((order + 1, order + 1, s.size, 4))
         for a in range(order + 1):

@@ -240,7 +240,8 @@ def _snapped(ts, points):
     (s0, s1), (t0, t1) = ts.domain()
     for s, t in pts:
         if not (s0 <= s <= s1 and t0 <= t <= t1):
-            raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside the domain [{s0:g}, {s1:g}] x [{t0:g}, {t1:g}]")
+            raise DomainError(f"inserted point ({s:g}, {t:g}) lies outside the domain "
+                              f"[{s0:g}, {s1:g}] x [{t0:g}, {t1:g}]")
     pts = pts.copy()
     for col, knots in ((0, ts.knots_s), (1, ts.knots_t)):
         scale = max(1.0, float(np.abs(knots).max()))

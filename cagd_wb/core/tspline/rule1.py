@@ -19,7 +19,8 @@ class Rule1:
         self.mesh = mesh
         self.h = mesh.h
         self.boxes = mesh.face_boxes
-        ext = float(max(self.boxes[:, 1].max() - self.boxes[:, 0].min(), self.boxes[:, 3].max() - self.boxes[:, 2].min()))
+        b = self.boxes
+        ext = float(max(b[:, 1].max() - b[:, 0].min(), b[:, 3].max() - b[:, 2].min()))
         iv = [e[1] for e in mesh.tsm.edges if e is not None and e[1] > 0]
         self.eps = min(min(iv) * 1e-3, ext * 1e-9) if iv else ext * 1e-9
         self.tol = ext * 1e-12

@@ -552,15 +552,16 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
     """Remove knot segments (Sederberg et al. 2004) where the bound is low: join two adjacent cells that
     share a whole side, and cut the overhangs out of cells, when the cells lie below ``SEGMENT_MERGE * tol``,
     all such candidates at once; a trial whose proven bound fails keeps the candidates whose region still
-    met ``tol`` in it (or the half that hurt least) and tries again. A trial is kept only when the refitted T-spline has fewer points and its
-    bound holds everywhere. Returns ``(ts, err)``."""
+    met ``tol`` in it (or the half that hurt least) and tries again. A trial is kept only when the refitted
+    T-spline has fewer points and its bound holds everywhere. Returns ``(ts, err)``."""
     ts, err = fitted
     ext = ref.extraction
     cands = None
     for _ in range(tries):
         if cands is None:
             ce = dict(zip(cells, _cell_errors(cells, err.reshape(ext.shape), ext, lay.knots).tolist()))
-            cands = _adjacent_pairs(cells, ce, tol * SEGMENT_MERGE) + _inner_pieces(cells, ce, tol * SEGMENT_MERGE, extra)
+            limit = tol * SEGMENT_MERGE
+            cands = _adjacent_pairs(cells, ce, limit) + _inner_pieces(cells, ce, limit, extra)
         if not cands:
             break
         new_cells, new_extra = _coarsened(cells, extra, cands)

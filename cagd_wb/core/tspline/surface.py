@@ -53,8 +53,9 @@ class TSpline:
 
     @classmethod
     def from_mesh(cls, mesh, points, weights, vectors=None, topo=None, trusted=False):
-        """A T-spline on the :class:`TMesh` ``mesh``. ``vectors``: Rule 1 as line keys (``mesh.key_vectors()``). ``trusted``: points and weights are
-        fresh float arrays already checked by the caller (refinement), not re-validated."""
+        """A T-spline on the :class:`TMesh` ``mesh``. ``vectors``: Rule 1 as line keys (``mesh.key_vectors()``).
+        ``trusted``: points and weights are fresh float arrays already checked by the caller (refinement), not
+        re-validated."""
         if trusted:
             ts = cls.__new__(cls)
             ts._mesh = mesh
