@@ -1,7 +1,7 @@
-"""Verification, benchmark and demo entries, one module a capability.
+"""Verification and benchmark entries, one module a capability (demo entries live in :mod:`cagd_wb.samples`).
 
 There is no central switch: every module in this package is discovered, and every function whose
-name starts with ``verify_``, ``bench_`` or ``demo_`` is an entry.
+name starts with ``verify_`` or ``bench_`` is an entry.
 
 - ``verify_*(rng) -> list[dict]``: compute the same thing ours and OCC's way on fresh random input
   (``rng`` is a ``numpy.random.Generator``); each row is
@@ -9,7 +9,6 @@ name starts with ``verify_``, ``bench_`` or ``demo_`` is an entry.
 - ``bench_*(quick) -> list[dict]``: side-by-side timings on the same data in the same run; each row is
   ``{"benchmark": str, "ours": float, "peer": float, "peer_name": str, "unit": str,
   "higher_is_better": bool}`` and optionally ``"note"``; the ratio is computed by the runner.
-- ``demo_*(doc) -> None``: runs inside the FreeCAD GUI and adds this capability's objects to ``doc``.
 
 Modules here may use every layer (they are tools, not part of the layered stack); a module that
 needs FreeCAD imports it through :mod:`cagd_wb.occ.freecad`.

@@ -12,7 +12,6 @@
   through sympy); it is a peer of the benchmark only, never a dependency of the workbench. When it is
   missing the bench installs it with pip into ``~/.cache/cagd-wb/bench-peers`` for itself and says so in
   the row's note (skipped, with the reason, when pip cannot).
-- ``demo_interval(doc)``: a tolerance band around a Bézier edge and a check of an edge that leaves it.
 """
 import math
 import os
@@ -228,14 +227,3 @@ def _bench_band(iv, rng, reps):
             "higher_is_better": True,
             "note": "ours includes the search for the fewest pieces; the peer only evaluates (12.77) "
                     "on our nodes with a cruder [P''''] (interval de Casteljau on the parameter box)"}
-
-
-def demo_interval(doc):
-    """A tolerance zone around a Bézier edge, and the check of an edge that leaves it (marked in red)."""
-    from cagd_wb.features import interval as feat
-    src, probe = feat.demo_edges(doc, "Demo")
-    doc.recompute()
-    band = feat.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0, name="DemoToleranceBand")
-    doc.recompute()
-    feat.make_check(doc, band, (probe, "Edge1"), name="DemoCheckInBand")
-    doc.recompute()

@@ -1,4 +1,4 @@
-"""verify / bench / demo entries for offset curves (seed ch. 8, issue 4).
+"""verify / bench entries for offset curves (seed ch. 8, issue 4).
 
 - verify: exact offset (8.2) against ``Part.OffsetCurve(curve, d, Vector(0, 0, 1))`` at random parameters
   (Bézier, rational Bézier, B-spline bases); certified bound against the measured error; trimmed offsets of
@@ -12,7 +12,7 @@ import numpy as np
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
 from cagd_wb.core.offset import OffsetCurve, distance_to_curve
-from cagd_wb.samples.offset import dented_profile, dented_sketch
+from cagd_wb.samples.offset import dented_profile
 
 BENCH_POLES = np.array([[0, 0], [1, 2], [3, -1], [4, 1.0]])
 BENCH_TOLS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
@@ -236,17 +236,3 @@ def _bench_recompute(quick):
     finally:
         FreeCAD.closeDocument(doc.Name)
     return rows
-
-
-def demo_offset(doc):
-    """The demo: a dented profile, its inward offset with cusps and loops, and the trimmed offset."""
-    from cagd_wb.features.offset import make_offset
-    sketch = dented_sketch(doc, "OffsetDemoProfile")
-    loops = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=False, name="OffsetWithLoops")
-    loops.Label = "Offset with loops and cusps"
-    trimmed = make_offset(doc, [(sketch, [])], distance=-10.0, tolerance=1e-3, trim=True, name="OffsetTrimmed")
-    trimmed.Label = "Offset trimmed"
-    outer = make_offset(doc, [(sketch, [])], distance=5.0, tolerance=1e-3, trim=True, name="OffsetOutside")
-    outer.Label = "Offset outside"
-    doc.recompute()
-    return [sketch, loops, trimmed, outer]

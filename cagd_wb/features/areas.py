@@ -26,7 +26,7 @@ def _vec(p):
 class RegionPropertiesProxy(ProxyBase):
     TYPE = "CAGD::RegionProperties"
     ICON = "CAGD_Areas"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_areas:ViewProviderRegion"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.areas:ViewProviderRegion"
     PROPERTIES = [
         Prop("App::PropertyLinkSubGlobal", "Source", "Region",
              "a planar face, or a closed sketch or wire (the region it bounds)"),
@@ -93,21 +93,3 @@ def make_region(doc, source, tolerance=1e-9, name="RegionProperties"):
     obj.Source = (obj_, [sub] if sub else [])
     obj.Tolerance = float(tolerance)
     return obj
-
-
-def demo_sketch(doc, name="AreaProfile"):
-    """A closed sketch: a rounded slot (two lines, two arcs) around a circular hole, in a tilted plane."""
-    import FreeCAD
-    import Part
-    import Sketcher  # noqa: F401  (registers Sketcher::SketchObject)
-    V = FreeCAD.Vector
-    sk = doc.addObject("Sketcher::SketchObject", name)
-    sk.Placement = FreeCAD.Placement(V(10, 5, 2), FreeCAD.Rotation(V(1, 0, 0), 20))
-    r = 15.0
-    sk.addGeometry(Part.LineSegment(V(0, -r, 0), V(40, -r, 0)))
-    sk.addGeometry(Part.ArcOfCircle(Part.Circle(V(40, 0, 0), V(0, 0, 1), r), -np.pi / 2, np.pi / 2))
-    sk.addGeometry(Part.LineSegment(V(40, r, 0), V(0, r, 0)))
-    sk.addGeometry(Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), r), np.pi / 2, 3 * np.pi / 2))
-    sk.addGeometry(Part.Circle(V(30, 0, 0), V(0, 0, 1), 6.0))
-    doc.recompute()
-    return sk

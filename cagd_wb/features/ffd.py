@@ -25,7 +25,7 @@ def _set(obj, name, value):
 class FFDProxy(ProxyBase):
     TYPE = "CAGD::FFD"
     ICON = "CAGD_FFD"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_ffd:ViewProviderFFD"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.ffd:ViewProviderFFD"
     PROPERTIES = [
         Prop("App::PropertyLink", "Source", "Deformation", "the Part shape to deform (linked, never copied)"),
         Prop("App::PropertyInteger", "DegreeU", "Lattice", "lattice degree l along X (1..6)", 2),

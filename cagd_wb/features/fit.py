@@ -23,7 +23,7 @@ from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ import toolkit
 
 PARAMETRIZATIONS = ["chord", "centripetal", "uniform"]
-VP = "cagd_wb.gui.vp_fit:ViewProviderFit"
+VP = "cagd_wb.gui.viewproviders.fit:ViewProviderFit"
 #: LengthRatio above this: the Report view warns that the curve oscillates between the points
 OSCILLATION = 2.0
 
@@ -205,45 +205,8 @@ def make_fair(doc, sources, weight=1e-3, tolerance=0.0, degree=3, parametrizatio
                  Weight=float(weight), Tolerance=float(tolerance))
 
 
-def demo_points(doc, name="FitPoints", count=40, noise=0.0, seed=1):
-    """A Points-workbench cloud along a wavy space curve (``noise`` mm of deterministic jitter)."""
-    import FreeCAD
-    import Points
-    t = np.linspace(0.0, 1.0, int(count))
-    pts = np.c_[100 * t, 25 * np.sin(5 * t) * np.exp(-t), 8 * t ** 2]
-    if noise:
-        pts = pts + noise * np.random.default_rng(seed).standard_normal(pts.shape) * [0, 1, 0]
-    cloud = doc.addObject("Points::Feature", name)
-    cloud.Points = Points.Points([FreeCAD.Vector(*map(float, p)) for p in pts])
-    return cloud
-
-
 def default_tolerance(sources):
     """A tolerance for new fits: 1e-3 of the points' extent, rounded to one digit."""
     pts = toolkit.source_points(_links(sources))
     size = max(float(np.linalg.norm(np.ptp(pts, axis=0))), 1e-3)
     return float(f"{size * 1e-3:.1g}")
-
-
-def demo_vertices(doc, prefix="FitVertex", count=7):
-    """``count`` Part::Vertex objects along an arc-like wave: ``[(obj, "Vertex1"), ...]``."""
-    t = np.linspace(0.0, 1.0, int(count))
-    out = []
-    for i, (x, y) in enumerate(zip(80 * t, 30 * np.sin(np.pi * t) + 6 * np.sin(7 * t))):
-        v = doc.addObject("Part::Vertex", f"{prefix}{i}")
-        v.X, v.Y, v.Z = float(x), float(y), 0.0
-        out.append((v, "Vertex1"))
-    return out
-
-
-def demo_point_sketch(doc, name="FitSketch", count=14):
-    """A sketch holding ``count`` points (``Part.Point`` geometries) along a bumpy profile."""
-    import FreeCAD
-    import Part
-    import Sketcher  # noqa: F401  (registers Sketcher::SketchObject)
-    sk = doc.addObject("Sketcher::SketchObject", name)
-    t = np.linspace(0.0, 1.0, int(count))
-    y = 20 * np.sin(2 * np.pi * t) + 4 * np.cos(11 * t)
-    for x, yy in zip(90 * t, y):
-        sk.addGeometry(Part.Point(FreeCAD.Vector(float(x), float(yy), 0.0)))
-    return sk

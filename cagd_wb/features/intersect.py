@@ -184,7 +184,7 @@ class IntersectProxy(ProxyBase):
     TYPE = "CAGD::Intersect"
     SCHEMA_VERSION = 2
     ICON = "CAGD_Intersect"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_intersect:ViewProviderIntersect"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.intersect:ViewProviderIntersect"
     PROPERTIES = [
         Prop("App::PropertyLinkSubListGlobal", "Source", "Intersection",
              "two edges, or a sketch (every pair of its edges is intersected); the edges must be coplanar"),

@@ -184,7 +184,7 @@ def box_outlines(band, z, per_piece=None):
 class ToleranceBandProxy(ProxyBase):
     TYPE = "CAGD::ToleranceBand"
     ICON = "CAGD_ToleranceBand"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_interval:ViewProviderToleranceBand"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.interval:ViewProviderToleranceBand"
     PROPERTIES = [
         Prop("App::PropertyLinkSub", "Source", "Band", "the edge the band encloses (linked, never copied)"),
         Prop("App::PropertyFloat", "Tolerance", "Band",
@@ -302,7 +302,7 @@ def check_edge(band, z, edge, samples=400, iterations=40):
 class CheckInBandProxy(ProxyBase):
     TYPE = "CAGD::CheckInBand"
     ICON = "CAGD_CheckInBand"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_interval:ViewProviderCheckInBand"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.interval:ViewProviderCheckInBand"
     PROPERTIES = [
         Prop("App::PropertyLink", "Band", "Check", "the tolerance band"),
         Prop("App::PropertyLinkSub", "Probe", "Check", "the edge that should lie inside the band"),
@@ -395,18 +395,3 @@ def make_check(doc, band, probe, samples=400, name="CheckInBand"):
     obj.Probe = (obj_, [sub] if sub else [])
     obj.Samples = int(samples)
     return obj
-
-
-def demo_edges(doc, prefix="Band"):
-    """Two Part::Feature Bézier edges: a source and a probe that follows it and then leaves its band."""
-    FreeCAD, Part = _part()
-    V = FreeCAD.Vector
-    base = Part.BezierCurve()
-    base.setPoles([V(0, 0, 0), V(25, 50, 0), V(60, -25, 0), V(95, 40, 0), V(120, 5, 0)])
-    src = doc.addObject("Part::Feature", f"{prefix}Source")
-    src.Shape = base.toShape()
-    other = Part.BezierCurve()
-    other.setPoles([V(0, 0.5, 0), V(25, 50.5, 0), V(60, -16, 0), V(95, 37.5, 0), V(120, 5.2, 0)])
-    probe = doc.addObject("Part::Feature", f"{prefix}Probe")
-    probe.Shape = other.toShape()
-    return src, probe

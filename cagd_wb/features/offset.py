@@ -80,7 +80,7 @@ def occ_deviation(curve, distance, samples=64, offset=None):
 class OffsetProxy(ProxyBase):
     TYPE = "CAGD::Offset"
     ICON = "CAGD_Offset"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_offset:ViewProviderOffset"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.offset:ViewProviderOffset"
     PROPERTIES = [
         Prop("App::PropertyLinkSubListGlobal", "Source", "Offset",
              "edges, a wire or a sketch to offset (one connected chain, in a plane z = const)"),

@@ -25,7 +25,7 @@ from cagd_wb.features.base import Prop, ProxyBase, report
 from cagd_wb.occ import shapes
 from cagd_wb.png import read_png, write_png
 
-VP_MODULE = "cagd_wb.gui.vp_quadmap"
+VP_MODULE = "cagd_wb.gui.viewproviders.quadmap"
 CORNER_CHOICES = ["auto", "Q00", "Q10", "Q01", "Q11"]
 
 #: Hard limits of the count properties, enforced in ``execute`` (the task panels' spin boxes use the same).

@@ -82,7 +82,7 @@ class SurfaceAnalysisProxy(ProxyBase):
     TYPE = "CAGD::SurfaceAnalysis"
     ICON = "CAGD_SurfaceAnalysis"
     OBJECT_TYPE = "App::FeaturePython"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_surfaces:ViewProviderSurfaceAnalysis"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.surfaces:ViewProviderSurfaceAnalysis"
     PROPERTIES = [
         Prop("App::PropertyLinkSubListGlobal", "Faces", "Analysis",
              "the faces analysed (an object without sub-names: all its faces)"),

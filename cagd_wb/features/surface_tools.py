@@ -30,7 +30,7 @@ from cagd_wb.features.base import Prop, ProxyBase
 from cagd_wb.features.curves import ControlPointCurve
 from cagd_wb.occ import shapes, to_part
 
-VP = "cagd_wb.gui.vp_surfaces:"
+VP = "cagd_wb.gui.viewproviders.surfaces:"
 BETAS = ["loop", "warren", "alternative"]
 
 #: Hard maximum of ``Levels``: each level has four times the triangles of the one before.

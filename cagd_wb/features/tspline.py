@@ -25,7 +25,6 @@ import json
 
 import numpy as np
 
-from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline import TSpline, general, tsm
 from cagd_wb.core.tspline.general import GeneralTSpline
 from cagd_wb.core.tspline.patches import pole_counts
@@ -65,7 +64,7 @@ class TSplineProxy(ProxyBase):
     TYPE = TYPE
     SCHEMA_VERSION = 3  # 2: FaceCount, FacePoleCount, ExtendedPoleCount; 3: TsmData, UnitScale, LeftOut
     ICON = "CAGD_TSpline"
-    VIEW_PROVIDER = "cagd_wb.gui.vp_tspline:ViewProviderTSpline"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.tspline:ViewProviderTSpline"
     PROPERTIES = [
         Prop("App::PropertyIntegerList", "Degree", "T-mesh", "degrees [p, q] (odd)", [3, 3]),
         Prop("App::PropertyFloatList", "KnotsS", "T-mesh", "knot value of each index column (non-decreasing)"),
@@ -280,7 +279,7 @@ def make_tspline(doc, tspline=None, face=None, path=None, name="TSpline"):
 
 
 def tspline_from_face(obj, sub):
-    """The T-spline equal to a B-spline face's surface (placement applied; odd degrees)."""
+    """The T-spline equal to a B-spline face's surface, where the face is in the document (odd degrees)."""
     from cagd_wb.occ import from_part
     from cagd_wb.occ.shapes import sub_shape
     face = sub_shape(obj, sub)
@@ -296,13 +295,7 @@ def tspline_from_face(obj, sub):
     if core.degree_u % 2 == 0 or core.degree_v % 2 == 0:
         raise SelectionError(f"{obj.Label}.{sub} has degrees ({core.degree_u}, {core.degree_v}); T-splines here "
                              "need odd degrees (for example a cubic surface)")
-    pl = face.Placement if hasattr(face, "Placement") else None
-    pts = np.asarray(core.points, dtype=float)
-    if pl is not None and not pl.isIdentity():
-        m = pl.toMatrix()
-        a = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
-        pts = pts @ a.T + np.array([m.A14, m.A24, m.A34])
-        core = BSplineSurface(core.degree_u, core.degree_v, core.knots_u, core.knots_v, pts, core.weights)
+    # face.Surface is already placed (BRep_Tool::Surface applies the face's location): no transform here
     return TSpline.from_bspline(core)
 
 

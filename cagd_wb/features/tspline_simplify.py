@@ -95,7 +95,7 @@ class TSplineSimplifyProxy(TSplineProxy):
     TYPE = TYPE
     SCHEMA_VERSION = 1
     ICON = "CAGD_TSpline"
-    VIEW_PROVIDER = "cagd_wb.gui.cmd_simplify:ViewProviderTSplineSimplify"
+    VIEW_PROVIDER = "cagd_wb.gui.viewproviders.tspline:ViewProviderTSplineSimplify"
     PROPERTIES = TSplineProxy.PROPERTIES + [
         Prop("App::PropertyLinkSub", "Source", "Simplify", "the B-spline face (or T-spline) to simplify; linked"),
         Prop("App::PropertyFloat", "Tolerance", "Simplify",

@@ -45,8 +45,8 @@ class AreasCommand(CreateCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        from cagd_wb.features.areas import demo_sketch
-        commands.select(doc, demo_sketch(doc, "AreasTestProfile"))
+        from cagd_wb.samples.areas import slot_sketch
+        commands.select(doc, slot_sketch(doc, "AreasTestProfile"))
 
 
 COMMANDS = [AreasCommand]

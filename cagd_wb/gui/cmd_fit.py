@@ -65,8 +65,8 @@ class InterpolateCommand(FitCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        from cagd_wb.features.fit import demo_vertices
-        commands.select(doc, *demo_vertices(doc, "InterpTestV"))
+        from cagd_wb.samples.fit import wave_vertices
+        commands.select(doc, *wave_vertices(doc, "InterpTestV"))
 
 
 class ApproximateCommand(FitCommand):
@@ -84,8 +84,8 @@ class ApproximateCommand(FitCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        from cagd_wb.features.fit import demo_points
-        commands.select(doc, demo_points(doc, "ApproxTestCloud", count=150, noise=0.05))
+        from cagd_wb.samples.fit import wave_cloud
+        commands.select(doc, wave_cloud(doc, "ApproxTestCloud", count=150, noise=0.05))
 
 
 class FairCommand(FitCommand):
@@ -104,8 +104,8 @@ class FairCommand(FitCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        from cagd_wb.features.fit import demo_point_sketch
-        commands.select(doc, demo_point_sketch(doc, "FairTestSketch"))
+        from cagd_wb.samples.fit import point_sketch
+        commands.select(doc, point_sketch(doc, "FairTestSketch"))
 
 
 COMMANDS = [InterpolateCommand, ApproximateCommand, FairCommand]

@@ -61,7 +61,7 @@ class IntersectCommand(CreateCommand):
     @classmethod
     def prepare_test(cls, doc):
         """A sketch with two B-spline curves crossing five times; its first two edges are selected."""
-        from cagd_wb.features.intersect import crossing_sketch
+        from cagd_wb.samples.intersect import crossing_sketch
         sketch = crossing_sketch(doc, "IntersectTestSketch", tangent=False)
         commands.select(doc, (sketch, "Edge1"), (sketch, "Edge2"))
 

@@ -57,8 +57,8 @@ class ToleranceBandCommand(BaseCommand):
 
     @classmethod
     def prepare_test(cls, doc):
-        from cagd_wb.features.interval import demo_edges
-        src, _ = demo_edges(doc, "BandTest")
+        from cagd_wb.samples.interval import band_edges
+        src, _ = band_edges(doc, "BandTest")
         commands.select(doc, (src, "Edge1"))
 
 
@@ -86,7 +86,8 @@ class CheckInBandCommand(BaseCommand):
     @classmethod
     def prepare_test(cls, doc):
         from cagd_wb.features import interval as fi
-        src, probe = fi.demo_edges(doc, "CheckTest")
+        from cagd_wb.samples.interval import band_edges
+        src, probe = band_edges(doc, "CheckTest")
         doc.recompute()
         band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0)
         commands.select(doc, band, (probe, "Edge1"))

@@ -6,15 +6,15 @@ the simplify panel (tolerance, before/after counts, proven bound) inside it: OK 
 removes the new object. A face that is not a B-spline is named in the Report view and the command offers to
 convert it with ``toBSpline()`` (``ConvertToBSpline``).
 
-The view provider is the T-spline's (net, T-junctions marked, dragging); double-click opens the simplify
-panel, the context menu also opens the control-net panel of T-splines.
+The view provider (:class:`cagd_wb.gui.viewproviders.tspline.ViewProviderTSplineSimplify`) is the T-spline's
+(net, T-junctions marked, dragging); double-click opens the simplify panel, the context menu also opens the
+control-net panel of T-splines.
 """
 from cagd_wb import compat
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import BaseCommand, doc_expr
-from cagd_wb.gui.vp_tspline import ViewProviderTSpline
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD T-splines")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "T-splines")]
@@ -88,27 +88,6 @@ class TSplineSimplifyCommand(BaseCommand):
         doc.recompute()
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(doc.Name, feat.Name, "Face1")
-
-
-class ViewProviderTSplineSimplify(ViewProviderTSpline):
-    """The T-spline's view (net, T-junctions, dragger); double-click opens the simplify panel."""
-
-    PANEL = "cagd_wb.gui.taskpanels.simplify:SimplifyPanel"
-
-    def setupContextMenu(self, vobj, menu):
-        import FreeCADGui as Gui
-        obj = vobj.Object
-        for text, slot in (("Simplify: tolerance…", lambda: Gui.ActiveDocument.setEdit(obj, 0)),
-                           ("Edit control net / insert control points", lambda: self.edit_net(obj)),
-                           ("Export T-mesh (.json)…", lambda: self.export_dialog(obj))):
-            menu.addAction(compat.translate("CAGD", text)).triggered.connect(slot)
-
-    def edit_net(self, obj):
-        """The control-net panel of T-splines on this object (its own transaction)."""
-        import FreeCADGui as Gui
-        from cagd_wb.gui.tspline_panels import TSplinePanel
-        if not Gui.Control.activeDialog():
-            commands.show_panel(TSplinePanel(obj))
 
 
 COMMANDS = [TSplineSimplifyCommand]

@@ -11,6 +11,7 @@ FreeCAD, Part = import_freecad()
 
 from cagd_wb.errors import GeometryError, SelectionError, ToleranceError  # noqa: E402
 from cagd_wb.features import areas, base  # noqa: E402
+from cagd_wb.samples import areas as samples_areas  # noqa: E402
 
 #: OCC's fixed-order quadrature, measured against the proven enclosures in tests/occ/test_areas_occ.py.
 OCC_REL = 1e-6
@@ -30,7 +31,7 @@ def vec(v):
 
 
 def test_slot_with_a_hole_against_closed_forms_and_occ(doc):
-    sk = areas.demo_sketch(doc)
+    sk = samples_areas.slot_sketch(doc)
     obj = areas.make_region(doc, (sk, ""))
     doc.recompute()
     assert "Invalid" not in obj.State, obj.getStatusString()
@@ -75,7 +76,7 @@ def provoke(obj, exc_class, match):
 
 def test_bad_input_names_the_property(doc):
     import Sketcher  # noqa: F401
-    sk = areas.demo_sketch(doc)
+    sk = samples_areas.slot_sketch(doc)
     obj = areas.make_region(doc, (sk, ""))
     doc.recompute()
     obj.Tolerance = 0.0
@@ -100,7 +101,7 @@ def test_bad_input_names_the_property(doc):
 
 
 def test_save_reopen(doc, tmp_path):
-    sk = areas.demo_sketch(doc)
+    sk = samples_areas.slot_sketch(doc)
     obj = areas.make_region(doc, (sk, ""))
     doc.recompute()
     name, area, summary = obj.Name, obj.Area, obj.Summary

@@ -20,6 +20,7 @@ from cagd_wb.errors import (DegreeError, FormatError, GeometryError, ResourceErr
 from cagd_wb.features import base, curves  # noqa: E402
 from cagd_wb.features import interval as fi  # noqa: E402
 from cagd_wb.occ import shapes  # noqa: E402
+from cagd_wb.samples import interval as samples_interval  # noqa: E402
 
 PTS = [(0, 0, 0), (15, 40, 0), (45, -25, 0), (70, 30, 0), (90, 5, 0)]
 
@@ -119,7 +120,7 @@ def _rewrite(path, out, edit):
 
 
 def _band_file(doc, tmp_path):
-    src, _ = fi.demo_edges(doc)
+    src, _ = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     doc.recompute()
     assert "Invalid" not in band.State
@@ -190,7 +191,7 @@ def test_a_comb_on_its_own_edge_is_refused(doc):
 
 
 def test_a_band_on_itself_and_a_check_in_itself_are_refused(doc):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     chk = fi.make_check(doc, band, (probe, "Edge1"))
     doc.recompute()
@@ -216,7 +217,7 @@ def test_a_cycle_of_two_features_is_refused_on_both(doc):
 
 
 def test_a_band_on_the_check_of_itself_is_a_cycle(doc):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0)
     chk = fi.make_check(doc, band, (probe, "Edge1"))
     doc.recompute()
@@ -229,7 +230,7 @@ def test_a_band_on_the_check_of_itself_is_a_cycle(doc):
 
 # --- 4. messages name the property ----------------------------------------------------------------------------
 def test_missing_links_name_their_property(doc):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     bez = curves.make_bezier(doc, points=PTS)
     comb = curves.make_comb(doc, (bez, "Edge1"))
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
@@ -312,7 +313,7 @@ def test_too_many_bezier_points_name_points(doc):
     ("Zone", float("inf"), GeometryError, "Zone: must be finite, got inf"),
 ])
 def test_band_values_name_their_property(doc, prop, value, error, message):
-    src, _ = fi.demo_edges(doc)
+    src, _ = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     doc.recompute()
     setattr(band, prop, value)
@@ -331,7 +332,7 @@ def test_a_band_tolerance_below_the_certifiable_floor_names_tolerance(doc):
 
 
 def test_a_check_on_a_broken_band_names_the_band_and_its_property(doc):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     chk = fi.make_check(doc, band, (probe, "Edge1"))
     doc.recompute()
@@ -360,7 +361,7 @@ def test_comb_memory_is_estimated_before_allocating(doc, monkeypatch):
 
 
 def test_check_samples_have_a_hard_maximum_even_without_the_constraint(doc, tmp_path):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     chk = fi.make_check(doc, band, (probe, "Edge1"), samples=64)
     doc.recompute()
@@ -372,7 +373,7 @@ def test_check_samples_have_a_hard_maximum_even_without_the_constraint(doc, tmp_
 
 
 def test_check_samples_bounds_after_reopening(doc, tmp_path):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     fi.make_check(doc, band, (probe, "Edge1"), samples=64)
     doc.recompute()
@@ -401,7 +402,7 @@ def test_check_samples_bounds_after_reopening(doc, tmp_path):
 
 
 def test_check_memory_is_estimated_before_classifying(doc, monkeypatch):
-    src, probe = fi.demo_edges(doc)
+    src, probe = samples_interval.band_edges(doc)
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.5)
     chk = fi.make_check(doc, band, (probe, "Edge1"), samples=400)
     doc.recompute()

@@ -15,6 +15,7 @@ from cagd_wb.core import fit as core_fit  # noqa: E402
 from cagd_wb.errors import DegreeError, GeometryError, SelectionError, ToleranceError  # noqa: E402
 from cagd_wb.features import base, fit  # noqa: E402
 from cagd_wb.occ import from_part, toolkit  # noqa: E402
+from cagd_wb.samples import fit as samples_fit  # noqa: E402
 
 EPS = np.finfo(float).eps
 
@@ -37,7 +38,7 @@ def cloud_xyz(cloud):
 
 
 def test_approximate_of_a_cloud_is_the_kernels_fit_with_a_proven_bound(doc):
-    cloud = fit.demo_points(doc, count=150, noise=0.05)
+    cloud = samples_fit.wave_cloud(doc, count=150, noise=0.05)
     obj = fit.make_approximate(doc, [cloud], tolerance=0.1)
     doc.recompute()
     assert "Invalid" not in obj.State, obj.getStatusString()
@@ -64,7 +65,7 @@ def test_approximate_of_a_cloud_is_the_kernels_fit_with_a_proven_bound(doc):
 
 
 def test_interpolate_through_linked_vertices_follows_them(doc):
-    links = fit.demo_vertices(doc, "V", count=7)
+    links = samples_fit.wave_vertices(doc, "V", count=7)
     doc.recompute()
     obj = fit.make_interpolate(doc, links, parametrization="centripetal")
     doc.recompute()
@@ -90,7 +91,7 @@ def bending(curve, n=2000):
 
 
 def test_fair_of_sketch_points_interpolates_or_bends_less_within_tol(doc):
-    sk = fit.demo_point_sketch(doc, "Pts", count=14)
+    sk = samples_fit.point_sketch(doc, "Pts", count=14)
     doc.recompute()
     obj = fit.make_fair(doc, [sk], weight=1e-4)
     doc.recompute()
@@ -141,7 +142,7 @@ def provoke(obj, exc_class, match):
 
 
 def test_bad_input_names_the_property(doc):
-    cloud = fit.demo_points(doc, count=30)
+    cloud = samples_fit.wave_cloud(doc, count=30)
     obj = fit.make_approximate(doc, [cloud], tolerance=0.1)
     doc.recompute()
     length = obj.Shape.Length
@@ -159,7 +160,7 @@ def test_bad_input_names_the_property(doc):
     doc.recompute()          # a failed recompute keeps the previous shape
     assert "Invalid" in obj.State and abs(obj.Shape.Length - length) <= 1e-9 * length
 
-    links = fit.demo_vertices(doc, "W", count=3)
+    links = samples_fit.wave_vertices(doc, "W", count=3)
     doc.recompute()
     few = fit.make_interpolate(doc, links)
     provoke(few, GeometryError, "^Sources: degree 3 needs at least 4 points, got 3")
@@ -176,7 +177,7 @@ def test_bad_input_names_the_property(doc):
 
 
 def test_save_reopen(doc, tmp_path):
-    cloud = fit.demo_points(doc, count=60, noise=0.05)
+    cloud = samples_fit.wave_cloud(doc, count=60, noise=0.05)
     made = [fit.make_approximate(doc, [cloud], tolerance=0.2), fit.make_interpolate(doc, [cloud]),
             fit.make_fair(doc, [cloud], weight=1e-4, tolerance=0.2)]
     doc.recompute()

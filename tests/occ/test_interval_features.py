@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from cagd_wb.occ.freecad import import_freecad
+from cagd_wb.samples import interval as samples_interval
 
 FreeCAD, Part = import_freecad()
 
@@ -16,7 +17,7 @@ def doc():
 
 def test_band_and_check(doc):
     from cagd_wb.features import interval as fi
-    src, probe = fi.demo_edges(doc, "T")
+    src, probe = samples_interval.band_edges(doc, "T")
     doc.recompute()
     band = fi.make_band(doc, (src, "Edge1"), tolerance=0.05, zone=2.0)
     doc.recompute()
@@ -63,7 +64,7 @@ def test_band_kept_for_checks_follows_its_edge(doc):
     """The band proxy keeps its last band: a check of an unchanged band reuses it, and a changed source edge
     (placement, then poles) gives the check the new band, never the kept one."""
     from cagd_wb.features import interval as fi
-    src, _ = fi.demo_edges(doc, "K")
+    src, _ = samples_interval.band_edges(doc, "K")
     twin = doc.addObject("Part::Feature", "Twin")
     twin.Shape = src.Shape.copy()
     doc.recompute()

@@ -12,6 +12,7 @@ from cagd_wb import compat  # noqa: E402
 from cagd_wb.core import progress  # noqa: E402
 from cagd_wb.errors import CancelledError  # noqa: E402
 from cagd_wb.features import base, fit  # noqa: E402
+from cagd_wb.samples import fit as samples_fit  # noqa: E402
 
 
 @pytest.fixture
@@ -46,14 +47,14 @@ class Recorder(progress.Progress):
 def test_the_kernel_loop_of_a_feature_reports_to_the_recompute_progress(doc, monkeypatch):
     rec = Recorder()
     monkeypatch.setattr(base.ProxyBase, "progress", lambda self, obj: rec)
-    obj = fit.make_approximate(doc, [fit.demo_points(doc, count=150, noise=0.05)], tolerance=0.01)
+    obj = fit.make_approximate(doc, [samples_fit.wave_cloud(doc, count=150, noise=0.05)], tolerance=0.01)
     doc.recompute()
     assert "Invalid" not in obj.State
     assert rec.steps and rec.finished  # the fit's rounds went through execute's progress, then it closed
 
 
 def test_a_cancelled_recompute_keeps_the_last_good_shape(doc, monkeypatch, reported):
-    obj = fit.make_approximate(doc, [fit.demo_points(doc, count=150, noise=0.05)], tolerance=0.01)
+    obj = fit.make_approximate(doc, [samples_fit.wave_cloud(doc, count=150, noise=0.05)], tolerance=0.01)
     doc.recompute()
     poles = obj.Shape.Edges[0].Curve.getPoles()
     bound = obj.Bound

@@ -221,3 +221,28 @@ def test_imported_tsm_feature_takes_an_insertion(tmp_path):
             assert np.abs(got - before.evaluate(a, b)).max() <= 1e-12 * size
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_tspline_from_a_placed_face_lies_on_the_face():
+    """A face moved and turned by its object's placement: the T-spline equals the face where it is in the
+    document (face.Surface already carries the placement; applying it again put the T-spline twice as far)."""
+    FreeCAD, Part = import_freecad()
+    from cagd_wb.features.tspline import tspline_from_face
+    s = Part.BSplineSurface()
+    s.interpolate([[FreeCAD.Vector(i, j, 0.3 * i * j) for j in range(4)] for i in range(4)])
+    doc = FreeCAD.newDocument("PlacedFace")
+    try:
+        obj = doc.addObject("Part::Feature", "F")
+        obj.Shape = s.toShape()
+        obj.Placement = FreeCAD.Placement(FreeCAD.Vector(1, -2, 5), FreeCAD.Rotation(FreeCAD.Vector(1, 1, 0), 30))
+        doc.recompute()
+        face = obj.Shape.Faces[0]
+        ts = tspline_from_face(obj, "Face1")
+        u0, u1, v0, v1 = face.ParameterRange
+        uv = [(u0 + (u1 - u0) * a, v0 + (v1 - v0) * b) for a in (0.1, 0.5, 0.9) for b in (0.2, 0.7)]
+        ours = ts.evaluate(np.array([a for a, _ in uv]), np.array([b for _, b in uv]))
+        occ = np.array([list(face.valueAt(a, b)) for a, b in uv])
+        # both evaluate one bicubic (points of size ~10) by stable recurrences: agreement to a few ulps of 10
+        assert np.abs(ours - occ).max() <= 1e-12
+    finally:
+        FreeCAD.closeDocument(doc.Name)

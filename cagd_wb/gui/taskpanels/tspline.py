@@ -12,6 +12,7 @@
 OK commits everything as one undoable transaction (echoed as a macro); Cancel restores the object.
 """
 from cagd_wb import compat
+from cagd_wb.core.tspline.general import GeneralTSpline
 from cagd_wb.features.base import message_of
 from cagd_wb.features.tspline import export_json, set_tspline
 from cagd_wb.gui.taskpanels.base import TransactionPanel, spin_box, status_label, table, tr
@@ -138,8 +139,9 @@ class TSplinePanel(TransactionPanel):
     def insert_at(self, s, t):
         """Insert a control point at knot coordinates (s, t) on an edge (local refinement)."""
         ts = self.tspline().insert([(float(s), float(t))])
-        for name, value in _properties(ts).items():
-            self.set_property(name, value, preview=False)
+        if not isinstance(ts, GeneralTSpline):  # a .tsm model keeps its records, not the index-space properties
+            for name, value in _properties(ts).items():
+                self.set_property(name, value, preview=False)
         set_tspline(self.obj, ts)
         ok = self.preview()
         self.fill()

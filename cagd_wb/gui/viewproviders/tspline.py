@@ -138,3 +138,25 @@ class ViewProviderTSpline(ViewProviderBase):
     def unsetEdit(self, vobj, mode=0):
         self.hide_dragger()
         return super().unsetEdit(vobj, mode)
+
+
+class ViewProviderTSplineSimplify(ViewProviderTSpline):
+    """The T-spline's view (net, T-junctions, dragger); double-click opens the simplify panel."""
+
+    PANEL = "cagd_wb.gui.taskpanels.simplify:SimplifyPanel"
+
+    def setupContextMenu(self, vobj, menu):
+        import FreeCADGui as Gui
+        obj = vobj.Object
+        for text, slot in (("Simplify: tolerance…", lambda: Gui.ActiveDocument.setEdit(obj, 0)),
+                           ("Edit control net / insert control points", lambda: self.edit_net(obj)),
+                           ("Export T-mesh (.json)…", lambda: self.export_dialog(obj))):
+            menu.addAction(compat.translate("CAGD", text)).triggered.connect(slot)
+
+    def edit_net(self, obj):
+        """The control-net panel of T-splines on this object (its own transaction)."""
+        import FreeCADGui as Gui
+        from cagd_wb.gui import commands
+        from cagd_wb.gui.taskpanels.tspline import TSplinePanel
+        if not Gui.Control.activeDialog():
+            commands.show_panel(TSplinePanel(obj))
