@@ -83,12 +83,34 @@ def _run_bench(args):
         _plot(rows, args.plot)
     if args.md:
         with open(args.md, "w") as fh:
-            fh.write(_page(md, args))
+            fh.write(_page(md, args, rows))
     return 0
 
 
-def _page(table, args):
-    """``docs/benchmarks.md``: how the figures were made, the table, the plot."""
+def _summary(rows):
+    """The page's first lines in words: the rows that lead and trail OCC's compiled anchor, and the interactive
+    recompute rows that meet or miss their 0.3 s target (all from this run's ratios)."""
+    def names(sel):
+        return "; ".join(f"{r['benchmark']} ({r[key]:.2g}×)" for r, key in sel) or "none"
+    anchored = [r for r in rows if "anchor_ratio" in r]
+    lead = [(r, "anchor_ratio") for r in anchored if r["anchor_ratio"] >= 1]
+    trail = [(r, "anchor_ratio") for r in anchored if r["anchor_ratio"] < 1]
+    waits = [r for r in rows if r.get("peer_name", "").startswith("target") or r.get("peer_name") == "issue 14 target"]
+    met = [(r, "ratio") for r in waits if r["ratio"] >= 1]
+    missed = [(r, "ratio") for r in waits if r["ratio"] < 1]
+    unmeasured = [r["benchmark"] for r in rows if "anchor_note" in r]
+    out = [f"**Against OCC's compiled C++ (same run, same parameters)** we lead on {len(lead)} of {len(anchored)} "
+           f"rows: {names(lead)}. We trail on: {names(trail)}.", ""]
+    if unmeasured:
+        out += [f"Not measured against the C++ anchor (the row says why): {'; '.join(unmeasured)}.", ""]
+    if waits:
+        out += [f"**Interactive recomputes** (target 0.3 s): {len(met)} of {len(waits)} meet it; missed: "
+                f"{names(missed)}.", ""]
+    return out
+
+
+def _page(table, args, rows=()):
+    """``docs/benchmarks.md``: how the figures were made, a summary in words, the plot, the table."""
     import datetime
     import platform
     head = ["# Benchmarks", "",
@@ -97,7 +119,7 @@ def _page(table, args):
             f"{platform.python_version()}, numpy {np.__version__}). Every ratio compares ours with a peer timed "
             "in the same run on the same data (median of repeats); ratios above 1 favour ours (for times and "
             "counts the ratio is peer / ours). These machines are shared and noisy: single runs scatter by "
-            "tens of percent.", ""]
+            "tens of percent.", ""] + _summary(rows)
     if args.plot:
         rel = os.path.relpath(args.plot, os.path.dirname(os.path.abspath(args.md)))
         head += [f"![ratios, log scale]({rel})", ""]
