@@ -292,6 +292,20 @@ def _grid_bases(deg, u, order, width):
     return [b.T for b in basis_rows(deg, u, order, 1.0 / width if order else None)]
 
 
+def _element_columns(b, nb):
+    """``(e, cols)`` for each element column ``e < nb`` that holds grid columns: the indices ``j`` with
+    ``b[j] == e``, as a slice when they are contiguous (a slice gives views to write into)."""
+    order = np.argsort(b, kind="stable")
+    starts = np.searchsorted(b[order], np.arange(nb + 1))
+    for e in range(nb):
+        cols = order[starts[e]:starts[e + 1]]
+        if cols.size == 0:
+            continue
+        if np.all(np.diff(cols) == 1):
+            cols = slice(int(cols[0]), int(cols[-1]) + 1)
+        yield e, cols
+
+
 def evaluate_patch_grid(grid, nets, s, t, order=0, rational=True):
     """Cartesian points (and for ``order=1`` the first partials) on the parameter grid ``s x t`` of the
     patches ``nets`` ``(patches, p+1, q+1, d)`` of ``grid``, channels first: a list of ``(d', ns, nt)``
@@ -322,14 +336,7 @@ def evaluate_patch_grid(grid, nets, s, t, order=0, rational=True):
                 x[..., rows] = np.tensordot(blk, bu[k][rows], axes=([1], [1]))
         xs.append(x)
     out = [np.empty((d - 1, s.size, t.size)) for _ in range(1 + 2 * order)]
-    tord = np.argsort(b, kind="stable")
-    starts = np.searchsorted(b[tord], np.arange(nb + 1))
-    for e in range(nb):
-        cols = tord[starts[e]:starts[e + 1]]
-        if cols.size == 0:
-            continue
-        if np.all(np.diff(cols) == 1):
-            cols = slice(int(cols[0]), int(cols[-1]) + 1)
+    for e, cols in _element_columns(b, nb):
 
         def block(x, basis):
             # (d*s, j) @ (j, c): the product comes out in the output's own (d, s, c) order, no transpose
@@ -365,8 +372,6 @@ def _grid_polynomial(grid, nets, s, t, order):
     bv = _grid_bases(q, v, order, dt)
     sord = np.argsort(a, kind="stable")
     sstart = np.searchsorted(a[sord], np.arange(na + 1))
-    tord = np.argsort(b, kind="stable")
-    tstart = np.searchsorted(b[tord], np.arange(nb + 1))
     out = [np.empty((d, s.size, t.size)) for _ in range(1 + 2 * order)]
     pairs = [(0, 0, 0)] + ([(1, 1, 0), (2, 0, 1)] if order else [])
     xs = {}
@@ -377,12 +382,7 @@ def _grid_polynomial(grid, nets, s, t, order):
             if rows.size:
                 x[..., rows] = np.tensordot(nets[e * nb:(e + 1) * nb], bu[k][rows], axes=([1], [1]))
         xs[k] = x
-    for e in range(nb):
-        cols = tord[tstart[e]:tstart[e + 1]]
-        if cols.size == 0:
-            continue
-        if np.all(np.diff(cols) == 1):
-            cols = slice(int(cols[0]), int(cols[-1]) + 1)
+    for e, cols in _element_columns(b, nb):
         for m, k, l in pairs:
             # out[m] as (d*s, t): the block (d*s, j) @ (j, c) lands in place, in the output's order (a
             # transposed copy of every block cost 4-5x the products themselves)

@@ -32,7 +32,7 @@ from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bezier_surface import BezierSurface
 from cagd_wb.core.bspline import BSplineCurve, BSplineSurface
 from cagd_wb.core.validate import (MAX_DEGREE, as_array, as_degree, as_points, as_weights, check_array_size,
-                                   check_budget)
+                                   check_budget, freeze)
 from cagd_wb.errors import DegreeError, DomainError, GeometryError
 
 #: Local coordinates this far outside [0, 1] (relative) still count as inside (rounding of (14.1)).
@@ -78,8 +78,7 @@ class Lattice:
         self._points = np.array(pts, dtype=float)
         self._weights = None if weights is None else as_weights(weights, shape, "weights").copy()
         self._inverse = np.linalg.inv(a)
-        for arr in (self._origin, self._axes, self._points) + (() if self._weights is None else (self._weights,)):
-            arr.flags.writeable = False
+        freeze(self._origin, self._axes, self._points, self._weights)
 
     origin = property(lambda self: self._origin)
     axes = property(lambda self: self._axes)

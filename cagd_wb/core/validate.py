@@ -124,14 +124,19 @@ def as_params(t, name="t"):
     return np.atleast_1d(a), a.ndim == 0
 
 
+def _float_of(x, name, error, wanted):
+    """``float(x)`` for a real number (not a bool, string or complex); otherwise ``error`` saying ``wanted``."""
+    if isinstance(x, (bool, np.bool_)) or x is None or isinstance(x, (str, bytes, complex)):
+        raise error(f"{name}: {wanted}, got {x!r}")
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        raise error(f"{name}: {wanted}, got {type(x).__name__}") from None
+
+
 def as_real(x, name, lo=None, hi=None, error=GeometryError):
     """One finite real number, optionally in ``[lo, hi]``."""
-    if isinstance(x, (bool, np.bool_)) or x is None or isinstance(x, (str, bytes, complex)):
-        raise error(f"{name}: expected a real number, got {x!r}")
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        raise error(f"{name}: expected a real number, got {type(x).__name__}") from None
+    v = _float_of(x, name, error, "expected a real number")
     if not math.isfinite(v):
         raise error(f"{name}: must be finite, got {v}")
     if lo is not None and v < lo:
@@ -182,12 +187,7 @@ def as_degree(n, name="degree", minimum=0, maximum=MAX_DEGREE):
 
 def as_tolerance(tol, name="tol", floor=None, why=None):
     """A finite tolerance ``> 0``; with ``floor`` (what double precision can certify), ``tol >= floor``."""
-    if isinstance(tol, (bool, np.bool_)) or tol is None or isinstance(tol, (str, bytes, complex)):
-        raise ToleranceError(f"{name}: must be a positive number, got {tol!r}")
-    try:
-        t = float(tol)
-    except (TypeError, ValueError):
-        raise ToleranceError(f"{name}: must be a positive number, got {type(tol).__name__}") from None
+    t = _float_of(tol, name, ToleranceError, "must be a positive number")
     if not math.isfinite(t) or t <= 0:
         raise ToleranceError(f"{name}: must be a finite number > 0, got {t}")
     if floor is not None and t < floor:
@@ -220,3 +220,10 @@ def _size(nbytes):
             return f"{nbytes:.3g} {unit}" if unit != "bytes" else f"{int(nbytes)} bytes"
         nbytes /= 1024
     return f"{nbytes:.3g} TiB"
+
+
+def freeze(*arrays):
+    """Make each array (``None`` skipped) read-only: the immutable values of ``core`` hand out their arrays."""
+    for a in arrays:
+        if a is not None:
+            a.flags.writeable = False

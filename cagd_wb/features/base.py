@@ -319,6 +319,20 @@ def check_number(prop, value):
         raise (prop.error or ResourceError)(f"{prop.name}: {shown} is above the limit of {prop.hi:g}")
 
 
+def sub_links(source):
+    """``[(obj, [sub, ...])]`` for a ``PropertyLinkSubList`` from ``source``: one object, one ``(obj, subs)`` pair
+    or a list of them, ``subs`` a name, a list of names or nothing. An object without sub-names gets ``[""]``
+    (the whole object): an empty list would drop the link."""
+    if not isinstance(source, list):
+        source = [source]
+    links = []
+    for item in source:
+        obj, subs = item if isinstance(item, (tuple, list)) else (item, [])
+        subs = [subs] if isinstance(subs, str) else list(subs or [])
+        links.append((obj, subs or [""]))
+    return links
+
+
 def linked_objects(value):
     """The document objects in a link property's value (an object, ``(obj, subs)``, lists of them)."""
     if value is None or isinstance(value, (str, bytes)):

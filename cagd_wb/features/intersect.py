@@ -18,7 +18,7 @@ import numpy as np
 from cagd_wb.core.intersect import METHODS, intersections
 from cagd_wb.core.intersect.pieces import spline_points
 from cagd_wb.errors import GeometryError, SelectionError
-from cagd_wb.features.base import Prop, ProxyBase, report
+from cagd_wb.features.base import Prop, ProxyBase, report, sub_links
 from cagd_wb.occ.shapes import edge_nurbs
 
 #: Distance between edges' planes (relative to their size) under which they count as coplanar.
@@ -247,15 +247,8 @@ class IntersectProxy(ProxyBase):
 
 def make_intersect(doc, source, method="clip", end_contacts=False, name="Intersect"):
     """Intersection points of ``source = [(obj, ["Edge1"]), (obj2, ["Edge3"])]`` or ``[(sketch, [])]``."""
-    if not isinstance(source, list):
-        source = [source]
-    links = []
-    for item in source:
-        obj, subs = item if isinstance(item, (tuple, list)) else (item, [])
-        subs = [subs] if isinstance(subs, str) else list(subs or [])
-        links.append((obj, subs or [""]))  # an empty list would drop the link; "" means the whole object
     obj = IntersectProxy.create(doc, name, label="Intersection")
-    obj.Source = links
+    obj.Source = sub_links(source)
     obj.Method = str(method)
     obj.EndContacts = bool(end_contacts)
     return obj

@@ -22,7 +22,7 @@ provider asks :meth:`SurfaceAnalysisProxy.analysis`, which recomputes them). Mes
 import numpy as np
 
 from cagd_wb.errors import GeometryError, SelectionError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, sub_links
 from cagd_wb.occ import shapes
 
 MODES = ["Gaussian", "Mean", "Absolute", "Zebra", "Isophotes"]
@@ -190,11 +190,6 @@ class SurfaceAnalysisProxy(ProxyBase):
 def make_analysis(doc, faces, mode="Gaussian", name="SurfaceAnalysis"):
     """A surface analysis of ``faces = [(obj, ["Face1", ...]), ...]`` (or objects: all their faces)."""
     obj = SurfaceAnalysisProxy.create(doc, name, label=f"{mode} analysis")
-    links = []
-    for item in faces:
-        src, subs = item if isinstance(item, (tuple, list)) else (item, [])
-        subs = list(subs) if isinstance(subs, (list, tuple)) else [subs]
-        links.append((src, subs or [""]))  # an empty list would drop the link: "" means the whole object
-    obj.Faces = links
+    obj.Faces = sub_links(faces)
     obj.Mode = mode
     return obj

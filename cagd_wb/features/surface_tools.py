@@ -26,7 +26,7 @@ from cagd_wb.core.network import sort_network
 from cagd_wb.core.surface_edges import join_continuity
 from cagd_wb.core.triangular import TriangularBezier
 from cagd_wb.errors import CagdError, GeometryError, SelectionError
-from cagd_wb.features.base import Prop, ProxyBase
+from cagd_wb.features.base import Prop, ProxyBase, sub_links
 from cagd_wb.features.curves import ControlPointCurve
 from cagd_wb.occ import shapes, to_part
 
@@ -184,12 +184,7 @@ class GordonProxy(ProxyBase):
 def make_gordon(doc, curves, name="Gordon"):
     """The Gordon surface through ``curves = [(obj, ["Edge1", ...]), ...]`` (objects: all their edges)."""
     obj = GordonProxy.create(doc, name, label="Gordon surface")
-    links = []
-    for item in curves:
-        src, subs = item if isinstance(item, (tuple, list)) else (item, [])
-        subs = list(subs) if isinstance(subs, (list, tuple)) else [subs]
-        links.append((src, subs or [""]))  # an empty list would drop the link: "" means the whole object
-    obj.Curves = links
+    obj.Curves = sub_links(curves)
     return obj
 
 
