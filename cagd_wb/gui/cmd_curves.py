@@ -64,7 +64,14 @@ def prepare_points(doc, coords, prefix):
     return made
 
 
-class BezierCurveCommand(CreateCommand):
+class VertexCurveCommand(CreateCommand):
+    """A curve whose control points are the selected vertices, in pick order."""
+
+    def arguments(self, doc):
+        return f"vertices={links_expr(selected_vertices(2))}"
+
+
+class BezierCurveCommand(VertexCurveCommand):
     NAME = "CAGD_BezierCurve"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Bézier curve")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BezierCurve",
@@ -73,15 +80,12 @@ class BezierCurveCommand(CreateCommand):
 
     MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_bezier", "Bézier curve"
 
-    def arguments(self, doc):
-        return f"vertices={links_expr(selected_vertices(2))}"
-
     @classmethod
     def prepare_test(cls, doc):
         prepare_points(doc, [(0, 0, 0), (10, 25, 0), (35, 25, 0), (45, 0, 0)], "BezierPoint")
 
 
-class BSplineCurveCommand(CreateCommand):
+class BSplineCurveCommand(VertexCurveCommand):
     NAME = "CAGD_BSplineCurve"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BSplineCurve", "B-spline curve")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BSplineCurve",
@@ -89,9 +93,6 @@ class BSplineCurveCommand(CreateCommand):
                                 "the selected vertices, in pick order. Degree and knots are properties.")
 
     MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_bspline", "B-spline curve"
-
-    def arguments(self, doc):
-        return f"vertices={links_expr(selected_vertices(2))}"
 
     @classmethod
     def prepare_test(cls, doc):

@@ -38,8 +38,6 @@ def selected_sources():
 class FitCommand(CreateCommand):
     """The points of the selection, then the options of :meth:`options`."""
 
-    MODULE = "cagd_wb.features.fit"
-
     def options(self, sources):
         return ""
 
@@ -55,13 +53,13 @@ def _tolerance(sources):
 
 class InterpolateCommand(FitCommand):
     NAME = "CAGD_Interpolate"
-    MAKE = "make_interpolate"
-    TITLE = "Interpolate"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Interpolate", "Interpolate points")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Interpolate",
                                 "A B-spline through every selected point (vertices in order, a sketch's points\n"
                                 "or a point cloud); chord, centripetal or uniform parameters. Shows the\n"
                                 "deviation whiskers and OCC's pole count for the same points.")
+
+    MODULE, MAKE, TITLE = "cagd_wb.features.fit", "make_interpolate", "Interpolate"
 
     @classmethod
     def prepare_test(cls, doc):
@@ -71,13 +69,13 @@ class InterpolateCommand(FitCommand):
 
 class ApproximateCommand(FitCommand):
     NAME = "CAGD_Approximate"
-    MAKE = "make_approximate"
-    TITLE = "Approximate"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Approximate", "Approximate points")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Approximate",
                                 "A B-spline within a tolerance of the selected points, with few poles and a\n"
                                 "proven bound on the largest distance; beside it OCC's approximate (same\n"
                                 "degree and tolerance): its pole count and measured distance.")
+
+    MODULE, MAKE, TITLE = "cagd_wb.features.fit", "make_approximate", "Approximate"
 
     def options(self, sources):
         return f", tolerance={_tolerance(sources)!r}"
@@ -90,13 +88,13 @@ class ApproximateCommand(FitCommand):
 
 class FairCommand(FitCommand):
     NAME = "CAGD_Fair"
-    MAKE = "make_fair"
-    TITLE = "Fair"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_Fair", "Fair points")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_Fair",
                                 "A faired B-spline of the selected points (seed 11.7): the bending energy is\n"
                                 "minimized while the curve interpolates the points (tolerance 0) or stays\n"
                                 "within the tolerance; the curvature combs before and after are shown.")
+
+    MODULE, MAKE, TITLE = "cagd_wb.features.fit", "make_fair", "Fair"
 
     def options(self, sources):
         # a tolerance of 2 % of the points' extent: the energy can smooth the points' wiggles

@@ -8,7 +8,7 @@ from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.features.base import is_proxy
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand, link_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD tolerances")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Tolerances")]
@@ -24,18 +24,13 @@ def _edge_of(obj, sub):
     raise SelectionError(f"{sub or obj.Label} is not an edge; select one edge")
 
 
-def _create(doc, title, code):
-    # the panel edits the first object; OK commits (Cancel removes) every object of the transaction
-    return commands.create_in_transaction(doc, title, "cagd_wb.features.interval", code)[0]
-
-
 def _default_tolerance(obj, sub):
     shape = obj.getSubObject(sub)
     size = max(shape.BoundBox.DiagonalLength, 1e-3)
     return float(f"{size * 1e-3:.1g}")
 
 
-class ToleranceBandCommand(BaseCommand):
+class ToleranceBandCommand(CreateCommand):
     NAME = "CAGD_ToleranceBand"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_ToleranceBand", "Tolerance band")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_ToleranceBand",
@@ -43,17 +38,18 @@ class ToleranceBandCommand(BaseCommand):
                                 "provably hold the edge (in floating point), each box within the tolerance;\n"
                                 "optionally grown into a tolerance zone. Draws the envelope and the center curve.")
 
+    MODULE, MAKE, TITLE = "cagd_wb.features.interval", "make_band", "Tolerance band"
+
     def run(self, doc):
         picked = complete_selection()
         if not picked:
             raise SelectionError("select one edge to put a tolerance band around (or several: one band each)")
-        lines = []
+        lines = []  # one band an edge; the panel edits the first, OK commits (Cancel removes) them all
         for item in picked:
             obj, sub = _edge_of(*item)
             tol = _default_tolerance(obj, sub)
-            lines.append(f"cagd_wb.features.interval.make_band({doc_expr(doc)}, {commands.link_expr(obj, sub)}, "
-                         f"tolerance={tol!r}, zone={10 * tol!r})")
-        return _create(doc, "Tolerance band", lines)
+            lines.append(self.call(doc, f"{link_expr(obj, sub)}, tolerance={tol!r}, zone={10 * tol!r}"))
+        return self.create(doc, lines)[0]
 
     @classmethod
     def prepare_test(cls, doc):
@@ -62,24 +58,25 @@ class ToleranceBandCommand(BaseCommand):
         commands.select(doc, (src, "Edge1"))
 
 
-class CheckInBandCommand(BaseCommand):
+class CheckInBandCommand(CreateCommand):
     NAME = "CAGD_CheckInBand"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_CheckInBand", "Check in band")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_CheckInBand",
                                 "Select a tolerance band and another edge: does the edge lie inside the band?\n"
                                 "Where it leaves, the exit points are marked and the distance is reported.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.interval", "make_check", "Check in band"
+
+    def arguments(self, doc):
         picked = complete_selection()
         bands = [o for o, _ in picked if is_proxy(o, "CAGD::ToleranceBand")]
         others = [(o, s) for o, s in picked if not is_proxy(o, "CAGD::ToleranceBand")]
         if len({b.Name for b in bands}) != 1 or len(others) != 1:
             raise SelectionError("select one tolerance band and one edge to check against it")
-        band = bands[0]
-        obj, sub = _edge_of(*others[0])
-        code = (f"cagd_wb.features.interval.make_check({doc_expr(doc)}, {commands.obj_expr(band)}, "
-                f"{commands.link_expr(obj, sub)})")
-        made = _create(doc, "Check in band", code)
+        return f"{obj_expr(bands[0])}, {link_expr(*_edge_of(*others[0]))}"
+
+    def run(self, doc):
+        made = super().run(doc)
         commands.tell_user(f"{made.Label}: {made.Verdict}", "message" if made.Inside else "warning")
         return made
 

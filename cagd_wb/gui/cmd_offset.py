@@ -4,8 +4,7 @@ Echoes a ``cagd_wb.features.offset.make_offset`` call (a macro can replay it) in
 recomputes and opens the offset's task panel: OK commits the one transaction, Cancel aborts it. With nothing
 suitable selected it says what to select and changes nothing.
 """
-from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
-from cagd_wb.errors import SelectionError
+from cagd_wb.compat import QT_TRANSLATE_NOOP
 from cagd_wb.gui import commands
 from cagd_wb.gui.commands import CreateCommand
 
@@ -16,16 +15,8 @@ ORDER = 40
 
 def selected_source():
     """``[(obj, [subs])]``: picked edges grouped by object, or whole objects (sketches, wires) with edges."""
-    picked = complete_selection()
-    if not picked:
-        raise SelectionError("select edges, a wire or a sketch to offset")
-    for obj, sub in picked:
-        shape = getattr(obj, "Shape", None)
-        if sub and not sub.startswith("Edge"):
-            raise SelectionError(f"{obj.Label}.{sub} is not an edge; select edges, a wire or a sketch")
-        if not sub and (shape is None or shape.isNull() or not shape.Edges):
-            raise SelectionError(f"{obj.Label} has no edges; select edges, a wire or a sketch")
-    return commands.group_by_object(picked)
+    return commands.grouped_selection("Edge", "Edges", "edges, a wire or a sketch",
+                                      empty="select edges, a wire or a sketch to offset")
 
 
 class OffsetCommand(CreateCommand):

@@ -8,26 +8,17 @@ With the wrong selection it says what to select and changes nothing.
 """
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
+from cagd_wb.features.base import is_proxy
 from cagd_wb.gui import commands
 from cagd_wb.gui.cmd_curves import prepare_points
-from cagd_wb.gui.commands import BaseCommand, doc_expr, links_expr, obj_expr
+from cagd_wb.gui.commands import CreateCommand, link_expr, links_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD quad maps")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Quad maps")]
 ORDER = 50
 
 
-def create(doc, title, code):
-    """Echo ``code`` in a new transaction, recompute and open the new object's task panel (OK commits the one
-    transaction, Cancel removes the object); a failed recompute aborts (the document stays as it was)."""
-    return commands.create_in_transaction(doc, title, "cagd_wb.features.quadmap", code, edit=True)
-
-
-def _is_quad(obj):
-    return getattr(getattr(obj, "Proxy", None), "TYPE", None) == "CAGD::BirationalQuad"
-
-
-class BirationalQuadCommand(BaseCommand):
+class BirationalQuadCommand(CreateCommand):
     NAME = "CAGD_BirationalQuad"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BirationalQuad", "Birational quad")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BirationalQuad",
@@ -35,19 +26,18 @@ class BirationalQuadCommand(BaseCommand):
                                 "Makes a rational bilinear patch whose weights satisfy (21.6): both families of\n"
                                 "isoparameter lines are pencils and the inverse map is rational linear.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.quadmap", "make_quad", "Birational quad"
+
+    def arguments(self, doc):
         picked = complete_selection()
         faces = [(o, s) for o, s in picked if s.startswith("Face")]
         verts = [(o, s) for o, s in picked if s.startswith("Vertex")]
         if len(faces) == 1 and not verts:
-            o, s = faces[0]
-            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, face={commands.link_expr(o, s)})"
-        elif len(verts) == 4 and not faces:
-            code = f"cagd_wb.features.quadmap.make_quad({doc_expr(doc)}, vertices={links_expr(verts)})"
-        else:
-            raise SelectionError("select four vertices in the order Q00, Q10, Q01, Q11, or one quad face "
-                                 f"({len(verts)} vertices and {len(faces)} faces selected)")
-        create(doc, "Birational quad", code)
+            return f"face={link_expr(*faces[0])}"
+        if len(verts) == 4 and not faces:
+            return f"vertices={links_expr(verts)}"
+        raise SelectionError("select four vertices in the order Q00, Q10, Q01, Q11, or one quad face "
+                             f"({len(verts)} vertices and {len(faces)} faces selected)")
 
     @classmethod
     def prepare_test(cls, doc):
@@ -55,23 +45,23 @@ class BirationalQuadCommand(BaseCommand):
         prepare_points(doc, [(5.0 * x, 5.0 * y, 0.0) for x, y in [(0, 0), (12, 0), (8, 6), (12, 4)]], "QuadCorner")
 
 
-class MapPointsCommand(BaseCommand):
+class MapPointsCommand(CreateCommand):
     NAME = "CAGD_MapPoints"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_MapPoints", "Map points through a quad")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_MapPoints",
                                 "Select a birational quad, then vertices or a sketch: they are mapped into the\n"
                                 "unit square by the rational linear inverse (drawn beside the quad) and back.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.quadmap", "make_map_points", "Map points"
+
+    def arguments(self, doc):
         picked = complete_selection()
-        quads = [o for o, _ in picked if _is_quad(o)]
-        others = [(o, s) for o, s in picked if not _is_quad(o)]
+        quads = [o for o, _ in picked if is_proxy(o, "CAGD::BirationalQuad")]
+        others = [(o, s) for o, s in picked if not is_proxy(o, "CAGD::BirationalQuad")]
         if len(quads) != 1 or not others:
             raise SelectionError("select one birational quad and the vertices or sketch to map "
                                  f"({len(quads)} quads and {len(others)} other items selected)")
-        code = (f"cagd_wb.features.quadmap.make_map_points({doc_expr(doc)}, {obj_expr(quads[0])}, "
-                f"{links_expr(others)})")
-        create(doc, "Map points", code)
+        return f"{obj_expr(quads[0])}, {links_expr(others)}"
 
     @classmethod
     def prepare_test(cls, doc):

@@ -14,12 +14,11 @@ from cagd_wb import compat
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr
+from cagd_wb.gui.commands import CreateCommand
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD T-splines")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "T-splines")]
 ORDER = 61
-MODULE = "cagd_wb.features.tspline_simplify"
 SPLINE_TYPES = ("Part::GeomBSplineSurface", "Part::GeomBezierSurface")
 
 
@@ -41,7 +40,7 @@ def ask_conversion(label, kind, answer=None):
     return box.question(Gui.getMainWindow(), "Simplify T-spline", text, buttons.Yes | buttons.No) == buttons.Yes
 
 
-class TSplineSimplifyCommand(BaseCommand):
+class TSplineSimplifyCommand(CreateCommand):
     NAME = "CAGD_TSplineSimplify"
     ICON = "CAGD_TSplineSimplify"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineSimplify", "Simplify to a T-spline")
@@ -49,6 +48,8 @@ class TSplineSimplifyCommand(BaseCommand):
                                 "Select a B-spline face (of a STEP model, say) or a T-spline: makes a T-spline\n"
                                 "with far fewer control points within a proven tolerance (T-junctions where\n"
                                 "the surface has detail); an editable T-spline linked to the face.")
+
+    MODULE, MAKE, TITLE = "cagd_wb.features.tspline_simplify", "make_simplified", "Simplify T-spline"
     test_answer = None  # set by tests: the answer to the toBSpline question (no modal dialog)
 
     def run(self, doc):
@@ -72,9 +73,7 @@ class TSplineSimplifyCommand(BaseCommand):
                     return
         else:
             raise SelectionError(f"select a B-spline face or a T-spline; {obj.Label}.{sub or '(object)'} is neither")
-        code = f"cagd_wb.features.tspline_simplify.make_simplified({doc_expr(doc)}, {source}" + \
-            (", convert=True)" if convert else ")")
-        commands.create_in_transaction(doc, "Simplify T-spline", MODULE, code, edit=True)
+        self.create(doc, self.call(doc, source + (", convert=True" if convert else "")))
 
     @classmethod
     def prepare_test(cls, doc):

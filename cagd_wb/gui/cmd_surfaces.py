@@ -8,33 +8,12 @@ from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
 from cagd_wb.gui import commands
 from cagd_wb.gui.cmd_curves import prepare_points, selected_vertices
-from cagd_wb.gui.commands import BaseCommand, CreateCommand, doc_expr, link_expr, links_expr, obj_expr
+from cagd_wb.gui.commands import CreateCommand, grouped_selection, has_elements, link_expr, links_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD surfaces")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "Surfaces")]
 ORDER = 60
 
-ANALYSIS = "cagd_wb.features.surface_analysis"
-TOOLS = "cagd_wb.features.surface_tools"
-
-
-def _has(obj, kind):
-    shape = getattr(obj, "Shape", None)
-    return shape is not None and not shape.isNull() and bool(getattr(shape, kind))
-
-
-def grouped_selection(prefix, kind, what):
-    """``[(obj, [subs])]``: picked sub-elements starting with ``prefix`` grouped by object, or whole objects
-    that have ``kind`` (``"Faces"``, ``"Edges"``); raises SelectionError naming ``what`` to select."""
-    picked = complete_selection()
-    if not picked:
-        raise SelectionError(f"select {what}")
-    for obj, sub in picked:
-        if sub and not sub.startswith(prefix):
-            raise SelectionError(f"{obj.Label}.{sub} is not a {prefix.lower()}; select {what}")
-        if not sub and not _has(obj, kind):
-            raise SelectionError(f"{obj.Label} has no {kind.lower()}; select {what}")
-    return commands.group_by_object(picked)
 
 
 def _part_feature(doc, name, shape):
@@ -59,7 +38,6 @@ def wavy_surface(doc, name="AnalysisSurface"):
 class SurfaceCommand(CreateCommand):
     """A surface tool: no task panel (the properties say everything)."""
 
-    MODULE = TOOLS
     EDIT = False
 
 
@@ -71,7 +49,7 @@ class SurfaceAnalysisCommand(SurfaceCommand):
                                 "on the selected faces (Part, PartDesign, STEP import, T-spline); Mode, Direction\n"
                                 "and StripeWidth are properties.")
 
-    MODULE, MAKE, TITLE = ANALYSIS, "make_analysis", "Surface analysis"
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_analysis", "make_analysis", "Surface analysis"
 
     def arguments(self, doc):
         faces = grouped_selection("Face", "Faces", "faces (or objects with faces) to analyse")
@@ -102,7 +80,7 @@ class TriangularPatchCommand(SurfaceCommand):
                                 "15 ... of them, in the order (i, j, n-i-j) for i = 0..n, j = 0..n-i. The control\n"
                                 "net is drawn; the points stay linked to the vertices.")
 
-    MAKE, TITLE = "make_triangular", "Triangular patch"
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_tools", "make_triangular", "Triangular patch"
 
     def arguments(self, doc):
         links = selected_vertices(3)
@@ -127,18 +105,18 @@ def selected_mesh():
     return meshes[0]
 
 
-class LoopSubdivideCommand(BaseCommand):
+class LoopSubdivideCommand(SurfaceCommand):
     NAME = "CAGD_LoopSubdivide"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide", "Loop subdivision")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_LoopSubdivide",
                                 "Loop subdivision of the selected triangle mesh (Levels steps, boundary edges kept\n"
                                 "sharp); the result is a new mesh object that follows the source.")
 
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_tools", "make_loop", "Loop subdivision"
+
     def run(self, doc):
-        mesh = selected_mesh()
-        src = obj_expr(mesh)
-        code = [f"{TOOLS}.make_loop({doc_expr(doc)}, {src}, levels=2)", f"{src}.Visibility = False"]
-        return commands.create_in_transaction(doc, "Loop subdivision", TOOLS, code, edit=False)[0]
+        src = obj_expr(selected_mesh())
+        return self.create(doc, [self.call(doc, f"{src}, levels=2"), f"{src}.Visibility = False"])[0]
 
     @classmethod
     def prepare_test(cls, doc):
@@ -176,7 +154,7 @@ class GordonCommand(SurfaceCommand):
                                 "B-spline surface through a network of curves: select its edges or sketches (both\n"
                                 "directions, any order). The intersection tolerance used is a read-only property.")
 
-    MAKE, TITLE = "make_gordon", "Gordon surface"
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_tools", "make_gordon", "Gordon surface"
 
     def arguments(self, doc):
         return links_expr(grouped_selection("Edge", "Edges", "the edges (or sketches) of a curve network: at "
@@ -220,7 +198,7 @@ def selected_two_faces():
     for obj, sub in picked:
         if sub.startswith("Face"):
             faces.append((obj, sub))
-        elif not sub and _has(obj, "Faces") and len(obj.Shape.Faces) == 1:
+        elif not sub and has_elements(obj, "Faces") and len(obj.Shape.Faces) == 1:
             faces.append((obj, "Face1"))
         else:
             raise SelectionError(f"{sub or obj.Label} is not a face; select two faces that share an edge")
@@ -236,7 +214,7 @@ class ContinuityCommand(SurfaceCommand):
                                 "C^n order of two selected faces across their common edge (§15.5): the edge is\n"
                                 "drawn in the colour of the order (C0 red, C1 orange, C2 green, C3+ blue).")
 
-    MAKE, TITLE = "make_continuity", "Continuity"
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_tools", "make_continuity", "Continuity"
 
     def arguments(self, doc):
         (a, sa), (b, sb) = selected_two_faces()
@@ -255,12 +233,12 @@ class IsocurvesCommand(SurfaceCommand):
                                 "Exact isocurves of the selected face's surface as edges; Direction (u, v, both)\n"
                                 "and Count are properties.")
 
-    MAKE, TITLE = "make_isocurves", "Isocurves"
+    MODULE, MAKE, TITLE = "cagd_wb.features.surface_tools", "make_isocurves", "Isocurves"
 
     def arguments(self, doc):
         picked = [(o, s) for o, s in complete_selection()]
         faces = [(o, s) for o, s in picked if s.startswith("Face")]
-        faces += [(o, "Face1") for o, s in picked if not s and _has(o, "Faces") and len(o.Shape.Faces) == 1]
+        faces += [(o, "Face1") for o, s in picked if not s and has_elements(o, "Faces") and len(o.Shape.Faces) == 1]
         if len(faces) != 1:
             raise SelectionError(f"select one face to draw its isocurves; {len(faces)} selected")
         return link_expr(*faces[0])

@@ -18,25 +18,16 @@ import tempfile
 
 from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import SelectionError
+from cagd_wb.features.base import is_proxy
 from cagd_wb.gui import commands
-from cagd_wb.gui.commands import BaseCommand, doc_expr, link_expr, obj_expr
+from cagd_wb.gui.commands import CreateCommand, link_expr, obj_expr
 
 TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD T-splines")
 MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"), QT_TRANSLATE_NOOP("Workbench", "T-splines")]
 ORDER = 60
 
 
-def _is_tspline(obj):
-    return getattr(getattr(obj, "Proxy", None), "TYPE", None) == "CAGD::TSpline"
-
-
-def create(doc, title, code, edit=False):
-    """Run ``code`` in one transaction and recompute; abort on failure. With ``edit`` the new object's panel
-    opens inside the still-open transaction (OK commits it, Cancel removes the object)."""
-    return commands.create_in_transaction(doc, title, "cagd_wb.features.tspline", code, edit=edit)
-
-
-class TSplineCommand(BaseCommand):
+class TSplineCommand(CreateCommand):
     NAME = "CAGD_TSpline"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSpline", "T-spline")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSpline",
@@ -44,18 +35,17 @@ class TSplineCommand(BaseCommand):
                                 "patch with nothing selected. Edit the control net, drag points, insert\n"
                                 "control points on edges: the surface stays one exact B-spline face.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.tspline", "make_tspline", "T-spline"
+
+    def arguments(self, doc):
         picked = complete_selection()
         faces = [(o, s) for o, s in picked if s.startswith("Face")]
         if not picked:
-            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)})"
-        elif len(faces) == 1 and len(picked) == 1:
-            o, s = faces[0]
-            code = f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, face={link_expr(o, s)})"
-        else:
-            raise SelectionError("select one B-spline face (or nothing, for a default patch); "
-                                 f"{len(picked)} items selected")
-        create(doc, "T-spline", code, edit=True)
+            return ""
+        if len(faces) == 1 and len(picked) == 1:
+            return f"face={link_expr(*faces[0])}"
+        raise SelectionError("select one B-spline face (or nothing, for a default patch); "
+                             f"{len(picked)} items selected")
 
     @classmethod
     def prepare_test(cls, doc):
@@ -70,20 +60,22 @@ class TSplineCommand(BaseCommand):
         commands.select(doc, (feat, "Face1"))
 
 
-class TSplineToBSplineCommand(BaseCommand):
+class TSplineToBSplineCommand(CreateCommand):
     NAME = "CAGD_TSplineToBSpline"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline", "T-spline to B-spline faces")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineToBSpline",
                                 "Select a T-spline: makes a Part shell of B-spline faces equal to it (exact,\n"
                                 "§15.7.6), a plain Part feature for STEP / IGES / BREP export.")
 
-    def run(self, doc):
+    MODULE, MAKE, TITLE = "cagd_wb.features.tspline", "make_bspline_faces", "T-spline to B-spline faces"
+    EDIT = False
+
+    def arguments(self, doc):
         picked = [o for o, _ in complete_selection()]
-        ts = [o for o in picked if _is_tspline(o)]
+        ts = [o for o in picked if is_proxy(o, "CAGD::TSpline")]
         if len(ts) != 1 or len(picked) != 1:
             raise SelectionError(f"select one T-spline ({len(ts)} T-splines among {len(picked)} items selected)")
-        create(doc, "T-spline to B-spline faces",
-               f"cagd_wb.features.tspline.make_bspline_faces({doc_expr(doc)}, {obj_expr(ts[0])})")
+        return obj_expr(ts[0])
 
     @classmethod
     def prepare_test(cls, doc):
@@ -93,12 +85,15 @@ class TSplineToBSplineCommand(BaseCommand):
         commands.select(doc, obj)
 
 
-class TSplineImportCommand(BaseCommand):
+class TSplineImportCommand(CreateCommand):
     NAME = "CAGD_TSplineImport"
     MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_TSplineImport", "Import T-spline (.tsm, .json)")
     TOOLTIP = QT_TRANSLATE_NOOP("CAGD_TSplineImport",
                                 "Read a T-spline: Rhino / Fusion T-Splines .tsm (TS0200, any domain: holes,\n"
                                 "concave corners), cagd-tmesh .json or .ctsm (docs/formats.md).")
+
+    MODULE, MAKE, TITLE = "cagd_wb.features.tspline", "make_tspline", "Import T-spline"
+    EDIT = False
     test_path = None  # set by prepare_test: the GUI test must not wait on a file dialog
 
     def run(self, doc):
@@ -114,8 +109,7 @@ class TSplineImportCommand(BaseCommand):
                 return
         check_file(path)
         name = os.path.splitext(os.path.basename(path))[0] or "TSpline"
-        create(doc, "Import T-spline",
-               f"cagd_wb.features.tspline.make_tspline({doc_expr(doc)}, path={path!r}, name={name!r})")
+        self.create(doc, self.call(doc, f"path={path!r}, name={name!r}"))
 
     @classmethod
     def prepare_test(cls, doc):

@@ -3,20 +3,21 @@
 Every module ``cagd_wb/gui/cmd_<name>.py`` declares its own commands::
 
     from cagd_wb.compat import QT_TRANSLATE_NOOP
-    from cagd_wb.gui.commands import BaseCommand
+    from cagd_wb.gui.commands import CreateCommand
 
     TOOLBAR = QT_TRANSLATE_NOOP("Workbench", "CAGD curves")        # toolbar the commands go in
     MENU = [QT_TRANSLATE_NOOP("Workbench", "&CAGD"),               # menu path (a list for a submenu)
             QT_TRANSLATE_NOOP("Workbench", "Curves")]
     ORDER = 10                                                      # modules are laid out by ORDER, then name
 
-    class BezierCurveCommand(BaseCommand):
-        NAME = "CAGD_BezierCurve"
-        ICON = "CAGD_BezierCurve"                                  # resources/icons/<ICON>.svg
+    class BezierCurveCommand(CreateCommand):
+        NAME = "CAGD_BezierCurve"                                  # also the icon, resources/icons/<NAME>.svg
         MENU_TEXT = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Bézier curve")
         TOOLTIP = QT_TRANSLATE_NOOP("CAGD_BezierCurve", "Select vertices in order: ...")
 
-        def run(self, doc):                # the work; raise SelectionError("select ...") when input is missing
+        MODULE, MAKE, TITLE = "cagd_wb.features.curves", "make_bezier", "Bézier curve"   # what it echoes
+
+        def arguments(self, doc):          # the call's arguments; raise SelectionError("select ...") when wrong
             ...
 
         @classmethod
@@ -25,8 +26,8 @@ Every module ``cagd_wb/gui/cmd_<name>.py`` declares its own commands::
 
     COMMANDS = [BezierCurveCommand]                                 # the module's commands, in toolbar order
 
-A command that only echoes one ``make_*`` call subclasses :class:`CreateCommand` and says which (``MODULE``,
-``MAKE``, ``TITLE``) and with what ``arguments(doc)``.
+A command that echoes a ``make_*`` call (every command of the workbench does) subclasses :class:`CreateCommand`
+and says which in one line, ``MODULE, MAKE, TITLE = ...``, and with what ``arguments(doc)``.
 
 ``InitGui.py`` calls :func:`register_all`, then :func:`toolbars` and :func:`menus`. The GUI test runs every
 command of every discovered module after its ``prepare_test``; a command that opens a task panel registers it
@@ -39,7 +40,7 @@ import contextlib
 import importlib
 import pkgutil
 
-from cagd_wb.compat import QT_TRANSLATE_NOOP
+from cagd_wb.compat import QT_TRANSLATE_NOOP, complete_selection
 from cagd_wb.errors import CagdError, SelectionError
 from cagd_wb.features.base import message_of, report
 
@@ -133,6 +134,29 @@ def group_by_object(picked):
         if sub:
             groups[obj.Name][1].append(sub)
     return [groups[n] for n in order]
+
+
+def has_elements(obj, kind):
+    """True when ``obj`` has a non-null shape with some ``kind`` (``"Faces"``, ``"Edges"``, ``"Vertexes"``)."""
+    shape = getattr(obj, "Shape", None)
+    return shape is not None and not shape.isNull() and bool(getattr(shape, kind))
+
+
+def grouped_selection(prefix, kind, what, empty=None):
+    """``[(obj, [subs])]``: picked sub-elements starting with ``prefix`` grouped by object, or whole objects
+    that have ``kind`` (``"Faces"``, ``"Edges"``); raises SelectionError naming ``what`` to select (``empty``:
+    the message for an empty selection, ``"select <what>"`` by default)."""
+    picked = complete_selection()
+    if not picked:
+        raise SelectionError(empty or f"select {what}")
+    noun = prefix.lower()
+    article = "an" if noun[0] in "aeiou" else "a"
+    for obj, sub in picked:
+        if sub and not sub.startswith(prefix):
+            raise SelectionError(f"{obj.Label}.{sub} is not {article} {noun}; select {what}")
+        if not sub and not has_elements(obj, kind):
+            raise SelectionError(f"{obj.Label} has no {kind.lower()}; select {what}")
+    return group_by_object(picked)
 
 
 def select(doc, *items):
@@ -282,8 +306,13 @@ class BaseCommand:
 
 
 class CreateCommand(BaseCommand):
-    """A command that echoes one ``MODULE.MAKE(doc, <arguments>)`` call in a new transaction, recomputes and,
-    with ``EDIT``, opens the new object's task panel (OK commits, Cancel removes it)."""
+    """A command that echoes ``MODULE.MAKE(doc, <arguments>)`` in a new transaction named ``TITLE``, recomputes
+    and, with ``EDIT``, opens the new object's task panel (OK commits, Cancel removes it).
+
+    Every command of the workbench makes its objects with one ``make_*`` function and says which in one line,
+    ``MODULE, MAKE, TITLE = ...``. Most only implement :meth:`arguments`; one that echoes several calls or asks
+    the user first overrides :meth:`run` and builds its code with :meth:`call` and :meth:`create`.
+    """
 
     MODULE = None  # e.g. "cagd_wb.features.curves"
     MAKE = None    # e.g. "make_bezier"
@@ -294,6 +323,13 @@ class CreateCommand(BaseCommand):
         """The call's arguments after the document, as source; reads the selection (SelectionError when wrong)."""
         raise NotImplementedError
 
+    def call(self, doc, arguments=""):
+        """The source of ``MODULE.MAKE(doc, arguments)`` (no arguments: the document alone)."""
+        return f"{self.MODULE}.{self.MAKE}({doc_expr(doc)}{', ' if arguments else ''}{arguments})"
+
+    def create(self, doc, code):
+        """:func:`create_in_transaction` of ``code`` (one line or a list) with this command's title and module."""
+        return create_in_transaction(doc, self.TITLE, self.MODULE, code, edit=self.EDIT)
+
     def run(self, doc):
-        code = f"{self.MODULE}.{self.MAKE}({doc_expr(doc)}, {self.arguments(doc)})"
-        return create_in_transaction(doc, self.TITLE, self.MODULE, code, edit=self.EDIT)[0]
+        return self.create(doc, self.call(doc, self.arguments(doc)))[0]
