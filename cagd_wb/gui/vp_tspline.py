@@ -1,2 +1,2 @@
 """Old path of :mod:`cagd_wb.gui.viewproviders.tspline`: documents saved before the move name it (GuiDocument.xml)."""
-from cagd_wb.gui.viewproviders.tspline import ViewProviderTSpline  # noqa: F401
+from cagd_wb.gui.viewproviders.tspline import ViewProviderTSpline, ViewProviderTSplineSimplify  # noqa: F401
