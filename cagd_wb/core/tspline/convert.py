@@ -65,6 +65,16 @@ def bspline_matrix(ts):
     return out
 
 
+def extended_shape(ts):
+    """``(nu, nv)``: the control-point grid of :func:`bspline_matrix`'s space (every used knot line extended),
+    without building the matrix."""
+    if "M" in ts.topology_cache:
+        return ts.topology_cache["M"][1]
+    sv, tv = ts.index_vectors
+    p, q = ts.degree
+    return (_used_lines(sv, ts.knots_s.size, p).size - p - 1, _used_lines(tv, ts.knots_t.size, q).size - q - 1)
+
+
 def to_bspline(ts):
     """One exact B-spline surface (rational when the weights require it) with all knot lines extended."""
     (I, J, V), (nu, nv), (ku, kv) = bspline_matrix(ts)
@@ -144,6 +154,11 @@ def _dense_m(ts):
 def classify(ts, tol=1e-10):
     """``"standard"`` when the rows of ``M_(1,n)`` sum to 1 (the blending functions sum to one),
     ``"semi-standard"`` when some other positive weights make ``M w = 1``, else ``"non-standard"`` (§15.7.6)."""
+    # the blending functions sum to one exactly when the Bézier coefficients of their sum are all one on every
+    # element (Bernstein partition of unity): the extraction answers this without M_(1,n)
+    ones = ts.extraction.nets(np.ones((ts.count, 1)))
+    if np.allclose(ones, 1.0, rtol=0, atol=tol):
+        return "standard"
     m = _dense_m(ts)
     m = m[np.any(m != 0, axis=1)]
     if np.allclose(m.sum(axis=1), 1.0, rtol=0, atol=tol):

@@ -25,7 +25,7 @@ from cagd_wb.core.tspline.positive import positive_weights
 
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline.blend import bezier_coefficients
-from cagd_wb.core.tspline.convert import bspline_matrix
+from cagd_wb.core.tspline.convert import extended_shape
 from cagd_wb.errors import GeometryError
 
 
@@ -39,12 +39,25 @@ def break_multiplicities(ts):
     ks, kt = ts.knots_s[sv], ts.knots_t[tv]
     f, cell = ext.func, ext.cell
     a, b = cell // nb, cell % nb
-    ms = np.zeros((na + 1, nb), dtype=np.int64)
-    mt = np.zeros((na, nb + 1), dtype=np.int64)
-    for side in (0, 1):
-        np.maximum.at(ms, (a + side, b), np.sum(ks[f] == ext.su[a + side][:, None], axis=1))
-        np.maximum.at(mt, (a, b + side), np.sum(kt[f] == ext.tu[b + side][:, None], axis=1))
+    ks_f, kt_f = ks[f], kt[f]
+    ms = _group_max((na + 1, nb), [((a + side) * nb + b, np.sum(ks_f == ext.su[a + side][:, None], axis=1))
+                                   for side in (0, 1)])
+    mt = _group_max((na, nb + 1), [(a * (nb + 1) + b + side, np.sum(kt_f == ext.tu[b + side][:, None], axis=1))
+                                   for side in (0, 1)])
     return ms, mt
+
+
+def _group_max(shape, parts):
+    """Array of ``shape`` (zeros) holding at each flat index the largest value given for it: ``parts`` is a
+    list of ``(flat indices, values >= 0)`` (one sort instead of ``np.maximum.at``)."""
+    idx = np.concatenate([i for i, _ in parts])
+    val = np.concatenate([v for _, v in parts])
+    order = np.lexsort((val, idx))
+    idx, val = idx[order], val[order]
+    last = np.r_[idx[1:] != idx[:-1], True]  # the largest value of each index comes last
+    out = np.zeros(int(np.prod(shape)), dtype=np.int64)
+    out[idx[last]] = val[last]
+    return out.reshape(shape)
 
 
 class _Plan:
@@ -119,15 +132,33 @@ def patch_plan(ts):
     p, q = ts.degree
     ms, mt = break_multiplicities(ts)
     rects = _Plan(ms, mt, (p, q)).split(0, ext.shape[0], 0, ext.shape[1])
+    # the matrices of a knot vector over the same breaks as a patch of the parent topology (a refinement,
+    # TSpline.inherit) are the parent's: a new knot line changes only the patches it crosses
+    known_s, known_t = {}, {}
+    parent, su, tu = topo.get("inherit", {}).pop("plan", None) or ([], None, None)
+    for (a0, a1, b0, b1), ku, kv, A, B, Ai, Bi in parent:
+        known_s[ku.tobytes(), su[a0:a1 + 1].tobytes()] = (A, Ai)
+        known_t[kv.tobytes(), tu[b0:b1 + 1].tobytes()] = (B, Bi)
     plan = []
     for a0, a1, b0, b1 in rects:
         us, ut = _Plan(ms, mt, (p, q)).mult(a0, a1, b0, b1)
         bs, bt = ext.su[a0:a1 + 1], ext.tu[b0:b1 + 1]
         ku, kv = _clamped(bs, us, p), _clamped(bt, ut, q)
-        A, B = _to_bezier_matrix(ku, bs, p), _to_bezier_matrix(kv, bt, q)
-        plan.append(((a0, a1, b0, b1), ku, kv, A, B, np.linalg.pinv(A), np.linalg.pinv(B)))
+        A, Ai = _matrices(known_s, ku, bs, p)
+        B, Bi = _matrices(known_t, kv, bt, q)
+        plan.append(((a0, a1, b0, b1), ku, kv, A, B, Ai, Bi))
     topo["patches"] = plan
     return plan
+
+
+def _matrices(known, knots, br, degree):
+    """``(A, pinv(A))`` of :func:`_to_bezier_matrix` for ``knots`` over the breaks ``br``, from ``known`` (keyed
+    by the bytes of both) when a parent patch had the same knots over the same breaks."""
+    got = known.get((knots.tobytes(), br.tobytes()))
+    if got is not None:
+        return got
+    A = _to_bezier_matrix(knots, br, degree)
+    return A, np.linalg.pinv(A)
 
 
 def to_bspline_patches(ts, check=True):
@@ -167,7 +198,7 @@ def to_bspline_patches(ts, check=True):
 def pole_counts(ts):
     """Control points: ``{"tspline": n, "bspline": all-lines-extended count, "patches": sum over patches,
     "faces": number of patches}`` (the seed's head-model comparison, §15.7)."""
-    _, (nu, nv), _ = bspline_matrix(ts)
+    nu, nv = extended_shape(ts)
     plan = patch_plan(ts)
     return {"tspline": int(ts.count), "bspline": int(nu * nv),
             "patches": int(sum(A.shape[1] * B.shape[1] for _, _, _, A, B, _, _ in plan)), "faces": len(plan)}

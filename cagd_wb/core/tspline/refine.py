@@ -455,7 +455,9 @@ class Refinement:
         vectors = self._vectors(touched, m)
         if validate:
             new_mesh.validate()
-        return type(ts).from_mesh(new_mesh, points, weights, vectors, trusted=True)
+        refined = type(ts).from_mesh(new_mesh, points, weights, vectors, trusted=True)
+        refined.inherit(ts)  # reuse the parent's extraction where nothing changed (computed on first use)
+        return refined
 
 
 def insert(ts, points, max_steps=100000, validate=False):

@@ -136,8 +136,20 @@ class TSpline:
     def extraction(self):
         if "ext" not in self._topo:
             sv, tv = self.index_vectors
-            self._topo["ext"] = ex.Extraction(self.degree, self.knots_s, self.knots_t, sv, tv, self.domain())
+            parent = self._topo.get("inherit", {}).get("ext")
+            self._topo["ext"] = ex.Extraction(self.degree, self.knots_s, self.knots_t, sv, tv, self.domain(), parent)
         return self._topo["ext"]
+
+    def inherit(self, parent):
+        """Let this T-spline (a refinement of ``parent``) reuse what ``parent`` has computed where the refinement
+        did not change it: the 1-D Bézier coefficients of unchanged functions, the nets of unchanged elements
+        (:meth:`.extract.Extraction.nets`) and the patch matrices of unchanged patch knots
+        (:func:`.patches.patch_plan`). Nothing is computed here; the hint is dropped once used."""
+        topo = parent.topology_cache
+        if "ext" in topo:
+            plan = (topo["patches"], topo["ext"].su, topo["ext"].tu) if "patches" in topo else None
+            self._topo["inherit"] = {"ext": topo["ext"], "nets": parent._cache.get("nets"),
+                                     "rows": (parent.point_rows, parent.weight_rows), "plan": plan}
 
     @property
     def nets(self):
@@ -145,13 +157,24 @@ class TSpline:
         if "nets" not in self._cache:
             pending = self._cache.pop("pending", None)
             if pending is None:
-                self._cache["nets"] = self.extraction.nets(self.homogeneous())
+                self._cache["nets"] = self.extraction.nets(self.homogeneous(), self._parent_nets())
             else:  # moved points (with_point): the parent's nets plus the changes, applied on first use
                 nets = pending[0].copy()
                 for k, delta in pending[1]:
                     self.extraction.update_nets(nets, k, delta)
                 self._cache["nets"] = nets
         return self._cache["nets"]
+
+    def _parent_nets(self):
+        """``(extraction, nets, homogeneous points)`` of the parent (:meth:`inherit`), or ``None``; used once."""
+        hint = self._topo.get("inherit")
+        if not hint or hint.get("nets") is None:
+            return None
+        ext = self.extraction
+        pr, wr = hint.pop("rows")
+        nets = hint.pop("nets")
+        w = wr.array()
+        return hint.pop("ext", ext), nets, np.concatenate([pr.array() * w[:, None], w[:, None]], axis=1)
 
     @property
     def polynomial_nets(self):
