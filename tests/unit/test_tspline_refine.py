@@ -175,3 +175,27 @@ def test_row_blocks_share_unchanged_blocks_and_keep_old_versions():
     one = big.with_rows([5], [[1.0, 2.0]])
     assert not np.shares_memory(one.take([5]), big.array())
     assert one.row(3 * BLOCK) is not None and np.shares_memory(one.row(3 * BLOCK), big.row(3 * BLOCK))
+
+
+@examples(15)
+@given(st.integers(0, 10 ** 6), st.booleans())
+def test_refined_tspline_reuses_parent_work_with_the_same_numbers(seed, rational):
+    """A refinement reuses its parent's extraction, nets and patch matrices (TSpline.inherit) where nothing
+    changed: the result is bitwise the fresh computation on the same T-mesh and points (the reused sums are
+    the same sums in the same order, so no rounding budget is needed)."""
+    from cagd_wb.core.tspline.patches import patch_plan
+    rng = np.random.default_rng(seed)
+    ts = random_tspline(rng, int(rng.integers(4, 8)), int(rng.integers(4, 8)), int(rng.integers(0, 4)),
+                        rational=rational)
+    cur = ts
+    for _ in range(3):
+        cur.to_bspline_patches()  # the parent's extraction, nets and plan exist, so the child inherits them
+        new = cur.insert([edge_point(rng, cur)])
+        fresh = TSpline.from_mesh(new.mesh, new.control_points.copy(), new.weights.copy(), new.key_vector_rows)
+        for name in ("func", "cell", "cs", "ct", "ptr", "su", "tu"):
+            assert np.array_equal(getattr(new.extraction, name), getattr(fresh.extraction, name))
+        assert np.array_equal(new.nets, fresh.nets)
+        for a, b in zip(patch_plan(new), patch_plan(fresh)):
+            assert a[0] == b[0] and all(np.array_equal(x, y) for x, y in zip(a[1:], b[1:]))
+        assert not new.topology_cache.get("inherit")  # the hint is dropped once used
+        cur = new
