@@ -95,14 +95,30 @@ class TSplineProxy(ProxyBase):
         super().__init__(obj)
         self._cache = None
         self._shell = None
+        self._fresh = False  # the T-mesh properties are exactly what set_tspline wrote from the cached T-spline
+        self._writing = False
 
     def remember(self, key, ts):
-        """Keep ``ts`` as the T-spline of the properties summed up by ``key`` (set by set_tspline)."""
+        """Keep ``ts`` as the T-spline of the properties summed up by ``key`` (set by set_tspline; ``None``: the
+        key of ``ts`` itself, computed when a later edit needs it), and trust it until a T-mesh property
+        changes."""
         self._cache = (key, ts)
+        self._fresh = True
+
+    def writing(self, on):
+        """set_tspline writes the properties of a T-spline it then remembers: its own changes keep the trust."""
+        self._writing = on
+
+    def onChanged(self, obj, prop):
+        # any change of a T-mesh property not written by set_tspline (an edit, undo, restore) ends the trust
+        if (prop in _BULK or prop in ("Degree", "TsmData")) and not getattr(self, "_writing", False):
+            self._fresh = False
+        super().onChanged(obj, prop)
 
     def loads(self, state):
         self._cache = None
         self._shell = None
+        self._fresh = False
         return None
 
     def check_inputs(self, obj):
@@ -124,7 +140,11 @@ class TSplineProxy(ProxyBase):
 
     # --- the T-spline of the object ------------------------------------------------------------
     def tspline(self, obj):
-        """The kernel T-spline of ``obj``'s properties (cached by topology; moving points re-multiplies)."""
+        """The kernel T-spline of ``obj``'s properties (cached by topology; moving points re-multiplies). Right
+        after set_tspline (no T-mesh property changed since) it is the T-spline set, without reading them."""
+        cache = getattr(self, "_cache", None)
+        if getattr(self, "_fresh", False) and cache is not None and not getattr(obj, "TsmData", ""):
+            return cache[1]
         pts = _point_array(obj.Points)
         _check_finite("Points", pts, vector=True)
         n = pts.shape[0]
@@ -144,7 +164,8 @@ class TSplineProxy(ProxyBase):
         key = (tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors), tuple(obj.Edges))
         _check_finite("KnotsS", key[1])
         _check_finite("KnotsT", key[2])
-        cache = getattr(self, "_cache", None)
+        if cache is not None and cache[0] is None and not isinstance(cache[1], GeneralTSpline):
+            cache = (_key_of(cache[1]), cache[1])
         if cache is not None and cache[0] == key:
             base = cache[1]
             if np.array_equal(base.control_points, pts) and np.array_equal(base.weights, weights):
@@ -160,6 +181,7 @@ class TSplineProxy(ProxyBase):
             ts = TSpline(list(obj.Degree), list(obj.KnotsS), list(obj.KnotsT), anchors.reshape(-1, 2), pts,
                          weights, edges.reshape(-1, 2))
         self._cache = (key, ts)
+        self._fresh = False
         return ts
 
     def _general(self, obj, pts, weights):
@@ -231,11 +253,24 @@ def set_tspline(obj, ts):
         return
     if getattr(obj, "TsmData", ""):
         obj.TsmData = ""
-    _write_net(obj, ts, ts.knots_s, ts.knots_t)
     proxy = getattr(obj, "Proxy", None)
-    if isinstance(proxy, TSplineProxy):
-        proxy.remember((tuple(obj.Degree), tuple(obj.KnotsS), tuple(obj.KnotsT), tuple(obj.Anchors),
-                        tuple(obj.Edges)), ts)
+    if not isinstance(proxy, TSplineProxy):
+        _write_net(obj, ts, ts.knots_s, ts.knots_t)
+        return
+    proxy.writing(True)
+    try:
+        _write_net(obj, ts, ts.knots_s, ts.knots_t)
+    finally:
+        proxy.writing(False)
+    proxy.remember(None, ts)  # the key of the properties just written is ts's own (_key_of), when needed
+
+
+def _key_of(ts):
+    """The topology key :meth:`TSplineProxy.tspline` reads from the properties, from the T-spline they were
+    written from (the same numbers: _write_net stores them as they are)."""
+    return (tuple(int(d) for d in ts.degree), tuple(float(x) for x in ts.knots_s),
+            tuple(float(x) for x in ts.knots_t), tuple(int(x) for x in ts.anchors.ravel()),
+            tuple(int(x) for x in ts.edges.ravel()))
 
 
 def _write_net(obj, ts, knots_s, knots_t):

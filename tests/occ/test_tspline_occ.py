@@ -187,6 +187,35 @@ def test_feature_follows_moved_points_and_names_a_bad_point():
         FreeCAD.closeDocument(doc.Name)
 
 
+def test_feature_trusts_its_tspline_only_until_a_tmesh_property_changes():
+    """After set_tspline the feature hands back the T-spline it set (no property read); a T-mesh property
+    changed by hand (here the knots, scaled by 2: the same mesh over a wider domain) or by undo ends that, and
+    the T-spline is read from the properties again."""
+    from cagd_wb.features import tspline as feature
+    FreeCAD, _ = import_freecad()
+    doc = FreeCAD.newDocument("TSplineTrust")
+    try:
+        rng = np.random.default_rng(9)
+        ts = random_tspline(rng, 5, 5, 2, rational=False)
+        obj = feature.make_tspline(doc, tspline=ts)
+        assert feature.tspline_of(obj) is ts
+        doc.recompute()
+        obj.KnotsS = [2.0 * x for x in obj.KnotsS]
+        got = feature.tspline_of(obj)
+        assert np.array_equal(got.knots_s, 2.0 * ts.knots_s) and np.array_equal(got.knots_t, ts.knots_t)
+        doc.recompute()
+        assert "Invalid" not in obj.State
+        (s0, s1), _ = got.domain()
+        assert obj.Shape.BoundBox.isValid() and s1 == 2.0 * ts.domain()[0][1]
+        refined = got.insert([(0.5 * (s0 + s1), float(got.knots_t[got.degree[1] + 1]))])
+        feature.set_tspline(obj, refined)
+        assert feature.tspline_of(obj) is refined
+        obj.Points = list(obj.Points)[::-1]  # a bulk edit by hand: read back, not the remembered one
+        assert np.array_equal(feature.tspline_of(obj).control_points, refined.control_points[::-1])
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
 def test_imported_tsm_feature_takes_an_insertion(tmp_path):
     """A TS0200 model in the document (mouse.tsm) refined through the feature: the records and grips are
     written back (TsmData, Points), the recomputed shell has one face per laid-out face and the surface of

@@ -186,20 +186,24 @@ def extensions(ts):
     hs, ht = mesh.h
     i0, i1, j0, j1 = mesh.bounds
     flags = mesh.all_flags()
-    hor, ver = [], []
-    for k, f in enumerate(flags.tolist()):
-        a, b = (int(x) for x in mesh.ij[k])
-        if a in (i0, i1) or b in (j0, j1):
-            continue
-        if not f & UP:
-            ver.append((a, int(tv[k, 1]), int(tv[k, 2 * ht])))
-        if not f & DOWN:
-            ver.append((a, int(tv[k, 0]), int(tv[k, 2 * ht - 1])))
-        if not f & RIGHT:
-            hor.append((b, int(sv[k, 1]), int(sv[k, 2 * hs])))
-        if not f & LEFT:
-            hor.append((b, int(sv[k, 0]), int(sv[k, 2 * hs - 1])))
+    a, b = mesh.ij[:, 0], mesh.ij[:, 1]
+    inner = (a != i0) & (a != i1) & (b != j0) & (b != j1)
+    # per vertex in order: the extensions of the missing directions (up, down / right, left)
+    ver = _segments(inner, flags, ((UP, a, tv[:, 1], tv[:, 2 * ht]), (DOWN, a, tv[:, 0], tv[:, 2 * ht - 1])))
+    hor = _segments(inner, flags, ((RIGHT, b, sv[:, 1], sv[:, 2 * hs]), (LEFT, b, sv[:, 0], sv[:, 2 * hs - 1])))
     return hor, ver
+
+
+def _segments(inner, flags, sides):
+    """``[(line, lo, hi)]`` of the inner vertices that lack the edge of each side, vertex by vertex (the order
+    of the former per-vertex loop)."""
+    rows = []
+    for order, (bit, line, lo, hi) in enumerate(sides):
+        k = np.nonzero(inner & ((flags & bit) == 0))[0]
+        rows.append(np.stack([k, np.full(k.size, order), line[k], lo[k], hi[k]], axis=1))
+    allr = np.concatenate(rows)
+    allr = allr[np.lexsort((allr[:, 1], allr[:, 0]))]
+    return [tuple(int(x) for x in r[2:]) for r in allr.tolist()]
 
 
 def is_analysis_suitable(ts):

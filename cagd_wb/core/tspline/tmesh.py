@@ -16,6 +16,7 @@ first ``h`` perpendicular edges met on each side (an edge counts when the ray me
 its ends included; a vertex counts as a zero-length perpendicular edge) give the local knot vector.
 """
 import bisect
+import itertools
 
 import numpy as np
 
@@ -308,21 +309,25 @@ class TMesh:
         return f
 
     def all_flags(self):
+        """Per vertex, the directions (LEFT | RIGHT | DOWN | UP) in which an edge leaves it (one numpy pass per
+        direction over the lines' vertex and link lists)."""
         f = np.zeros(self.ij.shape[0], dtype=np.int64)
-        for j, ids in self.row_ids.items():
-            link = self.hlink[j]
-            for m, k in enumerate(ids):
-                if m > 0 and link[m - 1]:
-                    f[k] |= LEFT
-                if m < len(link) and link[m]:
-                    f[k] |= RIGHT
-        for i, ids in self.col_ids.items():
-            link = self.vlink[i]
-            for m, k in enumerate(ids):
-                if m > 0 and link[m - 1]:
-                    f[k] |= DOWN
-                if m < len(link) and link[m]:
-                    f[k] |= UP
+        for lines, links, before, after in ((self.row_ids, self.hlink, LEFT, RIGHT),
+                                            (self.col_ids, self.vlink, DOWN, UP)):
+            keys = list(lines)
+            if not keys:
+                continue
+            ids = np.fromiter(itertools.chain.from_iterable(lines[k] for k in keys), dtype=np.int64)
+            link = np.fromiter(itertools.chain.from_iterable(links[k] for k in keys), dtype=bool)
+            nv = np.fromiter((len(lines[k]) for k in keys), dtype=np.int64, count=len(keys))
+            nl = np.fromiter((len(links[k]) for k in keys), dtype=np.int64, count=len(keys))
+            line = np.repeat(np.arange(len(keys)), nv)
+            m = np.arange(ids.size) - np.repeat(np.cumsum(nv) - nv, nv)  # position on its line
+            at = np.repeat(np.cumsum(nl) - nl, nv) + m  # the link after the vertex (if m < nl)
+            has_before = (m > 0) & (m - 1 < nl[line])
+            has_after = m < nl[line]
+            f[ids[has_before][link[at[has_before] - 1]]] |= before
+            f[ids[has_after][link[at[has_after]]]] |= after
         return f
 
     def validate(self):
@@ -446,14 +451,9 @@ class TMesh:
     def _find_t_junctions(self):
         flags = self.all_flags()
         i0, i1, j0, j1 = self.kbounds
-        out = []
-        for k, f in enumerate(flags.tolist()):
-            a, b = (int(x) for x in self.kij[k])
-            if a in (i0, i1) or b in (j0, j1):
-                continue
-            if f != (LEFT | RIGHT | UP | DOWN):
-                out.append(k)
-        out = np.asarray(out, dtype=np.int64)
+        a, b = self.kij[:, 0], self.kij[:, 1]
+        inner = (a != i0) & (a != i1) & (b != j0) & (b != j1)
+        out = np.nonzero(inner & (flags != (LEFT | RIGHT | UP | DOWN)))[0].astype(np.int64)
         out.flags.writeable = False
         return out
 
