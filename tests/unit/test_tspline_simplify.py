@@ -219,3 +219,32 @@ def test_unit_weights_are_the_plain_fit_and_the_checked_fit_is_never_worse():
         ts, err = sm.checked_fit(mesh, targets, ref, rn, tol)
         assert float(err.max()) <= bound
         assert float(err.max()) == sm.error_bound(ts, ref, rn)
+
+
+def test_a_cancellation_stops_simplify_with_cancelled_error():
+    """Each trial fit is a progress step: a Cancellation that cancels at its third step (given, or installed as
+    the current progress by ``running``) stops the work with CancelledError, both in the refinement rounds
+    and later in the coarsening tries; without a cancellation the same call finishes."""
+    from cagd_wb.core import progress
+    from cagd_wb.errors import CancelledError
+    srf = bumps(np.random.default_rng(3), 12)
+
+    class Recorder(progress.Progress):
+        def __init__(self):
+            self.seen = []
+
+        def report(self, done, total):
+            self.seen.append((done, total))
+
+    rec = Recorder()
+    r = sm.simplify_report(srf, 1e-3, progress=rec)
+    assert r.reached
+    done = [d for d, _ in rec.seen]
+    assert done == list(range(len(done))) and all(d < t for d, t in rec.seen)  # one step per trial, in order
+    with pytest.raises(CancelledError, match="simplify"):
+        sm.simplify_report(srf, 1e-3, progress=progress.Cancellation("simplify", cancel_after=3))
+    late = len(done) - 1  # the last but one step: a coarsening try (the rounds take one step each)
+    assert late > r.rounds
+    with pytest.raises(CancelledError, match="simplify"):
+        with progress.running(progress.Cancellation("simplify", cancel_after=late)):
+            sm.simplify_report(srf, 1e-3)

@@ -35,6 +35,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from cagd_wb.core.progress import current
 from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
@@ -54,6 +55,28 @@ RESCUE = 2
 #: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
 SEGMENT_MERGE = 0.6
 RESCUE_RANGE = 3.0
+
+class Trials:
+    """The progress of one simplification, counted in trial fits (each a least-squares fit and its proven
+    bound, the unit of work): ``tick()`` reports one more of about ``total`` (the refinement rounds and the
+    coarsening tries together) and raises CancelledError when the work was cancelled (:mod:`cagd_wb.core.progress`).
+    """
+
+    def __init__(self, progress, total):
+        self.progress, self.total, self.done = progress, total, 0
+
+    def tick(self):
+        self.progress.step(self.done, max(self.total, self.done + 1))
+        self.done += 1
+
+
+NO_TRIALS = None  # the coarsening passes' default: no progress to report
+
+
+def _tick(trials):
+    if trials is not None:
+        trials.tick()
+
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -408,7 +431,7 @@ def _refine(cells, bad, h, extra, log=None):
     return out
 
 
-def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
+def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8, trials=NO_TRIALS):
     """Coarsen after the bound holds: undo the last splits whose halves are still cells and lie well below
     ``tol`` (all at once, then the better half of them, ...), keeping a merge only when the refitted
     T-spline has fewer points and its proven bound still holds. Returns ``(ts, element bounds)``."""
@@ -426,6 +449,7 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
             for rec in cand:
                 if rec[3] is not None:
                     new_extra[rec[2]].discard(rec[3])
+            _tick(trials)
             try:
                 t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
             except TopologyError:  # a join left behind by an undone split: not this merge
@@ -441,10 +465,10 @@ def _merge(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=8):
                 cand = cand[:len(cand) // 2]
         if not done:
             break
-    return _drop_overhangs(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+    return _drop_overhangs(lay, cells, extra, log, (ts, err), tol, ref, rn, targets, trials=trials)
 
 
-def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=6):
+def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries=6, trials=NO_TRIALS):
     """Then try to drop overhangs (all, then halves of them, lowest error first) under the same rule."""
     ts, err = fitted
     ext = ref.extraction
@@ -457,6 +481,7 @@ def _drop_overhangs(lay, cells, extra, log, fitted, tol, ref, rn, targets, tries
         new_extra = (set(extra[0]), set(extra[1]))
         for rec in recs:
             new_extra[rec[2]].discard(rec[3])
+        _tick(trials)
         try:
             t2, e2 = checked_fit(lay.tspline(cells, new_extra), targets, ref, rn, tol)
         except TopologyError:
@@ -548,7 +573,7 @@ def _coarsened(cells, extra, cands):
     return cells, tuple(extra)
 
 
-def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
+def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30, trials=NO_TRIALS):
     """Remove knot segments (Sederberg et al. 2004) where the bound is low: join two adjacent cells that
     share a whole side, and cut the overhangs out of cells, when the cells lie below ``SEGMENT_MERGE * tol``,
     all such candidates at once; a trial whose proven bound fails keeps the candidates whose region still
@@ -565,6 +590,7 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
         if not cands:
             break
         new_cells, new_extra = _coarsened(cells, extra, cands)
+        _tick(trials)
         try:
             t2, e2 = checked_fit(lay.tspline(new_cells, new_extra), targets, ref, rn, tol)
         except TopologyError:
@@ -586,9 +612,11 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
     return ts, err
 
 
-def simplify_report(surface, tol, norm="max", max_rounds=64):
+def simplify_report(surface, tol, norm="max", max_rounds=64, progress=None):
     """:func:`simplify` with its certificate: a :class:`Simplified` ``(tspline, bound, reached, rounds,
-    message)``. ``max_rounds`` bounds the refinement rounds (the work bound)."""
+    message)``. ``max_rounds`` bounds the refinement rounds (the work bound). ``progress``
+    (:mod:`cagd_wb.core.progress`, default the current one) gets a step per trial fit, refinement rounds and
+    coarsening tries alike (:class:`Trials`); a cancelled one stops the work with CancelledError."""
     if norm != "max":
         raise GeometryError(f"norm: only 'max' (the largest Euclidean distance) is supported, got {norm!r}")
     ref = as_reference(surface)
@@ -603,15 +631,18 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
     extra = (set(), set())
     log = []
     ext = ref.extraction
+    trials = Trials(progress or current(), max_rounds + 8 + 6 + 30)  # the rounds and the coarsening tries
     for rounds in range(1, max_rounds + 1):
+        trials.tick()
         mesh = lay.tspline(cells, extra)
         if mesh.count >= ref.count:
             break
         ts, err = checked_fit(mesh, targets, ref, rn, tol)
         bound = float(err.max())
         if bound <= tol:
-            ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
-            ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets)
+            trials.total = trials.done + 8 + 6 + 30
+            ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets, trials=trials)
+            ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets, trials=trials)
             bound = float(err.max())
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
@@ -632,14 +663,14 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
                       f"returned the input as a T-spline ({ref.count} control points)")
 
 
-def simplify(surface, tol, norm="max", max_rounds=64):
+def simplify(surface, tol, norm="max", max_rounds=64, progress=None):
     """A T-spline ``T`` with proven ``max |S(s,t) - T(s,t)| <= tol`` over the whole domain and (usually) far
     fewer control points than the B-spline surface or T-spline ``surface`` (seed §15.7, Figs. 15.10-15.12).
 
     When ``tol`` cannot be reached with fewer control points within ``max_rounds`` refinement rounds, the
     input itself is returned as a T-spline, with a :class:`UserWarning` saying so. See
     :func:`simplify_report` for the bound and the counts."""
-    r = simplify_report(surface, tol, norm, max_rounds)
+    r = simplify_report(surface, tol, norm, max_rounds, progress)
     if not r.reached:
         warnings.warn(r.message, UserWarning, stacklevel=2)
     return r.tspline
