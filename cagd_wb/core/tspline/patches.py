@@ -78,22 +78,51 @@ class _Plan:
         return float((self.p + 1 + us.sum()) * (self.q + 1 + ut.sum()))
 
     def split(self, a0, a1, b0, b1):
+        """The rectangles of the greedy partition of ``[a0, a1) x [b0, b1)``: the cut (first in s, then in t,
+        the first of equal costs) that lowers the pole count most, recursively."""
         whole = self.cost(a0, a1, b0, b1)
         best = (whole, None)
-        for c in range(a0 + 1, a1):
-            v = self.cost(a0, c, b0, b1) + self.cost(c, a1, b0, b1)
-            if v < best[0]:
-                best = (v, (0, c))
-        for c in range(b0 + 1, b1):
-            v = self.cost(a0, a1, b0, c) + self.cost(a0, a1, c, b1)
-            if v < best[0]:
-                best = (v, (1, c))
+        for axis, costs in ((0, self._cut_costs(self.ms[:, b0:b1], self.mt[a0:a1, b0 + 1:b1], a0, a1, self.p,
+                                                self.q)),
+                            (1, self._cut_costs(self.mt[a0:a1, :].T, self.ms[a0 + 1:a1, b0:b1].T, b0, b1, self.q,
+                                                self.p))):
+            if costs.size:
+                k = int(np.argmin(costs))
+                if costs[k] < best[0]:
+                    best = (float(costs[k]), (axis, (a0 if axis == 0 else b0) + 1 + k))
         if best[1] is None:
             return [(a0, a1, b0, b1)]
         axis, c = best[1]
         if axis == 0:
             return self.split(a0, c, b0, b1) + self.split(c, a1, b0, b1)
         return self.split(a0, a1, b0, c) + self.split(a0, a1, c, b1)
+
+    @staticmethod
+    def _cut_costs(along, across, a0, a1, p, q):
+        """Costs ``cost(left) + cost(right)`` of every cut ``c`` in ``a0+1 .. a1-1`` along one axis, at once.
+        ``along[x, :]``: the multiplicities of break x (of this axis) on the rectangle's rows; ``across[a, :]``:
+        those of the other axis's interior breaks on element a of this axis (rows ``a0 .. a1-1``). The same
+        integer sums as :meth:`cost` on each half, so the same numbers."""
+        n = a1 - a0 - 1  # candidate cuts
+        if n <= 0:
+            return np.zeros(0)
+        m = along[a0 + 1:a1].max(axis=1) if along.shape[1] else np.zeros(a1 - a0 - 1, dtype=np.int64)
+        # breaks a0+1 .. c-1 on the left of cut c (c = a0+1+k: the first k), c+1 .. a1-1 on the right
+        sum_m = np.r_[0, np.cumsum(m)]
+        over = np.r_[0, np.cumsum(m > p)]
+        left_us, right_us = sum_m[:n], sum_m[-1] - sum_m[1:n + 1]
+        left_bad, right_bad = over[:n] > 0, (over[-1] - over[1:n + 1]) > 0
+        if across.shape[1]:
+            lo = np.maximum.accumulate(across, axis=0)[:n]  # elements a0 .. c-1
+            hi = np.maximum.accumulate(across[::-1], axis=0)[::-1][1:]  # elements c .. a1-1
+            left_ut, right_ut = lo.sum(axis=1), hi.sum(axis=1)
+            left_bad |= np.any(lo > q, axis=1)
+            right_bad |= np.any(hi > q, axis=1)
+        else:
+            left_ut = right_ut = np.zeros(n, dtype=np.int64)
+        left = np.where(left_bad, np.inf, ((p + 1 + left_us) * (q + 1 + left_ut)).astype(float))
+        right = np.where(right_bad, np.inf, ((p + 1 + right_us) * (q + 1 + right_ut)).astype(float))
+        return left + right
 
 
 def _clamped(br, mult, degree):
