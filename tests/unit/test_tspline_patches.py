@@ -5,6 +5,7 @@ from hypothesis import given, strategies as st
 from cagd_wb.core.tspline import TSpline
 from cagd_wb.core.tspline.patches import break_multiplicities, pole_counts, to_bspline_patches
 from cagd_wb.core.tspline.samples import locally_refined, random_bspline, random_tspline
+from strategies import examples
 
 
 def _check_tiles(ts, rng, patches):
@@ -69,3 +70,22 @@ def test_moving_a_point_reuses_the_plan():
     moved = ts.with_point(k, ts.control_points[k] + [0, 0, 1.5], weight=1.3)
     assert moved._topo["patches"] is ts._topo["patches"]
     _check_tiles(moved, rng, to_bspline_patches(moved))
+
+
+@examples(40)
+@given(st.integers(0, 10 ** 6))
+def test_cut_costs_at_once_equal_the_cost_of_each_half(seed):
+    """The greedy plan prices all cuts of a rectangle at once (prefix sums, running maxima): the numbers are
+    the per-half costs (integer sums, so exactly equal), discontinuities (multiplicity > degree) included."""
+    from cagd_wb.core.tspline.patches import _Plan
+    rng = np.random.default_rng(seed)
+    na, nb = int(rng.integers(1, 10)), int(rng.integers(1, 10))
+    ms = rng.integers(0, 6, (na + 1, nb)) * (rng.random((na + 1, nb)) < 0.4)
+    mt = rng.integers(0, 6, (na, nb + 1)) * (rng.random((na, nb + 1)) < 0.4)
+    plan = _Plan(ms, mt, (3, 3) if seed % 2 else (1, 5))
+    a0, b0 = int(rng.integers(0, na)), int(rng.integers(0, nb))
+    a1, b1 = int(rng.integers(a0 + 1, na + 1)), int(rng.integers(b0 + 1, nb + 1))
+    along_s = plan._cut_costs(ms[:, b0:b1], mt[a0:a1, b0 + 1:b1], a0, a1, plan.p, plan.q)
+    along_t = plan._cut_costs(mt[a0:a1, :].T, ms[a0 + 1:a1, b0:b1].T, b0, b1, plan.q, plan.p)
+    assert along_s.tolist() == [plan.cost(a0, c, b0, b1) + plan.cost(c, a1, b0, b1) for c in range(a0 + 1, a1)]
+    assert along_t.tolist() == [plan.cost(a0, a1, b0, c) + plan.cost(a0, a1, c, b1) for c in range(b0 + 1, b1)]
