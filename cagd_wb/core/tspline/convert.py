@@ -65,6 +65,16 @@ def bspline_matrix(ts):
     return out
 
 
+def extended_shape(ts):
+    """``(nu, nv)``: the control-point grid of :func:`bspline_matrix`'s space (every used knot line extended),
+    without building the matrix."""
+    if "M" in ts.topology_cache:
+        return ts.topology_cache["M"][1]
+    sv, tv = ts.index_vectors
+    p, q = ts.degree
+    return (_used_lines(sv, ts.knots_s.size, p).size - p - 1, _used_lines(tv, ts.knots_t.size, q).size - q - 1)
+
+
 def to_bspline(ts):
     """One exact B-spline surface (rational when the weights require it) with all knot lines extended."""
     (I, J, V), (nu, nv), (ku, kv) = bspline_matrix(ts)
@@ -144,6 +154,11 @@ def _dense_m(ts):
 def classify(ts, tol=1e-10):
     """``"standard"`` when the rows of ``M_(1,n)`` sum to 1 (the blending functions sum to one),
     ``"semi-standard"`` when some other positive weights make ``M w = 1``, else ``"non-standard"`` (§15.7.6)."""
+    # the blending functions sum to one exactly when the Bézier coefficients of their sum are all one on every
+    # element (Bernstein partition of unity): the extraction answers this without M_(1,n)
+    ones = ts.extraction.nets(np.ones((ts.count, 1)))
+    if np.allclose(ones, 1.0, rtol=0, atol=tol):
+        return "standard"
     m = _dense_m(ts)
     m = m[np.any(m != 0, axis=1)]
     if np.allclose(m.sum(axis=1), 1.0, rtol=0, atol=tol):
@@ -171,20 +186,24 @@ def extensions(ts):
     hs, ht = mesh.h
     i0, i1, j0, j1 = mesh.bounds
     flags = mesh.all_flags()
-    hor, ver = [], []
-    for k, f in enumerate(flags.tolist()):
-        a, b = (int(x) for x in mesh.ij[k])
-        if a in (i0, i1) or b in (j0, j1):
-            continue
-        if not f & UP:
-            ver.append((a, int(tv[k, 1]), int(tv[k, 2 * ht])))
-        if not f & DOWN:
-            ver.append((a, int(tv[k, 0]), int(tv[k, 2 * ht - 1])))
-        if not f & RIGHT:
-            hor.append((b, int(sv[k, 1]), int(sv[k, 2 * hs])))
-        if not f & LEFT:
-            hor.append((b, int(sv[k, 0]), int(sv[k, 2 * hs - 1])))
+    a, b = mesh.ij[:, 0], mesh.ij[:, 1]
+    inner = (a != i0) & (a != i1) & (b != j0) & (b != j1)
+    # per vertex in order: the extensions of the missing directions (up, down / right, left)
+    ver = _segments(inner, flags, ((UP, a, tv[:, 1], tv[:, 2 * ht]), (DOWN, a, tv[:, 0], tv[:, 2 * ht - 1])))
+    hor = _segments(inner, flags, ((RIGHT, b, sv[:, 1], sv[:, 2 * hs]), (LEFT, b, sv[:, 0], sv[:, 2 * hs - 1])))
     return hor, ver
+
+
+def _segments(inner, flags, sides):
+    """``[(line, lo, hi)]`` of the inner vertices that lack the edge of each side, vertex by vertex (the order
+    of the former per-vertex loop)."""
+    rows = []
+    for order, (bit, line, lo, hi) in enumerate(sides):
+        k = np.nonzero(inner & ((flags & bit) == 0))[0]
+        rows.append(np.stack([k, np.full(k.size, order), line[k], lo[k], hi[k]], axis=1))
+    allr = np.concatenate(rows)
+    allr = allr[np.lexsort((allr[:, 1], allr[:, 0]))]
+    return [tuple(int(x) for x in r[2:]) for r in allr.tolist()]
 
 
 def is_analysis_suitable(ts):
