@@ -5,21 +5,22 @@ curve's fat line (7.6), parallel and perpendicular to its chord (§7.7.4); ratio
 each bounding line separately with weighted distances (§7.7.6); a clip that removes less than 20 % splits the
 longer curve (§7.7.5). The engine is vectorized over every live pair of sub-curves (stacks of the package's
 layout, :mod:`.layout`), and a pair's work does not depend on what else is in the stack. Around tangencies,
-where clipping stalls, contact regions are found and cut out of the boxes (:func:`contact_regions`).
+where clipping stalls, contact regions are found and cut out of the boxes (:mod:`.tangency`, shared by every
+method; ``clip_delta``, ``CONTACT_WIDTH`` and ``CONTACT_GAP`` are re-exported from there).
 
-Public names: :func:`clip_engine`, :func:`clip_range`, :func:`clip_delta`, :func:`contact_regions`,
-``MAX_TASKS``, ``MAX_ROUNDS``, ``PTOL``, ``CONTACT_WIDTH``, ``CONTACT_GAP``.
+Public names: :func:`clip_engine`, :func:`clip_range`, ``MAX_TASKS``, ``MAX_ROUNDS``, ``PTOL``.
 """
-import math
-
 import numpy as np
 
-from cagd_wb.core.intersect.layout import at_most_one, evaluate_d1, halves, segment
-from cagd_wb.core.intersect.newton import newton, tangent_points
-from cagd_wb.core.roots import EPS, hull_clip
+from cagd_wb.core.intersect.layout import at_most_one, halves, segment
+from cagd_wb.core.intersect.newton import newton
+from cagd_wb.core.intersect.tangency import (CONTACT_GAP, CONTACT_WIDTH, clip_delta, contact_regions,
+                                             cut_regions)
+from cagd_wb.core.roots import hull_clip
 from cagd_wb.errors import ConvergenceError
 
-__all__ = ["clip_engine", "clip_range", "clip_delta", "contact_regions", "MAX_TASKS", "MAX_ROUNDS", "PTOL"]
+__all__ = ["clip_engine", "clip_range", "clip_delta", "MAX_TASKS", "MAX_ROUNDS", "PTOL", "CONTACT_WIDTH",
+           "CONTACT_GAP"]
 
 #: Work bound: live sub-curve pairs per curve pair before a ConvergenceError (or, in batch, the careful path).
 MAX_TASKS = 4000
@@ -29,20 +30,6 @@ MAX_ROUNDS = 400
 PTOL = 1e-8
 #: Largest cone half-width of the one-crossing shortcut (:func:`~.layout.at_most_one`) of this engine.
 SHORTCUT_CONE = 0.5
-#: Parameter width below which a stalled sub-pair is searched for a tangency.
-CONTACT_WIDTH = 0.125
-#: Distance (unit-box units) that the curves reach on both sides of a cut-out contact region: far above the
-#: fat lines' rounding margin, so that the boxes around the region separate in a few rounds of clipping.
-CONTACT_GAP = 1e-7
-
-
-def clip_delta(P, Q):
-    """The rounding margin of the fat lines of each pair of the homogeneous stacks: 64 eps times the size (at
-    least 1)."""
-    size = np.maximum(np.abs(P[:2] / P[2:]).max(axis=(0, 1)), np.abs(Q[:2] / Q[2:]).max(axis=(0, 1)))
-    return 64 * EPS * np.maximum(1.0, size)
-
-
 def _chord_directions(bc):
     """Unit chord directions (2, K) of the Cartesian stack ``bc``; closed or nearly closed pieces (the chord's
     direction means little) use the farthest control point from the first, degenerate ones the x axis."""
@@ -245,12 +232,9 @@ def _cut_contacts(P, Q, live, split, delta, regions):
                             regions)
     if not found:
         return split
-    src = np.arange(live.size)  # where each box after the cuts comes from (-1: a new one)
-    boxes = (live.pid, live.s0, live.s1, live.t0, live.t1, src)
-    for k, sc, tc, rs, rt in found:
-        regions.append((k, sc, tc, rs, rt))
-        boxes = _cut_box(*boxes, k, sc - rs, sc + rs, tc - rt, tc + rt)
-    pid, s0, s1, t0, t1, src = boxes
+    regions.extend(found)
+    # src: where each box after the cuts comes from (-1: a new one)
+    pid, s0, s1, t0, t1, src = cut_regions(live.pid, live.s0, live.s1, live.t0, live.t1, found)
     # Every box of a pair that was cut is segmented anew from the pair's curves and resumes by halving next
     # round (its clip ratios are unknown); the other pairs of the stack go on as they were, so a pair's work
     # does not depend on what else is in the stack.
@@ -267,135 +251,4 @@ def _cut_contacts(P, Q, live, split, delta, regions):
     nsplit[~redo] = split[old]
     return nsplit
 
-
-def _cut_box(pid, s0, s1, t0, t1, src, k, a, b, c, d):
-    """Remove the rectangle ``[a, b] x [c, d]`` from every box of pair k: a box S x T meeting it becomes
-    ``(S minus [a, b]) x T`` and ``(S within [a, b]) x (T minus [c, d])`` (up to four boxes). ``src`` follows
-    the boxes kept (the new ones get -1)."""
-    hit = (pid == k) & (s0 < b) & (s1 > a) & (t0 < d) & (t1 > c)
-    if not hit.any():
-        return pid, s0, s1, t0, t1, src
-    rows = [(pid[~hit], s0[~hit], s1[~hit], t0[~hit], t1[~hit], src[~hit])]
-    for i in np.flatnonzero(hit):
-        pieces = []
-        if s0[i] < a:
-            pieces.append((s0[i], min(s1[i], a), t0[i], t1[i]))
-        if s1[i] > b:
-            pieces.append((max(s0[i], b), s1[i], t0[i], t1[i]))
-        ma, mb = max(s0[i], a), min(s1[i], b)
-        if mb > ma:
-            if t0[i] < c:
-                pieces.append((ma, mb, t0[i], min(t1[i], c)))
-            if t1[i] > d:
-                pieces.append((ma, mb, max(t0[i], d), t1[i]))
-        for x in pieces:
-            rows.append((np.array([k]),) + tuple(np.array([v]) for v in x) + (np.array([-1]),))
-    return tuple(np.concatenate([r[j] for r in rows]) for j in range(6))
-
-
-# --- contact regions (tangencies) -------------------------------------------------------------------------
-#: Grid of parameter offsets on which the distance between the curves is sampled around a contact point.
-_OFFSETS = np.logspace(-10, 0, 201)
-
-
-def _gaps(A, B, u, v, sign_v):
-    """Distances (2, H) from ``A(u + h)`` and ``A(u - h)`` to the curve B (homogeneous ``(3, n+1)``), h on
-    ``_OFFSETS`` (NaN off [0, 1]); foot points by projection, starting from ``v`` moved along with A."""
-    hs = _OFFSETS
-    out = np.full((2, hs.size), np.nan)
-    Ak = np.broadcast_to(A[:, :, None], A.shape + (hs.size,))
-    Bk = np.broadcast_to(B[:, :, None], B.shape + (hs.size,))
-    _, dp0, _ = evaluate_d1(A[:, :, None], np.array([u]))
-    _, dq0, _ = evaluate_d1(B[:, :, None], np.array([v]))
-    ratio = np.hypot(*dp0[:, 0]) / max(np.hypot(*dq0[:, 0]), 1e-300)
-    for side, sg in enumerate((1.0, -1.0)):
-        uu = u + sg * hs
-        inside = (uu >= 0.0) & (uu <= 1.0)
-        if not inside.any():
-            continue
-        p, _, _ = evaluate_d1(Ak, np.clip(uu, 0.0, 1.0))
-        vv = np.clip(v + sg * sign_v * hs * ratio, 0.0, 1.0)
-        for _ in range(10):
-            q, dq, _ = evaluate_d1(Bk, vv)
-            r = p - q
-            vv = np.clip(vv + (r[0] * dq[0] + r[1] * dq[1]) / np.maximum(dq[0] * dq[0] + dq[1] * dq[1], 1e-300),
-                         0.0, 1.0)
-        q, _, _ = evaluate_d1(Bk, vv)
-        out[side] = np.where(inside, np.hypot(*(p - q)), np.nan)
-    return out
-
-
-def _first_above(d, gap, floor=0.0):
-    """Offset at which a sampled distance first reaches ``gap`` (0 where that side does not exist, the last
-    offset if never), or where it first falls back to half its running maximum above ``floor`` (a second
-    contact lies beyond: the region ends at the hump between them)."""
-    ok = np.isfinite(d)
-    if not ok.any():
-        return 0.0
-    top = 0.0
-    for j in np.flatnonzero(ok):
-        if d[j] >= gap:
-            return float(_OFFSETS[j])
-        if top > floor and d[j] < 0.5 * top:
-            return float(_OFFSETS[j - 1])
-        top = max(top, d[j])
-    return float(_OFFSETS[np.flatnonzero(ok)[-1]])
-
-
-def _level_offset(d, level):
-    """Offset where the sampled distance first reaches ``level``, interpolated linearly in (log h, log d) between
-    the grid points around it (d grows like h^(k+1) there); 0 where the side does not exist."""
-    ok = np.isfinite(d)
-    if not ok.any():
-        return 0.0
-    k = np.flatnonzero(ok & (d >= level))
-    if k.size == 0:
-        return float(_OFFSETS[np.flatnonzero(ok)[-1]])
-    j = int(k[0])
-    if j == 0 or not ok[j - 1] or d[j - 1] <= 0:
-        return float(_OFFSETS[j])
-    la, lb = math.log(d[j - 1]), math.log(d[j])
-    ha, hb = math.log(_OFFSETS[j - 1]), math.log(_OFFSETS[j])
-    w = (math.log(level) - la) / (lb - la) if lb > la else 1.0
-    return float(math.exp(ha + w * (hb - ha)))
-
-
-def contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=()):
-    """Tangencies in the stalled boxes of the pairs ``(P[..., pid], Q[..., pid])``: ``[(pair, s, t, rho_s,
-    rho_t)]``, one per contact region.
-
-    The tangency system (:func:`~.newton.tangent_points`) locates a point of the region; since a contact of
-    order k is only determined to eps^(1/(k+1)), the point is then centred in the parameter range where the
-    curves stay within ``100 delta`` of each other (on each curve separately: both ends of that range move by
-    the same amount when the distance grows like |u|^(k+1) on both sides), and the region cut out reaches to
-    where the curves are ``CONTACT_GAP`` apart, so that the rest separates by clipping in a few rounds. Points
-    inside a region already known are the same contact."""
-    s, t, res, sin = tangent_points(P[..., pid], Q[..., pid], 0.5 * (s0 + s1), 0.5 * (t0 + t1))
-    ws, wt = s1 - s0, t1 - t0
-    inside = (s >= s0 - ws) & (s <= s1 + ws) & (t >= t0 - wt) & (t <= t1 + wt)
-    ok = inside & (res <= 1e3 * delta) & (sin <= 1e-6)
-    regions = []
-    for i in np.flatnonzero(ok):
-        k = int(pid[i])
-        if any(r[0] == k and abs(r[1] - s[i]) <= r[3] and abs(r[2] - t[i]) <= r[4] for r in list(known) + regions):
-            continue
-        regions.append((k,) + _region(P[..., k], Q[..., k], float(s[i]), float(t[i]), delta))
-    return regions
-
-
-def _region(A, B, si, ti, delta):
-    """``(s, t, rho_s, rho_t)``: the contact point at ``(si, ti)`` centred in its region, and the region's
-    half-widths (see :func:`contact_regions`)."""
-    _, dx, _ = evaluate_d1(A[:, :, None], np.array([si]))
-    _, dy, _ = evaluate_d1(B[:, :, None], np.array([ti]))
-    sign = 1.0 if float(dx[:, 0] @ dy[:, 0]) >= 0 else -1.0
-    dp = _gaps(A, B, si, ti, sign)
-    dq = _gaps(B, A, ti, si, sign)
-    near = 100 * delta
-    sc = min(max(si + 0.5 * (_level_offset(dp[0], near) - _level_offset(dp[1], near)), 0.0), 1.0)
-    tc = min(max(ti + 0.5 * (_level_offset(dq[0], near) - _level_offset(dq[1], near)), 0.0), 1.0)
-    gap = max(CONTACT_GAP, 1e4 * delta)
-    rs = max(_first_above(dp[0], gap, near), _first_above(dp[1], gap, near))
-    rt = max(_first_above(dq[0], gap, near), _first_above(dq[1], gap, near))
-    return sc, tc, rs, rt
 

@@ -7,11 +7,20 @@ import numpy as np
 
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.intersect.clip import MAX_TASKS
-from cagd_wb.core.intersect.subdivision import segment_closest, segment_hits
+from cagd_wb.core.intersect.layout import to_stack
+from cagd_wb.core.intersect.subdivision import STALL_BOXES, segment_closest, segment_hits
+from cagd_wb.core.intersect.tangency import clip_delta, stalled_regions
 from cagd_wb.core.roots import EPS, bernstein_roots
 from cagd_wb.errors import ConvergenceError
 
-__all__ = ["interval_subdivision", "monotone_breaks"]
+__all__ = ["interval_subdivision", "monotone_breaks", "INTERVAL_GAP"]
+
+#: Distance (unit-box units) the curves reach around a contact region cut out of this method's boxes. The box
+#: spanned by the ends of a monotone piece is as large as the piece, so boxes next to a contact of order k separate
+#: only where the curves are farther apart than the boxes are large: about ``0.1 rho / gap`` live boxes remain for
+#: a region of half-width rho, which stays far below the work bound only for a gap this large (1e-5, as for
+#: subdivision's flat pieces, leaves some 2000 at contact order 3).
+INTERVAL_GAP = 1e-3
 
 
 def monotone_breaks(h):
@@ -50,9 +59,15 @@ def _small_hits(ps0, ps1, qt0, qt1, s0, s1, t0, t1, small):
     return (s0 + (s1 - s0) * u)[hit], (t0 + (t1 - t0) * v)[hit]
 
 
-def interval_subdivision(P, Q, small=1e-7, max_tasks=MAX_TASKS, max_levels=80):
+def interval_subdivision(P, Q, small=1e-7, max_tasks=MAX_TASKS, max_levels=80, regions=None):
     """§7.6 on the homogeneous curves P, Q ``(n+1, 3)``: monotone pieces; the ends of a monotone piece span its
-    bounding box; halve by evaluation. Returns candidate ``(s, t)`` arrays."""
+    bounding box; halve by evaluation. Returns candidate ``(s, t)`` arrays.
+
+    With a list ``regions``, tangencies are searched and cut out of the boxes as in
+    :func:`~.subdivision.subdivision` (a sub-range of a monotone piece is monotone, so the cut boxes are
+    boxes of the method again, their ends evaluated anew)."""
+    delta = float(clip_delta(to_stack(P[None]), to_stack(Q[None]))[0])
+    stall = STALL_BOXES
     a0, a1 = _pieces(P)
     b0, b1 = _pieces(Q)
     s0, s1 = np.repeat(a0, b0.size), np.repeat(a1, b0.size)
@@ -76,6 +91,14 @@ def interval_subdivision(P, Q, small=1e-7, max_tasks=MAX_TASKS, max_levels=80):
         s0, s1, t0, t1, ps0, ps1, qt0, qt1 = (x[rest] for x in (s0, s1, t0, t1, ps0, ps1, qt0, qt1))
         if s0.size == 0:
             break
+        if regions is not None and s0.size > stall:
+            cut = stalled_regions(P, Q, s0, s1, t0, t1, delta, regions, INTERVAL_GAP)
+            if cut is not None:
+                s0, s1, t0, t1 = cut
+                ps0, ps1, qt0, qt1 = _ev(P, s0), _ev(P, s1), _ev(Q, t0), _ev(Q, t1)
+            stall = 2 * max(stall, s0.size)
+            if s0.size == 0:
+                break
         if s0.size * 4 > max_tasks:
             raise ConvergenceError(f"interval subdivision exceeded its work bound of {max_tasks} box pairs")
         sm, tm = 0.5 * (s0 + s1), 0.5 * (t0 + t1)

@@ -4,15 +4,16 @@
   (2 rows) are evaluated by the O(n) Bernstein scheme, homogeneous ones (3 rows) by de Casteljau.
 - :func:`tangent_points` (a stack) and :func:`tangent_point` (one candidate): Gauss-Newton on the tangency
   system ``A(s) - B(t) = 0, A'(s) x B'(t) = 0``.
-- :func:`finish`: polish the candidates of one piece pair, drop the false ones, merge duplicates and
-  tangency clusters (the last step of every method).
+
+The last step of every method (``finish``: polish, drop false candidates, one report per contact) is in
+:mod:`.tangency`.
 """
 import numpy as np
 
 from cagd_wb.core.intersect.layout import (bernstein_rows, binomial_scaled, cross, evaluate_d1, evaluate_d2, sine,
                                            to_stack)
 
-__all__ = ["newton", "tangent_points", "tangent_point", "newton_all", "finish", "TANGENT_TOL"]
+__all__ = ["newton", "tangent_points", "tangent_point", "newton_all", "TANGENT_TOL"]
 
 #: Relative angle below which an intersection counts as a tangency.
 TANGENT_TOL = 1e-6
@@ -175,73 +176,3 @@ def tangent_point(P, Q, s, t, steps=30):
     x, _, _ = evaluate_d1(A, s)
     y, _, _ = evaluate_d1(B, t)
     return float(s[0]), float(t[0]), float(np.hypot(*(x - y)[:, 0]))
-
-
-# --- the last step of every method --------------------------------------------------------------------
-def finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=(), polished=None):
-    """Polish candidates of one piece pair (homogeneous ``(n+1, 3)`` curves), drop the false ones, merge
-    duplicates and tangency clusters.
-
-    ``regions`` are contact regions ``(s, t, rho_s, rho_t)`` found by clipping: their centres are tangencies
-    as they are, and candidates polished into a region are that tangency again. Returns ``(s, t, tangent)``
-    arrays, sorted by s. ``polished``: ``(s, t, res, sin)`` of :func:`newton` on the candidates, when done.
-    """
-    s, t, tan = _finish_candidates(P, Q, s, t, res_tol, merge_tol, polished)
-    if not regions:
-        return s, t, tan
-    keep = np.ones(s.size, dtype=bool)
-    for sr, tr, rs, rt in regions:
-        keep &= ~((np.abs(s - sr) <= rs) & (np.abs(t - tr) <= rt))
-    s = np.concatenate([s[keep], [r[0] for r in regions]])
-    t = np.concatenate([t[keep], [r[1] for r in regions]])
-    tan = np.concatenate([tan[keep], np.ones(len(regions), dtype=bool)])
-    order = np.lexsort((t, s))
-    return s[order], t[order], tan[order]
-
-
-def _finish_candidates(P, Q, s, t, res_tol, merge_tol, polished=None):
-    if s.size == 0:
-        return np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
-    if polished is None:
-        polished = newton_all([(P, Q, s, t)])[0]
-    s, t, res, sin = (x.copy() for x in polished)
-    good = res <= res_tol
-    # Newton converges only linearly onto a tangency (a double root, singular Jacobian): a candidate left short
-    # with nearly parallel tangents gets the tangency system instead.
-    near = ~good & (sin <= 1e-2) & (res <= 1e-4)
-    for k in np.flatnonzero(near):
-        ss, tt, r = tangent_point(P, Q, s[k], t[k])
-        if r <= res_tol:
-            s[k], t[k], sin[k], good[k] = ss, tt, 0.0, True
-    s, t, sin = s[good], t[good], sin[good]
-    if s.size == 0:
-        return s, t, np.zeros(0, dtype=bool)
-    tan = sin <= TANGENT_TOL
-    order = np.lexsort((t, s))
-    return _merge(P, Q, s[order], t[order], tan[order], res_tol, merge_tol)
-
-
-def _merge(P, Q, s, t, tan, res_tol, merge_tol):
-    """Merge sorted candidates closer than ``merge_tol`` (1e-5 around tangencies: tangent candidates cluster
-    within the width where the curves stay closer than rounding); a cluster with a tangency is solved once
-    more on the tangency system from its median candidate."""
-    out_s, out_t, out_tan = [], [], []
-    i = 0
-    while i < s.size:
-        j = i + 1
-        while j < s.size:
-            tol = 1e-5 if (tan[i:j].any() or tan[j]) else merge_tol
-            if abs(s[j] - s[j - 1]) > tol or abs(t[j] - t[i]) > tol:
-                break
-            j += 1
-        if tan[i:j].any():
-            k = i + int(np.argmin(np.abs(s[i:j] - np.median(s[i:j]))))
-            ss, tt, r = tangent_point(P, Q, s[k], t[k])
-            if r <= res_tol:
-                out_s.append(ss), out_t.append(tt), out_tan.append(True)
-            else:
-                out_s.append(s[k]), out_t.append(t[k]), out_tan.append(True)
-        else:
-            out_s.append(s[i]), out_t.append(t[i]), out_tan.append(False)
-        i = j
-    return np.array(out_s), np.array(out_t), np.array(out_tan, dtype=bool)

@@ -21,7 +21,8 @@ from cagd_wb.core.intersect.exact import polish_on_end, polish_stack, residual_n
 from cagd_wb.core.intersect.implicit import implicit_candidates
 from cagd_wb.core.intersect.interval_method import interval_subdivision
 from cagd_wb.core.intersect.layout import sine, to_stack
-from cagd_wb.core.intersect.newton import finish, newton, newton_all
+from cagd_wb.core.intersect.newton import newton, newton_all
+from cagd_wb.core.intersect.tangency import finish
 from cagd_wb.core.intersect.overlaps import drop_in_overlaps, join_ranges, piece_overlaps, sub_ranges
 from cagd_wb.core.intersect.pairs import box_pairs, maybe_overlapping, piece_boxes
 from cagd_wb.core.intersect.subdivision import subdivision
@@ -70,8 +71,8 @@ class Intersections:
 
 # --- candidates of the piece pairs ----------------------------------------------------------------------
 def _pair_candidates(P, Q, method, max_tasks):
-    """``(s, t, regions)``: candidate parameters of one normalized piece pair, and (clipping only) the contact
-    regions found on the way, ``[(s, t, rho_s, rho_t)]``."""
+    """``(s, t, regions)``: candidate parameters of one normalized piece pair, and the contact regions that the
+    method found on the way (clipping, subdivision, interval), ``[(s, t, rho_s, rho_t)]``."""
     if method == "clip" or method == "implicit":
         if method == "implicit":
             s, t, on_curve = implicit_candidates(P, Q)
@@ -81,9 +82,12 @@ def _pair_candidates(P, Q, method, max_tasks):
         regions = []
         _, s, t, _ = clip_engine(to_stack(P[None]), to_stack(Q[None]), max_tasks=max_tasks, regions=regions)
         return s, t, [r[1:] for r in regions]
+    regions = []
     if method == "subdivision":
-        return subdivision(P, Q, max_tasks=max_tasks) + ([],)
-    return interval_subdivision(P, Q, max_tasks=max_tasks) + ([],)
+        s, t = subdivision(P, Q, max_tasks=max_tasks, regions=regions)
+    else:
+        s, t = interval_subdivision(P, Q, max_tasks=max_tasks, regions=regions)
+    return s, t, [r[1:] for r in regions]
 
 
 def _all_candidates(pairs, method, max_tasks):

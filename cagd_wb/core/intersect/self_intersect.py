@@ -8,7 +8,7 @@ from cagd_wb.core import bernstein as bn
 from cagd_wb.core.intersect.clip import clip_engine
 from cagd_wb.core.intersect.curves import as_curve, box_meet, normalize, normalizer
 from cagd_wb.core.intersect.layout import to_stack
-from cagd_wb.core.intersect.newton import finish
+from cagd_wb.core.intersect.tangency import finish
 from cagd_wb.core.intersect.overlaps import piece_overlaps
 from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import GeometryError

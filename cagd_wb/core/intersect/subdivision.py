@@ -8,11 +8,18 @@ Public names: :func:`subdivision`, :func:`segment_hits`, :func:`segment_closest`
 import numpy as np
 
 from cagd_wb.core.intersect.clip import MAX_TASKS
-from cagd_wb.core.intersect.layout import cross, halves, to_stack
+from cagd_wb.core.intersect.layout import cross, halves, segment, to_stack
+from cagd_wb.core.intersect.tangency import clip_delta, stalled_regions
 from cagd_wb.core.roots import EPS
 from cagd_wb.errors import ConvergenceError
 
-__all__ = ["subdivision", "segment_hits", "segment_closest", "flatness"]
+__all__ = ["subdivision", "segment_hits", "segment_closest", "flatness", "STALL_BOXES", "BOX_GAP"]
+
+#: Live box pairs of one curve pair above which the box engines (subdivision, interval) look for tangencies.
+STALL_BOXES = 32
+#: Distance (unit-box units) the curves reach around a contact region cut out of a box engine's boxes: boxes
+#: separate only once they are smaller than the curves' distance, so the region reaches farther than clipping's.
+BOX_GAP = 1e-5
 
 
 def segment_hits(p0, p1, q0, q1):
@@ -77,10 +84,18 @@ def _flat_hits(xp, xq, s0, s1, t0, t1, flat):
     return (s0 + (s1 - s0) * u)[hit], (t0 + (t1 - t0) * v)[hit]
 
 
-def subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60):
+def subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60, regions=None):
     """§7.5 on the homogeneous curves P, Q ``(n+1, 3)``: boxes of the control polygons; halve both curves;
-    flat pieces meet as line segments. Returns candidate ``(s, t)`` arrays."""
+    flat pieces meet as line segments. Returns candidate ``(s, t)`` arrays.
+
+    With a list ``regions``, once more than ``STALL_BOXES`` box pairs are live (near a tangency the boxes keep
+    meeting over the width where the curves are closer than the boxes are large), the boxes seed the tangency
+    search of :func:`~.tangency.stalled_regions`: each contact region found is appended as ``(0, s, t, rho_s,
+    rho_t)`` and cut out of the boxes, which are segmented anew from the curves."""
     cp, cq = to_stack(P[None]), to_stack(Q[None])
+    P0, Q0 = cp, cq
+    delta = float(clip_delta(cp, cq)[0])
+    stall = STALL_BOXES
     s0, s1 = np.zeros(1), np.ones(1)
     t0, t1 = np.zeros(1), np.ones(1)
     out_s, out_t = [], []
@@ -102,6 +117,15 @@ def subdivision(P, Q, flat=1e-7, max_tasks=MAX_TASKS, max_levels=60):
         cp, cq, s0, s1, t0, t1 = (x[..., rest] for x in (cp, cq, s0, s1, t0, t1))
         if s0.size == 0:
             break
+        if regions is not None and s0.size > stall:
+            cut = stalled_regions(P, Q, s0, s1, t0, t1, delta, regions, BOX_GAP)
+            if cut is not None:
+                s0, s1, t0, t1 = cut
+                cp = segment(np.repeat(P0, s0.size, axis=2), s0, s1)
+                cq = segment(np.repeat(Q0, s0.size, axis=2), t0, t1)
+            stall = 2 * max(stall, s0.size)
+            if s0.size == 0:
+                break
         if s0.size * 4 > max_tasks:
             raise ConvergenceError(f"Bézier subdivision exceeded its work bound of {max_tasks} sub-curve pairs")
         pl, pr = halves(cp)
