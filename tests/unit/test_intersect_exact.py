@@ -19,7 +19,7 @@ from strategies import examples
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
-from cagd_wb.core.intersect import exact_points, intersections
+from cagd_wb.core.intersect import METHODS, exact_points, intersections
 from cagd_wb.core.intersect.exact import compensated_de_casteljau
 from fractions import Fraction
 
@@ -168,15 +168,18 @@ def graph(pw, deg, rot):
     return BezierCurve(pts @ np.array([[c, s], [-s, c]]))
 
 
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("k", [1, 2, 3, 4])
 @pytest.mark.parametrize("crossing", [None, 0.75, 0.2])
-def test_tangency_of_order_k(k, crossing):
+def test_tangency_of_order_k(k, crossing, method):
     """g = f + c (x - x0)^(k+1) [(x - x1)] touches f with contact order k at x0 (and crosses it at x1).
 
-    Reported once with its order. Accuracy: the curves stay within the clipping's rounding band (100 delta,
-    delta = 64 eps times the unit box) of each other where c' |u|^(k+1) <= 6400 eps (c' >= c |x0 - x1| >= 0.28
-    here, or c), so the centre of that band is known to rho = (6400 eps / c')^(1/(k+1)): the stated accuracy
-    eps^(1/(k+1)) up to that constant."""
+    Reported once with its order, by every method (each routes its stalled boxes or candidate clusters through
+    the shared contact regions of cagd_wb.core.intersect.tangency). Accuracy: every method centres the contact
+    in the band where the curves stay within the rounding band (100 delta, delta = 64 eps times the unit box)
+    of each other, i.e. where c' |u|^(k+1) <= 6400 eps (c' >= c |x0 - x1| >= 0.28 here, or c), so the centre of
+    that band is known to rho = (6400 eps / c')^(1/(k+1)): the stated accuracy eps^(1/(k+1)) up to that
+    constant."""
     rng = np.random.default_rng(k)
     f = rng.uniform(-0.5, 0.5, 4)
     x0, c = 0.4, 0.8
@@ -185,7 +188,9 @@ def test_tangency_of_order_k(k, crossing):
         d = npoly.polymul(d, [-crossing, 1.0])
     g = npoly.polyadd(f, c * d)
     deg = max(len(f), len(g)) - 1
-    res = intersections(graph(f, deg, 0.3), graph(g, deg, 0.3))
+    # Implicitization takes a first curve of degree <= 5 (§7.4): f is a cubic, so curve 1 is f at its own degree
+    # (graph() spaces x evenly, so the curve and its parametrization are the same at any degree).
+    res = intersections(graph(f, 3 if method == "implicit" else deg, 0.3), graph(g, deg, 0.3), method=method)
     cprime = c * (abs(x0 - crossing) if crossing is not None else 1.0)
     rho = (6400 * EPS / cprime) ** (1.0 / (k + 1))
     tangent = np.flatnonzero(res.tangent)
@@ -198,15 +203,18 @@ def test_tangency_of_order_k(k, crossing):
         assert abs(res.params[crossings[0], 0] - crossing) <= 1e-12
 
 
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("roots", [(0.4, 0.45), (0.4, 0.5, 0.6), (0.4, 0.41)])
-def test_clustered_tangencies(roots):
-    """g = f + 5 prod (x - x_i)^2: a simple tangency (order 1) at each x_i, reported once each."""
+def test_clustered_tangencies(roots, method):
+    """g = f + 5 prod (x - x_i)^2: a simple tangency (order 1) at each x_i, reported once each, by every method
+    (the box methods meet humps only 3e-9 high between the contacts at 0.4 and 0.41)."""
     f = np.random.default_rng(1).uniform(-0.5, 0.5, 4)
     d = np.array([1.0])
     for r in roots:
         d = npoly.polymul(d, npoly.polypow([-r, 1.0], 2))
     g = npoly.polyadd(f, 5 * d)
-    res = intersections(graph(f, len(g) - 1, 0.2), graph(g, len(g) - 1, 0.2))
+    first = 3 if method == "implicit" else len(g) - 1  # curve 1 of degree <= 5 for implicitization (§7.4)
+    res = intersections(graph(f, first, 0.2), graph(g, len(g) - 1, 0.2), method=method)
     assert len(res) == len(roots) and np.all(res.contact == 1)
     # Order 1 between humps as low as 5 (0.005)^4 = 3e-9: rho = (6400 eps / (5 min gap^2))^(1/2) per the above.
     gap = min(np.diff(roots)) if len(roots) > 1 else 1.0

@@ -116,7 +116,7 @@ def clip_engine(P, Q, ptol=PTOL, max_tasks=MAX_TASKS, max_rounds=MAX_ROUNDS, rai
     Returns ``(pair, s, t, hard)``: candidate boxes' centres (local parameters on [0, 1]) and a boolean array
     of the pairs that exceeded the work bound (only when ``raise_on_work`` is False). With a list ``regions``,
     stalled boxes are searched for tangencies (:func:`contact_regions`) and each contact region found is
-    appended as ``(pair, s, t, rho_s, rho_t)`` and cut out of the pair's boxes. ``delta`` (the fat lines'
+    appended as ``(pair, s, t, s_a, s_b, t_a, t_b)`` and cut out of the pair's boxes. ``delta`` (the fat lines'
     rounding margin) defaults to :func:`clip_delta` of the whole stack.
     """
     K = P.shape[2]

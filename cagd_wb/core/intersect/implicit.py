@@ -13,10 +13,12 @@ from cagd_wb.core.intersect.overlaps import project_param
 from cagd_wb.core.roots import EPS, bernstein_roots
 from cagd_wb.errors import DegreeError
 
-__all__ = ["implicit_matrix_forms", "implicit_candidates", "MAX_IMPLICIT_DEGREE"]
+__all__ = ["implicit_matrix_forms", "implicit_candidates", "MAX_IMPLICIT_DEGREE", "MAX_CONTACT"]
 
 #: Highest degree of the first curve that implicitization handles reliably in double precision (§7.4).
 MAX_IMPLICIT_DEGREE = 5
+#: Highest derivative of the resultant whose roots are candidates (contact orders up to 4 found).
+MAX_CONTACT = 4
 
 
 def implicit_matrix_forms(h):
@@ -80,6 +82,25 @@ def _inversion(P, forms, q):
     return project_param(P, q[:2] / q[2])
 
 
+def _root_candidates(g):
+    """Candidate t values from the Bernstein polynomial g: its roots, and the roots of its derivatives up to
+    order ``MAX_CONTACT`` (a contact of order k is a root of multiplicity k + 1, which rounding of the
+    determinant may split into a cluster or lift off the axis; its k-th derivative still has a simple root
+    nearby). False candidates are dropped by Newton's method on the curves (:func:`~.tangency.finish`)."""
+    rtol = 1e3 * g.size * EPS
+    ts, _ = bernstein_roots(g, multiplicities=True, rtol=rtol)
+    out = [np.asarray(ts, dtype=float)]
+    d = g
+    for _ in range(MAX_CONTACT):
+        if d.size <= 2:
+            break
+        d = bn.hodograph(d)
+        if not np.any(d):
+            break
+        out.append(np.asarray(bernstein_roots(d), dtype=float))
+    return np.unique(np.concatenate(out))
+
+
 def implicit_candidates(P, Q):
     """``(s, t, on_curve)``: §7.4 / §17.8 on the homogeneous curves P (degree <= 5) and Q; ``on_curve`` True
     when Q lies on P's algebraic curve (every t is a root: the caller decides by clipping)."""
@@ -92,10 +113,8 @@ def implicit_candidates(P, Q):
     g = _poly_det(M)
     if not np.any(np.abs(g) > 1e-13 * np.abs(g).max(initial=0.0)) or not np.any(g):
         return np.zeros(0), np.zeros(0), True  # the second curve lies on the first one's algebraic curve
-    rtol = 1e3 * g.size * EPS
-    ts, _ = bernstein_roots(g, multiplicities=True, rtol=rtol)
     s_out, t_out = [], []
-    for t in ts:
+    for t in _root_candidates(g):
         s = _inversion(P, forms, bn.de_casteljau(Q, t))
         if -1e-7 <= s <= 1 + 1e-7:
             s_out.append(min(max(s, 0.0), 1.0))

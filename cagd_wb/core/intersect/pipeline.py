@@ -72,7 +72,7 @@ class Intersections:
 # --- candidates of the piece pairs ----------------------------------------------------------------------
 def _pair_candidates(P, Q, method, max_tasks):
     """``(s, t, regions)``: candidate parameters of one normalized piece pair, and the contact regions that the
-    method found on the way (clipping, subdivision, interval), ``[(s, t, rho_s, rho_t)]``."""
+    method found on the way (clipping, subdivision, interval), ``[(s, t, s_a, s_b, t_a, t_b)]``."""
     if method == "clip" or method == "implicit":
         if method == "implicit":
             s, t, on_curve = implicit_candidates(P, Q)

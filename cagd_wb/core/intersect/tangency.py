@@ -15,7 +15,7 @@ One implementation serves them all:
 - :func:`finish`: polish the candidates of one piece pair, drop the false ones, merge duplicates, and report
   each contact region once (the last step of every method).
 
-Public names: :func:`contact_regions`, :func:`cut_box`, :func:`cut_regions`, :func:`stalled_regions`,
+Public names: :func:`contact_regions`, :func:`in_region`, :func:`cut_box`, :func:`cut_regions`, :func:`stalled_regions`,
 :func:`candidate_regions`, :func:`finish`, :func:`clip_delta`, ``CONTACT_WIDTH``, ``CONTACT_GAP``,
 ``STALL_SEEDS``.
 """
@@ -23,11 +23,11 @@ import math
 
 import numpy as np
 
-from cagd_wb.core.intersect.layout import evaluate_d1, to_stack
-from cagd_wb.core.intersect.newton import TANGENT_TOL, newton_all, tangent_point, tangent_points
+from cagd_wb.core.intersect.layout import evaluate_d1, sine, to_stack
+from cagd_wb.core.intersect.newton import TANGENT_TOL, newton, newton_all, tangent_point, tangent_points
 from cagd_wb.core.roots import EPS
 
-__all__ = ["contact_regions", "cut_box", "cut_regions", "stalled_regions", "candidate_regions", "finish",
+__all__ = ["contact_regions", "in_region", "cut_box", "cut_regions", "stalled_regions", "candidate_regions", "finish",
            "clip_delta", "CONTACT_WIDTH", "CONTACT_GAP", "STALL_SEEDS"]
 
 #: Parameter width below which a stalled sub-pair is searched for a tangency.
@@ -138,8 +138,8 @@ def _level_offset(d, level):
 
 
 def contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=(), gap=CONTACT_GAP):
-    """Tangencies in the stalled boxes of the pairs ``(P[..., pid], Q[..., pid])``: ``[(pair, s, t, rho_s,
-    rho_t)]``, one per contact region.
+    """Tangencies in the stalled boxes of the pairs ``(P[..., pid], Q[..., pid])``: ``[(pair, s, t, s_a, s_b,
+    t_a, t_b)]``, one per contact region ``[s_a, s_b] x [t_a, t_b]`` around the point ``(s, t)``.
 
     The tangency system (:func:`~.newton.tangent_points`) locates a point of the region; since a contact of
     order k is only determined to eps^(1/(k+1)), the point is then centred in the parameter range where the
@@ -154,15 +154,15 @@ def contact_regions(P, Q, pid, s0, s1, t0, t1, delta, known=(), gap=CONTACT_GAP)
     regions = []
     for i in np.flatnonzero(ok):
         k = int(pid[i])
-        if any(r[0] == k and abs(r[1] - s[i]) <= r[3] and abs(r[2] - t[i]) <= r[4] for r in list(known) + regions):
+        if any(r[0] == k and in_region(r[1:], s[i], t[i]) for r in list(known) + regions):
             continue
         regions.append((k,) + _region(P[..., k], Q[..., k], float(s[i]), float(t[i]), delta, gap))
     return regions
 
 
 def _region(A, B, si, ti, delta, gap=CONTACT_GAP):
-    """``(s, t, rho_s, rho_t)``: the contact point at ``(si, ti)`` centred in its region, and the region's
-    half-widths (see :func:`contact_regions`)."""
+    """``(s, t, s_a, s_b, t_a, t_b)``: the contact point at ``(si, ti)`` centred in its region, and the region's
+    bounds on each curve, each side reaching as far as its own distances allow (see :func:`contact_regions`)."""
     _, dx, _ = evaluate_d1(A[:, :, None], np.array([si]))
     _, dy, _ = evaluate_d1(B[:, :, None], np.array([ti]))
     sign = 1.0 if float(dx[:, 0] @ dy[:, 0]) >= 0 else -1.0
@@ -172,29 +172,28 @@ def _region(A, B, si, ti, delta, gap=CONTACT_GAP):
     sc = min(max(si + 0.5 * (_level_offset(dp[0], near) - _level_offset(dp[1], near)), 0.0), 1.0)
     tc = min(max(ti + 0.5 * (_level_offset(dq[0], near) - _level_offset(dq[1], near)), 0.0), 1.0)
     gap = max(gap, 1e4 * delta)
-    return sc, tc, _half_width(dp, gap, near), _half_width(dq, gap, near)
+    return (sc, tc, si - _first_above(dp[1], gap, near), si + _first_above(dp[0], gap, near),
+            ti - _first_above(dq[1], gap, near), ti + _first_above(dq[0], gap, near))
 
 
-def _half_width(d, gap, near):
-    """Half-width of a symmetric region from the distances (2, H) sampled on both sides: the smaller of the
-    sides that exist, so that the region crosses no hump before a neighbouring contact on either side."""
-    widths = [w for w in (_first_above(d[0], gap, near), _first_above(d[1], gap, near)) if w > 0.0]
-    return min(widths) if widths else 0.0
+def in_region(r, s, t):
+    """Whether ``(s, t)`` (numbers or arrays) lies in the region ``r = (s, t, s_a, s_b, t_a, t_b)``."""
+    return (r[2] <= s) & (s <= r[3]) & (r[4] <= t) & (t <= r[5])
 
 
 def cut_regions(pid, s0, s1, t0, t1, found):
-    """The boxes ``(pid, s0, s1, t0, t1, src)`` left after cutting every region ``(pair, s, t, rho_s, rho_t)``
+    """The boxes ``(pid, s0, s1, t0, t1, src)`` left after cutting every region ``(pair, s, t, s_a, ..., t_b)``
     of ``found`` out of its pair's boxes (:func:`cut_box`); ``src`` is where each box comes from (-1: new)."""
     boxes = (pid, s0, s1, t0, t1, np.arange(pid.size))
-    for k, sc, tc, rs, rt in found:
-        boxes = cut_box(*boxes, k, sc - rs, sc + rs, tc - rt, tc + rt)
+    for k, _, _, sa, sb, ta, tb in found:
+        boxes = cut_box(*boxes, k, sa, sb, ta, tb)
     return boxes
 
 
 def stalled_regions(P, Q, s0, s1, t0, t1, delta, regions, gap):
     """The box engines' tangency step on one pair of homogeneous curves ``(n+1, 3)``: boxes narrower than
     ``CONTACT_WIDTH`` (at most ``STALL_SEEDS`` of them, spread over the boxes in order of s) seed
-    :func:`contact_regions`; regions found are appended to ``regions`` as ``(0, s, t, rho_s, rho_t)`` and cut
+    :func:`contact_regions`; regions found are appended to ``regions`` as ``(0, s, t, s_a, s_b, t_a, t_b)`` and cut
     out of the boxes. Returns the boxes ``(s0, s1, t0, t1)`` after the cuts, or None when nothing was found."""
     small = np.flatnonzero((s1 - s0 <= CONTACT_WIDTH) & (t1 - t0 <= CONTACT_WIDTH))
     if small.size == 0:
@@ -205,6 +204,7 @@ def stalled_regions(P, Q, s0, s1, t0, t1, delta, regions, gap):
     A, B = to_stack(P[None]), to_stack(Q[None])
     zero = np.zeros(small.size, dtype=int)
     found = contact_regions(A, B, zero, s0[small], s1[small], t0[small], t1[small], delta, regions, gap)
+    found += _shallow_regions(A, B, s0[small], s1[small], t0[small], t1[small], delta, list(regions) + found, gap)
     if not found:
         return None
     regions.extend(found)
@@ -212,15 +212,41 @@ def stalled_regions(P, Q, s0, s1, t0, t1, delta, regions, gap):
     return s0, s1, t0, t1
 
 
+def _shallow_regions(A, B, s0, s1, t0, t1, delta, known, gap):
+    """Regions ``[(0, s, t, s_a, s_b, t_a, t_b)]`` of shallow crossings (sine of the angle below 1e-2) that
+    Newton's method (:func:`~.newton.newton`) reaches from the boxes ``[s0, s1] x [t0, t1]`` of the single pair
+    of stacks ``A``, ``B``: a box engine needs about 1/angle boxes to isolate such a crossing, as it does next
+    to a contact. The region's point is the crossing (the distance grows alike on both sides), its contact order
+    is 0 (:mod:`.contact`), and the pipeline polishes it as any crossing."""
+    k = s0.size
+    s, t, res, dx, dy = newton(np.repeat(A, k, axis=2), np.repeat(B, k, axis=2), 0.5 * (s0 + s1), 0.5 * (t0 + t1))
+    ws, wt = s1 - s0, t1 - t0
+    ok = (res <= 1e3 * delta) & (sine(dx, dy) <= 1e-2) & (s >= s0 - ws) & (s <= s1 + ws) & (t >= t0 - wt) & \
+        (t <= t1 + wt)
+    out = []
+    for i in np.flatnonzero(ok):
+        if any(in_region(r[1:], s[i], t[i]) for r in list(known) + out):
+            continue
+        out.append((0,) + _region(A[..., 0], B[..., 0], float(s[i]), float(t[i]), delta, gap))
+    return out
+
+
 def candidate_regions(P, Q, s, t, delta, known=(), gap=CONTACT_GAP):
-    """Contact regions ``[(s, t, rho_s, rho_t)]`` of the tangent candidates ``(s, t)`` of one pair of
+    """Contact regions ``[(s, t, s_a, s_b, t_a, t_b)]`` of the tangent candidates ``(s, t)`` of one pair of
     homogeneous curves ``(n+1, 3)`` that lie in no region of ``known`` (nor of one found before them): a cluster
     of candidates around one contact (a box engine's flat pieces, a multiple root of the resultant) gives one
-    region, centred as in :func:`contact_regions`."""
-    A, B = to_stack(P[None])[..., 0], to_stack(Q[None])[..., 0]
+    region, centred as in :func:`contact_regions`. The candidates are taken in order of the sine of the angle
+    between the tangents (it falls like h^k towards a contact of order k), so the one nearest the contact
+    point seeds its region and the others of the cluster fall inside it."""
+    A, B = to_stack(P[None]), to_stack(Q[None])
+    s, t = np.asarray(s, float), np.asarray(t, float)
+    _, dx, _ = evaluate_d1(np.repeat(A, s.size, axis=2), s)
+    _, dy, _ = evaluate_d1(np.repeat(B, t.size, axis=2), t)
+    order = np.argsort(sine(dx, dy), kind="stable")
+    A, B = A[..., 0], B[..., 0]
     out = []
-    for si, ti in zip(np.asarray(s, float).tolist(), np.asarray(t, float).tolist()):
-        if any(abs(r[0] - si) <= r[2] and abs(r[1] - ti) <= r[3] for r in list(known) + out):
+    for si, ti in zip(s[order].tolist(), t[order].tolist()):
+        if any(in_region(r, si, ti) for r in list(known) + out):
             continue
         out.append(_region(A, B, si, ti, delta, gap))
     return out
@@ -230,7 +256,7 @@ def finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=(), polished=None):
     """Polish candidates of one piece pair (homogeneous ``(n+1, 3)`` curves), drop the false ones, merge
     duplicates and tangency clusters.
 
-    ``regions`` are contact regions ``(s, t, rho_s, rho_t)`` found by the method (clipping, subdivision,
+    ``regions`` are contact regions ``(s, t, s_a, s_b, t_a, t_b)`` found by the method (clipping, subdivision,
     interval): their centres are tangencies as they are, and candidates polished into a region are that
     tangency again. Tangent candidates outside them get their own regions (:func:`candidate_regions`), so a
     cluster of candidates around one contact, whichever method found them, is reported once, at the region's
@@ -244,8 +270,8 @@ def finish(P, Q, s, t, res_tol, merge_tol=1e-9, regions=(), polished=None):
     if not regions:
         return s, t, tan
     keep = np.ones(s.size, dtype=bool)
-    for sr, tr, rs, rt in regions:
-        keep &= ~((np.abs(s - sr) <= rs) & (np.abs(t - tr) <= rt))
+    for r in regions:
+        keep &= ~in_region(r, s, t)
     s = np.concatenate([s[keep], [r[0] for r in regions]])
     t = np.concatenate([t[keep], [r[1] for r in regions]])
     tan = np.concatenate([tan[keep], np.ones(len(regions), dtype=bool)])
