@@ -86,29 +86,79 @@ class _Run:
         self.start, self.end = start, end
         self.tm, self.rho = _density(self.grid, v, self.degree)
         mean = float(np.mean(self.rho)) if self.rho.size else 1.0
-        self.weights, self.cums = [], []
+        weights, grids, cums = [], [], []
         for a, b in zip(self.cuts[:-1], self.cuts[1:]):
             sel = (self.tm >= a) & (self.tm <= b)
             w = trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else mean * (b - a)
-            self.weights.append(max(w, 1e-300))
+            weights.append(max(w, 1e-300))
             tm, rho = (self.tm[sel], self.rho[sel]) if sel.sum() > 1 else (np.array([a, b]), np.ones(2))
-            self.cums.append(_cumulative(tm, rho, a, b))
+            grid, cum = _cumulative(tm, rho, a, b)
+            grids.append(grid)
+            cums.append(cum)
+        self._set_tables(weights, grids, cums)
+
+    def _set_tables(self, weights, grids, cums):
+        """The per-cut cumulative densities stacked for :meth:`knots`: ``grid``/``cum`` of every cut one after
+        the other, a search key ``cut + cum / cum[-1]`` nondecreasing over the run, each cut's first row."""
+        self.weights = weights
+        self.total = sum(weights)
+        self.wt = np.array(weights)
+        sizes = np.array([g.size for g in grids])
+        self.first = np.concatenate([[0], np.cumsum(sizes)])
+        self.cat_grid = np.concatenate(grids)
+        self.cat_cum = np.concatenate(cums)
+        self.cut_total = np.array([c[-1] for c in cums])
+        cut = np.repeat(np.arange(sizes.size), sizes)
+        self.key = cut + self.cat_cum / self.cut_total[cut]
+        self.forced_t = np.repeat([t for t, _ in self.forced], [m for _, m in self.forced]).astype(float)
 
     def knots(self, n):
-        """Interior knots (with multiplicity) for about n spans."""
-        total = sum(self.weights)
-        counts = [max(1, int(round(n * w / total))) for w in self.weights]
-        interior = []
-        for i, (grid, cum) in enumerate(self.cums):
-            if counts[i] > 1:       # ``counts[i] - 1`` knots with equal integrals of the density between them
-                interior.append(np.interp(np.linspace(0.0, cum[-1], counts[i] + 1)[1:-1], cum, grid))
-            if i < len(self.forced):
-                interior.append(np.full(self.forced[i][1], self.forced[i][0]))
-        return np.sort(np.concatenate(interior)) if interior else np.array([]), sum(counts)
+        """Interior knots (with multiplicity) for about n spans (see :func:`_stacked_knots`)."""
+        k = _stacked_knots([self], [n])[0]
+        return k[self.degree + 1:-self.degree - 1], int(np.maximum(1, np.rint(n * self.wt / self.total)).sum())
 
     def clamped_knots(self, n):
-        p = self.degree
-        return np.concatenate([[self.lo] * (p + 1), self.knots(n)[0], [self.hi] * (p + 1)])
+        return _stacked_knots([self], [n])[0]
+
+
+def _stacked_knots(runs, ns):
+    """Clamped knot vectors of run ``runs[i]`` for about ``ns[i]`` spans, all at once: ``counts - 1`` knots on
+    every cut with equal integrals of the density between them (``np.interp`` of ``linspace(0, cum[-1],
+    counts + 1)[1:-1]`` on the cut's cumulative density: the same formula, on every cut of every run in one
+    pass), the forced knots, and ``p + 1`` copies of each end."""
+    p = runs[0].degree
+    ncut = np.array([r.wt.size for r in runs])
+    wt = np.concatenate([r.wt for r in runs])
+    nreq = np.repeat(np.asarray(ns, dtype=float), ncut)
+    counts = np.maximum(1, np.rint(nreq * wt / np.repeat([r.total for r in runs], ncut))).astype(int)
+    sizes = np.concatenate([np.diff(r.first) for r in runs])
+    first = np.concatenate([[0], np.cumsum(sizes)])
+    grid = np.concatenate([r.cat_grid for r in runs])
+    cum = np.concatenate([r.cat_cum for r in runs])
+    cut_total = np.concatenate([r.cut_total for r in runs])
+    row_cut = np.repeat(np.arange(sizes.size), sizes)
+    key = row_cut + cum / cut_total[row_cut]
+    many = np.flatnonzero(counts > 1)
+    c = counts[many]
+    cut = np.repeat(many, c - 1)
+    j = np.arange(cut.size) - np.repeat(np.cumsum(c - 1) - (c - 1), c - 1) + 1
+    q = j * np.repeat(cut_total[many] / c, c - 1) + 0.0
+    k = np.searchsorted(key, cut + q / cut_total[cut], side="right") - 1
+    k = np.minimum(np.maximum(k, first[cut]), first[cut + 1] - 2)
+    x0, x1, y0, y1 = cum[k], cum[k + 1], grid[k], grid[k + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        val = np.where(x1 > x0, (y1 - y0) / (x1 - x0) * (q - x0) + y0, y0)
+    req_of_cut = np.repeat(np.arange(len(runs)), ncut)
+    lo = np.repeat([r.lo for r in runs], p + 1)
+    hi = np.repeat([r.hi for r in runs], p + 1)
+    forced = [r.forced_t for r in runs]
+    vals = np.concatenate([val, lo, hi] + forced)
+    req = np.concatenate([req_of_cut[cut], np.repeat(np.arange(len(runs)), p + 1),
+                          np.repeat(np.arange(len(runs)), p + 1)]
+                         + [np.full(f.size, i) for i, f in enumerate(forced)])
+    order = np.lexsort((vals, req))
+    per = np.bincount(req, minlength=len(runs))
+    return np.split(vals[order], np.cumsum(per)[:-1])
 
 
 def _make_runs(oc, bounds, forced, degree):
@@ -140,15 +190,14 @@ def _fit_stack(oc, runs, knots):
     poff = np.concatenate([[0], np.cumsum(counts)])
     foff = np.concatenate([[0], np.cumsum(counts - 2)])
     K = np.concatenate(knots)
-    breaks = [np.unique(k) for k in knots]
     # Samples: Gauss-Legendre-like interior points in every span; checks at 4p+5 points a span and its end.
     g = np.linspace(0, 1, 2 * p + 4)[1:-1]
     gc = np.linspace(0, 1, 4 * p + 6)[1:]
-    ts = [(br[:-1, None] + np.diff(br)[:, None] * g[None, :]).ravel() for br in breaks]
-    cs = [(br[:-1, None] + np.diff(br)[:, None] * gc[None, :]).ravel() for br in breaks]
-    run_t = np.repeat(np.arange(R), [x.size for x in ts])
-    run_c = np.repeat(np.arange(R), [x.size for x in cs])
-    ts, cs = np.concatenate(ts), np.concatenate(cs)
+    lo, width, run_s = _stacked_spans(K, koff)
+    ts = (lo[:, None] + width[:, None] * g[None, :]).ravel()
+    cs = (lo[:, None] + width[:, None] * gc[None, :]).ravel()
+    run_t = np.repeat(run_s, g.size)
+    run_c = np.repeat(run_s, gc.size)
     vals = oc.derivatives(np.concatenate([ts, cs]), 0)[0][:, :2]
     target, exact = vals[:ts.size], vals[ts.size:]
     start = np.array([r.start for r in runs])
@@ -177,6 +226,17 @@ def _fit_stack(oc, runs, knots):
     worst = np.zeros(R)
     np.maximum.at(worst, run_c, err)
     return poles, worst
+
+
+def _stacked_spans(K, koff):
+    """The nonempty spans of stacked knot vectors (vector r is ``K[koff[r]:koff[r + 1]]``): their left ends,
+    widths and vectors, as ``np.unique`` of each vector and its differences."""
+    run = np.repeat(np.arange(koff.size - 1), np.diff(koff))
+    keep = np.ones(K.size, dtype=bool)
+    keep[1:] = (K[1:] != K[:-1]) | (run[1:] != run[:-1])
+    br, rb = K[keep], run[keep]
+    inner = rb[1:] == rb[:-1]
+    return br[:-1][inner], (br[1:] - br[:-1])[inner], rb[:-1][inner]
 
 
 def _banded_lstsq(cols, vals, rhs, n, blocks=None):
@@ -360,7 +420,7 @@ class _Fits:
         """``requests``: ``[(run, n)]``; fits the pairs not in the cache (one :func:`_fit_stack`)."""
         todo = sorted({(r, n) for r, n in requests if n not in self.cache[r]})
         if todo:
-            knots = [self.runs[r].clamped_knots(n) for r, n in todo]
+            knots = _stacked_knots([self.runs[r] for r, _ in todo], [n for _, n in todo])
             poles, errs = _fit_stack(self.oc, [self.runs[r] for r, _ in todo], knots)
             for (r, n), k, pl, er in zip(todo, knots, poles, errs):
                 self.cache[r][n] = (k, pl, float(er))

@@ -154,7 +154,7 @@ def chain_crossings(elements, closed=False):
             jobs.append((i, j, 0.0, 1.0, 0.0, 1.0, spans[i][3], spans[j][3]))
     for (at_end, _, _), pairs in ends.items():
         jobs += _shared_end_jobs(spans, pairs, at_end, scale)
-    found = []
+    found, seen = [], {}      # seen: (e1, e2) -> that pair's crossings, for the duplicate check
     for i, j, s, t in _pair_hits(jobs, scale):
         if (i, j) in adjacent:
             shared = (s > 1 - 1e-7 and t < 1e-7) if j == i + 1 else (s < 1e-7 and t > 1 - 1e-7)
@@ -163,9 +163,10 @@ def chain_crossings(elements, closed=False):
         e1, a1, b1 = spans[i][:3]
         e2, a2, b2 = spans[j][:3]
         t1g, t2g = a1 + s * (b1 - a1), a2 + t * (b2 - a2)
-        if any(x[0] == e1 and x[2] == e2 and abs(x[1] - t1g) < 1e-9 and abs(x[3] - t2g) < 1e-9
-               for x in found):
+        same = seen.setdefault((e1, e2), [])
+        if any(abs(x1 - t1g) < 1e-9 and abs(x2 - t2g) < 1e-9 for x1, x2 in same):
             continue
+        same.append((t1g, t2g))
         found.append((e1, t1g, e2, t2g))
     return found
 
