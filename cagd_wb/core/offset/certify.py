@@ -24,7 +24,7 @@ from cagd_wb.core.interval import FastInterval, round_down, round_up
 from cagd_wb.core.interval.rounding import EPS
 from cagd_wb.errors import DomainError, GeometryError
 
-def _enclose_segments(c, u0, u1):
+def _enclose_segments(c, u0, u1, mag=None):
     """Enclosures ``(lo, hi)`` (M, dim) of M polynomials over the u-boxes ``[u0_k, u1_k]`` (one pass for all).
 
     ``c`` (M, n+1, dim) holds the Bernstein coefficients on [0, 1] of the polynomial of box k. Two de Casteljau
@@ -35,7 +35,7 @@ def _enclose_segments(c, u0, u1):
     slack ``(8n + 16) eps max|c|``, twice the bound, plus 1e-300 for underflow.
     """
     n = c.shape[1] - 1
-    mag = np.abs(c).max(axis=1)
+    mag = _hull(np.abs(c), np.maximum) if mag is None else mag
     slack = (8 * n + 16) * EPS * mag + 1e-300
     if n == 0:
         v = c[:, 0]
@@ -47,7 +47,7 @@ def _enclose_segments(c, u0, u1):
         pts = q * pts[:, :-1] + s * pts[:, 1:]
         left.append(pts[:, :1])
     pos = u1 > 0
-    r = np.where(pos, np.clip(round_down(u0 / np.where(pos, u1, 1.0)), 0.0, 1.0), 0.0)
+    r = np.where(pos, np.minimum(np.maximum(round_down(u0 / np.where(pos, u1, 1.0)), 0.0), 1.0), 0.0)
     s = r[:, None, None]
     q = 1.0 - s
     pts = np.concatenate(left, axis=1)
@@ -56,7 +56,17 @@ def _enclose_segments(c, u0, u1):
         pts = q * pts[:, :-1] + s * pts[:, 1:]
         right.append(pts[:, -1:])
     seg = np.concatenate(right, axis=1)
-    return FastInterval(round_down(seg.min(axis=1) - slack), round_up(seg.max(axis=1) + slack))
+    return FastInterval(round_down(_hull(seg, np.minimum) - slack), round_up(_hull(seg, np.maximum) + slack))
+
+
+def _hull(c, op):
+    """``op`` (``np.minimum`` or ``np.maximum``) over axis 1 of ``c`` (M, n+1, dim): the same values as
+    ``c.min(axis=1)`` / ``c.max(axis=1)`` (exact operations), a few times faster for small n than a
+    reduction along that strided axis."""
+    out = c[:, 0]
+    for k in range(1, c.shape[1]):
+        out = op(out, c[:, k])
+    return out
 
 
 def _coef_slack(c, order):
@@ -105,6 +115,8 @@ class _BaseGroup:
         for k in range(1, 4):
             d.append((d[-1].shape[1] - 1) * np.diff(d[-1], axis=1) if n >= k else np.zeros((len(pieces), 1, 3)))
         self.H1, self.H2, self.H3 = d[1], d[2], d[3]
+        # max |coefficient| of each piece and hodograph (the slack of _enclose_segments), gathered per box.
+        self.M0, self.M1, self.M2, self.M3 = (_hull(np.abs(x), np.maximum) for x in d)
         mag = np.abs(self.H).max(axis=1)
         self.S1, self.S2, self.S3 = ((2 ** k) * math.perm(n, k) * (k + 1) * 2 * EPS * mag for k in (1, 2, 3))
         self.a = np.array([p.a for p in pieces])
@@ -127,8 +139,8 @@ def _base_groups(oc):
     return oc.base_groups
 
 
-def _enclose_widened(c, slack, u0, u1):
-    iv = _enclose_segments(c, u0, u1)
+def _enclose_widened(c, slack, u0, u1, mag=None):
+    iv = _enclose_segments(c, u0, u1, mag)
     return FastInterval(round_down(iv.lo - slack), round_up(iv.hi + slack))
 
 
@@ -150,10 +162,10 @@ def _offset_box_terms(g, loc, d, t0, t1, m):
     u1 = np.concatenate([_to_unit(m, a, h, False), _to_unit(t1, a, h, False)])
     loc2 = np.concatenate([loc, loc])
     bad2 = np.zeros(2 * M, dtype=bool)
-    h0 = _cols(_enclose_segments(g.H[loc2], u0, u1))
-    h1 = _cols(_enclose_widened(g.H1[loc2], g.S1[loc2], u0, u1))
-    h2 = _cols(_enclose_widened(g.H2[loc2], g.S2[loc2], u0, u1))
-    h3 = _cols(_enclose_widened(g.H3[loc2], g.S3[loc2], u0, u1))
+    h0 = _cols(_enclose_segments(g.H[loc2], u0, u1, g.M0[loc2]))
+    h1 = _cols(_enclose_widened(g.H1[loc2], g.S1[loc2], u0, u1, g.M1[loc2]))
+    h2 = _cols(_enclose_widened(g.H2[loc2], g.S2[loc2], u0, u1, g.M2[loc2]))
+    h3 = _cols(_enclose_widened(g.H3[loc2], g.S3[loc2], u0, u1, g.M3[loc2]))
     if g.rational:
         w1, w2, w3 = h1[2], h2[2], h3[2]
         rw = _recip_masked(h0[2], bad2)
@@ -202,6 +214,7 @@ class _SpanStack:
         self.h = self.b - self.a
         self.inv_lo = round_down(1.0 / round_up(self.h))
         self.inv_hi = round_up(1.0 / round_down(self.h))
+        self.M0, self.M1, self.M2 = (_hull(np.abs(x), np.maximum) for x in (self.C, self.C1, self.C2))
 
 
 def _initial_boxes(sp, breaks):
@@ -332,11 +345,11 @@ def _round_bounds(groups, starts, sp, d, t0, t1, si):
         u0 = np.concatenate([_to_unit(m, a, h, True), _to_unit(t0, a, h, True)])
         u1 = np.concatenate([_to_unit(m, a, h, False), _to_unit(t1, a, h, False)])
         pt, bx = slice(None, M), slice(M, None)
-        a0 = _cols(_enclose_segments(sp.C[si], u0[pt], u1[pt]))
+        a0 = _cols(_enclose_segments(sp.C[si], u0[pt], u1[pt], sp.M0[si]))
         inv = FastInterval(sp.inv_lo[si2], sp.inv_hi[si2])
-        a1 = [v * inv for v in _cols(_enclose_widened(sp.C1[si2], sp.S1[si2], u0, u1))]
+        a1 = [v * inv for v in _cols(_enclose_widened(sp.C1[si2], sp.S1[si2], u0, u1, sp.M1[si2]))]
         inv2 = inv[bx].sqr()
-        a2 = [v * inv2 for v in _cols(_enclose_widened(sp.C2[si], sp.S2[si], u0[bx], u1[bx]))]
+        a2 = [v * inv2 for v in _cols(_enclose_widened(sp.C2[si], sp.S2[si], u0[bx], u1[bx], sp.M2[si]))]
         r = np.maximum(round_up(m - t0), round_up(t1 - m))
         rad = FastInterval(-r, r)
         rad2 = FastInterval(np.zeros_like(r), round_up(r * r))

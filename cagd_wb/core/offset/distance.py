@@ -25,8 +25,13 @@ def distance_to_curve(curve, point):
     return float(distances_to_curve(curve, q[None, :2])[0])
 
 
-def distances_to_curve(curve, points):
+def distances_to_curve(curve, points, below=None):
     """:func:`distance_to_curve` for many points (M, 2) at once: ``(M,)`` exact distances.
+
+    ``below`` (optional): only whether each distance is at least ``below`` is wanted. Then a point whose
+    samples already come nearer than ``below`` and a piece whose box lies at ``below`` or farther are not
+    solved: a returned distance under ``below`` is an upper bound of the true one (a point of the curve),
+    one at or above it is exact, so ``result >= below`` decides as the exact distances do.
 
     The Bézier pieces are extracted once; a piece is solved for a point only when the distance to its
     control points' bounding box (a lower bound: the convex hull property, weights > 0) is within the best
@@ -50,7 +55,10 @@ def distances_to_curve(curve, points):
         best[s0:s0 + 256] = np.sqrt(((qq[:, None, :] - samples[None]) ** 2).sum(axis=2).min(axis=1))
     gap = np.maximum(np.maximum(lo[None] - q[:, None], q[:, None] - hi[None]), 0.0)
     lower = np.sqrt((gap ** 2).sum(axis=2))                  # (M, pieces)
-    mm, kk = np.nonzero(lower <= best[:, None])
+    if below is None:
+        mm, kk = np.nonzero(lower <= best[:, None])
+    else:   # a piece with box distance >= below cannot bring the distance under below
+        mm, kk = np.nonzero((lower < below) & (best[:, None] >= below))
     if curve.weights is None or np.ptp(curve.weights) == 0:
         # All pairs at once (a piece pruned here has distance >= its box's, above the samples' best).
         dist, ok = _foot_distances(pts, kk, q[mm])

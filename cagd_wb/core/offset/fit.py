@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from cagd_wb.core.bspline import BSplineCurve, basis_funs
-from cagd_wb.core.offset.base import lift_bspline, trapezoid
+from cagd_wb.core.offset.base import lift_bspline
 from cagd_wb.core.offset.certify import certify_runs
 from cagd_wb.errors import CertificationError, ConvergenceError, ResourceError
 
@@ -82,34 +82,44 @@ class _Run:
         self.grid = _density_grid(lo, hi, max(400, 8 * len(self.cuts)))
 
     def set_density(self, v, start, end):
-        """The exact offset's points ``v`` on :attr:`grid` and at the ends: the density and span weights."""
+        """The exact offset's points ``v`` on :attr:`grid` and at the ends: the density, the weight of every
+        cut (the trapezoid integral of the density over the samples in it, or ``mean (b - a)`` with fewer
+        than two) and its cumulative density (:func:`_cumulative`), all cuts at once in padded rows."""
         self.start, self.end = start, end
-        self.tm, self.rho = _density(self.grid, v, self.degree)
-        mean = float(np.mean(self.rho)) if self.rho.size else 1.0
-        weights, grids, cums = [], [], []
-        for a, b in zip(self.cuts[:-1], self.cuts[1:]):
-            sel = (self.tm >= a) & (self.tm <= b)
-            w = trapezoid(self.rho[sel], self.tm[sel]) if sel.sum() > 1 else mean * (b - a)
-            weights.append(max(w, 1e-300))
-            tm, rho = (self.tm[sel], self.rho[sel]) if sel.sum() > 1 else (np.array([a, b]), np.ones(2))
-            grid, cum = _cumulative(tm, rho, a, b)
-            grids.append(grid)
-            cums.append(cum)
-        self._set_tables(weights, grids, cums)
-
-    def _set_tables(self, weights, grids, cums):
-        """The per-cut cumulative densities stacked for :meth:`knots`: ``grid``/``cum`` of every cut one after
-        the other, a search key ``cut + cum / cum[-1]`` nondecreasing over the run, each cut's first row."""
+        tm, rho = _density(self.grid, v, self.degree)
+        self.tm, self.rho = tm, rho
+        mean = float(np.mean(rho)) if rho.size else 1.0
+        cuts = np.asarray(self.cuts, dtype=float)
+        a, b = cuts[:-1, None], cuts[1:, None]
+        i0 = np.searchsorted(tm, cuts[:-1], side="left")
+        cnt = np.searchsorted(tm, cuts[1:], side="right") - i0
+        many = (cnt > 1)[:, None]
+        width = np.where(many[:, 0], cnt + 2, 4)                # row lengths: [a, samples.., b] or [a, a, b, b]
+        col = np.arange(int(width.max()))[None, :]
+        idx = np.clip(i0[:, None] + col - 1, 0, max(tm.size - 1, 0))
+        inner = (col >= 1) & (col <= cnt[:, None])
+        if tm.size:
+            G = np.where(col == 0, a, np.where(inner, tm[idx], b))
+            last = rho[np.clip(i0 + cnt - 1, 0, None)][:, None]
+            V = np.where(col == 0, rho[idx[:, 1:2]], np.where(inner, rho[idx], last))
+        else:
+            G, V = np.broadcast_to(b, (a.size, col.size)).copy(), np.ones((a.size, col.size))
+        few_g = np.where(col <= 1, a, b)                       # _cumulative([a, b], [1, 1], a, b)
+        G, V = np.where(many, G, few_g), np.where(many, V, 1.0)
+        cum = np.concatenate([np.zeros((a.size, 1)), np.cumsum(0.5 * (V[:, 1:] + V[:, :-1]) * np.diff(G, axis=1),
+                                                               axis=1)], axis=1)
+        seg = np.where(inner[:, 1:] & inner[:, :-1], (V[:, 1:] + V[:, :-1]) * np.diff(G, axis=1), 0.0)
+        w = np.where(many[:, 0], seg.sum(axis=1) / 2, mean * (cuts[1:] - cuts[:-1]))
+        weights = [max(float(x), 1e-300) for x in w]
+        keep = col < width[:, None]
         self.weights = weights
         self.total = sum(weights)
         self.wt = np.array(weights)
-        sizes = np.array([g.size for g in grids])
-        self.first = np.concatenate([[0], np.cumsum(sizes)])
-        self.cat_grid = np.concatenate(grids)
-        self.cat_cum = np.concatenate(cums)
-        self.cut_total = np.array([c[-1] for c in cums])
-        cut = np.repeat(np.arange(sizes.size), sizes)
-        self.key = cut + self.cat_cum / self.cut_total[cut]
+        self.first = np.concatenate([[0], np.cumsum(width)])
+        self.cat_grid, self.cat_cum = G[keep], cum[keep]
+        self.cut_total = cum[np.arange(a.size), width - 1]
+        row = np.repeat(np.arange(a.size), width)
+        self.key = row + self.cat_cum / self.cut_total[row]
         self.forced_t = np.repeat([t for t, _ in self.forced], [m for _, m in self.forced]).astype(float)
 
     def knots(self, n):

@@ -199,7 +199,9 @@ def trim_chain(elements, bases, radius, tol, z, closed=False):
     # Three probes a piece, all pieces against every base in one batch (bounded by the pieces' boxes).
     if pieces:
         probes = np.vstack([pc[3] for pc in pieces])[:, :2]
-        dist = np.min([distances_to_curve(bc, probes) for bc in bases], axis=0).reshape(len(pieces), 3)
+        # Only ``dist >= radius - tol`` is asked: distances_to_curve skips the foot points that cannot decide it.
+        dist = np.min([distances_to_curve(bc, probes, below=radius - tol) for bc in bases],
+                      axis=0).reshape(len(pieces), 3)
         for pc, dd in zip(pieces, dist):
             pc[3] = int(np.sum(dd >= radius - tol)) >= 2
     # Merge neighbouring kept pieces of one element.
