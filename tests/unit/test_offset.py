@@ -339,3 +339,41 @@ def test_derivatives_of_an_offset_in_a_plane_z_const():
     d2 = OffsetCurve(base2, 0.2).derivatives(t, 2)
     assert np.allclose(d3[..., :2], d2)
     assert np.all(d3[0, :, 2] == 2.0) and np.all(d3[1:, :, 2] == 0.0)
+
+
+# --- batched helpers of the fit and the trimming -------------------------------------------------------
+def _walk_bspline(poles=40, seed=3):
+    rng = np.random.default_rng(seed)
+    pts = np.c_[np.linspace(0.0, 20.0, poles), np.cumsum(rng.normal(0.0, 1.0, poles))]
+    return BSplineCurve(3, np.concatenate([[0] * 4, np.arange(1, poles - 3), [poles - 3] * 4]).astype(float), pts)
+
+
+def test_stacked_knots_equal_each_runs_own():
+    from cagd_wb.core.offset import fit
+    oc = OffsetCurve(_walk_bspline(), 1.5)
+    a, b = oc.domain
+    bounds = [a] + [t for t in oc.cusps() if a < t < b] + [b]
+    runs = fit._make_runs(oc, bounds, sorted(fit._base_breaks(oc, 3)), 3)
+    assert len(runs) > 2
+    ns = [1 + (7 * i) % 23 for i in range(len(runs))]
+    stacked = fit._stacked_knots(runs, ns)
+    for r, n, k in zip(runs, ns, stacked):
+        alone = fit._stacked_knots([r], [n])[0]
+        assert np.array_equal(k, alone)        # the same formula on the same numbers: bit for bit
+        interior, spans = r.knots(n)
+        assert np.array_equal(k[4:-4], interior) and np.all(np.diff(k) >= 0)
+        assert k[0] == r.lo and k[-1] == r.hi and spans >= 1
+
+
+def test_distances_below_decide_as_the_exact_distances():
+    from cagd_wb.core.offset import distances_to_curve
+    base = _walk_bspline()
+    rng = np.random.default_rng(5)
+    pts = np.c_[rng.uniform(-2, 22, 300), rng.uniform(-6, 6, 300)]
+    exact = distances_to_curve(base, pts)
+    for below in (0.5, 1.5, 3.0):
+        fast = distances_to_curve(base, pts, below=below)
+        assert np.array_equal(fast >= below, exact >= below)
+        near = exact < below
+        assert np.all(fast[near] >= exact[near])    # under `below`: an upper bound (a point of the curve)
+        assert np.all(fast[~near] >= exact[~near])  # at or above: never below the true distance

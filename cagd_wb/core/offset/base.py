@@ -16,6 +16,7 @@ import numpy as np
 from cagd_wb.core import bernstein as bn
 from cagd_wb.core.bezier import BezierCurve
 from cagd_wb.core.bspline import BSplineCurve
+from cagd_wb.core.knots import insert_homogeneous
 from cagd_wb.core.roots import bernstein_roots
 from cagd_wb.core.validate import as_real, as_tolerance
 from cagd_wb.errors import DomainError, GeometryError
@@ -444,30 +445,31 @@ def subcurve(curve, s, e):
     if not curve.domain[0] <= s < e <= curve.domain[1]:
         raise DomainError(f"s, e: need {curve.domain[0]:g} <= s < e <= {curve.domain[1]:g}, got [{s:g}, {e:g}]")
     p = curve.degree
-    c = _local_window(curve, s, e)
-    a, b = c.domain
-    new = [u for u in (s, e) if a < u < b for _ in range(max(0, p - int(np.sum(c.knots == u))))]
+    k, pts, w = _local_window(curve, s, e)
+    a, b = k[p], k[-p - 1]
+    new = [u for u in (s, e) if a < u < b for _ in range(max(0, p - int(np.sum(k == u))))]
     if new:
-        c = c.refine(new)   # Boehm insertions one by one, s before e (as insert_knot at s, then at e)
-    k = c.knots
+        # Boehm insertions one by one, s before e, on the window's homogeneous points (BSplineCurve.refine's
+        # steps without building a validated curve at each stage).
+        h = np.hstack([pts * (1.0 if w is None else w[:, None]), np.ones((pts.shape[0], 1)) if w is None
+                       else w[:, None]])
+        for u in new:
+            k, h = insert_homogeneous(k, p, h, float(u), 1)
+        pts, w = (h[:, :-1], None) if w is None else (h[:, :-1] / h[:, -1:], h[:, -1])
     # Pole j is the blossom at k[j+1..j+p]; the one at (s, ..., s) starts the piece.
     first = int(np.searchsorted(k, s, side="right")) - 1 - p
     inner = k[(k > s) & (k < e)]
     knots = np.concatenate([[s] * (p + 1), inner, [e] * (p + 1)])
     count = knots.size - p - 1
-    pts = c.points[first:first + count]
-    w = None if c.weights is None else c.weights[first:first + count]
-    return BSplineCurve(p, knots, pts, w)
+    return BSplineCurve(p, knots, pts[first:first + count], None if w is None else w[first:first + count])
 
 
 def _local_window(curve, s, e):
     """The part of a clamped B-spline on the spans from the last one starting before s to the first one
     ending after e (the same poles and knots there: knot insertion at s and e only changes poles of those
     spans), so that :func:`subcurve` of a long spline inserts into a few poles instead of all of them."""
-    p, k, n = curve.degree, np.asarray(curve.knots), curve.points.shape[0]
+    p, k, n = curve.degree, np.asarray(curve.knots, dtype=float), curve.points.shape[0]
     lo = max(p, int(np.searchsorted(k, s, side="left")) - 1)
     hi = min(n - 1, int(np.searchsorted(k, e, side="right")) - 1)
-    if lo == p and hi == n - 1:
-        return curve
-    w = None if curve.weights is None else curve.weights[lo - p:hi + 1]
-    return BSplineCurve(p, k[lo - p:hi + p + 2], curve.points[lo - p:hi + 1], w)
+    w = None if curve.weights is None else np.asarray(curve.weights, dtype=float)[lo - p:hi + 1]
+    return k[lo - p:hi + p + 2], np.asarray(curve.points, dtype=float)[lo - p:hi + 1], w

@@ -165,7 +165,11 @@ def _offset_box_terms(g, loc, d, t0, t1, m):
     h0 = _cols(_enclose_segments(g.H[loc2], u0, u1, g.M0[loc2]))
     h1 = _cols(_enclose_widened(g.H1[loc2], g.S1[loc2], u0, u1, g.M1[loc2]))
     h2 = _cols(_enclose_widened(g.H2[loc2], g.S2[loc2], u0, u1, g.M2[loc2]))
-    h3 = _cols(_enclose_widened(g.H3[loc2], g.S3[loc2], u0, u1, g.M3[loc2]))
+    # P''' enters O'' only, which is needed on the boxes alone (rows M..2M-1) for a polynomial piece.
+    if g.rational:
+        h3 = _cols(_enclose_widened(g.H3[loc2], g.S3[loc2], u0, u1, g.M3[loc2]))
+    else:
+        h3 = _cols(_enclose_widened(g.H3[loc], g.S3[loc], u0[M:], u1[M:], g.M3[loc]))
     if g.rational:
         w1, w2, w3 = h1[2], h2[2], h3[2]
         rw = _recip_masked(h0[2], bad2)
@@ -186,7 +190,9 @@ def _offset_box_terms(g, loc, d, t0, t1, m):
     pt, bx = slice(None, M), slice(M, None)
     o0 = ((p0[0] + d * (y1 * rs))[pt], (p0[1] - d * (x1 * rs))[pt])
     # The second derivative on the boxes only.
-    x1, y1, x2, y2, x3, y3, s2, rs, rs2, c, fac = (v[bx] for v in (x1, y1, x2, y2, x3, y3, s2, rs, rs2, c, fac))
+    x1, y1, x2, y2, s2, rs, rs2, c, fac = (v[bx] for v in (x1, y1, x2, y2, s2, rs, rs2, c, fac))
+    if g.rational:
+        x3, y3 = x3[bx], y3[bx]
     c1 = x1 * y3 - y1 * x3
     dot = x1 * x2 + y1 * y2
     kp = (c1 * s2 - 3.0 * (c * dot)) * (rs * rs2.sqr())

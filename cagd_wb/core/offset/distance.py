@@ -30,8 +30,9 @@ def distances_to_curve(curve, points, below=None):
 
     ``below`` (optional): only whether each distance is at least ``below`` is wanted. Then a point whose
     samples already come nearer than ``below`` and a piece whose box lies at ``below`` or farther are not
-    solved: a returned distance under ``below`` is an upper bound of the true one (a point of the curve),
-    one at or above it is exact, so ``result >= below`` decides as the exact distances do.
+    solved: a returned distance under ``below`` is an upper bound of the true one (a point of the curve
+    nearer than ``below``), one at or above it means the true distance is at least ``below`` (it is not
+    always the exact value), so ``result >= below`` decides as the exact distances do.
 
     The Bézier pieces are extracted once; a piece is solved for a point only when the distance to its
     control points' bounding box (a lower bound: the convex hull property, weights > 0) is within the best
