@@ -11,6 +11,7 @@ from strategies import examples
 from cagd_wb.core.bspline import BSplineSurface
 from cagd_wb.core.tspline import TSpline
 from cagd_wb.core.tspline import simplify as sm
+from cagd_wb.core.tspline import simplify_trim as trim
 from cagd_wb.errors import DegreeError, GeometryError, ToleranceError
 
 U = np.finfo(float).eps / 2
@@ -168,10 +169,27 @@ def test_degrees_and_knot_layouts(srf):
 # --- the coarsening per knot segment and the reweighted refit ----------------------------------------
 def test_clip_removes_only_the_part_of_its_line_between_lo_and_hi():
     segs = {(5, 0, 10), (5, 12, 20), (6, 0, 10)}
-    out = sm._clip(segs, 5, 3, 15)
+    out = trim.clip(segs, 5, 3, 15)
     assert out == {(5, 0, 3), (5, 15, 20), (6, 0, 10)}
-    assert sm._clip(segs, 5, 0, 20) == {(6, 0, 10)}
-    assert sm._clip(segs, 7, 0, 20) == segs
+    assert trim.clip(segs, 5, 0, 20) == {(6, 0, 10)}
+    assert trim.clip(segs, 7, 0, 20) == segs
+
+
+def test_maximal_joins_touching_pieces_of_one_line():
+    assert trim.maximal({(5, 0, 3), (5, 3, 6), (5, 8, 9), (6, 0, 3)}) == {(5, 0, 6), (5, 8, 9), (6, 0, 3)}
+
+
+def test_end_cuts_only_where_the_next_vertex_is_a_crossing():
+    """A 10 x 10 frame, a full vertical line at 4, a vertical line at 7 from the bottom up to row 5, and a
+    horizontal line on row 5 from 0 to 10: its left end piece (0..4) ends at the crossing with 4 (cut), its
+    right end piece (7..10) would end at the T-junction of the line at 7 (an L-corner: not cut)."""
+    h = {(0, 0, 10), (10, 0, 10), (5, 0, 10)}
+    v = {(0, 0, 10), (10, 0, 10), (4, 0, 10), (7, 0, 5)}
+    assert trim.end_cuts(h, v, (0, 10), 0) == [(0, 5, 0, 4)]
+    # the line at 4 loses either end piece; the line at 7 is one knot segment between two crossings: it can go
+    # whole (one candidate, not two)
+    assert sorted(trim.end_cuts(v, h, (0, 10), 1)) == [(1, 4, 0, 5), (1, 4, 5, 10), (1, 7, 0, 5)]
+    assert trim.cut_region((0, 5, 0, 4)) == (0, 4, 3, 7)
 
 
 def test_adjacent_pairs_are_a_matching_of_rectangles():

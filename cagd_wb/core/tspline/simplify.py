@@ -35,6 +35,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from cagd_wb.core.tspline.simplify_trim import clip, cut_region, end_cuts
 from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
@@ -54,6 +55,7 @@ RESCUE = 2
 #: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
 SEGMENT_MERGE = 0.6
 RESCUE_RANGE = 3.0
+TRIM = 0.9
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -516,21 +518,6 @@ def _region(cand):
     return cand[5]
 
 
-def _clip(segs, line, lo, hi):
-    """The segments ``segs`` with the part of line ``line`` strictly between ``lo`` and ``hi`` removed."""
-    out = set()
-    for seg in segs:
-        ln, x0, x1 = seg
-        if ln != line or x1 <= lo or hi <= x0:
-            out.add(seg)
-            continue
-        if x0 < lo:
-            out.add((ln, x0, lo))
-        if hi < x1:
-            out.add((ln, hi, x1))
-    return out
-
-
 def _coarsened(cells, extra, cands):
     """Cells and extra segments after the candidates: a pair's union cell replaces the two (overhangs and
     joins on the removed knot segment go with it); an inner piece is cut out of its segment."""
@@ -544,7 +531,7 @@ def _coarsened(cells, extra, cands):
             line, lo, hi = (b[0], a[2], a[3]) if axis == 1 else (b[2], a[0], a[1])
         else:
             _, axis, line, lo, hi, _ = cd
-        extra[axis] = _clip(extra[axis], line, lo, hi)
+        extra[axis] = clip(extra[axis], line, lo, hi)
     return cells, tuple(extra)
 
 
@@ -586,9 +573,69 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30):
     return ts, err
 
 
-def simplify_report(surface, tol, norm="max", max_rounds=64):
+def _interior(lay, cells, extra):
+    """The mesh's segments inside the domain (the boundary band left out: :meth:`_Layout.segments` adds it)."""
+    (p, q), ns, nt = lay.degree, lay.ns, lay.nt
+    hseg, vseg = lay.segments(cells, extra)
+    inside = []
+    for segs, (lo, hi), (x0, x1) in ((hseg, (q, nt - 1 - q), (p, ns - 1 - p)),
+                                     (vseg, (p, ns - 1 - p), (q, nt - 1 - q))):
+        inside.append({(ln, max(a, x0), min(b, x1)) for ln, a, b in segs if lo <= ln <= hi and max(a, x0) < min(b, x1)})
+    return inside
+
+
+def trim_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=24):
+    """Shorten lines by their end knot segments (Sederberg et al. 2004), which the cell merges cannot do for
+    the long lines of the early bisections: every end piece whose neighbourhood's bound is below
+    ``SEGMENT_MERGE * tol`` (:func:`.simplify_trim.end_cuts`), all at once; a failed trial keeps the cuts
+    whose region still met ``tol`` (or the half that hurt least), as :func:`_merge_segments` does. A trial
+    is kept only when the refit has fewer points and its proven bound holds. Returns ``(ts, err)``."""
+    ts, err = fitted
+    ext = ref.extraction
+    (p, q), ns, nt = lay.degree, lay.ns, lay.nt
+    outer = [(p, ns - 1 - p, q, nt - 1 - q)]
+    segs = _interior(lay, cells, extra)
+    box = np.array([p, ns - 1 - p, q, nt - 1 - q])
+
+    def regions(cuts):
+        r = np.array([cut_region(c) for c in cuts], dtype=np.int64).reshape(-1, 4)
+        r[:, 0::2], r[:, 1::2] = np.maximum(r[:, 0::2], box[0::2]), np.minimum(r[:, 1::2], box[1::2])
+        return [tuple(x) for x in r.tolist()]
+
+    cands = None
+    for _ in range(tries):
+        if cands is None:
+            cuts = end_cuts(segs[0], segs[1], (q, nt - 1 - q), 0) + end_cuts(segs[1], segs[0], (p, ns - 1 - p), 1)
+            ce = _cell_errors(regions(cuts), err.reshape(ext.shape), ext, lay.knots)
+            cands = [cuts[k] for k in np.argsort(ce, kind="stable").tolist() if ce[k] <= tol * TRIM]
+        if not cands:
+            break
+        new = [set(segs[0]), set(segs[1])]
+        for axis, line, lo, hi in cands:
+            new[axis] = clip(new[axis], line, lo, hi)
+        try:
+            t2, e2 = checked_fit(lay.tspline(outer, new), targets, ref, rn, tol)
+        except TopologyError:
+            t2, e2 = None, None
+        if e2 is not None and e2.max() <= tol and t2.count < ts.count:
+            segs, ts, err, cands = new, t2, e2, None
+            continue
+        if e2 is None:
+            cands = cands[:len(cands) // 2]
+            continue
+        ue = _cell_errors(regions(cands), e2.reshape(ext.shape), ext, lay.knots)
+        order = np.argsort(ue, kind="stable")
+        keep = max(int(np.count_nonzero(ue <= tol)), len(cands) // 2)
+        keep = keep if keep < len(cands) else len(cands) // 2
+        cands = [cands[k] for k in order[:keep].tolist()]
+    return ts, err
+
+
+def simplify_report(surface, tol, norm="max", max_rounds=64, stages=None):
     """:func:`simplify` with its certificate: a :class:`Simplified` ``(tspline, bound, reached, rounds,
-    message)``. ``max_rounds`` bounds the refinement rounds (the work bound)."""
+    message)``. ``max_rounds`` bounds the refinement rounds (the work bound). ``stages``: a dict that gets
+    the control-point count after each stage (``refined``, ``merged``, ``segments``, ...)."""
+    stages = {} if stages is None else stages
     if norm != "max":
         raise GeometryError(f"norm: only 'max' (the largest Euclidean distance) is supported, got {norm!r}")
     ref = as_reference(surface)
@@ -610,8 +657,13 @@ def simplify_report(surface, tol, norm="max", max_rounds=64):
         ts, err = checked_fit(mesh, targets, ref, rn, tol)
         bound = float(err.max())
         if bound <= tol:
+            stages["refined"] = ts.count
             ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets)
+            stages["merged"] = ts.count
             ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets)
+            stages["segments"] = ts.count
+            ts, err = trim_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets)
+            stages["trimmed"] = ts.count
             bound = float(err.max())
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
