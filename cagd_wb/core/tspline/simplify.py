@@ -35,7 +35,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from cagd_wb.core.tspline.simplify_trim import clip, cut_region, end_cuts
+from cagd_wb.core.tspline.simplify_trim import clip, trim
 from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
@@ -55,7 +55,7 @@ RESCUE = 2
 #: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
 SEGMENT_MERGE = 0.6
 RESCUE_RANGE = 3.0
-TRIM = 0.9
+TRIM = 0.75
 
 Simplified = namedtuple("Simplified", "tspline bound reached rounds message")
 Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its proven bound ``max |S - T|``, whether
@@ -584,52 +584,24 @@ def _interior(lay, cells, extra):
     return inside
 
 
-def trim_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=24):
-    """Shorten lines by their end knot segments (Sederberg et al. 2004), which the cell merges cannot do for
-    the long lines of the early bisections: every end piece whose neighbourhood's bound is below
-    ``SEGMENT_MERGE * tol`` (:func:`.simplify_trim.end_cuts`), all at once; a failed trial keeps the cuts
-    whose region still met ``tol`` (or the half that hurt least), as :func:`_merge_segments` does. A trial
-    is kept only when the refit has fewer points and its proven bound holds. Returns ``(ts, err)``."""
-    ts, err = fitted
+def trim_segments(lay, cells, extra, fitted, tol, ref, rn, targets):
+    """The last pass, :func:`.simplify_trim.trim`: shorten lines knot segment by knot segment, which the cell
+    merges cannot do for the long lines of the early bisections. Returns ``(ts, err)``."""
     ext = ref.extraction
     (p, q), ns, nt = lay.degree, lay.ns, lay.nt
     outer = [(p, ns - 1 - p, q, nt - 1 - q)]
-    segs = _interior(lay, cells, extra)
-    box = np.array([p, ns - 1 - p, q, nt - 1 - q])
 
-    def regions(cuts):
-        r = np.array([cut_region(c) for c in cuts], dtype=np.int64).reshape(-1, 4)
-        r[:, 0::2], r[:, 1::2] = np.maximum(r[:, 0::2], box[0::2]), np.minimum(r[:, 1::2], box[1::2])
-        return [tuple(x) for x in r.tolist()]
-
-    cands = None
-    for _ in range(tries):
-        if cands is None:
-            cuts = end_cuts(segs[0], segs[1], (q, nt - 1 - q), 0) + end_cuts(segs[1], segs[0], (p, ns - 1 - p), 1)
-            ce = _cell_errors(regions(cuts), err.reshape(ext.shape), ext, lay.knots)
-            cands = [cuts[k] for k in np.argsort(ce, kind="stable").tolist() if ce[k] <= tol * TRIM]
-        if not cands:
-            break
-        new = [set(segs[0]), set(segs[1])]
-        for axis, line, lo, hi in cands:
-            new[axis] = clip(new[axis], line, lo, hi)
+    def refit(segs):
         try:
-            t2, e2 = checked_fit(lay.tspline(outer, new), targets, ref, rn, tol)
+            return checked_fit(lay.tspline(outer, [set(segs[0]), set(segs[1])]), targets, ref, rn, tol)
         except TopologyError:
-            t2, e2 = None, None
-        if e2 is not None and e2.max() <= tol and t2.count < ts.count:
-            segs, ts, err, cands = new, t2, e2, None
-            continue
-        if e2 is None:
-            cands = cands[:len(cands) // 2]
-            continue
-        ue = _cell_errors(regions(cands), e2.reshape(ext.shape), ext, lay.knots)
-        order = np.argsort(ue, kind="stable")
-        keep = max(int(np.count_nonzero(ue <= tol)), len(cands) // 2)
-        keep = keep if keep < len(cands) else len(cands) // 2
-        cands = [cands[k] for k in order[:keep].tolist()]
-    return ts, err
+            return None
 
+    def bounds(regions, err):
+        return _cell_errors(regions, err.reshape(ext.shape), ext, lay.knots)
+
+    frames = ((q, nt - 1 - q), (p, ns - 1 - p))
+    return trim(_interior(lay, cells, extra), frames, outer[0], fitted, tol, refit, bounds, TRIM)
 
 def simplify_report(surface, tol, norm="max", max_rounds=64, stages=None):
     """:func:`simplify` with its certificate: a :class:`Simplified` ``(tspline, bound, reached, rounds,
