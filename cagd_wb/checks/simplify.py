@@ -49,7 +49,8 @@ def _occ_error(surface, geom, m=101):
 
 
 def _cases(quick):
-    return [(40, 1), (40, 2)] if quick else [(40, 1), (40, 2), (40, 3), (100, 4)]
+    # seeds 5 and 6 are the hard cases (bumps on a diagonal: their refinement lines cross each other's region)
+    return [(40, 1), (40, 2)] if quick else [(40, 1), (40, 2), (40, 3), (40, 5), (40, 6), (100, 4)]
 
 
 def bench_simplify(quick):

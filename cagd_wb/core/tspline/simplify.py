@@ -320,9 +320,9 @@ def fit(ts, targets, weights=None, system=None):
     gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
     rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
                     for d in range(3)], axis=1)
-    try:
-        L = np.linalg.cholesky(gram)
-        pts = np.linalg.solve(L.T, np.linalg.solve(L, rhs))
+    try:  # Cholesky only as the test of positive definiteness: numpy has no triangular solve, and one LU
+        np.linalg.cholesky(gram)  # solve of the Gram matrix costs half of the two general solves with L
+        pts = np.linalg.solve(gram, rhs)
     except np.linalg.LinAlgError:  # linearly dependent blending functions: the minimum-norm solution
         pts = np.linalg.lstsq(gram, rhs, rcond=None)[0]
     return ts.with_points(pts, np.ones(n))

@@ -100,7 +100,7 @@ def applied(segs, cuts):
     return new
 
 
-def trim(segs, frames, box, fitted, tol, refit, bounds, limit, tries=30, singles=30):
+def trim(segs, frames, box, fitted, tol, refit, bounds, limit, tries=30, singles=16):
     """Shorten lines by their end knot segments where the bound is low. ``segs``: the mesh's
     ``[horizontal, vertical]`` segments inside the domain ``box``; ``frames``: its boundary lines per axis;
     ``fitted``: ``(ts, element bounds)``; ``refit(segs)``: ``(ts, element bounds)`` of the fitted T-spline on
