@@ -19,7 +19,10 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
 4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs; then remove knot
    *segments* (Sederberg et al.'s per-segment removal, not whole rows): join adjacent cells that share a
    whole side and cut overhangs out of cells where the bound is low (:func:`_merge_segments`). Each step is
-   kept only when the refit has fewer points and its proven bound still holds.
+   kept only when the refit has fewer points and its proven bound still holds. Last, lines are shortened
+   knot segment by knot segment from their ends (:mod:`.simplify_trim`, :func:`trim_segments`): in
+   batches, then single cuts, lowest bound first; this removes the long lines of the early bisections,
+   which no join of two whole cells can.
 
 The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
 from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
