@@ -19,11 +19,14 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
 4. Coarsen: undo splits whose halves lie below ``MERGE * tol``, then drop overhangs; then remove knot
    *segments* (Sederberg et al.'s per-segment removal, not whole rows): join adjacent cells that share a
    whole side and cut overhangs out of cells where the bound is low (:func:`_merge_segments`). Each step is
-   kept only when the refit has fewer points and its proven bound still holds.
+   kept only when the refit has fewer points and its proven bound still holds. Last, lines are shortened
+   knot segment by knot segment from their ends (:mod:`.simplify_trim`, :func:`trim_segments`): in
+   batches, then single cuts, lowest bound first; this removes the long lines of the early bisections,
+   which no join of two whole cells can.
 
-The proof (:func:`element_bounds`): on one element ``T = N_T / W_T`` and ``S = N_S / W_S`` with Bézier nets
-from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The numerator is a polynomial of degree
-``(2p, 2q)`` whose Bernstein coefficients are products of the nets (exact formula, :func:`product`); by the
+The proof (:func:`.simplify_bound.element_bounds`, re-exported here): on one element ``T = N_T / W_T`` and
+``S = N_S / W_S`` with Bézier nets from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The
+numerator is a polynomial of degree ``(2p, 2q)`` whose Bernstein coefficients are products of the nets (exact formula, :func:`product`); by the
 convex hull property its Euclidean norm is at most the largest norm of its coefficients, and each
 denominator is at least its smallest Bézier coefficient. The rounding of the extraction and the products
 is bounded from magnitude nets (the same sums over ``|c| |P|``, all ``c >= 0``) and added, so the bound
@@ -36,10 +39,12 @@ from collections import namedtuple
 import numpy as np
 
 from cagd_wb.core.progress import current
+from cagd_wb.core.tspline.simplify_bound import (element_bounds, error_bound, gamma, net_pair,  # noqa: F401
+                                                 padded, product)
+from cagd_wb.core.tspline.simplify_trim import clip, trim
 from cagd_wb.core.validate import as_count, as_tolerance
 from cagd_wb.errors import ConvergenceError, GeometryError, TopologyError
 
-U = np.finfo(float).eps / 2  # unit roundoff
 #: A round splits only the cells whose bound exceeds ``max(tol, worst / WORST_FIRST)``: the error is driven
 #: down where it is largest first, since a split usually cuts it ~10x and splitting every cell above tol at
 #: once overshoots (measured on the bench bumps: 238-255 points instead of 287-445 for 40 x 40).
@@ -55,6 +60,7 @@ RESCUE = 2
 #: 162), 0.6 keeps 116 / 134 / 147 (222 / 129 / 141), 0.7 kept 116 / 160 / 150, 0.9 kept 130 / 158 / 172.
 SEGMENT_MERGE = 0.6
 RESCUE_RANGE = 3.0
+TRIM = 0.75
 
 class Trials:
     """The progress of one simplification, counted in trial fits (each a least-squares fit and its proven
@@ -84,113 +90,6 @@ Simplified.__doc__ = """Result of :func:`simplify_report`: the T-spline, its pro
 sentence saying what happened."""
 
 
-def gamma(k):
-    """Higham's ``gamma_k = k u / (1 - k u)``: relative error bound of k roundings of nonnegative terms."""
-    return k * U / (1.0 - k * U)
-
-
-# --- the proof -----------------------------------------------------------------------------------
-def product(a, b):
-    """Bernstein coefficients of the product of tensor-product polynomials, per element.
-
-    ``a`` ``(E, p+1, q+1, d)``, ``b`` ``(E, p+1, q+1)`` -> ``(E, 2p+1, 2q+1, d)``:
-    ``c_ij = sum_(k+l=i, r+s=j) C(p,k) C(p,l) C(q,r) C(q,s) / (C(2p,i) C(2q,j)) a_kr b_ls`` (seed's
-    product of Bernstein polynomials, applied in both directions)."""
-    E, p1, q1, d = a.shape
-    p, q = p1 - 1, q1 - 1
-    bp = np.array([math.comb(p, k) for k in range(p1)], dtype=float)
-    bq = np.array([math.comb(q, k) for k in range(q1)], dtype=float)
-    scale = bp[:, None] * bq[None, :]
-    # elements last, so every operation runs on contiguous rows of E numbers
-    a2 = np.ascontiguousarray((a * scale[None, :, :, None]).transpose(1, 2, 3, 0))  # (p+1, q+1, d, E)
-    b2 = np.ascontiguousarray((b * scale[None]).transpose(1, 2, 0))[:, :, None, :]  # (p+1, q+1, 1, E)
-    out = np.zeros((2 * p + 1, 2 * q + 1, d, E))
-    for k in range(p1):
-        for r in range(q1):
-            out[k:k + p1, r:r + q1] += a2[k, r] * b2
-    den = np.array([math.comb(2 * p, i) for i in range(2 * p + 1)], dtype=float)[:, None] * \
-        np.array([math.comb(2 * q, j) for j in range(2 * q + 1)], dtype=float)[None, :]
-    return (out / den[:, :, None, None]).transpose(3, 0, 1, 2)
-
-
-def _same_elements(a, b):
-    ea, eb = a.extraction, b.extraction
-    if a.degree != b.degree or not (np.array_equal(ea.su, eb.su) and np.array_equal(ea.tu, eb.tu)):
-        raise GeometryError("the two T-splines must share degree and Bézier elements (the same knot lines)")
-    return ea
-
-
-def _rounding_count(ts):
-    """Roundings in one extraction net coefficient: de Boor's blossom of each 1-D coefficient (p levels,
-    at most 7 roundings each on nonnegative terms, counted 8), the product of the two (1) and the
-    homogeneous point (1), and the sum over the F functions of the element (F)."""
-    ext = ts.extraction
-    p, q = ts.degree
-    f = int(np.max(np.diff(ext.ptr)))
-    return 8 * p + 8 * q + 2 + f
-
-
-def padded(ext):
-    """The extraction per element, padded to the most functions ``k`` of one element: coefficients
-    ``(E, k, (p+1)(q+1))`` (the outer products of the 1-D ones, zero in the padding) and function numbers
-    ``(E, k)`` (``n`` in the padding: the caller appends a zero row)."""
-    cells = ext.ptr.size - 1
-    kmax = int(np.diff(ext.ptr).max())
-    loc = np.arange(ext.func.size) - ext.ptr[ext.cell]
-    A = np.zeros((cells, kmax, ext.cs.shape[1] * ext.ct.shape[1]))
-    A[ext.cell, loc] = (ext.cs[:, :, None] * ext.ct[:, None, :]).reshape(ext.func.size, -1)
-    F = np.full((cells, kmax), -1, dtype=np.int64)
-    F[ext.cell, loc] = ext.func
-    return A, F
-
-
-def net_pair(ts):
-    """``(nets, magnitude nets, rounding count)`` of a T-spline: the homogeneous Bézier nets
-    ``(E, p+1, q+1, 4)`` (15.7)-(15.8), the same sums over ``|c| |h|`` (which bound ``|net|`` and scale
-    its rounding) and :func:`_rounding_count`. One batched matrix product per element: the sum over
-    its F functions (in any order: the rounding count does not depend on it)."""
-    p, q = ts.degree
-    A, F = padded(ts.extraction)
-    h = ts.homogeneous()
-    hh = np.concatenate([np.concatenate([h, np.abs(h)], axis=1), np.zeros((1, 8))])
-    F = np.where(F < 0, h.shape[0], F)
-    N = np.matmul(A.transpose(0, 2, 1), hh[F]).reshape(A.shape[0], p + 1, q + 1, 8)
-    return N[..., :4], N[..., 4:], _rounding_count(ts)
-
-
-def element_bounds(ts, reference, reference_nets=None):
-    """Proven bounds ``(E,)`` of ``max |ts - reference|`` on each Bézier element (both T-splines on the
-    same knot lines). ``inf`` where a denominator cannot be certified positive. ``reference_nets``:
-    :func:`net_pair` of the reference, when the caller compares many T-splines with one reference."""
-    _same_elements(ts, reference)
-    p, q = ts.degree
-    hs, ms, ks = net_pair(ts)
-    hr, mr, kr = net_pair(reference) if reference_nets is None else reference_nets
-    gk = gamma(max(ks, kr))
-    gp = gamma((p + 1) * (q + 1) + 4)  # product: 3 products, one sum of (p+1)(q+1) terms, one division
-    num = product(hs[..., :3], hr[..., 3]) - product(hr[..., :3], hs[..., 3])
-    mag = product(ms[..., :3], mr[..., 3]) + product(mr[..., :3], ms[..., 3])
-    # |computed - exact| of each product coefficient: the operands' errors (gamma_k each, on magnitudes)
-    # and the product's own rounding; the subtraction adds one rounding of the result (gamma_1 below)
-    err = (2 * gk + gk * gk + gp) * (1 + gp) * mag
-    dn = np.linalg.norm(num, axis=-1) * (1 + gamma(5)) + np.linalg.norm(err, axis=-1) * (1 + gamma(5))
-    top = dn.reshape(dn.shape[0], -1).max(axis=1) + gamma(1) * np.linalg.norm(mag, axis=-1).reshape(
-        dn.shape[0], -1).max(axis=1)
-    wt = (hs[..., 3] - gk * ms[..., 3] * (1 + gk)).reshape(dn.shape[0], -1).min(axis=1)
-    wr = (hr[..., 3] - gk * mr[..., 3] * (1 + gk)).reshape(dn.shape[0], -1).min(axis=1)
-    den = wt * wr * (1 - gamma(4))
-    out = np.full(dn.shape[0], np.inf)
-    ok = (wt > 0) & (wr > 0)
-    out[ok] = top[ok] / den[ok] * (1 + gamma(2))
-    return out
-
-
-def error_bound(ts, reference, reference_nets=None):
-    """Proven bound of ``max |ts(s,t) - reference(s,t)|`` over the whole domain (Euclidean norm)."""
-    return float(element_bounds(ts, reference, reference_nets).max())
-
-
-# --- the input -----------------------------------------------------------------------------------
 def as_reference(surface):
     """The input as a T-spline in its own index space (a B-spline surface becomes its full grid)."""
     from cagd_wb.core.bspline import BSplineSurface
@@ -341,9 +240,9 @@ def fit(ts, targets, weights=None, system=None):
     gram = np.bincount(idx, weights=G.ravel(), minlength=(n + 1) ** 2).reshape(n + 1, n + 1)[:n, :n]
     rhs = np.stack([np.bincount(F.ravel(), weights=rl[..., d].ravel(), minlength=n + 1)[:n]
                     for d in range(3)], axis=1)
-    try:
-        L = np.linalg.cholesky(gram)
-        pts = np.linalg.solve(L.T, np.linalg.solve(L, rhs))
+    try:  # Cholesky only as the test of positive definiteness: numpy has no triangular solve, and one LU
+        np.linalg.cholesky(gram)  # solve of the Gram matrix costs half of the two general solves with L
+        pts = np.linalg.solve(gram, rhs)
     except np.linalg.LinAlgError:  # linearly dependent blending functions: the minimum-norm solution
         pts = np.linalg.lstsq(gram, rhs, rcond=None)[0]
     return ts.with_points(pts, np.ones(n))
@@ -541,21 +440,6 @@ def _region(cand):
     return cand[5]
 
 
-def _clip(segs, line, lo, hi):
-    """The segments ``segs`` with the part of line ``line`` strictly between ``lo`` and ``hi`` removed."""
-    out = set()
-    for seg in segs:
-        ln, x0, x1 = seg
-        if ln != line or x1 <= lo or hi <= x0:
-            out.add(seg)
-            continue
-        if x0 < lo:
-            out.add((ln, x0, lo))
-        if hi < x1:
-            out.add((ln, hi, x1))
-    return out
-
-
 def _coarsened(cells, extra, cands):
     """Cells and extra segments after the candidates: a pair's union cell replaces the two (overhangs and
     joins on the removed knot segment go with it); an inner piece is cut out of its segment."""
@@ -569,7 +453,7 @@ def _coarsened(cells, extra, cands):
             line, lo, hi = (b[0], a[2], a[3]) if axis == 1 else (b[2], a[0], a[1])
         else:
             _, axis, line, lo, hi, _ = cd
-        extra[axis] = _clip(extra[axis], line, lo, hi)
+        extra[axis] = clip(extra[axis], line, lo, hi)
     return cells, tuple(extra)
 
 
@@ -612,11 +496,45 @@ def _merge_segments(lay, cells, extra, fitted, tol, ref, rn, targets, tries=30, 
     return ts, err
 
 
-def simplify_report(surface, tol, norm="max", max_rounds=64, progress=None):
+def _interior(lay, cells, extra):
+    """The mesh's segments inside the domain (the boundary band left out: :meth:`_Layout.segments` adds it)."""
+    (p, q), ns, nt = lay.degree, lay.ns, lay.nt
+    hseg, vseg = lay.segments(cells, extra)
+    inside = []
+    for segs, (lo, hi), (x0, x1) in ((hseg, (q, nt - 1 - q), (p, ns - 1 - p)),
+                                     (vseg, (p, ns - 1 - p), (q, nt - 1 - q))):
+        inside.append({(ln, max(a, x0), min(b, x1)) for ln, a, b in segs if lo <= ln <= hi and max(a, x0) < min(b, x1)})
+    return inside
+
+
+def trim_segments(lay, cells, extra, fitted, tol, ref, rn, targets, trials=NO_TRIALS):
+    """The last pass, :func:`.simplify_trim.trim`: shorten lines knot segment by knot segment, which the cell
+    merges cannot do for the long lines of the early bisections. Returns ``(ts, err)``."""
+    ext = ref.extraction
+    (p, q), ns, nt = lay.degree, lay.ns, lay.nt
+    outer = [(p, ns - 1 - p, q, nt - 1 - q)]
+
+    def refit(segs):
+        _tick(trials)
+        try:
+            return checked_fit(lay.tspline(outer, [set(segs[0]), set(segs[1])]), targets, ref, rn, tol)
+        except TopologyError:
+            return None
+
+    def bounds(regions, err):
+        return _cell_errors(regions, err.reshape(ext.shape), ext, lay.knots)
+
+    frames = ((q, nt - 1 - q), (p, ns - 1 - p))
+    return trim(_interior(lay, cells, extra), frames, outer[0], fitted, tol, refit, bounds, TRIM)
+
+
+def simplify_report(surface, tol, norm="max", max_rounds=64, progress=None, stages=None):
     """:func:`simplify` with its certificate: a :class:`Simplified` ``(tspline, bound, reached, rounds,
     message)``. ``max_rounds`` bounds the refinement rounds (the work bound). ``progress``
     (:mod:`cagd_wb.core.progress`, default the current one) gets a step per trial fit, refinement rounds and
-    coarsening tries alike (:class:`Trials`); a cancelled one stops the work with CancelledError."""
+    coarsening tries alike (:class:`Trials`); a cancelled one stops the work with CancelledError. ``stages``: a
+    dict that gets the control-point count after each stage (``refined``, ``merged``, ``segments``, ...)."""
+    stages = {} if stages is None else stages
     if norm != "max":
         raise GeometryError(f"norm: only 'max' (the largest Euclidean distance) is supported, got {norm!r}")
     ref = as_reference(surface)
@@ -640,9 +558,14 @@ def simplify_report(surface, tol, norm="max", max_rounds=64, progress=None):
         ts, err = checked_fit(mesh, targets, ref, rn, tol)
         bound = float(err.max())
         if bound <= tol:
-            trials.total = trials.done + 8 + 6 + 30
+            trials.total = trials.done + 8 + 6 + 30 + 46  # merges, segment merges, trim (30 batch + 16 single)
+            stages["refined"] = ts.count
             ts, err = _merge(lay, cells, extra, log, (ts, err), tol, ref, rn, targets, trials=trials)
+            stages["merged"] = ts.count
             ts, err = _merge_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets, trials=trials)
+            stages["segments"] = ts.count
+            ts, err = trim_segments(lay, cells, extra, (ts, err), tol, ref, rn, targets, trials=trials)
+            stages["trimmed"] = ts.count
             bound = float(err.max())
             return Simplified(ts, bound, True, rounds, f"{ts.count} of {ref.count} control points, proven "
                                                        f"max |S - T| <= {bound:.3g} (tol {tol:.3g})")
