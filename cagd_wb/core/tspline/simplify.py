@@ -26,11 +26,11 @@ Method (bottom-up, after Sederberg et al. 2004, "T-spline simplification and loc
 
 The proof (:func:`.simplify_bound.element_bounds`, re-exported here): on one element ``T = N_T / W_T`` and
 ``S = N_S / W_S`` with Bézier nets from extraction, so ``T - S = (N_T W_S - N_S W_T) / (W_T W_S)``. The
-numerator is a polynomial of degree ``(2p, 2q)`` whose Bernstein coefficients are products of the nets (exact formula, :func:`product`); by the
-convex hull property its Euclidean norm is at most the largest norm of its coefficients, and each
-denominator is at least its smallest Bézier coefficient. The rounding of the extraction and the products
-is bounded from magnitude nets (the same sums over ``|c| |P|``, all ``c >= 0``) and added, so the bound
-holds for the surfaces the stored doubles define.
+numerator is a polynomial of degree ``(2p, 2q)`` whose Bernstein coefficients are products of the nets (exact
+formula, :func:`.simplify_bound.product`); by the convex hull property its Euclidean norm is at most the
+largest norm of its coefficients, and each denominator is at least its smallest Bézier coefficient. The
+rounding of the extraction and the products is bounded from magnitude nets (the same sums over ``|c| |P|``,
+all ``c >= 0``) and added, so the bound holds for the surfaces the stored doubles define.
 """
 import math
 import warnings
