@@ -488,7 +488,10 @@ def _fit_round(q, u, knots, p, corrections, weight=1e-3):
     t, dist = project(curve, q, u)
     best = (curve, t, dist)
     for _ in range(corrections):
-        trial = BSplineCurve(p, knots, _squared_distance_fit(q, t, knots, p, curve, weight))
+        ctrl = _squared_distance_fit(q, t, knots, p, curve, weight)
+        if ctrl is None:  # the feet no longer fix every pole: the best round so far stands
+            break
+        trial = BSplineCurve(p, knots, ctrl)
         t, dist = project(trial, q, t)
         curve = trial
         if dist.max() < best[2].max():
@@ -497,7 +500,12 @@ def _fit_round(q, u, knots, p, corrections, weight=1e-3):
 
 
 def _squared_distance_fit(q, t, knots, p, curve, weight):
-    """Control points minimizing ``sum |S_k (C(t_k) - Q_k)|^2`` (see :func:`_fit_round`), ends fixed."""
+    """Control points minimizing ``sum |S_k (C(t_k) - Q_k)|^2`` (see :func:`_fit_round`), ends fixed; ``None``
+    when the normal equations are singular in floating point.
+
+    That happens although the feet pass :func:`schoenberg_whitney` (found by make fuzz): after projection two
+    knots 3e-6 apart each carry a foot exactly on them, and the elimination meets an exact zero pivot.
+    """
     m, d = q.shape
     count = knots.size - p - 1
     check_array_size((m, count * d * d), "points: the squared-distance system")
@@ -516,7 +524,12 @@ def _squared_distance_fit(q, t, knots, p, curve, weight):
     free[:d] = free[-d:] = False
     ends = np.concatenate([q[0], q[-1]])
     sub = lhs[np.ix_(free, free)]
-    x = np.linalg.solve(sub, rhs[free] - lhs[np.ix_(free, ~free)] @ ends)
+    try:
+        x = np.linalg.solve(sub, rhs[free] - lhs[np.ix_(free, ~free)] @ ends)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(x)):
+        return None
     out = np.empty(count * d)
     out[free], out[~free] = x, ends
     return out.reshape(count, d)

@@ -16,8 +16,10 @@ EPS = np.finfo(float).eps
 
 @st.composite
 def polylines(draw, n_min=4, n_max=30):
-    """Points whose chords have lengths in [0.1, 1] and turn by less than 120 degrees: chord ratios <= 10 keep
-    the collocation matrices well conditioned (the test checks the condition number it relies on)."""
+    """Points whose chords have lengths in [0.1, 1] and turn by less than 120 degrees (chord ratios <= 10).
+
+    That does not bound the collocation matrices' condition number (make fuzz found 1898 at degree 5), so the
+    interpolation test's bound is a rounding count times the measured control points, not a condition bound."""
     n = draw(st.integers(n_min, n_max))
     dim = draw(st.sampled_from([2, 3]))
     ang = draw(hnp.arrays(np.float64, (n - 1, 2), elements=st.floats(-1.0, 1.0)))
@@ -52,6 +54,19 @@ def test_parametrizations_of_section_11_3_1():
 
 
 # --- interpolation --------------------------------------------------------------------------------
+def interpolation_bound(c, q):
+    """What rounding allows for ``|C(u_k) - Q_k|`` after :func:`fit.interpolate`'s refinement step.
+
+    The collocation rows hold p + 1 non-negative basis values summing to 1, so ``|A||x| <= max|P|``. One step of
+    fixed-precision iterative refinement makes the solve componentwise backward stable (Skeel 1980; Higham,
+    *Accuracy and Stability*, Thm. 12.3): ``|Q - A x| <= gamma_(p+2) (max|P| + max|Q|)``. Evaluating C(u_k)
+    (Bernstein sum of p + 1 terms of a Bezier piece extracted by <= 2p convex knot insertions) adds at most
+    ``(3p + 1) eps max|P|``. Together: ``(4p + 3) eps (max|P| + max|Q|)``; 4(p + 1) rounds it up. It does not
+    depend on the condition number (that only enters through max|P|, which is measured).
+    """
+    return 4 * (c.degree + 1) * EPS * (np.abs(c.points).max() + np.abs(q).max())
+
+
 @given(polylines(), st.integers(1, 5), st.sampled_from(fit.PARAMETRIZATIONS))
 @examples(40)
 def test_interpolate_passes_through_every_point(q, p, kind):
@@ -59,12 +74,21 @@ def test_interpolate_passes_through_every_point(q, p, kind):
         return
     c = fit.interpolate(q, p, kind)
     u = fit.parameters(q, kind)
-    scale = np.abs(q).max() + 1
-    # The issue's 1e-12. After one refinement step the residual is a few ulps of scale times the
-    # collocation matrix's condition number, below 1e3 for chord ratios <= 10 (asserted: what the bound uses).
-    assert collocation_condition(c, u) < 1e3
-    assert np.abs(c.evaluate(u) - q).max() <= 1e-12 * scale
+    # The residual bound is derived from a rounding count (see interpolation_bound); it used to assume a
+    # collocation condition number below 1e3, which make fuzz disproved (test_interpolate_fuzz_condition_1898).
+    assert np.abs(c.evaluate(u) - q).max() <= interpolation_bound(c, q)
     assert c.points.shape[0] == q.shape[0] and c.degree == p
+
+
+def test_interpolate_fuzz_condition_1898():
+    """Found by make fuzz: the property test asserted ``cond(A) < 1e3`` for chord ratios <= 10, and this
+    quintic through one chord of length 1 and four of 0.109375 (ratio 9.1) has ``cond_2(A) = 1898``. The claim
+    was false, the interpolant is fine: its residual is half an ulp, inside the derived rounding bound."""
+    q = np.array([[0.0, 0.0], [1.0, 0.0], [1.109375, 0.0], [1.21875, 0.0], [1.328125, 0.0], [1.4375, 0.0]])
+    c = fit.interpolate(q, 5, "chord")
+    u = fit.parameters(q, "chord")
+    assert collocation_condition(c, u) > 1e3  # the input really is the one that broke the old assertion
+    assert np.abs(c.evaluate(u) - q).max() <= interpolation_bound(c, q)
 
 
 @given(polylines(n_min=2, n_max=12), st.sampled_from(fit.PARAMETRIZATIONS))
@@ -148,6 +172,36 @@ def test_approximate_random_points(q, kind, tol):
     c, bound = fit.approximate(q, tol, 3, kind)
     assert bound <= tol
     assert c.points.shape[0] <= q.shape[0]
+
+
+# Found by make fuzz (test_approximate_random_points, chord, tol 0.1): a polyline that runs out and doubles back
+# on itself. The squared-distance refit's normal equations were exactly singular in floating point (feet on two
+# knots 3.3e-6 apart, although the feet pass the Schoenberg-Whitney test) and numpy's LinAlgError escaped.
+# Now that refit ends the correction rounds and the best certified round stands.
+FOLDED_POLYLINE = np.array([
+    [0.0, 0.0], [1.0, -0.0], [2.0, 2.2250738585072014e-308], [3.0, 6.675221575521604e-308],
+    [4.0, 1.3350443151043208e-307], [4.753675711996999, 2.0058379649268504e-307],
+    [5.293978017865138, 0.8414709848078965], [5.83428873841611, 1.6829365665506608],
+    [6.180087598489056, 2.22147453718457], [6.7203983190400285, 3.0629401189273344],
+    [6.990553679315514, 3.4836729097987167], [7.530864399866487, 4.325138491541481],
+    [7.847337865106672, 4.818005870265568], [8.387648585657644, 5.659471452008333],
+    [8.567752159174635, 5.939959979255921], [9.108062879725606, 6.781425560998685],
+    [9.648373600276578, 7.62289114274145], [9.702404672331676, 7.707037700915726],
+    [9.882508245848667, 7.987526228163314], [10.422818966399639, 8.828991809906078],
+    [10.96312968695061, 9.670457391648842], [11.503440407501582, 10.511922973391606],
+    [12.043751128052554, 11.35338855513437], [11.503440407501582, 10.511922973391606],
+    [10.96312968695061, 9.670457391648842], [10.422818966399639, 8.828991809906078],
+    [9.882508245848667, 7.987526228163314], [9.82847717379357, 7.903379669989038],
+    [9.774446101738471, 7.8192331118147615], [10.314756822289443, 8.660698693557526],
+    [10.855067542840414, 9.502164275300292], [11.395378263391386, 10.343629857043055]])
+
+
+def test_approximate_fuzz_folded_polyline():
+    c, bound = fit.approximate(FOLDED_POLYLINE, 0.1, 3, "chord")
+    assert bound <= 0.1
+    assert c.points.shape[0] <= FOLDED_POLYLINE.shape[0]
+    # the ends are interpolated: the end poles are the end points (clamped knots, exact)
+    assert np.array_equal(c.points[[0, -1]], FOLDED_POLYLINE[[0, -1]])
 
 
 def test_approximate_refuses_too_few_poles():
