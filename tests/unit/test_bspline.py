@@ -10,6 +10,8 @@ from cagd_wb.core.bspline import (BSplineCurve, BSplineSurface, basis_matrix, cl
 from cagd_wb.errors import DegreeError, DomainError, GeometryError, KnotVectorError
 from strategies import coords, knot_vectors, weights
 
+EPS = np.finfo(float).eps
+
 
 @st.composite
 def bsplines(draw, rational=None, clamped=None):
@@ -73,12 +75,50 @@ def test_degree_elevation_leaves_curve_unchanged(c, r):
     assert np.allclose(e.evaluate(t), c.evaluate(t), atol=1e-9 * scale(c))
 
 
+def span_width(c, t):
+    """Width of the narrowest non-empty knot span of the domain whose closure holds each ``t``."""
+    k = c.knots
+    a, b = c.domain
+    lo, hi = k[:-1], k[1:]
+    ok = (hi > lo) & (lo >= a) & (hi <= b)
+    inside = (lo[None, :] <= t[:, None]) & (t[:, None] <= hi[None, :]) & ok[None, :]
+    return np.where(inside, (hi - lo)[None, :], np.inf).min(axis=1)
+
+
+def derivative_rounding(c, t):
+    """What rounding allows between ``C'(t)`` and the hodograph at ``t`` (both through Bezier pieces).
+
+    On a span of width h the derivative is ``(p/h) sum_j (b_(j+1) - b_j) B_j^(p-1)`` with Bezier points b_j
+    extracted by <= 2p convex knot insertions (each <= 2 roundings of max|P|): its error is
+    ``<= (4p + p + 1) eps max|P| * 2p/h``. The hodograph's points ``p (P_(i+1) - P_i) / (t_(i+p+1) - t_(i+1))``
+    active on the span have denominators >= h, so |Q| <= 2p max|P|/h, and their rounding, extraction and
+    evaluation add ``(4p + 2) eps |Q|`` at most. Sum: ``(9p + 3) eps 2p max|P| / h``; 10(p + 1) rounds it up.
+    The 1/h is real: the Bezier-piece derivative loses digits on a narrow span even where C' is moderate.
+    """
+    p = c.degree
+    return 10 * (p + 1) * EPS * 2 * p * scale(c) / span_width(c, t)
+
+
 @given(bsplines(rational=False))
 def test_hodograph_is_the_derivative(c):
     if c.degree < 2:
         return
     t = params_in(c, 11)
-    assert np.allclose(c.hodograph().evaluate(t), c.derivative(t), atol=1e-9 * scale(c) * 100)
+    err = np.abs(c.hodograph().evaluate(t) - c.derivative(t)).max(axis=1)
+    assert np.all(err <= derivative_rounding(c, t))
+
+
+def test_hodograph_fuzz_narrow_span():
+    """Found by make fuzz: the tolerance was ``1e-7 scale`` (a magic number), and a quartic with the knots 0.5
+    and 0.5 + 4.9e-12 has, at t = 0.5 (the left end of that span), ``C'`` from its Bezier piece 9e-5 away from
+    the hodograph (C' is about (-28, -20)): rounding times p/h with h = 4.9e-12, within the derived bound."""
+    k = [-0.4, -0.30000000000000004, -0.2, -0.1, 0.0, 0.5, 0.5000000000049115, 0.5000000000049115, 1.0, 1.1,
+         1.2, 1.3, 1.4]
+    c = BSplineCurve(4, k, [[0, 0], [1, 3], [-2, 5], [4, -1], [-3, -6], [7, 2], [-5, 8], [9, -4.0]])
+    t = params_in(c, 11)
+    err = np.abs(c.hodograph().evaluate(t) - c.derivative(t)).max(axis=1)
+    assert err.max() > 1e-7 * scale(c)  # the input really is one the old tolerance refused
+    assert np.all(err <= derivative_rounding(c, t))
 
 
 @given(bsplines())
