@@ -177,13 +177,19 @@ def bad_input(doc, obj):
     area = obj.Shape.Area
     msg = checks.provoke("tol")
     doc.openTransaction("zero tolerance")
+    start = len(testing.report_text())
     obj.Tolerance = 0.0
     doc.recompute()
     testing.settle()
-    lines = [ln for ln in testing.report_text().splitlines() if f"{obj.Label}: {msg}: must be" in ln]
+    # our line comes first; FreeCAD 1.0 closes its own record of the exception (after "Traceback") with the
+    # same words, 0.20 does not: the line stands once before the record and at most once after it
+    before, _, record = testing.report_text()[start:].partition("Traceback")
+    lines = [ln for ln in before.splitlines() if f"{obj.Label}: {msg}: must be" in ln]
+    again = [ln for ln in record.splitlines() if f"{obj.Label}: {msg}: must be" in ln]
     checks.expect("zero tolerance: marked invalid", "Invalid" in obj.State or "Error" in obj.State, obj.State)
     checks.expect("zero tolerance: shape kept", abs(obj.Shape.Area - area) < 1e-9)
-    checks.expect("zero tolerance: one Report line naming tol", len(lines) == 1, lines)
+    checks.expect("zero tolerance: one Report line naming tol", len(lines) == 1 and len(again) <= 1,
+                  (lines, again))
     doc.abortTransaction()
     doc.recompute()
     checks.expect("valid again", not ("Invalid" in obj.State or "Error" in obj.State), obj.State)
