@@ -13,7 +13,7 @@ import numpy as np
 
 from cagd_wb.core.offset import JOINS, OffsetCurve, erased_by_offset, offset_wire
 from cagd_wb.errors import GeometryError, SelectionError, ToleranceError
-from cagd_wb.features.base import Prop, ProxyBase, report
+from cagd_wb.features.base import Prop, ProxyBase, report, sub_links
 from cagd_wb.occ.freecad import import_freecad
 from cagd_wb.occ import shapes
 from cagd_wb.occ.offset import edge_curve, occ_offset_points, pieces_shape, reverse, sorted_edge_groups
@@ -156,13 +156,7 @@ class OffsetProxy(ProxyBase):
 
 def make_offset(doc, source, distance=1.0, tolerance=1e-3, join="arc", trim=True, name="Offset"):
     """An offset of ``source = [(obj, ["Edge1", ...]), (sketch, [])]`` (or one object / one pair)."""
-    if not isinstance(source, list):
-        source = [source]
-    links = []
-    for item in source:
-        obj, subs = item if isinstance(item, (tuple, list)) else (item, [])
-        subs = [subs] if isinstance(subs, str) else list(subs or [])
-        links.append((obj, subs or [""]))  # an empty list would drop the link; "" means the whole object
+    links = sub_links(source)
     obj = OffsetProxy.create(doc, name, label="Offset")
     obj.Source = links
     obj.Distance = float(distance)
